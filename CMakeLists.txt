@@ -1,0 +1,108 @@
+# stickslip: exact torsional stick-slip of drill strings.
+# The library (static and shared) needs only libm; the CLI adds inih and cJSON.
+cmake_minimum_required(VERSION 3.25)
+project(stickslip VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(STICKSLIP_WERROR "Treat warnings as errors" OFF)
+option(STICKSLIP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(CTest)
+find_package(PkgConfig REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+if(STICKSLIP_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(STICKSLIP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Source revision for --version.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE STICKSLIP_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT STICKSLIP_REVISION)
+  set(STICKSLIP_REVISION "unknown")
+endif()
+
+set(STICKSLIP_SOURCES
+  src/status.c
+  src/error.c
+  src/damping_paper.c
+  src/damping_viscous_bit.c
+  src/damping_kelvin_voigt.c
+  src/damping_registry.c
+  src/system.c
+  src/oscillator.c
+  src/solver.c
+  src/cycle.c
+  src/critical.c
+  src/string_model.c
+  src/number.c
+  src/settings.c
+  src/config.c
+  src/paper_case.c
+  src/trajectory.c
+)
+add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
+set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(stickslip_objects
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(stickslip_objects PRIVATE
+  STICKSLIP_VERSION="${PROJECT_VERSION}" STICKSLIP_REVISION="${STICKSLIP_REVISION}")
+
+add_library(stickslip_static STATIC $<TARGET_OBJECTS:stickslip_objects>)
+add_library(stickslip_shared SHARED $<TARGET_OBJECTS:stickslip_objects>)
+foreach(lib stickslip_static stickslip_shared)
+  set_target_properties(${lib} PROPERTIES OUTPUT_NAME stickslip)
+  target_include_directories(${lib} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${lib} PUBLIC m)
+endforeach()
+set_target_properties(stickslip_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+
+add_executable(stickslip
+  cli/main.c
+  cli/options.c
+  cli/output.c
+  cli/json_out.c
+  cli/cmd_study.c
+  cli/cmd_params.c
+  cli/cmd_cycle.c
+  cli/cmd_critical.c
+  cli/cmd_simulate.c
+)
+target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_compile_definitions(stickslip PRIVATE
+  STICKSLIP_VERSION="${PROJECT_VERSION}" STICKSLIP_REVISION="${STICKSLIP_REVISION}")
+target_link_libraries(stickslip PRIVATE stickslip_static PkgConfig::INIH PkgConfig::CJSON)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(bench)
+
+# Installation: headers, libraries, CLI, pkg-config file.
+install(FILES include/stickslip.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/stickslip DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS stickslip_static stickslip_shared stickslip
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+configure_file(stickslip.pc.in ${CMAKE_CURRENT_BINARY_DIR}/stickslip.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stickslip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,1 @@
+# Benchmarks: built with the project, run by `make bench`; never part of ctest.

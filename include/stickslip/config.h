@@ -1,0 +1,100 @@
+/*
+ * Configuration: every input is a key "section.name" (numbered string
+ * sections "section.N.name", N = 1 top to bottom), set from text exactly as
+ * it appears in an INI file or a -s override. Keys are described once in a
+ * table (name, unit, default, allowed range, doc) that drives parsing,
+ * validation, --help and docs. ss_config_resolve checks the whole set and
+ * turns it into the lumped parameters of each friction case.
+ */
+#ifndef STICKSLIP_CONFIG_H
+#define STICKSLIP_CONFIG_H
+
+#include <stddef.h>
+
+#include "damping.h"
+#include "status.h"
+#include "system.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SS_MAX_CASES 64     /* values in the friction.mu_s list */
+#define SS_MAX_SECTIONS 1000
+#define SS_MAX_TEXT 64      /* longest text value, with its NUL */
+
+enum ss_value_kind {
+    SS_VALUE_NUMBER, /* one finite number */
+    SS_VALUE_LIST,   /* whitespace-separated finite numbers */
+    SS_VALUE_NAME,   /* one of a fixed set of names */
+    SS_VALUE_TEXT    /* free text (printable, < SS_MAX_TEXT bytes) */
+};
+
+typedef struct ss_setting {
+    const char *section;       /* "bit"; "section" for section.N */
+    const char *name;          /* "wob" */
+    int kind;                  /* enum ss_value_kind */
+    const char *unit;          /* "N", "" for none */
+    const char *default_value; /* text of the default, or NULL: none */
+    double min;                /* lower bound (-INFINITY: none) */
+    int min_exclusive;         /* 1: value > min; 0: value >= min */
+    const char *allowed;       /* what is allowed, for messages */
+    const char *doc;           /* one line */
+} ss_setting;
+
+size_t ss_setting_count(void);
+const ss_setting *ss_setting_at(size_t i);
+
+/* Opaque set of key values. */
+typedef struct ss_config ss_config;
+
+/* An empty configuration (nothing set); NULL when out of memory. */
+ss_config *ss_config_create(void);
+/* Frees *cfg and sets it to NULL; NULL and *cfg == NULL are fine. */
+void ss_config_free(ss_config **cfg);
+
+/* Sets key from text, replacing any earlier value. SS_ERR_INPUT for an
+ * unknown key or a value that does not parse or is out of range. */
+int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *err);
+/* 1 if key holds a value, 0 if not (or if it is no valid key). */
+int ss_config_is_set(const ss_config *cfg, const char *key);
+/* Sets the paper's case (Sect. 3.1), the embedded default. */
+int ss_config_load_paper(ss_config *cfg, ss_error *err);
+
+/* The resolved inputs: lumped parameters and one static torque per case. */
+typedef struct ss_params {
+    size_t n_sections;        /* 0 when given as [lumped] */
+    double inertia;           /* J, kg m^2 (Eq. 1) */
+    double stiffness;         /* K_D, N m/rad (Eq. 4) */
+    double damping;           /* c, N m s/rad (Eq. 16) */
+    double damping_ratio;     /* xi (Eq. 16) */
+    double natural_frequency; /* omega_n, rad/s (Eq. 15) */
+    double rpm;               /* table speed, rev/min */
+    double table_speed;       /* phi, rad/s */
+    double bit_radius;        /* R_B, m, NAN if not given */
+    double effective_radius;  /* Rbar = 2/3 R_B, m (Eq. 7), NAN if not given */
+    double wob;               /* W_B, N, NAN if not given */
+    int friction_from_torques; /* 1: torques given directly, no mu */
+    double mu_k;              /* NAN when torques are given */
+    double kinetic_torque;    /* T_K, N m (Eq. 11) */
+    size_t n_cases;
+    double mu_s[SS_MAX_CASES];          /* NAN when torques are given */
+    double static_torque[SS_MAX_CASES]; /* T_S, N m (Eq. 9) */
+    const ss_damping_model *model;
+    double start_theta_rel; /* start.theta_rel, NAN if not given */
+    double start_bit_speed; /* start.bit_speed, NAN if not given */
+} ss_params;
+
+int ss_config_resolve(const ss_config *cfg, ss_params *params, ss_error *err);
+/* The lumped system of case i (i < n_cases). */
+ss_system ss_params_system(const ss_params *params, size_t i);
+
+/* Parses a number as a config value: C syntax of a decimal floating
+ * constant, whatever the locale; finite; surrounding blanks allowed.
+ * 0 on success, SS_ERR_INPUT if not (err->message says why, without key). */
+int ss_number_parse(const char *text, double *value, ss_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Installs the Debian packages stickslip needs to build and test, only those
+# that are missing. Run as root, or with sudo available.
+set -eu
+packages="gcc make cmake pkg-config libinih-dev libcjson-dev python3"
+missing=""
+for p in $packages; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing="$missing $p"
+    fi
+done
+[ -z "$missing" ] && exit 0
+echo "install-deps: installing$missing" >&2
+if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+# shellcheck disable=SC2086
+$sudo apt-get install -y -qq --no-install-recommends $missing

@@ -1,0 +1,48 @@
+/*
+ * Internal: the free response of the damped oscillator  y'' + 2 sigma y' +
+ * omega^2 y = 0  that every slip phase reduces to (the homogeneous part of
+ * Eq. 13, solved in Eq. 14 for xi < 1). A solution is held in one form that
+ * is valid and numerically stable for every damping regime:
+ *     y(tau) = exp(-sigma tau) * (p C(tau) + q S(tau)),
+ * with C = cos(w tau), S = sin(w tau)/w (xi < 1, w = omega sqrt(1-xi^2));
+ * C = 1, S = tau (xi = 1); C = cosh(k tau), S = sinh(k tau)/k (xi > 1,
+ * k = omega sqrt(xi^2-1)). The derivative of a solution is again a
+ * solution, so speeds and accelerations use the same code, and the zeros of
+ * any solution (hence the extrema of its integral) are found in closed form.
+ */
+#ifndef STICKSLIP_OSCILLATOR_H
+#define STICKSLIP_OSCILLATOR_H
+
+typedef enum ss_regime {
+    SS_REGIME_UNDERDAMPED, /* 0 <= xi < 1, including the undamped xi = 0 */
+    SS_REGIME_CRITICAL,    /* xi = 1 exactly */
+    SS_REGIME_OVERDAMPED   /* xi > 1 */
+} ss_regime;
+
+typedef struct ss_oscillator {
+    ss_regime regime;
+    double sigma; /* xi * omega_n = c / (2 J) */
+    double delta; /* omega_n^2 - sigma^2 (> 0 under, < 0 over, 0 critical) */
+    double w;     /* sqrt(|delta|): damped frequency, or the decay split */
+} ss_oscillator;
+
+/* One free response: coefficients of C and S, see above. */
+typedef struct ss_response {
+    double p, q;
+} ss_response;
+
+ss_oscillator ss_oscillator_make(double sigma, double omega_n);
+/* The response with y(0) = y0, y'(0) = v0. */
+ss_response ss_response_from_initial(const ss_oscillator *o, double y0, double v0);
+/* Its time derivative, again a free response. */
+ss_response ss_response_derivative(const ss_oscillator *o, ss_response r);
+/* alpha * a + beta * b. */
+ss_response ss_response_combine(double alpha, ss_response a, double beta, ss_response b);
+double ss_response_value(const ss_oscillator *o, ss_response r, double tau);
+/* Smallest zero strictly after tau_after, or +INFINITY if there is none. */
+double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after);
+/* An upper bound of |y(tau')| for all tau' >= tau (underdamped only;
+ * +INFINITY otherwise). */
+double ss_response_envelope(const ss_oscillator *o, ss_response r, double tau);
+
+#endif
