@@ -86,6 +86,8 @@ add_executable(stickslip
   cli/cmd_cycle.c
   cli/cmd_critical.c
   cli/cmd_simulate.c
+  cli/cmd_keys.c
+  cli/history.c
 )
 target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_definitions(stickslip PRIVATE

@@ -1,1 +1,13 @@
 # Benchmarks: built with the project, run by `make bench`; never part of ctest.
+# bench_core reports the compile flags it was built with: the global C flags
+# plus those of the build type.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" STICKSLIP_BENCH_BUILD_TYPE)
+string(STRIP "${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${STICKSLIP_BENCH_BUILD_TYPE}}" STICKSLIP_BENCH_FLAGS)
+if(STICKSLIP_BENCH_FLAGS STREQUAL "")
+  set(STICKSLIP_BENCH_FLAGS "(none)")
+endif()
+set(STICKSLIP_BENCH_FLAGS "${STICKSLIP_BENCH_FLAGS} [build type ${CMAKE_BUILD_TYPE}]")
+
+add_executable(bench_core bench_core.c)
+target_link_libraries(bench_core PRIVATE stickslip_static)
+target_compile_definitions(bench_core PRIVATE STICKSLIP_BENCH_FLAGS="${STICKSLIP_BENCH_FLAGS}")

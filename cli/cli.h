@@ -1,0 +1,91 @@
+/*
+ * Shared pieces of the stickslip command-line program: the options every
+ * subcommand takes (-c, -s, --json, -o), loading the configuration, error
+ * reporting with the documented exit statuses, and the subcommands.
+ */
+#ifndef STICKSLIP_CLI_H
+#define STICKSLIP_CLI_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "stickslip.h"
+
+/* Exit statuses (documented in --help and README). */
+enum { CLI_EXIT_OK = 0, CLI_EXIT_IO = 1, CLI_EXIT_INPUT = 2 };
+
+#define CLI_MAX_OVERRIDES 256
+
+typedef struct cli_common {
+    const char *config_path;                   /* -c FILE, or NULL: the paper's case */
+    const char *overrides[CLI_MAX_OVERRIDES];  /* -s SECTION.KEY=VALUE, in order */
+    size_t n_overrides;
+    int json;                                  /* --json */
+    const char *output;                        /* -o PATH, or NULL */
+    int help;                                  /* --help */
+} cli_common;
+
+/* Prints "stickslip: <message>" on stderr and returns status. */
+int cli_fail(int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Tries argv[*i] as a common option (consuming its value); 1 if it was one,
+ * 0 if not, -1 on a usage error (already reported). */
+int cli_common_option(cli_common *c, int argc, char **argv, int *i);
+
+/* Reads the value of option argv[*i] as a number within (lo, hi]. */
+int cli_number_option(int argc, char **argv, int *i, double *value);
+
+/* Builds and resolves the configuration: the file (or the paper's case),
+ * then the overrides. Returns an exit status (0 on success). */
+int cli_load_params(const cli_common *c, ss_params *params);
+
+/* True when no -c and no -s were given: the paper's own case. */
+int cli_is_paper_default(const cli_common *c);
+
+/* The label of case i, e.g. "mu_S = 0.85" or "T_S = 9792 N m". */
+void cli_case_label(const ss_params *p, size_t i, char *out, size_t size);
+
+/* Shortest text of v that reads back exactly (%.15g, %.16g or %.17g). */
+void cli_format_double(char *out, size_t size, double v);
+
+/* Subcommands: argc/argv start at the subcommand's name. */
+int cli_cmd_study(int argc, char **argv);
+int cli_cmd_params(int argc, char **argv);
+int cli_cmd_cycle(int argc, char **argv);
+int cli_cmd_critical(int argc, char **argv);
+int cli_cmd_simulate(int argc, char **argv);
+int cli_cmd_keys(int argc, char **argv);
+
+/* Help shared by the subcommands: the common options' lines. */
+extern const char cli_common_help[];
+
+#endif
+
+/* ---- pieces shared between subcommands ---- */
+struct cJSON;
+
+/* Prints a JSON document on stdout and frees it; 0 or CLI_EXIT_IO. */
+int cli_json_print(struct cJSON *root);
+/* Adds v as a number, or null when it is not finite. */
+void cli_json_number(struct cJSON *obj, const char *key, double v);
+
+void cli_params_print(const ss_params *p, int paper_reference);
+struct cJSON *cli_params_json(const ss_params *p);
+
+/* Characterises every case; 0 or an exit status (reported). */
+int cli_cycles_compute(const ss_params *p, ss_cycle *cycles);
+void cli_cycles_print(const ss_params *p, const ss_cycle *cycles, int paper_reference);
+struct cJSON *cli_cycles_json(const ss_params *p, const ss_cycle *cycles);
+
+/* Critical T_S - T_K under a damping model; 0 or an exit status. */
+int cli_critical_compute(const ss_params *p, const ss_damping_model *model, double *delta_torque);
+
+/* Writes one CSV time history; 0 or an exit status (reported). */
+int cli_history_write(const char *path, const ss_system *sys, const ss_run_options *opts);
+/* Rows a run would write at most (grid rows; events are added as found). */
+double cli_history_grid_rows(const ss_run_options *opts);
+#define CLI_MAX_ROWS 1e8

@@ -1,0 +1,134 @@
+/* `stickslip cycle`: the stick-slip characteristics of each friction case
+ * (Table 1), with the published values beside them for the paper's case. */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char help[] =
+    "usage: stickslip cycle [OPTIONS]\n"
+    "\n"
+    "For each friction case (each value of friction.mu_s): stick-slip or not, slip time, stick time,\n"
+    "period, peak bit speed, range of the relative angle and of the drive torque over the cycle,\n"
+    "and the steady-sliding twist when there is no stick-slip (the ranges then cover the transient\n"
+    "from the breakaway). The motion starts at the stick->slip threshold (Sect. 2.4).\n"
+    "JSON: {\"cases\": [{mu_s, mu_k, static_torque_Nm, kinetic_torque_Nm, stick_slip, slip_time_s,\n"
+    "stick_time_s, period_s, peak_bit_speed_rad_s, theta_rel_min_rad, theta_rel_max_rad,\n"
+    "drive_torque_min_Nm, drive_torque_max_Nm, steady_twist_rad}], damping_model}; timings are\n"
+    "null when there is no stick-slip.\n"
+    "\n"
+    "options:\n%s";
+
+/* Table 1 of the paper: slip, stick, period for mu_S = 0.85, 0.80, 0.75. */
+static const double table1[3][3] = {{2.69, 1.82, 4.51}, {2.81, 1.51, 4.32}, {3.04, 1.1, 4.14}};
+
+int cli_cycles_compute(const ss_params *p, ss_cycle *cycles)
+{
+    for (size_t i = 0; i < p->n_cases; i++) {
+        ss_system sys = ss_params_system(p, i);
+        ss_error err;
+        if (ss_cycle_analyse(&sys, 0, &cycles[i], &err)) {
+            char label[64];
+            cli_case_label(p, i, label, sizeof label);
+            return cli_fail(CLI_EXIT_INPUT, "case %zu (%s): %s", i + 1, label, err.message);
+        }
+    }
+    return 0;
+}
+
+/* A right-aligned table cell: the value, or "-" when there is none. */
+static void cell(double v, int width, int decimals)
+{
+    if (isfinite(v))
+        printf(" %*.*f", width, decimals, v);
+    else
+        printf(" %*s", width, "-");
+}
+
+void cli_cycles_print(const ss_params *p, const ss_cycle *cy, int paper)
+{
+    printf("Stick-slip cycle per friction case (Table 1), damping model %s\n", p->model->name);
+    static const char row[] = "  %-4s %10s  %-10s %8s %9s %10s  %14s  %s\n";
+    printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "stick-slip", "slip [s]", "stick [s]",
+           "period [s]", "peak bit speed", "drive torque");
+    printf(row, "", "", "", "", "", "", "[rad/s]", "range [N m]");
+    for (size_t i = 0; i < p->n_cases; i++) {
+        char label[32];
+        if (p->friction_from_torques)
+            snprintf(label, sizeof label, "%.6g", p->static_torque[i]);
+        else
+            snprintf(label, sizeof label, "%.4g", p->mu_s[i]);
+        printf("  %-4zu %10s  %-10s", i + 1, label, cy[i].stick_slip ? "yes" : "no");
+        cell(cy[i].slip_time, 8, 3);
+        cell(cy[i].stick_time, 9, 3);
+        cell(cy[i].period, 10, 3);
+        printf("  %14.4g  %.5g .. %.5g", cy[i].peak_bit_speed, cy[i].torque_min, cy[i].torque_max);
+        if (!cy[i].stick_slip)
+            printf(", steady twist %.4g rad", cy[i].steady_twist);
+        printf("\n");
+        if (paper) {
+            printf("       %10s  %-10s", "Table 1", i < 3 ? "yes" : "no");
+            cell(i < 3 ? table1[i][0] : NAN, 8, 2);
+            cell(i < 3 ? table1[i][1] : NAN, 9, 2);
+            cell(i < 3 ? table1[i][2] : NAN, 10, 2);
+            printf("\n");
+        }
+    }
+}
+
+cJSON *cli_cycles_json(const ss_params *p, const ss_cycle *cy)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON *cases = cJSON_AddArrayToObject(root, "cases");
+    for (size_t i = 0; i < p->n_cases; i++) {
+        cJSON *o = cJSON_CreateObject();
+        cli_json_number(o, "mu_s", p->mu_s[i]);
+        cli_json_number(o, "mu_k", p->mu_k);
+        cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
+        cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
+        cJSON_AddBoolToObject(o, "stick_slip", cy[i].stick_slip);
+        cli_json_number(o, "slip_time_s", cy[i].slip_time);
+        cli_json_number(o, "stick_time_s", cy[i].stick_time);
+        cli_json_number(o, "period_s", cy[i].period);
+        cli_json_number(o, "peak_bit_speed_rad_s", cy[i].peak_bit_speed);
+        cli_json_number(o, "theta_rel_min_rad", cy[i].theta_min);
+        cli_json_number(o, "theta_rel_max_rad", cy[i].theta_max);
+        cli_json_number(o, "drive_torque_min_Nm", cy[i].torque_min);
+        cli_json_number(o, "drive_torque_max_Nm", cy[i].torque_max);
+        cli_json_number(o, "steady_twist_rad", cy[i].steady_twist);
+        cJSON_AddItemToArray(cases, o);
+    }
+    cJSON_AddStringToObject(root, "damping_model", p->model->name);
+    return root;
+}
+
+int cli_cmd_cycle(int argc, char **argv)
+{
+    cli_common c;
+    memset(&c, 0, sizeof c);
+    for (int i = 1; i < argc; i++) {
+        int r = cli_common_option(&c, argc, argv, &i);
+        if (r < 0)
+            return CLI_EXIT_INPUT;
+        if (r == 0)
+            return cli_fail(CLI_EXIT_INPUT, "cycle: unknown option '%.40s' (see stickslip cycle --help)", argv[i]);
+    }
+    if (c.help) {
+        printf(help, cli_common_help);
+        return CLI_EXIT_OK;
+    }
+    if (c.output)
+        return cli_fail(CLI_EXIT_INPUT, "cycle: -o is not an option of cycle");
+    ss_params p;
+    ss_cycle cycles[SS_MAX_CASES];
+    int st = cli_load_params(&c, &p);
+    if (!st)
+        st = cli_cycles_compute(&p, cycles);
+    if (st)
+        return st;
+    if (c.json)
+        return cli_json_print(cli_cycles_json(&p, cycles));
+    cli_cycles_print(&p, cycles, cli_is_paper_default(&c));
+    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+}

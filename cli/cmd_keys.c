@@ -1,0 +1,34 @@
+/* `stickslip keys`: the configuration reference, printed from the one table
+ * of settings in the library (src/settings.c). */
+#include <string.h>
+
+#include "cli.h"
+
+static const char help[] =
+    "usage: stickslip keys\n"
+    "\n"
+    "Lists every configuration key (INI section and key, or -s SECTION.KEY=VALUE), with its unit,\n"
+    "default and allowed values. A config file stands alone: keys without a default must be given.\n";
+
+int cli_cmd_keys(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        }
+        return cli_fail(CLI_EXIT_INPUT, "keys: unknown option '%.40s' (see stickslip keys --help)", argv[i]);
+    }
+    printf("%-24s %-10s %-22s %-24s %s\n", "key", "unit", "default", "allowed", "meaning");
+    for (size_t i = 0; i < ss_setting_count(); i++) {
+        const ss_setting *s = ss_setting_at(i);
+        char key[64];
+        snprintf(key, sizeof key, "%s%s.%s", s->section, strcmp(s->section, "section") == 0 ? ".N" : "", s->name);
+        printf("%-24s %-10s %-22s %-24s %s\n", key, *s->unit ? s->unit : "-",
+               s->default_value ? s->default_value : "(required)", s->allowed, s->doc);
+    }
+    printf("\nEither [section.N] or [lumped]; either mu_s/mu_k (with bit.radius and bit.wob) or\n"
+           "static_torque/kinetic_torque; either damping.ratio or damping.coefficient. Lists hold\n"
+           "whitespace-separated numbers, one friction case each. Numbers use '.' as decimal point.\n");
+    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+}

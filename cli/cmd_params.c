@@ -1,0 +1,82 @@
+/* `stickslip params`: the equivalent parameters (Eqs. 1-7, 15-16). */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char help[] =
+    "usage: stickslip params [OPTIONS]\n"
+    "\n"
+    "Equivalent parameters of the string (Eqs. 1-7, 15-16): inertia J, stiffness K_D, damping c,\n"
+    "natural frequency, damping ratio, effective friction radius, table speed and friction torques.\n"
+    "JSON keys: inertia_kg_m2, stiffness_Nm_per_rad, damping_Nms_per_rad, natural_frequency_rad_s,\n"
+    "damping_ratio, effective_radius_m, table_speed_rad_s, kinetic_torque_Nm, static_torque_Nm (list),\n"
+    "damping_model, sections.\n"
+    "\n"
+    "options:\n%s";
+
+void cli_params_print(const ss_params *p, int paper)
+{
+    printf("Equivalent parameters (Eqs. 1-7, 15-16)%s\n", paper ? "                    paper" : "");
+    if (p->n_sections)
+        printf("  string                 %zu section%s\n", p->n_sections, p->n_sections == 1 ? "" : "s");
+    else
+        printf("  string                 lumped ([lumped])\n");
+    printf("  inertia J              %-10.5g kg m^2      %s\n", p->inertia, paper ? "124.7" : "");
+    printf("  stiffness K_D          %-10.5g N m/rad     %s\n", p->stiffness, paper ? "335.6" : "");
+    printf("  natural frequency      %-10.5g rad/s       %s\n", p->natural_frequency, paper ? "1.64" : "");
+    printf("  damping ratio xi       %-10.5g\n", p->damping_ratio);
+    printf("  damping c              %-10.5g N m s/rad\n", p->damping);
+    if (isfinite(p->effective_radius))
+        printf("  friction radius Rbar   %-10.5g m           (2/3 R_B, Eq. 7)\n", p->effective_radius);
+    printf("  table speed phi        %-10.5g rad/s       (%.6g rpm)\n", p->table_speed, p->rpm);
+    printf("  kinetic torque T_K     %-10.5g N m\n", p->kinetic_torque);
+    printf("  damping model          %s\n", p->model->name);
+}
+
+cJSON *cli_params_json(const ss_params *p)
+{
+    cJSON *o = cJSON_CreateObject();
+    cli_json_number(o, "inertia_kg_m2", p->inertia);
+    cli_json_number(o, "stiffness_Nm_per_rad", p->stiffness);
+    cli_json_number(o, "damping_Nms_per_rad", p->damping);
+    cli_json_number(o, "natural_frequency_rad_s", p->natural_frequency);
+    cli_json_number(o, "damping_ratio", p->damping_ratio);
+    cli_json_number(o, "effective_radius_m", p->effective_radius);
+    cli_json_number(o, "table_speed_rad_s", p->table_speed);
+    cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
+    cJSON *ts = cJSON_AddArrayToObject(o, "static_torque_Nm");
+    for (size_t i = 0; i < p->n_cases; i++)
+        cJSON_AddItemToArray(ts, cJSON_CreateNumber(p->static_torque[i]));
+    cJSON_AddStringToObject(o, "damping_model", p->model->name);
+    cJSON_AddNumberToObject(o, "sections", (double)p->n_sections);
+    return o;
+}
+
+int cli_cmd_params(int argc, char **argv)
+{
+    cli_common c;
+    memset(&c, 0, sizeof c);
+    for (int i = 1; i < argc; i++) {
+        int r = cli_common_option(&c, argc, argv, &i);
+        if (r < 0)
+            return CLI_EXIT_INPUT;
+        if (r == 0)
+            return cli_fail(CLI_EXIT_INPUT, "params: unknown option '%.40s' (see stickslip params --help)", argv[i]);
+    }
+    if (c.help) {
+        printf(help, cli_common_help);
+        return CLI_EXIT_OK;
+    }
+    if (c.output)
+        return cli_fail(CLI_EXIT_INPUT, "params: -o is not an option of params");
+    ss_params p;
+    int st = cli_load_params(&c, &p);
+    if (st)
+        return st;
+    if (c.json)
+        return cli_json_print(cli_params_json(&p));
+    cli_params_print(&p, cli_is_paper_default(&c));
+    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+}

@@ -1,0 +1,113 @@
+/* `stickslip simulate`: one friction case's time history as CSV. */
+#include <math.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char help[] =
+    "usage: stickslip simulate [OPTIONS]\n"
+    "\n"
+    "Time history of one friction case as CSV: columns t_s, theta_rel_rad (theta_B - phi t),\n"
+    "omega_rel_rad_s, bit_speed_rad_s, drive_torque_Nm, friction_torque_Nm, phase (stick, slip,\n"
+    "back-slip). Rows every --dt seconds, plus every event instant twice (end of the old phase,\n"
+    "start of the new), so jumps are vertical.\n"
+    "\n"
+    "options:\n"
+    "  --duration S          length of the run in seconds (default 20; with --cycles: until they end)\n"
+    "  --dt S                sampling step in seconds (default 0.001)\n"
+    "  --cycles N            stop after N breakaway-to-breakaway cycles\n"
+    "  --start KIND          paper: t = 0 at the stick->slip threshold (default); rest: string\n"
+    "                        untwisted, bit at rest; state: start.theta_rel and start.bit_speed\n"
+    "  --case N              which friction.mu_s value to run (1 = first, default)\n"
+    "  -o FILE               output file (default -: standard output)\n"
+    "%s";
+
+static int parse_start(const char *text, const ss_params *p, ss_start *start)
+{
+    memset(start, 0, sizeof *start);
+    if (strcmp(text, "paper") == 0) {
+        start->kind = SS_START_PAPER;
+    } else if (strcmp(text, "rest") == 0) {
+        start->kind = SS_START_REST;
+    } else if (strcmp(text, "state") == 0) {
+        start->kind = SS_START_STATE;
+        if (isnan(p->start_theta_rel))
+            return cli_fail(CLI_EXIT_INPUT, "--start state needs start.theta_rel (rad)");
+        if (isnan(p->start_bit_speed))
+            return cli_fail(CLI_EXIT_INPUT, "--start state needs start.bit_speed (rad/s)");
+        start->theta_rel = p->start_theta_rel;
+        start->bit_speed = p->start_bit_speed;
+    } else {
+        return cli_fail(CLI_EXIT_INPUT, "--start '%.40s': must be paper, rest or state", text);
+    }
+    return 0;
+}
+
+int cli_cmd_simulate(int argc, char **argv)
+{
+    cli_common c;
+    memset(&c, 0, sizeof c);
+    double duration = NAN, dt = 1e-3, cycles = 0.0, case_no = 1.0;
+    const char *start_text = "paper";
+    for (int i = 1; i < argc; i++) {
+        int r = cli_common_option(&c, argc, argv, &i);
+        if (r < 0)
+            return CLI_EXIT_INPUT;
+        if (r == 1)
+            continue;
+        const char *a = argv[i];
+        int st = 0;
+        if (strcmp(a, "--duration") == 0)
+            st = cli_number_option(argc, argv, &i, &duration);
+        else if (strcmp(a, "--dt") == 0)
+            st = cli_number_option(argc, argv, &i, &dt);
+        else if (strcmp(a, "--cycles") == 0)
+            st = cli_number_option(argc, argv, &i, &cycles);
+        else if (strcmp(a, "--case") == 0)
+            st = cli_number_option(argc, argv, &i, &case_no);
+        else if (strcmp(a, "--start") == 0) {
+            if (i + 1 >= argc)
+                return cli_fail(CLI_EXIT_INPUT, "option --start needs a value: paper, rest or state");
+            start_text = argv[++i];
+        } else
+            return cli_fail(CLI_EXIT_INPUT, "simulate: unknown option '%.40s' (see stickslip simulate --help)", a);
+        if (st)
+            return st;
+    }
+    if (c.help) {
+        printf(help, cli_common_help);
+        return CLI_EXIT_OK;
+    }
+    if (c.json)
+        return cli_fail(CLI_EXIT_INPUT, "simulate: --json is not an option of simulate (it writes CSV)");
+    if (!(cycles >= 0.0 && cycles <= 1e12 && cycles == floor(cycles)))
+        return cli_fail(CLI_EXIT_INPUT, "--cycles %g: must be a whole number >= 0", cycles);
+    if (isnan(duration))
+        duration = cycles > 0.0 ? INFINITY : 20.0;
+    if (!(duration > 0.0))
+        return cli_fail(CLI_EXIT_INPUT, "--duration %g: must be > 0 (s)", duration);
+    if (!(dt > 0.0))
+        return cli_fail(CLI_EXIT_INPUT, "--dt %g: must be > 0 (s)", dt);
+    if (dt > duration)
+        return cli_fail(CLI_EXIT_INPUT, "--dt %g is larger than --duration %g", dt, duration);
+    ss_params p;
+    int st = cli_load_params(&c, &p);
+    if (st)
+        return st;
+    if (!(case_no >= 1.0 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
+        return cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,
+                        p.n_cases);
+    ss_run_options opts;
+    memset(&opts, 0, sizeof opts);
+    if ((st = parse_start(start_text, &p, &opts.start)))
+        return st;
+    opts.duration = duration;
+    opts.dt = dt;
+    opts.cycles = (long)cycles;
+    double rows = cli_history_grid_rows(&opts);
+    if (rows > CLI_MAX_ROWS)
+        return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would write %.3g rows (more than %.0e)", duration,
+                        dt, rows, CLI_MAX_ROWS);
+    ss_system sys = ss_params_system(&p, (size_t)case_no - 1);
+    return cli_history_write(c.output ? c.output : "-", &sys, &opts);
+}

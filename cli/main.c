@@ -1,0 +1,60 @@
+/*
+ * stickslip: the command-line program. Dispatches to the subcommands; with
+ * no subcommand it runs the paper's study. Exit statuses: 0 success,
+ * 1 I/O failure, 2 usage or input error.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char program_help[] =
+    "usage: stickslip [COMMAND] [OPTIONS]\n"
+    "\n"
+    "Exact torsional stick-slip of a drill string (Tang et al., Arab J Sci Eng 2015, and beyond).\n"
+    "With no command, runs the paper's study: equivalent parameters, the five friction cases beside\n"
+    "Table 1, the critical friction difference under each damping model, and one CSV time history\n"
+    "per case in stickslip-out/ (or -o DIR).\n"
+    "\n"
+    "commands:\n"
+    "  study      the paper's study (the default)\n"
+    "  params     equivalent parameters of the string (Eqs. 1-7, 15-16)\n"
+    "  cycle      stick-slip characteristics of each friction case (Table 1)\n"
+    "  critical   critical friction difference mu_S - mu_K (Sect. 4)\n"
+    "  simulate   time history as CSV\n"
+    "  keys       the configuration keys, their units, defaults and ranges\n"
+    "\n"
+    "Every command takes:\n"
+    "%s"
+    "  --version             print the version and source revision\n"
+    "\n"
+    "'stickslip COMMAND --help' describes a command. Exit status: 0 success, 1 I/O failure,\n"
+    "2 usage or input error.\n";
+
+int main(int argc, char **argv)
+{
+    if (argc >= 2 && strcmp(argv[1], "--version") == 0) {
+        printf("stickslip %s (revision %s)\n", STICKSLIP_VERSION, STICKSLIP_REVISION);
+        return CLI_EXIT_OK;
+    }
+    if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+                      strcmp(argv[1], "help") == 0)) {
+        printf(program_help, cli_common_help);
+        return CLI_EXIT_OK;
+    }
+    if (argc < 2 || argv[1][0] == '-')
+        return cli_cmd_study(argc, argv);
+    static const struct {
+        const char *name;
+        int (*run)(int, char **);
+    } commands[] = {
+        {"study", cli_cmd_study},       {"params", cli_cmd_params},     {"cycle", cli_cmd_cycle},
+        {"critical", cli_cmd_critical}, {"simulate", cli_cmd_simulate}, {"keys", cli_cmd_keys},
+    };
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (strcmp(argv[1], commands[i].name) == 0)
+            return commands[i].run(argc - 1, argv + 1);
+    return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys "
+                                    "(see stickslip --help)",
+                    argv[1]);
+}

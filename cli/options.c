@@ -1,0 +1,266 @@
+/*
+ * Options shared by every subcommand and loading of the configuration: an
+ * INI file read with inih (Debian's libinih) after a pre-scan that rejects
+ * what inih would silently accept (binary data, over-long lines, repeated
+ * sections), or the embedded paper's case; then the -s overrides in order.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <ini.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+#define CLI_MAX_CONFIG_BYTES (1 << 20)
+#define CLI_MAX_LINE 199 /* inih's INI_MAX_LINE is 200 with the newline */
+
+const char cli_common_help[] =
+    "  -c FILE               read the configuration from an INI file (default: the paper's case)\n"
+    "  -s SECTION.KEY=VALUE  set one key on top of it (repeatable), e.g. -s bit.wob=150e3\n"
+    "  --json                machine-readable output on stdout\n"
+    "  -h, --help            this help\n";
+
+int cli_fail(int status, const char *fmt, ...)
+{
+    va_list ap;
+    fputs("stickslip: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return status;
+}
+
+int cli_common_option(cli_common *c, int argc, char **argv, int *i)
+{
+    const char *a = argv[*i];
+    if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+        c->help = 1;
+        return 1;
+    }
+    if (strcmp(a, "--json") == 0) {
+        c->json = 1;
+        return 1;
+    }
+    if (strcmp(a, "-c") == 0 || strcmp(a, "-s") == 0 || strcmp(a, "-o") == 0) {
+        if (*i + 1 >= argc) {
+            cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);
+            return -1;
+        }
+        const char *v = argv[++*i];
+        if (a[1] == 'c') {
+            if (c->config_path) {
+                cli_fail(CLI_EXIT_INPUT, "option -c given twice: one config file stands alone");
+                return -1;
+            }
+            c->config_path = v;
+        } else if (a[1] == 'o') {
+            c->output = v;
+        } else {
+            if (c->n_overrides == CLI_MAX_OVERRIDES) {
+                cli_fail(CLI_EXIT_INPUT, "more than %d -s overrides", CLI_MAX_OVERRIDES);
+                return -1;
+            }
+            c->overrides[c->n_overrides++] = v;
+        }
+        return 1;
+    }
+    return 0;
+}
+
+int cli_number_option(int argc, char **argv, int *i, double *value)
+{
+    const char *name = argv[*i];
+    if (*i + 1 >= argc)
+        return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", name);
+    const char *text = argv[++*i];
+    ss_error err;
+    if (ss_number_parse(text, value, &err))
+        return cli_fail(CLI_EXIT_INPUT, "option %s = '%.40s': %s", name, text, err.message);
+    return 0;
+}
+
+int cli_is_paper_default(const cli_common *c)
+{
+    return !c->config_path && c->n_overrides == 0;
+}
+
+/* ---- the INI file ---- */
+
+typedef struct ini_context {
+    ss_config *cfg;
+    ss_error err;
+    int failed;
+} ini_context;
+
+static int ini_handler_fn(void *user, const char *section, const char *name, const char *value)
+{
+    ini_context *ctx = user;
+    char key[256];
+    if (!section[0]) {
+        snprintf(ctx->err.message, sizeof ctx->err.message,
+                 "key '%.60s' is outside any [section]", name);
+        ctx->failed = 1;
+        return 0;
+    }
+    snprintf(key, sizeof key, "%s.%s", section, name);
+    if (ss_config_is_set(ctx->cfg, key)) {
+        snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.80s' is given twice", key);
+        ctx->failed = 1;
+        return 0;
+    }
+    if (ss_config_set(ctx->cfg, key, value, &ctx->err)) {
+        ctx->failed = 1;
+        return 0;
+    }
+    return 1;
+}
+
+static int read_file(const char *path, char **text)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return cli_fail(CLI_EXIT_IO, "cannot read config %s: %s", path, strerror(errno));
+    char *buf = malloc(CLI_MAX_CONFIG_BYTES + 1);
+    if (!buf) {
+        fclose(fp);
+        return cli_fail(CLI_EXIT_IO, "out of memory reading %s", path);
+    }
+    size_t n = fread(buf, 1, CLI_MAX_CONFIG_BYTES + 1, fp);
+    int e = errno, bad = ferror(fp);
+    fclose(fp);
+    if (bad) {
+        free(buf);
+        return cli_fail(CLI_EXIT_IO, "cannot read config %s: %s", path, strerror(e));
+    }
+    if (n > CLI_MAX_CONFIG_BYTES) {
+        free(buf);
+        return cli_fail(CLI_EXIT_INPUT, "config %s: larger than %d bytes", path, CLI_MAX_CONFIG_BYTES);
+    }
+    buf[n] = '\0';
+    if (memchr(buf, '\0', n)) {
+        free(buf);
+        return cli_fail(CLI_EXIT_INPUT, "config %s: holds binary data (a NUL byte); expected an INI text file",
+                        path);
+    }
+    *text = buf;
+    return 0;
+}
+
+/* What inih would accept silently: over-long lines, repeated sections. */
+static int prescan(const char *path, const char *text)
+{
+    char seen[64][64];
+    size_t n_seen = 0;
+    int line = 1;
+    for (const char *p = text; *p; line++) {
+        const char *end = strchr(p, '\n');
+        size_t len = end ? (size_t)(end - p) : strlen(p);
+        if (len > CLI_MAX_LINE)
+            return cli_fail(CLI_EXIT_INPUT, "%s:%d: line longer than %d characters", path, line, CLI_MAX_LINE);
+        const char *q = p;
+        while (q < p + len && (*q == ' ' || *q == '\t'))
+            q++;
+        if (q < p + len && *q == '[') {
+            const char *close = memchr(q, ']', (size_t)(p + len - q));
+            if (close) {
+                size_t nlen = (size_t)(close - q - 1);
+                char name[64];
+                snprintf(name, sizeof name, "%.*s", (int)(nlen < 63 ? nlen : 63), q + 1);
+                for (size_t k = 0; k < n_seen; k++)
+                    if (strcmp(seen[k], name) == 0)
+                        return cli_fail(CLI_EXIT_INPUT, "%s:%d: section [%s] appears twice", path, line, name);
+                if (n_seen < 64)
+                    snprintf(seen[n_seen++], sizeof seen[0], "%s", name);
+            }
+        }
+        p += len;
+        if (*p == '\n')
+            p++;
+    }
+    return 0;
+}
+
+static int load_file(const char *path, ss_config *cfg)
+{
+    char *text = NULL;
+    int st = read_file(path, &text);
+    if (st)
+        return st;
+    if ((st = prescan(path, text))) {
+        free(text);
+        return st;
+    }
+    ini_context ctx;
+    memset(&ctx, 0, sizeof ctx);
+    ctx.cfg = cfg;
+    int line = ini_parse_string(text, ini_handler_fn, &ctx);
+    free(text);
+    if (line == 0)
+        return 0;
+    if (ctx.failed)
+        return cli_fail(CLI_EXIT_INPUT, "%s:%d: %s", path, line, ctx.err.message);
+    return cli_fail(CLI_EXIT_INPUT, "%s:%d: not an INI line: expected [section], key = value or a ; comment", path,
+                    line);
+}
+
+static int apply_override(ss_config *cfg, const char *text)
+{
+    const char *eq = strchr(text, '=');
+    if (!eq || eq == text)
+        return cli_fail(CLI_EXIT_INPUT, "-s '%.60s': expected SECTION.KEY=VALUE, e.g. -s bit.wob=150e3", text);
+    char key[256];
+    size_t klen = (size_t)(eq - text);
+    while (klen && (text[klen - 1] == ' ' || text[klen - 1] == '\t'))
+        klen--;
+    if (klen >= sizeof key)
+        return cli_fail(CLI_EXIT_INPUT, "-s: key too long");
+    memcpy(key, text, klen);
+    key[klen] = '\0';
+    const char *value = eq + 1;
+    while (*value == ' ' || *value == '\t')
+        value++;
+    ss_error err;
+    if (ss_config_set(cfg, key, value, &err))
+        return cli_fail(CLI_EXIT_INPUT, "-s: %s", err.message);
+    return 0;
+}
+
+int cli_load_params(const cli_common *c, ss_params *params)
+{
+    ss_config *cfg = ss_config_create();
+    if (!cfg)
+        return cli_fail(CLI_EXIT_IO, "out of memory");
+    ss_error err;
+    int st = 0;
+    if (c->config_path)
+        st = load_file(c->config_path, cfg);
+    else if (ss_config_load_paper(cfg, &err))
+        st = cli_fail(CLI_EXIT_INPUT, "embedded default: %s", err.message);
+    for (size_t i = 0; !st && i < c->n_overrides; i++)
+        st = apply_override(cfg, c->overrides[i]);
+    if (!st && ss_config_resolve(cfg, params, &err))
+        st = cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s", c->config_path ? c->config_path : "",
+                      c->config_path ? ": " : "", err.message);
+    ss_config_free(&cfg);
+    return st;
+}
+
+void cli_case_label(const ss_params *p, size_t i, char *out, size_t size)
+{
+    if (p->friction_from_torques)
+        snprintf(out, size, "T_S = %.6g N m", p->static_torque[i]);
+    else
+        snprintf(out, size, "mu_S = %.6g", p->mu_s[i]);
+}
+
+void cli_format_double(char *out, size_t size, double v)
+{
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(out, size, "%.*g", digits, v);
+        if (strtod(out, NULL) == v)
+            return;
+    }
+}
