@@ -76,6 +76,23 @@ double ss_response_value(const ss_oscillator *o, ss_response r, double tau)
     return exp(-o->sigma * tau) * (r.p * c + r.q * s);
 }
 
+void ss_response_derivatives(const ss_oscillator *o, ss_response r, double tau, double out[3])
+{
+    ss_response d1 = ss_response_derivative(o, r), d2 = ss_response_derivative(o, d1);
+    if (o->regime == SS_REGIME_OVERDAMPED && o->w * tau > 20.0) {
+        out[0] = ss_response_value(o, r, tau);
+        out[1] = ss_response_value(o, d1, tau);
+        out[2] = ss_response_value(o, d2, tau);
+        return;
+    }
+    double c, s;
+    basis(o, tau, &c, &s);
+    double e = exp(-o->sigma * tau);
+    out[0] = e * (r.p * c + r.q * s);
+    out[1] = e * (d1.p * c + d1.q * s);
+    out[2] = e * (d2.p * c + d2.q * s);
+}
+
 double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after)
 {
     const double pi = 3.14159265358979323846;
@@ -119,6 +136,25 @@ double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_
         return tau > tau_after ? tau : INFINITY;
     }
     }
+}
+
+int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_response g, double tau_end, int n,
+                                double values[])
+{
+    double tau = ss_response_zero_after(o, r, 0.0);
+    if (!(tau < tau_end) || n <= 0)
+        return 0;
+    if (o->regime != SS_REGIME_UNDERDAMPED) {
+        values[0] = ss_response_value(o, g, tau); /* the only zero */
+        return 1;
+    }
+    const double pi = 3.14159265358979323846;
+    double step = pi / o->w, shrink = -exp(-o->sigma * step);
+    double v = ss_response_value(o, g, tau);
+    int k = 0;
+    for (; k < n && tau < tau_end; k++, tau += step, v *= shrink)
+        values[k] = v;
+    return k;
 }
 
 double ss_response_envelope(const ss_oscillator *o, ss_response r, double tau)

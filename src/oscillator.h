@@ -39,8 +39,16 @@ ss_response ss_response_derivative(const ss_oscillator *o, ss_response r);
 /* alpha * a + beta * b. */
 ss_response ss_response_combine(double alpha, ss_response a, double beta, ss_response b);
 double ss_response_value(const ss_oscillator *o, ss_response r, double tau);
+/* y(tau), y'(tau) and y''(tau) together, sharing one exponential and one
+ * sincos. */
+void ss_response_derivatives(const ss_oscillator *o, ss_response r, double tau, double out[3]);
 /* Smallest zero strictly after tau_after, or +INFINITY if there is none. */
 double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after);
+/* The values of g at the first zeros of r in (0, tau_end), at most n of
+ * them; returns how many. Underdamped zeros are evenly spaced by pi/w, so
+ * this costs one exponential and one sincos whatever n is. */
+int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_response g, double tau_end, int n,
+                                double values[]);
 /* An upper bound of |y(tau')| for all tau' >= tau (underdamped only;
  * +INFINITY otherwise). */
 double ss_response_envelope(const ss_oscillator *o, ss_response r, double tau);

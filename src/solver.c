@@ -53,26 +53,35 @@ static double slip_speed(const ss_solver *s, const ss_oscillator *o, ss_response
     return s->sys.table_speed + ss_response_value(o, d1, tau);
 }
 
-/* Root of the monotonic bit speed in [lo, hi], sign*v(lo) > 0 >= sign*v(hi).
- * Returns the end of the final bracket at which sign*v <= 0. */
-static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_response d1, ss_response d2, int sign,
-                            double lo, double hi)
+/* The instant in [lo, hi] where v = phi + y' = 0, given sign * v(lo) = glo
+ * > 0 >= ghi = sign * v(hi) and v monotonic in between: Halley steps (v, v'
+ * and v'' come in closed form from one exponential and one sincos) from the
+ * regula-falsi point, kept inside the shrinking bracket (bisection when a
+ * step leaves it), until the step is a few ulps. */
+static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_response d1, int sign, double lo,
+                            double glo, double hi, double ghi)
 {
-    double tau = 0.5 * (lo + hi);
+    if (ghi == 0.0)
+        return hi; /* a grazing touch at the extremum itself */
+    double tau = lo + (hi - lo) * (glo / (glo - ghi));
+    if (!(tau > lo && tau < hi))
+        tau = 0.5 * (lo + hi);
     for (int it = 0; it < SS_MAX_ITER; it++) {
-        double g = sign * slip_speed(s, o, d1, tau);
+        double d[3];
+        ss_response_derivatives(o, d1, tau, d);
+        double g = sign * (s->sys.table_speed + d[0]), g1 = sign * d[1], g2 = sign * d[2];
         if (g > 0.0)
             lo = tau;
         else
             hi = tau;
-        if (g == 0.0 || hi - lo <= 2.0 * DBL_EPSILON * fmax(hi, DBL_MIN))
-            break;
-        double dg = sign * ss_response_value(o, d2, tau);
-        double next = (dg != 0.0) ? tau - g / dg : NAN;
+        if (g == 0.0 || hi - lo <= 2.0 * DBL_EPSILON * hi)
+            return hi;
+        double den = 2.0 * g1 * g1 - g * g2;
+        double next = (den != 0.0) ? tau - 2.0 * g * g1 / den : NAN;
         if (!(next > lo && next < hi))
             next = 0.5 * (lo + hi);
-        if (next == tau)
-            break;
+        else if (fabs(next - tau) <= 4.0 * DBL_EPSILON * fabs(tau))
+            return next; /* converged to within a few ulps */
         tau = next;
     }
     return hi;
@@ -94,21 +103,22 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
             /* Monotonic tail towards v = phi > 0. */
             if (sign > 0 || !(ga > 0.0))
                 return SS_STEADY_SLIDING;
-            double step = 1.0 / s->omega_n, b = a + step;
+            double step = 1.0 / s->omega_n, b = a + step, gb;
             int grow = 0;
-            while (sign * slip_speed(s, &o, d1, b) > 0.0) {
+            while ((gb = sign * slip_speed(s, &o, d1, b)) > 0.0) {
                 if (++grow > 2000)
                     return ss_error_set(err, SS_ERR_NUMERIC, "", "backward slip end not bracketed");
                 a = b;
+                ga = gb;
                 step *= 2.0;
                 b = a + step;
             }
-            *tau_end = solve_bracket(s, &o, d1, d2, sign, a, b);
+            *tau_end = solve_bracket(s, &o, d1, sign, a, ga, b, gb);
             return SS_OK;
         }
         double ge = sign * slip_speed(s, &o, d1, e);
         if (ga > 0.0 && ge <= 0.0) {
-            *tau_end = solve_bracket(s, &o, d1, d2, sign, a, e);
+            *tau_end = solve_bracket(s, &o, d1, sign, a, ga, e, ge);
             return SS_OK;
         }
         /* A true trough of a forward slip above zero: later troughs are
@@ -133,30 +143,44 @@ static void make_stick(ss_solver *s, double t0, double x0)
     /* H = -K x + a grows at K phi while the bit holds (Eq. 9). */
     double wait = (s->sys.static_torque - hold) / (s->sys.stiffness * s->sys.table_speed);
     seg->t1 = t0 + fmax(wait, 0.0);
+    seg->x1 = ss_system_breakaway_angle(&s->sys);
 }
 
-static int make_slip(ss_solver *s, int phase, double t0, double x0, double xdot0, ss_error *err)
+/* Prepares a slip from (x0, x0'); its end is found when it is stepped to,
+ * so that a run stopping at a breakaway never solves the slip after it. */
+static void make_slip(ss_solver *s, int phase, double t0, double x0, double xdot0)
 {
     ss_segment *seg = &s->next;
     ss_oscillator o = solver_oscillator(s);
     seg->phase = phase;
     seg->t0 = t0;
+    seg->t1 = seg->x1 = NAN;
     seg->x0 = x0;
     seg->xdot0 = xdot0;
     seg->offset = ss_system_slip_equilibrium(&s->sys, phase);
     ss_response r = ss_response_from_initial(&o, x0 - seg->offset, xdot0);
     seg->p = r.p;
     seg->q = r.q;
+}
+
+static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_error *err)
+{
     double tau = 0.0;
     int st = slip_end(s, seg, &tau, err);
     if (st < 0)
         return st;
-    seg->t1 = (st == SS_STEADY_SLIDING) ? INFINITY : t0 + tau;
+    if (st == SS_STEADY_SLIDING) {
+        seg->t1 = INFINITY;
+    } else {
+        ss_oscillator o = solver_oscillator(s);
+        seg->t1 = seg->t0 + tau;
+        seg->x1 = seg->offset + ss_response_value(&o, segment_response(seg), tau);
+    }
     return SS_OK;
 }
 
 /* The bit is at rest at x (Eqs. 8-11): stick, or break away. */
-static int decide_at_rest(ss_solver *s, double t, double x, ss_error *err)
+static void decide_at_rest(ss_solver *s, double t, double x)
 {
     const ss_system *sys = &s->sys;
     const ss_damping_model *m = ss_system_model(sys);
@@ -165,13 +189,13 @@ static int decide_at_rest(ss_solver *s, double t, double x, ss_error *err)
      * -K x + c phi - b; equal to hold for the consistent models. */
     double drive = -sys->stiffness * x + (1.0 - m->slip_offset) * sys->damping * phi;
     if (hold > sys->static_torque)
-        return make_slip(s, SS_PHASE_SLIP_FORWARD, t, x, -phi, err);
-    if (hold < -sys->static_torque && drive + sys->kinetic_torque < 0.0)
-        return make_slip(s, SS_PHASE_SLIP_BACKWARD, t, x, -phi, err);
-    /* Within the static limit, or (paper's reading only) a backward
-     * breakaway whose acceleration would point forwards: the bit holds. */
-    make_stick(s, t, x);
-    return SS_OK;
+        make_slip(s, SS_PHASE_SLIP_FORWARD, t, x, -phi);
+    else if (hold < -sys->static_torque && drive + sys->kinetic_torque < 0.0)
+        make_slip(s, SS_PHASE_SLIP_BACKWARD, t, x, -phi);
+    else
+        /* Within the static limit, or (paper's reading only) a backward
+         * breakaway whose acceleration would point forwards: the bit holds. */
+        make_stick(s, t, x);
 }
 
 int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss_error *err)
@@ -193,9 +217,11 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
     double phi = sys->table_speed;
     switch (kind) {
     case SS_START_PAPER:
-        return make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, ss_system_breakaway_angle(sys), -phi, err);
+        make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, ss_system_breakaway_angle(sys), -phi);
+        return SS_OK;
     case SS_START_REST:
-        return decide_at_rest(s, 0.0, 0.0, err);
+        decide_at_rest(s, 0.0, 0.0);
+        return SS_OK;
     case SS_START_STATE:
         if (!isfinite(start->theta_rel))
             return ss_error_set(err, SS_ERR_INPUT, "start.theta_rel", "start.theta_rel = %g: must be finite (rad)",
@@ -204,10 +230,12 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
             return ss_error_set(err, SS_ERR_INPUT, "start.bit_speed", "start.bit_speed = %g: must be finite (rad/s)",
                                 start->bit_speed);
         if (start->bit_speed > 0.0)
-            return make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, start->theta_rel, start->bit_speed - phi, err);
-        if (start->bit_speed < 0.0)
-            return make_slip(s, SS_PHASE_SLIP_BACKWARD, 0.0, start->theta_rel, start->bit_speed - phi, err);
-        return decide_at_rest(s, 0.0, start->theta_rel, err);
+            make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, start->theta_rel, start->bit_speed - phi);
+        else if (start->bit_speed < 0.0)
+            make_slip(s, SS_PHASE_SLIP_BACKWARD, 0.0, start->theta_rel, start->bit_speed - phi);
+        else
+            decide_at_rest(s, 0.0, start->theta_rel);
+        return SS_OK;
     default:
         return ss_error_set(err, SS_ERR_INPUT, "start", "start kind %d: must be paper, rest or state", kind);
     }
@@ -215,11 +243,14 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
 
 int ss_solver_step(ss_solver *s, ss_segment *seg, ss_error *err)
 {
-    if (s->steady) {
-        *seg = s->next;
-        return SS_STEADY_SLIDING;
+    if (s->next.phase != SS_PHASE_STICK && isnan(s->next.t1)) {
+        int st = resolve_slip_end(s, &s->next, err);
+        if (st)
+            return st;
     }
     *seg = s->next;
+    if (s->steady)
+        return SS_STEADY_SLIDING;
     s->segments++;
     if (isinf(seg->t1)) {
         s->steady = 1;
@@ -228,12 +259,11 @@ int ss_solver_step(ss_solver *s, ss_segment *seg, ss_error *err)
     if (seg->phase == SS_PHASE_STICK) {
         /* Stick ends exactly at the breakaway state (H = T_S). */
         s->breakaways++;
-        return make_slip(s, SS_PHASE_SLIP_FORWARD, seg->t1, ss_system_breakaway_angle(&s->sys),
-                         -s->sys.table_speed, err);
+        make_slip(s, SS_PHASE_SLIP_FORWARD, seg->t1, ss_system_breakaway_angle(&s->sys), -s->sys.table_speed);
+    } else {
+        decide_at_rest(s, seg->t1, seg->x1);
     }
-    ss_oscillator o = solver_oscillator(s);
-    double x1 = seg->offset + ss_response_value(&o, segment_response(seg), seg->t1 - seg->t0);
-    return decide_at_rest(s, seg->t1, x1, err);
+    return SS_OK;
 }
 
 void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_sample *out)
@@ -243,7 +273,7 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
     out->t = t;
     out->phase = seg->phase;
     if (seg->phase == SS_PHASE_STICK) {
-        out->theta_rel = (t == seg->t0) ? seg->x0 : seg->x0 - phi * (t - seg->t0);
+        out->theta_rel = (t == seg->t0) ? seg->x0 : (t == seg->t1) ? seg->x1 : seg->x0 - phi * (t - seg->t0);
         out->omega_rel = -phi;
         out->bit_speed = 0.0;
         out->friction_torque = ss_system_hold_torque(sys, out->theta_rel);
@@ -254,64 +284,76 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
         if (t == seg->t0) {
             out->theta_rel = seg->x0;
             out->omega_rel = seg->xdot0;
+        } else if (t == seg->t1) {
+            out->theta_rel = seg->x1;
+            out->omega_rel = -phi;
         } else {
             out->theta_rel = seg->offset + ss_response_value(&o, r, tau);
-            out->omega_rel = (t == seg->t1) ? -phi : ss_response_value(&o, ss_response_derivative(&o, r), tau);
+            out->omega_rel = ss_response_value(&o, ss_response_derivative(&o, r), tau);
         }
         out->bit_speed = out->omega_rel + phi;
-        if (t == seg->t1)
-            out->bit_speed = 0.0;
         out->friction_torque = seg->phase * sys->kinetic_torque;
     }
     out->drive_torque = ss_system_drive_torque(sys, out->theta_rel, out->omega_rel);
 }
 
 /* Extremes of c0 + f over [0, tau_end] (tau_end may be +INFINITY, where
- * f -> 0). Successive extrema of a free response shrink, so the ends and
- * the first zeros of f' are the only candidates (three, so that a zero at
- * tau = 0 lost to rounding cannot hide the second true extremum). */
-static void response_extremes(const ss_oscillator *o, ss_response f, double c0, double tau_end, double *lo,
-                              double *hi)
+ * f -> 0), given its values at both ends. Successive extrema of a free
+ * response shrink, so the ends and the first zeros of f' are the only
+ * candidates (three, so that a zero at tau = 0 lost to rounding cannot hide
+ * the second true extremum). */
+static void response_extremes(const ss_oscillator *o, ss_response f, double c0, double tau_end, double at_start,
+                              double at_end, double *lo, double *hi)
 {
-    ss_response df = ss_response_derivative(o, f);
-    double v = c0 + ss_response_value(o, f, 0.0);
-    *lo = *hi = v;
-    double end = isinf(tau_end) ? c0 : c0 + ss_response_value(o, f, tau_end);
-    *lo = fmin(*lo, end);
-    *hi = fmax(*hi, end);
-    double tau = 0.0;
-    for (int k = 0; k < 3; k++) {
-        tau = ss_response_zero_after(o, df, tau);
-        if (!(tau < tau_end))
-            break;
-        v = c0 + ss_response_value(o, f, tau);
-        *lo = fmin(*lo, v);
-        *hi = fmax(*hi, v);
+    double v[3];
+    int n = ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
+    *lo = fmin(at_start, at_end);
+    *hi = fmax(at_start, at_end);
+    for (int k = 0; k < n; k++) {
+        *lo = fmin(*lo, c0 + v[k]);
+        *hi = fmax(*hi, c0 + v[k]);
     }
 }
 
 void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_range *r)
 {
     const ss_system *sys = &s->sys;
-    if (seg->phase == SS_PHASE_STICK) {
-        ss_sample a, b;
-        ss_segment_sample(s, seg, seg->t0, &a);
+    ss_sample a, b;
+    int endless = isinf(seg->t1);
+    ss_segment_sample(s, seg, seg->t0, &a);
+    if (endless) {
+        /* Steady sliding: the limits of the decaying motion. */
+        b.theta_rel = seg->offset;
+        b.omega_rel = 0.0;
+        b.bit_speed = sys->table_speed;
+        b.drive_torque = ss_system_drive_torque(sys, seg->offset, 0.0);
+    } else {
         ss_segment_sample(s, seg, seg->t1, &b);
-        r->bit_speed_min = r->bit_speed_max = 0.0;
-        r->theta_min = fmin(a.theta_rel, b.theta_rel);
-        r->theta_max = fmax(a.theta_rel, b.theta_rel);
-        r->torque_min = fmin(a.drive_torque, b.drive_torque);
-        r->torque_max = fmax(a.drive_torque, b.drive_torque);
-        return;
     }
+    r->bit_speed_min = fmin(a.bit_speed, b.bit_speed);
+    r->bit_speed_max = fmax(a.bit_speed, b.bit_speed);
+    r->theta_min = fmin(a.theta_rel, b.theta_rel);
+    r->theta_max = fmax(a.theta_rel, b.theta_rel);
+    r->torque_min = fmin(a.drive_torque, b.drive_torque);
+    r->torque_max = fmax(a.drive_torque, b.drive_torque);
+    if (seg->phase == SS_PHASE_STICK)
+        return; /* linear in time: the ends are the extremes */
     ss_oscillator o = solver_oscillator(s);
     ss_response y = segment_response(seg);
     ss_response d1 = ss_response_derivative(&o, y);
     double tau_end = seg->t1 - seg->t0;
     const ss_damping_model *m = ss_system_model(sys);
-    response_extremes(&o, d1, sys->table_speed, tau_end, &r->bit_speed_min, &r->bit_speed_max);
-    response_extremes(&o, y, seg->offset, tau_end, &r->theta_min, &r->theta_max);
+    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed, &r->bit_speed_min,
+                      &r->bit_speed_max);
+    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, &r->theta_min, &r->theta_max);
+    if (m->drive_damper == 0.0) {
+        /* Drive torque -K x: its extremes are those of x. */
+        r->torque_min = -sys->stiffness * r->theta_max;
+        r->torque_max = -sys->stiffness * r->theta_min;
+        return;
+    }
     /* Drive torque -K (offset + y) - d c y'. */
     ss_response torque = ss_response_combine(-sys->stiffness, y, -m->drive_damper * sys->damping, d1);
-    response_extremes(&o, torque, -sys->stiffness * seg->offset, tau_end, &r->torque_min, &r->torque_max);
+    response_extremes(&o, torque, -sys->stiffness * seg->offset, tau_end, a.drive_torque, b.drive_torque,
+                      &r->torque_min, &r->torque_max);
 }

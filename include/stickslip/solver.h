@@ -41,6 +41,7 @@ typedef struct ss_segment {
     int phase;        /* enum ss_phase */
     double t0, t1;    /* start and end; t1 = +INFINITY if it never ends */
     double x0, xdot0; /* relative angle and relative speed at t0 */
+    double x1;        /* relative angle at t1 (the speed there is -phi); NAN if t1 is infinite */
     double offset;    /* slip: equilibrium angle; stick: unused (0) */
     double p, q;      /* slip: coefficients of x - offset (see src/oscillator.h) */
 } ss_segment;
