@@ -25,7 +25,7 @@ int cli_cmd_keys(int argc, char **argv)
         char key[64];
         snprintf(key, sizeof key, "%s%s.%s", s->section, strcmp(s->section, "section") == 0 ? ".N" : "", s->name);
         printf("%-24s %-10s %-22s %-24s %s\n", key, *s->unit ? s->unit : "-",
-               s->default_value ? s->default_value : "(required)", s->allowed, s->doc);
+               s->default_value ? s->default_value : "none", s->allowed, s->doc);
     }
     printf("\nEither [section.N] or [lumped]; either mu_s/mu_k (with bit.radius and bit.wob) or\n"
            "static_torque/kinetic_torque; either damping.ratio or damping.coefficient. Lists hold\n"
