@@ -106,5 +106,6 @@ install(TARGETS stickslip_static stickslip_shared stickslip
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(RELATIVE_PATH STICKSLIP_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(stickslip.pc.in ${CMAKE_CURRENT_BINARY_DIR}/stickslip.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stickslip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

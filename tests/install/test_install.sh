@@ -1,0 +1,26 @@
+#!/bin/sh
+# Installs the build into a temporary prefix, then compiles and runs
+# examples/library.c against it through pkg-config: the installed header,
+# libraries and stickslip.pc are complete and usable.
+# usage: test_install.sh BUILD_DIR SOURCE_DIR
+set -eu
+build=$1
+src=$2
+prefix=$(mktemp -d)
+trap 'rm -rf "$prefix"' EXIT
+cmake --install "$build" --prefix "$prefix" >/dev/null
+pc=$(find "$prefix" -name stickslip.pc | head -n 1)
+[ -n "$pc" ] || { echo "no stickslip.pc installed"; exit 1; }
+PKG_CONFIG_PATH=$(dirname "$pc")
+export PKG_CONFIG_PATH
+[ -x "$prefix/bin/stickslip" ] || { echo "no stickslip program installed"; exit 1; }
+# Static link so the test does not depend on the loader path.
+cc -std=c11 -Wall -Wextra -Werror "$src/examples/library.c" $(pkg-config --cflags stickslip) \
+    "$(pkg-config --variable=libdir stickslip)/libstickslip.a" -lm -o "$prefix/library"
+out=$("$prefix/library")
+echo "$out"
+# Table 1 (Tang et al. 2015): period 4.51 s for mu_S = 0.85; Sect. 4: 0.236.
+echo "$out" | grep -q "period 4.51" || { echo "unexpected period"; exit 1; }
+echo "$out" | grep -q "critical mu_S - mu_K = 0.236" || { echo "unexpected critical difference"; exit 1; }
+"$prefix/bin/stickslip" --version
+echo "1 passed, 0 failed"
