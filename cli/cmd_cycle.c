@@ -40,8 +40,10 @@ int cli_cycles_compute(const ss_params *p, ss_cycle *cycles)
 /* A right-aligned table cell: the value, or "-" when there is none. */
 static void cell(double v, int width, int decimals)
 {
-    if (isfinite(v))
+    if (isfinite(v) && fabs(v) < 1e6)
         printf(" %*.*f", width, decimals, v);
+    else if (isfinite(v))
+        printf(" %*.3g", width, v);
     else
         printf(" %*s", width, "-");
 }

@@ -3,12 +3,48 @@
 #include "output.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
+
+/* The temporary file being written, removed if the program is interrupted
+ * (SIGINT, SIGTERM, SIGHUP, SIGPIPE) so that no partial file is left. One at
+ * a time: the program writes its outputs one after another. */
+static char pending_tmp[4096];
+static volatile sig_atomic_t pending_set = 0;
+
+static void on_signal(int sig)
+{
+    if (pending_set)
+        unlink(pending_tmp);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void track_tmp(const char *path)
+{
+    static int installed = 0;
+    if (!installed) {
+        int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+        for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+            struct sigaction sa;
+            memset(&sa, 0, sizeof sa);
+            sa.sa_handler = on_signal;
+            sigemptyset(&sa.sa_mask);
+            sigaction(sigs[i], &sa, NULL);
+        }
+        installed = 1;
+    }
+    pending_set = 0;
+    if (path) {
+        snprintf(pending_tmp, sizeof pending_tmp, "%s", path);
+        pending_set = 1;
+    }
+}
 
 int cli_output_open(cli_output *out, const char *path)
 {
@@ -47,6 +83,7 @@ int cli_output_open(cli_output *out, const char *path)
         out->tmp_path[0] = '\0';
         return cli_fail(CLI_EXIT_IO, "cannot write %s: %s", path, strerror(e));
     }
+    track_tmp(out->tmp_path);
     /* mkstemp makes 0600; give the file the usual mode under the umask. */
     mode_t mask = umask(0);
     umask(mask);
@@ -74,13 +111,16 @@ int cli_output_commit(cli_output *out)
     if (failed) {
         if (out->tmp_path[0])
             unlink(out->tmp_path);
+        track_tmp(NULL);
         return cli_fail(CLI_EXIT_IO, "cannot write %s: %s", out->path, strerror(e));
     }
     if (out->tmp_path[0] && rename(out->tmp_path, out->path) != 0) {
         e = errno;
         unlink(out->tmp_path);
+        track_tmp(NULL);
         return cli_fail(CLI_EXIT_IO, "cannot write %s: %s", out->path, strerror(e));
     }
+    track_tmp(NULL);
     return 0;
 }
 
@@ -92,4 +132,5 @@ void cli_output_abort(cli_output *out)
     if (out->tmp_path[0])
         unlink(out->tmp_path);
     out->tmp_path[0] = '\0';
+    track_tmp(NULL);
 }

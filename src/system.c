@@ -41,6 +41,13 @@ int ss_system_check(const ss_system *sys, ss_error *err)
         return ss_error_set(err, SS_ERR_INPUT, "inertia",
                             "inertia = %g, stiffness = %g, damping = %g: derived frequencies are not finite",
                             sys->inertia, sys->stiffness, sys->damping);
+    /* Stick lasts (T_S - H)/(K phi): that rate must not underflow. */
+    double rate = sys->stiffness * sys->table_speed;
+    if (!(rate > 0.0 && isfinite(rate)) || !isfinite((sys->static_torque + sys->damping * sys->table_speed) / rate))
+        return ss_error_set(err, SS_ERR_INPUT, "table_speed",
+                            "table_speed = %g rad/s with stiffness %g N m/rad: the stick phase would not end in "
+                            "finite time",
+                            sys->table_speed, sys->stiffness);
     return SS_OK;
 }
 
