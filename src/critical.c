@@ -60,7 +60,12 @@ int ss_critical_torque_difference(const ss_system *sys, double *delta_torque, ss
     while (!(ss_breakaway_trough(&s, hi) <= 0.0)) {
         lo = hi;
         hi *= 2.0;
-        if (++grow > 2000 || isinf(hi))
+        if (isinf(hi)) {
+            /* Just below xi = 1 the boundary passes the range of doubles. */
+            *delta_torque = INFINITY;
+            return SS_OK;
+        }
+        if (++grow > 4000)
             return ss_error_set(err, SS_ERR_NUMERIC, "", "critical torque difference not bracketed");
     }
     for (int it = 0; it < 200; it++) {

@@ -57,7 +57,7 @@ static double slip_speed(const ss_solver *s, const ss_oscillator *o, ss_response
  * > 0 >= ghi = sign * v(hi) and v monotonic in between: Halley steps (v, v'
  * and v'' come in closed form from one exponential and one sincos) from the
  * regula-falsi point, kept inside the shrinking bracket (bisection when a
- * step leaves it), until the step is a few ulps. */
+ * step leaves it or stalls), until the step is a few ulps. */
 static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_response d1, int sign, double lo,
                             double glo, double hi, double ghi)
 {
@@ -66,6 +66,7 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
     double tau = lo + (hi - lo) * (glo / (glo - ghi));
     if (!(tau > lo && tau < hi))
         tau = 0.5 * (lo + hi);
+    double dx = hi - lo, dxold = dx;
     for (int it = 0; it < SS_MAX_ITER; it++) {
         double d[3];
         ss_response_derivatives(o, d1, tau, d);
@@ -77,11 +78,20 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
         if (g == 0.0 || hi - lo <= 2.0 * DBL_EPSILON * hi)
             return hi;
         double den = 2.0 * g1 * g1 - g * g2;
-        double next = (den != 0.0) ? tau - 2.0 * g * g1 / den : NAN;
-        if (!(next > lo && next < hi))
-            next = 0.5 * (lo + hi);
-        else if (fabs(next - tau) <= 4.0 * DBL_EPSILON * fabs(tau))
-            return next; /* converged to within a few ulps */
+        double step = (den != 0.0) ? 2.0 * g * g1 / den : NAN;
+        double next = tau - step;
+        /* Bisect when the step leaves the bracket or does not at least
+         * halve the one before it (slow progress on a flat stretch). */
+        if (!(next > lo && next < hi) || !(fabs(step) <= 0.5 * fabs(dxold))) {
+            dxold = dx;
+            dx = 0.5 * (hi - lo);
+            next = lo + dx;
+        } else {
+            dxold = dx;
+            dx = step;
+            if (fabs(step) <= 4.0 * DBL_EPSILON * fabs(tau))
+                return next; /* converged to within a few ulps */
+        }
         tau = next;
     }
     return hi;
@@ -98,37 +108,41 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
     const double phi = s->sys.table_speed;
     double a = 0.0, ga = sign * (phi + seg->xdot0); /* exact at tau = 0 */
     for (int k = 0; k < SS_MAX_BRACKETS; k++) {
-        double e = ss_response_zero_after(&o, d2, a);
-        if (isinf(e)) {
-            /* Monotonic tail towards v = phi > 0. */
-            if (sign > 0 || !(ga > 0.0))
-                return SS_STEADY_SLIDING;
-            double step = 1.0 / s->omega_n, b = a + step, gb;
-            int grow = 0;
-            while ((gb = sign * slip_speed(s, &o, d1, b)) > 0.0) {
-                if (++grow > 2000)
-                    return ss_error_set(err, SS_ERR_NUMERIC, "", "backward slip end not bracketed");
-                a = b;
-                ga = gb;
+        double e = ss_response_zero_after(&o, d2, a); /* next extremum of v */
+        double ge = isinf(e) ? sign * phi : sign * slip_speed(s, &o, d1, e); /* v -> phi at the end */
+        if (ga > 0.0 && ge <= 0.0) {
+            /* The end lies in (a, e]. A long or endless bracket (a monotonic
+             * tail, or a barely underdamped swing) is first cut down by
+             * doubling steps from a: v is monotonic there, nothing is missed. */
+            double b = e, gb = ge, step = 1.0 / s->omega_n;
+            while (!(b - a <= 8.0 * step)) {
+                double c = a + step, gc = sign * slip_speed(s, &o, d1, c);
+                if (gc <= 0.0) {
+                    b = c;
+                    gb = gc;
+                    break;
+                }
+                a = c;
+                ga = gc;
                 step *= 2.0;
-                b = a + step;
             }
             *tau_end = solve_bracket(s, &o, d1, sign, a, ga, b, gb);
             return SS_OK;
         }
-        double ge = sign * slip_speed(s, &o, d1, e);
-        if (ga > 0.0 && ge <= 0.0) {
-            *tau_end = solve_bracket(s, &o, d1, sign, a, ga, e, ge);
-            return SS_OK;
+        if (isinf(e)) {
+            if (sign > 0)
+                return SS_STEADY_SLIDING; /* monotonic tail towards v = phi > 0 */
+            break;
         }
-        /* A true trough of a forward slip above zero: later troughs are
-         * shallower, so the slip never ends. */
-        if (sign > 0 && ga > 0.0 && ge < ga)
+        /* A true trough of a forward slip above zero: later troughs are no
+         * deeper, so the slip never ends. Likewise once the oscillation left
+         * cannot reach zero. */
+        if (sign > 0 && ga > 0.0 && (ge <= ga || phi > ss_response_envelope(&o, d1, e)))
             return SS_STEADY_SLIDING;
         a = e;
         ga = ge;
     }
-    return ss_error_set(err, SS_ERR_NUMERIC, "", "slip end not bracketed after %d extrema", SS_MAX_BRACKETS);
+    return ss_error_set(err, SS_ERR_NUMERIC, "", "%s slip end not bracketed", sign > 0 ? "forward" : "backward");
 }
 
 static void make_stick(ss_solver *s, double t0, double x0)
@@ -180,7 +194,7 @@ static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_error *err)
 }
 
 /* The bit is at rest at x (Eqs. 8-11): stick, or break away. */
-static void decide_at_rest(ss_solver *s, double t, double x)
+static void decide_at_rest(ss_solver *s, double t, double x, double x_error_scale)
 {
     const ss_system *sys = &s->sys;
     const ss_damping_model *m = ss_system_model(sys);
@@ -188,9 +202,15 @@ static void decide_at_rest(ss_solver *s, double t, double x)
     /* Net torque on a bit at rest in slip dynamics, before friction:
      * -K x + c phi - b; equal to hold for the consistent models. */
     double drive = -sys->stiffness * x + (1.0 - m->slip_offset) * sys->damping * phi;
-    if (hold > sys->static_torque)
+    /* H is known to a few ulps of the largest term it was computed from
+     * (x_error_scale bounds the terms of x); a difference below that cannot
+     * be told from equality, and Eq. 9 holds the bit at equality. */
+    double tol = 32.0 * DBL_EPSILON *
+                 (sys->stiffness * (fabs(x) + x_error_scale) + sys->damping * phi + sys->static_torque +
+                  sys->kinetic_torque);
+    if (hold > sys->static_torque + tol)
         make_slip(s, SS_PHASE_SLIP_FORWARD, t, x, -phi);
-    else if (hold < -sys->static_torque && drive + sys->kinetic_torque < 0.0)
+    else if (hold < -sys->static_torque - tol && drive + sys->kinetic_torque < -tol)
         make_slip(s, SS_PHASE_SLIP_BACKWARD, t, x, -phi);
     else
         /* Within the static limit, or (paper's reading only) a backward
@@ -220,7 +240,7 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
         make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, ss_system_breakaway_angle(sys), -phi);
         return SS_OK;
     case SS_START_REST:
-        decide_at_rest(s, 0.0, 0.0);
+        decide_at_rest(s, 0.0, 0.0, 0.0);
         return SS_OK;
     case SS_START_STATE:
         if (!isfinite(start->theta_rel))
@@ -234,7 +254,7 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
         else if (start->bit_speed < 0.0)
             make_slip(s, SS_PHASE_SLIP_BACKWARD, 0.0, start->theta_rel, start->bit_speed - phi);
         else
-            decide_at_rest(s, 0.0, start->theta_rel);
+            decide_at_rest(s, 0.0, start->theta_rel, 0.0);
         return SS_OK;
     default:
         return ss_error_set(err, SS_ERR_INPUT, "start", "start kind %d: must be paper, rest or state", kind);
@@ -261,7 +281,11 @@ int ss_solver_step(ss_solver *s, ss_segment *seg, ss_error *err)
         s->breakaways++;
         make_slip(s, SS_PHASE_SLIP_FORWARD, seg->t1, ss_system_breakaway_angle(&s->sys), -s->sys.table_speed);
     } else {
-        decide_at_rest(s, seg->t1, seg->x1);
+        /* x1 = offset + exp(-sigma tau) (p C + q S): its rounding scales
+         * with the size of those terms (|S| <= min(tau, 1/w)). */
+        double tau = seg->t1 - seg->t0;
+        double scale = fabs(seg->offset) + fabs(seg->p) + fabs(seg->q) * fmin(tau, 1.0 / s->w);
+        decide_at_rest(s, seg->t1, seg->x1, scale);
     }
     return SS_OK;
 }

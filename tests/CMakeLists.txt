@@ -7,3 +7,6 @@ function(stickslip_test name)
 endfunction()
 
 stickslip_test(test_paper)
+add_test(NAME test_install COMMAND sh ${CMAKE_SOURCE_DIR}/tests/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+stickslip_test(test_vs_ode)
+stickslip_test(test_closed_forms)

@@ -6,18 +6,26 @@
  *     slip (s = +1 forward, -1 backward):  J x'' + c x' + K x + s T_K + b = 0
  *     stuck bit: x' = -phi, hold torque H = -K x + a,
  *     a = hold_offset c phi, b = slip_offset c phi,
- * and the stick/slip rule at v = x' + phi = 0. Slip is integrated by an
- * adaptive Dormand-Prince 5(4) method at rtol 1e-11 with a quintic Hermite
- * dense output; the end of a slip (v = 0) is located by bisection on the
- * dense output, after searching every step for a sign change of v and for an
- * interior extremum of v that reaches zero (a graze). Stick is linear and is
- * solved exactly. Nothing of the library's solver is used for the reference.
+ * and the stick/slip rule at v = x' + phi = 0 (paper model: a backward
+ * breakaway whose acceleration would be >= 0 holds). Slip is integrated by
+ * an adaptive Dormand-Prince 5(4) method at rtol 1e-12 (error control on the
+ * deviation from the slip equilibrium) with a quintic Hermite dense output
+ * (value, first and second derivative of x and of x' at both ends of a
+ * step); the end of a slip (v = 0) is located by bisection on the dense
+ * output, after searching each quarter of every step for a sign change of v
+ * and for an interior extremum of v that reaches zero (a graze between
+ * steps). Stick is linear and is solved exactly. Nothing of the library's
+ * solver is used for the reference.
  *
  * Compared on a few hundred random parameter sets from a fixed-seed
- * xorshift64 generator: phase sequence, event times, states at the events
- * and sampled states. Near the critical friction difference the first
- * trough of the bit speed is compared with ss_breakaway_trough and the
- * classification on both sides of the critical value with ss_cycle_analyse.
+ * xorshift64 generator: phase sequence, event times (1e-7 / omega_n), states
+ * at the events and sampled states (1e-7 of the motion's range). Where the
+ * rule's outcome is within the reference's error (a trough of v within
+ * 1e-8 of zero, a slip ending with |v'| below 1e-4 of the natural scale,
+ * |H| within 1e-8 of T_S), the comparison stops there and the case is
+ * listed as grazing. Near the critical friction difference the first trough
+ * of the bit speed is compared with ss_breakaway_trough, and the
+ * classification on both sides (+-1e-6) with ss_cycle_analyse.
  */
 #include <float.h>
 #include <math.h>
@@ -35,7 +43,7 @@
 #define MAX_SAMPLES 128
 #define NSUB 4       /* sub-intervals of a step searched for events */
 
-static const double RTOL = 1e-11; /* reference integrator */
+static const double RTOL = 1e-12; /* reference integrator */
 static const double TOL = 1e-7;   /* comparison, relative to natural scales */
 
 /* ---- fixed-seed PRNG ---------------------------------------------------- */
@@ -69,7 +77,8 @@ static double loguniform(double lo, double hi)
 
 typedef struct ref_model {
     double J, K, c, phi, TS, TK, a, b;
-    double wn, X, V, tau; /* natural scales: angle, speed, time */
+    double wn, tau; /* natural frequency and time scale */
+    double X, V;    /* a priori amplitude scales of angle and speed (for the ambiguity tests) */
 } ref_model;
 
 typedef struct ref_seg {
@@ -84,7 +93,9 @@ typedef struct ref_run {
     int nts, next;    /* next sample to fill */
     double xs[MAX_SAMPLES], us[MAX_SAMPLES];
     double graze_t;   /* first instant where the rule's outcome is within the ODE error */
+    const char *graze_why;
     int exceptions;   /* paper model: backward breakaways held by the acceleration rule */
+    double xmin, xmax, umax; /* range of the motion */
 } ref_run;
 
 /* u' in slip direction s */
@@ -199,10 +210,14 @@ static double dp5_step(const ref_model *m, int s, const double y[2], double h, d
         ynew[j] = y[j] + h * (b1 * k[0][j] + b3 * k[2][j] + b4 * k[3][j] + b5 * k[4][j] + b6 * k[5][j]);
     RHS(6, ynew);
 #undef RHS
-    double scale[2] = {m->X, m->V}, err = 0.0;
+    /* error control on the deviation from the slip equilibrium (the
+     * integration is affine invariant, so x itself is integrated) */
+    double xeq = -(s * m->TK + m->b) / m->K;
+    double dev[2] = {fmax(fabs(y[0] - xeq), fabs(ynew[0] - xeq)), fmax(fabs(y[1]), fabs(ynew[1]))};
+    double floor_[2] = {m->phi / m->wn, m->phi}, err = 0.0;
     for (int j = 0; j < 2; j++) {
         double ej = h * (e1 * k[0][j] + e3 * k[2][j] + e4 * k[3][j] + e5 * k[4][j] + e6 * k[5][j] + e7 * k[6][j]);
-        double sc = RTOL * (scale[j] + fmax(fabs(y[j]), fabs(ynew[j])));
+        double sc = RTOL * (floor_[j] + dev[j]);
         err += (ej / sc) * (ej / sc);
     }
     return sqrt(0.5 * err);
@@ -305,19 +320,25 @@ static int ref_slip(const ref_model *m, ref_run *R, int sign, double t0, double 
                 double troot = NAN;
                 if (gb <= 0.0 && (ga > 0.0 || (at_start && ta == t0))) {
                     troot = bisect_root(m, &D, sign, ta, tb);
-                } else if (gda < 0.0 && gdb > 0.0) {
+                } else if (gda < 0.0 && gdb > 0.0 && !(at_start && k == 1)) {
+                    /* (not in the first quarter step of a phase: v = 0
+                     * there with v' = 0 up to rounding when T_S = T_K) */
                     double tm = bisect_trough(m, &D, sign, ta, tb), gm, gdm;
                     dense_g(m, &D, sign, tm, &gm, &gdm);
-                    if (fabs(gm) < graze_g && tm < R->graze_t)
+                    if (fabs(gm) < graze_g && tm < R->graze_t) {
                         R->graze_t = tm;
+                        R->graze_why = "trough of the bit speed at zero";
+                    }
                     if (gm <= 0.0)
                         troot = bisect_root(m, &D, sign, ta, tm);
                 }
                 if (!isnan(troot)) {
                     double x, u, ud;
                     dense_state(&D, troot, &x, &u, &ud);
-                    if (fabs(ud) < graze_slope && troot < R->graze_t)
+                    if (fabs(ud) < graze_slope && troot < R->graze_t) {
                         R->graze_t = troot;
+                        R->graze_why = "tangential end of slip";
+                    }
                     emit_samples(R, troot, 1, &D, 0, 0.0, 0.0, 0.0);
                     *te = troot;
                     *xe = x;
@@ -329,6 +350,9 @@ static int ref_slip(const ref_model *m, ref_run *R, int sign, double t0, double 
             gda = gdb;
         }
         at_start = 0;
+        R->xmin = fmin(R->xmin, fmin(y[0], ynew[0]));
+        R->xmax = fmax(R->xmax, fmax(y[0], ynew[0]));
+        R->umax = fmax(R->umax, fmax(fabs(y[1]), fabs(ynew[1])));
         if (!trough_only)
             emit_samples(R, t + hh, 1, &D, 0, 0.0, 0.0, 0.0);
         t = last ? t_end : t + hh;
@@ -339,20 +363,25 @@ static int ref_slip(const ref_model *m, ref_run *R, int sign, double t0, double 
     return 0;
 }
 
-/* The rule at v = 0, relative angle x: +1, -1 or 0 (stick). */
-static int ref_decide(const ref_model *m, ref_run *R, double t, double x)
+/* The rule at v = 0, relative angle x: +1, -1 or 0 (stick). exact: x is
+ * an input, not integrated (no ambiguity from the ODE error). */
+static int ref_decide(const ref_model *m, ref_run *R, double t, double x, int exact)
 {
     double H = -m->K * x + m->a;
     double Tscale = m->K * m->X;
-    if ((fabs(H - m->TS) < 1e-9 * Tscale || fabs(H + m->TS) < 1e-9 * Tscale) && t < R->graze_t)
+    if (!exact && (fabs(H - m->TS) < 1e-8 * Tscale || fabs(H + m->TS) < 1e-8 * Tscale) && t < R->graze_t) {
         R->graze_t = t;
+        R->graze_why = "|H| = T_S at rest";
+    }
     if (H > m->TS)
         return +1;
     if (H < -m->TS) {
         /* acceleration of a backward slip from rest */
         double acc = (-m->K * x + m->c * m->phi - m->b + m->TK) / m->J;
-        if (fabs(acc) < 1e-9 * m->V / m->tau && t < R->graze_t)
+        if (!exact && fabs(acc) < 1e-9 * m->V / m->tau && t < R->graze_t) {
             R->graze_t = t;
+            R->graze_why = "zero acceleration of a backward breakaway";
+        }
         if (acc < 0.0)
             return -1;
         R->exceptions++;
@@ -380,6 +409,9 @@ static void ref_solve(const ref_model *m, int kind, double theta_rel, double bit
     R->next = 0;
     R->graze_t = INFINITY;
     R->exceptions = 0;
+    R->xmin = INFINITY;
+    R->xmax = -INFINITY;
+    R->umax = phi;
     if (kind == SS_START_PAPER) {
         phase = +1;
         x = (m->a - m->TS) / m->K;
@@ -388,18 +420,21 @@ static void ref_solve(const ref_model *m, int kind, double theta_rel, double bit
         x = (kind == SS_START_REST) ? 0.0 : theta_rel;
         double v = (kind == SS_START_REST) ? 0.0 : bit_speed;
         u = v - phi;
-        phase = v > 0.0 ? 1 : v < 0.0 ? -1 : ref_decide(m, R, 0.0, x);
+        phase = v > 0.0 ? 1 : v < 0.0 ? -1 : ref_decide(m, R, 0.0, x, 1);
         if (v == 0.0)
             u = -phi;
     }
     while (R->nseg < MAX_SEG + 3) {
         ref_push(R, phase, t, x, u);
+        R->xmin = fmin(R->xmin, x);
+        R->xmax = fmax(R->xmax, x);
         ref_seg *s = &R->seg[R->nseg - 1];
         if (phase == 0) {
             double H = -m->K * x + m->a;
             double t1 = t + fmax((m->TS - H) / (m->K * phi), 0.0);
             if (t1 >= t_end) {
                 emit_samples(R, t_end, 1, NULL, 1, t, x, phi);
+                R->xmin = fmin(R->xmin, x - phi * (t_end - t));
                 return;
             }
             emit_samples(R, t1, 0, NULL, 1, t, x, phi);
@@ -416,7 +451,7 @@ static void ref_solve(const ref_model *m, int kind, double theta_rel, double bit
             t = te;
             x = xe;
             u = -phi;
-            phase = ref_decide(m, R, te, xe);
+            phase = ref_decide(m, R, te, xe, 0);
         }
     }
 }
@@ -448,7 +483,8 @@ static ref_model ref_setup(const ss_system *sys, double x_start)
     m.wn = sqrt(m.K / m.J);
     double xi = m.c / (2.0 * sqrt(m.K * m.J));
     m.tau = fmax(1.0, 2.0 * xi) / m.wn;
-    m.X = m.phi / m.wn + (m.TS + m.TK + m.c * m.phi) / m.K + fabs(x_start);
+    double xeq = -(m.TK + m.b) / m.K;
+    m.X = m.phi / m.wn + (m.TS - m.TK + 2.0 * m.c * m.phi) / m.K + (isnan(x_start) ? 0.0 : fabs(x_start - xeq));
     m.V = m.phi + m.wn * m.X;
     return m;
 }
@@ -466,7 +502,7 @@ static ref_model ref_setup(const ss_system *sys, double x_start)
 typedef struct stats {
     int cases, regime[4], models[3], starts[3];
     int steady, stick_slip_cases, backward_cases, backward_phases, exceptions, grazing;
-    int near_full, near_trough_only, near_sides;
+    int near_full, near_trough_only, near_sides, failed_cases;
     long events, samples;
     double max_dt, max_dx, max_dv, max_sx, max_sv, max_trough;
 } stats;
@@ -479,6 +515,23 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* A case with failed checks: named with the library's damping regime. */
+static void note_failed(const char *label, const ss_solver *s, int failures_before)
+{
+    static const char *const names[] = {"underdamped", "critical", "overdamped"};
+    S.failed_cases++;
+    printf("  FAILED %s: %d checks; library regime %s, omega_n^2 - sigma^2 = %.3g\n", label,
+           check_failures - failures_before, names[s->regime], s->delta);
+}
+
+static int count_before(const ss_segment *seg, int n, double t)
+{
+    int k = 0;
+    while (k < n && seg[k].t0 < t)
+        k++;
+    return k;
+}
+
 /* Runs the library and the reference on one case and compares them.
  * Returns 1 if the comparison ran in full (no graze). */
 static int compare_case(const ss_system *sys, int kind, double theta_rel, double bit_speed, const char *label)
@@ -486,6 +539,7 @@ static int compare_case(const ss_system *sys, int kind, double theta_rel, double
     ss_error err;
     ss_solver s;
     ss_start start = {kind, theta_rel, bit_speed};
+    int failures_before = check_failures;
     int st = ss_solver_init(&s, sys, &start, &err);
     CHECK(st == SS_OK, "%s: init: %s", label, err.message);
     if (st)
@@ -495,15 +549,17 @@ static int compare_case(const ss_system *sys, int kind, double theta_rel, double
     while (n < MAX_SEG) {
         st = ss_solver_step(&s, &seg[n], &err);
         CHECK(st >= 0, "%s: step %d: %s", label, n, err.message);
-        if (st < 0)
+        if (st < 0) {
+            note_failed(label, &s, failures_before);
             return 0;
+        }
         n++;
         if (st == SS_STEADY_SLIDING) {
             steady = 1;
             break;
         }
     }
-    ref_model m = ref_setup(sys, kind == SS_START_STATE ? theta_rel : 0.0);
+    ref_model m = ref_setup(sys, kind == SS_START_STATE ? theta_rel : NAN);
     double t_end = steady ? seg[n - 1].t0 + 30.0 * m.tau : seg[n - 1].t0 + 0.5 * (seg[n - 1].t1 - seg[n - 1].t0);
 
     /* sample times: a grid and three instants inside each phase */
@@ -542,9 +598,16 @@ static int compare_case(const ss_system *sys, int kind, double theta_rel, double
 
     double tg = R.graze_t;
     int full = isinf(tg);
-    if (!full)
+    if (!full) {
         S.grazing++;
-    double tol_t = TOL * m.tau, tol_x = TOL * m.X, tol_v = TOL * m.V;
+        printf("  %s: compared up to t = %.6g (%s; %d of %d library phases before it)\n", label, tg, R.graze_why,
+               count_before(seg, n, tg), n);
+    }
+    /* comparison scales: the range of the motion */
+    double X = m.phi / m.wn + (R.xmax - R.xmin), V = m.phi + R.umax;
+    double tol_t = TOL / m.wn, tol_v = TOL * V; /* 1e-7 of 1/omega_n */
+    double cmax_dt = 0.0, cmax_dx = 0.0, cmax_dv = 0.0, cmax_sx = 0.0, cmax_sv = 0.0;
+#define TOL_X(x) (TOL * X + 1e-14 * fabs(x))
 
     /* phases: the library's, up to t_end, against the reference's */
     int nl = n, nr = R.nseg;
@@ -561,13 +624,13 @@ static int compare_case(const ss_system *sys, int kind, double theta_rel, double
         CHECK(L->phase == F->phase, "%s: phase %d is %s, reference %s", label, i, ss_phase_name(L->phase),
               ss_phase_name(F->phase));
         CLOSE(label, i, "event time", L->t0, F->t0, tt);
-        CLOSE(label, i, "theta_rel at event", L->x0, F->x0, tol_x);
+        CLOSE(label, i, "theta_rel at event", L->x0, F->x0, TOL_X(F->x0));
         CLOSE(label, i, "omega_rel at event", L->xdot0, F->xd0, tol_v);
         if (i > 0) {
             S.events++;
-            S.max_dt = fmax(S.max_dt, fabs(L->t0 - F->t0) / m.tau);
-            S.max_dx = fmax(S.max_dx, fabs(L->x0 - F->x0) / m.X);
-            S.max_dv = fmax(S.max_dv, fabs(L->xdot0 - F->xd0) / m.V);
+            cmax_dt = fmax(cmax_dt, fabs(L->t0 - F->t0) * m.wn);
+            cmax_dx = fmax(cmax_dx, fabs(L->x0 - F->x0) / X);
+            cmax_dv = fmax(cmax_dv, fabs(L->xdot0 - F->xd0) / V);
         }
         if (i == nc - 1 && full) {
             /* the last phase: neither ends before t_end */
@@ -576,6 +639,8 @@ static int compare_case(const ss_system *sys, int kind, double theta_rel, double
                   L->t1, F->t1);
         } else if (F->t1 < tg - 10.0 * tol_t) {
             CLOSE(label, i, "phase end", L->t1, F->t1, tol_t + 1e-13 * fabs(L->t1));
+            if (i + 1 < nr)
+                CLOSE(label, i, "theta_rel at phase end (x1)", L->x1, R.seg[i + 1].x0, TOL_X(L->x1));
         }
     }
     if (full && nl != nr) {
@@ -597,12 +662,21 @@ static int compare_case(const ss_system *sys, int kind, double theta_rel, double
             i++;
         ss_sample out;
         ss_segment_sample(&s, &seg[i], t, &out);
-        CLOSE(label, k, "sampled theta_rel", out.theta_rel, R.xs[k], tol_x);
+        CLOSE(label, k, "sampled theta_rel", out.theta_rel, R.xs[k], TOL_X(R.xs[k]));
         CLOSE(label, k, "sampled omega_rel", out.omega_rel, R.us[k], tol_v);
-        CHECK_CLOSE(out.bit_speed, out.omega_rel + m.phi, 1e-15 * m.V, "bit speed = omega_rel + phi");
+        CHECK_CLOSE(out.bit_speed, out.omega_rel + m.phi, 1e-15 * V, "bit speed = omega_rel + phi");
         S.samples++;
-        S.max_sx = fmax(S.max_sx, fabs(out.theta_rel - R.xs[k]) / m.X);
-        S.max_sv = fmax(S.max_sv, fabs(out.omega_rel - R.us[k]) / m.V);
+        cmax_sx = fmax(cmax_sx, fabs(out.theta_rel - R.xs[k]) / X);
+        cmax_sv = fmax(cmax_sv, fabs(out.omega_rel - R.us[k]) / V);
+    }
+    if (check_failures == failures_before) {
+        S.max_dt = fmax(S.max_dt, cmax_dt);
+        S.max_dx = fmax(S.max_dx, cmax_dx);
+        S.max_dv = fmax(S.max_dv, cmax_dv);
+        S.max_sx = fmax(S.max_sx, cmax_sx);
+        S.max_sv = fmax(S.max_sv, cmax_sv);
+    } else {
+        note_failed(label, &s, failures_before);
     }
     return full;
 }
@@ -612,7 +686,7 @@ static int compare_case(const ss_system *sys, int kind, double theta_rel, double
 static const ss_damping_model *const MODELS[3] = {&ss_damping_paper, &ss_damping_viscous_bit,
                                                   &ss_damping_kelvin_voigt};
 
-static ss_system random_system(int xi_kind, double *xi_out)
+static ss_system random_system(int xi_kind, int no_degenerate, double *xi_out)
 {
     ss_system sys;
     sys.inertia = loguniform(1e-2, 1e3);
@@ -641,6 +715,16 @@ static ss_system random_system(int xi_kind, double *xi_out)
     double T0 = sys.stiffness * sys.table_speed / wn; /* spring torque of a twist phi / omega_n */
     sys.kinetic_torque = urand() < 0.2 ? 0.0 : T0 * loguniform(1e-2, 1e2);
     double delta = urand() < 0.1 ? 0.0 : T0 * loguniform(1e-3, 1e2);
+    if (xi == 0.0 && no_degenerate) {
+        /* xi = 0 with T_S = T_K is the critical point itself (every trough
+         * touches zero), and xi = 0 with T_K = 0 puts every rest point on
+         * |H| = T_S: both are ties decided by rounding, left to
+         * test_closed_forms */
+        if (sys.kinetic_torque == 0.0)
+            sys.kinetic_torque = T0 * loguniform(1e-2, 1e2);
+        if (delta == 0.0)
+            delta = T0 * loguniform(1e-3, 1e2);
+    }
     sys.static_torque = sys.kinetic_torque + delta;
     *xi_out = xi;
     return sys;
@@ -651,7 +735,7 @@ static void random_cases(int *per_xi)
     for (int c = 0; c < N_RANDOM; c++) {
         int xi_kind = c % 8 == 0 ? 0 : c % 8 == 1 ? 2 : c % 8 < 6 ? 1 : 3; /* 1/8, 1/8, 4/8, 2/8 */
         double xi;
-        ss_system sys = random_system(xi_kind, &xi);
+        ss_system sys = random_system(xi_kind, 1, &xi);
         per_xi[xi_kind]++;
         double r = urand();
         int kind;
@@ -683,7 +767,7 @@ static void near_critical_cases(void)
     ss_error err;
     for (int c = 0; c < N_NEAR; c++) {
         double xi;
-        ss_system sys = random_system(1, &xi);
+        ss_system sys = random_system(1, 1, &xi);
         double dc;
         int st = ss_critical_torque_difference(&sys, &dc, &err);
         CHECK(st == SS_OK && isfinite(dc) && dc > 0.0, "near %d: critical difference %g (%s)", c, dc,
@@ -692,7 +776,7 @@ static void near_critical_cases(void)
             continue;
         /* the reference's trough at the critical value itself is zero */
         sys.static_torque = sys.kinetic_torque + dc;
-        ref_model m0 = ref_setup(&sys, 0.0);
+        ref_model m0 = ref_setup(&sys, NAN);
         double tr0 = ref_trough(&m0);
         CHECK_CLOSE(tr0, 0.0, 1e-8 * m0.V, "reference trough at the critical difference");
         /* both sides, +-1e-6 relative: the library's classification, and the
@@ -706,7 +790,7 @@ static void near_critical_cases(void)
                   side * 1e-6, cy.stick_slip);
             double tl = ss_breakaway_trough(&sys, d);
             CHECK(side > 0 ? tl <= 0.0 : tl > 0.0, "near %d: critical %+g: library trough %g", c, side * 1e-6, tl);
-            m0 = ref_setup(&sys, 0.0);
+            m0 = ref_setup(&sys, NAN);
             double tr = ref_trough(&m0);
             if (fabs(tl) > 1e-9 * m0.V) {
                 CHECK(side > 0 ? tr <= 0.0 : tr > 0.0, "near %d: critical %+g: reference trough %g", c,
@@ -719,7 +803,7 @@ static void near_critical_cases(void)
         double rel = (c % 2 ? 1.0 : -1.0) * loguniform(1e-3, 5e-2);
         double delta = dc * (1.0 + rel);
         sys.static_torque = sys.kinetic_torque + delta;
-        ref_model m = ref_setup(&sys, 0.0);
+        ref_model m = ref_setup(&sys, NAN);
         double tr_ref = ref_trough(&m), tr_lib = ss_breakaway_trough(&sys, delta);
         CHECK_CLOSE(tr_lib, tr_ref, 1e-8 * m.V, "first trough of the bit speed");
         S.max_trough = fmax(S.max_trough, fabs(tr_lib - tr_ref) / m.V);
@@ -760,12 +844,13 @@ int main(void)
     printf("near-critical cases: %d (full comparison %d, trough only %d; +-1e-6 sides resolved by the "
            "reference %d)\n",
            N_NEAR, S.near_full, S.near_trough_only, S.near_sides);
-    printf("events compared %ld, samples %ld\n", S.events, S.samples);
-    printf("max error / scale: event t %.2g, x %.2g, x' %.2g; samples x %.2g, x' %.2g; trough %.2g\n", S.max_dt,
+    printf("events compared %ld, samples %ld; cases with failed checks: %d\n", S.events, S.samples,
+           S.failed_cases);
+    printf("max error / scale (cases without failures): event t %.2g, x %.2g, x' %.2g; samples x %.2g, x' %.2g; trough %.2g\n", S.max_dt,
            S.max_dx, S.max_dv, S.max_sx, S.max_sv, S.max_trough);
     CHECK(random_stats.backward_cases >= 20, "only %d random cases with a backward slip", random_stats.backward_cases);
     CHECK(S.regime[1] > 0, "no case solved in the critical regime");
     CHECK(S.stick_slip_cases >= 50, "only %d cases with a stick", S.stick_slip_cases);
-    CHECK(S.grazing <= 10, "%d grazing cases", S.grazing);
+    CHECK(S.grazing <= 5, "%d grazing cases", S.grazing);
     return check_report("test_vs_ode");
 }

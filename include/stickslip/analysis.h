@@ -33,7 +33,8 @@ int ss_cycle_analyse(const ss_system *sys, long max_phases, ss_cycle *cycle, ss_
 /* The critical static-minus-kinetic torque T_S - T_K (N m) above which the
  * system sticks, for the other inputs of sys (its static_torque is
  * ignored): the value at which the first trough of the bit speed after a
- * breakaway grazes zero. +INFINITY when stick-slip never occurs (xi >= 1).
+ * breakaway grazes zero. +INFINITY when stick-slip never occurs (xi >= 1,
+ * or xi so close to 1 that the boundary lies beyond the range of doubles).
  * Divide by W_B * Rbar for the friction difference mu_S - mu_K. */
 int ss_critical_torque_difference(const ss_system *sys, double *delta_torque, ss_error *err);
 
