@@ -8,5 +8,9 @@ endfunction()
 
 stickslip_test(test_paper)
 add_test(NAME test_install COMMAND sh ${CMAKE_SOURCE_DIR}/tests/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+if(STICKSLIP_SANITIZE)
+  # The installed static library carries the sanitizer's instrumentation.
+  set_tests_properties(test_install PROPERTIES ENVIRONMENT "STICKSLIP_TEST_CFLAGS=-fsanitize=address,undefined")
+endif()
 stickslip_test(test_vs_ode)
 stickslip_test(test_closed_forms)

@@ -15,7 +15,7 @@ PKG_CONFIG_PATH=$(dirname "$pc")
 export PKG_CONFIG_PATH
 [ -x "$prefix/bin/stickslip" ] || { echo "no stickslip program installed"; exit 1; }
 # Static link so the test does not depend on the loader path.
-cc -std=c11 -Wall -Wextra -Werror "$src/examples/library.c" $(pkg-config --cflags stickslip) \
+cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/library.c" $(pkg-config --cflags stickslip) \
     "$(pkg-config --variable=libdir stickslip)/libstickslip.a" -lm -o "$prefix/library"
 out=$("$prefix/library")
 echo "$out"
