@@ -230,7 +230,7 @@ typedef struct row {
 int main(void)
 {
     static const char *const models[N_MODELS] = {"paper", "kelvin-voigt"};
-    row rows[3 * N_MODELS];
+    row rows[3 * N_MODELS + 1];
     size_t nrows = 0;
     double t_start = now_s();
 
@@ -249,6 +249,21 @@ int main(void)
         double s = per_call(cycle_batch_v, &c, &calls);
         row *r = &rows[nrows++];
         snprintf(r->what, sizeof r->what, "ss_cycle_analyse (%s, %zu cases)", models[m], c.n);
+        snprintf(r->figure, sizeof r->figure, "%.0f ns/case", s * 1e9);
+        snprintf(r->target, sizeof r->target, "<= 1000 ns/case");
+        r->met = s * 1e9 <= 1000.0;
+    }
+
+    /* 1b. the costliest case alone: mu_S = 0.85 sticks (two phases per cycle) */
+    {
+        static cycle_ctx c;
+        memset(&c, 0, sizeof c);
+        c.n = 1;
+        c.sys[0] = ss_params_system(&params[0], 0);
+        long calls;
+        double s = per_call(cycle_batch_v, &c, &calls);
+        row *r = &rows[nrows++];
+        snprintf(r->what, sizeof r->what, "ss_cycle_analyse (%s, mu_S 0.85 only: stick-slip)", models[0]);
         snprintf(r->figure, sizeof r->figure, "%.0f ns/case", s * 1e9);
         snprintf(r->target, sizeof r->target, "<= 1000 ns/case");
         r->met = s * 1e9 <= 1000.0;

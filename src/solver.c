@@ -55,15 +55,24 @@ static double slip_speed(const ss_solver *s, const ss_oscillator *o, ss_response
 
 /* The instant in [lo, hi] where v = phi + y' = 0, given sign * v(lo) = glo
  * > 0 >= ghi = sign * v(hi) and v monotonic in between: Halley steps (v, v'
- * and v'' come in closed form from one exponential and one sincos) from the
- * regula-falsi point, kept inside the shrinking bracket (bisection when a
+ * and v'' come in closed form from one exponential and one sincos) from a
+ * first guess (half-cosine inversion between two extrema, else regula
+ * falsi), kept inside the shrinking bracket (bisection when a
  * step leaves it or stalls), until the step is a few ulps. */
 static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_response d1, int sign, double lo,
-                            double glo, double hi, double ghi)
+                            double glo, double hi, double ghi, int between_extrema)
 {
     if (ghi == 0.0)
         return hi; /* a grazing touch at the extremum itself */
-    double tau = lo + (hi - lo) * (glo / (glo - ghi));
+    double r = glo / (glo - ghi), tau;
+    if (between_extrema) {
+        /* Between two extrema v is close to half a cosine wave (exactly so
+         * without damping): invert that for the first guess. */
+        const double pi = 3.14159265358979323846;
+        tau = lo + (hi - lo) * acos(1.0 - 2.0 * r) / pi;
+    } else {
+        tau = lo + (hi - lo) * r; /* regula falsi */
+    }
     if (!(tau > lo && tau < hi))
         tau = 0.5 * (lo + hi);
     double dx = hi - lo, dxold = dx;
@@ -115,7 +124,9 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
              * tail, or a barely underdamped swing) is first cut down by
              * doubling steps from a: v is monotonic there, nothing is missed. */
             double b = e, gb = ge, step = 1.0 / s->omega_n;
+            int between_extrema = k > 0;
             while (!(b - a <= 8.0 * step)) {
+                between_extrema = 0;
                 double c = a + step, gc = sign * slip_speed(s, &o, d1, c);
                 if (gc <= 0.0) {
                     b = c;
@@ -126,7 +137,7 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
                 ga = gc;
                 step *= 2.0;
             }
-            *tau_end = solve_bracket(s, &o, d1, sign, a, ga, b, gb);
+            *tau_end = solve_bracket(s, &o, d1, sign, a, ga, b, gb, between_extrema);
             return SS_OK;
         }
         if (isinf(e)) {
