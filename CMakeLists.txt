@@ -53,6 +53,7 @@ set(STICKSLIP_SOURCES
   src/config.c
   src/paper_case.c
   src/trajectory.c
+  src/boundary.c
 )
 add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
 set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)

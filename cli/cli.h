@@ -60,8 +60,14 @@ int cli_cmd_critical(int argc, char **argv);
 int cli_cmd_simulate(int argc, char **argv);
 int cli_cmd_keys(int argc, char **argv);
 
-/* Help shared by the subcommands: the common options' lines. */
+/* Help shared by the subcommands: the common options' lines, and the same
+ * without --json (for commands that write CSV). */
 extern const char cli_common_help[];
+extern const char cli_config_help[];
+
+/* Prints a help text (a printf format taking one %s: the options) on stdout;
+ * 0, or CLI_EXIT_IO if stdout cannot be written. */
+int cli_print_help(const char *format, const char *options);
 
 #endif
 

@@ -41,8 +41,7 @@ int cli_cmd_critical(int argc, char **argv)
                             argv[i]);
     }
     if (c.help) {
-        printf(help, cli_common_help);
-        return CLI_EXIT_OK;
+        return cli_print_help(help, cli_common_help);
     }
     if (c.output)
         return cli_fail(CLI_EXIT_INPUT, "critical: -o is not an option of critical");

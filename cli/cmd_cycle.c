@@ -117,8 +117,7 @@ int cli_cmd_cycle(int argc, char **argv)
             return cli_fail(CLI_EXIT_INPUT, "cycle: unknown option '%.40s' (see stickslip cycle --help)", argv[i]);
     }
     if (c.help) {
-        printf(help, cli_common_help);
-        return CLI_EXIT_OK;
+        return cli_print_help(help, cli_common_help);
     }
     if (c.output)
         return cli_fail(CLI_EXIT_INPUT, "cycle: -o is not an option of cycle");

@@ -14,8 +14,7 @@ int cli_cmd_keys(int argc, char **argv)
 {
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
+            return cli_print_help("%s", help);
         }
         return cli_fail(CLI_EXIT_INPUT, "keys: unknown option '%.40s' (see stickslip keys --help)", argv[i]);
     }

@@ -66,8 +66,7 @@ int cli_cmd_params(int argc, char **argv)
             return cli_fail(CLI_EXIT_INPUT, "params: unknown option '%.40s' (see stickslip params --help)", argv[i]);
     }
     if (c.help) {
-        printf(help, cli_common_help);
-        return CLI_EXIT_OK;
+        return cli_print_help(help, cli_common_help);
     }
     if (c.output)
         return cli_fail(CLI_EXIT_INPUT, "params: -o is not an option of params");

@@ -75,8 +75,7 @@ int cli_cmd_simulate(int argc, char **argv)
             return st;
     }
     if (c.help) {
-        printf(help, cli_common_help);
-        return CLI_EXIT_OK;
+        return cli_print_help(help, cli_config_help);
     }
     if (c.json)
         return cli_fail(CLI_EXIT_INPUT, "simulate: --json is not an option of simulate (it writes CSV)");
@@ -109,5 +108,21 @@ int cli_cmd_simulate(int argc, char **argv)
         return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would write %.3g rows (more than %.0e)", duration,
                         dt, rows, CLI_MAX_ROWS);
     ss_system sys = ss_params_system(&p, (size_t)case_no - 1);
+    if (opts.cycles > 0 && isinf(duration)) {
+        /* A run bounded by cycles alone: the limit cycle says how long. */
+        ss_cycle cy;
+        ss_error err;
+        if (ss_cycle_analyse(&sys, 0, &cy, &err))
+            return cli_fail(CLI_EXIT_INPUT, "simulate: %s", err.message);
+        if (!cy.stick_slip)
+            return cli_fail(CLI_EXIT_INPUT,
+                            "--cycles %g: case %g never sticks (it settles to steady sliding), so its cycles never "
+                            "end; give --duration",
+                            cycles, case_no);
+        double estimate = cycles * (cy.period / dt + 2.0 * cy.phases);
+        if (estimate > CLI_MAX_ROWS)
+            return cli_fail(CLI_EXIT_INPUT, "--cycles %g of %.4g s with --dt %g would write about %.3g rows (more than %.0e)",
+                            cycles, cy.period, dt, estimate, CLI_MAX_ROWS);
+    }
     return cli_history_write(c.output ? c.output : "-", &sys, &opts);
 }

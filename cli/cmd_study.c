@@ -66,8 +66,7 @@ int cli_cmd_study(int argc, char **argv)
             return st;
     }
     if (c.help) {
-        printf(help, cli_common_help);
-        return CLI_EXIT_OK;
+        return cli_print_help(help, cli_common_help);
     }
     if (!(duration > 0.0) || !isfinite(duration))
         return cli_fail(CLI_EXIT_INPUT, "--duration %g: must be a finite number > 0 (s)", duration);

@@ -62,5 +62,11 @@ int cli_history_write(const char *path, const ss_system *sys, const ss_run_optio
         cli_output_abort(&out);
         return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "simulate: %s", err.message);
     }
+    if (rs == SS_STEADY_SLIDING) {
+        /* Only a run bounded by cycles alone stops like this. */
+        cli_output_abort(&out);
+        return cli_fail(CLI_EXIT_INPUT, "%s: the bit settles to steady sliding at t = %g s, so the cycles never end; "
+                        "give --duration", path, sum.steady_from);
+    }
     return cli_output_commit(&out);
 }

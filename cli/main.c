@@ -24,7 +24,7 @@ static const char program_help[] =
     "  simulate   time history as CSV\n"
     "  keys       the configuration keys, their units, defaults and ranges\n"
     "\n"
-    "Every command takes:\n"
+    "study, params, cycle, critical and simulate take (simulate writes CSV, not --json):\n"
     "%s"
     "  --version             print the version and source revision\n"
     "\n"
@@ -35,12 +35,11 @@ int main(int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "--version") == 0) {
         printf("stickslip %s (revision %s)\n", STICKSLIP_VERSION, STICKSLIP_REVISION);
-        return CLI_EXIT_OK;
+        return cli_print_help("%s", "");
     }
     if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
                       strcmp(argv[1], "help") == 0)) {
-        printf(program_help, cli_common_help);
-        return CLI_EXIT_OK;
+        return cli_print_help(program_help, cli_common_help);
     }
     if (argc < 2 || argv[1][0] == '-')
         return cli_cmd_study(argc, argv);

@@ -16,11 +16,21 @@
 #define CLI_MAX_CONFIG_BYTES (1 << 20)
 #define CLI_MAX_LINE 199 /* inih's INI_MAX_LINE is 200 with the newline */
 
-const char cli_common_help[] =
-    "  -c FILE               read the configuration from an INI file (default: the paper's case)\n"
+#define CONFIG_HELP                                                                               \
+    "  -c FILE               read the configuration from an INI file (default: the paper's case)\n" \
     "  -s SECTION.KEY=VALUE  set one key on top of it (repeatable), e.g. -s bit.wob=150e3\n"
-    "  --json                machine-readable output on stdout\n"
-    "  -h, --help            this help\n";
+#define HELP_HELP "  -h, --help            this help\n"
+
+const char cli_common_help[] = CONFIG_HELP "  --json                machine-readable output on stdout\n" HELP_HELP;
+const char cli_config_help[] = CONFIG_HELP HELP_HELP;
+
+int cli_print_help(const char *format, const char *options)
+{
+    printf(format, options);
+    if (fflush(stdout) != 0 || ferror(stdout))
+        return cli_fail(CLI_EXIT_IO, "cannot write to standard output");
+    return CLI_EXIT_OK;
+}
 
 int cli_fail(int status, const char *fmt, ...)
 {
@@ -91,31 +101,51 @@ int cli_is_paper_default(const cli_common *c)
 
 typedef struct ini_context {
     ss_config *cfg;
+    const char *next; /* the reader's position in the text */
+    int line;         /* the line the reader gave last */
     ss_error err;
-    int failed;
+    int failed_line;  /* line of the first handler error, 0 if none */
 } ini_context;
+
+/* inih's line reader over the text in memory, counting lines so that the
+ * handler knows where it is (this inih build passes no line numbers). */
+static char *ini_reader_fn(char *str, int num, void *stream)
+{
+    ini_context *ctx = stream;
+    if (!*ctx->next)
+        return NULL;
+    int n = 0;
+    while (n < num - 1 && ctx->next[n] && ctx->next[n] != '\n')
+        n++;
+    if (ctx->next[n] == '\n' && n < num - 1)
+        n++;
+    memcpy(str, ctx->next, (size_t)n);
+    str[n] = '\0';
+    ctx->next += n;
+    ctx->line++;
+    return str;
+}
 
 static int ini_handler_fn(void *user, const char *section, const char *name, const char *value)
 {
     ini_context *ctx = user;
+    if (ctx->failed_line)
+        return 1; /* report the first error only */
+    int failed = 1;
     char key[256];
     if (!section[0]) {
-        snprintf(ctx->err.message, sizeof ctx->err.message,
-                 "key '%.60s' is outside any [section]", name);
-        ctx->failed = 1;
-        return 0;
+        snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.60s' is outside any [section]", name);
+    } else {
+        snprintf(key, sizeof key, "%s.%s", section, name);
+        if (ss_config_is_set(ctx->cfg, key))
+            snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.80s' is given twice", key);
+        else
+            failed = ss_config_set(ctx->cfg, key, value, &ctx->err) != 0;
     }
-    snprintf(key, sizeof key, "%s.%s", section, name);
-    if (ss_config_is_set(ctx->cfg, key)) {
-        snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.80s' is given twice", key);
-        ctx->failed = 1;
-        return 0;
-    }
-    if (ss_config_set(ctx->cfg, key, value, &ctx->err)) {
-        ctx->failed = 1;
-        return 0;
-    }
-    return 1;
+    if (!failed)
+        return 1;
+    ctx->failed_line = ctx->line;
+    return 0;
 }
 
 static int read_file(const char *path, char **text)
@@ -149,38 +179,61 @@ static int read_file(const char *path, char **text)
     return 0;
 }
 
+typedef struct section_line {
+    char name[64];
+    int line;
+} section_line;
+
+static int by_name_then_line(const void *a, const void *b)
+{
+    const section_line *x = a, *y = b;
+    int c = strcmp(x->name, y->name);
+    return c ? c : (x->line > y->line) - (x->line < y->line);
+}
+
 /* What inih would accept silently: over-long lines, repeated sections. */
 static int prescan(const char *path, const char *text)
 {
-    char seen[64][64];
-    size_t n_seen = 0;
-    int line = 1;
-    for (const char *p = text; *p; line++) {
+    size_t cap = 1;
+    for (const char *p = text; *p; p++)
+        cap += *p == '[';
+    section_line *sections = malloc(cap * sizeof *sections);
+    if (!sections)
+        return cli_fail(CLI_EXIT_IO, "out of memory reading %s", path);
+    size_t n = 0;
+    int line = 1, st = 0;
+    for (const char *p = text; *p && !st; line++) {
         const char *end = strchr(p, '\n');
         size_t len = end ? (size_t)(end - p) : strlen(p);
         if (len > CLI_MAX_LINE)
-            return cli_fail(CLI_EXIT_INPUT, "%s:%d: line longer than %d characters", path, line, CLI_MAX_LINE);
+            st = cli_fail(CLI_EXIT_INPUT, "%s:%d: line longer than %d characters", path, line, CLI_MAX_LINE);
         const char *q = p;
         while (q < p + len && (*q == ' ' || *q == '\t'))
             q++;
-        if (q < p + len && *q == '[') {
-            const char *close = memchr(q, ']', (size_t)(p + len - q));
-            if (close) {
-                size_t nlen = (size_t)(close - q - 1);
-                char name[64];
-                snprintf(name, sizeof name, "%.*s", (int)(nlen < 63 ? nlen : 63), q + 1);
-                for (size_t k = 0; k < n_seen; k++)
-                    if (strcmp(seen[k], name) == 0)
-                        return cli_fail(CLI_EXIT_INPUT, "%s:%d: section [%s] appears twice", path, line, name);
-                if (n_seen < 64)
-                    snprintf(seen[n_seen++], sizeof seen[0], "%s", name);
-            }
+        const char *close = (q < p + len && *q == '[') ? memchr(q, ']', (size_t)(p + len - q)) : NULL;
+        if (close && n < cap) {
+            size_t nlen = (size_t)(close - q - 1);
+            snprintf(sections[n].name, sizeof sections[n].name, "%.*s", (int)(nlen < 63 ? nlen : 63), q + 1);
+            sections[n++].line = line;
         }
         p += len;
         if (*p == '\n')
             p++;
     }
-    return 0;
+    if (!st && n > 1) {
+        qsort(sections, n, sizeof *sections, by_name_then_line);
+        /* Report the repeat that comes first in the file. */
+        size_t worst = n;
+        for (size_t k = 1; k < n; k++)
+            if (strcmp(sections[k].name, sections[k - 1].name) == 0 &&
+                (worst == n || sections[k].line < sections[worst].line))
+                worst = k;
+        if (worst < n)
+            st = cli_fail(CLI_EXIT_INPUT, "%s:%d: section [%s] appears twice (also at line %d)", path,
+                          sections[worst].line, sections[worst].name, sections[worst - 1].line);
+    }
+    free(sections);
+    return st;
 }
 
 static int load_file(const char *path, ss_config *cfg)
@@ -196,12 +249,13 @@ static int load_file(const char *path, ss_config *cfg)
     ini_context ctx;
     memset(&ctx, 0, sizeof ctx);
     ctx.cfg = cfg;
-    int line = ini_parse_string(text, ini_handler_fn, &ctx);
+    ctx.next = text;
+    int line = ini_parse_stream(ini_reader_fn, &ctx, ini_handler_fn, &ctx);
     free(text);
     if (line == 0)
         return 0;
-    if (ctx.failed)
-        return cli_fail(CLI_EXIT_INPUT, "%s:%d: %s", path, line, ctx.err.message);
+    if (ctx.failed_line && ctx.failed_line <= line)
+        return cli_fail(CLI_EXIT_INPUT, "%s:%d: %s", path, ctx.failed_line, ctx.err.message);
     return cli_fail(CLI_EXIT_INPUT, "%s:%d: not an INI line: expected [section], key = value or a ; comment", path,
                     line);
 }

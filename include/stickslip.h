@@ -14,5 +14,6 @@
 #include "stickslip/string_model.h"
 #include "stickslip/config.h"
 #include "stickslip/trajectory.h"
+#include "stickslip/boundary.h"
 
 #endif

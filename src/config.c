@@ -182,8 +182,9 @@ static int parse_number(const char *key, const char *text, const ss_setting *s, 
     if (ss_number_parse(text, v, &perr)) {
         char shown[64];
         printable(shown, sizeof shown, text);
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s = '%s': %s; must be a number %s%s%s%s", key, shown,
-                            perr.message, s->allowed, *s->unit ? " (" : "", s->unit, *s->unit ? ")" : "");
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s = '%s': %s; must be a%s number%s%s%s%s%s", key, shown,
+                            perr.message, isinf(s->min) ? " finite" : "", isinf(s->min) ? "" : " ",
+                            isinf(s->min) ? "" : s->allowed, *s->unit ? " (" : "", s->unit, *s->unit ? ")" : "");
     }
     if (!in_range(s, *v))
         return range_error(key, text, s, err);

@@ -69,7 +69,9 @@ int ss_number_parse(const char *text, double *value, ss_error *err)
         return ss_error_set(err, SS_ERR_NOMEM, "", "cannot create the C locale");
     errno = 0;
     double v = strtod_l(text, NULL, c_locale);
-    int range = errno == ERANGE;
+    /* ERANGE is overflow, or underflow: a subnormal result is still the
+     * nearest double, zero from non-zero digits is not. */
+    int range = errno == ERANGE && (isinf(v) || v == 0.0);
     freelocale(c_locale);
     if (range || !isfinite(v))
         return ss_error_set(err, SS_ERR_INPUT, "", "out of the range of a double");
