@@ -54,6 +54,7 @@ set(STICKSLIP_SOURCES
   src/paper_case.c
   src/trajectory.c
   src/boundary.c
+  src/param_boundary.c
 )
 add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
 set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -76,6 +77,9 @@ set_target_properties(stickslip_shared PROPERTIES VERSION ${PROJECT_VERSION} SOV
 
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+find_package(OpenMP REQUIRED COMPONENTS C) # stickslip map runs its cells in parallel
+# The figures (cli/plot*.c, cli/figures.c, cli/cmd_plot.c): PLplot, CLI only.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 add_executable(stickslip
   cli/main.c
@@ -88,17 +92,29 @@ add_executable(stickslip
   cli/cmd_critical.c
   cli/cmd_simulate.c
   cli/cmd_keys.c
+  cli/cmd_map.c
+  cli/format.c
   cli/history.c
+  cli/plot.c
+  cli/plot_data.c
+  cli/plot_csv.c
+  cli/figures.c
+  cli/cmd_plot.c
 )
 target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_definitions(stickslip PRIVATE
   STICKSLIP_VERSION="${PROJECT_VERSION}" STICKSLIP_REVISION="${STICKSLIP_REVISION}")
-target_link_libraries(stickslip PRIVATE stickslip_static PkgConfig::INIH PkgConfig::CJSON)
+target_link_libraries(stickslip PRIVATE stickslip_static PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT OpenMP::OpenMP_C)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+# bench_plot: drawing time of the study's figures (README, "Figures"); not in ctest.
+add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/format.c)
+target_include_directories(bench_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(bench_plot PRIVATE stickslip_static PkgConfig::INIH PkgConfig::PLPLOT)
+set_target_properties(bench_plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
 # Installation: headers, libraries, CLI, pkg-config file.
 install(FILES include/stickslip.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -33,3 +33,14 @@ bench: build
 
 clean:
 	rm -rf $(BUILD) build-asan
+
+# docs/summary.png, the README's summary sheet (Figs. 2-6 on one page).
+.PHONY: figures
+figures: build
+	./$(BUILD)/stickslip plot --what all -o docs/summary.png </dev/null
+
+# Side by side with SciPy, GSL and SUNDIALS on the same map (bench/peers/);
+# installs those benchmark-only packages (install-deps.sh --bench).
+.PHONY: bench-peers
+bench-peers: build
+	sh bench/peers/run.sh

@@ -43,14 +43,20 @@ int cli_number_option(int argc, char **argv, int *i, double *value);
  * then the overrides. Returns an exit status (0 on success). */
 int cli_load_params(const cli_common *c, ss_params *params);
 
+/* The configuration alone (file or paper's case, then overrides), to be
+ * freed with ss_config_free; and its resolution with errors reported. */
+int cli_load_config(const cli_common *c, ss_config **cfg);
+int cli_resolve(const cli_common *c, const ss_config *cfg, ss_params *params);
+
 /* True when no -c and no -s were given: the paper's own case. */
 int cli_is_paper_default(const cli_common *c);
 
 /* The label of case i, e.g. "mu_S = 0.85" or "T_S = 9792 N m". */
 void cli_case_label(const ss_params *p, size_t i, char *out, size_t size);
 
-/* Shortest text of v that reads back exactly (%.15g, %.16g or %.17g). */
-void cli_format_double(char *out, size_t size, double v);
+/* Text of v that reads back as exactly v (17 significant digits at most,
+ * trailing zeros dropped); cli/format.c. */
+size_t cli_format_double(char *out, size_t size, double v); /* returns the length */
 
 /* Subcommands: argc/argv start at the subcommand's name. */
 int cli_cmd_study(int argc, char **argv);
@@ -59,6 +65,8 @@ int cli_cmd_cycle(int argc, char **argv);
 int cli_cmd_critical(int argc, char **argv);
 int cli_cmd_simulate(int argc, char **argv);
 int cli_cmd_keys(int argc, char **argv);
+int cli_cmd_map(int argc, char **argv);
+int cli_cmd_plot(int argc, char **argv); /* cmd_plot.c: figures with PLplot */
 
 /* Help shared by the subcommands: the common options' lines, and the same
  * without --json (for commands that write CSV). */

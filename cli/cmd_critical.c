@@ -16,7 +16,18 @@ static const char help[] =
     "delta_mu and mu_s are null when the friction is given as torques, and every value is null when\n"
     "stick-slip cannot occur (damping ratio >= 1).\n"
     "\n"
-    "options:\n%s";
+    "With --param KEY: the values of any numeric key (friction.mu_s, drive.rpm, bit.wob,\n"
+    "damping.ratio, section.2.length, ...) at which stick-slip appears or disappears, all else\n"
+    "fixed, found on a grid over the range and refined to adjacent doubles. JSON: {param, value,\n"
+    "stick_slip_above}, a list of them when there are several, or value null with stick_slip\n"
+    "(true/false throughout the range) when there is none.\n"
+    "\n"
+    "options:\n"
+    "  --param KEY           find the boundary in KEY instead of mu_S - mu_K\n"
+    "  --range LO:HI         range of KEY (default: its value /1000 to *1000, geometric)\n"
+    "  --points N            grid points over the range (default 601)\n"
+    "  --case N              friction case for keys other than mu_s/static_torque (default 1)\n"
+    "%s";
 
 int cli_critical_compute(const ss_params *p, const ss_damping_model *model, double *delta_torque)
 {
@@ -28,23 +39,133 @@ int cli_critical_compute(const ss_params *p, const ss_damping_model *model, doub
     return 0;
 }
 
+/* "LO:HI" as two numbers. */
+static int parse_range(const char *text, double *lo, double *hi)
+{
+    char buf[128];
+    const char *colon = strchr(text, ':');
+    ss_error err;
+    if (!colon || strlen(text) >= sizeof buf)
+        return cli_fail(CLI_EXIT_INPUT, "--range '%.40s': expected LO:HI", text);
+    snprintf(buf, sizeof buf, "%.*s", (int)(colon - text), text);
+    if (ss_number_parse(buf, lo, &err) || ss_number_parse(colon + 1, hi, &err))
+        return cli_fail(CLI_EXIT_INPUT, "--range '%.40s': %s; expected LO:HI", text, err.message);
+    if (!(*lo < *hi))
+        return cli_fail(CLI_EXIT_INPUT, "--range '%.40s': LO must be below HI", text);
+    return 0;
+}
+
+static int critical_param(const cli_common *c, const char *key, const char *range, double points, double case_no)
+{
+    const ss_setting *s = ss_setting_find(key);
+    if (!s || (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST) || strcmp(s->section, "start") == 0)
+        return cli_fail(CLI_EXIT_INPUT, "--param '%.60s': must be a numeric key of the model (see stickslip keys)",
+                        key);
+    if (!(points >= 2 && points <= 1e6 && points == floor(points)))
+        return cli_fail(CLI_EXIT_INPUT, "--points %g: must be a whole number from 2 to 1e6", points);
+    ss_config *cfg = NULL;
+    int st = cli_load_config(c, &cfg);
+    ss_params p;
+    if (!st)
+        st = cli_resolve(c, cfg, &p); /* the base configuration must be valid */
+    if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
+        st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
+    ss_param_scan scan = {0.0, 0.0, (int)points, 0, (size_t)case_no - 1};
+    double v0 = 0.0;
+    if (!st && range) {
+        st = parse_range(range, &scan.lo, &scan.hi);
+        scan.log_spacing = scan.lo > 0.0;
+    } else if (!st) {
+        if (!ss_config_number(cfg, key, &v0))
+            st = cli_fail(CLI_EXIT_INPUT, "--param %s: the key has no value in this configuration; give --range LO:HI",
+                          key);
+        else if (v0 > 0.0) {
+            scan.lo = v0 / 1000.0;
+            scan.hi = v0 * 1000.0;
+            scan.log_spacing = 1;
+        } else {
+            scan.lo = 0.0;
+            scan.hi = 1.0;
+        }
+    }
+    ss_param_boundary found[64];
+    int n = 0, at_lo = -1;
+    ss_error err;
+    if (!st && ss_param_boundaries(cfg, key, &scan, found, 64, &n, &at_lo, &err))
+        st = cli_fail(CLI_EXIT_INPUT, "critical: %s", err.message);
+    ss_config_free(&cfg);
+    if (st)
+        return st;
+    int shown = n < 64 ? n : 64;
+    if (c->json) {
+        cJSON *root = shown > 1 ? cJSON_CreateArray() : NULL;
+        for (int i = 0; i < shown || (shown == 0 && i == 0); i++) {
+            cJSON *o = cJSON_CreateObject();
+            cJSON_AddStringToObject(o, "param", key);
+            if (shown == 0) {
+                cJSON_AddNullToObject(o, "value");
+                cJSON_AddNullToObject(o, "stick_slip_above");
+                cJSON_AddBoolToObject(o, "stick_slip", at_lo == 1);
+            } else {
+                cli_json_number(o, "value", found[i].value);
+                cJSON_AddBoolToObject(o, "stick_slip_above", found[i].stick_slip_above);
+            }
+            if (!root)
+                root = o;
+            else
+                cJSON_AddItemToArray(root, o);
+        }
+        return cli_json_print(root);
+    }
+    if (shown == 0)
+        printf("%s: no boundary between %.6g and %.6g: %s throughout (damping model %s)\n", key, scan.lo, scan.hi,
+               at_lo == 1 ? "stick-slip" : "no stick-slip", p.model->name);
+    for (int i = 0; i < shown; i++)
+        printf("%s: stick-slip %s %.12g (damping model %s)\n", key, found[i].stick_slip_above ? "above" : "below",
+               found[i].value, p.model->name);
+    if (n > shown)
+        printf("(%d more boundaries not shown)\n", n - shown);
+    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+}
+
 int cli_cmd_critical(int argc, char **argv)
 {
     cli_common c;
     memset(&c, 0, sizeof c);
+    const char *param = NULL, *range = NULL;
+    double points = 601, case_no = 1;
     for (int i = 1; i < argc; i++) {
         int r = cli_common_option(&c, argc, argv, &i);
         if (r < 0)
             return CLI_EXIT_INPUT;
-        if (r == 0)
+        if (r == 1)
+            continue;
+        int st = 0;
+        if ((strcmp(argv[i], "--param") == 0 || strcmp(argv[i], "--range") == 0) && i + 1 >= argc)
+            return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", argv[i]);
+        if (strcmp(argv[i], "--param") == 0)
+            param = argv[++i];
+        else if (strcmp(argv[i], "--range") == 0)
+            range = argv[++i];
+        else if (strcmp(argv[i], "--points") == 0)
+            st = cli_number_option(argc, argv, &i, &points);
+        else if (strcmp(argv[i], "--case") == 0)
+            st = cli_number_option(argc, argv, &i, &case_no);
+        else
             return cli_fail(CLI_EXIT_INPUT, "critical: unknown option '%.40s' (see stickslip critical --help)",
                             argv[i]);
+        if (st)
+            return st;
     }
     if (c.help) {
         return cli_print_help(help, cli_common_help);
     }
     if (c.output)
         return cli_fail(CLI_EXIT_INPUT, "critical: -o is not an option of critical");
+    if (param)
+        return critical_param(&c, param, range, points, case_no);
+    if (range)
+        return cli_fail(CLI_EXIT_INPUT, "--range needs --param KEY");
     ss_params p;
     double dt;
     int st = cli_load_params(&c, &p);

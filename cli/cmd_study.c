@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "figures.h"
 
 static const char help[] =
     "usage: stickslip [study] [OPTIONS]\n"
@@ -24,6 +25,7 @@ static const char help[] =
     "  -o DIR                output folder (default stickslip-out; created if missing)\n"
     "  --duration S          length of each time history in seconds (default 20)\n"
     "  --dt S                sampling step in seconds (default 0.001)\n"
+    "  --format pdf          the figures (Figs. 2-6 and a summary sheet, SVG and PNG) also as PDF\n"
     "%s";
 
 static int make_dir(const char *dir)
@@ -49,6 +51,7 @@ int cli_cmd_study(int argc, char **argv)
     cli_common c;
     memset(&c, 0, sizeof c);
     double duration = 20.0, dt = 1e-3;
+    unsigned figure_formats = 1u << PLOT_SVG | 1u << PLOT_PNG;
     for (int i = 1; i < argc; i++) {
         int r = cli_common_option(&c, argc, argv, &i);
         if (r < 0)
@@ -60,6 +63,14 @@ int cli_cmd_study(int argc, char **argv)
             st = cli_number_option(argc, argv, &i, &duration);
         else if (strcmp(argv[i], "--dt") == 0)
             st = cli_number_option(argc, argv, &i, &dt);
+        else if (strcmp(argv[i], "--format") == 0) {
+            plot_format fmt;
+            if (i + 1 >= argc || plot_format_parse(argv[++i], &fmt))
+                return cli_fail(CLI_EXIT_INPUT,
+                                "--format: svg, png or pdf (figures are always SVG and PNG; pdf adds PDF)");
+            figure_formats |= 1u << fmt;
+            st = 0;
+        }
         else
             return cli_fail(CLI_EXIT_INPUT, "unknown option '%.40s' (see stickslip --help)", argv[i]);
         if (st)
@@ -103,6 +114,11 @@ int cli_cmd_study(int argc, char **argv)
         if ((st = cli_history_write(files[i], &sys, &opts)))
             return st;
     }
+    char title[256];
+    cli_figures figs;
+    cli_figures_title(&c, &p, title, sizeof title);
+    if ((st = cli_figures_write(&figs, dir, &p, &opts, title, figure_formats)))
+        return st;
 
     double arm = p.friction_from_torques ? NAN : p.wob * p.effective_radius;
     if (c.json) {
@@ -152,5 +168,6 @@ int cli_cmd_study(int argc, char **argv)
     printf("\nTime histories, t = 0 to %g s every %g s (CSV):\n", duration, dt);
     for (size_t i = 0; i < p.n_cases; i++)
         printf("  %s\n", files[i]);
+    cli_figures_print(&figs);
     return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
 }

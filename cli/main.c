@@ -22,7 +22,9 @@ static const char program_help[] =
     "  cycle      stick-slip characteristics of each friction case (Table 1)\n"
     "  critical   critical friction difference mu_S - mu_K (Sect. 4)\n"
     "  simulate   time history as CSV\n"
+    "  map        2-D stability map over two keys, as CSV\n"
     "  keys       the configuration keys, their units, defaults and ranges\n"
+    "  plot       the paper's Figs. 2-6 or a summary sheet, as SVG, PNG or PDF\n"
     "\n"
     "study, params, cycle, critical and simulate take (simulate writes CSV, not --json):\n"
     "%s"
@@ -48,12 +50,13 @@ int main(int argc, char **argv)
         int (*run)(int, char **);
     } commands[] = {
         {"study", cli_cmd_study},       {"params", cli_cmd_params},     {"cycle", cli_cmd_cycle},
-        {"critical", cli_cmd_critical}, {"simulate", cli_cmd_simulate}, {"keys", cli_cmd_keys},
+        {"critical", cli_cmd_critical}, {"simulate", cli_cmd_simulate}, {"keys", cli_cmd_keys},       {"map", cli_cmd_map},
+        {"plot", cli_cmd_plot},
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0)
             return commands[i].run(argc - 1, argv + 1);
-    return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys "
-                                    "(see stickslip --help)",
+    return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys, "
+                                    "plot, map (see stickslip --help)",
                     argv[1]);
 }

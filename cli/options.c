@@ -282,7 +282,7 @@ static int apply_override(ss_config *cfg, const char *text)
     return 0;
 }
 
-int cli_load_params(const cli_common *c, ss_params *params)
+int cli_load_config(const cli_common *c, ss_config **out)
 {
     ss_config *cfg = ss_config_create();
     if (!cfg)
@@ -295,9 +295,27 @@ int cli_load_params(const cli_common *c, ss_params *params)
         st = cli_fail(CLI_EXIT_INPUT, "embedded default: %s", err.message);
     for (size_t i = 0; !st && i < c->n_overrides; i++)
         st = apply_override(cfg, c->overrides[i]);
-    if (!st && ss_config_resolve(cfg, params, &err))
-        st = cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s", c->config_path ? c->config_path : "",
-                      c->config_path ? ": " : "", err.message);
+    if (st)
+        ss_config_free(&cfg);
+    *out = cfg;
+    return st;
+}
+
+int cli_resolve(const cli_common *c, const ss_config *cfg, ss_params *params)
+{
+    ss_error err;
+    if (ss_config_resolve(cfg, params, &err))
+        return cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
+                        c->config_path ? c->config_path : "", c->config_path ? ": " : "", err.message);
+    return 0;
+}
+
+int cli_load_params(const cli_common *c, ss_params *params)
+{
+    ss_config *cfg = NULL;
+    int st = cli_load_config(c, &cfg);
+    if (!st)
+        st = cli_resolve(c, cfg, params);
     ss_config_free(&cfg);
     return st;
 }
@@ -308,13 +326,4 @@ void cli_case_label(const ss_params *p, size_t i, char *out, size_t size)
         snprintf(out, size, "T_S = %.6g N m", p->static_torque[i]);
     else
         snprintf(out, size, "mu_S = %.6g", p->mu_s[i]);
-}
-
-void cli_format_double(char *out, size_t size, double v)
-{
-    for (int digits = 15; digits <= 17; digits++) {
-        snprintf(out, size, "%.*g", digits, v);
-        if (strtod(out, NULL) == v)
-            return;
-    }
 }

@@ -15,5 +15,6 @@
 #include "stickslip/config.h"
 #include "stickslip/trajectory.h"
 #include "stickslip/boundary.h"
+#include "stickslip/param_boundary.h"
 
 #endif

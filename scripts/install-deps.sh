@@ -1,8 +1,13 @@
 #!/bin/sh
 # Installs the Debian packages stickslip needs to build and test, only those
 # that are missing. Run as root, or with sudo available.
+# --bench also installs the benchmark-only packages of bench/peers/ (SciPy,
+# GSL, SUNDIALS); nothing else needs them.
 set -eu
-packages="gcc make cmake pkg-config libinih-dev libcjson-dev python3"
+packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3"
+if [ "${1:-}" = "--bench" ]; then
+    packages="$packages python3-numpy python3-scipy libgsl-dev libsundials-dev"
+fi
 missing=""
 for p in $packages; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

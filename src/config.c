@@ -13,6 +13,7 @@
 
 #include "error.h"
 #include "stickslip/config.h"
+#include "settings.h"
 #include "stickslip/string_model.h"
 
 typedef struct slot {
@@ -28,27 +29,18 @@ typedef struct section_slot {
     char text[SS_MAX_TEXT];
 } section_slot;
 
-/* Keys of a numbered section, in table order. */
-enum { SECTION_KEYS = 6 };
+#define SECTION_KEY(id) ((id) - SS_SET_FIRST_SECTION_KEY)
 
 typedef struct section_values {
     int mentioned;
-    section_slot key[SECTION_KEYS];
+    section_slot key[SS_SECTION_KEY_COUNT];
 } section_values;
 
 struct ss_config {
-    slot global[32];
+    slot global[SS_SET_COUNT];
     size_t n_sections;
     section_values *sections;
 };
-
-static size_t first_section_setting(void)
-{
-    for (size_t i = 0; i < ss_setting_count(); i++)
-        if (strcmp(ss_setting_at(i)->section, "section") == 0)
-            return i;
-    return 0;
-}
 
 ss_config *ss_config_create(void)
 {
@@ -234,6 +226,18 @@ static int parse_text(const char *key, const char *text, ss_error *err)
     return SS_OK;
 }
 
+static int store_section_key(ss_config *cfg, const key_ref *ref, section_slot *value, ss_error *err)
+{
+    int st = grow_sections(cfg, ref->section + 1, err);
+    if (st)
+        return st;
+    value->set = 1;
+    section_values *sv = &cfg->sections[ref->section];
+    sv->mentioned = 1;
+    sv->key[ref->setting - SS_SET_FIRST_SECTION_KEY] = *value;
+    return SS_OK;
+}
+
 int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *err)
 {
     key_ref ref;
@@ -252,13 +256,7 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
         } else if ((st = parse_number(key, value, s, &tmp.v, err))) {
             return st;
         }
-        if ((st = grow_sections(cfg, ref.section + 1, err)))
-            return st;
-        tmp.set = 1;
-        section_values *sv = &cfg->sections[ref.section];
-        sv->mentioned = 1;
-        sv->key[ref.setting - first_section_setting()] = tmp;
-        return SS_OK;
+        return store_section_key(cfg, &ref, &tmp, err);
     }
     slot tmp;
     memset(&tmp, 0, sizeof tmp);
@@ -295,6 +293,77 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
     return SS_OK;
 }
 
+int ss_config_set_number(ss_config *cfg, const char *key, double value, ss_error *err)
+{
+    key_ref ref;
+    int st = parse_key(key, &ref, err);
+    if (st)
+        return st;
+    const ss_setting *s = ss_setting_at(ref.setting);
+    if (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s is not a numeric key", key);
+    if (!isfinite(value) || !in_range(s, value)) {
+        char text[32];
+        snprintf(text, sizeof text, "%.17g", value);
+        return range_error(key, text, s, err);
+    }
+    if (ref.numbered) {
+        section_slot tmp = {0, value, ""};
+        return store_section_key(cfg, &ref, &tmp, err);
+    }
+    slot *g = &cfg->global[ref.setting];
+    g->set = 1;
+    g->n = 1;
+    g->v[0] = value;
+    return SS_OK;
+}
+
+const ss_setting *ss_setting_find(const char *key)
+{
+    key_ref ref;
+    return parse_key(key, &ref, NULL) ? NULL : ss_setting_at(ref.setting);
+}
+
+int ss_config_number(const ss_config *cfg, const char *key, double *value)
+{
+    key_ref ref;
+    if (!cfg || parse_key(key, &ref, NULL))
+        return 0;
+    const ss_setting *s = ss_setting_at(ref.setting);
+    if (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST)
+        return 0;
+    if (ref.numbered) {
+        if (ref.section >= cfg->n_sections)
+            return 0;
+        const section_slot *k = &cfg->sections[ref.section].key[ref.setting - SS_SET_FIRST_SECTION_KEY];
+        if (k->set)
+            *value = k->v;
+        return k->set;
+    }
+    const slot *g = &cfg->global[ref.setting];
+    if (g->set)
+        *value = g->v[0];
+    return g->set;
+}
+
+ss_config *ss_config_copy(const ss_config *cfg)
+{
+    ss_config *c = malloc(sizeof *c);
+    if (!c)
+        return NULL;
+    *c = *cfg;
+    c->sections = NULL;
+    if (cfg->n_sections) {
+        c->sections = malloc(cfg->n_sections * sizeof *c->sections);
+        if (!c->sections) {
+            free(c);
+            return NULL;
+        }
+        memcpy(c->sections, cfg->sections, cfg->n_sections * sizeof *c->sections);
+    }
+    return c;
+}
+
 int ss_config_is_set(const ss_config *cfg, const char *key)
 {
     key_ref ref;
@@ -304,19 +373,14 @@ int ss_config_is_set(const ss_config *cfg, const char *key)
         return cfg->global[ref.setting].set;
     if (ref.section >= cfg->n_sections)
         return 0;
-    return cfg->sections[ref.section].key[ref.setting - first_section_setting()].set;
+    return cfg->sections[ref.section].key[ref.setting - SS_SET_FIRST_SECTION_KEY].set;
 }
 
 /* ---- resolution ---- */
 
-static const slot *global(const ss_config *cfg, const char *section, const char *name)
+static const slot *global(const ss_config *cfg, enum ss_setting_id id)
 {
-    for (size_t i = 0; i < ss_setting_count(); i++) {
-        const ss_setting *s = ss_setting_at(i);
-        if (strcmp(s->section, section) == 0 && strcmp(s->name, name) == 0)
-            return &cfg->global[i];
-    }
-    return NULL; /* not reached for names in the table */
+    return &cfg->global[id];
 }
 
 static double number_or(const slot *s, double fallback)
@@ -336,7 +400,7 @@ static int exclusive(const char *a, const char *b, ss_error *err)
 
 static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
 {
-    const slot *lj = global(cfg, "lumped", "inertia"), *lk = global(cfg, "lumped", "stiffness");
+    const slot *lj = global(cfg, SS_SET_LUMPED_INERTIA), *lk = global(cfg, SS_SET_LUMPED_STIFFNESS);
     if (lj->set || lk->set) {
         if (cfg->n_sections)
             return ss_error_set(err, SS_ERR_INPUT, "lumped", "both [lumped] and [section.N] are given: give one");
@@ -354,8 +418,8 @@ static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
     ss_section *sec = malloc(cfg->n_sections * sizeof *sec);
     if (!sec)
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
-    double rho = number_or(global(cfg, "material", "density"), 7850.0);
-    double g = number_or(global(cfg, "material", "shear_modulus"), 80e9);
+    double rho = number_or(global(cfg, SS_SET_MATERIAL_DENSITY), 7850.0);
+    double g = number_or(global(cfg, SS_SET_MATERIAL_SHEAR_MODULUS), 80e9);
     static const char *const required[] = {"length", "od", "id"};
     int st = SS_OK;
     for (size_t i = 0; i < cfg->n_sections && !st; i++) {
@@ -375,11 +439,14 @@ static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
         }
         if (st)
             break;
-        sec[i].length = sv->key[0].v;
-        sec[i].od = sv->key[1].v;
-        sec[i].id = sv->key[2].v;
-        sec[i].density = sv->key[3].set ? sv->key[3].v : rho;
-        sec[i].shear_modulus = sv->key[4].set ? sv->key[4].v : g;
+        const section_slot *k = sv->key;
+        sec[i].length = k[SECTION_KEY(SS_SET_SECTION_LENGTH)].v;
+        sec[i].od = k[SECTION_KEY(SS_SET_SECTION_OD)].v;
+        sec[i].id = k[SECTION_KEY(SS_SET_SECTION_ID)].v;
+        const section_slot *kr = &k[SECTION_KEY(SS_SET_SECTION_DENSITY)];
+        const section_slot *kg = &k[SECTION_KEY(SS_SET_SECTION_SHEAR_MODULUS)];
+        sec[i].density = kr->set ? kr->v : rho;
+        sec[i].shear_modulus = kg->set ? kg->v : g;
     }
     if (!st)
         st = ss_string_equivalent(sec, cfg->n_sections, &p->inertia, &p->stiffness, err);
@@ -390,9 +457,9 @@ static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
 
 static int resolve_friction(const ss_config *cfg, ss_params *p, ss_error *err)
 {
-    const slot *mus = global(cfg, "friction", "mu_s"), *muk = global(cfg, "friction", "mu_k");
-    const slot *ts = global(cfg, "friction", "static_torque"), *tk = global(cfg, "friction", "kinetic_torque");
-    const slot *radius = global(cfg, "bit", "radius"), *wob = global(cfg, "bit", "wob");
+    const slot *mus = global(cfg, SS_SET_FRICTION_MU_S), *muk = global(cfg, SS_SET_FRICTION_MU_K);
+    const slot *ts = global(cfg, SS_SET_FRICTION_STATIC_TORQUE), *tk = global(cfg, SS_SET_FRICTION_KINETIC_TORQUE);
+    const slot *radius = global(cfg, SS_SET_BIT_RADIUS), *wob = global(cfg, SS_SET_BIT_WOB);
     p->bit_radius = number_or(radius, NAN);
     p->effective_radius = radius->set ? ss_effective_radius(radius->v[0]) : NAN;
     p->wob = number_or(wob, NAN);
@@ -451,14 +518,14 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     int st = resolve_string(cfg, p, err);
     if (st)
         return st;
-    const slot *rpm = global(cfg, "drive", "rpm");
+    const slot *rpm = global(cfg, SS_SET_DRIVE_RPM);
     if (!rpm->set)
         return missing("drive.rpm", "give the rotary table speed (rev/min)", err);
     p->rpm = rpm->v[0];
     p->table_speed = rpm->v[0] * 2.0 * 3.14159265358979323846 / 60.0;
     if ((st = resolve_friction(cfg, p, err)))
         return st;
-    const slot *ratio = global(cfg, "damping", "ratio"), *coef = global(cfg, "damping", "coefficient");
+    const slot *ratio = global(cfg, SS_SET_DAMPING_RATIO), *coef = global(cfg, SS_SET_DAMPING_COEFFICIENT);
     double critical = 2.0 * sqrt(p->stiffness * p->inertia); /* Eq. 16 */
     if (ratio->set && coef->set)
         return exclusive("damping.ratio", "damping.coefficient", err);
@@ -471,11 +538,11 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     } else {
         return missing("damping.ratio", "give damping.ratio or damping.coefficient", err);
     }
-    const slot *model = global(cfg, "damping", "model");
+    const slot *model = global(cfg, SS_SET_DAMPING_MODEL);
     p->model = model->set ? ss_damping_model_find(model->text) : &ss_damping_paper;
     p->natural_frequency = sqrt(p->stiffness / p->inertia);
-    p->start_theta_rel = number_or(global(cfg, "start", "theta_rel"), NAN);
-    p->start_bit_speed = number_or(global(cfg, "start", "bit_speed"), NAN);
+    p->start_theta_rel = number_or(global(cfg, SS_SET_START_THETA_REL), NAN);
+    p->start_bit_speed = number_or(global(cfg, SS_SET_START_BIT_SPEED), NAN);
     for (size_t i = 0; i < p->n_cases; i++) {
         ss_system sys = ss_params_system(p, i);
         if ((st = ss_system_check(&sys, err)))

@@ -11,12 +11,13 @@
 
 static int check_failures = 0;
 static int check_count = 0;
+/* Failures past this many are counted, not printed. */
+#define CHECK_MAX_PRINTED 25
 
 #define CHECK(cond, ...)                                                  \
     do {                                                                  \
         check_count++;                                                    \
-        if (!(cond)) {                                                    \
-            check_failures++;                                             \
+        if (!(cond) && ++check_failures <= CHECK_MAX_PRINTED) {           \
             fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond); \
             fprintf(stderr, __VA_ARGS__);                                 \
             fputc('\n', stderr);                                          \
@@ -28,8 +29,7 @@ static int check_count = 0;
     do {                                                                        \
         double check_g_ = (got), check_w_ = (want), check_t_ = (tol);           \
         check_count++;                                                          \
-        if (!(fabs(check_g_ - check_w_) <= check_t_)) {                         \
-            check_failures++;                                                   \
+        if (!(fabs(check_g_ - check_w_) <= check_t_) && ++check_failures <= CHECK_MAX_PRINTED) { \
             fprintf(stderr, "%s:%d: %s: got %.17g, want %.17g (tol %.3g, off %.3g)\n", __FILE__, \
                     __LINE__, what, check_g_, check_w_, check_t_, fabs(check_g_ - check_w_)); \
         }                                                                       \

@@ -56,6 +56,16 @@ void ss_config_free(ss_config **cfg);
 /* Sets key from text, replacing any earlier value. SS_ERR_INPUT for an
  * unknown key or a value that does not parse or is out of range. */
 int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *err);
+/* Sets a numeric key (a list key gets a one-value list) from a double,
+ * with the same range checks as ss_config_set. */
+int ss_config_set_number(ss_config *cfg, const char *key, double value, ss_error *err);
+/* 1 and *value if the numeric key holds a value (a list: its first), else 0. */
+int ss_config_number(const ss_config *cfg, const char *key, double *value);
+/* The description of a key ("section.2.length" finds section.N.length), or
+ * NULL if there is no such key. */
+const ss_setting *ss_setting_find(const char *key);
+/* An independent copy (free with ss_config_free), or NULL when out of memory. */
+ss_config *ss_config_copy(const ss_config *cfg);
 /* 1 if key holds a value, 0 if not (or if it is no valid key). */
 int ss_config_is_set(const ss_config *cfg, const char *key);
 /* Sets the paper's case (Sect. 3.1), the embedded default. */

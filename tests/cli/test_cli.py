@@ -782,8 +782,11 @@ def test_study():
     check("study -o DIR: exit 0, empty stderr", r.rc == 0 and r.err == "", repr(r))
     names = ["case1-mu_s-0.85.csv", "case2-mu_s-0.8.csv", "case3-mu_s-0.75.csv", "case4-mu_s-0.7.csv",
              "case5-mu_s-0.65.csv"]
+    figures = [stem + ext for stem in ("fig2-displacement", "fig3-torque", "fig4-friction", "fig5-velocity",
+                                       "fig6-phase", "summary") for ext in (".svg", ".png")]
     got = sorted(os.listdir(d)) if os.path.isdir(d) else []
-    check("study -o DIR writes the 5 CSV files and nothing else", got == names, repr(got))
+    check("study -o DIR writes the 5 CSV files and the figures, nothing else", got == sorted(names + figures),
+          repr(got))
     for n in names:
         check("study text output lists " + n, os.path.join(d, n) in r.out)
     for i, n in enumerate(names):
@@ -802,8 +805,8 @@ def test_study():
     d2 = os.path.join(tempfile.mkdtemp(dir=TMP), "out")
     r = run(["-o", d2, "--duration", "5"])
     check("stickslip -o DIR (no command): exit 0", r.rc == 0 and r.err == "", repr(r))
-    check("stickslip -o DIR (no command) writes the same 5 files",
-          os.path.isdir(d2) and sorted(os.listdir(d2)) == names)
+    check("stickslip -o DIR (no command) writes the same files",
+          os.path.isdir(d2) and sorted(os.listdir(d2)) == sorted(names + figures))
 
     d3 = os.path.join(tempfile.mkdtemp(dir=TMP), "out")
     js = run_json("study --json", ["study", "--json", "-o", d3, "--duration", "2", "--dt", "0.01"])
@@ -832,7 +835,8 @@ def test_study():
     js = run_json("study --json -c lumped.ini", ["study", "--json", "-c", LUMPED_INI, "-o", d4, "--duration", "1"])
     if js:
         check("study -c lumped.ini: files case1..4.csv",
-              sorted(os.listdir(d4)) == ["case%d.csv" % i for i in range(1, 5)], repr(os.listdir(d4)))
+              sorted(f for f in os.listdir(d4) if f.endswith(".csv")) == ["case%d.csv" % i for i in range(1, 5)],
+              repr(os.listdir(d4)))
         check("study -c lumped.ini: critical delta_mu null, delta torque given",
               all(js["critical"][m]["delta_mu"] is None and js["critical"][m]["delta_torque_Nm"] > 0
                   for m in MODELS), repr(js["critical"]))
@@ -1124,6 +1128,107 @@ def test_regressions():
                  ["start.theta_rel", "finite number"])
 
 
+def test_critical_param():
+    """critical --param KEY agrees with `cycle` just either side of the value it
+    reports, for every numeric key of the paper's case (issue 4)."""
+    keys = ["friction.mu_s", "friction.mu_k", "drive.rpm", "bit.wob", "bit.radius", "damping.ratio",
+            "section.1.length", "section.1.od", "section.1.id", "section.2.length", "section.2.od",
+            "material.density", "material.shear_modulus"]
+    for key in keys:
+        r = run(["critical", "--param", key, "--json"])
+        ok = r.rc == 0
+        check("critical --param %s runs" % key, ok, repr(r))
+        if not ok:
+            continue
+        doc = json.loads(r.out)
+        items = doc if isinstance(doc, list) else [doc]
+        for item in items:
+            check("critical --param %s names its key" % key, item.get("param") == key, repr(item))
+            v = item.get("value")
+            if v is None:
+                continue
+            sides = {}
+            for label, f in (("below", 1 - 1e-9), ("above", 1 + 1e-9)):
+                c = run(["cycle", "--json", "-s", "%s=%.17g" % (key, v * f)] +
+                        (["-s", "friction.mu_s=0.85"] if key != "friction.mu_s" else []))
+                sides[label] = json.loads(c.out)["cases"][0]["stick_slip"] if c.rc == 0 else None
+            want_above = item["stick_slip_above"]
+            check("critical --param %s = %.12g: cycle sticks %s it" % (key, v, "above" if want_above else "below"),
+                  sides["above"] == want_above and sides["below"] == (not want_above), repr(sides))
+    # the paper's own numbers through --param
+    r = run(["critical", "--param", "friction.mu_s", "--json"])
+    check("--param friction.mu_s = mu_K + 0.23618 (Sect. 4, MODEL.md)",
+          r.rc == 0 and abs(json.loads(r.out)["value"] - 0.73618) < 5e-6, r.out)
+    r = run(["critical", "--param", "friction.mu_s", "--json", "-s", "damping.model=kelvin-voigt"])
+    check("--param friction.mu_s, kelvin-voigt = mu_K + 0.27336", r.rc == 0 and abs(json.loads(r.out)["value"] - 0.77336) < 5e-6, r.out)
+    # errors
+    expect_error("--param of an unknown key", ["critical", "--param", "bit.wobb"], 2, ["bit.wobb"])
+    expect_error("--param of a text key", ["critical", "--param", "damping.model"], 2, ["damping.model"])
+    expect_error("--param with a bad range", ["critical", "--param", "drive.rpm", "--range", "10"], 2, ["--range"])
+    expect_error("--param with a reversed range", ["critical", "--param", "drive.rpm", "--range", "10:1"], 2, ["--range"])
+    expect_error("--range without --param", ["critical", "--range", "1:10"], 2, ["--range"])
+    expect_error("--param of a key with no value", ["critical", "--param", "section.1.density"], 2,
+                 ["section.1.density", "--range"])
+
+
+def test_map():
+    """stickslip map (issue 4): cells agree with single `cycle` runs, the exact
+    boundary from `critical --param` separates the cells, errors are clean."""
+    d = os.path.join(TMP, "map")
+    os.makedirs(d, exist_ok=True)
+    out = os.path.join(d, "map.csv")
+    r = run(["map", "--x", "friction.mu_s=0.55:1.0:10", "--y", "drive.rpm=40:160:7", "-o", out, "--quiet"])
+    check("map runs", r.rc == 0 and r.out == "", repr(r))
+    if r.rc != 0:
+        return
+    with open(out) as f:
+        lines = f.read().splitlines()
+    check("map header", lines[0] == "friction.mu_s,drive.rpm,stick_slip,period_s,stick_fraction,"
+          "peak_bit_speed_rad_s,torque_range_Nm,ssi", lines[0])
+    check("map has one row per cell", len(lines) == 1 + 70, len(lines))
+    rows = [l.split(",") for l in lines[1:]]
+    by_rpm = {}
+    for k, row in enumerate(rows):
+        mu, rpm = float(row[0]), float(row[1])
+        by_rpm.setdefault(rpm, []).append((mu, row))
+        if k % 5 != 2:  # every fifth cell against a single cycle run
+            continue
+        c = run(["cycle", "--json", "-s", "friction.mu_s=%s" % row[0], "-s", "drive.rpm=%s" % row[1]])
+        case = json.loads(c.out)["cases"][0]
+        phi = rpm * 2 * math.pi / 60
+        ok = int(row[2]) == int(case["stick_slip"])
+        if case["stick_slip"]:
+            ok = ok and close(float(row[3]), case["period_s"]) and \
+                close(float(row[4]), case["stick_time_s"] / case["period_s"]) and \
+                close(float(row[5]), case["peak_bit_speed_rad_s"]) and \
+                close(float(row[6]), case["drive_torque_max_Nm"] - case["drive_torque_min_Nm"]) and \
+                close(float(row[7]), case["peak_bit_speed_rad_s"] / (2 * phi))
+        else:
+            ok = ok and row[3] == "" and close(float(row[5]), phi) and float(row[6]) == 0 and float(row[7]) == 0
+        check("map cell mu_s=%s rpm=%s agrees with cycle" % (row[0], row[1]), ok, repr((row, case)))
+    for rpm, cells in by_rpm.items():
+        c = run(["critical", "--param", "friction.mu_s", "--json", "-s", "drive.rpm=%r" % rpm])
+        crit = json.loads(c.out)["value"]
+        wrong = [mu for mu, row in cells if int(row[2]) != (1 if mu > crit else 0)]
+        check("the exact boundary mu_s* = %.6f separates the cells at %g rpm" % (crit, rpm), not wrong, repr(wrong))
+    # invalid cells have empty fields, the run still succeeds
+    r = run(["map", "--x", "friction.mu_s=0.3:0.9:4", "--y", "drive.rpm=50:100:2", "--quiet"])
+    rows = [l.split(",") for l in r.out.splitlines()[1:]]
+    check("cells with mu_s < mu_k are empty", r.rc == 0 and all(
+        (row[2] == "") == (float(row[0]) < 0.5) for row in rows), repr(r.out[:300]))
+    for name, args, needles in (
+            ("map without --y", ["map", "--x", "drive.rpm=1:2:3"], ["--y"]),
+            ("map with a bad axis", ["map", "--x", "drive.rpm=1:2", "--y", "bit.wob=1:2:3"], ["--x"]),
+            ("map with N = 0", ["map", "--x", "drive.rpm=1:2:0", "--y", "bit.wob=1:2:3"], ["--x"]),
+            ("map with an unknown key", ["map", "--x", "drive.rpmm=1:2:3", "--y", "bit.wob=1:2:3"], ["drive.rpmm"]),
+            ("map with the same key twice", ["map", "--x", "drive.rpm=1:2:3", "--y", "drive.rpm=1:2:3"], ["drive.rpm"]),
+            ("map with LO > HI", ["map", "--x", "drive.rpm=2:1:3", "--y", "bit.wob=1:2:3"], ["--x"]),
+            ("map --json", ["map", "--json", "--x", "drive.rpm=1:2:3", "--y", "bit.wob=1:2:3"], ["--json"])):
+        expect_error(name, args + ["-o", os.path.join(d, "bad.csv")], 2, needles, [os.path.join(d, "bad.csv")], [d])
+    expect_error("map into a missing folder", ["map", "--x", "drive.rpm=50:60:2", "--y", "bit.wob=1e5:2e5:2",
+                                               "-o", "/nonexistent/m.csv"], 1, ["/nonexistent/m.csv"])
+
+
 def main():
     global TMP, BASE_ENV
     check("the binary exists", os.access(BIN, os.X_OK), BIN)
@@ -1133,14 +1238,15 @@ def main():
     with tempfile.TemporaryDirectory(prefix="stickslip-cli-") as tmp:
         TMP = tmp
         for t in (test_golden_and_model, test_config_files, test_overrides, test_simulate, test_study,
-                  test_errors, test_locale, test_version_help, test_regressions):
+                  test_errors, test_locale, test_version_help, test_regressions,
+                  test_critical_param, test_map):
             try:
                 t()
             except Exception as exc:  # a crash in one group must not hide the others
                 import traceback
                 check(t.__name__ + " ran to its end", False,
                       "%s: %s" % (type(exc).__name__, traceback.format_exc().strip().split("\n")[-3:]))
-        stray = [f for f in os.listdir(tmp) if f not in ("locale", "regressions") and not f.startswith("tmp")]
+        stray = [f for f in os.listdir(tmp) if f not in ("locale", "regressions", "map") and not f.startswith("tmp")]
         check("nothing written into the working folder", not stray, repr(stray))
     print("%d passed, %d failed" % (passed, failed))
     return 1 if failed else 0

@@ -1,0 +1,266 @@
+/*
+ * `stickslip map`: a 2-D stability map. Two config keys are swept over
+ * uniform grids; each cell gets the exact limit cycle of its parameters
+ * (ss_cycle_analyse): stick-slip or not, period, stick fraction, peak bit
+ * speed, drive-torque range and the stick-slip severity index
+ * ssi = (max - min) / (2 mean) of the bit speed over the limit cycle (the
+ * mean is phi exactly, the minimum 0 when the bit sticks; 0 for steady
+ * sliding). Rows are computed in parallel (OpenMP) one grid row at a time
+ * and streamed, so memory does not grow with the number of cells.
+ */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "cli.h"
+#include "output.h"
+
+static const char help[] =
+    "usage: stickslip map --x KEY=LO:HI:N --y KEY=LO:HI:N [OPTIONS]\n"
+    "\n"
+    "Stability map over two config keys (e.g. --x friction.mu_s=0.5:1:200 --y drive.rpm=20:200:200),\n"
+    "N points each from LO to HI inclusive. CSV, one row per cell (y outer, x inner): the two keys,\n"
+    "then stick_slip (0/1), period_s, stick_fraction, peak_bit_speed_rad_s, torque_range_Nm, ssi.\n"
+    "Each cell is the exact limit cycle from the breakaway; without stick-slip the period is empty,\n"
+    "the peak bit speed is phi and the torque range and ssi are 0 (steady sliding). ssi, the\n"
+    "stick-slip severity index, is (max - min) / (2 mean) of the bit speed over the limit cycle.\n"
+    "Cells whose parameters are invalid (e.g. mu_s below mu_k) have empty fields.\n"
+    "Runs on all cores (OpenMP; OMP_NUM_THREADS to change).\n"
+    "\n"
+    "options:\n"
+    "  --x KEY=LO:HI:N       first swept key and its grid\n"
+    "  --y KEY=LO:HI:N       second swept key and its grid\n"
+    "  --case N              friction case when neither key is a friction list (default 1)\n"
+    "  -o FILE               output CSV (default -: standard output)\n"
+    "  --quiet               no progress bar on stderr\n"
+    "%s";
+
+typedef struct axis {
+    char key[128];
+    double lo, hi;
+    long n;
+} axis;
+
+static int parse_axis(const char *opt, const char *text, axis *a)
+{
+    const char *eq = strchr(text, '=');
+    if (!eq || eq == text || (size_t)(eq - text) >= sizeof a->key)
+        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': expected KEY=LO:HI:N", opt, text);
+    snprintf(a->key, sizeof a->key, "%.*s", (int)(eq - text), text);
+    const ss_setting *s = ss_setting_find(a->key);
+    if (!s || (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST) || strcmp(s->section, "start") == 0)
+        return cli_fail(CLI_EXIT_INPUT, "%s: '%.60s' is not a numeric key of the model (see stickslip keys)", opt,
+                        a->key);
+    char part[3][64];
+    const char *p = eq + 1;
+    for (int k = 0; k < 3; k++) {
+        const char *end = (k < 2) ? strchr(p, ':') : p + strlen(p);
+        if (!end || (size_t)(end - p) >= sizeof part[k])
+            return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': expected KEY=LO:HI:N", opt, text);
+        snprintf(part[k], sizeof part[k], "%.*s", (int)(end - p), p);
+        p = end + 1;
+    }
+    double n;
+    ss_error err;
+    if (ss_number_parse(part[0], &a->lo, &err) || ss_number_parse(part[1], &a->hi, &err) ||
+        ss_number_parse(part[2], &n, &err))
+        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': %s; expected KEY=LO:HI:N", opt, text, err.message);
+    if (!(n >= 1 && n <= 1e6 && n == floor(n)))
+        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': N must be a whole number from 1 to 1e6", opt, text);
+    if (!(a->lo <= a->hi) || (n > 1 && a->lo == a->hi))
+        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': LO must be below HI (equal only with N = 1)", opt, text);
+    a->n = (long)n;
+    return 0;
+}
+
+static double axis_value(const axis *a, long i)
+{
+    if (a->n == 1)
+        return a->lo;
+    if (i == a->n - 1)
+        return a->hi;
+    return a->lo + (a->hi - a->lo) * ((double)i / (double)(a->n - 1));
+}
+
+typedef struct cell {
+    int valid, stick_slip;
+    double period, stick_fraction, peak, torque_range, ssi;
+    char text[256]; /* the CSV row, formatted by the thread that computed it */
+} cell;
+
+static void compute_cell(ss_config *work, const axis *x, double xv, const axis *y, double yv, size_t which,
+                         cell *out)
+{
+    ss_error err;
+    ss_params p;
+    memset(out, 0, sizeof *out);
+    if (ss_config_set_number(work, x->key, xv, &err) || ss_config_set_number(work, y->key, yv, &err) ||
+        ss_config_resolve(work, &p, &err))
+        return;
+    ss_system sys = ss_params_system(&p, which < p.n_cases ? which : 0);
+    ss_cycle cy;
+    if (ss_cycle_analyse(&sys, 0, &cy, &err))
+        return;
+    out->valid = 1;
+    out->stick_slip = cy.stick_slip;
+    if (cy.stick_slip) {
+        out->period = cy.period;
+        out->stick_fraction = cy.stick_time / cy.period;
+        out->peak = cy.peak_bit_speed;
+        out->torque_range = cy.torque_max - cy.torque_min;
+        /* Over a periodic cycle the mean bit speed is phi exactly and the
+         * minimum is 0 (the stick): ssi = peak / (2 phi). */
+        out->ssi = cy.peak_bit_speed / (2.0 * sys.table_speed);
+    } else {
+        out->period = NAN;
+        out->peak = sys.table_speed;
+    }
+}
+
+/* The cell's CSV row, built by hand (printf would cost more than the cell). */
+static void format_cell(double xv, double yv, cell *c)
+{
+    char *p = c->text, *end = c->text + sizeof c->text - 2;
+    double values[6] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
+    p += cli_format_double(p, (size_t)(end - p), xv);
+    *p++ = ',';
+    p += cli_format_double(p, (size_t)(end - p), yv);
+    *p++ = ',';
+    if (!c->valid) {
+        memcpy(p, ",,,,,", 5);
+        p += 5;
+    } else {
+        *p++ = c->stick_slip ? '1' : '0';
+        for (int k = 0; k < 5; k++) {
+            *p++ = ',';
+            if (k > 0 || c->stick_slip) /* no period without stick-slip */
+                p += cli_format_double(p, (size_t)(end - p), values[k]);
+        }
+    }
+    *p++ = '\n';
+    *p = '\0';
+}
+
+static void progress(long done, long total)
+{
+    int width = 40, filled = (int)(width * done / total);
+    fprintf(stderr, "\rmap [%.*s%*s] %3ld%%", filled, "########################################", width - filled,
+            "", 100 * done / total);
+    if (done == total)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+int cli_cmd_map(int argc, char **argv)
+{
+    cli_common c;
+    memset(&c, 0, sizeof c);
+    axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
+    double case_no = 1;
+    int quiet = 0, have_x = 0, have_y = 0;
+    for (int i = 1; i < argc; i++) {
+        int r = cli_common_option(&c, argc, argv, &i);
+        if (r < 0)
+            return CLI_EXIT_INPUT;
+        if (r == 1)
+            continue;
+        const char *a = argv[i];
+        int st = 0;
+        if ((strcmp(a, "--x") == 0 || strcmp(a, "--y") == 0) && i + 1 >= argc)
+            return cli_fail(CLI_EXIT_INPUT, "option %s needs KEY=LO:HI:N", a);
+        if (strcmp(a, "--x") == 0) {
+            st = parse_axis(a, argv[++i], &x);
+            have_x = 1;
+        } else if (strcmp(a, "--y") == 0) {
+            st = parse_axis(a, argv[++i], &y);
+            have_y = 1;
+        } else if (strcmp(a, "--case") == 0) {
+            st = cli_number_option(argc, argv, &i, &case_no);
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+        } else {
+            return cli_fail(CLI_EXIT_INPUT, "map: unknown option '%.40s' (see stickslip map --help)", a);
+        }
+        if (st)
+            return st;
+    }
+    if (c.help)
+        return cli_print_help(help, cli_config_help);
+    if (c.json)
+        return cli_fail(CLI_EXIT_INPUT, "map: --json is not an option of map (it writes CSV)");
+    if (!have_x || !have_y)
+        return cli_fail(CLI_EXIT_INPUT, "map: give both --x KEY=LO:HI:N and --y KEY=LO:HI:N");
+    if (strcmp(x.key, y.key) == 0)
+        return cli_fail(CLI_EXIT_INPUT, "map: --x and --y sweep the same key %s", x.key);
+    if ((double)x.n * (double)y.n > 1e9)
+        return cli_fail(CLI_EXIT_INPUT, "map: %ld x %ld cells: at most 1e9", x.n, y.n);
+    ss_config *base = NULL;
+    ss_params p;
+    int st = cli_load_config(&c, &base);
+    if (!st)
+        st = cli_resolve(&c, base, &p);
+    if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
+        st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
+    if (st) {
+        ss_config_free(&base);
+        return st;
+    }
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
+    ss_config **work = calloc((size_t)threads, sizeof *work);
+    cell *row = malloc((size_t)x.n * sizeof *row);
+    int oom = !work || !row;
+    for (int t = 0; !oom && t < threads; t++)
+        oom = !(work[t] = ss_config_copy(base));
+    ss_config_free(&base);
+    cli_output out;
+    if (!oom && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
+        oom = -1;
+    if (oom) {
+        for (int t = 0; work && t < threads; t++)
+            ss_config_free(&work[t]);
+        free(work);
+        free(row);
+        return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
+    }
+    int show = !quiet && isatty(2);
+    fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_rad_s,torque_range_Nm,ssi\n", x.key,
+            y.key);
+    long invalid = 0;
+    size_t which = (size_t)case_no - 1;
+    for (long j = 0; j < y.n && !ferror(out.fp); j++) {
+        double yv = axis_value(&y, j);
+#pragma omp parallel for schedule(dynamic, 16)
+        for (long i = 0; i < x.n; i++) {
+            int t = 0;
+#ifdef _OPENMP
+            t = omp_get_thread_num();
+#endif
+            double xv = axis_value(&x, i);
+            compute_cell(work[t], &x, xv, &y, yv, which, &row[i]);
+            format_cell(xv, yv, &row[i]);
+        }
+        for (long i = 0; i < x.n; i++) {
+            invalid += !row[i].valid;
+            fputs(row[i].text, out.fp);
+        }
+        if (show)
+            progress(j + 1, y.n);
+    }
+    for (int t = 0; t < threads; t++)
+        ss_config_free(&work[t]);
+    free(work);
+    free(row);
+    st = cli_output_commit(&out);
+    if (!st && invalid)
+        fprintf(stderr, "stickslip: map: %ld of %ld cells have invalid parameters (empty fields)\n", invalid,
+                x.n * y.n);
+    return st;
+}

@@ -1,0 +1,157 @@
+/*
+ * `stickslip plot`: one figure - a single one of the paper's Figs. 2-6 or
+ * the summary sheet of all five - drawn either from the configuration (every
+ * friction case simulated through the library, like the study) or from CSV
+ * files written by `simulate`, overlaid in the order given.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "cli.h"
+#include "figures.h"
+#include "plot.h"
+
+static const char help[] =
+    "usage: stickslip plot [OPTIONS] [FILE.csv ...]\n"
+    "\n"
+    "Draws one figure with PLplot: the paper's Figs. 2-6 (relative angular displacement, driving\n"
+    "torque, frictional torque, relative angular velocity, phase trajectory with the stick line)\n"
+    "or a summary sheet of all five, every friction case overlaid in the paper's colours. The\n"
+    "curves come from the configuration (-c, -s: every case simulated, as in the study) or, when\n"
+    "files are given, from CSV time histories written by 'stickslip simulate', one curve each.\n"
+    "\n"
+    "options:\n"
+    "  --what W              displacement, torque, friction, velocity, phase, or all (the summary\n"
+    "                        sheet; the default)\n"
+    "  --format F            svg, png or pdf (default: from -o's extension, else svg)\n"
+    "  -o FILE               output file (default: fig2-displacement.svg ... fig6-phase.svg or\n"
+    "                        summary.svg in the current folder, with the format's extension)\n"
+    "  --title TEXT          the line naming the case set under the figure's title\n"
+    "  --duration S          simulated time in seconds (default 20; not with CSV files)\n"
+    "  --dt S                sampling step in seconds (default 0.001; not with CSV files)\n"
+    "%s";
+
+static int text_option(int argc, char **argv, int *i, const char **value, const char *allowed)
+{
+    if (*i + 1 >= argc)
+        return cli_fail(CLI_EXIT_INPUT, "option %s needs a value%s%s", argv[*i], allowed ? ": " : "",
+                        allowed ? allowed : "");
+    *value = argv[++*i];
+    return 0;
+}
+
+/* The format named by the extension of path, or -1. */
+static int format_of(const char *path)
+{
+    const char *dot = path ? strrchr(path, '.') : NULL;
+    plot_format fmt;
+    if (dot && !strchr(dot, '/') && plot_format_parse(dot + 1, &fmt) == 0)
+        return (int)fmt;
+    return -1;
+}
+
+int cli_cmd_plot(int argc, char **argv)
+{
+    cli_common c;
+    memset(&c, 0, sizeof c);
+    double duration = 20.0, dt = 1e-3;
+    int timing = 0;
+    const char *what = "all", *format = NULL, *title = NULL;
+    const char *files[SS_MAX_CASES];
+    size_t n_files = 0;
+    for (int i = 1; i < argc; i++) {
+        int r = cli_common_option(&c, argc, argv, &i);
+        if (r < 0)
+            return CLI_EXIT_INPUT;
+        if (r == 1)
+            continue;
+        const char *a = argv[i];
+        int st = 0;
+        if (strcmp(a, "--duration") == 0) {
+            st = cli_number_option(argc, argv, &i, &duration);
+            timing = 1;
+        } else if (strcmp(a, "--dt") == 0) {
+            st = cli_number_option(argc, argv, &i, &dt);
+            timing = 1;
+        } else if (strcmp(a, "--what") == 0)
+            st = text_option(argc, argv, &i, &what, "displacement, torque, friction, velocity, phase or all");
+        else if (strcmp(a, "--format") == 0)
+            st = text_option(argc, argv, &i, &format, "svg, png or pdf");
+        else if (strcmp(a, "--title") == 0)
+            st = text_option(argc, argv, &i, &title, NULL);
+        else if (a[0] == '-' && a[1] != '\0')
+            return cli_fail(CLI_EXIT_INPUT, "plot: unknown option '%.40s' (see stickslip plot --help)", a);
+        else if (n_files == SS_MAX_CASES)
+            return cli_fail(CLI_EXIT_INPUT, "plot: more than %d CSV files", SS_MAX_CASES);
+        else
+            files[n_files++] = a;
+        if (st)
+            return st;
+    }
+    if (c.help) {
+        printf(help, cli_common_help);
+        return CLI_EXIT_OK;
+    }
+    if (c.json)
+        return cli_fail(CLI_EXIT_INPUT, "plot: --json is not an option of plot (it draws a figure)");
+    plot_figure fig;
+    if (plot_figure_parse(what, &fig))
+        return cli_fail(CLI_EXIT_INPUT,
+                        "--what '%.40s': must be displacement, torque, friction, velocity, phase or all", what);
+    plot_format fmt = PLOT_SVG;
+    if (format) {
+        if (plot_format_parse(format, &fmt))
+            return cli_fail(CLI_EXIT_INPUT, "--format '%.40s': must be svg, png or pdf", format);
+    } else if (format_of(c.output) >= 0) {
+        fmt = (plot_format)format_of(c.output);
+    }
+    if (n_files && (c.config_path || c.n_overrides))
+        return cli_fail(CLI_EXIT_INPUT, "plot: give CSV files or a configuration (-c, -s), not both");
+    if (n_files && timing)
+        return cli_fail(CLI_EXIT_INPUT, "plot: --duration and --dt apply to a simulation, not to CSV files");
+    if (!(duration > 0.0) || !isfinite(duration))
+        return cli_fail(CLI_EXIT_INPUT, "--duration %g: must be a finite number > 0 (s)", duration);
+    if (!(dt > 0.0) || dt > duration)
+        return cli_fail(CLI_EXIT_INPUT, "--dt %g: must be > 0 and at most --duration %g (s)", dt, duration);
+
+    char output[4200];
+    if (c.output)
+        snprintf(output, sizeof output, "%s", c.output);
+    else
+        snprintf(output, sizeof output, "%s.%s", plot_figure_file(fig), plot_format_name(fmt));
+
+    plot_set set;
+    plot_set_init(&set, "");
+    int st = 0;
+    if (n_files) {
+        for (size_t i = 0; !st && i < n_files; i++)
+            st = plot_set_read_csv(&set, files[i]);
+        if (!st && !title) {
+            char raw[80];
+            int k = snprintf(raw, sizeof raw, "from ");
+            for (size_t i = 0; i < n_files && (size_t)k < sizeof raw; i++)
+                k += snprintf(raw + k, sizeof raw - (size_t)k, "%s%s", i ? ", " : "", files[i]);
+            if ((size_t)k >= sizeof raw)
+                snprintf(raw + sizeof raw - 4, 4, "...");
+            cli_figures_escape(raw, set.title, sizeof set.title);
+        }
+    } else {
+        ss_params p;
+        st = cli_load_params(&c, &p);
+        ss_run_options opts;
+        memset(&opts, 0, sizeof opts);
+        opts.start.kind = SS_START_PAPER;
+        opts.duration = duration;
+        opts.dt = dt;
+        if (!st)
+            st = plot_set_simulate(&set, &p, &opts);
+        if (!st && !title)
+            cli_figures_title(&c, &p, set.title, sizeof set.title);
+    }
+    if (!st && title)
+        cli_figures_escape(title, set.title, sizeof set.title);
+    if (!st)
+        st = plot_render(&set, fig, fmt, output);
+    plot_set_free(&set);
+    return st;
+}

@@ -1,0 +1,633 @@
+/*
+ * Drawing the figures with PLplot (plot.h): each of the paper's Figs. 2-6 on
+ * its own page (1000 x 700), every curve overlaid in the paper's colours with
+ * a legend beside the axes, or the five as panels of one summary sheet. SVG
+ * comes from PLplot's own "svg" device (byte-reproducible, text kept as
+ * text), PNG and PDF from the cairo devices. Curves are thinned in device
+ * space (Douglas-Peucker, a tenth of a pixel) before drawing: the picture is
+ * the same, the files are small. PLplot is handled so that it can never stop
+ * the program: the device is checked to exist before plsdev (an unknown one
+ * would make plinit show its menu and read stdin), the output file is set
+ * before plinit (else it prompts), its error messages go to a buffer
+ * (plsError) and its fatal errors, which would call exit(), jump back here
+ * (plsexit) and become one "stickslip: " error line.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "plot.h"
+
+#include <math.h>
+#include <plplot.h>
+#include <setjmp.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "output.h"
+
+/* ---- names ---- */
+
+typedef struct figure_info {
+    const char *name;    /* --what */
+    const char *file;    /* base file name */
+    const char *caption; /* the paper's caption: the page's title */
+    const char *panel;   /* the panel's title on the summary sheet */
+    const char *xlabel, *ylabel;             /* on a page of its own */
+    const char *xlabel_short, *ylabel_short; /* on the summary sheet */
+} figure_info;
+
+#define THETA_BR "#gh#dBr#u"
+#define OMEGA_BR "#gh#[0x0307]#dBr#u"
+#define TIME "time t [s]"
+#define STICK_LABEL "stick: " OMEGA_BR " = #[0x2212]#gf"
+
+static const figure_info figures[PLOT_N_FIGURES] = {
+    {"displacement", "fig2-displacement", "Angular displacement of the bit relative to the rotary table",
+     "Fig. 2  relative angular displacement", TIME, "relative angular displacement " THETA_BR " [rad]", "t [s]",
+     THETA_BR " [rad]"},
+    {"torque", "fig3-torque", "Driving torque from the drill string to the bit", "Fig. 3  driving torque", TIME,
+     "driving torque K(#gft #[0x2212] #gh#dB#u) [N m]", "t [s]", "K(#gft #[0x2212] #gh#dB#u) [N m]"},
+    {"friction", "fig4-friction", "Frictional torque on the bit", "Fig. 4  frictional torque on the bit", TIME,
+     "frictional torque T#df#u [N m]", "t [s]", "T#df#u [N m]"},
+    {"velocity", "fig5-velocity", "Relative angular velocity of the bit", "Fig. 5  relative angular velocity", TIME,
+     "relative angular velocity " OMEGA_BR " [rad/s]", "t [s]", OMEGA_BR " [rad/s]"},
+    {"phase", "fig6-phase", "Phase trajectory of the relative motion of the bit", "Fig. 6  phase trajectory",
+     "relative angular displacement " THETA_BR " [rad]", "relative angular velocity " OMEGA_BR " [rad/s]",
+     THETA_BR " [rad]", OMEGA_BR " [rad/s]"},
+    {"all", "summary", "Torsional stick-slip of the bit: the quantities of Figs. 2-6 (Tang et al. 2015)", "", "", "",
+     "", ""},
+};
+
+static const char *const format_names[PLOT_N_FORMATS] = {"svg", "png", "pdf"};
+static const char *const format_devices[PLOT_N_FORMATS] = {"svg", "pngcairo", "pdfcairo"};
+
+const char *plot_figure_name(plot_figure f) { return figures[f].name; }
+const char *plot_figure_file(plot_figure f) { return figures[f].file; }
+const char *plot_format_name(plot_format fmt) { return format_names[fmt]; }
+
+int plot_figure_parse(const char *text, plot_figure *f)
+{
+    for (int i = 0; i < PLOT_N_FIGURES; i++)
+        if (strcmp(text, figures[i].name) == 0) {
+            *f = (plot_figure)i;
+            return 0;
+        }
+    return -1;
+}
+
+int plot_format_parse(const char *text, plot_format *fmt)
+{
+    for (int i = 0; i < PLOT_N_FORMATS; i++)
+        if (strcmp(text, format_names[i]) == 0) {
+            *fmt = (plot_format)i;
+            return 0;
+        }
+    return -1;
+}
+
+/* ---- colours (cmap0 indices) ---- */
+
+enum { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE };
+
+/* The paper's order (blue 0.85, brown 0.80, green 0.75, black 0.70, red
+ * 0.65), then more distinct colours; other sets cycle through them. */
+static const unsigned char palette[][3] = {
+    {31, 90, 200}, {140, 81, 25}, {30, 140, 50}, {0, 0, 0},     {215, 30, 30},
+    {235, 130, 0}, {125, 60, 165}, {0, 150, 155}, {205, 50, 150}, {120, 120, 120},
+};
+#define PALETTE_SIZE (sizeof palette / sizeof palette[0])
+
+static PLINT curve_colour(size_t i) { return (PLINT)(COL_FIRST_CURVE + i % PALETTE_SIZE); }
+
+static void set_colours(void)
+{
+    plscmap0n((PLINT)(COL_FIRST_CURVE + PALETTE_SIZE));
+    plscol0(COL_BACKGROUND, 255, 255, 255);
+    plscol0(COL_INK, 0, 0, 0);
+    plscol0(COL_GRID, 225, 225, 225);
+    plscol0(COL_STICK, 90, 90, 90);
+    for (size_t i = 0; i < PALETTE_SIZE; i++)
+        plscol0(curve_colour(i), palette[i][0], palette[i][1], palette[i][2]);
+}
+
+/* ---- data ---- */
+
+static void columns(const plot_curve *c, plot_figure f, const double **x, const double **y)
+{
+    *x = f == PLOT_PHASE ? c->theta : c->t;
+    switch (f) {
+    case PLOT_DISPLACEMENT: *y = c->theta; break;
+    case PLOT_TORQUE: *y = c->drive; break;
+    case PLOT_FRICTION: *y = c->friction; break;
+    default: *y = c->omega; break;
+    }
+}
+
+typedef struct range {
+    double x0, x1, y0, y1;
+} range;
+
+static void widen(double *lo, double *hi, double margin)
+{
+    if (!(*hi > *lo)) {
+        double d = fabs(*lo) > 0.0 ? 0.05 * fabs(*lo) : 1.0;
+        *lo -= d;
+        *hi += d;
+        return;
+    }
+    double d = margin * (*hi - *lo);
+    *lo -= d;
+    *hi += d;
+}
+
+/* The data's extent with a margin (none along time: it runs edge to edge). */
+static range data_range(const plot_set *set, plot_figure f)
+{
+    range r = {INFINITY, -INFINITY, INFINITY, -INFINITY};
+    double stick = INFINITY; /* the lowest stick line, Fig. 6 */
+    for (size_t k = 0; k < set->n; k++) {
+        const double *x, *y;
+        columns(&set->curves[k], f, &x, &y);
+        for (size_t i = 0; i < set->curves[k].n; i++) {
+            r.x0 = fmin(r.x0, x[i]);
+            r.x1 = fmax(r.x1, x[i]);
+            r.y0 = fmin(r.y0, y[i]);
+            r.y1 = fmax(r.y1, y[i]);
+        }
+        if (f == PLOT_PHASE && isfinite(set->curves[k].table_speed)) {
+            stick = fmin(stick, -set->curves[k].table_speed);
+            r.y1 = fmax(r.y1, -set->curves[k].table_speed);
+        }
+    }
+    if (!isfinite(r.x0)) {
+        r.x0 = r.y0 = 0.0;
+        r.x1 = r.y1 = 1.0;
+    }
+    widen(&r.x0, &r.x1, f == PLOT_PHASE ? 0.04 : 0.0);
+    r.y0 = fmin(r.y0, stick);
+    widen(&r.y0, &r.y1, 0.06);
+    if (isfinite(stick)) /* room under the stick line for its name */
+        r.y0 = fmin(r.y0, stick - 0.15 * (r.y1 - r.y0));
+    return r;
+}
+
+/* Douglas-Peucker on (u, v) = device pixels: marks in keep[] the points a
+ * polyline needs so that none left out is farther than tol from it. An
+ * explicit stack, so that a million points cannot overflow the C stack. */
+static void simplify(const double *u, const double *v, size_t n, double tol, unsigned char *keep, size_t *stack)
+{
+    memset(keep, 0, n);
+    if (n == 0)
+        return;
+    keep[0] = keep[n - 1] = 1;
+    size_t top = 0;
+    stack[top++] = 0;
+    stack[top++] = n - 1;
+    while (top) {
+        size_t b = stack[--top], a = stack[--top];
+        if (b <= a + 1)
+            continue;
+        double dx = u[b] - u[a], dy = v[b] - v[a], len = hypot(dx, dy), worst = -1.0;
+        size_t at = a;
+        for (size_t i = a + 1; i < b; i++) {
+            double d = len > 0.0 ? fabs(dy * (u[i] - u[a]) - dx * (v[i] - v[a])) / len
+                                 : hypot(u[i] - u[a], v[i] - v[a]);
+            if (d > worst) {
+                worst = d;
+                at = i;
+            }
+        }
+        if (worst > tol) {
+            keep[at] = 1;
+            stack[top++] = a;
+            stack[top++] = at;
+            stack[top++] = at;
+            stack[top++] = b;
+        }
+    }
+}
+
+/* ---- drawing ---- */
+
+typedef struct page {
+    double width_px, height_px; /* the device's size */
+    double text;                /* character height scale: ~16 px digits */
+    int failed;                 /* out of memory while thinning */
+} page;
+
+/* Draws one curve's rows in order, thinned for a plot area of w x h px. */
+static void draw_curve(page *pg, const double *x, const double *y, size_t n, const range *r, double w, double h)
+{
+    double *u = malloc(n * sizeof *u), *v = malloc(n * sizeof *v);
+    unsigned char *keep = malloc(n ? n : 1);
+    size_t *stack = malloc(2 * (n ? n : 1) * sizeof *stack);
+    if (!u || !v || !keep || !stack) {
+        pg->failed = 1;
+    } else {
+        for (size_t i = 0; i < n; i++) {
+            u[i] = (x[i] - r->x0) / (r->x1 - r->x0) * w;
+            v[i] = (y[i] - r->y0) / (r->y1 - r->y0) * h;
+        }
+        simplify(u, v, n, 0.1, keep, stack);
+        size_t m = 0;
+        for (size_t i = 0; i < n; i++)
+            if (keep[i]) {
+                u[m] = x[i];
+                v[m] = y[i];
+                m++;
+            }
+        if (m == 1)
+            plpoin(1, u, v, 1);
+        else
+            plline((PLINT)m, u, v);
+    }
+    free(u);
+    free(v);
+    free(keep);
+    free(stack);
+}
+
+/* The distinct stick lines of a set: -phi of each curve that knows phi. */
+static size_t stick_speeds(const plot_set *set, double *phi)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < set->n; k++) {
+        double s = set->curves[k].table_speed;
+        if (!isfinite(s))
+            continue;
+        size_t j = 0;
+        while (j < n && fabs(phi[j] - s) > 1e-9 * fabs(s))
+            j++;
+        if (j == n)
+            phi[n++] = s;
+    }
+    return n;
+}
+
+/* How far left of the axis the y label goes, in character heights: clear
+ * of the widest tick label (PLplot's digits are ~0.65 of a height wide). */
+static double label_offset(const range *r)
+{
+    double big = fmax(fmax(fabs(r->y0), fabs(r->y1)), 1.0);
+    double chars = floor(log10(big)) + 1.0 + (r->y0 < 0.0 ? 1.0 : 0.0) + (r->y1 - r->y0 < 5.0 ? 2.0 : 0.0);
+    return 2.4 + 0.65 * chars;
+}
+
+/* One set of axes in viewport (x0, x1, y0, y1) (normalized device
+ * coordinates): grid, curves, stick line, box, tick labels, axis labels. */
+static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, double vx1, double vy0, double vy1,
+                      int panel)
+{
+    range r = data_range(set, f);
+    plvpor(vx0, vx1, vy0, vy1);
+    plwind(r.x0, r.x1, r.y0, r.y1);
+    plschr(0.0, pg->text);
+    plwidth(1.0);
+    pllsty(1);
+    plcol0(COL_GRID);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    double w = (vx1 - vx0) * pg->width_px, h = (vy1 - vy0) * pg->height_px;
+    plwidth(2.0);
+    for (size_t k = 0; k < set->n; k++) {
+        const double *x, *y;
+        columns(&set->curves[k], f, &x, &y);
+        plcol0(curve_colour(k));
+        draw_curve(pg, x, y, set->curves[k].n, &r, w, h);
+    }
+    if (f == PLOT_PHASE) {
+        /* On top of the curves, dashed: stuck states lie on it. Named in the
+         * empty band below the lowest one (the margin under -phi). */
+        double phi[SS_MAX_CASES], top = -INFINITY;
+        size_t n = stick_speeds(set, phi);
+        plcol0(COL_STICK);
+        plwidth(1.2);
+        pllsty(2);
+        for (size_t j = 0; j < n; j++) {
+            PLFLT xs[2] = {r.x0, r.x1}, ys[2] = {-phi[j], -phi[j]};
+            plline(2, xs, ys);
+            top = fmax(top, phi[j]);
+        }
+        pllsty(1);
+        if (n) {
+            plschr(0.0, 0.9 * pg->text);
+            plptex(r.x0 + 0.04 * (r.x1 - r.x0), -top + 0.33 * (r.y0 + top), 1.0, 0.0, 0.0, STICK_LABEL);
+            plschr(0.0, pg->text);
+        }
+    }
+    plwidth(1.0);
+    plcol0(COL_INK);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    plmtex("b", 3.0, 0.5, 0.5, panel ? figures[f].xlabel_short : figures[f].xlabel);
+    plmtex("l", label_offset(&r), 0.5, 0.5, panel ? figures[f].ylabel_short : figures[f].ylabel);
+}
+
+/* The legend, one entry per curve, placed at (x, y) relative to the
+ * current viewport by position. */
+static void draw_legend(const plot_set *set, PLINT position, double x, double y, double line_length,
+                        double text_scale)
+{
+    PLINT opt[SS_MAX_CASES], text_col[SS_MAX_CASES], line_col[SS_MAX_CASES], line_sty[SS_MAX_CASES];
+    PLFLT line_w[SS_MAX_CASES];
+    const char *text[SS_MAX_CASES];
+    PLINT n = 0;
+    for (size_t k = 0; k < set->n; k++, n++) {
+        opt[n] = PL_LEGEND_LINE;
+        text_col[n] = COL_INK;
+        line_col[n] = curve_colour(k);
+        line_sty[n] = 1;
+        line_w[n] = 2.0;
+        text[n] = set->curves[k].label;
+    }
+    if (n == 0)
+        return;
+    PLINT rows = n <= 16 ? n : 16, cols = (n + rows - 1) / rows;
+    PLFLT lw, lh;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, x, y, line_length, COL_BACKGROUND,
+             COL_INK, 1, rows, cols, n, opt, 1.0, text_scale, 2.4, 0.0, text_col, text, NULL, NULL, NULL, NULL,
+             line_col, line_sty, line_w, NULL, NULL, NULL, NULL);
+}
+
+/* A figure on a page of its own: titles above, legend right of the axes
+ * (never over a curve). */
+static void draw_single(page *pg, const plot_set *set, plot_figure f)
+{
+    pladv(0);
+    const double x0 = 0.095, x1 = 0.775, y0 = 0.105, y1 = 0.875;
+    draw_axes(pg, set, f, x0, x1, y0, y1, 0);
+    plvpor(0.0, 1.0, y1, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plschr(0.0, 1.15 * pg->text);
+    plmtex("t", -1.7, 0.5, 0.5, figures[f].caption);
+    plschr(0.0, 0.9 * pg->text);
+    plmtex("t", -3.6, 0.5, 0.5, set->title);
+    plvpor(x1 + 0.015, 0.995, y0, y1);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    draw_legend(set, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.0, 0.0, 0.2, 0.95 * pg->text);
+}
+
+/* The summary sheet: the five figures as panels in two rows of three, the
+ * legend in the sixth cell. */
+static void draw_summary(page *pg, const plot_set *set)
+{
+    pladv(0);
+    const double col_x[3] = {0.06, 0.39, 0.72}, width = 0.255;
+    const double row_y[2] = {0.525, 0.075}, height = 0.33;
+    for (int i = 0; i < 5; i++) {
+        double x0 = col_x[i % 3], y0 = row_y[i / 3];
+        draw_axes(pg, set, (plot_figure)i, x0, x0 + width, y0, y0 + height, 1);
+        plschr(0.0, pg->text);
+        plmtex("t", 1.2, 0.5, 0.5, figures[i].panel);
+    }
+    plvpor(0.0, 1.0, row_y[0] + height, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plschr(0.0, 1.25 * pg->text);
+    plmtex("t", -1.8, 0.5, 0.5, figures[PLOT_SUMMARY].caption);
+    plschr(0.0, 0.95 * pg->text);
+    plmtex("t", -3.8, 0.5, 0.5, set->title);
+    plvpor(col_x[2], col_x[2] + width, row_y[1], row_y[1] + height);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    draw_legend(set, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.08, 0.0, 0.15, pg->text);
+}
+
+/* ---- PLplot, kept from exiting or prompting ---- */
+
+#if defined(__SANITIZE_ADDRESS__)
+/* Under LeakSanitizer (make asan): fontconfig's caches, filled when the cairo
+ * devices draw text, and libltdl's handles of PLplot's drivers live as long
+ * as the process; they are not leaks of ours. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\nleak:libltdl.so\n"; }
+const char *__lsan_default_options(void);
+const char *__lsan_default_options(void) { return "print_suppressions=0"; }
+#endif
+
+static jmp_buf plplot_jump;
+static int plplot_active = 0; /* 1 while a PLplot call that may plexit runs */
+static int plplot_broken = 0; /* a fatal PLplot error left its state undefined */
+static char plplot_message[256];
+static PLINT plplot_errcode;    /* plsError: set by PLplot's recoverable errors */
+static char plplot_errmsg[1024]; /* and their text, instead of stderr */
+
+/* PLplot's fatal errors (plexit): would print and call exit(). */
+static int on_plplot_exit(const char *message)
+{
+    snprintf(plplot_message, sizeof plplot_message, "%s", message && *message ? message : "fatal error");
+    if (plplot_active) {
+        plplot_active = 0;
+        longjmp(plplot_jump, 1);
+    }
+    return CLI_EXIT_IO;
+}
+
+/* PLplot's recoverable errors (plabort): the text also goes to plsError's buffer. */
+static void on_plplot_abort(const char *message)
+{
+    if (!plplot_message[0])
+        snprintf(plplot_message, sizeof plplot_message, "%s", message ? message : "error");
+}
+
+/* Before any PLplot call: its errors to our handlers and buffer. */
+static void plplot_guard(void)
+{
+    plplot_errcode = 0;
+    plplot_errmsg[0] = '\0';
+    plplot_message[0] = '\0';
+    plsexit(on_plplot_exit);
+    plsabort(on_plplot_abort);
+    plsError(&plplot_errcode, plplot_errmsg);
+}
+
+/* 1 when PLplot has the device, 0 when not, -1 on a fatal PLplot error
+ * (no drivers at all: plexit, caught). */
+static int device_exists(const char *name)
+{
+    enum { MAX_DEVICES = 128 };
+    const char *menu[MAX_DEVICES], *devs[MAX_DEVICES];
+    const char **pm = menu, **pd = devs;
+    int n = MAX_DEVICES;
+    if (setjmp(plplot_jump)) {
+        plplot_broken = 1;
+        return -1;
+    }
+    plplot_active = 1;
+    plgDevs(&pm, &pd, &n);
+    plplot_active = 0;
+    for (int i = 0; i < n && i < MAX_DEVICES; i++)
+        if (devs[i] && strcmp(devs[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+static void copy_text(char *dst, size_t size, const char *src)
+{
+    size_t n = strlen(src);
+    if (n >= size)
+        n = size - 1;
+    memcpy(dst, src, n);
+    dst[n] = '\0';
+}
+
+/* PLplot's message as one line: its banner ("*** PLPLOT ERROR ... ***")
+ * and the trailing ", aborting operation" dropped. */
+static void trim(char *s)
+{
+    char *line = s;
+    for (char *q = s; *q; q++)
+        if (*q == '\n' && q[1] && q[1] != '\n')
+            line = q + 1; /* the last non-empty line */
+    while (*line == '\n' || *line == ' ')
+        line++;
+    memmove(s, line, strlen(line) + 1);
+    size_t n = strcspn(s, "\n");
+    s[n] = '\0';
+    const char *tail = ", aborting operation";
+    size_t t = strlen(tail);
+    if (n >= t && strcmp(s + n - t, tail) == 0)
+        s[n - t] = '\0';
+}
+
+/* Runs PLplot from plinit to plend on device dev into file target. 0, or -1
+ * with plplot_message set. */
+static int draw_page(const char *dev, const char *target, const plot_set *set, plot_figure f)
+{
+    static page pg;
+    pg.width_px = f == PLOT_SUMMARY ? 1500.0 : 1000.0;
+    pg.height_px = f == PLOT_SUMMARY ? 960.0 : 700.0;
+    pg.text = 0.8 * 700.0 / pg.height_px; /* PLplot's default height grows with the page */
+    pg.failed = 0;
+    plplot_guard();
+    if (setjmp(plplot_jump)) {
+        plplot_broken = 1;
+        return -1;
+    }
+    plplot_active = 1;
+    plsdev(dev);
+    plsfnam(target);
+    char geometry[32];
+    snprintf(geometry, sizeof geometry, "%.0fx%.0f", pg.width_px, pg.height_px);
+    plsetopt("geometry", geometry);
+    plspause(0);
+    set_colours();
+    plinit();
+    plsyax(6, 0);
+    plsxax(6, 0);
+    if (f == PLOT_SUMMARY)
+        draw_summary(&pg, set);
+    else
+        draw_single(&pg, set, f);
+    plend();
+    plplot_active = 0;
+    if (pg.failed) {
+        snprintf(plplot_message, sizeof plplot_message, "out of memory");
+        return -1;
+    }
+    if (plplot_errcode) {
+        copy_text(plplot_message, sizeof plplot_message, plplot_errmsg);
+        trim(plplot_message);
+        return -1;
+    }
+    return 0;
+}
+
+static int contains(const unsigned char *buf, size_t n, const char *word)
+{
+    size_t w = strlen(word);
+    for (size_t i = 0; i + w <= n; i++)
+        if (memcmp(buf + i, word, w) == 0)
+            return 1;
+    return 0;
+}
+
+/* Whether the file PLplot wrote ends as a complete file of its format (a
+ * full disk would otherwise go unnoticed: PLplot does not check writes). */
+static int file_complete(const char *path, plot_format fmt)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return 0;
+    unsigned char tail[16];
+    size_t n = 0;
+    if (fseek(fp, -(long)sizeof tail, SEEK_END) == 0)
+        n = fread(tail, 1, sizeof tail, fp);
+    fclose(fp);
+    if (n != sizeof tail)
+        return 0;
+    static const unsigned char png_end[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+    switch (fmt) {
+    case PLOT_PNG: return memcmp(tail + 4, png_end, 12) == 0;
+    case PLOT_SVG: return contains(tail, n, "</svg>");
+    default: return contains(tail, n, "%%EOF");
+    }
+}
+
+/* Appends the file at path to fp and removes it (as soon as it is open, so
+ * that a SIGPIPE while copying leaves nothing behind); 0, or -1 when it
+ * cannot be read. Write errors stay in fp for cli_output_commit to report. */
+static int move_file(const char *path, FILE *fp)
+{
+    FILE *in = fopen(path, "rb");
+    unlink(path);
+    if (!in)
+        return -1;
+    char buf[65536];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, in)) > 0)
+        if (fwrite(buf, 1, n, fp) != n)
+            break;
+    int bad = ferror(in);
+    fclose(in);
+    return bad ? -1 : 0;
+}
+
+int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char *path)
+{
+    const char *dev = format_devices[fmt];
+    if (plplot_broken)
+        return cli_fail(CLI_EXIT_IO, "cannot draw %s: the plotting library failed earlier (%s)", path, plplot_message);
+    plplot_guard();
+    int found = device_exists(dev);
+    if (found < 0)
+        return cli_fail(CLI_EXIT_IO, "cannot draw %s: PLplot: %s", path, plplot_message);
+    if (!found) {
+        copy_text(plplot_message, sizeof plplot_message, plplot_errcode ? plplot_errmsg : "");
+        trim(plplot_message);
+        return cli_fail(CLI_EXIT_IO, "cannot draw %s: PLplot has no '%s' device (Debian: install %s)%s%s", path, dev,
+                        fmt == PLOT_SVG ? "libplplot17" : "plplot-driver-cairo", plplot_message[0] ? "; " : "",
+                        plplot_message);
+    }
+    cli_output out;
+    int st = cli_output_open(&out, path);
+    if (st)
+        return st;
+    /* PLplot always writes a regular file, checked before it counts: the
+     * temporary beside the target (renamed over it), or for standard output,
+     * a device or a pipe a private one in TMPDIR, then copied with checked
+     * writes (PLplot does not check its own). */
+    char scratch[4200] = "";
+    if (!out.tmp_path[0]) {
+        const char *tmpdir = getenv("TMPDIR");
+        snprintf(scratch, sizeof scratch, "%s/stickslip-plot-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");
+        int fd = mkstemp(scratch);
+        if (fd < 0) {
+            cli_output_abort(&out);
+            return cli_fail(CLI_EXIT_IO, "cannot draw %s: no temporary file in %s", path,
+                            tmpdir && *tmpdir ? tmpdir : "/tmp");
+        }
+        close(fd);
+    }
+    const char *target = scratch[0] ? scratch : out.tmp_path;
+    if (draw_page(dev, target, set, f))
+        st = cli_fail(CLI_EXIT_IO, "cannot draw %s: PLplot: %s", path, plplot_message);
+    else if (!file_complete(target, fmt))
+        st = cli_fail(CLI_EXIT_IO, "cannot write %s: the file came out incomplete (disk full?)", path);
+    else if (scratch[0])
+        st = move_file(scratch, out.fp) ? cli_fail(CLI_EXIT_IO, "cannot draw %s: cannot read back %s", path, scratch)
+                                        : 0;
+    if (scratch[0])
+        unlink(scratch);
+    if (st) {
+        cli_output_abort(&out);
+        return st;
+    }
+    return cli_output_commit(&out);
+}

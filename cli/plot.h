@@ -1,0 +1,89 @@
+/*
+ * The plotting module of the command-line program (kept out of the library,
+ * which stays libm-only): time histories of one or more friction cases
+ * ("curves") drawn with PLplot as the paper's Figs. 2-6 - relative angle,
+ * driving torque, friction torque, relative speed, phase trajectory - or as a
+ * summary sheet of all five panels, in SVG, PNG or PDF. Curves come from the
+ * library (plot_data.c) or from CSV files written by `simulate` (plot_csv.c);
+ * plot.c draws them. Every function that can fail reports one line on stderr
+ * and returns an exit status (cli.h); 0 is success.
+ */
+#ifndef STICKSLIP_CLI_PLOT_H
+#define STICKSLIP_CLI_PLOT_H
+
+#include <stddef.h>
+
+#include "stickslip.h"
+
+/* What a figure shows; the paper's figure numbers are PLOT_DISPLACEMENT + 2. */
+typedef enum plot_figure {
+    PLOT_DISPLACEMENT, /* Fig. 2: theta_Br(t), rad */
+    PLOT_TORQUE,       /* Fig. 3: driving torque on the bit, N m */
+    PLOT_FRICTION,     /* Fig. 4: friction torque on the bit, N m */
+    PLOT_VELOCITY,     /* Fig. 5: relative speed theta_Br'(t), rad/s */
+    PLOT_PHASE,        /* Fig. 6: theta_Br' against theta_Br, stick line -phi */
+    PLOT_SUMMARY,      /* the five above on one page */
+    PLOT_N_FIGURES
+} plot_figure;
+
+typedef enum plot_format { PLOT_SVG, PLOT_PNG, PLOT_PDF, PLOT_N_FORMATS } plot_format;
+
+/* One case's time history, rows in order (an event instant appears twice,
+ * so jumps are drawn vertical). The arrays are owned by the curve. */
+typedef struct plot_curve {
+    char label[160];    /* legend entry, PLplot text (escapes such as #gm allowed) */
+    size_t n, cap;
+    double *t, *theta, *omega, *drive, *friction;
+    double table_speed; /* phi, rad/s: Fig. 6's stick line at -phi; NAN: none */
+} plot_curve;
+
+/* The curves of one figure, overlaid in order (colours by position). */
+typedef struct plot_set {
+    plot_curve curves[SS_MAX_CASES];
+    size_t n;
+    char title[256]; /* the case set, PLplot text (see cli_figures_escape) */
+} plot_set;
+
+/* Rows a curve may hold: memory stays below ~50 MB per curve. */
+#define PLOT_MAX_ROWS 1000000L
+
+/* ---- the curves (plot_data.c) ---- */
+
+/* An empty set with the given case-set title. */
+void plot_set_init(plot_set *set, const char *title);
+/* Frees every curve's arrays; the set is empty afterwards. */
+void plot_set_free(plot_set *set);
+/* A new empty curve at the end of the set; NULL when the set is full. */
+plot_curve *plot_set_add(plot_set *set, const char *label, double table_speed);
+/* Appends one row; 0, or -1 when out of memory or beyond PLOT_MAX_ROWS. */
+int plot_curve_push(plot_curve *c, const ss_sample *s);
+/* Every case of p, simulated by the library over opts (exit status). */
+int plot_set_simulate(plot_set *set, const ss_params *p, const ss_run_options *opts);
+
+/* ---- CSV time histories (plot_csv.c) ---- */
+
+/* Reads a CSV written by `stickslip simulate` as one more curve, labelled
+ * with the file's name. The header must be exactly the simulate columns and
+ * every row 6 finite numbers and a phase, times never decreasing. Exit
+ * status 1 when the file cannot be read, 2 when it is malformed (the error
+ * names the file and line). */
+int plot_set_read_csv(plot_set *set, const char *path);
+
+/* ---- drawing (plot.c) ---- */
+
+/* "displacement", ..., "phase", "all" (the summary). */
+const char *plot_figure_name(plot_figure f);
+/* Base file name, e.g. "fig2-displacement", "summary". */
+const char *plot_figure_file(plot_figure f);
+/* "svg", "png", "pdf". */
+const char *plot_format_name(plot_format fmt);
+/* 0 and *f set when text names a figure (or "all"); -1 otherwise. */
+int plot_figure_parse(const char *text, plot_figure *f);
+int plot_format_parse(const char *text, plot_format *fmt);
+
+/* Draws figure f of the set into path (written atomically, see output.h:
+ * never a partial file). PLplot never reads stdin and never exits the
+ * program; its messages become the one error line. Exit status. */
+int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char *path);
+
+#endif

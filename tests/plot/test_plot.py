@@ -1,0 +1,657 @@
+#!/usr/bin/env python3
+"""Tests of the figures: `stickslip plot` and the figures of the study.
+
+usage: test_plot.py STICKSLIP_BINARY
+
+Checks, on the paper's case (Tang et al. 2015, Sect. 3.1):
+  - golden structure of the SVGs (PLplot's svg device): one curve per
+    friction case in the paper's colours, the tick labels of each axis, the
+    legend entries in order, and the curves themselves read back through the
+    tick labels (Fig. 2 runs between -30.68 and -7.31 rad for mu_S = 0.85 and
+    settles at -17.16 rad for 0.70 and 0.65; the torque, friction and speed
+    extremes of Table 1's cases; vertical jumps of the friction torque; the
+    stick line of Fig. 6 at -phi);
+  - the summary sheet (five panels, legend);
+  - byte-reproducibility of SVG and PNG, and the study's figures equal to
+    `plot`'s;
+  - the PNGs (decoded here with zlib and struct): size, white background,
+    curves drawn inside the axes, the five paper colours present;
+  - CSV input: the curves equal those simulated from the config, overlays,
+    and a strict parser (every malformed file is exit 2 naming file:line);
+  - every error path (exit status, one "stickslip: " line on stderr, empty
+    stdout, no file or temporary left, an existing target untouched), a
+    missing PLplot driver (exit 1), and that nothing ever reads stdin
+    (</dev/null, closed stdin, an open pipe that never delivers).
+
+Prints one line per failed check and a last line "N passed, M failed"; exits
+non-zero if any check failed. Every output goes to a temporary directory.
+"""
+import glob
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+import zlib
+
+if len(sys.argv) != 2:
+    sys.stderr.write("usage: test_plot.py STICKSLIP_BINARY\n")
+    sys.exit(2)
+BIN = os.path.abspath(sys.argv[1])
+
+SVG_NS = "{http://www.w3.org/2000/svg}"
+# The paper's colours in its order of mu_S (blue 0.85, brown 0.80, green 0.75,
+# black 0.70, red 0.65), as cli/plot.c draws them.
+PAPER_COLOURS = ["#1F5AC8", "#8C5119", "#1E8C32", "#000000", "#D71E1E"]
+PAPER_RGB = [(31, 90, 200), (140, 81, 25), (30, 140, 50), (0, 0, 0), (215, 30, 30)]
+STICK_COLOUR = "#5A5A5A"
+GRID_COLOUR = "#E1E1E1"
+STICK_TEXT = "stick: \u03b8\u0307Br = \u2212\u03d5"
+# The whole palette: the paper's five, then the colours that follow.
+PALETTE = PAPER_COLOURS + ["#EB8200", "#7D3CA5", "#00969B", "#CD3296", "#787878"]
+PAPER_LABELS = ["\u03bcS = 0.85", "\u03bcS = 0.8", "\u03bcS = 0.75", "\u03bcS = 0.7", "\u03bcS = 0.65"]
+PHI = 100 * 2 * 3.141592653589793 / 60  # table speed, rad/s
+FIGURES = ["fig2-displacement", "fig3-torque", "fig4-friction", "fig5-velocity", "fig6-phase"]
+WHAT = ["displacement", "torque", "friction", "velocity", "phase"]
+HEADER = "t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase"
+
+passed = 0
+failed = 0
+TMP = None
+
+
+def check(name, ok, detail=""):
+    global passed, failed
+    if ok:
+        passed += 1
+    else:
+        failed += 1
+        line = "FAIL: " + name
+        if detail:
+            line += ": " + str(detail)
+        print(line.replace("\n", "\\n")[:2000], flush=True)
+    return ok
+
+
+# ---------------------------------------------------------------- running
+
+class Result:
+    def __init__(self, rc, out, err):
+        self.rc, self.out, self.err = rc, out, err
+
+    def __repr__(self):
+        return "exit %r, stdout %r, stderr %r" % (self.rc, self.out[:200], self.err[:300])
+
+
+def run(args, cwd=None, env=None, stdin="devnull", timeout=60):
+    """Runs the binary; stdin is "devnull", "closed" or "pipe" (open, never written)."""
+    e = dict(os.environ)
+    if env:
+        e.update(env)
+    cmd = [BIN] + list(args)
+    if stdin == "closed":
+        cmd = ["sh", "-c", 'exec "$0" "$@" <&-'] + cmd
+    try:
+        p = subprocess.Popen(cmd, stdin=subprocess.PIPE if stdin == "pipe" else subprocess.DEVNULL,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd or TMP, env=e)
+        try:
+            out, err = p.communicate(timeout=timeout) if stdin != "pipe" else _communicate_open(p, timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.communicate()
+            return Result("timeout", "", "")
+        return Result(p.returncode, out.decode("utf-8", "replace"), err.decode("utf-8", "replace"))
+    except OSError as exc:
+        return Result("oserror", "", str(exc))
+
+
+def _communicate_open(p, timeout):
+    """Waits for p with its stdin pipe left open (a read would block)."""
+    import threading
+    out, err = [], []
+    t1 = threading.Thread(target=lambda: out.append(p.stdout.read()))
+    t2 = threading.Thread(target=lambda: err.append(p.stderr.read()))
+    t1.start()
+    t2.start()
+    p.wait(timeout=timeout)
+    t1.join()
+    t2.join()
+    p.stdin.close()
+    return out[0], err[0]
+
+
+def run_ok(name, args, **kw):
+    r = run(args, **kw)
+    check(name + ": exit 0, empty stderr", r.rc == 0 and r.err == "", repr(r))
+    return r
+
+
+def one_error_line(err):
+    return err.endswith("\n") and err.count("\n") == 1 and err.startswith("stickslip: ")
+
+
+def expect_error(name, args, status, needles=(), folder=None, before=None, untouched=None, **kw):
+    """A failing command: exit status, one "stickslip: " line naming the needles,
+    empty stdout; `folder` holds exactly the files `before` afterwards (nothing
+    written, no temporary left); `untouched` = (path, bytes) still equal."""
+    r = run(args, **kw)
+    check(name + ": exit %d" % status, r.rc == status, repr(r))
+    check(name + ": one stderr line starting 'stickslip: '", one_error_line(r.err), repr(r.err))
+    missing = [n for n in needles if n not in r.err]
+    check(name + ": the error names " + ", ".join(repr(n) for n in needles), not missing, repr(r.err))
+    check(name + ": stdout empty", r.out == "", repr(r.out[:200]))
+    if folder is not None:
+        now = sorted(os.listdir(folder))
+        check(name + ": no file or temporary left", now == sorted(before or []), repr(now))
+    if untouched:
+        check(name + ": the existing target is untouched", read_bytes(untouched[0]) == untouched[1])
+    return r
+
+
+def read_bytes(path):
+    try:
+        with open(path, "rb") as f:
+            return f.read()
+    except OSError:
+        return None
+
+
+def fresh_dir(name):
+    d = os.path.join(TMP, name)
+    os.makedirs(d)
+    return d
+
+
+# ---------------------------------------------------------------- SVG reading
+
+class Svg:
+    """The pieces of a PLplot svg page: polylines (colour, points) in drawing
+    order and texts (anchor position, content), all in the page frame."""
+
+    def __init__(self, path):
+        self.ok = False
+        self.polylines, self.texts = [], []
+        try:
+            root = ET.parse(path).getroot()
+        except (OSError, ET.ParseError) as exc:
+            self.error = str(exc)
+            return
+        self.width, self.height = root.get("width"), root.get("height")
+        for e in root.iter():
+            tag = e.tag.replace(SVG_NS, "")
+            if tag == "polyline":
+                pts = [tuple(float(v) for v in p.split(",")) for p in e.get("points").split()]
+                self.polylines.append((e.get("stroke").upper(), pts))
+            elif tag == "text":
+                m = [float(v) for v in e.get("transform").replace("matrix(", "").rstrip(")").split()]
+                self.texts.append((m[4], m[5], "".join(e.itertext())))
+        self.ok = True
+
+    def curves(self):
+        """The curves of each set of axes, as cli/plot.c draws them: after the
+        grid (light grey) one run of polylines per curve, in the palette's
+        order. PLplot splits a long polyline into pieces that share their end
+        points; joined again. Returns a list per set of axes of (colour,
+        points, continuous) and sets self.after_curves, the index of the first
+        polyline after the last curve (the legend comes later)."""
+        panels, lines, i = [], self.polylines, 0
+        self.after_curves = 0
+        while i < len(lines):
+            if lines[i][0] != GRID_COLOUR:
+                i += 1
+                continue
+            while i < len(lines) and lines[i][0] == GRID_COLOUR:
+                i += 1
+            panel = []
+            while i < len(lines) and len(panel) < len(PALETTE) and lines[i][0] == PALETTE[len(panel)]:
+                colour, pts, continuous = lines[i][0], list(lines[i][1]), True
+                i += 1
+                while i < len(lines) and lines[i][0] == colour:
+                    continuous = continuous and lines[i][1][0] == pts[-1]
+                    pts.extend(lines[i][1][1:])
+                    i += 1
+                panel.append((colour, pts, continuous))
+                self.after_curves = i
+            panels.append(panel)
+        return panels
+
+    def text_list(self):
+        return [t for _, _, t in self.texts]
+
+    def numbers(self):
+        out = []
+        for x, y, t in self.texts:
+            try:
+                out.append((x, y, float(t)))
+            except ValueError:
+                pass
+        return out
+
+
+def tick_axes(svg, region=None):
+    """The x and y tick labels of one set of axes: x labels share a row, y
+    labels a column. Returns (xs, ys) as lists of (position, value) and the
+    linear maps page -> data fitted through them."""
+    nums = [n for n in svg.numbers() if region is None or region(n[0], n[1])]
+    rows, cols = {}, {}
+    for x, y, v in nums:
+        rows.setdefault(round(y, 1), []).append((x, v))
+        cols.setdefault(round(x, 1), []).append((y, v))
+    xs = max(rows.values(), key=len)
+    ys = max(cols.values(), key=len)
+    return sorted(xs), sorted(ys)
+
+
+def fit(pairs):
+    (p0, v0), (p1, v1) = pairs[0], pairs[-1]
+    k = (v1 - v0) / (p1 - p0)
+    return lambda p: v0 + k * (p - p0)
+
+
+def values(labels):
+    return [v for _, v in labels]
+
+
+# ---------------------------------------------------------------- PNG reading
+
+def read_png(path):
+    """(width, height, rows of (r, g, b)) of an 8-bit RGB or RGBA PNG."""
+    data = read_bytes(path)
+    if not data or data[:8] != b"\x89PNG\r\n\x1a\n":
+        return None
+    pos, idat, hdr = 8, b"", None
+    while pos < len(data):
+        n, = struct.unpack(">I", data[pos:pos + 4])
+        typ, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+        if typ == b"IHDR":
+            hdr = struct.unpack(">IIBBBBB", body)
+        elif typ == b"IDAT":
+            idat += body
+    w, h, depth, ctype, _, _, interlace = hdr
+    if depth != 8 or ctype not in (2, 6) or interlace:
+        return (w, h, None)
+    bpp = 3 if ctype == 2 else 4
+    raw = zlib.decompress(idat)
+    stride = w * bpp
+    rows, prev, p = [], bytearray(stride), 0
+    for _ in range(h):
+        f = raw[p]
+        line = bytearray(raw[p + 1:p + 1 + stride])
+        p += 1 + stride
+        if f == 1:
+            for i in range(bpp, stride):
+                line[i] = (line[i] + line[i - bpp]) & 255
+        elif f == 2:
+            for i in range(stride):
+                line[i] = (line[i] + prev[i]) & 255
+        elif f == 3:
+            for i in range(stride):
+                a = line[i - bpp] if i >= bpp else 0
+                line[i] = (line[i] + ((a + prev[i]) >> 1)) & 255
+        elif f == 4:
+            for i in range(stride):
+                a = line[i - bpp] if i >= bpp else 0
+                b = prev[i]
+                c = prev[i - bpp] if i >= bpp else 0
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([tuple(line[i:i + 3]) for i in range(0, stride, bpp)])
+        prev = line
+    return (w, h, rows)
+
+
+# ---------------------------------------------------------------- tests
+
+STUDY = None  # the study's output folder
+
+
+def test_study():
+    global STUDY
+    work = fresh_dir("study")
+    r = run_ok("study (no arguments)", [], cwd=work)
+    STUDY = os.path.join(work, "stickslip-out")
+    names = [f + "." + e for f in FIGURES + ["summary"] for e in ("svg", "png")]
+    have = sorted(os.listdir(STUDY)) if os.path.isdir(STUDY) else []
+    for n in names:
+        check("study writes " + n, n in have, repr(have))
+        check("study prints where " + n + " is", os.path.join("stickslip-out", n) in r.out, r.out[-900:])
+    check("study leaves no temporary file", not [f for f in have if ".tmp-" in f], repr(have))
+    check("study names the figures' section", "Figures" in r.out, r.out[-900:])
+    r = run_ok("study --format pdf", ["-o", "pdf-out", "--duration", "2", "--format", "pdf"], cwd=work)
+    for f in FIGURES + ["summary"]:
+        pdf = read_bytes(os.path.join(work, "pdf-out", f + ".pdf")) or b""
+        check("study --format pdf writes " + f + ".pdf", pdf.startswith(b"%PDF") and b"%%EOF" in pdf[-32:])
+    expect_error("study --format gif", ["--format", "gif", "-o", "gif-out"], 2, ["--format"], cwd=work)
+
+
+def expect_curves(name, svg, n_panels=1):
+    panels = svg.curves()
+    check(name + ": %d set(s) of axes" % n_panels, len(panels) == n_panels, len(panels))
+    for k, panel in enumerate(panels):
+        got = [c for c, _, _ in panel]
+        check("%s, axes %d: one curve per case in the paper's colours %r" % (name, k + 1, PAPER_COLOURS),
+              got == PAPER_COLOURS, got)
+        check("%s, axes %d: every curve one continuous polyline" % (name, k + 1), all(ok for _, _, ok in panel))
+
+
+def expect_legend(name, svg):
+    texts = svg.text_list()
+    want = PAPER_LABELS
+    at = [texts.index(t) if t in texts else -1 for t in want]
+    check(name + ": legend entries " + ", ".join(want), -1 not in at and at == sorted(at), repr(texts[-8:]))
+    svg.curves()
+    # the legend starts with its bounding box: a closed black polyline after the curves
+    after = svg.polylines[svg.after_curves:]
+    boxes = [i for i, (c, p) in enumerate(after) if c == "#000000" and len(p) == 5 and p[0] == p[-1]]
+    legend = after[boxes[0] + 1:] if boxes else []
+    if check(name + ": the legend has a box", bool(boxes)):
+        box = after[boxes[0]][1]
+        page_w, page_h = float(svg.width.replace("pt", "")), float(svg.height.replace("pt", ""))
+        check(name + ": the legend lies within the page",
+              all(0 < x < page_w and 0 < y < page_h for x, y in box), repr(box))
+        curve_pts = [p for panel in svg.curves() for _, pts, _ in panel for p in pts]
+        inside = [p for p in curve_pts if box[0][0] <= p[0] <= box[2][0] and min(box[0][1], box[1][1]) <= p[1] <=
+                  max(box[0][1], box[1][1])]
+        check(name + ": the legend covers no curve", not inside, repr(inside[:3]))
+    for colour in PAPER_COLOURS:
+        samples = [p for c, p in legend if c == colour and len(p) == 2 and p[0][1] == p[1][1]]
+        check(name + ": one legend line in " + colour, len(samples) == 1, len(samples))
+
+
+def curve_data(svg, colour):
+    """The curve of a colour in data units, through the tick labels."""
+    xs, ys = tick_axes(svg)
+    fx, fy = fit(xs), fit(ys)
+    for c, pts, _ in svg.curves()[0]:
+        if c == colour:
+            return [(fx(x), fy(y)) for x, y in pts]
+    return []
+
+
+def test_svg_golden():
+    ticks = {  # (x tick labels, y tick labels) of the paper's default
+        "fig2-displacement": ([0, 5, 10, 15, 20], [-30, -25, -20, -15, -10]),
+        "fig3-torque": ([0, 5, 10, 15, 20], [2000, 4000, 6000, 8000, 10000]),
+        "fig4-friction": ([0, 5, 10, 15, 20], [4000, 6000, 8000, 10000]),
+        "fig5-velocity": ([0, 5, 10, 15, 20], [-10, 0, 10, 20]),
+        "fig6-phase": ([-30, -25, -20, -15, -10], [-10, 0, 10, 20]),
+    }
+    svgs = {}
+    for f in FIGURES:
+        svg = Svg(os.path.join(STUDY, f + ".svg"))
+        svgs[f] = svg
+        if not check(f + ".svg parses as XML", svg.ok, getattr(svg, "error", "")):
+            continue
+        check(f + ".svg: 1000 x 700", (svg.width, svg.height) == ("1000pt", "700pt"), (svg.width, svg.height))
+        expect_curves(f + ".svg", svg)
+        expect_legend(f + ".svg", svg)
+        xs, ys = tick_axes(svg)
+        check(f + ".svg: x tick labels %r" % (ticks[f][0],), values(xs) == ticks[f][0], values(xs))
+        check(f + ".svg: y tick labels %r" % (ticks[f][1],), values(ys) == ticks[f][1], values(ys))
+        texts = svg.text_list()
+        check(f + ".svg: the title names the case set",
+              any(t.startswith("Paper's case, Tang et al. (2015) Sect. 3.1") for t in texts), repr(texts))
+    if not all(s.ok for s in svgs.values()):
+        return
+    # Fig. 2: relative angle (MODEL.md, README: -30.676 .. -7.311; cases 4-5 settle at -17.165)
+    blue = curve_data(svgs["fig2-displacement"], PAPER_COLOURS[0])
+    lo, hi = min(y for _, y in blue), max(y for _, y in blue)
+    check("Fig. 2: mu_S = 0.85 runs between -30.68 and -7.31 rad", abs(lo + 30.676) < 0.1 and abs(hi + 7.311) < 0.1,
+          (lo, hi))
+    check("Fig. 2: the curve spans t = 0 .. 20 s", abs(blue[0][0]) < 0.05 and abs(blue[-1][0] - 20) < 0.05,
+          (blue[0], blue[-1]))
+    for k in (3, 4):
+        c = curve_data(svgs["fig2-displacement"], PAPER_COLOURS[k])
+        tail = [y for t, y in c if t > 15]
+        check("Fig. 2: %s settles at -17.16 rad" % PAPER_LABELS[k],
+              tail and max(tail) - min(tail) < 1.5 and abs(sum(tail) / len(tail) + 17.16) < 0.3, (min(tail), max(tail)))
+    # Fig. 3: driving torque range of case 1 (README: 2453.5 .. 10294 N m)
+    c = curve_data(svgs["fig3-torque"], PAPER_COLOURS[0])
+    lo, hi = min(y for _, y in c), max(y for _, y in c)
+    check("Fig. 3: mu_S = 0.85 drive torque 2453.5 .. 10294 N m", abs(lo - 2453.5) < 25 and abs(hi - 10294) < 25,
+          (lo, hi))
+    # Fig. 4: friction torque: T_S = 9792, T_K = 5760, vertical jumps at events
+    c = curve_data(svgs["fig4-friction"], PAPER_COLOURS[0])
+    hi = max(y for _, y in c)
+    check("Fig. 4: mu_S = 0.85 peaks at T_S = 9792 N m", abs(hi - 9792) < 25, hi)
+    jumps = [(a, b) for a, b in zip(c, c[1:]) if abs(a[0] - b[0]) < 1e-3 and abs(a[1] - b[1]) > 1000]
+    check("Fig. 4: mu_S = 0.85 jumps vertically at its 8 events (4 breakaways, 4 stops)", len(jumps) == 8,
+          len(jumps))
+    red = curve_data(svgs["fig4-friction"], PAPER_COLOURS[4])
+    check("Fig. 4: mu_S = 0.65 slides at T_K = 5760 N m throughout", all(abs(y - 5760) < 25 for _, y in red),
+          (min(y for _, y in red), max(y for _, y in red)))
+    # Fig. 5: relative speed: -phi while stuck, peak 29.59 - phi
+    c = curve_data(svgs["fig5-velocity"], PAPER_COLOURS[0])
+    lo, hi = min(y for _, y in c), max(y for _, y in c)
+    check("Fig. 5: mu_S = 0.85 between -phi and 29.59 - phi rad/s",
+          abs(lo + PHI) < 0.05 and abs(hi - (29.59 - PHI)) < 0.06, (lo, hi))
+    # Fig. 6: stick line at -phi across the axes
+    svg = svgs["fig6-phase"]
+    xs, ys = tick_axes(svg)
+    fy = fit(ys)
+    dashes = [p for c, p in svg.polylines if c == STICK_COLOUR]
+    box_right = max(x for _, pts, _ in svg.curves()[0] for x, _ in pts)
+    in_axes = [p for p in dashes if p[0][0] <= box_right + 40]
+    levels = {round(fy(p[0][1]), 2) for p in in_axes}
+    check("Fig. 6: the stick line is drawn (dashed) at -phi = -10.47 rad/s",
+          len(in_axes) > 20 and len(levels) == 1 and abs(levels.pop() + PHI) < 0.05, (len(in_axes), levels))
+    check("Fig. 6: the stick line named " + STICK_TEXT, STICK_TEXT in svg.text_list(), repr(svg.text_list()))
+    c = curve_data(svg, PAPER_COLOURS[0])
+    on_line = [p for p in c if abs(p[1] + PHI) < 0.02]
+    check("Fig. 6: mu_S = 0.85 sticks on the line from -29.18 to -9.98 rad",
+          on_line and abs(min(x for x, _ in on_line) + 29.18) < 0.1 and abs(max(x for x, _ in on_line) + 9.98) < 0.1,
+          on_line[:1] + on_line[-1:])
+
+
+def test_summary():
+    svg = Svg(os.path.join(STUDY, "summary.svg"))
+    if not check("summary.svg parses as XML", svg.ok, getattr(svg, "error", "")):
+        return
+    check("summary.svg: 1500 x 960", (svg.width, svg.height) == ("1500pt", "960pt"), (svg.width, svg.height))
+    expect_curves("summary.svg", svg, 5)
+    expect_legend("summary.svg", svg)
+    check("summary.svg: the stick line named", STICK_TEXT in svg.text_list(), repr(svg.text_list()))
+    texts = svg.text_list()
+    for n in range(2, 7):
+        check("summary.svg: panel Fig. %d" % n, any(t.startswith("Fig. %d " % n) for t in texts), repr(texts))
+
+
+def test_reproducible():
+    d = fresh_dir("repro")
+    for fmt in ("svg", "png"):
+        for what, f in zip(WHAT + ["all"], FIGURES + ["summary"]):
+            a, b = os.path.join(d, "a-" + f + "." + fmt), os.path.join(d, "b-" + f + "." + fmt)
+            run_ok("plot --what %s -o %s" % (what, os.path.basename(a)), ["plot", "--what", what, "-o", a])
+            run_ok("plot --what %s again" % what, ["plot", "--what", what, "-o", b])
+            ba = read_bytes(a)
+            check("%s.%s: two renders are byte-identical" % (f, fmt), ba and ba == read_bytes(b))
+            check("%s.%s: the study's figure equals plot's" % (f, fmt),
+                  ba == read_bytes(os.path.join(STUDY, f + "." + fmt)))
+
+
+def test_png():
+    for f, size in [(f, (1000, 700)) for f in FIGURES] + [("summary", (1500, 960))]:
+        png = read_png(os.path.join(STUDY, f + ".png"))
+        if not check(f + ".png decodes", png is not None and png[2] is not None, repr(png and png[:2])):
+            continue
+        w, h, rows = png
+        check(f + ".png: %d x %d" % size, (w, h) == size, (w, h))
+        # white page: the corners and most pixels
+        white = sum(1 for r in rows for p in r if p == (255, 255, 255))
+        check(f + ".png: white background", rows[0][0] == rows[-1][-1] == (255, 255, 255) and white > 0.6 * w * h,
+              white / (w * h))
+        if f == "summary":
+            area = [(x, y) for y in range(int(0.10 * h), int(0.90 * h), 2) for x in range(int(0.06 * w), int(0.65 * w), 2)]
+        else:
+            area = [(x, y) for y in range(int(0.15 * h), int(0.85 * h)) for x in range(int(0.12 * w), int(0.76 * w))]
+        inked = sum(1 for x, y in area if rows[y][x] != (255, 255, 255))
+        check(f + ".png: curves drawn inside the axes", inked > 0.01 * len(area), inked / len(area))
+        for rgb, label in zip(PAPER_RGB, PAPER_LABELS):
+            if f == "fig4-friction" and label == PAPER_LABELS[3]:
+                continue  # the paper's Fig. 4 too: "the black line coincides with the red one"
+            n = sum(1 for x, y in area if sum(abs(a - b) for a, b in zip(rows[y][x], rgb)) < 40)
+            check("%s.png: the colour of %s %r is drawn" % (f, label, rgb), n > 150, n)
+
+
+def simulate(folder, case):
+    path = os.path.join(folder, "case%d.csv" % case)
+    run_ok("simulate --case %d" % case, ["simulate", "--case", str(case), "-o", path])
+    return path
+
+
+def test_csv_input():
+    d = fresh_dir("csv")
+    files = [simulate(d, k) for k in range(1, 6)]
+    a, b = os.path.join(d, "from-csv.svg"), os.path.join(d, "from-config.svg")
+    for what in WHAT:
+        run_ok("plot 5 CSVs --what " + what, ["plot", "--what", what, "--title", "T", "-o", a] + files)
+        run_ok("plot --what " + what, ["plot", "--what", what, "--title", "T", "-o", b])
+        sa, sb = Svg(a), Svg(b)
+        check("plot --what %s: the CSVs' curves equal the simulated ones" % what,
+              sa.ok and sb.ok and sa.curves() == sb.curves() and len(sa.curves()[0]) == 5)
+        if what == "displacement":
+            texts = sa.text_list()
+            check("plot from CSV: legend = the file names", ["case%d" % k for k in range(1, 6)] ==
+                  [t for t in texts if t.startswith("case")], repr(texts))
+            check("plot --title T: the case-set line", "T" in texts, repr(texts))
+    out = os.path.join(d, "two.svg")
+    run_ok("plot two CSVs", ["plot", files[0], files[3], "--what", "velocity", "-o", out])
+    svg = Svg(out)
+    check("two CSVs: two curves, in the first two colours",
+          svg.ok and [c for c, _, _ in svg.curves()[0]] == PAPER_COLOURS[:2])
+    check("two CSVs: the title names the files", svg.ok and any(files[0] in t for t in svg.text_list()))
+    # formats by extension and by --format, and the default name
+    for name, magic in (("x.png", b"\x89PNG"), ("x.pdf", b"%PDF"), ("x.svg", b"<?xml")):
+        run_ok("plot -o " + name, ["plot", files[0], "-o", os.path.join(d, name)])
+        check("plot -o %s writes %r" % (name, magic), (read_bytes(os.path.join(d, name)) or b"").startswith(magic))
+    run_ok("plot --format png -o y.img", ["plot", "--format", "png", "-o", os.path.join(d, "y.img")])
+    check("--format png wins over the extension", (read_bytes(os.path.join(d, "y.img")) or b"").startswith(b"\x89PNG"))
+    r = run(["plot", "--what", "phase", "-o", "-"])
+    check("plot -o -: the SVG on standard output", r.rc == 0 and r.err == "" and r.out.startswith("<?xml")
+          and r.out.rstrip().endswith("</svg>"), repr(r))
+    cwd = fresh_dir("default-name")
+    run_ok("plot --what phase (no -o)", ["plot", "--what", "phase"], cwd=cwd)
+    run_ok("plot (no -o)", ["plot", "--format", "png"], cwd=cwd)
+    check("the default file names: fig6-phase.svg, summary.png",
+          sorted(os.listdir(cwd)) == ["fig6-phase.svg", "summary.png"], os.listdir(cwd))
+
+
+def write(path, text):
+    with open(path, "wb") as f:
+        f.write(text if isinstance(text, bytes) else text.encode())
+    return path
+
+
+def test_errors():
+    d = fresh_dir("errors")
+    good = simulate(d, 1)
+    with open(good) as f:
+        lines = f.read().split("\n")
+    row = lines[1]
+    target = write(os.path.join(d, "existing.svg"), "keep me\n")
+    keep = (target, b"keep me\n")
+    before = sorted(os.listdir(d))
+
+    def err(name, args, status, needles=()):
+        expect_error(name, args, status, needles, folder=d, before=before, untouched=keep)
+
+    err("--what bogus", ["plot", "--what", "bogus", "-o", target], 2, ["--what", "bogus"])
+    err("--what without a value", ["plot", "-o", target, "--what"], 2, ["--what"])
+    err("--format gif", ["plot", "--format", "gif", "-o", target], 2, ["--format", "gif"])
+    err("an unknown option", ["plot", "--colour", "-o", target], 2, ["--colour"])
+    err("--json", ["plot", "--json", "-o", target], 2, ["--json"])
+    err("CSV files and -s together", ["plot", good, "-s", "drive.rpm=60", "-o", target], 2, ["not both"])
+    err("CSV files and --dt", ["plot", good, "--dt", "0.01", "-o", target], 2, ["--dt"])
+    err("a bad -s", ["plot", "-s", "drive.rpm=-1", "-o", target], 2, ["drive.rpm"])
+    missing = os.path.join(d, "missing.csv")
+    err("a missing CSV", ["plot", missing, "-o", target], 1, [missing])
+    err("a folder as CSV", ["plot", d, "-o", target], 1, [d])
+    bad = {
+        "bad-header.csv": ("t_s,x\n" + row + "\n", 1),
+        "empty.csv": ("", 1),
+        "header-only.csv": (HEADER + "\n", 2),
+        "few-fields.csv": (HEADER + "\n" + row + "\n0.5,1,2,3\n", 3),
+        "many-fields.csv": (HEADER + "\n" + row + ",1\n", 2),
+        "not-number.csv": (HEADER + "\n" + row + "\n" + "0.5,1,2,abc,4,5,slip\n", 3),
+        "infinite.csv": (HEADER + "\n" + "0.5,inf,2,3,4,5,slip\n", 2),
+        "empty-field.csv": (HEADER + "\n" + "0.5,,2,3,4,5,slip\n", 2),
+        "bad-phase.csv": (HEADER + "\n" + row + "\n" + "0.5,1,2,3,4,5,stuck\n", 3),
+        "backwards.csv": (HEADER + "\n" + "1,1,2,3,4,5,slip\n0.5,1,2,3,4,5,slip\n", 3),
+        "blank-line.csv": (HEADER + "\n" + row + "\n\n" + row + "\n", 3),
+        "nul.csv": (HEADER + "\n" + row[:5] + "\0" + row[5:] + "\n", 2),
+        "long-line.csv": (HEADER + "\n" + "1" * 5000 + "\n", 2),
+    }
+    for name, (text, line) in bad.items():
+        path = write(os.path.join(d, name), text)
+        before_bad = sorted(os.listdir(d))
+        expect_error("malformed CSV " + name, ["plot", good, path, "-o", target], 2, ["%s:%d:" % (path, line)],
+                     folder=d, before=before_bad, untouched=keep)
+        os.unlink(path)
+    # unwritable outputs
+    under_file = os.path.join(good, "x.svg")
+    err("-o under a regular file", ["plot", "-o", under_file], 1, [under_file])
+    err("-o a missing folder", ["plot", "-o", os.path.join(d, "no", "x.svg")], 1, ["x.svg"])
+    err("-o a folder", ["plot", "-o", d], 1, [d])
+    err("study -o under a regular file", ["-o", under_file], 1, [under_file])
+    if os.path.exists("/dev/full"):
+        err("-o /dev/full (a device that is always full)", ["plot", "--format", "png", "-o", "/dev/full"], 1,
+            ["/dev/full"])
+    # a missing driver: PLplot's drivers folder without the cairo ones
+    drivers = glob.glob("/usr/lib/*/plplot*/drivers") + glob.glob("/usr/lib/plplot*/drivers")
+    if check("PLplot's drivers folder found", bool(drivers), "looked in /usr/lib/*/plplot*/drivers"):
+        only_svg = fresh_dir("only-svg")
+        for f in glob.glob(os.path.join(drivers[0], "svg.*")):
+            shutil.copy(f, only_svg)
+        env = {"PLPLOT_DRV_DIR": only_svg}
+        expect_error("no pngcairo driver", ["plot", "-o", os.path.join(d, "x.png")], 1, ["pngcairo"],
+                     folder=d, before=before, env=env)
+        expect_error("no pdfcairo driver", ["plot", "-o", os.path.join(d, "x.pdf")], 1, ["pdfcairo"],
+                     folder=d, before=before, env=env)
+        expect_error("no drivers at all", ["plot", "-o", target], 1, ["'svg'"], folder=d, before=before,
+                     untouched=keep, env={"PLPLOT_DRV_DIR": os.path.join(d, "none")})
+        run_ok("the svg driver alone draws SVG", ["plot", "-o", os.path.join(only_svg, "ok.svg")], env=env)
+
+
+def test_stdin():
+    d = fresh_dir("stdin")
+    for mode in ("devnull", "closed", "pipe"):
+        for fmt in ("svg", "png", "pdf"):
+            out = os.path.join(d, "%s.%s" % (mode, fmt))
+            r = run(["plot", "--what", "phase", "-o", out], stdin=mode, timeout=30)
+            check("plot -o .%s with stdin %s: exit 0, no prompt, nothing on stderr" % (fmt, mode),
+                  r.rc == 0 and r.err == "" and r.out == "", repr(r))
+        r = run(["plot", "--what", "bogus"], stdin=mode, timeout=30)
+        check("a bad --what with stdin %s: exit 2 at once" % mode, r.rc == 2, repr(r))
+        r = run(["-o", os.path.join(d, "study-" + mode), "--duration", "2"], stdin=mode, timeout=60)
+        check("the study with stdin %s: exit 0, empty stderr" % mode, r.rc == 0 and r.err == "", repr(r))
+    drv = fresh_dir("no-drivers")
+    r = run(["plot", "-o", os.path.join(d, "nodrv.svg")], stdin="pipe", env={"PLPLOT_DRV_DIR": drv}, timeout=30)
+    check("no drivers, stdin an open pipe: exit 1 without PLplot's device menu",
+          r.rc == 1 and one_error_line(r.err) and "Enter device" not in r.out, repr(r))
+
+
+def main():
+    global TMP
+    check("the binary exists", os.access(BIN, os.X_OK), BIN)
+    with tempfile.TemporaryDirectory(prefix="stickslip-plot-") as tmp:
+        TMP = tmp
+        for t in (test_study, test_svg_golden, test_summary, test_reproducible, test_png, test_csv_input,
+                  test_errors, test_stdin):
+            if STUDY is None and t is not test_study:
+                check(t.__name__ + ": needs the study's figures", False)
+                continue
+            try:
+                t()
+            except Exception as exc:  # a crash in one group must not hide the others
+                import traceback
+                check(t.__name__ + " ran to its end", False,
+                      "%s: %s" % (type(exc).__name__, traceback.format_exc().strip().split("\n")[-3:]))
+    print("%d passed, %d failed" % (passed, failed))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
