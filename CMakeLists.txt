@@ -93,6 +93,7 @@ add_executable(stickslip
   cli/cmd_simulate.c
   cli/cmd_keys.c
   cli/cmd_map.c
+  cli/map_image.c
   cli/format.c
   cli/history.c
   cli/plot.c

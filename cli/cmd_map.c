@@ -18,6 +18,7 @@
 #endif
 
 #include "cli.h"
+#include "map_image.h"
 #include "output.h"
 
 static const char help[] =
@@ -30,6 +31,8 @@ static const char help[] =
     "the peak bit speed is phi and the torque range and ssi are 0 (steady sliding). ssi, the\n"
     "stick-slip severity index, is (max - min) / (2 mean) of the bit speed over the limit cycle.\n"
     "Cells whose parameters are invalid (e.g. mu_s below mu_k) have empty fields.\n"
+    "With --image, the boundary drawn is exact: every change between neighbouring cells is refined\n"
+    "by bisection on the criterion (see stickslip critical --param).\n"
     "Runs on all cores (OpenMP; OMP_NUM_THREADS to change).\n"
     "\n"
     "options:\n"
@@ -37,6 +40,9 @@ static const char help[] =
     "  --y KEY=LO:HI:N       second swept key and its grid\n"
     "  --case N              friction case when neither key is a friction list (default 1)\n"
     "  -o FILE               output CSV (default -: standard output)\n"
+    "  --image FILE          also draw the map as a heat map with the exact boundary (.svg, .png, .pdf)\n"
+    "  --field NAME          what the heat map shows: ssi (default), period, stick_fraction, peak,\n"
+    "                        torque_range\n"
     "  --quiet               no progress bar on stderr\n"
     "%s";
 
@@ -146,6 +152,50 @@ static void format_cell(double xv, double yv, cell *c)
     *p = '\0';
 }
 
+static const char *const field_names[] = {"ssi", "period", "stick_fraction", "peak", "torque_range"};
+static const char *const field_labels[] = {"stick-slip severity index", "period [s]", "stick fraction",
+                                           "peak bit speed [rad/s]", "drive torque range [N m]"};
+
+static double field_value(const cell *c, int field)
+{
+    if (!c->valid)
+        return NAN;
+    switch (field) {
+    case 1: return c->stick_slip ? c->period : 0.0;
+    case 2: return c->stick_fraction;
+    case 3: return c->peak;
+    case 4: return c->torque_range;
+    default: return c->ssi;
+    }
+}
+
+/* Exact boundary points of this row (between neighbouring cells in x) and
+ * of the columns between the previous row and this one (in y). */
+static int add_boundaries(map_image *img, ss_config *work, const axis *x, const axis *y, long j, const cell *row,
+                          const signed char *prev_row, size_t which)
+{
+    ss_error err;
+    double yv = axis_value(y, j), v;
+    for (long i = 0; i + 1 < x->n; i++) {
+        if (!row[i].valid || !row[i + 1].valid || row[i].stick_slip == row[i + 1].stick_slip)
+            continue;
+        ss_config_set_number(work, y->key, yv, &err);
+        ss_param_refine(work, x->key, which, axis_value(x, i), axis_value(x, i + 1), row[i].stick_slip, &v);
+        if (map_image_add_boundary(img, v, yv, j))
+            return -1;
+    }
+    for (long i = 0; prev_row && i < x->n; i++) {
+        if (!row[i].valid || prev_row[i] < 0 || prev_row[i] == row[i].stick_slip)
+            continue;
+        double xv = axis_value(x, i);
+        ss_config_set_number(work, x->key, xv, &err);
+        ss_param_refine(work, y->key, which, axis_value(y, j - 1), yv, prev_row[i], &v);
+        if (map_image_add_boundary(img, xv, v, -1 - i))
+            return -1;
+    }
+    return 0;
+}
+
 static void progress(long done, long total)
 {
     int width = 40, filled = (int)(width * done / total);
@@ -162,7 +212,9 @@ int cli_cmd_map(int argc, char **argv)
     memset(&c, 0, sizeof c);
     axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
     double case_no = 1;
-    int quiet = 0, have_x = 0, have_y = 0;
+    int quiet = 0, have_x = 0, have_y = 0, field = 0;
+    const char *image = NULL;
+    plot_format image_format = PLOT_PNG;
     for (int i = 1; i < argc; i++) {
         int r = cli_common_option(&c, argc, argv, &i);
         if (r < 0)
@@ -183,6 +235,24 @@ int cli_cmd_map(int argc, char **argv)
             st = cli_number_option(argc, argv, &i, &case_no);
         } else if (strcmp(a, "--quiet") == 0) {
             quiet = 1;
+        } else if (strcmp(a, "--image") == 0 || strcmp(a, "--field") == 0) {
+            if (i + 1 >= argc)
+                return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);
+            const char *v = argv[++i];
+            if (a[2] == 'i') {
+                const char *dot = strrchr(v, '.');
+                if (!dot || plot_format_parse(dot + 1, &image_format))
+                    return cli_fail(CLI_EXIT_INPUT, "--image '%.60s': the name must end in .svg, .png or .pdf", v);
+                image = v;
+            } else {
+                field = -1;
+                for (int k = 0; k < 5; k++)
+                    if (strcmp(v, field_names[k]) == 0)
+                        field = k;
+                if (field < 0)
+                    return cli_fail(CLI_EXIT_INPUT,
+                                    "--field '%.40s': must be ssi, period, stick_fraction, peak or torque_range", v);
+            }
         } else {
             return cli_fail(CLI_EXIT_INPUT, "map: unknown option '%.40s' (see stickslip map --help)", a);
         }
@@ -216,7 +286,10 @@ int cli_cmd_map(int argc, char **argv)
 #endif
     ss_config **work = calloc((size_t)threads, sizeof *work);
     cell *row = malloc((size_t)x.n * sizeof *row);
-    int oom = !work || !row;
+    signed char *prev_row = image ? malloc((size_t)x.n) : NULL;
+    map_image img;
+    memset(&img, 0, sizeof img);
+    int oom = !work || !row || (image && (!prev_row || map_image_init(&img, x.n, y.n, x.lo, x.hi, y.lo, y.hi)));
     for (int t = 0; !oom && t < threads; t++)
         oom = !(work[t] = ss_config_copy(base));
     ss_config_free(&base);
@@ -228,6 +301,8 @@ int cli_cmd_map(int argc, char **argv)
             ss_config_free(&work[t]);
         free(work);
         free(row);
+        free(prev_row);
+        map_image_free(&img);
         return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
     int show = !quiet && isatty(2);
@@ -251,6 +326,16 @@ int cli_cmd_map(int argc, char **argv)
             invalid += !row[i].valid;
             fputs(row[i].text, out.fp);
         }
+        if (image) {
+            for (long i = 0; i < x.n; i++)
+                map_image_set(&img, i, j, field_value(&row[i], field));
+            if (add_boundaries(&img, work[0], &x, &y, j, row, j > 0 ? prev_row : NULL, which)) {
+                oom = 1;
+                break;
+            }
+            for (long i = 0; i < x.n; i++)
+                prev_row[i] = row[i].valid ? (signed char)row[i].stick_slip : -1;
+        }
         if (show)
             progress(j + 1, y.n);
     }
@@ -258,7 +343,22 @@ int cli_cmd_map(int argc, char **argv)
         ss_config_free(&work[t]);
     free(work);
     free(row);
+    free(prev_row);
+    if (oom) {
+        cli_output_abort(&out);
+        map_image_free(&img);
+        return cli_fail(CLI_EXIT_IO, "map: out of memory");
+    }
     st = cli_output_commit(&out);
+    if (!st && image) {
+        snprintf(img.xlabel, sizeof img.xlabel, "%s", x.key);
+        snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
+        snprintf(img.field, sizeof img.field, "%s", field_labels[field]);
+        snprintf(img.title, sizeof img.title, "%s; black: exact stick-slip boundary (damping model %s)",
+                 field_labels[field], p.model->name);
+        st = map_image_render(&img, image_format, image);
+    }
+    map_image_free(&img);
     if (!st && invalid)
         fprintf(stderr, "stickslip: map: %ld of %ld cells have invalid parameters (empty fields)\n", invalid,
                 x.n * y.n);

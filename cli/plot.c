@@ -87,7 +87,6 @@ int plot_format_parse(const char *text, plot_format *fmt)
 
 /* ---- colours (cmap0 indices) ---- */
 
-enum { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE };
 
 /* The paper's order (blue 0.85, brown 0.80, green 0.75, black 0.70, red
  * 0.65), then more distinct colours; other sets cycle through them. */
@@ -486,15 +485,33 @@ static void trim(char *s)
         s[n - t] = '\0';
 }
 
+/* The study's figures as a drawer (see plot.h). */
+typedef struct figure_job {
+    const plot_set *set;
+    plot_figure f;
+} figure_job;
+
+static int draw_figure(const void *ctx, double text_scale, double width_px, double height_px)
+{
+    const figure_job *job = ctx;
+    static page pg;
+    pg.width_px = width_px;
+    pg.height_px = height_px;
+    pg.text = text_scale;
+    pg.failed = 0;
+    if (job->f == PLOT_SUMMARY)
+        draw_summary(&pg, job->set);
+    else
+        draw_single(&pg, job->set, job->f);
+    return pg.failed ? -1 : 0;
+}
+
 /* Runs PLplot from plinit to plend on device dev into file target. 0, or -1
  * with plplot_message set. */
-static int draw_page(const char *dev, const char *target, const plot_set *set, plot_figure f)
+static int draw_page(const char *dev, const char *target, const plot_drawer *d)
 {
-    static page pg;
-    pg.width_px = f == PLOT_SUMMARY ? 1500.0 : 1000.0;
-    pg.height_px = f == PLOT_SUMMARY ? 960.0 : 700.0;
-    pg.text = 0.8 * 700.0 / pg.height_px; /* PLplot's default height grows with the page */
-    pg.failed = 0;
+    double text = 0.8 * 700.0 / d->height_px; /* PLplot's default height grows with the page */
+    int failed = 0;
     plplot_guard();
     if (setjmp(plplot_jump)) {
         plplot_broken = 1;
@@ -504,20 +521,17 @@ static int draw_page(const char *dev, const char *target, const plot_set *set, p
     plsdev(dev);
     plsfnam(target);
     char geometry[32];
-    snprintf(geometry, sizeof geometry, "%.0fx%.0f", pg.width_px, pg.height_px);
+    snprintf(geometry, sizeof geometry, "%.0fx%.0f", d->width_px, d->height_px);
     plsetopt("geometry", geometry);
     plspause(0);
     set_colours();
     plinit();
     plsyax(6, 0);
     plsxax(6, 0);
-    if (f == PLOT_SUMMARY)
-        draw_summary(&pg, set);
-    else
-        draw_single(&pg, set, f);
+    failed = d->draw(d->ctx, text, d->width_px, d->height_px);
     plend();
     plplot_active = 0;
-    if (pg.failed) {
+    if (failed) {
         snprintf(plplot_message, sizeof plplot_message, "out of memory");
         return -1;
     }
@@ -579,7 +593,7 @@ static int move_file(const char *path, FILE *fp)
     return bad ? -1 : 0;
 }
 
-int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char *path)
+int plot_render_drawer(const plot_drawer *d, plot_format fmt, const char *path)
 {
     const char *dev = format_devices[fmt];
     if (plplot_broken)
@@ -616,7 +630,7 @@ int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char 
         close(fd);
     }
     const char *target = scratch[0] ? scratch : out.tmp_path;
-    if (draw_page(dev, target, set, f))
+    if (draw_page(dev, target, d))
         st = cli_fail(CLI_EXIT_IO, "cannot draw %s: PLplot: %s", path, plplot_message);
     else if (!file_complete(target, fmt))
         st = cli_fail(CLI_EXIT_IO, "cannot write %s: the file came out incomplete (disk full?)", path);
@@ -630,4 +644,11 @@ int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char 
         return st;
     }
     return cli_output_commit(&out);
+}
+
+int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char *path)
+{
+    figure_job job = {set, f};
+    plot_drawer d = {f == PLOT_SUMMARY ? 1500.0 : 1000.0, f == PLOT_SUMMARY ? 960.0 : 700.0, draw_figure, &job};
+    return plot_render_drawer(&d, fmt, path);
 }

@@ -86,4 +86,18 @@ int plot_format_parse(const char *text, plot_format *fmt);
  * program; its messages become the one error line. Exit status. */
 int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char *path);
 
+/* Any page drawn with PLplot calls, under the same guards as the figures
+ * (device checked, no menu, no stdin, errors caught, file written
+ * atomically): draw is called between plinit and plend with the text scale
+ * and page size; it returns 0, or -1 when out of memory. */
+typedef struct plot_drawer {
+    double width_px, height_px;
+    int (*draw)(const void *ctx, double text_scale, double width_px, double height_px);
+    const void *ctx;
+} plot_drawer;
+int plot_render_drawer(const plot_drawer *d, plot_format fmt, const char *path);
+
+/* Colour-map-0 entries every page has (set by the guards above). */
+enum plot_colour { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE };
+
 #endif

@@ -35,6 +35,25 @@ static int sticks_at(ss_config *work, const char *key, size_t which, double v, s
     return sticks;
 }
 
+void ss_param_refine(ss_config *work, const char *key, size_t which, double lo, double hi, int sticks_at_lo,
+                     double *value)
+{
+    ss_error err;
+    for (int it = 0; it < 200; it++) {
+        double mid = lo + 0.5 * (hi - lo);
+        if (!(mid > lo && mid < hi) || !(mid != lo && mid != hi))
+            break;
+        int m = sticks_at(work, key, which, mid, &err);
+        if (m < 0)
+            break; /* invalid inside: keep the bracket found */
+        if (m == sticks_at_lo)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *value = sticks_at_lo ? lo : hi; /* the side that sticks */
+}
+
 static double grid_value(const ss_param_scan *scan, int i)
 {
     if (i == scan->points - 1)
@@ -73,21 +92,10 @@ int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_sc
         if (*sticks_at_lo < 0)
             *sticks_at_lo = now;
         if (prev >= 0 && now != prev) {
-            double lo = prev_v, hi = v;
-            for (int it = 0; it < 200; it++) {
-                double mid = lo + 0.5 * (hi - lo);
-                if (!(mid > lo && mid < hi))
-                    break;
-                int m = sticks_at(work, key, which, mid, &point_err);
-                if (m < 0)
-                    break; /* invalid inside: keep the bracket found */
-                if (m == prev)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
+            double value;
+            ss_param_refine(work, key, which, prev_v, v, prev, &value);
             if (*found < max_out) {
-                out[*found].value = (now == 1) ? hi : lo; /* the side that sticks */
+                out[*found].value = value;
                 out[*found].stick_slip_above = now;
             }
             (*found)++;

@@ -24,6 +24,12 @@ typedef struct ss_param_boundary {
  * resolution are returned (SS_ERR_INPUT) with err filled. */
 int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *err);
 
+/* Bisects key between lo and hi (the predicate is sticks_at_lo at lo and
+ * the other at hi) down to adjacent doubles, on a working configuration
+ * that it modifies; *value is the end of the final bracket that sticks. */
+void ss_param_refine(ss_config *work, const char *key, size_t which, double lo, double hi, int sticks_at_lo,
+                     double *value);
+
 typedef struct ss_param_scan {
     double lo, hi;   /* range of the key, lo < hi */
     int points;      /* grid points, >= 2 */

@@ -24,6 +24,7 @@ the Python model below and the paper's numbers (this script re-checks both):
     stickslip cycle --json -c tests/cli/configs/lumped.ini  > golden/cycle-torques.json
 """
 import json
+import struct
 import math
 import os
 import re
@@ -1225,6 +1226,23 @@ def test_map():
             ("map with LO > HI", ["map", "--x", "drive.rpm=2:1:3", "--y", "bit.wob=1:2:3"], ["--x"]),
             ("map --json", ["map", "--json", "--x", "drive.rpm=1:2:3", "--y", "bit.wob=1:2:3"], ["--json"])):
         expect_error(name, args + ["-o", os.path.join(d, "bad.csv")], 2, needles, [os.path.join(d, "bad.csv")], [d])
+    # the heat map: a PNG of the documented size, the CSV unchanged by --image
+    img = os.path.join(d, "map.png")
+    out2 = os.path.join(d, "map2.csv")
+    r = run(["map", "--x", "friction.mu_s=0.55:1.0:10", "--y", "drive.rpm=40:160:7", "-o", out2, "--quiet",
+             "--image", img])
+    ok = r.rc == 0 and os.path.exists(img)
+    if ok:
+        with open(img, "rb") as f:
+            head = f.read(24)
+        ok = head[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", head[16:24]) == (1000, 760)
+        with open(out, "rb") as f1, open(out2, "rb") as f2:
+            check("map --image leaves the CSV as it was", f1.read() == f2.read())
+    check("map --image writes a 1000x760 PNG", ok, repr(r))
+    expect_error("map --image with an unknown extension", ["map", "--x", "drive.rpm=50:60:2", "--y",
+                 "bit.wob=1e5:2e5:2", "--image", os.path.join(d, "m.gif")], 2, ["--image"])
+    expect_error("map --field unknown", ["map", "--x", "drive.rpm=50:60:2", "--y", "bit.wob=1e5:2e5:2",
+                 "--field", "colour"], 2, ["--field"])
     expect_error("map into a missing folder", ["map", "--x", "drive.rpm=50:60:2", "--y", "bit.wob=1e5:2e5:2",
                                                "-o", "/nonexistent/m.csv"], 1, ["/nonexistent/m.csv"])
 
