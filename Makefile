@@ -34,10 +34,13 @@ bench: build
 clean:
 	rm -rf $(BUILD) build-asan
 
-# docs/summary.png, the README's summary sheet (Figs. 2-6 on one page).
+# The README's pictures: docs/summary.png (Figs. 2-6 on one page) and
+# docs/stability-map.png (mu_S x rpm map with the exact boundary).
 .PHONY: figures
 figures: build
 	./$(BUILD)/stickslip plot --what all -o docs/summary.png </dev/null
+	./$(BUILD)/stickslip map --x friction.mu_s=0.5:1:400 --y drive.rpm=20:200:300 --quiet \
+	    -o /dev/null --image docs/stability-map.png </dev/null
 
 # Side by side with SciPy, GSL and SUNDIALS on the same map (bench/peers/);
 # installs those benchmark-only packages (install-deps.sh --bench).
