@@ -36,7 +36,12 @@ int cli_fail(int status, const char *fmt, ...)
  * 0 if not, -1 on a usage error (already reported). */
 int cli_common_option(cli_common *c, int argc, char **argv, int *i);
 
-/* Reads the value of option argv[*i] as a number within (lo, hi]. */
+/* Parses the arguments of a command that takes only the common options
+ * (no -o): -1 to go on, else the exit status to return (help printed or a
+ * usage error reported). */
+int cli_parse_simple(const char *cmd, int argc, char **argv, const char *help, cli_common *c);
+
+/* Reads the value of option argv[*i] as a number. */
 int cli_number_option(int argc, char **argv, int *i, double *value);
 
 /* Builds and resolves the configuration: the file (or the paper's case),
@@ -76,6 +81,8 @@ extern const char cli_config_help[];
 /* Prints a help text (a printf format taking one %s: the options) on stdout;
  * 0, or CLI_EXIT_IO if stdout cannot be written. */
 int cli_print_help(const char *format, const char *options);
+/* Flushes stdout: CLI_EXIT_OK, or CLI_EXIT_IO (reported) on a write error. */
+int cli_finish_stdout(void);
 
 #endif
 

@@ -125,7 +125,7 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
                found[i].value, p.model->name);
     if (n > shown)
         printf("(%d more boundaries not shown)\n", n - shown);
-    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+    return cli_finish_stdout();
 }
 
 int cli_cmd_critical(int argc, char **argv)
@@ -197,5 +197,5 @@ int cli_cmd_critical(int argc, char **argv)
         printf("Critical mu_S - mu_K = %.6f (mu_S = %.6f at mu_K = %.4g), damping model %s:\n"
                "stick-slip for larger differences.\n",
                dmu, p.mu_k + dmu, p.mu_k, p.model->name);
-    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+    return cli_finish_stdout();
 }

@@ -108,22 +108,12 @@ cJSON *cli_cycles_json(const ss_params *p, const ss_cycle *cy)
 int cli_cmd_cycle(int argc, char **argv)
 {
     cli_common c;
-    memset(&c, 0, sizeof c);
-    for (int i = 1; i < argc; i++) {
-        int r = cli_common_option(&c, argc, argv, &i);
-        if (r < 0)
-            return CLI_EXIT_INPUT;
-        if (r == 0)
-            return cli_fail(CLI_EXIT_INPUT, "cycle: unknown option '%.40s' (see stickslip cycle --help)", argv[i]);
-    }
-    if (c.help) {
-        return cli_print_help(help, cli_common_help);
-    }
-    if (c.output)
-        return cli_fail(CLI_EXIT_INPUT, "cycle: -o is not an option of cycle");
+    int st = cli_parse_simple("cycle", argc, argv, help, &c);
+    if (st >= 0)
+        return st;
     ss_params p;
     ss_cycle cycles[SS_MAX_CASES];
-    int st = cli_load_params(&c, &p);
+    st = cli_load_params(&c, &p);
     if (!st)
         st = cli_cycles_compute(&p, cycles);
     if (st)
@@ -131,5 +121,5 @@ int cli_cmd_cycle(int argc, char **argv)
     if (c.json)
         return cli_json_print(cli_cycles_json(&p, cycles));
     cli_cycles_print(&p, cycles, cli_is_paper_default(&c));
-    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+    return cli_finish_stdout();
 }

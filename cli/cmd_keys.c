@@ -29,5 +29,5 @@ int cli_cmd_keys(int argc, char **argv)
     printf("\nEither [section.N] or [lumped]; either mu_s/mu_k (with bit.radius and bit.wob) or\n"
            "static_torque/kinetic_torque; either damping.ratio or damping.coefficient. Lists hold\n"
            "whitespace-separated numbers, one friction case each. Numbers use '.' as decimal point.\n");
-    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+    return cli_finish_stdout();
 }

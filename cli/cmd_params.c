@@ -57,25 +57,15 @@ cJSON *cli_params_json(const ss_params *p)
 int cli_cmd_params(int argc, char **argv)
 {
     cli_common c;
-    memset(&c, 0, sizeof c);
-    for (int i = 1; i < argc; i++) {
-        int r = cli_common_option(&c, argc, argv, &i);
-        if (r < 0)
-            return CLI_EXIT_INPUT;
-        if (r == 0)
-            return cli_fail(CLI_EXIT_INPUT, "params: unknown option '%.40s' (see stickslip params --help)", argv[i]);
-    }
-    if (c.help) {
-        return cli_print_help(help, cli_common_help);
-    }
-    if (c.output)
-        return cli_fail(CLI_EXIT_INPUT, "params: -o is not an option of params");
+    int st = cli_parse_simple("params", argc, argv, help, &c);
+    if (st >= 0)
+        return st;
     ss_params p;
-    int st = cli_load_params(&c, &p);
+    st = cli_load_params(&c, &p);
     if (st)
         return st;
     if (c.json)
         return cli_json_print(cli_params_json(&p));
     cli_params_print(&p, cli_is_paper_default(&c));
-    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+    return cli_finish_stdout();
 }

@@ -169,5 +169,5 @@ int cli_cmd_study(int argc, char **argv)
     for (size_t i = 0; i < p.n_cases; i++)
         printf("  %s\n", files[i]);
     cli_figures_print(&figs);
-    return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write to standard output") : CLI_EXIT_OK;
+    return cli_finish_stdout();
 }

@@ -37,7 +37,7 @@ int main(int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "--version") == 0) {
         printf("stickslip %s (revision %s)\n", STICKSLIP_VERSION, STICKSLIP_REVISION);
-        return cli_print_help("%s", "");
+        return cli_finish_stdout();
     }
     if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
                       strcmp(argv[1], "help") == 0)) {

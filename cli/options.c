@@ -24,12 +24,17 @@
 const char cli_common_help[] = CONFIG_HELP "  --json                machine-readable output on stdout\n" HELP_HELP;
 const char cli_config_help[] = CONFIG_HELP HELP_HELP;
 
-int cli_print_help(const char *format, const char *options)
+int cli_finish_stdout(void)
 {
-    printf(format, options);
     if (fflush(stdout) != 0 || ferror(stdout))
         return cli_fail(CLI_EXIT_IO, "cannot write to standard output");
     return CLI_EXIT_OK;
+}
+
+int cli_print_help(const char *format, const char *options)
+{
+    printf(format, options);
+    return cli_finish_stdout();
 }
 
 int cli_fail(int status, const char *fmt, ...)
@@ -78,6 +83,23 @@ int cli_common_option(cli_common *c, int argc, char **argv, int *i)
         return 1;
     }
     return 0;
+}
+
+int cli_parse_simple(const char *cmd, int argc, char **argv, const char *help, cli_common *c)
+{
+    memset(c, 0, sizeof *c);
+    for (int i = 1; i < argc; i++) {
+        int r = cli_common_option(c, argc, argv, &i);
+        if (r < 0)
+            return CLI_EXIT_INPUT;
+        if (r == 0)
+            return cli_fail(CLI_EXIT_INPUT, "%s: unknown option '%.40s' (see stickslip %s --help)", cmd, argv[i], cmd);
+    }
+    if (c->help)
+        return cli_print_help(help, cli_common_help);
+    if (c->output)
+        return cli_fail(CLI_EXIT_INPUT, "%s: -o is not an option of %s", cmd, cmd);
+    return -1;
 }
 
 int cli_number_option(int argc, char **argv, int *i, double *value)
