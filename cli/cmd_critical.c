@@ -186,15 +186,19 @@ int cli_cmd_critical(int argc, char **argv)
         cJSON_AddStringToObject(o, "damping_model", p.model->name);
         return cli_json_print(o);
     }
-    if (!possible)
-        printf("No stick-slip for any friction difference: damping ratio %.4g >= 1 (model %s).\n", p.damping_ratio,
+    if (!possible && p.damping_ratio >= 1.0)
+        printf("No stick-slip for any friction difference: damping ratio %.10g >= 1 (model %s).\n", p.damping_ratio,
                p.model->name);
+    else if (!possible)
+        printf("No stick-slip for any representable friction difference: damping ratio %.10g is so close to 1\n"
+               "that the boundary lies beyond the range of doubles (model %s).\n",
+               p.damping_ratio, p.model->name);
     else if (p.friction_from_torques)
         printf("Critical T_S - T_K = %.6g N m (T_S = %.6g N m), damping model %s:\n"
                "stick-slip for larger differences.\n",
                dt, p.kinetic_torque + dt, p.model->name);
     else
-        printf("Critical mu_S - mu_K = %.6f (mu_S = %.6f at mu_K = %.4g), damping model %s:\n"
+        printf("Critical mu_S - mu_K = %.6g (mu_S = %.6g at mu_K = %.4g), damping model %s:\n"
                "stick-slip for larger differences.\n",
                dmu, p.mu_k + dmu, p.mu_k, p.model->name);
     return cli_finish_stdout();

@@ -156,7 +156,7 @@ int cli_cmd_study(int argc, char **argv)
         else if (p.friction_from_torques)
             printf("T_S - T_K = %.6g N m", critical[m]);
         else
-            printf("mu_S - mu_K = %.5f", critical[m] / arm);
+            printf("mu_S - mu_K = %.5g", critical[m] / arm);
         if (paper && strcmp(model->name, "paper") == 0)
             printf("   (paper: 0.236)");
         if (model == p.model)
