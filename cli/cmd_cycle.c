@@ -67,7 +67,7 @@ void cli_cycles_print(const ss_params *p, const ss_cycle *cy, int paper)
         cell(cy[i].period, 10, 3);
         printf("  %14.4g  %.5g .. %.5g", cy[i].peak_bit_speed, cy[i].torque_min, cy[i].torque_max);
         if (!cy[i].stick_slip)
-            printf(", steady twist %.4g rad", cy[i].steady_twist);
+            printf(", steady twist %.4g rad", cy[i].steady_twist + 0.0); /* no "-0" */
         printf("\n");
         if (paper) {
             printf("       %10s  %-10s", "Table 1", i < 3 ? "yes" : "no");

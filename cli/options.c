@@ -136,14 +136,14 @@ static char *ini_reader_fn(char *str, int num, void *stream)
     ini_context *ctx = stream;
     if (!*ctx->next)
         return NULL;
-    int n = 0;
-    while (n < num - 1 && ctx->next[n] && ctx->next[n] != '\n')
-        n++;
-    if (ctx->next[n] == '\n' && n < num - 1)
-        n++;
-    memcpy(str, ctx->next, (size_t)n);
+    /* One whole line per call, newline included: the pre-scan keeps lines
+     * short enough, so nothing is cut, and a line of exactly num - 1
+     * characters does not leave its newline for a phantom next line. */
+    size_t len = strcspn(ctx->next, "\n"), eol = ctx->next[len] == '\n';
+    size_t n = len + eol < (size_t)num - 1 ? len + eol : (size_t)num - 1;
+    memcpy(str, ctx->next, n);
     str[n] = '\0';
-    ctx->next += n;
+    ctx->next += len + eol;
     ctx->line++;
     return str;
 }

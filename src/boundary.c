@@ -15,7 +15,7 @@ double ss_system_gamma(const ss_system *sys)
     const ss_damping_model *m = ss_system_model(sys);
     double shift = (m->hold_offset + m->slip_offset) * sys->damping * sys->table_speed;
     return (sys->static_torque - sys->kinetic_torque - shift) /
-           (sys->table_speed * sqrt(sys->stiffness * sys->inertia));
+           (sys->table_speed * sqrt(sys->stiffness) * sqrt(sys->inertia));
 }
 
 int ss_boundary_gamma_star(double xi, double *gamma_star, ss_error *err)

@@ -526,7 +526,7 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     if ((st = resolve_friction(cfg, p, err)))
         return st;
     const slot *ratio = global(cfg, SS_SET_DAMPING_RATIO), *coef = global(cfg, SS_SET_DAMPING_COEFFICIENT);
-    double critical = 2.0 * sqrt(p->stiffness * p->inertia); /* Eq. 16 */
+    double critical = 2.0 * sqrt(p->stiffness) * sqrt(p->inertia); /* Eq. 16, no overflow in K J */
     if (ratio->set && coef->set)
         return exclusive("damping.ratio", "damping.coefficient", err);
     if (ratio->set) {
@@ -538,6 +538,11 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     } else {
         return missing("damping.ratio", "give damping.ratio or damping.coefficient", err);
     }
+    if (!isfinite(p->damping_ratio) || !isfinite(p->damping))
+        return ss_error_set(err, SS_ERR_INPUT, ratio->set ? "damping.ratio" : "damping.coefficient",
+                            "damping c = %g N m s/rad with critical damping 2 sqrt(K J) = %g: the damping ratio is "
+                            "not finite",
+                            p->damping, critical);
     const slot *model = global(cfg, SS_SET_DAMPING_MODEL);
     p->model = model->set ? ss_damping_model_find(model->text) : &ss_damping_paper;
     p->natural_frequency = sqrt(p->stiffness / p->inertia);

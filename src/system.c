@@ -37,7 +37,8 @@ int ss_system_check(const ss_system *sys, ss_error *err)
                             sys->static_torque, sys->kinetic_torque);
     /* Derived quantities must stay finite (no overflow in K/J, c/2J). */
     double wn = ss_system_natural_frequency(sys), sigma = sys->damping / (2.0 * sys->inertia);
-    if (!isfinite(wn) || !(wn > 0.0) || !isfinite(sigma) || !isfinite(sys->damping * sys->table_speed))
+    if (!isfinite(wn) || !(wn > 0.0) || !isfinite(sigma) || !isfinite(sys->damping * sys->table_speed) ||
+        !isfinite(ss_system_damping_ratio(sys)))
         return ss_error_set(err, SS_ERR_INPUT, "inertia",
                             "inertia = %g, stiffness = %g, damping = %g: derived frequencies are not finite",
                             sys->inertia, sys->stiffness, sys->damping);
@@ -58,7 +59,7 @@ double ss_system_natural_frequency(const ss_system *sys)
 
 double ss_system_damping_ratio(const ss_system *sys)
 {
-    return sys->damping / (2.0 * sqrt(sys->stiffness * sys->inertia));
+    return sys->damping / (2.0 * sqrt(sys->stiffness) * sqrt(sys->inertia));
 }
 
 const ss_damping_model *ss_system_model(const ss_system *sys)
