@@ -134,6 +134,7 @@ int cli_cmd_critical(int argc, char **argv)
     memset(&c, 0, sizeof c);
     const char *param = NULL, *range = NULL;
     double points = 601, case_no = 1;
+    const char *scan_option = NULL; /* --range, --points or --case: need --param */
     for (int i = 1; i < argc; i++) {
         int r = cli_common_option(&c, argc, argv, &i);
         if (r < 0)
@@ -143,6 +144,8 @@ int cli_cmd_critical(int argc, char **argv)
         int st = 0;
         if ((strcmp(argv[i], "--param") == 0 || strcmp(argv[i], "--range") == 0) && i + 1 >= argc)
             return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", argv[i]);
+        if (strcmp(argv[i], "--range") == 0 || strcmp(argv[i], "--points") == 0 || strcmp(argv[i], "--case") == 0)
+            scan_option = argv[i];
         if (strcmp(argv[i], "--param") == 0)
             param = argv[++i];
         else if (strcmp(argv[i], "--range") == 0)
@@ -164,8 +167,8 @@ int cli_cmd_critical(int argc, char **argv)
         return cli_fail(CLI_EXIT_INPUT, "critical: -o is not an option of critical");
     if (param)
         return critical_param(&c, param, range, points, case_no);
-    if (range)
-        return cli_fail(CLI_EXIT_INPUT, "--range needs --param KEY");
+    if (scan_option)
+        return cli_fail(CLI_EXIT_INPUT, "%s needs --param KEY", scan_option);
     ss_params p;
     double dt;
     int st = cli_load_params(&c, &p);

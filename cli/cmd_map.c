@@ -349,8 +349,8 @@ int cli_cmd_map(int argc, char **argv)
         map_image_free(&img);
         return cli_fail(CLI_EXIT_IO, "map: out of memory");
     }
-    st = cli_output_commit(&out);
-    if (!st && image) {
+    if (image) {
+        /* The picture first: if it cannot be drawn, the CSV is not kept either. */
         snprintf(img.xlabel, sizeof img.xlabel, "%s", x.key);
         snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
         snprintf(img.field, sizeof img.field, "%s", field_labels[field]);
@@ -358,6 +358,10 @@ int cli_cmd_map(int argc, char **argv)
                  field_labels[field], p.model->name);
         st = map_image_render(&img, image_format, image);
     }
+    if (st)
+        cli_output_abort(&out);
+    else
+        st = cli_output_commit(&out);
     map_image_free(&img);
     if (!st && invalid)
         fprintf(stderr, "stickslip: map: %ld of %ld cells have invalid parameters (empty fields)\n", invalid,

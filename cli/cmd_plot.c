@@ -88,10 +88,8 @@ int cli_cmd_plot(int argc, char **argv)
         if (st)
             return st;
     }
-    if (c.help) {
-        printf(help, cli_common_help);
-        return CLI_EXIT_OK;
-    }
+    if (c.help)
+        return cli_print_help(help, cli_config_help);
     if (c.json)
         return cli_fail(CLI_EXIT_INPUT, "plot: --json is not an option of plot (it draws a figure)");
     plot_figure fig;

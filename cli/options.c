@@ -37,14 +37,43 @@ int cli_print_help(const char *format, const char *options)
     return cli_finish_stdout();
 }
 
+/* Length of the valid UTF-8 sequence at s (1 to 4), or 0 if it is not one. */
+static int utf8_length(const unsigned char *s)
+{
+    int n = s[0] < 0x80 ? 1 : (s[0] & 0xE0) == 0xC0 ? 2 : (s[0] & 0xF0) == 0xE0 ? 3 : (s[0] & 0xF8) == 0xF0 ? 4 : 0;
+    if (n == 2 && s[0] < 0xC2)
+        return 0; /* overlong */
+    for (int k = 1; k < n; k++)
+        if ((s[k] & 0xC0) != 0x80)
+            return 0;
+    return n;
+}
+
 int cli_fail(int status, const char *fmt, ...)
 {
+    /* One line, whatever the user's text holds: control characters and
+     * bytes that are not UTF-8 are shown as '?'. */
+    char msg[1024], clean[1024];
     va_list ap;
-    fputs("stickslip: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
+    size_t j = 0;
+    for (const unsigned char *p = (const unsigned char *)msg; *p && j + 5 < sizeof clean;) {
+        int n = utf8_length(p);
+        if (n == 1 && (*p < 0x20 || *p == 0x7f))
+            n = 0;
+        if (n == 0) {
+            clean[j++] = '?';
+            p++;
+        } else {
+            memcpy(clean + j, p, (size_t)n);
+            j += (size_t)n;
+            p += n;
+        }
+    }
+    clean[j] = '\0';
+    fprintf(stderr, "stickslip: %s\n", clean);
     return status;
 }
 

@@ -17,6 +17,7 @@
 
 #include <math.h>
 #include <plplot.h>
+#include <errno.h>
 #include <setjmp.h>
 #include <stdlib.h>
 #include <string.h>
@@ -637,8 +638,11 @@ int plot_render_drawer(const plot_drawer *d, plot_format fmt, const char *path)
     else if (scratch[0])
         st = move_file(scratch, out.fp) ? cli_fail(CLI_EXIT_IO, "cannot draw %s: cannot read back %s", path, scratch)
                                         : 0;
-    if (scratch[0])
+    if (scratch[0]) {
+        int e = errno; /* the write error cli_output_commit reports */
         unlink(scratch);
+        errno = e;
+    }
     if (st) {
         cli_output_abort(&out);
         return st;

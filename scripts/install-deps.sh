@@ -4,7 +4,7 @@
 # --bench also installs the benchmark-only packages of bench/peers/ (SciPy,
 # GSL, SUNDIALS); nothing else needs them.
 set -eu
-packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3"
+packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3 clang libclang-rt-dev valgrind"
 if [ "${1:-}" = "--bench" ]; then
     packages="$packages python3-numpy python3-scipy libgsl-dev libsundials-dev"
 fi

@@ -185,7 +185,7 @@ static int parse_number(const char *key, const char *text, const ss_setting *s, 
 
 static int parse_list(const char *key, const char *text, const ss_setting *s, slot *out, ss_error *err)
 {
-    char item[128];
+    char item[1024];
     const char *p = text;
     size_t n = 0;
     for (;;) {
@@ -198,7 +198,8 @@ static int parse_list(const char *key, const char *text, const ss_setting *s, sl
             return ss_error_set(err, SS_ERR_INPUT, key, "%s: more than %d values; at most %d cases", key,
                                 SS_MAX_CASES, SS_MAX_CASES);
         if (len >= sizeof item)
-            return range_error(key, p, s, err);
+            return ss_error_set(err, SS_ERR_INPUT, key, "%s: a value of %zu characters; at most %zu", key, len,
+                                sizeof item - 1);
         memcpy(item, p, len);
         item[len] = '\0';
         int st = parse_number(key, item, s, &out->v[n], err);

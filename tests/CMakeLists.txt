@@ -26,3 +26,23 @@ add_test(NAME test_format COMMAND test_format)
 # The figures (PLplot): SVG structure, reproducibility, PNG pixels, CSV input,
 # error paths and stdin (Python 3 standard library only).
 add_test(NAME test_plot COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/plot/test_plot.py $<TARGET_FILE:stickslip>)
+# Malformed configs and command lines as data (tests/bad_input/cases.txt): exit
+# status, one stderr line, no partial output, locale independence (issue 5).
+add_test(NAME test_bad_input COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/bad_input/run.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# Numerical invariants over >= 100 000 random parameter sets: finite fields,
+# event order, continuity, the stick rule, energy balances by quadrature, no
+# Zeno behaviour (issue 5).
+stickslip_test(test_properties)
+# 10^6 cycles of the paper's case: the period recurs exactly, memory stays
+# flat (issue 5). On GNU/Linux the library's allocation calls are counted
+# through ld --wrap: none may happen in the runs.
+stickslip_test(test_long_run)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_definitions(test_long_run PRIVATE STICKSLIP_WRAP_MALLOC)
+  target_link_options(test_long_run PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
+endif()
+# No global mutable state: 8 threads against one, bit for bit (issue 5);
+# `make tsan` runs it under ThreadSanitizer.
+find_package(Threads REQUIRED)
+stickslip_test(test_threads)
+target_link_libraries(test_threads PRIVATE Threads::Threads)
