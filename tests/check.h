@@ -38,6 +38,18 @@ static int check_count = 0;
 /* Relative closeness: |got - want| <= rel * |want|. */
 #define CHECK_REL(got, want, rel, what) CHECK_CLOSE(got, want, (rel) * fabs((double)(want)), what)
 
+/* Under valgrind (make memcheck runs every test) tests may shrink their
+ * counts: memcheck looks for memory errors, not for rare numerics. */
+#if defined(__has_include)
+#if __has_include(<valgrind/valgrind.h>)
+#include <valgrind/valgrind.h>
+#define UNDER_VALGRIND() RUNNING_ON_VALGRIND
+#endif
+#endif
+#ifndef UNDER_VALGRIND
+#define UNDER_VALGRIND() 0
+#endif
+
 static int check_report(const char *name)
 {
     printf("%s: %d checks, %d failed\n", name, check_count, check_failures);

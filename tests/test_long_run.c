@@ -41,17 +41,6 @@
 #define CYCLES_FULL 1000000L
 #define TRAJ_CYCLES_FULL 100000L
 #define TRAJ_DT 0.05
-/* Under valgrind (make memcheck runs every test) the counts shrink tenfold
- * or more: memcheck looks for memory errors, not for rare numerics. */
-#if defined(__has_include)
-#if __has_include(<valgrind/valgrind.h>)
-#include <valgrind/valgrind.h>
-#define UNDER_VALGRIND() RUNNING_ON_VALGRIND
-#endif
-#endif
-#ifndef UNDER_VALGRIND
-#define UNDER_VALGRIND() 0
-#endif
 static long CYCLES = CYCLES_FULL, TRAJ_CYCLES = TRAJ_CYCLES_FULL;
 
 #ifdef STICKSLIP_WRAP_MALLOC

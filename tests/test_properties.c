@@ -179,17 +179,6 @@
 #define N_SETS 200000L /* about 5 s in Release */
 #endif
 #define N_SETS_VALGRIND 10000L /* about 20 s under valgrind memcheck */
-/* Under valgrind (make memcheck runs every test) the counts shrink tenfold
- * or more: memcheck looks for memory errors, not for rare numerics. */
-#if defined(__has_include)
-#if __has_include(<valgrind/valgrind.h>)
-#include <valgrind/valgrind.h>
-#define UNDER_VALGRIND() RUNNING_ON_VALGRIND
-#endif
-#endif
-#ifndef UNDER_VALGRIND
-#define UNDER_VALGRIND() 0
-#endif
 
 static const double EPS = DBL_EPSILON;
 
