@@ -1,5 +1,6 @@
 # stickslip: exact torsional stick-slip of drill strings.
-# The library (static and shared) needs only libm; the CLI adds inih and cJSON.
+# The library (static and shared) needs libm, LAPACK and SUNDIALS CVODE (the
+# lumped string); the CLI adds inih, cJSON, PLplot and OpenMP.
 cmake_minimum_required(VERSION 3.25)
 project(stickslip VERSION 0.1.0 LANGUAGES C)
 
@@ -55,8 +56,30 @@ set(STICKSLIP_SOURCES
   src/trajectory.c
   src/boundary.c
   src/param_boundary.c
+  src/friction_coulomb.c
+  src/friction_exponential.c
+  src/friction_registry.c
+  src/chain.c
+  src/chain_dynamics.c
+  src/chain_modes.c
+  src/chain_exact.c
+  src/chain_cvode.c
+  src/chain_analysis.c
+  src/chain_build.c
 )
+# LAPACK (eigen-decompositions of the lumped string) and SUNDIALS CVODE with
+# its serial vector and dense solver (Debian: liblapack-dev, libsundials-dev,
+# which ships no pkg-config file).
+pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
+set(STICKSLIP_SUNDIALS_LIBS "")
+foreach(component cvode nvecserial sunmatrixdense sunlinsoldense)
+  find_library(SUNDIALS_${component}_LIBRARY NAMES sundials_${component} REQUIRED)
+  list(APPEND STICKSLIP_SUNDIALS_LIBS ${SUNDIALS_${component}_LIBRARY})
+endforeach()
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+
 add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
+target_include_directories(stickslip_objects PRIVATE ${SUNDIALS_INCLUDE_DIR})
 set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stickslip_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -71,7 +94,7 @@ foreach(lib stickslip_static stickslip_shared)
   target_include_directories(${lib} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${lib} PUBLIC m)
+  target_link_libraries(${lib} PUBLIC ${STICKSLIP_SUNDIALS_LIBS} PkgConfig::LAPACK m)
 endforeach()
 set_target_properties(stickslip_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 

@@ -16,5 +16,7 @@
 #include "stickslip/trajectory.h"
 #include "stickslip/boundary.h"
 #include "stickslip/param_boundary.h"
+#include "stickslip/friction.h"
+#include "stickslip/chain.h"
 
 #endif

@@ -2,11 +2,12 @@
 # Installs the Debian packages stickslip needs to build and test, only those
 # that are missing. Run as root, or with sudo available.
 # --bench also installs the benchmark-only packages of bench/peers/ (SciPy,
-# GSL, SUNDIALS); nothing else needs them.
+# GSL); nothing else needs them. SUNDIALS (CVODE) and LAPACK are needed by the
+# library for the lumped string (issue 6).
 set -eu
-packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3 clang libclang-rt-dev valgrind"
+packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3 clang libclang-rt-dev valgrind libsundials-dev liblapack-dev"
 if [ "${1:-}" = "--bench" ]; then
-    packages="$packages python3-numpy python3-scipy libgsl-dev libsundials-dev"
+    packages="$packages python3-numpy python3-scipy libgsl-dev"
 fi
 missing=""
 for p in $packages; do
