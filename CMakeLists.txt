@@ -66,6 +66,7 @@ set(STICKSLIP_SOURCES
   src/chain_cvode.c
   src/chain_analysis.c
   src/chain_build.c
+  src/config_chain.c
 )
 # LAPACK (eigen-decompositions of the lumped string) and SUNDIALS CVODE with
 # its serial vector and dense solver (Debian: liblapack-dev, libsundials-dev,

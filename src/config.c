@@ -15,6 +15,8 @@
 #include "stickslip/config.h"
 #include "settings.h"
 #include "stickslip/string_model.h"
+#include "stickslip/friction.h"
+#include "config_impl.h"
 
 typedef struct slot {
     int set;
@@ -132,7 +134,7 @@ static int parse_key(const char *key, key_ref *ref, ss_error *err)
     if (!known_section)
         return ss_error_set(err, SS_ERR_INPUT, shown,
                             "key '%s': unknown section; sections are material, section.N, bit, drive, friction, "
-                            "damping, lumped, start",
+                            "damping, lumped, start, string, chain, solver",
                             shown);
     char names[200], section[16];
     snprintf(section, sizeof section, "%.*s", (int)(seclen < 15 ? seclen : 15), key);
@@ -195,7 +197,7 @@ static int parse_list(const char *key, const char *text, const ss_setting *s, sl
             break;
         size_t len = strcspn(p, " \t\r\n\v\f");
         if (n == SS_MAX_CASES)
-            return ss_error_set(err, SS_ERR_INPUT, key, "%s: more than %d values; at most %d cases", key,
+            return ss_error_set(err, SS_ERR_INPUT, key, "%s: more than %d values; at most %d", key,
                                 SS_MAX_CASES, SS_MAX_CASES);
         if (len >= sizeof item)
             return ss_error_set(err, SS_ERR_INPUT, key, "%s: a value of %zu characters; at most %zu", key, len,
@@ -225,6 +227,40 @@ static int parse_text(const char *key, const char *text, ss_error *err)
             return ss_error_set(err, SS_ERR_INPUT, key, "%s: text must not hold control characters", key);
     }
     return SS_OK;
+}
+
+/* Whether name is one of the allowed names of NAME key `id`. */
+static int name_allowed(size_t id, const char *name)
+{
+    static const char *const string_models[] = {"pendulum", "lumped", NULL};
+    static const char *const drive_modes[] = {"speed", "torque", "pi", NULL};
+    static const char *const tunings[] = {"soft", "stiff", NULL};
+    static const char *const methods[] = {"auto", "exact", "cvode", NULL};
+    const char *const *names = NULL;
+    switch (id) {
+    case SS_SET_DAMPING_MODEL:
+        return ss_damping_model_find(name) != NULL;
+    case SS_SET_FRICTION_LAW:
+        return ss_friction_law_find(name) != NULL;
+    case SS_SET_STRING_MODEL:
+        names = string_models;
+        break;
+    case SS_SET_DRIVE_MODE:
+        names = drive_modes;
+        break;
+    case SS_SET_DRIVE_TUNING:
+        names = tunings;
+        break;
+    case SS_SET_SOLVER_METHOD:
+        names = methods;
+        break;
+    default:
+        return 0;
+    }
+    for (; *names; names++)
+        if (strcmp(*names, name) == 0)
+            return 1;
+    return 0;
 }
 
 static int store_section_key(ss_config *cfg, const key_ref *ref, section_slot *value, ss_error *err)
@@ -275,7 +311,7 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
         while (len && isspace((unsigned char)value[b + len - 1]))
             len--;
         snprintf(name, sizeof name, "%.*s", (int)(len < SS_MAX_TEXT - 1 ? len : SS_MAX_TEXT - 1), value + b);
-        if (len >= SS_MAX_TEXT || !ss_damping_model_find(name))
+        if (len >= SS_MAX_TEXT || !name_allowed(ref.setting, name))
             st = range_error(key, value, s, err);
         else
             snprintf(tmp.text, sizeof tmp.text, "%s", name);
@@ -399,38 +435,23 @@ static int exclusive(const char *a, const char *b, ss_error *err)
     return ss_error_set(err, SS_ERR_INPUT, a, "%s and %s are both given: give one of them", a, b);
 }
 
-static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
+int ss_config_sections(const ss_config *cfg, ss_section **out, ss_error *err)
 {
-    const slot *lj = global(cfg, SS_SET_LUMPED_INERTIA), *lk = global(cfg, SS_SET_LUMPED_STIFFNESS);
-    if (lj->set || lk->set) {
-        if (cfg->n_sections)
-            return ss_error_set(err, SS_ERR_INPUT, "lumped", "both [lumped] and [section.N] are given: give one");
-        if (!lj->set)
-            return missing("lumped.inertia", "[lumped] needs inertia and stiffness", err);
-        if (!lk->set)
-            return missing("lumped.stiffness", "[lumped] needs inertia and stiffness", err);
-        p->n_sections = 0;
-        p->inertia = lj->v[0];
-        p->stiffness = lk->v[0];
-        return SS_OK;
-    }
-    if (cfg->n_sections == 0)
-        return missing("section.1", "give the string as [section.1], [section.2], ... or as [lumped]", err);
+    *out = NULL;
     ss_section *sec = malloc(cfg->n_sections * sizeof *sec);
     if (!sec)
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
     double rho = number_or(global(cfg, SS_SET_MATERIAL_DENSITY), 7850.0);
     double g = number_or(global(cfg, SS_SET_MATERIAL_SHEAR_MODULUS), 80e9);
     static const char *const required[] = {"length", "od", "id"};
-    int st = SS_OK;
-    for (size_t i = 0; i < cfg->n_sections && !st; i++) {
+    for (size_t i = 0; i < cfg->n_sections; i++) {
         const section_values *sv = &cfg->sections[i];
         char key[64];
+        int st = SS_OK;
         if (!sv->mentioned) {
             snprintf(key, sizeof key, "section.%zu", i + 1);
             st = ss_error_set(err, SS_ERR_INPUT, key, "%s is missing: sections are numbered 1 to %zu without gaps",
                               key, cfg->n_sections);
-            break;
         }
         for (size_t k = 0; k < 3 && !st; k++) {
             if (!sv->key[k].set) {
@@ -438,8 +459,10 @@ static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
                 st = missing(key, "every section needs length, od and id (m)", err);
             }
         }
-        if (st)
-            break;
+        if (st) {
+            free(sec);
+            return st;
+        }
         const section_slot *k = sv->key;
         sec[i].length = k[SECTION_KEY(SS_SET_SECTION_LENGTH)].v;
         sec[i].od = k[SECTION_KEY(SS_SET_SECTION_OD)].v;
@@ -449,8 +472,96 @@ static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
         sec[i].density = kr->set ? kr->v : rho;
         sec[i].shear_modulus = kg->set ? kg->v : g;
     }
-    if (!st)
-        st = ss_string_equivalent(sec, cfg->n_sections, &p->inertia, &p->stiffness, err);
+    *out = sec;
+    return SS_OK;
+}
+
+const double *ss_config_list(const ss_config *cfg, size_t id, size_t *n)
+{
+    const slot *s = global(cfg, (enum ss_setting_id)id);
+    *n = s->set ? s->n : 0;
+    return s->set ? s->v : NULL;
+}
+
+const char *ss_config_name(const ss_config *cfg, size_t id)
+{
+    const slot *s = global(cfg, (enum ss_setting_id)id);
+    return s->set ? s->text : ss_setting_at(id)->default_value;
+}
+
+/* [chain]: node by node. The pendulum's equivalents are the series
+ * stiffness and the Rayleigh inertia sum J_i s_i^2 with s_i the static twist
+ * shape (0 at the drive, 1 at the bit), which gives Eqs. 2-3's one third for
+ * a uniform string. */
+static int resolve_chain(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    size_t nj, nk, nc, ng;
+    const double *j = ss_config_list(cfg, SS_SET_CHAIN_INERTIA, &nj);
+    const double *k = ss_config_list(cfg, SS_SET_CHAIN_STIFFNESS, &nk);
+    ss_config_list(cfg, SS_SET_CHAIN_DAMPING, &nc);
+    ss_config_list(cfg, SS_SET_CHAIN_GROUND_DAMPING, &ng);
+    if (cfg->n_sections || global(cfg, SS_SET_LUMPED_INERTIA)->set || global(cfg, SS_SET_LUMPED_STIFFNESS)->set)
+        return ss_error_set(err, SS_ERR_INPUT, "chain", "[chain] and [section.N] or [lumped] are given: give one");
+    if (!j)
+        return missing("chain.inertia", "[chain] needs inertia (top drive first, bit last) and stiffness", err);
+    if (nj < 2)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.inertia",
+                            "chain.inertia has %zu value: needs at least two nodes (top drive and bit)", nj);
+    if (nk != nj - 1)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.stiffness",
+                            "chain.stiffness has %zu values: needs %zu, one per spring between the %zu nodes", nk,
+                            nj - 1, nj);
+    if (nc && nc != nj - 1)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.damping",
+                            "chain.damping has %zu values: needs %zu, one per spring", nc, nj - 1);
+    if (ng && ng != nj)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.ground_damping",
+                            "chain.ground_damping has %zu values: needs %zu, one per node", ng, nj);
+    double compliance = 0.0, shape = 0.0, inertia = 0.0;
+    for (size_t i = 0; i < nk; i++)
+        compliance += 1.0 / k[i];
+    for (size_t i = 1; i < nj; i++) {
+        shape += 1.0 / k[i - 1] / compliance;
+        inertia += j[i] * shape * shape;
+    }
+    p->n_sections = 0;
+    p->chain_given = 1;
+    p->nodes = nj;
+    p->inertia = inertia;
+    p->stiffness = 1.0 / compliance;
+    if (!isfinite(p->inertia) || !isfinite(p->stiffness) || !(p->stiffness > 0.0))
+        return ss_error_set(err, SS_ERR_INPUT, "chain.stiffness",
+                            "[chain]: equivalent inertia %g, stiffness %g are not finite", p->inertia, p->stiffness);
+    return SS_OK;
+}
+
+static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    const slot *lj = global(cfg, SS_SET_LUMPED_INERTIA), *lk = global(cfg, SS_SET_LUMPED_STIFFNESS);
+    if (global(cfg, SS_SET_CHAIN_INERTIA)->set || global(cfg, SS_SET_CHAIN_STIFFNESS)->set)
+        return resolve_chain(cfg, p, err);
+    if (global(cfg, SS_SET_CHAIN_DAMPING)->set || global(cfg, SS_SET_CHAIN_GROUND_DAMPING)->set)
+        return missing("chain.inertia", "chain dampers need the [chain] string (inertia and stiffness)", err);
+    if (lj->set || lk->set) {
+        if (cfg->n_sections)
+            return ss_error_set(err, SS_ERR_INPUT, "lumped", "both [lumped] and [section.N] are given: give one");
+        if (!lj->set)
+            return missing("lumped.inertia", "[lumped] needs inertia and stiffness", err);
+        if (!lk->set)
+            return missing("lumped.stiffness", "[lumped] needs inertia and stiffness", err);
+        p->n_sections = 0;
+        p->nodes = 2;
+        p->inertia = lj->v[0];
+        p->stiffness = lk->v[0];
+        return SS_OK;
+    }
+    if (cfg->n_sections == 0)
+        return missing("section.1", "give the string as [section.1], [section.2], ... or as [lumped]", err);
+    ss_section *sec;
+    int st = ss_config_sections(cfg, &sec, err);
+    if (st)
+        return st;
+    st = ss_string_equivalent(sec, cfg->n_sections, &p->inertia, &p->stiffness, err);
     free(sec);
     p->n_sections = cfg->n_sections;
     return st;
@@ -513,6 +624,42 @@ static int resolve_friction(const ss_config *cfg, ss_params *p, ss_error *err)
     return SS_OK;
 }
 
+/* string.model and string.elements: which model, and the lumped string's size. */
+static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    p->string_model = strcmp(ss_config_name(cfg, SS_SET_STRING_MODEL), "lumped") == 0 ? SS_STRING_LUMPED
+                                                                                        : SS_STRING_PENDULUM;
+    const slot *elements = global(cfg, SS_SET_STRING_ELEMENTS);
+    double e = number_or(elements, 50.0);
+    if (!(e >= 1.0 && e <= 100000.0 && e == floor(e)))
+        return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                            "string.elements = %g: must be a whole number from 1 to 100000", e);
+    if (p->chain_given) {
+        if (p->string_model != SS_STRING_LUMPED)
+            return ss_error_set(err, SS_ERR_INPUT, "string.model",
+                                "[chain] is a lumped string: set string.model = lumped (or --model lumped)");
+        if (elements->set && (size_t)e != p->nodes - 1)
+            return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                                "string.elements = %g, but [chain] has %zu nodes (%zu elements): leave it out", e,
+                                p->nodes, p->nodes - 1);
+        return SS_OK;
+    }
+    if (p->n_sections == 0) {
+        /* [lumped]: one spring and one inertia, the pendulum as a chain. */
+        if (elements->set && e != 1.0)
+            return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                                "string.elements = %g: a [lumped] string is one element; give [section.N] to divide it",
+                                e);
+        p->nodes = 2;
+        return SS_OK;
+    }
+    if (e < (double)p->n_sections)
+        return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                            "string.elements = %g: must be at least the number of sections (%zu)", e, p->n_sections);
+    p->nodes = (size_t)e + 1;
+    return SS_OK;
+}
+
 int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
 {
     memset(p, 0, sizeof *p);
@@ -536,9 +683,15 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     } else if (coef->set) {
         p->damping = coef->v[0];
         p->damping_ratio = coef->v[0] / critical;
+    } else if (p->chain_given) {
+        p->damping = 0.0; /* [chain] gives its dampers node by node */
+        p->damping_ratio = 0.0;
     } else {
         return missing("damping.ratio", "give damping.ratio or damping.coefficient", err);
     }
+    if (p->chain_given && (ratio->set || coef->set) &&
+        (global(cfg, SS_SET_CHAIN_DAMPING)->set || global(cfg, SS_SET_CHAIN_GROUND_DAMPING)->set))
+        return exclusive(ratio->set ? "damping.ratio" : "damping.coefficient", "chain.damping", err);
     if (!isfinite(p->damping_ratio) || !isfinite(p->damping))
         return ss_error_set(err, SS_ERR_INPUT, ratio->set ? "damping.ratio" : "damping.coefficient",
                             "damping c = %g N m s/rad with critical damping 2 sqrt(K J) = %g: the damping ratio is "
@@ -549,6 +702,8 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     p->natural_frequency = sqrt(p->stiffness / p->inertia);
     p->start_theta_rel = number_or(global(cfg, SS_SET_START_THETA_REL), NAN);
     p->start_bit_speed = number_or(global(cfg, SS_SET_START_BIT_SPEED), NAN);
+    if ((st = resolve_string_model(cfg, p, err)))
+        return st;
     for (size_t i = 0; i < p->n_cases; i++) {
         ss_system sys = ss_params_system(p, i);
         if ((st = ss_system_check(&sys, err)))

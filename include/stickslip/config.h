@@ -93,11 +93,34 @@ typedef struct ss_params {
     const ss_damping_model *model;
     double start_theta_rel; /* start.theta_rel, NAN if not given */
     double start_bit_speed; /* start.bit_speed, NAN if not given */
+    int string_model;       /* enum ss_string_model (string.model) */
+    size_t nodes;           /* nodes of the lumped string (elements + 1; 2 for [lumped]) */
+    int chain_given;        /* 1: the string is given node by node ([chain]) */
 } ss_params;
+
+enum ss_string_model {
+    SS_STRING_PENDULUM = 0, /* the seed's one-inertia pendulum */
+    SS_STRING_LUMPED = 1    /* the lumped string of include/stickslip/chain.h */
+};
 
 int ss_config_resolve(const ss_config *cfg, ss_params *params, ss_error *err);
 /* The lumped system of case i (i < n_cases). */
 ss_system ss_params_system(const ss_params *params, size_t i);
+
+/* The lumped string of friction case i (i < n_cases) as the config gives
+ * it: nodes, springs and dampers from [section.N] (ss_chain_from_sections,
+ * string.elements, drive.inertia, bit.inertia), from [chain] node by node,
+ * or from [lumped] (one spring, one inertia: the pendulum as a chain); the
+ * damper of damping.ratio/coefficient placed as damping.model says
+ * (kelvin-voigt: c_e = (c/K) k_e in every element, the default for the
+ * lumped string; viscous-bit: c at the bit; paper is refused), the drive
+ * (drive.mode, PI gains from drive.tuning or drive.kp/ki) and the friction
+ * law. Free with ss_chain_free. Resolves the config itself. */
+struct ss_chain;
+int ss_config_chain(const ss_config *cfg, size_t i, struct ss_chain **chain, ss_error *err);
+/* The solver keys (solver.method, solver.rtol, solver.atol) into opts. */
+struct ss_chain_options;
+int ss_config_solver(const ss_config *cfg, struct ss_chain_options *opts, ss_error *err);
 
 /* Parses a number as a config value: C syntax of a decimal floating
  * constant, whatever the locale; finite; surrounding blanks allowed.
