@@ -128,7 +128,8 @@ int ss_chain_run(const ss_chain *chain, const ss_chain_options *opts, ss_chain_s
 
 /* Statistics of a run after a settling time: the stick-slip limit cycle. */
 typedef struct ss_chain_cycle {
-    int stick_slip;          /* the bit stuck after the settling time */
+    int stick_slip;          /* the bit broke away (so had stuck) after the settling time */
+    int stuck;               /* the bit stayed stuck through the whole measured span */
     long breakaways;         /* stick -> slip switches after it */
     double period;           /* mean time between those breakaways, s (NAN if < 2) */
     double period_spread;    /* largest minus smallest of those intervals, s */
