@@ -125,6 +125,7 @@ add_executable(stickslip
   cli/plot_csv.c
   cli/figures.c
   cli/cmd_plot.c
+  cli/lumped.c
 )
 target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_definitions(stickslip PRIVATE

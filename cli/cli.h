@@ -23,6 +23,8 @@ typedef struct cli_common {
     int json;                                  /* --json */
     const char *output;                        /* -o PATH, or NULL */
     int help;                                  /* --help */
+    char model_override[80];                   /* --model NAME as "string.model=NAME" */
+    char elements_override[80];                /* --elements N as "string.elements=N" */
 } cli_common;
 
 /* Prints "stickslip: <message>" on stderr and returns status. */
@@ -110,3 +112,16 @@ int cli_history_write(const char *path, const ss_system *sys, const ss_run_optio
 /* Rows a run would write at most (grid rows; events are added as found). */
 double cli_history_grid_rows(const ss_run_options *opts);
 #define CLI_MAX_ROWS 1e8
+
+/* The lumped string (cli/lumped.c). The chain of friction case i, errors
+ * reported; params' lumped block (text, or into json when it is not NULL);
+ * cycle statistics of every case; the CSV time history. */
+int cli_lumped_chain(const cli_common *c, const ss_config *cfg, size_t i, ss_chain **chain);
+int cli_lumped_params(const cli_common *c, const ss_config *cfg, const ss_params *p, struct cJSON *json);
+int cli_lumped_cycles(const cli_common *c, const ss_config *cfg, const ss_params *p, double duration, double settle,
+                      ss_chain_cycle *cycles, size_t *nodes);
+void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration,
+                             double settle);
+struct cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration,
+                                     double settle);
+int cli_lumped_history_write(const char *path, const ss_chain *chain, const ss_chain_options *opts);

@@ -18,7 +18,19 @@ static const char help[] =
     "drive_torque_min_Nm, drive_torque_max_Nm, steady_twist_rad}], damping_model}; timings are\n"
     "null when there is no stick-slip.\n"
     "\n"
-    "options:\n%s";
+    "With string.model = lumped (--model lumped): each case runs from rest for --duration seconds\n"
+    "and is measured after --settle seconds: stick-slip, period, stick fraction, bit speed and\n"
+    "surface torque ranges and means, and the severity indices SSI speed = (max - min)/(2 mean) of\n"
+    "the bit speed and SSI torque = (max - min)/mean of the surface torque. JSON: {model, nodes,\n"
+    "duration_s, settle_s, cases: [{mu_s, mu_k, static_torque_Nm, kinetic_torque_Nm, method,\n"
+    "stick_slip, stuck, breakaways, period_s, period_spread_s, stick_fraction, bit_speed_min_rad_s,\n"
+    "bit_speed_max_rad_s, bit_speed_mean_rad_s, surface_torque_min_Nm, surface_torque_max_Nm,\n"
+    "surface_torque_mean_Nm, ssi_speed, ssi_torque}]}.\n"
+    "\n"
+    "options:\n"
+    "  --duration S          lumped string: length of each run (default 60 s)\n"
+    "  --settle S            lumped string: time left out before measuring (default half the run)\n"
+    "%s";
 
 /* Table 1 of the paper: slip, stick, period for mu_S = 0.85, 0.80, 0.75. */
 static const double table1[3][3] = {{2.69, 1.82, 4.51}, {2.81, 1.51, 4.32}, {3.04, 1.1, 4.14}};
@@ -105,15 +117,68 @@ cJSON *cli_cycles_json(const ss_params *p, const ss_cycle *cy)
     return root;
 }
 
+static int lumped_cycle(const cli_common *c, double duration, double settle)
+{
+    ss_config *cfg = NULL;
+    ss_params p;
+    int st = cli_load_config(c, &cfg);
+    if (!st)
+        st = cli_resolve(c, cfg, &p);
+    static ss_chain_cycle cycles[SS_MAX_CASES];
+    size_t nodes = 0;
+    if (!st)
+        st = cli_lumped_cycles(c, cfg, &p, duration, settle, cycles, &nodes);
+    ss_config_free(&cfg);
+    if (st)
+        return st;
+    if (c->json)
+        return cli_json_print(cli_lumped_cycles_json(&p, cycles, nodes, duration, settle));
+    cli_lumped_cycles_print(&p, cycles, nodes, duration, settle);
+    return cli_finish_stdout();
+}
+
 int cli_cmd_cycle(int argc, char **argv)
 {
     cli_common c;
-    int st = cli_parse_simple("cycle", argc, argv, help, &c);
-    if (st >= 0)
-        return st;
+    memset(&c, 0, sizeof c);
+    double duration = NAN, settle = NAN;
+    for (int i = 1; i < argc; i++) {
+        int r = cli_common_option(&c, argc, argv, &i);
+        if (r < 0)
+            return CLI_EXIT_INPUT;
+        if (r == 1)
+            continue;
+        int st;
+        if (strcmp(argv[i], "--duration") == 0)
+            st = cli_number_option(argc, argv, &i, &duration);
+        else if (strcmp(argv[i], "--settle") == 0)
+            st = cli_number_option(argc, argv, &i, &settle);
+        else
+            return cli_fail(CLI_EXIT_INPUT, "cycle: unknown option '%.40s' (see stickslip cycle --help)", argv[i]);
+        if (st)
+            return st;
+    }
+    if (c.help)
+        return cli_print_help(help, cli_common_help);
+    if (c.output)
+        return cli_fail(CLI_EXIT_INPUT, "cycle: -o is not an option of cycle");
     ss_params p;
     ss_cycle cycles[SS_MAX_CASES];
-    st = cli_load_params(&c, &p);
+    int st = cli_load_params(&c, &p);
+    if (!st && p.string_model == SS_STRING_LUMPED) {
+        if (isnan(duration))
+            duration = 60.0;
+        if (!(duration > 0.0 && duration <= 1e7))
+            return cli_fail(CLI_EXIT_INPUT, "--duration %g: must be > 0 and at most 1e7 (s)", duration);
+        if (isnan(settle))
+            settle = 0.5 * duration;
+        if (!(settle >= 0.0 && settle < duration))
+            return cli_fail(CLI_EXIT_INPUT, "--settle %g: must be >= 0 and below --duration %g (s)", settle, duration);
+        return lumped_cycle(&c, duration, settle);
+    }
+    if (!st && (!isnan(duration) || !isnan(settle)))
+        return cli_fail(CLI_EXIT_INPUT, "cycle: %s is for the lumped string (string.model = lumped); the pendulum's "
+                        "cycle is exact from the breakaway", !isnan(duration) ? "--duration" : "--settle");
     if (!st)
         st = cli_cycles_compute(&p, cycles);
     if (st)

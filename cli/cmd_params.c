@@ -12,7 +12,9 @@ static const char help[] =
     "natural frequency, damping ratio, effective friction radius, table speed and friction torques.\n"
     "JSON keys: inertia_kg_m2, stiffness_Nm_per_rad, damping_Nms_per_rad, natural_frequency_rad_s,\n"
     "damping_ratio, effective_radius_m, table_speed_rad_s, kinetic_torque_Nm, static_torque_Nm (list),\n"
-    "damping_model, sections.\n"
+    "damping_model, sections; with string.model = lumped also lumped: {nodes, drive_mode,\n"
+    "drive_inertia_kg_m2, drive_kp_Nms_per_rad, drive_ki_Nm_per_rad, drive_torque_Nm, bit_inertia_kg_m2,\n"
+    "friction_law, natural_frequencies_rad_s}.\n"
     "\n"
     "options:\n%s";
 
@@ -61,11 +63,36 @@ int cli_cmd_params(int argc, char **argv)
     if (st >= 0)
         return st;
     ss_params p;
-    st = cli_load_params(&c, &p);
-    if (st)
+    ss_config *cfg = NULL;
+    st = cli_load_config(&c, &cfg);
+    if (!st)
+        st = cli_resolve(&c, cfg, &p);
+    if (st) {
+        ss_config_free(&cfg);
         return st;
-    if (c.json)
-        return cli_json_print(cli_params_json(&p));
-    cli_params_print(&p, cli_is_paper_default(&c));
-    return cli_finish_stdout();
+    }
+    int lumped = p.string_model == SS_STRING_LUMPED;
+    if (c.json) {
+        cJSON *root = cli_params_json(&p);
+        st = lumped ? cli_lumped_params(&c, cfg, &p, root) : 0;
+        ss_config_free(&cfg);
+        if (st) {
+            cJSON_Delete(root);
+            return st;
+        }
+        return cli_json_print(root);
+    }
+    if (lumped) {
+        /* Build the chain first: an error leaves stdout empty. */
+        ss_chain *ch = NULL;
+        st = cli_lumped_chain(&c, cfg, 0, &ch);
+        ss_chain_free(&ch);
+    }
+    if (!st) {
+        cli_params_print(&p, cli_is_paper_default(&c));
+        if (lumped)
+            st = cli_lumped_params(&c, cfg, &p, NULL);
+    }
+    ss_config_free(&cfg);
+    return st ? st : cli_finish_stdout();
 }

@@ -11,6 +11,9 @@ static const char help[] =
     "omega_rel_rad_s, bit_speed_rad_s, drive_torque_Nm, friction_torque_Nm, phase (stick, slip,\n"
     "back-slip). Rows every --dt seconds, plus every event instant twice (end of the old phase,\n"
     "start of the new), so jumps are vertical.\n"
+    "With string.model = lumped (--model lumped) the run starts at rest and the columns are t_s,\n"
+    "bit_angle_rad, bit_speed_rad_s, bit_torque_Nm, friction_torque_Nm, drive_speed_rad_s,\n"
+    "drive_torque_Nm (motor), surface_torque_Nm (top element), twist_rad, phase.\n"
     "\n"
     "options:\n"
     "  --duration S          length of the run in seconds (default 20; with --cycles: until they end)\n"
@@ -41,6 +44,37 @@ static int parse_start(const char *text, const ss_params *p, ss_start *start)
         return cli_fail(CLI_EXIT_INPUT, "--start '%.40s': must be paper, rest or state", text);
     }
     return 0;
+}
+
+/* The lumped string's history (cli/lumped.c): from rest, for --duration. */
+static int lumped(const cli_common *c, const ss_config *cfg, const ss_params *p, double duration, double dt,
+                  double cycles, double case_no, const char *start_text)
+{
+    if (cycles > 0.0)
+        return cli_fail(CLI_EXIT_INPUT, "--cycles: the lumped string runs for --duration (it has no exact cycle)");
+    if (strcmp(start_text, "rest") != 0 && strcmp(start_text, "paper") != 0)
+        return cli_fail(CLI_EXIT_INPUT, "--start %.40s: the lumped string starts at rest (--start rest)", start_text);
+    if (!(case_no >= 1.0 && case_no <= (double)p->n_cases && case_no == floor(case_no)))
+        return cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,
+                        p->n_cases);
+    if (isinf(duration))
+        duration = 20.0;
+    if (floor(duration / dt) + 1.0 > CLI_MAX_ROWS)
+        return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would write %.3g rows (more than %.0e)", duration,
+                        dt, floor(duration / dt) + 1.0, CLI_MAX_ROWS);
+    ss_chain_options o;
+    memset(&o, 0, sizeof o);
+    ss_error err;
+    if (ss_config_solver(cfg, &o, &err))
+        return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
+    o.duration = duration;
+    o.dt = dt;
+    ss_chain *ch = NULL;
+    int st = cli_lumped_chain(c, cfg, (size_t)case_no - 1, &ch);
+    if (!st)
+        st = cli_lumped_history_write(c->output ? c->output : "-", ch, &o);
+    ss_chain_free(&ch);
+    return st;
 }
 
 int cli_cmd_simulate(int argc, char **argv)
@@ -90,8 +124,16 @@ int cli_cmd_simulate(int argc, char **argv)
     if (dt > duration)
         return cli_fail(CLI_EXIT_INPUT, "--dt %g is larger than --duration %g", dt, duration);
     ss_params p;
-    int st = cli_load_params(&c, &p);
-    if (st)
+    ss_config *cfg = NULL;
+    int st = cli_load_config(&c, &cfg);
+    if (!st)
+        st = cli_resolve(&c, cfg, &p);
+    if (!st && p.string_model == SS_STRING_LUMPED)
+        st = lumped(&c, cfg, &p, duration, dt, cycles, case_no, start_text);
+    else if (!st)
+        st = -1;
+    ss_config_free(&cfg);
+    if (st >= 0)
         return st;
     if (!(case_no >= 1.0 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
         return cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,

@@ -18,7 +18,9 @@
 
 #define CONFIG_HELP                                                                               \
     "  -c FILE               read the configuration from an INI file (default: the paper's case)\n" \
-    "  -s SECTION.KEY=VALUE  set one key on top of it (repeatable), e.g. -s bit.wob=150e3\n"
+    "  -s SECTION.KEY=VALUE  set one key on top of it (repeatable), e.g. -s bit.wob=150e3\n" \
+    "  --model NAME          pendulum (the seed's, default) or lumped: -s string.model=NAME\n" \
+    "  --elements N          elements of the lumped string: -s string.elements=N\n"
 #define HELP_HELP "  -h, --help            this help\n"
 
 const char cli_common_help[] = CONFIG_HELP "  --json                machine-readable output on stdout\n" HELP_HELP;
@@ -86,6 +88,28 @@ int cli_common_option(cli_common *c, int argc, char **argv, int *i)
     }
     if (strcmp(a, "--json") == 0) {
         c->json = 1;
+        return 1;
+    }
+    if (strcmp(a, "--model") == 0 || strcmp(a, "--elements") == 0) {
+        /* Shorthands for -s string.model=NAME and -s string.elements=N, in
+         * their place among the overrides. */
+        if (*i + 1 >= argc) {
+            cli_fail(CLI_EXIT_INPUT, "option %s needs a value (%s)", a,
+                     a[2] == 'm' ? "pendulum or lumped" : "a whole number of elements");
+            return -1;
+        }
+        if (c->n_overrides == CLI_MAX_OVERRIDES) {
+            cli_fail(CLI_EXIT_INPUT, "more than %d -s overrides", CLI_MAX_OVERRIDES);
+            return -1;
+        }
+        char *buf = a[2] == 'm' ? c->model_override : c->elements_override;
+        const char *v = argv[++*i];
+        if (strlen(v) > 60) {
+            cli_fail(CLI_EXIT_INPUT, "option %s: value of %zu characters is too long", a, strlen(v));
+            return -1;
+        }
+        snprintf(buf, sizeof c->model_override, "string.%s=%s", a[2] == 'm' ? "model" : "elements", v);
+        c->overrides[c->n_overrides++] = buf;
         return 1;
     }
     if (strcmp(a, "-c") == 0 || strcmp(a, "-s") == 0 || strcmp(a, "-o") == 0) {

@@ -629,6 +629,8 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
 {
     p->string_model = strcmp(ss_config_name(cfg, SS_SET_STRING_MODEL), "lumped") == 0 ? SS_STRING_LUMPED
                                                                                         : SS_STRING_PENDULUM;
+    if (p->string_model == SS_STRING_LUMPED && !global(cfg, SS_SET_DAMPING_MODEL)->set)
+        p->model = &ss_damping_kelvin_voigt; /* the paper's reading has no chain form */
     const slot *elements = global(cfg, SS_SET_STRING_ELEMENTS);
     double e = number_or(elements, 50.0);
     if (!(e >= 1.0 && e <= 100000.0 && e == floor(e)))

@@ -91,8 +91,8 @@ static int place_damping(const ss_config *cfg, const ss_params *p, ss_chain *ch,
     ch->ground_damping[0] += value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
     if (p->chain_given && p->damping == 0.0)
         return SS_OK; /* dampers node by node, or none */
-    const char *model = ss_config_name(cfg, SS_SET_DAMPING_MODEL);
-    if (!ss_config_is_set(cfg, "damping.model") || strcmp(model, "kelvin-voigt") == 0) {
+    const char *model = p->model->name;
+    if (strcmp(model, "kelvin-voigt") == 0) {
         double ratio = p->damping / p->stiffness; /* c/K = c_e/k_e, so the series sum is c on K */
         for (size_t i = 0; i < b; i++)
             ch->damping[i] += ratio * ch->stiffness[i];

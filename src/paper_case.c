@@ -17,7 +17,8 @@ static const char *const paper_case[][2] = {
     {"bit.radius", "0.108"},         {"bit.wob", "160e3"},
     {"drive.rpm", "100"},            {"friction.mu_s", "0.85 0.80 0.75 0.70 0.65"},
     {"friction.mu_k", "0.5"},        {"damping.ratio", "0.1"},
-    {"damping.model", "paper"},
+    /* damping.model is left at its default: paper for the pendulum, and
+     * kelvin-voigt for --model lumped, which has no paper reading. */
 };
 
 int ss_config_load_paper(ss_config *cfg, ss_error *err)

@@ -1,0 +1,232 @@
+/*
+ * The lumped string in the CLI (string.model = lumped, docs/lumped.md): the
+ * chain of each friction case from the config, its description for
+ * `params`, its limit-cycle statistics for `cycle`, and its CSV time history
+ * for `simulate`.
+ */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <string.h>
+
+#include "cli.h"
+#include "output.h"
+
+int cli_lumped_chain(const cli_common *c, const ss_config *cfg, size_t i, ss_chain **chain)
+{
+    ss_error err;
+    if (ss_config_chain(cfg, i, chain, &err))
+        return cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
+                        c->config_path ? c->config_path : "", c->config_path ? ": " : "", err.message);
+    return 0;
+}
+
+static const char *drive_name(int mode)
+{
+    return mode == SS_DRIVE_TORQUE ? "torque" : mode == SS_DRIVE_PI ? "pi" : "speed";
+}
+
+static const char *method_name(int method)
+{
+    return method == SS_METHOD_EXACT ? "exact" : method == SS_METHOD_CVODE ? "cvode" : "auto";
+}
+
+/* The first three natural frequencies with the drive held and the bit free. */
+static size_t chain_frequencies(const ss_chain *ch, double w[3])
+{
+    size_t found = 0;
+    ss_error err;
+    if (ss_chain_natural_frequencies(ch, SS_END_FIXED, SS_END_FREE, w, 3, &found, &err))
+        return 0;
+    return found;
+}
+
+int cli_lumped_params(const cli_common *c, const ss_config *cfg, const ss_params *p, cJSON *json)
+{
+    ss_chain *ch = NULL;
+    int st = cli_lumped_chain(c, cfg, 0, &ch);
+    if (st)
+        return st;
+    double w[3] = {NAN, NAN, NAN};
+    size_t nw = chain_frequencies(ch, w);
+    const char *law = ss_friction_law_of(&ch->friction)->name;
+    if (json) {
+        cJSON *o = cJSON_AddObjectToObject(json, "lumped");
+        cJSON_AddNumberToObject(o, "nodes", (double)ch->nodes);
+        cJSON_AddStringToObject(o, "drive_mode", drive_name(ch->drive.mode));
+        cli_json_number(o, "drive_inertia_kg_m2", ch->drive.mode == SS_DRIVE_SPEED ? NAN : ch->inertia[0]);
+        cli_json_number(o, "drive_kp_Nms_per_rad", ch->drive.mode == SS_DRIVE_PI ? ch->drive.kp : NAN);
+        cli_json_number(o, "drive_ki_Nm_per_rad", ch->drive.mode == SS_DRIVE_PI ? ch->drive.ki : NAN);
+        cli_json_number(o, "drive_torque_Nm", ch->drive.mode == SS_DRIVE_TORQUE ? ch->drive.torque : NAN);
+        cli_json_number(o, "bit_inertia_kg_m2", ch->inertia[ch->nodes - 1]);
+        cJSON_AddStringToObject(o, "friction_law", law);
+        cJSON *f = cJSON_AddArrayToObject(o, "natural_frequencies_rad_s");
+        for (size_t i = 0; i < nw; i++)
+            cJSON_AddItemToArray(f, cJSON_CreateNumber(w[i]));
+    } else {
+        printf("Lumped string (docs/lumped.md)\n");
+        printf("  nodes                  %-10zu (%zu elements; node 0 the top drive)\n", ch->nodes, ch->nodes - 1);
+        printf("  bit node inertia       %-10.5g kg m^2\n", ch->inertia[ch->nodes - 1]);
+        printf("  top drive              %s", drive_name(ch->drive.mode));
+        if (ch->drive.mode == SS_DRIVE_TORQUE)
+            printf(", torque %.6g N m, inertia %.5g kg m^2", ch->drive.torque, ch->inertia[0]);
+        else if (ch->drive.mode == SS_DRIVE_PI)
+            printf(", kp %.5g N m s/rad, ki %.5g N m/rad, inertia %.5g kg m^2", ch->drive.kp, ch->drive.ki,
+                   ch->inertia[0]);
+        printf("\n  friction law           %s", law);
+        if (ss_friction_law_of(&ch->friction)->speed_dependent)
+            printf(", stribeck speed %.5g rad/s", ch->friction.stribeck_speed);
+        printf("\n  natural frequencies    ");
+        for (size_t i = 0; i < nw; i++)
+            printf("%s%.5g", i ? ", " : "", w[i]);
+        printf(" rad/s (drive held, bit free)\n");
+    }
+    ss_chain_free(&ch);
+    (void)p;
+    return 0;
+}
+
+int cli_lumped_cycles(const cli_common *c, const ss_config *cfg, const ss_params *p, double duration, double settle,
+                      ss_chain_cycle *cycles, size_t *nodes)
+{
+    ss_chain_options o;
+    memset(&o, 0, sizeof o);
+    ss_error err;
+    if (ss_config_solver(cfg, &o, &err))
+        return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
+    o.duration = duration;
+    o.dt = fmin(1e-3, duration / 1000.0);
+    for (size_t i = 0; i < p->n_cases; i++) {
+        ss_chain *ch = NULL;
+        int st = cli_lumped_chain(c, cfg, i, &ch);
+        if (st)
+            return st;
+        *nodes = ch->nodes;
+        st = ss_chain_analyse(ch, &o, settle, &cycles[i], &err);
+        ss_chain_free(&ch);
+        if (st) {
+            char label[64];
+            cli_case_label(p, i, label, sizeof label);
+            return cli_fail(st == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "case %zu (%s): %s", i + 1, label,
+                            err.message);
+        }
+    }
+    return 0;
+}
+
+void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration, double settle)
+{
+    printf("Lumped string, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", nodes, settle, duration,
+           p->n_cases ? method_name(cy[0].method) : "");
+    static const char row[] = "  %-4s %10s  %-10s %10s %8s %15s %9s %9s\n";
+    printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "stick-slip", "period [s]", "stick",
+           "bit speed", "SSI", "SSI");
+    printf(row, "", "", "", "", "fraction", "range [rad/s]", "speed", "torque");
+    for (size_t i = 0; i < p->n_cases; i++) {
+        char label[32], period[32], range[48];
+        if (p->friction_from_torques)
+            snprintf(label, sizeof label, "%.6g", p->static_torque[i]);
+        else
+            snprintf(label, sizeof label, "%.4g", p->mu_s[i]);
+        if (isfinite(cy[i].period))
+            snprintf(period, sizeof period, "%.4g", cy[i].period);
+        else
+            snprintf(period, sizeof period, "-");
+        snprintf(range, sizeof range, "%.4g .. %.4g", cy[i].bit_speed_min + 0.0, cy[i].bit_speed_max + 0.0);
+        printf("  %-4zu %10s  %-10s %10s %8.3f %15s %9.3g %9.3g\n", i + 1, label,
+               cy[i].stick_slip ? "yes" : cy[i].stuck ? "stuck" : "no", period, cy[i].stick_fraction, range,
+               cy[i].ssi_speed, cy[i].ssi_torque);
+    }
+}
+
+cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration,
+                              double settle)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "model", "lumped");
+    cJSON_AddNumberToObject(root, "nodes", (double)nodes);
+    cli_json_number(root, "duration_s", duration);
+    cli_json_number(root, "settle_s", settle);
+    cJSON *cases = cJSON_AddArrayToObject(root, "cases");
+    for (size_t i = 0; i < p->n_cases; i++) {
+        const ss_chain_cycle *y = &cy[i];
+        cJSON *o = cJSON_CreateObject();
+        cli_json_number(o, "mu_s", p->mu_s[i]);
+        cli_json_number(o, "mu_k", p->mu_k);
+        cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
+        cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
+        cJSON_AddStringToObject(o, "method", method_name(y->method));
+        cJSON_AddBoolToObject(o, "stick_slip", y->stick_slip);
+        cJSON_AddBoolToObject(o, "stuck", y->stuck);
+        cJSON_AddNumberToObject(o, "breakaways", (double)y->breakaways);
+        cli_json_number(o, "period_s", y->period);
+        cli_json_number(o, "period_spread_s", y->period_spread);
+        cli_json_number(o, "stick_fraction", y->stick_fraction);
+        cli_json_number(o, "bit_speed_min_rad_s", y->bit_speed_min);
+        cli_json_number(o, "bit_speed_max_rad_s", y->bit_speed_max);
+        cli_json_number(o, "bit_speed_mean_rad_s", y->bit_speed_mean);
+        cli_json_number(o, "surface_torque_min_Nm", y->surface_torque_min);
+        cli_json_number(o, "surface_torque_max_Nm", y->surface_torque_max);
+        cli_json_number(o, "surface_torque_mean_Nm", y->surface_torque_mean);
+        cli_json_number(o, "ssi_speed", y->ssi_speed);
+        cli_json_number(o, "ssi_torque", y->ssi_torque);
+        cJSON_AddItemToArray(cases, o);
+    }
+    return root;
+}
+
+/* ---- CSV time history ---- */
+
+static const char header[] = "t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,"
+                             "drive_speed_rad_s,drive_torque_Nm,surface_torque_Nm,twist_rad,phase\n";
+
+typedef struct chain_sink {
+    FILE *fp;
+    long rows;
+    int too_many;
+} chain_sink;
+
+static int write_row(void *user, const ss_chain_sample *s)
+{
+    chain_sink *sink = user;
+    if (++sink->rows > (long)CLI_MAX_ROWS) {
+        sink->too_many = 1;
+        return 1;
+    }
+    const double v[9] = {s->t, s->bit_angle, s->bit_speed, s->bit_torque, s->friction_torque,
+                         s->drive_speed, s->drive_torque, s->surface_torque, s->twist};
+    char f[32];
+    for (size_t i = 0; i < 9; i++) {
+        cli_format_double(f, sizeof f, v[i]);
+        fputs(f, sink->fp);
+        fputc(',', sink->fp);
+    }
+    fputs(ss_phase_name(s->phase), sink->fp);
+    fputc('\n', sink->fp);
+    return ferror(sink->fp) ? 1 : 0;
+}
+
+int cli_lumped_history_write(const char *path, const ss_chain *ch, const ss_chain_options *o)
+{
+    cli_output out;
+    int st = cli_output_open(&out, path);
+    if (st)
+        return st;
+    chain_sink sink = {out.fp, 0, 0};
+    fputs(header, out.fp);
+    ss_error err;
+    int rs = ss_chain_run(ch, o, write_row, &sink, NULL, &err);
+    if (sink.too_many) {
+        cli_output_abort(&out);
+        return cli_fail(CLI_EXIT_INPUT, "%s: more than %.0e rows; use a larger --dt or a shorter run", path,
+                        CLI_MAX_ROWS);
+    }
+    if (rs == SS_STOPPED || ferror(out.fp)) {
+        int io = cli_output_commit(&out);
+        return io ? io : cli_fail(CLI_EXIT_IO, "cannot write %s", path);
+    }
+    if (rs < 0) {
+        cli_output_abort(&out);
+        return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "simulate: %s", err.message);
+    }
+    return cli_output_commit(&out);
+}
