@@ -118,7 +118,7 @@ double cli_history_grid_rows(const ss_run_options *opts);
  * cycle statistics of every case; the CSV time history. */
 int cli_lumped_chain(const cli_common *c, const ss_config *cfg, size_t i, ss_chain **chain);
 int cli_lumped_params(const cli_common *c, const ss_config *cfg, const ss_params *p, struct cJSON *json);
-int cli_lumped_cycles(const cli_common *c, const ss_config *cfg, const ss_params *p, double duration, double settle,
+int cli_lumped_cycles(const cli_common *c, ss_config *cfg, const ss_params *p, double duration, double settle,
                       ss_chain_cycle *cycles, size_t *nodes);
 void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration,
                              double settle);

@@ -28,8 +28,9 @@ static const char help[] =
     "surface_torque_mean_Nm, ssi_speed, ssi_torque}]}.\n"
     "\n"
     "options:\n"
-    "  --duration S          lumped string: length of each run (default 60 s)\n"
-    "  --settle S            lumped string: time left out before measuring (default half the run)\n"
+    "  --duration S          lumped string: length of each run (default run.duration, 60 s)\n"
+    "  --settle S            lumped string: time left out before measuring (default run.settle,\n"
+    "                        30 s, or half of a shorter --duration)\n"
     "%s";
 
 /* Table 1 of the paper: slip, stick, period for mu_S = 0.85, 0.80, 0.75. */
@@ -117,6 +118,28 @@ cJSON *cli_cycles_json(const ss_params *p, const ss_cycle *cy)
     return root;
 }
 
+/* --duration and --settle (NAN when not given) over run.duration and
+ * run.settle; a --duration shorter than run.settle is measured on its
+ * second half. */
+static int lumped_window(const ss_config *cfg, double *duration, double *settle)
+{
+    double d = 60.0, s = 30.0;
+    ss_config_number(cfg, "run.duration", &d);
+    ss_config_number(cfg, "run.settle", &s);
+    if (isnan(*settle) && !isnan(*duration) && s >= *duration)
+        *settle = 0.5 * *duration;
+    if (isnan(*duration))
+        *duration = d;
+    if (isnan(*settle))
+        *settle = s;
+    if (!(*duration > 0.0 && *duration <= 1e7))
+        return cli_fail(CLI_EXIT_INPUT, "--duration %g: must be > 0 and at most 1e7 (s)", *duration);
+    if (!(*settle >= 0.0 && *settle < *duration))
+        return cli_fail(CLI_EXIT_INPUT, "--settle %g: must be >= 0 and below the run's duration %g (s)", *settle,
+                        *duration);
+    return 0;
+}
+
 static int lumped_cycle(const cli_common *c, double duration, double settle)
 {
     ss_config *cfg = NULL;
@@ -124,6 +147,8 @@ static int lumped_cycle(const cli_common *c, double duration, double settle)
     int st = cli_load_config(c, &cfg);
     if (!st)
         st = cli_resolve(c, cfg, &p);
+    if (!st)
+        st = lumped_window(cfg, &duration, &settle);
     static ss_chain_cycle cycles[SS_MAX_CASES];
     size_t nodes = 0;
     if (!st)
@@ -165,17 +190,8 @@ int cli_cmd_cycle(int argc, char **argv)
     ss_params p;
     ss_cycle cycles[SS_MAX_CASES];
     int st = cli_load_params(&c, &p);
-    if (!st && p.string_model == SS_STRING_LUMPED) {
-        if (isnan(duration))
-            duration = 60.0;
-        if (!(duration > 0.0 && duration <= 1e7))
-            return cli_fail(CLI_EXIT_INPUT, "--duration %g: must be > 0 and at most 1e7 (s)", duration);
-        if (isnan(settle))
-            settle = 0.5 * duration;
-        if (!(settle >= 0.0 && settle < duration))
-            return cli_fail(CLI_EXIT_INPUT, "--settle %g: must be >= 0 and below --duration %g (s)", settle, duration);
+    if (!st && p.string_model == SS_STRING_LUMPED)
         return lumped_cycle(&c, duration, settle);
-    }
     if (!st && (!isnan(duration) || !isnan(settle)))
         return cli_fail(CLI_EXIT_INPUT, "cycle: %s is for the lumped string (string.model = lumped); the pendulum's "
                         "cycle is exact from the breakaway", !isnan(duration) ? "--duration" : "--settle");

@@ -31,6 +31,10 @@ static const char help[] =
     "the peak bit speed is phi and the torque range and ssi are 0 (steady sliding). ssi, the\n"
     "stick-slip severity index, is (max - min) / (2 mean) of the bit speed over the limit cycle.\n"
     "Cells whose parameters are invalid (e.g. mu_s below mu_k) have empty fields.\n"
+    "With string.model = lumped each cell is a run from rest of run.duration seconds measured after\n"
+    "run.settle (stickslip cycle --model lumped): stick_slip is a breakaway after settling, the\n"
+    "torque range is the surface torque's, ssi the bit speed's (max - min)/(2 mean); the boundary\n"
+    "is bisected on that classification.\n"
     "With --image, the boundary drawn is exact: every change between neighbouring cells is refined\n"
     "by bisection on the criterion (see stickslip critical --param).\n"
     "Runs on all cores (OpenMP; OMP_NUM_THREADS to change).\n"
@@ -99,6 +103,22 @@ typedef struct cell {
     char text[256]; /* the CSV row, formatted by the thread that computed it */
 } cell;
 
+/* A lumped-string cell: a run from rest, measured after run.settle. */
+static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
+{
+    ss_error err;
+    ss_chain_cycle cy;
+    if (ss_config_chain_cycle(work, which, &cy, &err))
+        return;
+    out->valid = 1;
+    out->stick_slip = cy.stick_slip;
+    out->period = cy.stick_slip ? cy.period : NAN;
+    out->stick_fraction = cy.stick_fraction;
+    out->peak = cy.bit_speed_max;
+    out->torque_range = cy.surface_torque_max - cy.surface_torque_min;
+    out->ssi = cy.ssi_speed;
+}
+
 static void compute_cell(ss_config *work, const axis *x, double xv, const axis *y, double yv, size_t which,
                          cell *out)
 {
@@ -108,6 +128,10 @@ static void compute_cell(ss_config *work, const axis *x, double xv, const axis *
     if (ss_config_set_number(work, x->key, xv, &err) || ss_config_set_number(work, y->key, yv, &err) ||
         ss_config_resolve(work, &p, &err))
         return;
+    if (p.string_model == SS_STRING_LUMPED) {
+        compute_lumped_cell(work, which < p.n_cases ? which : 0, out);
+        return;
+    }
     ss_system sys = ss_params_system(&p, which < p.n_cases ? which : 0);
     ss_cycle cy;
     if (ss_cycle_analyse(&sys, 0, &cy, &err))

@@ -85,24 +85,20 @@ int cli_lumped_params(const cli_common *c, const ss_config *cfg, const ss_params
     return 0;
 }
 
-int cli_lumped_cycles(const cli_common *c, const ss_config *cfg, const ss_params *p, double duration, double settle,
+int cli_lumped_cycles(const cli_common *c, ss_config *cfg, const ss_params *p, double duration, double settle,
                       ss_chain_cycle *cycles, size_t *nodes)
 {
-    ss_chain_options o;
-    memset(&o, 0, sizeof o);
     ss_error err;
-    if (ss_config_solver(cfg, &o, &err))
+    if (ss_config_set_number(cfg, "run.duration", duration, &err) || ss_config_set_number(cfg, "run.settle", settle, &err))
         return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
-    o.duration = duration;
-    o.dt = fmin(1e-3, duration / 1000.0);
     for (size_t i = 0; i < p->n_cases; i++) {
         ss_chain *ch = NULL;
         int st = cli_lumped_chain(c, cfg, i, &ch);
         if (st)
             return st;
         *nodes = ch->nodes;
-        st = ss_chain_analyse(ch, &o, settle, &cycles[i], &err);
         ss_chain_free(&ch);
+        st = ss_config_chain_cycle(cfg, i, &cycles[i], &err);
         if (st) {
             char label[64];
             cli_case_label(p, i, label, sizeof label);

@@ -134,7 +134,7 @@ static int parse_key(const char *key, key_ref *ref, ss_error *err)
     if (!known_section)
         return ss_error_set(err, SS_ERR_INPUT, shown,
                             "key '%s': unknown section; sections are material, section.N, bit, drive, friction, "
-                            "damping, lumped, start, string, chain, solver",
+                            "damping, lumped, start, string, chain, solver, run",
                             shown);
     char names[200], section[16];
     snprintf(section, sizeof section, "%.*s", (int)(seclen < 15 ? seclen : 15), key);

@@ -196,3 +196,26 @@ int ss_config_solver(const ss_config *cfg, ss_chain_options *o, ss_error *err)
         return ss_error_set(err, SS_ERR_INPUT, "solver.rtol", "solver.rtol = %g: must be > 0 and < 1", o->rtol);
     return SS_OK;
 }
+
+int ss_config_chain_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycle, ss_error *err)
+{
+    ss_chain_options o;
+    memset(&o, 0, sizeof o);
+    int st = ss_config_solver(cfg, &o, err);
+    if (st)
+        return st;
+    o.duration = value_or(cfg, SS_SET_RUN_DURATION, 60.0);
+    double settle = value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
+    if (!(settle < o.duration))
+        return ss_error_set(err, SS_ERR_INPUT, "run.settle", "run.settle = %g: must be below run.duration = %g (s)",
+                            settle, o.duration);
+    /* Ranges come from samples; a thousand per run at least, 1 ms at most. */
+    o.dt = fmin(1e-3, o.duration / 1000.0);
+    ss_chain *ch = NULL;
+    st = ss_config_chain(cfg, i, &ch, err);
+    if (st)
+        return st;
+    st = ss_chain_analyse(ch, &o, settle, cycle, err);
+    ss_chain_free(&ch);
+    return st;
+}

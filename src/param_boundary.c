@@ -11,6 +11,8 @@
 
 #include "error.h"
 #include "stickslip/analysis.h"
+#include "stickslip/chain.h"
+#include "stickslip/config.h"
 
 int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *err)
 {
@@ -21,6 +23,14 @@ int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *
     if (which >= p.n_cases)
         return ss_error_set(err, SS_ERR_INPUT, "case", "case %zu: there are %zu friction cases", which + 1,
                             p.n_cases);
+    if (p.string_model == SS_STRING_LUMPED) {
+        /* The lumped string: a breakaway after the settling time. */
+        ss_chain_cycle cy;
+        if ((st = ss_config_chain_cycle(cfg, which, &cy, err)))
+            return st;
+        *sticks = cy.stick_slip;
+        return SS_OK;
+    }
     ss_system sys = ss_params_system(&p, which);
     *sticks = ss_breakaway_trough(&sys, sys.static_torque - sys.kinetic_torque) <= 0.0;
     return SS_OK;

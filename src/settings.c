@@ -74,6 +74,10 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "lumped string: exact modal path (Coulomb), SUNDIALS CVODE, or exact when it applies"},
     [SS_SET_SOLVER_RTOL] = {"solver", "rtol", NUM, "", "1e-10", 0.0, 1, "> 0 and < 1", "CVODE relative tolerance"},
     [SS_SET_SOLVER_ATOL] = {"solver", "atol", NUM, "rad/s", "1e-10", 0.0, 1, "> 0", "CVODE absolute tolerance"},
+    [SS_SET_RUN_DURATION] = {"run", "duration", NUM, "s", "60", 0.0, 1, "> 0",
+     "lumped string: length of each analysed run from rest (cycle, map, critical)"},
+    [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
+     "lumped string: time left out before measuring the cycle"},
 };
 
 size_t ss_setting_count(void)

@@ -49,6 +49,8 @@ enum ss_setting_id {
     SS_SET_SOLVER_METHOD,
     SS_SET_SOLVER_RTOL,
     SS_SET_SOLVER_ATOL,
+    SS_SET_RUN_DURATION,
+    SS_SET_RUN_SETTLE,
     SS_SET_COUNT
 };
 

@@ -122,6 +122,11 @@ int ss_config_chain(const ss_config *cfg, size_t i, struct ss_chain **chain, ss_
 struct ss_chain_options;
 int ss_config_solver(const ss_config *cfg, struct ss_chain_options *opts, ss_error *err);
 
+/* Friction case i of the lumped string, run from rest for run.duration and
+ * measured after run.settle (ss_chain_analyse), with the solver keys. */
+struct ss_chain_cycle;
+int ss_config_chain_cycle(const ss_config *cfg, size_t i, struct ss_chain_cycle *cycle, ss_error *err);
+
 /* Parses a number as a config value: C syntax of a decimal floating
  * constant, whatever the locale; finite; surrounding blanks allowed.
  * 0 on success, SS_ERR_INPUT if not (err->message says why, without key). */
