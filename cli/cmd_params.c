@@ -23,6 +23,8 @@ void cli_params_print(const ss_params *p, int paper)
     printf("Equivalent parameters (Eqs. 1-7, 15-16)%s\n", paper ? "                    paper" : "");
     if (p->n_sections)
         printf("  string                 %zu section%s\n", p->n_sections, p->n_sections == 1 ? "" : "s");
+    else if (p->chain_given)
+        printf("  string                 %zu nodes ([chain]; J, K its Rayleigh equivalents)\n", p->nodes);
     else
         printf("  string                 lumped ([lumped])\n");
     printf("  inertia J              %-10.5g kg m^2      %s\n", p->inertia, paper ? "124.7" : "");
@@ -32,9 +34,15 @@ void cli_params_print(const ss_params *p, int paper)
     printf("  damping c              %-10.5g N m s/rad\n", p->damping);
     if (isfinite(p->effective_radius))
         printf("  friction radius Rbar   %-10.5g m           (2/3 R_B, Eq. 7)\n", p->effective_radius);
-    printf("  table speed phi        %-10.5g rad/s       (%.6g rpm)\n", p->table_speed, p->rpm);
+    if (isnan(p->rpm))
+        printf("  table speed phi        -          (constant motor torque)\n");
+    else
+        printf("  table speed phi        %-10.5g rad/s       (%.6g rpm)\n", p->table_speed, p->rpm);
     printf("  kinetic torque T_K     %-10.5g N m\n", p->kinetic_torque);
-    printf("  damping model          %s\n", p->model->name);
+    if (p->chain_given && p->damping == 0.0)
+        printf("  damping model          [chain] dampers\n");
+    else
+        printf("  damping model          %s\n", p->model->name);
 }
 
 cJSON *cli_params_json(const ss_params *p)

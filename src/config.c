@@ -669,10 +669,13 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     if (st)
         return st;
     const slot *rpm = global(cfg, SS_SET_DRIVE_RPM);
-    if (!rpm->set)
+    /* A lumped string driven by a constant torque needs no speed. */
+    int torque_drive = strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "torque") == 0 &&
+                       strcmp(ss_config_name(cfg, SS_SET_STRING_MODEL), "lumped") == 0;
+    if (!rpm->set && !torque_drive)
         return missing("drive.rpm", "give the rotary table speed (rev/min)", err);
-    p->rpm = rpm->v[0];
-    p->table_speed = rpm->v[0] * 2.0 * 3.14159265358979323846 / 60.0;
+    p->rpm = rpm->set ? rpm->v[0] : NAN;
+    p->table_speed = p->rpm * 2.0 * 3.14159265358979323846 / 60.0;
     if ((st = resolve_friction(cfg, p, err)))
         return st;
     const slot *ratio = global(cfg, SS_SET_DAMPING_RATIO), *coef = global(cfg, SS_SET_DAMPING_COEFFICIENT);
@@ -706,8 +709,8 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     p->start_bit_speed = number_or(global(cfg, SS_SET_START_BIT_SPEED), NAN);
     if ((st = resolve_string_model(cfg, p, err)))
         return st;
-    for (size_t i = 0; i < p->n_cases; i++) {
-        ss_system sys = ss_params_system(p, i);
+    for (size_t i = 0; i < p->n_cases && p->string_model == SS_STRING_PENDULUM; i++) {
+        ss_system sys = ss_params_system(p, i); /* the lumped string is checked as a chain */
         if ((st = ss_system_check(&sys, err)))
             return st;
     }
