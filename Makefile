@@ -30,6 +30,7 @@ asan: deps
 
 bench: build
 	./$(BUILD)/bench/bench_core
+	./$(BUILD)/bench/bench_chain
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan

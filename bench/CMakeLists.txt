@@ -11,3 +11,7 @@ set(STICKSLIP_BENCH_FLAGS "${STICKSLIP_BENCH_FLAGS} [build type ${CMAKE_BUILD_TY
 add_executable(bench_core bench_core.c)
 target_link_libraries(bench_core PRIVATE stickslip_static)
 target_compile_definitions(bench_core PRIVATE STICKSLIP_BENCH_FLAGS="${STICKSLIP_BENCH_FLAGS}")
+
+# bench_chain: the lumped string's two paths (issue 6).
+add_executable(bench_chain bench_chain.c)
+target_link_libraries(bench_chain PRIVATE stickslip_static)

@@ -26,8 +26,10 @@ int cli_cmd_keys(int argc, char **argv)
         printf("%-24s %-10s %-22s %-24s %s\n", key, *s->unit ? s->unit : "-",
                s->default_value ? s->default_value : "none", s->allowed, s->doc);
     }
-    printf("\nEither [section.N] or [lumped]; either mu_s/mu_k (with bit.radius and bit.wob) or\n"
-           "static_torque/kinetic_torque; either damping.ratio or damping.coefficient. Lists hold\n"
-           "whitespace-separated numbers, one friction case each. Numbers use '.' as decimal point.\n");
+    printf("\nEither [section.N], [lumped] or [chain] (node by node, string.model = lumped); either\n"
+           "mu_s/mu_k (with bit.radius and bit.wob) or static_torque/kinetic_torque; either\n"
+           "damping.ratio or damping.coefficient ([chain] may give its dampers instead). Lists hold\n"
+           "whitespace-separated numbers (friction: one case each; chain: one per node or spring, at\n"
+           "most 64). Numbers use '.' as decimal point. The lumped string: docs/lumped.md.\n");
     return cli_finish_stdout();
 }
