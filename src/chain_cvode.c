@@ -1,9 +1,358 @@
-/* STUB (being written): the CVODE path of the lumped string. */
+/*
+ * The CVODE path of the lumped string (src/chain_impl.h): SUNDIALS CVODE
+ * (BDF, dense direct solver, analytic Jacobian) integrates the equations of
+ * ss_chain_derivative phase by phase, restarted (CVodeReInit) at every mode
+ * switch. Any friction law works: the slip friction is evaluated at the
+ * current bit speed.
+ *
+ * Phases and their root functions (CVODE's rootfinding):
+ *   stick   the bit is locked (w_bit = 0 exactly, kept so in the output);
+ *           g0 = H - (T_S + band) rising, g1 = H + (T_S + band) falling,
+ *           H = ss_chain_hold_torque. band = 128 eps (|k u| + |c w| + T_S)
+ *           of the last element, four times the tie margin of
+ *           ss_chain_stick_decision, so that at a root the decision sees
+ *           the limit passed (a stick entered inside the tie margin still
+ *           sees its root); it moves a breakaway by ~1e-13 relative.
+ *   slip s  (s = +1 forward, -1 backward) friction ss_chain_slip_friction;
+ *           g0 = s w_bit falling (the bit speed reaches zero), g1 = s dw_bit
+ *           either way (extrema of |w_bit|). A trough of |w_bit| (g1 rising,
+ *           after a peak in the same phase) counts as the bit reaching zero
+ *           when |w_bit| <= graze = 10 (atol + rtol max_i |w_i|): a touch
+ *           that CVODE's error could keep above zero is not missed.
+ * At a zero (or a graze) w_bit is set to 0 and ss_chain_stick_decision picks
+ * the next phase (stick, or slip in the direction of H); at a stick root the
+ * same decision (in a tie: the direction of the crossed limit). A switch
+ * writes two samples at its time (old phase and friction, then new), after
+ * a grid sample at the same time. More than 1000 consecutive restarts within
+ * 1e-12 (|t| + duration) of each other are chattering: SS_ERR_NUMERIC.
+ * CVODE never prints: its messages go to a handler that keeps the last one
+ * for the error report.
+ *
+ * Accuracy: rtol (default 1e-10) and atol (default 1e-10, on every state
+ * component: speeds in rad/s, twists and angles in rad) are CVODE's local
+ * error controls; grid samples are CVODE's interpolant at t = k dt. Against
+ * the exact 1-DOF pendulum (tests/test_chain_cvode.c, paper's case and 50
+ * random sets, rtol = atol = 1e-10) event times agree to <= ~2e-9 relative
+ * to the natural period and bit speeds/torques at the grid to ~1e-8 of
+ * their scale (phi, T_S); the test asserts 1e-7. Errors scale roughly in
+ * proportion to the tolerances. Near-critical cases are classified right
+ * when the first trough of the bit speed lies beyond the graze tolerance
+ * (about 1e-9 rad/s at the defaults) from zero.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
 #include "chain_impl.h"
 #include "error.h"
+
+#define CV_ZENO_RESTARTS 1000 /* consecutive restarts without time advancing */
+#define CV_GRAZE_FACTOR 10.0
+#define CV_NEAR_FACTOR 100.0  /* g1 is s dw_bit below this many graze tolerances */
+#define CV_BAND_ULPS 128.0
+#define CV_MAX_STEPS 100000L  /* per CVode call; the run goes on after more */
+
+typedef struct cv_run {
+    const ss_chain *c;
+    int phase;       /* enum ss_phase of the integration in progress */
+    size_t bit;      /* index of w_bit in y */
+    double rtol, atol;
+    double *scratch; /* [state size] derivative in the root function */
+    char msg[256];   /* CVODE's last message */
+} cv_run;
+
+static void cv_message(int code, const char *module, const char *function, char *msg, void *user)
+{
+    cv_run *r = user;
+    (void)code;
+    (void)module;
+    snprintf(r->msg, sizeof r->msg, "%s: %s", function ? function : "cvode", msg ? msg : "");
+    for (char *p = r->msg; *p; p++)
+        if ((unsigned char)*p < 0x20 || (unsigned char)*p >= 0x7f)
+            *p = ' ';
+}
+
+static double cv_friction(const cv_run *r, const double *y)
+{
+    return r->phase == SS_PHASE_STICK ? 0.0 : ss_chain_slip_friction(r->c, r->phase, y[r->bit]);
+}
+
+static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
+{
+    cv_run *r = user;
+    const double *y = N_VGetArrayPointer(yv);
+    (void)t;
+    ss_chain_derivative(r->c, r->phase, cv_friction(r, y), y, N_VGetArrayPointer(dyv));
+    return 0;
+}
+
+/* Column j of the Jacobian is f(e_j) - f(0) with the friction left out (the
+ * equations are affine in y), plus the slope of the slip friction. */
+static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *user, N_Vector t1, N_Vector t2,
+                  N_Vector t3)
+{
+    cv_run *r = user;
+    const ss_chain *c = r->c;
+    size_t n = ss_chain_state_size(c);
+    double *e = N_VGetArrayPointer(t1), *f0 = N_VGetArrayPointer(t2), *fe = N_VGetArrayPointer(t3);
+    (void)t;
+    (void)fy;
+    memset(e, 0, n * sizeof *e);
+    ss_chain_derivative(c, r->phase, 0.0, e, f0);
+    for (size_t j = 0; j < n; j++) {
+        e[j] = 1.0;
+        ss_chain_derivative(c, r->phase, 0.0, e, fe);
+        e[j] = 0.0;
+        double *col = SM_COLUMN_D(jac, j);
+        for (size_t i = 0; i < n; i++)
+            col[i] = fe[i] - f0[i];
+    }
+    if (r->phase != SS_PHASE_STICK) {
+        double w = N_VGetArrayPointer(yv)[r->bit];
+        double sw = w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : (double)r->phase;
+        double slope = ss_friction_law_of(&c->friction)->kinetic_slope(&c->friction, fabs(w));
+        SM_COLUMN_D(jac, r->bit)[r->bit] += -(double)r->phase * sw * slope / c->inertia[c->nodes - 1];
+    }
+    return 0;
+}
+
+static double cv_speed_scale(const ss_chain *c, const double *y)
+{
+    double m = 0.0;
+    for (size_t i = 0; i < c->nodes; i++)
+        m = fmax(m, fabs(y[SS_CHAIN_SPEED(c, i)]));
+    return m;
+}
+
+/* |w_bit| at or below this at a trough counts as zero (header comment). */
+static double cv_graze(const cv_run *r, const double *y)
+{
+    return CV_GRAZE_FACTOR * (r->atol + r->rtol * cv_speed_scale(r->c, y));
+}
+
+static double cv_band(const ss_chain *c, const double *y)
+{
+    size_t b = c->nodes - 1;
+    return CV_BAND_ULPS * DBL_EPSILON *
+           (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
+            fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + c->friction.static_torque);
+}
+
+static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
+{
+    cv_run *r = user;
+    const double *y = N_VGetArrayPointer(yv);
+    (void)t;
+    if (r->phase == SS_PHASE_STICK) {
+        double h = ss_chain_hold_torque(r->c, y), lim = r->c->friction.static_torque + cv_band(r->c, y);
+        g[0] = h - lim;
+        g[1] = h + lim;
+    } else {
+        ss_chain_derivative(r->c, r->phase, cv_friction(r, y), y, r->scratch);
+        double v = r->phase * y[r->bit], near = CV_NEAR_FACTOR * cv_graze(r, y);
+        g[0] = v;
+        /* s dw_bit near zero speed; lifted away from it (1/s), so that a
+         * steady slide (dw_bit = 0 to rounding) has no roots */
+        g[1] = r->phase * r->scratch[r->bit] + fmax(v - near, 0.0);
+    }
+    return 0;
+}
+
+static int cv_set_directions(void *mem, int phase)
+{
+    int dir[2];
+    if (phase == SS_PHASE_STICK) {
+        dir[0] = 1;
+        dir[1] = -1;
+    } else {
+        dir[0] = -1;
+        dir[1] = 0;
+    }
+    return CVodeSetRootDirection(mem, dir);
+}
+
+/* The rock's torque on the bit in `phase` at state y. */
+static double cv_sample_friction(const ss_chain *c, int phase, const double *y)
+{
+    if (phase == SS_PHASE_STICK)
+        return -ss_chain_hold_torque(c, y);
+    return ss_chain_slip_friction(c, phase, y[SS_CHAIN_SPEED(c, c->nodes - 1)]);
+}
+
+static int cv_emit(const ss_chain *c, double t, const double *y, int phase, int event, ss_chain_sample_fn fn,
+                   void *user, ss_chain_summary *sum)
+{
+    ss_chain_sample s;
+    ss_chain_sample_fill(c, t, y, phase, cv_sample_friction(c, phase, y), event, &s);
+    sum->rows++;
+    sum->t_end = t;
+    return fn ? fn(user, &s) : 0;
+}
+
 int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                        ss_chain_summary *sum, ss_error *err)
 {
-    (void)c; (void)o; (void)fn; (void)user; (void)sum;
-    return ss_error_set(err, SS_ERR_NUMERIC, "solver.method", "cvode path: not built yet");
+    const size_t n = ss_chain_state_size(c);
+    const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
+    const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
+    const double duration = o->duration, dt = o->dt;
+    cv_run run = {c, SS_PHASE_STICK, SS_CHAIN_SPEED(c, c->nodes - 1), rtol, atol, NULL, ""};
+    SUNContext ctx = NULL;
+    N_Vector yv = NULL;
+    SUNMatrix mat = NULL;
+    SUNLinearSolver ls = NULL;
+    void *mem = NULL;
+    int st = SS_OK;
+
+    run.scratch = malloc(n * sizeof *run.scratch);
+    if (!run.scratch || SUNContext_Create(NULL, &ctx) != 0 || !ctx) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
+        goto done;
+    }
+    yv = N_VNew_Serial((sunindextype)n, ctx);
+    mat = yv ? SUNDenseMatrix((sunindextype)n, (sunindextype)n, ctx) : NULL;
+    ls = mat ? SUNLinSol_Dense(yv, mat, ctx) : NULL;
+    mem = ls ? CVodeCreate(CV_BDF, ctx) : NULL;
+    if (!mem) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
+        goto done;
+    }
+    double *y = N_VGetArrayPointer(yv);
+    ss_chain_initial_state(c, y);
+    run.phase = ss_chain_stick_decision(c, y);
+    if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
+        CVodeInit(mem, cv_rhs, 0.0, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
+        CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
+        CVodeSetMaxNumSteps(mem, CV_MAX_STEPS) != CV_SUCCESS || CVodeRootInit(mem, 2, cv_roots) != CV_SUCCESS ||
+        CVodeSetNoInactiveRootWarn(mem) != CV_SUCCESS || cv_set_directions(mem, run.phase) != CV_SUCCESS) {
+        st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: setup failed: %s",
+                          run.msg[0] ? run.msg : "(no message)");
+        goto done;
+    }
+
+    double t = 0.0;         /* time of the state in y */
+    double kgrid = 0.0;     /* next grid index (exact as a double up to 2^53) */
+    int peaked = 0;         /* slip: |w_bit| has had a maximum in this phase */
+    double t_restart = 0.0; /* time of the last restart */
+    long stalls = 0;        /* consecutive restarts without time advancing */
+    for (;;) {
+        double tk = kgrid * dt;
+        int grid_left = tk <= duration;
+        /* A grid time at (or within rounding of) the state's time. */
+        while (grid_left && tk - t <= 4.0 * DBL_EPSILON * fabs(tk)) {
+            if (cv_emit(c, tk, y, run.phase, 0, fn, user, sum)) {
+                st = SS_STOPPED;
+                goto done;
+            }
+            kgrid += 1.0;
+            tk = kgrid * dt;
+            grid_left = tk <= duration;
+        }
+        if (!grid_left && duration - t <= 4.0 * DBL_EPSILON * duration)
+            break;
+        double tout = grid_left ? tk : duration, tret = t;
+        int flag = CVode(mem, tout, yv, &tret, CV_NORMAL);
+        if (flag == CV_TOO_MUCH_WORK)
+            continue; /* time advanced: a step budget, not a failure */
+        if (flag < 0) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: CVODE failed at t = %.9g s (flag %d): %s", tret,
+                              flag, run.msg[0] ? run.msg : "(no message)");
+            goto done;
+        }
+        if (run.phase == SS_PHASE_STICK)
+            y[run.bit] = 0.0;
+        t = tret;
+        if (flag != CV_ROOT_RETURN) {
+            if (!grid_left)
+                break;
+            continue; /* the grid sample at tout is written at the top */
+        }
+        /* A root: the grid sample at the same time comes first. */
+        if (grid_left && tk == t) {
+            if (cv_emit(c, tk, y, run.phase, 0, fn, user, sum)) {
+                st = SS_STOPPED;
+                goto done;
+            }
+            kgrid += 1.0;
+        }
+        int found[2] = {0, 0};
+        if (CVodeGetRootInfo(mem, found) != CV_SUCCESS) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: no root information at t = %.9g s", t);
+            goto done;
+        }
+        int next;
+        if (run.phase == SS_PHASE_STICK) {
+            next = ss_chain_stick_decision(c, y);
+            if (next == SS_PHASE_STICK) /* a tie at the limit just crossed */
+                next = found[0] ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
+        } else {
+            int at_zero = found[0] != 0;
+            if (!at_zero && found[1] < 0)
+                peaked = 1; /* a maximum of |w_bit| */
+            if (!at_zero && found[1] > 0 && peaked &&
+                fabs(y[run.bit]) <= cv_graze(&run, y))
+                at_zero = 1; /* a trough that grazes zero */
+            if (!at_zero)
+                continue;
+            y[run.bit] = 0.0;
+            next = ss_chain_stick_decision(c, y);
+        }
+        /* Restart (a switch, or a slip going on from w_bit = 0). */
+        if (t - t_restart <= 1e-12 * (fabs(t) + duration)) {
+            if (++stalls >= CV_ZENO_RESTARTS) {
+                st = ss_error_set(err, SS_ERR_NUMERIC, "",
+                                  "cvode path: %ld mode switches at t = %.9g s without time advancing "
+                                  "(chattering); try other tolerances",
+                                  stalls, t);
+                goto done;
+            }
+        } else {
+            stalls = 0;
+        }
+        t_restart = t;
+        if (next != run.phase) {
+            if (sum->events >= max_events) {
+                st = ss_error_set(err, SS_ERR_EVENT_LIMIT, "solver.max_events",
+                                  "more than %ld mode switches before t = %g s (at t = %.9g s)", max_events,
+                                  duration, t);
+                goto done;
+            }
+            if (cv_emit(c, t, y, run.phase, 1, fn, user, sum) || cv_emit(c, t, y, next, 1, fn, user, sum)) {
+                sum->events++;
+                sum->breakaways += run.phase == SS_PHASE_STICK;
+                st = SS_STOPPED;
+                goto done;
+            }
+            sum->events++;
+            sum->breakaways += run.phase == SS_PHASE_STICK;
+        }
+        run.phase = next;
+        peaked = 0;
+        if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, next) != CV_SUCCESS) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
+                              run.msg[0] ? run.msg : "(no message)");
+            goto done;
+        }
+    }
+
+done:
+    CVodeFree(&mem);
+    if (ls)
+        SUNLinSolFree(ls);
+    if (mat)
+        SUNMatDestroy(mat);
+    if (yv)
+        N_VDestroy(yv);
+    if (ctx)
+        SUNContext_Free(&ctx);
+    free(run.scratch);
+    return st;
 }

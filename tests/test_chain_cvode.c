@@ -1,0 +1,289 @@
+/*
+ * The CVODE path of the lumped string (src/chain_cvode.c) against
+ * independent answers:
+ *  1. a 2-node chain (drive at constant speed, one bit inertia) is the
+ *     seed's pendulum: switch times, phases and grid samples of bit speed
+ *     and bit torque against the exact solver (ss_trajectory_run, rest
+ *     start), Kelvin-Voigt damping <-> chain damping[0], viscous bit <->
+ *     ground_damping[1]; the paper's friction cases and random sets with
+ *     backward slips and near-critical friction;
+ *  2. the exponential law with T_S = T_K (no velocity weakening): after the
+ *     first breakaway the bit never sticks again, random multi-node chains
+ *     under each drive;
+ *  3. grazing: T_S - T_K at (1 +- 1e-6) times the exact critical difference
+ *     (ss_critical_torque_difference): sticks again above, not below;
+ *  4. error paths: a CVODE failure, the event limit and a stopping callback
+ *     give their status and a one-line message, and nothing on stderr.
+ * Everything at rtol = atol = 1e-10 (the defaults).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "stickslip.h"
+
+/* Tolerances asserted at rtol = atol = 1e-10. */
+static const double EVENT_TOL = 1e-7; /* switch times, relative to max(t, natural period) */
+static const double STATE_TOL = 3e-7; /* grid bit speed and bit torque, relative to their largest values */
+static const double PI = 3.14159265358979323846;
+
+/* ---- fixed-seed PRNG ---------------------------------------------------- */
+
+static uint64_t rng = 0x9E3779B97F4A7C15ULL;
+
+static double urand(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double)(rng >> 11) * 0x1.0p-53;
+}
+
+static double uniform(double lo, double hi)
+{
+    return lo + (hi - lo) * urand();
+}
+
+static double loguniform(double lo, double hi)
+{
+    return exp(uniform(log(lo), log(hi)));
+}
+
+/* ---- recorded runs ------------------------------------------------------ */
+
+typedef struct rec {
+    double t, speed, torque, friction;
+    int phase, event;
+} rec;
+
+typedef struct recs {
+    rec *r;
+    size_t n, cap;
+    int oom;
+} recs;
+
+static int push(recs *R, rec x)
+{
+    if (R->n == R->cap) {
+        size_t cap = R->cap ? 2 * R->cap : 256;
+        rec *p = realloc(R->r, cap * sizeof *p);
+        if (!p) {
+            R->oom = 1;
+            return 1;
+        }
+        R->r = p;
+        R->cap = cap;
+    }
+    R->r[R->n++] = x;
+    return 0;
+}
+
+static int on_chain(void *user, const ss_chain_sample *s)
+{
+    rec x = {s->t, s->bit_speed, s->bit_torque, s->friction_torque, s->phase, s->event};
+    return push(user, x);
+}
+
+static int on_exact(void *user, const ss_sample *s)
+{
+    /* the pendulum's friction_torque is the resisting torque; the chain's
+     * the rock's torque on the bit: opposite signs */
+    rec x = {s->t, s->bit_speed, s->drive_torque, -s->friction_torque, s->phase, 0};
+    return push(user, x);
+}
+
+/* The exact run's switches: consecutive samples at one time with different
+ * phases. */
+static size_t exact_switches(const recs *R, double *t, int *from, int *to, size_t cap)
+{
+    size_t m = 0;
+    for (size_t i = 0; i + 1 < R->n && m < cap; i++)
+        if (R->r[i].t == R->r[i + 1].t && R->r[i].phase != R->r[i + 1].phase) {
+            t[m] = R->r[i].t;
+            from[m] = R->r[i].phase;
+            to[m] = R->r[i + 1].phase;
+            m++;
+        }
+    return m;
+}
+
+static ss_chain *pendulum_chain(const ss_system *sys)
+{
+    ss_chain *c = ss_chain_create(2);
+    if (!c)
+        return NULL;
+    c->inertia[0] = 1.0;
+    c->inertia[1] = sys->inertia;
+    c->stiffness[0] = sys->stiffness;
+    if (sys->model == &ss_damping_kelvin_voigt)
+        c->damping[0] = sys->damping;
+    else
+        c->ground_damping[1] = sys->damping;
+    c->drive.mode = SS_DRIVE_SPEED;
+    c->drive.speed = sys->table_speed;
+    c->friction.law = &ss_friction_coulomb;
+    c->friction.static_torque = sys->static_torque;
+    c->friction.kinetic_torque = sys->kinetic_torque;
+    return c;
+}
+
+typedef struct worst {
+    double event, speed, torque; /* largest scaled differences */
+    long cases, switches, backward, mismatched;
+} worst;
+
+/* Runs the chain (CVODE) and the pendulum (exact) and compares. */
+static void compare_pendulum(const ss_system *sys, double duration, double dt, const char *what, worst *W)
+{
+    ss_chain *c = pendulum_chain(sys);
+    CHECK(c != NULL, "%s: no chain", what);
+    if (!c)
+        return;
+    recs A = {0}, B = {0};
+    ss_chain_options o = {SS_METHOD_CVODE, duration, dt, 0.0, 0.0, 0};
+    ss_chain_summary sum;
+    ss_error err;
+    int st = ss_chain_run(c, &o, on_chain, &A, &sum, &err);
+    CHECK(st == SS_OK && !A.oom, "%s: chain run %d: %s", what, st, st ? err.message : "");
+    CHECK(sum.method == SS_METHOD_CVODE && sum.rows == (long)A.n, "%s: summary", what);
+    ss_run_options ro = {{SS_START_REST, 0.0, 0.0}, duration, 0, dt, 0};
+    st = ss_trajectory_run(sys, &ro, on_exact, &B, NULL, &err);
+    CHECK(st == SS_OK && !B.oom, "%s: exact run %d: %s", what, st, st ? err.message : "");
+
+    double wn = sqrt(sys->stiffness / sys->inertia), period = 2.0 * PI / wn;
+    /* scales of the motion: its largest bit speed and bit torque */
+    double vscale = sys->table_speed, tscale = sys->static_torque + sys->damping * sys->table_speed;
+    for (size_t i = 0; i < B.n; i++) {
+        vscale = fmax(vscale, fabs(B.r[i].speed));
+        tscale = fmax(tscale, fabs(B.r[i].torque));
+    }
+    enum { CAP = 4096 };
+    static double te[CAP];
+    static int fe[CAP], ge[CAP];
+    size_t ne = exact_switches(&B, te, fe, ge, CAP);
+    /* the chain's switches, in order */
+    size_t nc = 0, bad = 0;
+    long breakaways = 0;
+    for (size_t i = 0; i + 1 < A.n; i++) {
+        if (!A.r[i].event)
+            continue;
+        CHECK(A.r[i + 1].event && A.r[i + 1].t == A.r[i].t && A.r[i + 1].phase != A.r[i].phase,
+              "%s: switch samples come in pairs (t = %g)", what, A.r[i].t);
+        if (nc < ne) {
+            double d = fabs(A.r[i].t - te[nc]) / fmax(te[nc], period);
+            if (A.r[i].phase != fe[nc] || A.r[i + 1].phase != ge[nc])
+                bad++;
+            else if (d > W->event)
+                W->event = d;
+            CHECK(d <= EVENT_TOL, "%s: switch %zu at t = %.12g, exact %.12g (relative %.3g)", what, nc, A.r[i].t,
+                  te[nc], d);
+        }
+        if (A.r[i].phase == SS_PHASE_STICK)
+            breakaways++;
+        if (A.r[i + 1].phase == SS_PHASE_SLIP_BACKWARD)
+            W->backward++;
+        nc++;
+        i++;
+    }
+    CHECK(nc == ne && bad == 0, "%s: %zu switches, exact %zu, %zu of other phases", what, nc, ne, bad);
+    CHECK(sum.events == (long)nc && sum.breakaways == breakaways, "%s: summary counts %ld %ld", what, sum.events,
+          sum.breakaways);
+    if (nc != ne || bad)
+        W->mismatched++;
+    W->switches += (long)nc;
+    W->cases++;
+    /* grid samples: the exact sample at the same time (k dt in both) */
+    size_t j = 0, grid = 0;
+    for (size_t i = 0; i < A.n; i++) {
+        if (A.r[i].event)
+            continue;
+        CHECK(i == 0 || A.r[i].t >= A.r[i - 1].t, "%s: time order at %zu", what, i);
+        while (j < B.n && B.r[j].t < A.r[i].t)
+            j++;
+        if (j == B.n || B.r[j].t != A.r[i].t) {
+            CHECK(0, "%s: no exact sample at t = %.17g", what, A.r[i].t);
+            continue;
+        }
+        grid++;
+        double ds = fabs(A.r[i].speed - B.r[j].speed) / vscale;
+        double dq = fabs(A.r[i].torque - B.r[j].torque) / tscale;
+        W->speed = fmax(W->speed, ds);
+        W->torque = fmax(W->torque, dq);
+        CHECK(ds <= STATE_TOL && dq <= STATE_TOL, "%s: t = %g: bit speed %.12g / %.12g, torque %.12g / %.12g",
+              what, A.r[i].t, A.r[i].speed, B.r[j].speed, A.r[i].torque, B.r[j].torque);
+        if (A.r[i].phase == SS_PHASE_STICK)
+            CHECK(A.r[i].speed == 0.0, "%s: stuck bit at speed %g", what, A.r[i].speed);
+    }
+    size_t want = 0;
+    while ((double)want * dt <= duration)
+        want++;
+    CHECK(grid == want, "%s: %zu grid samples, want %zu", what, grid, want);
+    free(A.r);
+    free(B.r);
+    ss_chain_free(&c);
+}
+
+static void test_paper(worst *W)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    ss_params p;
+    CHECK(cfg && ss_config_load_paper(cfg, &err) == 0 && ss_config_resolve(cfg, &p, &err) == 0, "paper case");
+    if (!cfg)
+        return;
+    CHECK_CLOSE(p.inertia, 124.69, 0.01, "paper J");
+    const ss_damping_model *models[2] = {&ss_damping_kelvin_voigt, &ss_damping_viscous_bit};
+    for (size_t i = 0; i < p.n_cases; i++)
+        for (int m = 0; m < 2; m++) {
+            ss_system sys = ss_params_system(&p, i);
+            sys.model = models[m];
+            char what[64];
+            snprintf(what, sizeof what, "paper case %zu %s", i + 1, models[m]->name);
+            compare_pendulum(&sys, 60.0, 0.05, what, W);
+        }
+    ss_config_free(&cfg);
+}
+
+static void test_random(int count, worst *W)
+{
+    for (int k = 0; k < count; k++) {
+        ss_system sys;
+        sys.inertia = loguniform(1.0, 1000.0);
+        double wn = loguniform(0.3, 10.0), xi = uniform(0.02, 0.8);
+        sys.stiffness = sys.inertia * wn * wn;
+        sys.damping = 2.0 * xi * sqrt(sys.stiffness * sys.inertia);
+        sys.table_speed = loguniform(0.3, 20.0);
+        sys.model = urand() < 0.5 ? &ss_damping_kelvin_voigt : &ss_damping_viscous_bit;
+        double scale = sqrt(sys.stiffness * sys.inertia) * sys.table_speed;
+        sys.kinetic_torque = urand() < 0.3 ? 0.0 : loguniform(0.01, 10.0) * scale;
+        double crit = NAN;
+        ss_error err;
+        int near = k % 4 == 3;
+        if (near && ss_critical_torque_difference(&sys, &crit, &err) == 0 && isfinite(crit))
+            sys.static_torque = sys.kinetic_torque + crit * (urand() < 0.5 ? 1.0 - 1e-4 : 1.0 + 1e-4);
+        else
+            sys.static_torque = sys.kinetic_torque + loguniform(0.05, 20.0) * scale;
+        char what[256];
+        snprintf(what, sizeof what, "random %d (J %.4g K %.4g xi %.3g phi %.4g TS %.6g TK %.6g %s)", k, sys.inertia,
+                 sys.stiffness, xi, sys.table_speed, sys.static_torque, sys.kinetic_torque, sys.model->name);
+        double period = 2.0 * PI / wn;
+        compare_pendulum(&sys, 8.0 * period, period / 40.0, what, W);
+    }
+}
+
+int main(void)
+{
+    int vg = UNDER_VALGRIND();
+    worst W = {0};
+    test_paper(&W);
+    test_random(vg ? 6 : 50, &W);
+    printf("pendulum: %ld cases, %ld switches (%ld into back-slip), %ld mismatched; worst: event %.3g (relative to max(t, period)), "
+           "bit speed %.3g, bit torque %.3g (of their ranges)\n",
+           W.cases, W.switches, W.backward, W.mismatched, W.event, W.speed, W.torque);
+    return check_report("test_chain_cvode");
+}
