@@ -276,12 +276,314 @@ static void test_random(int count, worst *W)
     }
 }
 
+/* ---- 2. no velocity weakening: one breakaway -------------------------- */
+
+static ss_chain *random_chain(size_t nodes, int mode, double zeta)
+{
+    ss_chain *c = ss_chain_create(nodes);
+    if (!c)
+        return NULL;
+    for (size_t i = 0; i < nodes; i++)
+        c->inertia[i] = loguniform(1.0, 100.0);
+    for (size_t i = 0; i + 1 < nodes; i++) {
+        c->stiffness[i] = loguniform(100.0, 10000.0);
+        /* damping ratio zeta for the element between its two inertias */
+        double m = c->inertia[i] * c->inertia[i + 1] / (c->inertia[i] + c->inertia[i + 1]);
+        c->damping[i] = 2.0 * zeta * sqrt(c->stiffness[i] * m);
+    }
+    c->ground_damping[nodes - 1] = urand() < 0.5 ? 0.0 : loguniform(0.1, 10.0);
+    double speed = loguniform(0.5, 10.0);
+    c->friction.kinetic_torque = loguniform(100.0, 5000.0);
+    c->drive.mode = mode;
+    c->drive.speed = speed;
+    if (mode == SS_DRIVE_TORQUE) {
+        c->drive.torque = c->friction.kinetic_torque * uniform(1.3, 2.0);
+        /* a ground damper at the drive bounds the speed after breakaway */
+        c->ground_damping[0] = (c->drive.torque - c->friction.kinetic_torque) / speed;
+    } else if (mode == SS_DRIVE_PI) {
+        /* the integral reaches T_K within a few seconds of a stuck bit */
+        c->drive.kp = c->friction.kinetic_torque / speed * loguniform(0.1, 2.0);
+        c->drive.ki = c->friction.kinetic_torque / speed * loguniform(0.3, 3.0);
+    }
+    return c;
+}
+
+typedef struct phase_log {
+    long rows, stick_after, backward, wrong_sign;
+    int broke;
+    double graze; /* a speed of the wrong sign beyond this counts */
+} phase_log;
+
+static int on_phase(void *user, const ss_chain_sample *s)
+{
+    phase_log *L = user;
+    L->rows++;
+    if (s->phase != SS_PHASE_STICK && !L->broke)
+        L->broke = 1;
+    else if (s->phase == SS_PHASE_STICK && L->broke)
+        L->stick_after++;
+    if (s->phase == SS_PHASE_SLIP_BACKWARD)
+        L->backward++;
+    if (s->phase * s->bit_speed < -L->graze || (s->phase == SS_PHASE_STICK && s->bit_speed != 0.0))
+        L->wrong_sign++;
+    return 0;
+}
+
+static void test_no_weakening(int per_mode)
+{
+    const char *names[3] = {"speed", "torque", "pi"};
+    for (int mode = 0; mode < 3; mode++)
+        for (int k = 0; k < per_mode; k++) {
+            size_t nodes = 3 + (size_t)(urand() * 6.0);
+            ss_chain *c = random_chain(nodes, mode, uniform(0.2, 1.0));
+            CHECK(c != NULL, "chain");
+            if (!c)
+                return;
+            c->friction.law = &ss_friction_exponential;
+            c->friction.static_torque = c->friction.kinetic_torque;
+            c->friction.stribeck_speed = loguniform(0.05, 5.0);
+            ss_chain_options o = {SS_METHOD_CVODE, 30.0, 0.01, 0.0, 0.0, 0};
+            phase_log L = {0};
+            L.graze = 1e-6;
+            ss_chain_summary sum;
+            ss_error err;
+            int st = ss_chain_run(c, &o, on_phase, &L, &sum, &err);
+            CHECK(st == SS_OK, "T_S = T_K, %s drive, %zu nodes: status %d: %s", names[mode], nodes, st,
+                  st ? err.message : "");
+            CHECK(sum.breakaways == 1 && sum.events == 1 && L.broke && L.stick_after == 0,
+                  "T_S = T_K, %s drive, %zu nodes: %ld breakaways, %ld switches, %ld stuck samples after the "
+                  "first breakaway",
+                  names[mode], nodes, sum.breakaways, sum.events, L.stick_after);
+            CHECK(L.wrong_sign == 0 && sum.rows == L.rows, "T_S = T_K, %s drive: %ld samples of the wrong sign",
+                  names[mode], L.wrong_sign);
+            ss_chain_free(&c);
+        }
+}
+
+/* Multi-node chains with Coulomb friction and little damping, where the bit
+ * slips backwards (a 1-DOF pendulum from rest never does: a forward slip
+ * ends with H >= 2 T_K - T_S > -T_S for both damping models). No exact
+ * answer here: the invariants of the phases, and the switch times against
+ * the same run at 100 times tighter tolerances. */
+static void test_backward(int count, long *backward_cases)
+{
+    for (int k = 0; k < count; k++) {
+        size_t nodes = 2 + (size_t)(urand() * 5.0);
+        ss_chain *c = random_chain(nodes, SS_DRIVE_SPEED, loguniform(0.002, 0.03));
+        CHECK(c != NULL, "chain");
+        if (!c)
+            return;
+        c->friction.law = &ss_friction_coulomb;
+        /* breakaway after 0.5 to 3 s of winding up */
+        double flex = 0.0;
+        for (size_t i = 0; i + 1 < nodes; i++)
+            flex += 1.0 / c->stiffness[i];
+        c->friction.static_torque = c->drive.speed * uniform(0.5, 3.0) / flex;
+        c->friction.kinetic_torque = c->friction.static_torque / uniform(5.0, 40.0);
+        recs A = {0}, B = {0};
+        phase_log L = {0};
+        L.graze = 1e-6;
+        ss_chain_options o = {SS_METHOD_CVODE, 20.0, 0.01, 0.0, 0.0, 0};
+        ss_error err;
+        int st = ss_chain_run(c, &o, on_phase, &L, NULL, &err);
+        st = st ? st : ss_chain_run(c, &o, on_chain, &A, NULL, &err);
+        o.rtol = o.atol = 1e-12;
+        st = st ? st : ss_chain_run(c, &o, on_chain, &B, NULL, &err);
+        CHECK(st == SS_OK && !A.oom && !B.oom, "backward %d: status %d: %s", k, st, st ? err.message : "");
+        CHECK(L.wrong_sign == 0, "backward %d: %ld samples of the wrong sign", k, L.wrong_sign);
+        *backward_cases += L.backward > 0;
+        /* switch sequences and times (compared while they agree: a later
+         * divergence near a graze is allowed) */
+        size_t ia = 0, ib = 0, same = 0, total = 0;
+        for (;;) {
+            while (ia < A.n && !A.r[ia].event)
+                ia++;
+            while (ib < B.n && !B.r[ib].event)
+                ib++;
+            if (ia + 1 >= A.n || ib + 1 >= B.n)
+                break;
+            total++;
+            if (A.r[ia].phase != B.r[ib].phase || A.r[ia + 1].phase != B.r[ib + 1].phase)
+                break;
+            CHECK(fabs(A.r[ia].t - B.r[ib].t) <= 1e-6 * fmax(B.r[ib].t, 1.0), "backward %d: switch at %.12g, %.12g",
+                  k, A.r[ia].t, B.r[ib].t);
+            CHECK(A.r[ia].speed == 0.0 && A.r[ia + 1].speed == 0.0, "backward %d: switch at bit speed %g", k,
+                  A.r[ia].speed);
+            same++;
+            ia += 2;
+            ib += 2;
+        }
+        CHECK(same >= 2, "backward %d: %zu switches agree", k, same);
+        free(A.r);
+        free(B.r);
+        ss_chain_free(&c);
+    }
+}
+
+/* ---- 3. grazing at the exact critical friction difference --------------- */
+
+typedef struct after_slip {
+    int slipped;  /* a slip has begun */
+    int restuck;  /* and the bit stuck again after it */
+} after_slip;
+
+static int on_restick(void *user, const ss_chain_sample *s)
+{
+    after_slip *A = user;
+    if (s->phase != SS_PHASE_STICK)
+        A->slipped = 1;
+    else if (A->slipped)
+        A->restuck = 1;
+    return 0;
+}
+
+static void test_grazing(int count)
+{
+    for (int k = 0; k < count; k++) {
+        ss_system sys;
+        if (k == 0) { /* the paper's numbers, xi = 0.1 */
+            sys.inertia = 124.69;
+            sys.stiffness = 335.57;
+            sys.damping = 2.0 * 0.1 * sqrt(sys.stiffness * sys.inertia);
+            sys.table_speed = 2.0 * PI;
+            sys.kinetic_torque = 5000.0;
+        } else {
+            sys.inertia = loguniform(1.0, 1000.0);
+            double wn = loguniform(0.3, 10.0);
+            sys.stiffness = sys.inertia * wn * wn;
+            sys.damping = 2.0 * uniform(0.02, 0.6) * sqrt(sys.stiffness * sys.inertia);
+            sys.table_speed = loguniform(0.3, 20.0);
+            sys.kinetic_torque = loguniform(0.01, 10.0) * sqrt(sys.stiffness * sys.inertia) * sys.table_speed;
+        }
+        sys.model = &ss_damping_kelvin_voigt;
+        sys.static_torque = sys.kinetic_torque;
+        double crit;
+        ss_error err;
+        CHECK(ss_critical_torque_difference(&sys, &crit, &err) == 0 && isfinite(crit), "critical: %s", err.message);
+        double wn = sqrt(sys.stiffness / sys.inertia);
+        for (int side = -1; side <= 1; side += 2) {
+            sys.static_torque = sys.kinetic_torque + crit * (1.0 + side * 1e-6);
+            ss_chain *c = pendulum_chain(&sys);
+            CHECK(c != NULL, "chain");
+            if (!c)
+                return;
+            /* the stick before the breakaway, then a few periods */
+            double t_break = (sys.static_torque - sys.damping * sys.table_speed) / (sys.stiffness * sys.table_speed);
+            ss_chain_options o = {SS_METHOD_CVODE, fmax(t_break, 0.0) + 4.0 * 2.0 * PI / wn, 0.01 * 2.0 * PI / wn,
+                                  0.0, 0.0, 0};
+            after_slip A = {0, 0};
+            int st = ss_chain_run(c, &o, on_restick, &A, NULL, &err);
+            CHECK(st == SS_OK, "grazing %d: status %d: %s", k, st, st ? err.message : "");
+            CHECK(A.slipped && A.restuck == (side > 0),
+                  "grazing %d (trough %.3g rad/s, T_S - T_K = (1 %+g) critical): restuck %d", k,
+                  ss_breakaway_trough(&sys, sys.static_torque - sys.kinetic_torque), side * 1e-6, A.restuck);
+            if (k == 0)
+                printf("grazing, paper numbers: T_S - T_K = (1 %+g) x %.9g N m: first trough %.3g rad/s, restuck %d\n",
+                       side * 1e-6, crit, ss_breakaway_trough(&sys, sys.static_torque - sys.kinetic_torque),
+                       A.restuck);
+            ss_chain_free(&c);
+        }
+    }
+}
+
+/* ---- 4. error paths: status, message, silence --------------------------- */
+
+static int stop_after = 0;
+
+static int on_count(void *user, const ss_chain_sample *s)
+{
+    long *rows = user;
+    (void)s;
+    return ++*rows >= stop_after;
+}
+
+static int run_quiet(const ss_chain *c, const ss_chain_options *o, long *rows, ss_chain_summary *sum,
+                     ss_error *err, long *stderr_bytes)
+{
+    fflush(stderr);
+    FILE *tmp = tmpfile();
+    int saved = dup(2);
+    if (!tmp || saved < 0 || dup2(fileno(tmp), 2) < 0) {
+        *stderr_bytes = -1;
+        return ss_chain_run(c, o, on_count, rows, sum, err);
+    }
+    int st = ss_chain_run(c, o, on_count, rows, sum, err);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    fseek(tmp, 0, SEEK_END);
+    *stderr_bytes = ftell(tmp);
+    fclose(tmp);
+    return st;
+}
+
+static int one_line(const char *m)
+{
+    if (!m[0])
+        return 0;
+    for (const char *p = m; *p; p++)
+        if ((unsigned char)*p < 0x20 || (unsigned char)*p >= 0x7f)
+            return 0;
+    return 1;
+}
+
+static void test_errors(void)
+{
+    ss_system sys = {124.69, 335.57, 2.0 * 0.1 * sqrt(335.57 * 124.69), 2.0 * PI, 9000.0, 5000.0,
+                     &ss_damping_kelvin_voigt};
+    ss_chain *c = pendulum_chain(&sys);
+    CHECK(c != NULL, "chain");
+    if (!c)
+        return;
+    ss_chain_summary sum;
+    ss_error err;
+    long rows, bytes;
+    /* a CVODE failure: accuracy beyond double precision */
+    ss_chain_options o = {SS_METHOD_CVODE, 60.0, 0.05, 1e-30, 1e-300, 0};
+    stop_after = 1 << 30;
+    rows = 0;
+    memset(&err, 0, sizeof err);
+    int st = run_quiet(c, &o, &rows, &sum, &err, &bytes);
+    CHECK(st == SS_ERR_NUMERIC && err.status == SS_ERR_NUMERIC && one_line(err.message),
+          "CVODE failure: status %d, message '%s'", st, err.message);
+    CHECK(bytes == 0, "CVODE failure: %ld bytes on stderr", bytes);
+    /* the event limit */
+    o.rtol = o.atol = 0.0;
+    o.max_events = 3;
+    rows = 0;
+    memset(&err, 0, sizeof err);
+    st = run_quiet(c, &o, &rows, &sum, &err, &bytes);
+    CHECK(st == SS_ERR_EVENT_LIMIT && err.status == SS_ERR_EVENT_LIMIT && one_line(err.message) && sum.events == 3,
+          "event limit: status %d, %ld events, message '%s'", st, sum.events, err.message);
+    CHECK(bytes == 0 && rows == sum.rows, "event limit: %ld bytes on stderr", bytes);
+    /* the callback stops the run */
+    o.max_events = 0;
+    for (int k = 0; k < 3; k++) {
+        long full = 0;
+        stop_after = 1 << 30;
+        CHECK(ss_chain_run(c, &o, on_count, &full, &sum, &err) == SS_OK && full == sum.rows, "full run");
+        stop_after = k == 0 ? 1 : k == 1 ? 25 : (int)(full / 2);
+        rows = 0;
+        st = run_quiet(c, &o, &rows, &sum, &err, &bytes);
+        CHECK(st == SS_STOPPED && rows == stop_after && sum.rows == rows && bytes == 0,
+              "stop after %d: status %d, %ld rows", stop_after, st, rows);
+    }
+    ss_chain_free(&c);
+}
+
 int main(void)
 {
     int vg = UNDER_VALGRIND();
     worst W = {0};
     test_paper(&W);
     test_random(vg ? 6 : 50, &W);
+    test_no_weakening(vg ? 1 : 4);
+    long backward = 0;
+    test_backward(vg ? 2 : 12, &backward);
+    printf("multi-node Coulomb: %ld of %d chains slip backwards\n", backward, vg ? 2 : 12);
+    CHECK(vg || backward >= 3, "only %ld chains slip backwards", backward);
+    test_grazing(vg ? 2 : 8);
+    test_errors();
     printf("pendulum: %ld cases, %ld switches (%ld into back-slip), %ld mismatched; worst: event %.3g (relative to max(t, period)), "
            "bit speed %.3g, bit torque %.3g (of their ranges)\n",
            W.cases, W.switches, W.backward, W.mismatched, W.event, W.speed, W.torque);
