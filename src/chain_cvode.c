@@ -15,10 +15,20 @@
  *           sees its root); it moves a breakaway by ~1e-13 relative.
  *   slip s  (s = +1 forward, -1 backward) friction ss_chain_slip_friction;
  *           g0 = s w_bit falling (the bit speed reaches zero), g1 = s dw_bit
- *           either way (extrema of |w_bit|). A trough of |w_bit| (g1 rising,
- *           after a peak in the same phase) counts as the bit reaching zero
- *           when |w_bit| <= graze = 10 (atol + rtol max_i |w_i|): a touch
- *           that CVODE's error could keep above zero is not missed.
+ *           + lift either way (extrema of |w_bit|; lift = 64 eps (sum of
+ *           the sizes of the torques on the bit) / J_bit, dw_bit's rounding
+ *           level, keeps a steady slide free of roots). CVODE sees sign changes only at step ends, so a dip
+ *           of w_bit below zero shorter than a step would go unseen; g1's
+ *           sign changes are half an oscillation apart and are not missed.
+ *           A trough of |w_bit| (g1 rising, after a peak in the same phase)
+ *           counts as the bit reaching zero when |w_bit| <= graze =
+ *           100 (atol + rtol v), v the larger of the node speeds there and
+ *           the phase's largest peak of |w_bit|: 1.6e-7 rad/s, about 4 times
+ *           CVODE's measured error of the trough (4.3e-8 rad/s after a peak
+ *           of 15 rad/s, defaults, paper's numbers), so a touch that the
+ *           error keeps above zero is not missed (tests/test_chain_cvode.c,
+ *           troughs of -+4.7e-10 rad/s both stick); troughs inside the band
+ *           count as sticking.
  * At a zero (or a graze) w_bit is set to 0 and ss_chain_stick_decision picks
  * the next phase (stick, or slip in the direction of H); at a stick root the
  * same decision (in a tie: the direction of the crossed limit). A switch
@@ -30,14 +40,17 @@
  *
  * Accuracy: rtol (default 1e-10) and atol (default 1e-10, on every state
  * component: speeds in rad/s, twists and angles in rad) are CVODE's local
- * error controls; grid samples are CVODE's interpolant at t = k dt. Against
- * the exact 1-DOF pendulum (tests/test_chain_cvode.c, paper's case and 50
- * random sets, rtol = atol = 1e-10) event times agree to <= ~2e-9 relative
- * to the natural period and bit speeds/torques at the grid to ~1e-8 of
- * their scale (phi, T_S); the test asserts 1e-7. Errors scale roughly in
- * proportion to the tolerances. Near-critical cases are classified right
- * when the first trough of the bit speed lies beyond the graze tolerance
- * (about 1e-9 rad/s at the defaults) from zero.
+ * error controls, not bounds on the result: the global error is some tens
+ * of times larger. Grid samples are CVODE's interpolant at t = k dt. Against
+ * the exact 1-DOF pendulum from rest (tests/test_chain_cvode.c: the paper's
+ * 5 friction cases x 2 damping models over 60 s and 50 random sets over 8
+ * periods, rtol = atol = 1e-10) switch times agree to 4.6e-8 of
+ * max(t, natural period) (asserted: 1e-7; the error grows with the number
+ * of cycles), grid bit speeds to 1.1e-7 and bit torques to 9e-8 of their
+ * largest values (asserted: 3e-7). Near the critical friction difference
+ * the outcome (stick again or not) is right when the first trough of the
+ * bit speed lies outside the graze band above (1.6e-7 rad/s for the
+ * paper's numbers: 3.4e-8 of the critical T_S - T_K).
  */
 #include <float.h>
 #include <math.h>
@@ -55,8 +68,8 @@
 #include "error.h"
 
 #define CV_ZENO_RESTARTS 1000 /* consecutive restarts without time advancing */
-#define CV_GRAZE_FACTOR 10.0
-#define CV_NEAR_FACTOR 100.0  /* g1 is s dw_bit below this many graze tolerances */
+#define CV_GRAZE_FACTOR 100.0
+#define CV_LIFT_ULPS 64.0
 #define CV_BAND_ULPS 128.0
 #define CV_MAX_STEPS 100000L  /* per CVode call; the run goes on after more */
 
@@ -65,6 +78,7 @@ typedef struct cv_run {
     int phase;       /* enum ss_phase of the integration in progress */
     size_t bit;      /* index of w_bit in y */
     double rtol, atol;
+    double peak;     /* slip: largest |w_bit| at the maxima so far in this phase */
     double *scratch; /* [state size] derivative in the root function */
     char msg[256];   /* CVODE's last message */
 } cv_run;
@@ -135,7 +149,7 @@ static double cv_speed_scale(const ss_chain *c, const double *y)
 /* |w_bit| at or below this at a trough counts as zero (header comment). */
 static double cv_graze(const cv_run *r, const double *y)
 {
-    return CV_GRAZE_FACTOR * (r->atol + r->rtol * cv_speed_scale(r->c, y));
+    return CV_GRAZE_FACTOR * (r->atol + r->rtol * fmax(cv_speed_scale(r->c, y), r->peak));
 }
 
 static double cv_band(const ss_chain *c, const double *y)
@@ -156,12 +170,18 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
         g[0] = h - lim;
         g[1] = h + lim;
     } else {
-        ss_chain_derivative(r->c, r->phase, cv_friction(r, y), y, r->scratch);
-        double v = r->phase * y[r->bit], near = CV_NEAR_FACTOR * cv_graze(r, y);
-        g[0] = v;
-        /* s dw_bit near zero speed; lifted away from it (1/s), so that a
-         * steady slide (dw_bit = 0 to rounding) has no roots */
-        g[1] = r->phase * r->scratch[r->bit] + fmax(v - near, 0.0);
+        double f = cv_friction(r, y);
+        ss_chain_derivative(r->c, r->phase, f, y, r->scratch);
+        /* s dw_bit, lifted by its rounding level so that a steady slide
+         * (dw_bit = 0 to rounding) gives no roots */
+        const ss_chain *c = r->c;
+        size_t b = c->nodes - 1;
+        double wb = y[r->bit], wa = y[SS_CHAIN_SPEED(c, b - 1)];
+        double terms = fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) + fabs(c->damping[b - 1] * (wa - wb)) +
+                       fabs(c->ground_damping[b] * wb) + fabs(f);
+        double lift = CV_LIFT_ULPS * DBL_EPSILON * terms / c->inertia[b];
+        g[0] = r->phase * y[r->bit];
+        g[1] = r->phase * r->scratch[r->bit] + lift;
     }
     return 0;
 }
@@ -204,7 +224,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
     const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const double duration = o->duration, dt = o->dt;
-    cv_run run = {c, SS_PHASE_STICK, SS_CHAIN_SPEED(c, c->nodes - 1), rtol, atol, NULL, ""};
+    cv_run run = {c, SS_PHASE_STICK, SS_CHAIN_SPEED(c, c->nodes - 1), rtol, atol, 0.0, NULL, ""};
     SUNContext ctx = NULL;
     N_Vector yv = NULL;
     SUNMatrix mat = NULL;
@@ -295,8 +315,10 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 next = found[0] ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
         } else {
             int at_zero = found[0] != 0;
-            if (!at_zero && found[1] < 0)
+            if (!at_zero && found[1] < 0) {
                 peaked = 1; /* a maximum of |w_bit| */
+                run.peak = fmax(run.peak, fabs(y[run.bit]));
+            }
             if (!at_zero && found[1] > 0 && peaked &&
                 fabs(y[run.bit]) <= cv_graze(&run, y))
                 at_zero = 1; /* a trough that grazes zero */
@@ -336,6 +358,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         }
         run.phase = next;
         peaked = 0;
+        run.peak = 0.0;
         if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, next) != CV_SUCCESS) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
                               run.msg[0] ? run.msg : "(no message)");

@@ -437,6 +437,33 @@ static int on_restick(void *user, const ss_chain_sample *s)
     return 0;
 }
 
+/* Within the graze tolerance (header of src/chain_cvode.c, ~7e-9 rad/s
+ * here) a trough counts as touching zero: T_S - T_K = (1 +- rel) critical
+ * with troughs of about -+4.7e-3 rel rad/s stick again on both sides. */
+static void test_graze_band(void)
+{
+    ss_system sys = {124.69, 335.57, 2.0 * 0.1 * sqrt(335.57 * 124.69), 2.0 * PI, 0.0, 5000.0,
+                     &ss_damping_kelvin_voigt};
+    double crit;
+    ss_error err;
+    CHECK(ss_critical_torque_difference(&sys, &crit, &err) == 0, "critical");
+    const double rel[4] = {-1e-10, 1e-10, -3e-7, 3e-7};
+    for (int i = 0; i < 4; i++) {
+        sys.static_torque = sys.kinetic_torque + crit * (1.0 + rel[i]);
+        ss_chain *c = pendulum_chain(&sys);
+        CHECK(c != NULL, "chain");
+        if (!c)
+            return;
+        ss_chain_options o = {SS_METHOD_CVODE, 30.0, 0.01, 0.0, 0.0, 0};
+        after_slip A = {0, 0};
+        int st = ss_chain_run(c, &o, on_restick, &A, NULL, &err);
+        int want = i < 2 ? 1 : rel[i] > 0.0;
+        CHECK(st == SS_OK && A.slipped && A.restuck == want, "graze band: (1 %+g) critical (trough %.3g): restuck %d",
+              rel[i], ss_breakaway_trough(&sys, sys.static_torque - sys.kinetic_torque), A.restuck);
+        ss_chain_free(&c);
+    }
+}
+
 static void test_grazing(int count)
 {
     for (int k = 0; k < count; k++) {
@@ -583,6 +610,7 @@ int main(void)
     printf("multi-node Coulomb: %ld of %d chains slip backwards\n", backward, vg ? 2 : 12);
     CHECK(vg || backward >= 3, "only %ld chains slip backwards", backward);
     test_grazing(vg ? 2 : 8);
+    test_graze_band();
     test_errors();
     printf("pendulum: %ld cases, %ld switches (%ld into back-slip), %ld mismatched; worst: event %.3g (relative to max(t, period)), "
            "bit speed %.3g, bit torque %.3g (of their ranges)\n",
