@@ -203,13 +203,15 @@ static int write_row(void *user, const ss_chain_sample *s)
 
 int cli_lumped_history_write(const char *path, const ss_chain *ch, const ss_chain_options *o)
 {
+    ss_error err;
+    if (ss_chain_options_check(ch, o, &err)) /* before anything is written */
+        return cli_fail(CLI_EXIT_INPUT, "simulate: %s", err.message);
     cli_output out;
     int st = cli_output_open(&out, path);
     if (st)
         return st;
     chain_sink sink = {out.fp, 0, 0};
     fputs(header, out.fp);
-    ss_error err;
     int rs = ss_chain_run(ch, o, write_row, &sink, NULL, &err);
     if (sink.too_many) {
         cli_output_abort(&out);

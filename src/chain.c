@@ -112,8 +112,7 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
     return SS_OK;
 }
 
-int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
-                 ss_chain_summary *summary, ss_error *err)
+int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_error *err)
 {
     int st = ss_chain_check(c, err);
     if (st)
@@ -126,16 +125,27 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
         return ss_error_set(err, SS_ERR_INPUT, "solver.rtol",
                             "tolerances rtol %g, atol %g: need 0 <= rtol < 1 and 0 <= atol (0: default)", o->rtol,
                             o->atol);
+    if (o->method == SS_METHOD_EXACT && !ss_chain_exact_applies(c))
+        return ss_error_set(err, SS_ERR_INPUT, "solver.method",
+                            "solver.method = exact needs friction.law = coulomb (law here: %s); use cvode or auto",
+                            ss_friction_law_of(&c->friction)->name);
+    if (o->method < SS_METHOD_AUTO || o->method > SS_METHOD_CVODE)
+        return ss_error_set(err, SS_ERR_INPUT, "solver.method", "method %d: must be auto, exact or cvode", o->method);
+    return SS_OK;
+}
+
+int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
+                 ss_chain_summary *summary, ss_error *err)
+{
+    int st = ss_chain_options_check(c, o, err);
+    if (st)
+        return st;
     ss_chain_summary local;
     if (!summary)
         summary = &local;
     *summary = (ss_chain_summary){0};
     switch (o->method) {
     case SS_METHOD_EXACT:
-        if (!ss_chain_exact_applies(c))
-            return ss_error_set(err, SS_ERR_INPUT, "solver.method",
-                                "solver.method = exact needs friction.law = coulomb (law here: %s); use cvode or auto",
-                                ss_friction_law_of(&c->friction)->name);
         summary->method = SS_METHOD_EXACT;
         return ss_chain_run_exact(c, o, fn, user, summary, err);
     case SS_METHOD_CVODE:

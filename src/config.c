@@ -709,6 +709,9 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     p->start_bit_speed = number_or(global(cfg, SS_SET_START_BIT_SPEED), NAN);
     if ((st = resolve_string_model(cfg, p, err)))
         return st;
+    if (number_or(global(cfg, SS_SET_SOLVER_RTOL), 1e-10) >= 1.0)
+        return ss_error_set(err, SS_ERR_INPUT, "solver.rtol", "solver.rtol = %g: must be > 0 and < 1",
+                            number_or(global(cfg, SS_SET_SOLVER_RTOL), 1e-10));
     for (size_t i = 0; i < p->n_cases && p->string_model == SS_STRING_PENDULUM; i++) {
         ss_system sys = ss_params_system(p, i); /* the lumped string is checked as a chain */
         if ((st = ss_system_check(&sys, err)))

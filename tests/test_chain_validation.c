@@ -52,8 +52,8 @@ static void test_navarro_lopez_cortes(void)
         {"friction.static_torque", ts},
         {"friction.kinetic_torque", tk},
         {"friction.stribeck_speed", ws},
-        {"run.duration", UNDER_VALGRIND() ? "60" : "200"},
-        {"run.settle", UNDER_VALGRIND() ? "30" : "100"},
+        {"run.duration", UNDER_VALGRIND() ? "600" : "1000"},
+        {"run.settle", "500"}, /* the transient lasts about 400 s */
     };
     ss_config *cfg = config_from(kv, sizeof kv / sizeof kv[0]);
     ss_chain_cycle cy;

@@ -119,6 +119,10 @@ typedef struct ss_chain_summary {
     int method;      /* the path used: SS_METHOD_EXACT or SS_METHOD_CVODE */
 } ss_chain_summary;
 
+/* The checks ss_chain_run makes before it starts: the chain, the options,
+ * and that the method applies. SS_OK or SS_ERR_INPUT. */
+int ss_chain_options_check(const ss_chain *chain, const ss_chain_options *opts, ss_error *err);
+
 /* Runs from the rest start to opts->duration, writing samples on the grid
  * t = k dt and twice at every switch (end of the old phase, start of the
  * new one). SS_OK, SS_STOPPED (callback returned non-zero) or an error;
