@@ -15,6 +15,9 @@ static const char help[] =
     "JSON: {delta_mu, mu_s, delta_torque_Nm, static_torque_Nm, stick_slip_possible, damping_model};\n"
     "delta_mu and mu_s are null when the friction is given as torques, and every value is null when\n"
     "stick-slip cannot occur (damping ratio >= 1).\n"
+    "With string.model = lumped there is no closed form: the static friction is scanned from the\n"
+    "kinetic one to three times it (41 points), each point a run from rest (run.duration,\n"
+    "run.settle), and the boundary refined by bisection; the output is that of --param.\n"
     "\n"
     "With --param KEY: the values of any numeric key (friction.mu_s, drive.rpm, bit.wob,\n"
     "damping.ratio, section.2.length, ...) at which stick-slip appears or disappears, all else\n"
@@ -172,6 +175,17 @@ int cli_cmd_critical(int argc, char **argv)
     ss_params p;
     double dt;
     int st = cli_load_params(&c, &p);
+    if (!st && p.string_model == SS_STRING_LUMPED) {
+        /* No closed-form criterion: scan the static friction from the
+         * kinetic one up, each point a run (run.duration, run.settle). */
+        char span[96];
+        if (p.friction_from_torques)
+            snprintf(span, sizeof span, "%.17g:%.17g", p.kinetic_torque, p.kinetic_torque + fmax(p.kinetic_torque, 1.0) * 2.0);
+        else
+            snprintf(span, sizeof span, "%.17g:%.17g", p.mu_k, p.mu_k + fmax(p.mu_k, 0.5) * 2.0);
+        return critical_param(&c, p.friction_from_torques ? "friction.static_torque" : "friction.mu_s", span,
+                              41.0, 1.0);
+    }
     if (!st)
         st = cli_critical_compute(&p, p.model, &dt);
     if (st)
