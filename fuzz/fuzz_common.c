@@ -103,8 +103,9 @@ void fuzz_check_params(const ss_params *p)
                   p->damping_ratio, p->damping, p->stiffness, p->inertia, xi);
     if (!(finite_at_least(p->natural_frequency, 0.0) && p->natural_frequency > 0.0))
         fuzz_fail("natural_frequency = %g", p->natural_frequency);
-    if (!(finite_at_least(p->rpm, 0.0) && p->rpm > 0.0) || !(finite_at_least(p->table_speed, 0.0) &&
-                                                           p->table_speed > 0.0))
+    int no_speed = p->string_model == SS_STRING_LUMPED && isnan(p->rpm) && isnan(p->table_speed); /* torque drive */
+    if (!no_speed && (!(finite_at_least(p->rpm, 0.0) && p->rpm > 0.0) ||
+                      !(finite_at_least(p->table_speed, 0.0) && p->table_speed > 0.0)))
         fuzz_fail("rpm = %g, table_speed = %g", p->rpm, p->table_speed);
     if (!finite_at_least(p->kinetic_torque, 0.0))
         fuzz_fail("kinetic_torque = %g", p->kinetic_torque);

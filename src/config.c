@@ -529,9 +529,9 @@ static int resolve_chain(const ss_config *cfg, ss_params *p, ss_error *err)
     p->nodes = nj;
     p->inertia = inertia;
     p->stiffness = 1.0 / compliance;
-    if (!isfinite(p->inertia) || !isfinite(p->stiffness) || !(p->stiffness > 0.0))
+    if (!isfinite(p->inertia) || !isfinite(p->stiffness) || !(p->stiffness > 0.0) || !(p->inertia > 0.0))
         return ss_error_set(err, SS_ERR_INPUT, "chain.stiffness",
-                            "[chain]: equivalent inertia %g, stiffness %g are not finite", p->inertia, p->stiffness);
+                            "[chain]: equivalent inertia %g, stiffness %g are not finite and > 0", p->inertia, p->stiffness);
     return SS_OK;
 }
 
