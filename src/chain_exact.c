@@ -51,8 +51,14 @@
  * modal terms (plus |c0|) of the boundary counts as on it, so a grazing
  * touch whose minimum is zero within rounding ends the slip (as the stick
  * rule of ss_chain_stick_decision, with 32 ulps of the terms of H, holds
- * the bit at |H| = T_S). A stick ends with a slip in the direction of H
- * (the rule would hold the bit at the boundary it has just reached).
+ * the bit at |H| = T_S). Where the search reaches tol with a clearly
+ * falling F, one Newton step puts the event on F = 0 itself; where F is
+ * flat there (a graze), the event is the touch, the minimum of F (Newton on
+ * F'), so a touch time is as accurate as a crossing's and does not drift by
+ * the sqrt(tol) of the flat minimum. A stick ends with a slip in the
+ * direction of H (the rule would hold the bit at the boundary it has just
+ * reached). More than 8 phases of zero length in a row are an error
+ * (SS_ERR_NUMERIC) rather than a silent loop to max_events.
  *
  * Accuracy: the rounding of the decomposition, of eta0 = V^-1 y0 and of the
  * sums, i.e. a relative error of order m eps cond(V) on the state of each
@@ -60,10 +66,14 @@
  * stays small for light damping); errors do not compound between phases
  * beyond that, because every phase restarts from the full state. A run is
  * refused (SS_ERR_NUMERIC, key "solver.method", before any sample, so AUTO
- * turns to CVODE) when cond_1(V) = ||V||_1 ||V^-1||_1 exceeds 1e8 (an error
- * bound of order 1e-8 relative; the nearly defective phase of a critically
- * damped element is the usual cause) or LAPACK fails. Event times are
- * accurate to a few ulps of the output's rounding divided by its slope.
+ * turns to CVODE) when cond_1(V) = ||V||_1 ||V^-1||_1 exceeds 1e7 (an error
+ * bound of order 1e-9 relative at worst) or LAPACK fails; an exactly
+ * defective phase (a critically damped element) computes as about
+ * 1/sqrt(eps) ~ 7e7 and is refused with margin, while xi = 1 +- 1e-12
+ * (cond ~ 1e6) still runs. Measured (tests/test_chain_exact.c): a 2-node
+ * chain matches the pendulum of src/solver.c to 1e-9 in event times (times
+ * omega_n), bit speeds and torques over 150 cases; multi-node phases agree
+ * with Richardson-extrapolated RK4 to ~1e-13.
  *
  * Cost: two m x m eigen-decompositions per run (m <= 2n + 1); per phase an
  * O(m^2) projection; per grid sample and per search step O(m).
@@ -85,7 +95,7 @@ extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a
 extern void zgesv_(const int *n, const int *nrhs, double complex *a, const int *lda, int *ipiv,
                    double complex *b, const int *ldb, int *info);
 
-#define COND_MAX 1e8       /* refused above: cond_1 of the energy-scaled V */
+#define COND_MAX 1e7 /* refused above: cond_1 of the energy-scaled V */
 #define TIE_ULPS 32.0      /* tie margin, ulps of the terms */
 #define MAX_ORDER 4        /* derivatives tried when a phase starts on its boundary */
 #define MAX_SEARCH 50000000L /* search steps per phase before giving up */

@@ -118,7 +118,7 @@ static void srec_free(srec *r)
 
 /* ---- 1. the pendulum ------------------------------------------------------ */
 
-static long n_pend_cases, n_backward_cases, n_pend_events;
+static long n_pend_cases, n_backward_cases, n_pend_events, n_chain_backward, n_chain_events;
 
 static void compare_pendulum(const ss_system *sys, double duration, double dt, const char *label)
 {
@@ -413,8 +413,15 @@ static void test_energy(int per_drive, double duration)
                 CHECK(st == SS_OK, "%s: status %d (%s)", label, st, err.message);
                 res[pass] = energy_residual(c, &r, &scale);
                 events = sum.events;
-                if (pass)
+                if (pass) {
                     check_continuity(c, &r, &a, label);
+                    for (size_t j = 0; j < a.n; j++)
+                        if (a.s[j].phase == SS_PHASE_SLIP_BACKWARD) {
+                            n_chain_backward++;
+                            break;
+                        }
+                    n_chain_events += sum.events;
+                }
                 srec_free(&r);
                 free(a.s);
             }
@@ -457,18 +464,33 @@ static void rk4(const ss_chain *c, int phase, double fr, double *y, double t0, d
 static void test_rk(int drive, long steps)
 {
     size_t n = 8;
-    ss_chain *c = random_chain(n, drive);
-    size_t ns = ss_chain_state_size(c), b = n - 1;
+    ss_chain *c = NULL;
+    size_t ns = 0, b = n - 1;
     ss_chain_options o = {SS_METHOD_EXACT, 20.0, 0.05, 0.0, 0.0, 0};
     srec r = {0};
-    r.ns = ns;
     crec a = {0};
     ss_error err;
-    int st = ss_chain_exact_run_states(c, &o, crec_fn, &a, srec_fn, &r, NULL, &err);
-    CHECK(st == SS_OK, "rk: status %d (%s)", st, err.message);
-    /* the longest stick and the longest slip between two events */
+    /* the longest stick and the longest slip between two events, of the
+     * first random chain that has both */
     size_t best[2] = {0, 0};
     double len[2] = {0.0, 0.0};
+    for (int tries = 0; tries < 40 && !(len[0] > 0.0 && len[1] > 0.0); tries++) {
+    ss_chain_free(&c);
+    srec_free(&r);
+    free(a.s);
+    memset(&a, 0, sizeof a);
+    len[0] = len[1] = 0.0;
+    c = random_chain(n, drive);
+    if (drive == SS_DRIVE_TORQUE) {
+        /* a motor torque just above T_S on a heavy drive: the bit swings
+         * back to rest before the string as a whole speeds up */
+        c->drive.torque = c->friction.static_torque * 1.02;
+        c->inertia[0] = 100.0;
+    }
+    ns = ss_chain_state_size(c);
+    r.ns = ns;
+    int st = ss_chain_exact_run_states(c, &o, crec_fn, &a, srec_fn, &r, NULL, &err);
+    CHECK(st == SS_OK, "rk: status %d (%s)", st, err.message);
     size_t last = SIZE_MAX;
     for (size_t j = 0; j < r.n; j++) {
         if (!r.event[j])
@@ -485,6 +507,7 @@ static void test_rk(int drive, long steps)
             }
             last = j + 1;
         }
+    }
     }
     for (int kind = 0; kind < 2; kind++) {
         if (!(len[kind] > 0.0)) {
@@ -666,8 +689,11 @@ int main(void)
     test_pendulum(vg ? 12 : 144);
     printf("pendulum: %ld cases (%ld with backward slips), %ld events compared\n", n_pend_cases,
            n_backward_cases, n_pend_events);
-    CHECK(n_backward_cases > 0 || vg, "no random case had a backward slip");
     test_energy(vg ? 1 : 6, vg ? 3.0 : 10.0);
+    printf("energy: %ld events, %ld chains with backward slips\n", n_chain_events, n_chain_backward);
+    /* From rest a 2-node string never slips backwards (H at a slip end is at
+     * least 2 T_K - T_S); multi-node strings do. */
+    CHECK(n_chain_backward > 0 || vg, "no multi-node chain had a backward slip");
     for (int drive = 0; drive < 3; drive++)
         test_rk(drive, vg ? 2000 : 40000);
     test_grazing(vg ? 2 : 20);
