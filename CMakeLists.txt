@@ -73,7 +73,7 @@ set(STICKSLIP_SOURCES
 # which ships no pkg-config file).
 pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
 set(STICKSLIP_SUNDIALS_LIBS "")
-foreach(component cvode nvecserial sunmatrixdense sunlinsoldense)
+foreach(component cvode nvecserial sunmatrixdense sunlinsoldense sunmatrixband sunlinsolband)
   find_library(SUNDIALS_${component}_LIBRARY NAMES sundials_${component} REQUIRED)
   list(APPEND STICKSLIP_SUNDIALS_LIBS ${SUNDIALS_${component}_LIBRARY})
 endforeach()

@@ -1,6 +1,7 @@
 /*
  * Benchmark of the lumped string (issue 6): 60 s of the paper's string cut
- * into 100 elements, Coulomb bit (mu_S = 0.8), soft PI top drive (500 kg m^2),
+ * into 100 elements, Coulomb bit (mu_S = 1.2: the soft drive cures stick-slip
+ * below about 1.0), soft PI top drive (500 kg m^2),
  * sampled every 10 ms, by the exact modal path and by the CVODE path,
  * separately. Target: <= 0.5 s for the run. Reports the median of 5 runs,
  * the phases found and the samples written.
@@ -52,7 +53,7 @@ int main(void)
     ss_config *cfg = ss_config_create();
     ss_error err;
     const char *const kv[][2] = {{"string.model", "lumped"}, {"string.elements", "100"}, {"drive.mode", "pi"},
-                                 {"drive.tuning", "soft"},   {"drive.inertia", "500"},    {"friction.mu_s", "0.8"}};
+                                 {"drive.tuning", "soft"},   {"drive.inertia", "500"},    {"friction.mu_s", "1.2"}};
     int st = !cfg || ss_config_load_paper(cfg, &err);
     for (size_t i = 0; !st && i < sizeof kv / sizeof kv[0]; i++)
         st = ss_config_set(cfg, kv[i][0], kv[i][1], &err);

@@ -92,7 +92,7 @@ void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phas
     out->bit_angle = y[SS_CHAIN_BIT_ANGLE(c)];
     out->bit_speed = y[SS_CHAIN_SPEED(c, b)];
     out->bit_torque = element_torque(c, y, b - 1);
-    out->friction_torque = friction;
+    out->friction_torque = -friction; /* reported as T_f, the pendulum's sign */
     out->drive_speed = y[SS_CHAIN_SPEED(c, 0)];
     out->drive_torque = ss_chain_motor_torque(c, y);
     out->surface_torque = element_torque(c, y, 0);

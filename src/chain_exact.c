@@ -496,7 +496,7 @@ static void sample_at(xrun *r, double t, double s, ss_chain_sample *out)
     out->bit_angle = theta;
     out->bit_speed = r->phase == SS_PHASE_STICK ? 0.0 : v[O_WB];
     out->bit_torque = v[O_BITTQ];
-    out->friction_torque = r->phase == SS_PHASE_STICK ? -v[O_HOLD] : r->friction;
+    out->friction_torque = r->phase == SS_PHASE_STICK ? v[O_HOLD] : -r->friction; /* T_f, as ss_chain_sample_fill */
     out->drive_speed = v[O_W0];
     out->drive_torque = v[O_MOTOR];
     out->surface_torque = v[O_SURF];

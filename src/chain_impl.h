@@ -45,7 +45,8 @@ void ss_chain_derivative(const ss_chain *c, int phase, double friction, const do
                          double *dy);
 /* The friction torque on a slipping bit in direction s (+1/-1) at speed w. */
 double ss_chain_slip_friction(const ss_chain *c, int s, double w);
-/* The sample of state y at time t in `phase`; friction is the rock's torque. */
+/* The sample of state y at time t in `phase`; friction is the rock's torque
+ * (the sample reports T_f = -friction, the pendulum's sign). */
 void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phase, double friction,
                           int event, ss_chain_sample *out);
 /* The phase a stuck bit enters at hold torque H: stick while |H| <= T_S

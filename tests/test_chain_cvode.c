@@ -91,9 +91,8 @@ static int on_chain(void *user, const ss_chain_sample *s)
 
 static int on_exact(void *user, const ss_sample *s)
 {
-    /* the pendulum's friction_torque is the resisting torque; the chain's
-     * the rock's torque on the bit: opposite signs */
-    rec x = {s->t, s->bit_speed, s->drive_torque, -s->friction_torque, s->phase, 0};
+    /* both report the resisting torque T_f (Eqs. 8-11) */
+    rec x = {s->t, s->bit_speed, s->drive_torque, s->friction_torque, s->phase, 0};
     return push(user, x);
 }
 

@@ -217,7 +217,7 @@ static void compare_pendulum(const ss_system *sys, double duration, double dt, c
         compared++;
         CHECK_CLOSE(a.s[i].bit_speed, p.s[jp].bit_speed, 1e-9 * vscale, "bit speed");
         CHECK_CLOSE(a.s[i].bit_torque, p.s[jp].drive_torque, 1e-9 * tscale, "bit torque");
-        CHECK_CLOSE(a.s[i].friction_torque, -p.s[jp].friction_torque, 1e-9 * tscale, "friction torque");
+        CHECK_CLOSE(a.s[i].friction_torque, p.s[jp].friction_torque, 1e-9 * tscale, "friction torque");
         CHECK_CLOSE(a.s[i].bit_angle - phi * t, p.s[jp].theta_rel, 1e-9 * (tscale / sys->stiffness + phi * t),
                     "bit angle");
         if (check_failures > 20)

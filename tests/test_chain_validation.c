@@ -161,6 +161,9 @@ static void test_one_element_is_the_pendulum(const char *model, const char *mu_s
         double dt = fabs(got.t[i] - want.t[i]) / scale_t;
         double dv = fabs(got.speed[i] - want.speed[i]) / sys.table_speed;
         double dq = fabs(got.torque[i] - want.torque[i]) / sys.static_torque;
+        if (fmax(dt, fmax(dv, dq)) > 1e-9 && worst <= 1e-9)
+            fprintf(stderr, "first difference at sample %zu: t %.17g / %.17g, speed %.17g / %.17g, friction %.17g / %.17g\n",
+                    i, got.t[i], want.t[i], got.speed[i], want.speed[i], got.torque[i], want.torque[i]);
         worst = fmax(worst, fmax(dt, fmax(dv, dq)));
     }
     CHECK(worst <= 1e-9, "%s, mu_s %s: one element vs pendulum, worst relative difference %.3g", model, mu_s, worst);
@@ -174,14 +177,14 @@ static void test_one_element_is_the_pendulum(const char *model, const char *mu_s
 
 /* ---- exact against CVODE on the paper's string ---- */
 
-static void test_exact_and_cvode_agree(const char *drive, const char *elements)
+static void test_exact_and_cvode_agree(const char *drive, const char *tuning, const char *elements)
 {
     ss_config *cfg = ss_config_create();
     ss_error err;
     ss_config_load_paper(cfg, &err);
     const char *const kv[][2] = {{"string.model", "lumped"}, {"string.elements", elements}, {"drive.mode", drive},
-                                 {"drive.inertia", "500"},   {"friction.mu_s", "0.8"},     {"run.duration", "40"},
-                                 {"run.settle", "20"}};
+                                 {"drive.inertia", "500"},   {"drive.tuning", tuning},     {"friction.mu_s", "0.9"},
+                                 {"run.duration", "40"},     {"run.settle", "20"}};
     for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
         CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
     ss_chain_cycle exact, cvode;
@@ -191,7 +194,7 @@ static void test_exact_and_cvode_agree(const char *drive, const char *elements)
     CHECK(ss_config_chain_cycle(cfg, 0, &cvode, &err) == SS_OK, "cvode: %s", err.message);
     CHECK(exact.method == SS_METHOD_EXACT && cvode.method == SS_METHOD_CVODE, "paths %d, %d", exact.method,
           cvode.method);
-    CHECK(exact.stick_slip == cvode.stick_slip && exact.breakaways == cvode.breakaways,
+    CHECK(exact.stick_slip && exact.stick_slip == cvode.stick_slip && exact.breakaways == cvode.breakaways,
           "%s drive, %s elements: exact %d/%ld, cvode %d/%ld breakaways", drive, elements, exact.stick_slip,
           exact.breakaways, cvode.stick_slip, cvode.breakaways);
     /* rtol = atol = 1e-10: event times to ~1e-7 s, so statistics to 1e-6. */
@@ -263,8 +266,8 @@ int main(void)
     test_one_element_is_the_pendulum("kelvin-voigt", "0.85");
     test_one_element_is_the_pendulum("kelvin-voigt", "0.65");
     test_one_element_is_the_pendulum("viscous-bit", "0.8");
-    test_exact_and_cvode_agree("speed", "20");
-    test_exact_and_cvode_agree("pi", "20");
+    test_exact_and_cvode_agree("speed", "soft", "20");
+    test_exact_and_cvode_agree("pi", "stiff", "20");
     test_navarro_lopez_cortes();
     return check_report("test_chain_validation");
 }

@@ -100,7 +100,7 @@ typedef struct ss_chain_sample {
     double bit_angle;       /* rad, 0 at t = 0 */
     double bit_speed;       /* rad/s */
     double bit_torque;      /* torque of the string on the bit (last spring and damper), N m */
-    double friction_torque; /* torque of the rock on the bit, N m */
+    double friction_torque; /* T_f resisting the bit, N m, signed as the pendulum's (Eqs. 8-11): T(w) sign(w) in slip, H in stick */
     double drive_speed;     /* top drive speed w_0, rad/s */
     double drive_torque;    /* motor torque (SPEED: the torque that keeps the speed), N m */
     double surface_torque;  /* torque in the top spring and damper, N m */

@@ -187,8 +187,8 @@ slip_rows = [r for r in data if r[9] in ("slip", "back-slip")]
 check(stick_rows and slip_rows, "both sticks and slips in 12 s")
 check(all(r[2] == 0.0 for r in stick_rows), "the bit is at rest in stick")
 check(all(abs(r[4]) <= T_S * (1 + 1e-12) for r in stick_rows), "stick friction within the static limit")
-check(all(abs(r[4] + math.copysign(T_K, 1 if r[9] == "slip" else -1)) <= 1e-9 * T_K for r in slip_rows),
-      "Coulomb friction -T_K sign(w) in slip")
+check(all(abs(r[4] - math.copysign(T_K, 1 if r[9] == "slip" else -1)) <= 1e-9 * T_K for r in slip_rows),
+      "Coulomb friction T_K sign(w) in slip (the resisting torque, as the pendulum)")
 # Events come in pairs at one instant: old phase, then new.
 pairs = [(a, b) for a, b in zip(data, data[1:]) if a[0] == b[0]]
 check(pairs and all(a[9] != b[9] for a, b in pairs), "every switch writes two rows with different phases")
