@@ -19,6 +19,9 @@ static const char help[] =
     "or a summary sheet of all five, every friction case overlaid in the paper's colours. The\n"
     "curves come from the configuration (-c, -s: every case simulated, as in the study) or, when\n"
     "files are given, from CSV time histories written by 'stickslip simulate', one curve each.\n"
+    "With string.model = lumped (--model lumped, or such a CSV) the bit is measured relative to\n"
+    "the top drive instead of the table, each case runs from rest, and the stick line is drawn\n"
+    "at minus the drive speed when the drive turns at a constant one (drive.mode = speed).\n"
     "\n"
     "options:\n"
     "  --what W              displacement, torque, friction, velocity, phase, or all (the summary\n"
@@ -135,16 +138,24 @@ int cli_cmd_plot(int argc, char **argv)
         }
     } else {
         ss_params p;
-        st = cli_load_params(&c, &p);
-        ss_run_options opts;
-        memset(&opts, 0, sizeof opts);
-        opts.start.kind = SS_START_PAPER;
-        opts.duration = duration;
-        opts.dt = dt;
+        ss_config *cfg = NULL;
+        st = cli_load_config(&c, &cfg);
         if (!st)
+            st = cli_resolve(&c, cfg, &p);
+        if (!st && p.string_model == SS_STRING_LUMPED) {
+            /* From rest (the chain's only start), titled by the chain. */
+            st = plot_set_simulate_chain(&set, &c, cfg, &p, duration, dt);
+        } else if (!st) {
+            ss_run_options opts;
+            memset(&opts, 0, sizeof opts);
+            opts.start.kind = SS_START_PAPER;
+            opts.duration = duration;
+            opts.dt = dt;
             st = plot_set_simulate(&set, &p, &opts);
-        if (!st && !title)
-            cli_figures_title(&c, &p, set.title, sizeof set.title);
+            if (!st && !title)
+                cli_figures_title(&c, &p, set.title, sizeof set.title);
+        }
+        ss_config_free(&cfg);
     }
     if (!st && title)
         cli_figures_escape(title, set.title, sizeof set.title);

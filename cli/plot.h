@@ -29,12 +29,17 @@ typedef enum plot_figure {
 typedef enum plot_format { PLOT_SVG, PLOT_PNG, PLOT_PDF, PLOT_N_FORMATS } plot_format;
 
 /* One case's time history, rows in order (an event instant appears twice,
- * so jumps are drawn vertical). The arrays are owned by the curve. */
+ * so jumps are drawn vertical). The arrays are owned by the curve. For the
+ * lumped string (string.model = lumped) the bit is measured relative to the
+ * top drive instead of the rotary table: theta = theta_bit - theta_top
+ * (-twist), omega = bit_speed - drive_speed, drive = the string's torque on
+ * the bit, friction = the chain's friction torque (T_f, the pendulum's sign). */
 typedef struct plot_curve {
     char label[160];    /* legend entry, PLplot text (escapes such as #gm allowed) */
     size_t n, cap;
     double *t, *theta, *omega, *drive, *friction;
-    double table_speed; /* phi, rad/s: Fig. 6's stick line at -phi; NAN: none */
+    double table_speed; /* phi, rad/s: Fig. 6's stick line at -phi; NAN: none
+                         * (the lumped string's drive speed when it is constant) */
 } plot_curve;
 
 /* The curves of one figure, overlaid in order (colours by position). */
@@ -60,11 +65,28 @@ int plot_curve_push(plot_curve *c, const ss_sample *s);
 /* Every case of p, simulated by the library over opts (exit status). */
 int plot_set_simulate(plot_set *set, const ss_params *p, const ss_run_options *opts);
 
+/* The lumped string: one row from a chain sample, mapped as above (the
+ * chain's friction_torque as it is: T_f with the pendulum's sign); 0 or -1
+ * as plot_curve_push. */
+int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s);
+/* Every friction case of the lumped string of cfg (p its resolution, c the
+ * options it came from: named in errors and in the title), each through
+ * ss_config_chain and ss_chain_run from rest over duration, sampled every
+ * dt, with the solver keys of cfg. The stick line is the drive speed of a
+ * speed drive (drive.mode = speed), none otherwise. Sets the set's title:
+ * the case set, nodes, drive and friction law. Exit status. */
+struct cli_common;
+int plot_set_simulate_chain(plot_set *set, const struct cli_common *c, const ss_config *cfg, const ss_params *p,
+                            double duration, double dt);
+
 /* ---- CSV time histories (plot_csv.c) ---- */
 
 /* Reads a CSV written by `stickslip simulate` as one more curve, labelled
- * with the file's name. The header must be exactly the simulate columns and
- * every row 6 finite numbers and a phase, times never decreasing. Exit
+ * with the file's name. The header must be exactly the simulate columns of
+ * the pendulum (every row 6 finite numbers and a phase) or of the lumped
+ * string (9 finite numbers and a phase; mapped as plot_curve_push_chain, the
+ * stick line at the drive speed when every row has the same one), times
+ * never decreasing. Exit
  * status 1 when the file cannot be read, 2 when it is malformed (the error
  * names the file and line). */
 int plot_set_read_csv(plot_set *set, const char *path);

@@ -1,10 +1,11 @@
 /*
  * Reading back the CSV time histories that `stickslip simulate` writes, as
  * curves to plot (plot.h). The parser is strict: the header must be exactly
- * the simulate columns, every row seven fields (six finite numbers and the
- * phase name), times never decreasing. The first error is reported as one
- * line naming the file and the line: exit status 2; a file that cannot be
- * read is status 1.
+ * the simulate columns of the pendulum (every row seven fields: six finite
+ * numbers and the phase name) or of the lumped string (ten fields: nine
+ * finite numbers and the phase), times never decreasing. The first error is
+ * reported as one line naming the file and the line: exit status 2; a file
+ * that cannot be read is status 1.
  */
 #include <errno.h>
 #include <math.h>
@@ -16,8 +17,30 @@
 
 #define CSV_MAX_LINE 1024
 
-static const char csv_header[] =
-    "t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase";
+/* The two layouts: the pendulum's (cli_history_write) and the lumped
+ * string's (cli_lumped_history_write). */
+typedef struct csv_layout {
+    const char *header;
+    size_t numbers; /* fields before the phase */
+    const char *const *names;
+} csv_layout;
+
+static const char *const pendulum_names[] = {"t_s", "theta_rel_rad", "omega_rel_rad_s", "bit_speed_rad_s",
+                                             "drive_torque_Nm", "friction_torque_Nm"};
+static const char *const lumped_names[] = {"t_s", "bit_angle_rad", "bit_speed_rad_s", "bit_torque_Nm",
+                                           "friction_torque_Nm", "drive_speed_rad_s", "drive_torque_Nm",
+                                           "surface_torque_Nm", "twist_rad"};
+#define MAX_NUMBERS 9
+
+static const csv_layout layouts[2] = {
+    {"t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase", 6,
+     pendulum_names},
+    {"t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,drive_speed_rad_s,drive_torque_Nm,"
+     "surface_torque_Nm,twist_rad,phase",
+     9, lumped_names},
+};
+#define PENDULUM (&layouts[0])
+#define LUMPED (&layouts[1])
 
 /* The legend entry: the file's name without folder and ".csv", with PLplot's
  * escape character doubled so that it shows literally. */
@@ -46,18 +69,20 @@ static int parse_phase(const char *text)
     return 99;
 }
 
-/* Splits one data line in place and fills *s; NULL, or what is wrong. */
-static const char *parse_row(char *line, ss_sample *s, double *bit_speed)
+/* Splits one data line of layout lay in place into v (the numbers) and
+ * *phase; NULL, or what is wrong. */
+static const char *parse_row(char *line, const csv_layout *lay, double *v, int *phase)
 {
-    static const char *const names[6] = {"t_s", "theta_rel_rad", "omega_rel_rad_s", "bit_speed_rad_s",
-                                         "drive_torque_Nm", "friction_torque_Nm"};
     static char why[160];
-    char *field[7];
+    const size_t want = lay->numbers + 1;
+    char *field[MAX_NUMBERS + 1];
     size_t n = 0;
     char *p = line;
     for (;;) {
-        if (n == 7)
-            return "more than 7 fields (expected the simulate columns)";
+        if (n == want) {
+            snprintf(why, sizeof why, "more than %zu fields (expected the simulate columns)", want);
+            return why;
+        }
         field[n++] = p;
         char *comma = strchr(p, ',');
         if (!comma)
@@ -65,31 +90,53 @@ static const char *parse_row(char *line, ss_sample *s, double *bit_speed)
         *comma = '\0';
         p = comma + 1;
     }
-    if (n < 7) {
-        snprintf(why, sizeof why, "%zu field%s, expected 7 (the simulate columns)", n, n == 1 ? "" : "s");
+    if (n < want) {
+        snprintf(why, sizeof why, "%zu field%s, expected %zu (the simulate columns)", n, n == 1 ? "" : "s", want);
         return why;
     }
-    double v[6];
-    for (int i = 0; i < 6; i++) {
+    for (size_t i = 0; i < lay->numbers; i++) {
         ss_error err;
         if (!field[i][0] || ss_number_parse(field[i], &v[i], &err)) {
-            snprintf(why, sizeof why, "%s = '%.30s': not a finite number", names[i], field[i]);
+            snprintf(why, sizeof why, "%s = '%.30s': not a finite number", lay->names[i], field[i]);
             return why;
         }
     }
-    s->phase = parse_phase(field[6]);
-    if (s->phase == 99) {
-        snprintf(why, sizeof why, "phase = '%.30s': must be stick, slip or back-slip", field[6]);
+    *phase = parse_phase(field[lay->numbers]);
+    if (*phase == 99) {
+        snprintf(why, sizeof why, "phase = '%.30s': must be stick, slip or back-slip", field[lay->numbers]);
         return why;
     }
-    s->t = v[0];
-    s->theta_rel = v[1];
-    s->omega_rel = v[2];
-    s->bit_speed = v[3];
-    s->drive_torque = v[4];
-    s->friction_torque = v[5];
-    *bit_speed = v[3];
     return NULL;
+}
+
+/* Pushes one parsed row; 0 or -1 as plot_curve_push. */
+static int push_parsed(plot_curve *c, const csv_layout *lay, const double *v, int phase)
+{
+    if (lay == PENDULUM) {
+        ss_sample s;
+        memset(&s, 0, sizeof s);
+        s.t = v[0];
+        s.theta_rel = v[1];
+        s.omega_rel = v[2];
+        s.bit_speed = v[3];
+        s.drive_torque = v[4];
+        s.friction_torque = v[5];
+        s.phase = phase;
+        return plot_curve_push(c, &s);
+    }
+    ss_chain_sample s;
+    memset(&s, 0, sizeof s);
+    s.t = v[0];
+    s.bit_angle = v[1];
+    s.bit_speed = v[2];
+    s.bit_torque = v[3];
+    s.friction_torque = v[4];
+    s.drive_speed = v[5];
+    s.drive_torque = v[6];
+    s.surface_torque = v[7];
+    s.twist = v[8];
+    s.phase = phase;
+    return plot_curve_push_chain(c, &s);
 }
 
 int plot_set_read_csv(plot_set *set, const char *path)
@@ -108,6 +155,8 @@ int plot_set_read_csv(plot_set *set, const char *path)
     long line_no = 0;
     int st = 0;
     double t_prev = -INFINITY;
+    const csv_layout *lay = NULL;
+    int constant_drive = 1; /* lumped: every row's drive speed the first's */
     for (;;) {
         /* One line, at most CSV_MAX_LINE characters, NUL bytes kept. */
         size_t len = 0;
@@ -141,26 +190,32 @@ int plot_set_read_csv(plot_set *set, const char *path)
         if (len && line[len - 1] == '\r')
             line[--len] = '\0';
         if (line_no == 1) {
-            if (strcmp(line, csv_header) != 0) {
-                st = cli_fail(CLI_EXIT_INPUT, "%s:1: header '%.60s%s' is not the simulate columns %s", path, line,
-                              strlen(line) > 60 ? "..." : "", csv_header);
+            lay = strcmp(line, PENDULUM->header) == 0 ? PENDULUM : strcmp(line, LUMPED->header) == 0 ? LUMPED : NULL;
+            if (!lay) {
+                st = cli_fail(CLI_EXIT_INPUT, "%s:1: header '%.60s%s' is not the simulate columns %s (pendulum) or %s "
+                              "(lumped)", path, line, strlen(line) > 60 ? "..." : "", PENDULUM->header,
+                              LUMPED->header);
                 break;
             }
             continue;
         }
-        ss_sample s;
-        double bit_speed = 0.0;
-        const char *why = parse_row(line, &s, &bit_speed);
-        if (!why && s.t < t_prev)
+        double v[MAX_NUMBERS];
+        int phase = 0;
+        const char *why = parse_row(line, lay, v, &phase);
+        if (!why && v[0] < t_prev)
             why = "time goes backwards (rows must be in order)";
         if (why) {
             st = cli_fail(CLI_EXIT_INPUT, "%s:%ld: %s", path, line_no, why);
             break;
         }
-        t_prev = s.t;
-        if (c->n == 0)
-            c->table_speed = bit_speed - s.omega_rel; /* phi = theta_B' - x' */
-        if (plot_curve_push(c, &s)) {
+        t_prev = v[0];
+        if (lay == PENDULUM && c->n == 0)
+            c->table_speed = v[3] - v[2]; /* phi = theta_B' - x' */
+        else if (lay == LUMPED && c->n == 0)
+            c->table_speed = v[5]; /* the drive speed, while it stays constant */
+        else if (lay == LUMPED && v[5] != c->table_speed)
+            constant_drive = 0;
+        if (push_parsed(c, lay, v, phase)) {
             if (c->n >= (size_t)PLOT_MAX_ROWS)
                 st = cli_fail(CLI_EXIT_INPUT, "%s:%ld: more than %ld rows to plot", path, line_no, PLOT_MAX_ROWS);
             else
@@ -169,8 +224,11 @@ int plot_set_read_csv(plot_set *set, const char *path)
         }
     }
     fclose(fp);
+    if (lay == LUMPED && !constant_drive)
+        c->table_speed = NAN; /* no stick line: the drive's speed varies */
     if (!st && line_no == 0)
-        st = cli_fail(CLI_EXIT_INPUT, "%s:1: empty file; expected the header %s", path, csv_header);
+        st = cli_fail(CLI_EXIT_INPUT, "%s:1: empty file; expected the header %s (pendulum) or %s (lumped)", path,
+                      PENDULUM->header, LUMPED->header);
     else if (!st && c->n == 0)
         st = cli_fail(CLI_EXIT_INPUT, "%s:%ld: no data rows after the header", path, line_no + 1);
     return st;

@@ -2,7 +2,8 @@
  * The curves a figure draws (plot.h): growable arrays of a time history's
  * columns, filled row by row, and filled for every friction case of a
  * configuration by running the exact solution through the library
- * (ss_trajectory_run) - the same rows `simulate` writes as CSV.
+ * (ss_trajectory_run), or for the lumped string the chain of each case
+ * (ss_config_chain, ss_chain_run) - the same rows `simulate` writes as CSV.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -51,7 +52,7 @@ static int grow(double **a, size_t cap)
     return 0;
 }
 
-int plot_curve_push(plot_curve *c, const ss_sample *s)
+static int push_row(plot_curve *c, double t, double theta, double omega, double drive, double friction)
 {
     if (c->n == c->cap) {
         if (c->n >= (size_t)PLOT_MAX_ROWS)
@@ -64,13 +65,27 @@ int plot_curve_push(plot_curve *c, const ss_sample *s)
             return -1;
         c->cap = cap;
     }
-    c->t[c->n] = s->t;
-    c->theta[c->n] = s->theta_rel;
-    c->omega[c->n] = s->omega_rel;
-    c->drive[c->n] = s->drive_torque;
-    c->friction[c->n] = s->friction_torque;
+    c->t[c->n] = t;
+    c->theta[c->n] = theta;
+    c->omega[c->n] = omega;
+    c->drive[c->n] = drive;
+    c->friction[c->n] = friction;
     c->n++;
     return 0;
+}
+
+int plot_curve_push(plot_curve *c, const ss_sample *s)
+{
+    return push_row(c, s->t, s->theta_rel, s->omega_rel, s->drive_torque, s->friction_torque);
+}
+
+int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s)
+{
+    /* Relative to the top drive as the pendulum's to the table: theta_bit -
+     * theta_top and its rate; the friction torque as the chain reports it,
+     * T_f with the pendulum's sign (the holding torque while stuck, +T_K
+     * sliding forwards). */
+    return push_row(c, s->t, -s->twist, s->bit_speed - s->drive_speed, s->bit_torque, s->friction_torque);
 }
 
 typedef struct sink {
@@ -82,6 +97,16 @@ static int take_sample(void *user, const ss_sample *s)
 {
     sink *k = user;
     if (plot_curve_push(k->curve, s)) {
+        k->failed = 1;
+        return 1;
+    }
+    return 0;
+}
+
+static int take_chain_sample(void *user, const ss_chain_sample *s)
+{
+    sink *k = user;
+    if (plot_curve_push_chain(k->curve, s)) {
         k->failed = 1;
         return 1;
     }
@@ -119,6 +144,93 @@ int plot_set_simulate(plot_set *set, const ss_params *p, const ss_run_options *o
             return cli_fail(CLI_EXIT_IO, "out of memory for case %zu's %zu points", i + 1, c->n);
         if (rs < 0)
             return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "case %zu: %s", i + 1, err.message);
+    }
+    return 0;
+}
+
+/* ---- the lumped string ---- */
+
+/* Characters of the config file and overrides that a title shows (as the
+ * study's figures, figures.c). */
+#define TITLE_SOURCE_CHARS 64
+#define PLOT_PI 3.14159265358979323846
+
+/* Text shown literally by PLplot ('#' doubled), as cli_figures_escape
+ * (figures.c is not part of every program that draws curves). */
+static void escape(const char *text, char *out, size_t size)
+{
+    size_t k = 0;
+    for (const char *p = text; *p && k + 3 < size; p++) {
+        if (*p == '#')
+            out[k++] = '#';
+        out[k++] = *p;
+    }
+    out[k] = '\0';
+}
+
+/* The case set of a lumped string in PLplot text: where it comes from, then
+ * the chain (nodes, drive, friction law) and what the bit is relative to. */
+static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size_t size)
+{
+    char raw[TITLE_SOURCE_CHARS + 1], source[2 * TITLE_SOURCE_CHARS + 4], drive[80];
+    int k = snprintf(raw, sizeof raw, "%s", c->config_path ? c->config_path : "paper's case");
+    for (size_t i = 0; i < c->n_overrides && k > 0 && (size_t)k < sizeof raw; i++)
+        k += snprintf(raw + k, sizeof raw - (size_t)k, " -s %s", c->overrides[i]);
+    if (k >= (int)sizeof raw)
+        snprintf(raw + sizeof raw - 4, 4, "...");
+    escape(raw, source, sizeof source);
+    if (ch->drive.mode == SS_DRIVE_SPEED)
+        snprintf(drive, sizeof drive, "speed drive %.6g rpm", ch->drive.speed * 60.0 / (2.0 * PLOT_PI));
+    else if (ch->drive.mode == SS_DRIVE_TORQUE)
+        snprintf(drive, sizeof drive, "torque drive %.6g N m", ch->drive.torque);
+    else
+        snprintf(drive, sizeof drive, "PI drive, set point %.6g rpm", ch->drive.speed * 60.0 / (2.0 * PLOT_PI));
+    if (snprintf(out, size, "%s: lumped string, %zu nodes, %s, %s friction; the bit relative to the top drive",
+                 source, ch->nodes, drive, ss_friction_law_of(&ch->friction)->name) >= (int)size && size > 4)
+        snprintf(out + size - 4, 4, "...");
+}
+
+int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config *cfg, const ss_params *p,
+                            double duration, double dt)
+{
+    if (floor(duration / dt) + 1.0 > (double)PLOT_MAX_ROWS)
+        return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would draw more than %ld points per curve",
+                        duration, dt, PLOT_MAX_ROWS);
+    ss_chain_options o;
+    memset(&o, 0, sizeof o);
+    ss_error err;
+    if (ss_config_solver(cfg, &o, &err))
+        return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
+    o.duration = duration;
+    o.dt = dt;
+    for (size_t i = 0; i < p->n_cases; i++) {
+        ss_chain *ch = NULL;
+        if (ss_config_chain(cfg, i, &ch, &err))
+            return cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
+                            c->config_path ? c->config_path : "", c->config_path ? ": " : "", err.message);
+        if (i == 0)
+            chain_title(c, ch, set->title, sizeof set->title);
+        char label[64];
+        case_label(p, i, label, sizeof label);
+        plot_curve *cv = plot_set_add(set, label, ch->drive.mode == SS_DRIVE_SPEED ? ch->drive.speed : NAN);
+        if (!cv) {
+            ss_chain_free(&ch);
+            return cli_fail(CLI_EXIT_INPUT, "more than %d curves on one figure", SS_MAX_CASES);
+        }
+        sink k = {cv, 0};
+        int rs = ss_chain_run(ch, &o, take_chain_sample, &k, NULL, &err);
+        ss_chain_free(&ch);
+        if (k.failed && cv->n >= (size_t)PLOT_MAX_ROWS)
+            return cli_fail(CLI_EXIT_INPUT, "case %zu: more than %ld points per curve; use a larger --dt or a shorter "
+                            "--duration", i + 1, PLOT_MAX_ROWS);
+        if (k.failed)
+            return cli_fail(CLI_EXIT_IO, "out of memory for case %zu's %zu points", i + 1, cv->n);
+        if (rs < 0) {
+            char what[64];
+            cli_case_label(p, i, what, sizeof what);
+            return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "case %zu (%s): %s", i + 1, what,
+                            err.message);
+        }
     }
     return 0;
 }

@@ -18,6 +18,11 @@ Checks, on the paper's case (Tang et al. 2015, Sect. 3.1):
     curves drawn inside the axes, the five paper colours present;
   - CSV input: the curves equal those simulated from the config, overlays,
     and a strict parser (every malformed file is exit 2 naming file:line);
+  - the lumped string (--model lumped, examples/navarro-lopez-cortes.ini):
+    every figure from the config (one curve per case, from rest, relative to
+    the top drive, the friction as the pendulum's, the stick line only for a
+    speed drive), the same curves from `simulate --model lumped` CSVs, and
+    malformed lumped CSVs;
   - every error path (exit status, one "stickslip: " line on stderr, empty
     stdout, no file or temporary left, an existing target untouched), a
     missing PLplot driver (exit 1), and that nothing ever reads stdin
@@ -56,6 +61,12 @@ PHI = 100 * 2 * 3.141592653589793 / 60  # table speed, rad/s
 FIGURES = ["fig2-displacement", "fig3-torque", "fig4-friction", "fig5-velocity", "fig6-phase"]
 WHAT = ["displacement", "torque", "friction", "velocity", "phase"]
 HEADER = "t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase"
+LUMPED_HEADER = ("t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,drive_speed_rad_s,"
+                 "drive_torque_Nm,surface_torque_Nm,twist_rad,phase")
+# The lumped string, kept short: 10 elements, 4 s (case 1 breaks away at 2.65 s).
+LUMPED = ["--model", "lumped", "--elements", "10"]
+LUMPED_RUN = ["--duration", "4", "--dt", "0.002"]
+NLC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "navarro-lopez-cortes.ini")
 
 passed = 0
 failed = 0
@@ -615,6 +626,101 @@ def test_errors():
         run_ok("the svg driver alone draws SVG", ["plot", "-o", os.path.join(only_svg, "ok.svg")], env=env)
 
 
+def stick_lines(svg):
+    return [p for c, p in svg.polylines if c == STICK_COLOUR]
+
+
+def test_lumped():
+    d = fresh_dir("lumped")
+    svgs = {}
+    # from the config: every figure, one curve per friction case
+    for what, f in zip(WHAT + ["all"], FIGURES + ["summary"]):
+        out = os.path.join(d, f + ".svg")
+        run_ok("plot --model lumped --what " + what, ["plot"] + LUMPED + LUMPED_RUN + ["--what", what, "-o", out])
+        svg = svgs[f] = Svg(out)
+        if not check("lumped " + f + ".svg parses as XML", svg.ok, getattr(svg, "error", "")):
+            continue
+        expect_curves("lumped " + f + ".svg", svg, 5 if what == "all" else 1)
+        texts = svg.text_list()
+        check("lumped %s.svg: the title names the chain, relative to the top drive" % f,
+              any("lumped string, 11 nodes, speed drive 100 rpm" in t and "relative to the top drive" in t
+                  for t in texts), repr(texts))
+        if what in ("phase", "all"):
+            check("lumped %s.svg: a speed drive has the stick line" % f, STICK_TEXT in texts and stick_lines(svg))
+    if all(svgs[f].ok for f in FIGURES):
+        # from rest: no twist, the bit still while the drive turns at phi
+        c = curve_data(svgs["fig2-displacement"], PAPER_COLOURS[0])
+        check("lumped Fig. 2: starts untwisted at 0 rad and winds up", abs(c[0][1]) < 0.05 and
+              min(y for _, y in c) < -25, (c[0], min(y for _, y in c)))
+        c = curve_data(svgs["fig5-velocity"], PAPER_COLOURS[0])
+        check("lumped Fig. 5: starts at -phi (the bit at rest)", abs(c[0][0]) < 0.02 and abs(c[0][1] + PHI) < 0.05,
+              c[0])
+        c = curve_data(svgs["fig4-friction"], PAPER_COLOURS[0])
+        hi, tail = max(y for _, y in c), [y for t, y in c if t > 3.0]
+        check("lumped Fig. 4: the friction as the pendulum's, peak T_S = 9792 N m, then T_K = 5760 N m",
+              abs(hi - 9792) < 25 and tail and all(abs(y - 5760) < 25 for y in tail), (hi, tail[:1]))
+        c = curve_data(svgs["fig3-torque"], PAPER_COLOURS[0])
+        check("lumped Fig. 3: the torque on the bit reaches T_S at breakaway", abs(max(y for _, y in c) - 9792) < 25,
+              max(y for _, y in c))
+    # from CSVs written by simulate --model lumped: the same curves
+    files = []
+    for k in range(1, 6):
+        path = os.path.join(d, "lumped%d.csv" % k)
+        run_ok("simulate --model lumped --case %d" % k,
+               ["simulate"] + LUMPED + LUMPED_RUN + ["--case", str(k), "-o", path])
+        files.append(path)
+    with open(files[0]) as f:
+        check("simulate --model lumped: the lumped header", f.readline().rstrip("\n") == LUMPED_HEADER)
+    a, b = os.path.join(d, "from-csv.svg"), os.path.join(d, "from-config.svg")
+    for what in WHAT + ["all"]:
+        run_ok("plot 5 lumped CSVs --what " + what, ["plot", "--what", what, "--title", "T", "-o", a] + files)
+        run_ok("plot --model lumped --what " + what,
+               ["plot"] + LUMPED + LUMPED_RUN + ["--what", what, "--title", "T", "-o", b])
+        sa, sb = Svg(a), Svg(b)
+        check("lumped --what %s: the CSVs' curves and stick line equal the simulated ones" % what,
+              sa.ok and sb.ok and sa.curves() == sb.curves() and len(sa.curves()[0]) == 5 and
+              stick_lines(sa) == stick_lines(sb))
+    # a torque drive (Navarro-Lopez & Cortes): no stick line, either route
+    nlc_csv = os.path.join(d, "nlc.csv")
+    run_ok("simulate -c navarro-lopez-cortes.ini", ["simulate", "-c", NLC, "--duration", "10", "-o", nlc_csv])
+    run_ok("plot -c navarro-lopez-cortes.ini --what phase",
+           ["plot", "-c", NLC, "--duration", "10", "--what", "phase", "--title", "T", "-o", b])
+    run_ok("plot nlc.csv --what phase", ["plot", nlc_csv, "--what", "phase", "--title", "T", "-o", a])
+    sa, sb = Svg(a), Svg(b)
+    if check("navarro-lopez-cortes phase figures parse", sa.ok and sb.ok):
+        check("navarro-lopez-cortes: one curve, equal from the config and from CSV",
+              [c for c, _, _ in sb.curves()[0]] == PAPER_COLOURS[:1] and sa.curves() == sb.curves())
+        check("navarro-lopez-cortes: a torque drive has no stick line",
+              not stick_lines(sa) and not stick_lines(sb) and STICK_TEXT not in sa.text_list() + sb.text_list())
+    # overlaid with a pendulum CSV
+    pend = simulate(d, 1)
+    run_ok("plot a pendulum and a lumped CSV", ["plot", pend, files[0], "--what", "velocity", "-o", a])
+    # malformed lumped CSVs: exit 2, one line naming file:line
+    with open(files[0]) as f:
+        row = f.read().split("\n")[1]
+    target = write(os.path.join(d, "existing.svg"), "keep me\n")
+    keep = (target, b"keep me\n")
+    bad = {
+        "few-fields.csv": (LUMPED_HEADER + "\n" + row + "\n0.5,1,2,3,4,5,6,slip\n", 3, "expected 10"),
+        "many-fields.csv": (LUMPED_HEADER + "\n" + row + ",1\n", 2, "more than 10"),
+        "pendulum-row.csv": (LUMPED_HEADER + "\n" + "0.5,1,2,3,4,5,slip\n", 2, "expected 10"),
+        "infinite.csv": (LUMPED_HEADER + "\n" + row + "\n" + "0.5,0,0,1,-1,10,1,1,inf,stick\n", 3, "twist_rad"),
+        "nan.csv": (LUMPED_HEADER + "\n" + "0.5,0,0,1,-1,nan,1,1,0,stick\n", 2, "drive_speed_rad_s"),
+        "not-number.csv": (LUMPED_HEADER + "\n" + "0.5,0,x,1,-1,10,1,1,0,stick\n", 2, "bit_speed_rad_s"),
+        "bad-phase.csv": (LUMPED_HEADER + "\n" + "0.5,0,0,1,-1,10,1,1,0,stuck\n", 2, "phase"),
+        "backwards.csv": (LUMPED_HEADER + "\n" + "1,0,0,1,-1,10,1,1,0,stick\n0.5,0,0,1,-1,10,1,1,0,stick\n", 3,
+                          "backwards"),
+        "header-only.csv": (LUMPED_HEADER + "\n", 2, "no data rows"),
+        "bad-header.csv": (LUMPED_HEADER.replace("twist_rad", "twist") + "\n" + row + "\n", 1, LUMPED_HEADER),
+    }
+    for name, (text, line, needle) in bad.items():
+        path = write(os.path.join(d, name), text)
+        before = sorted(os.listdir(d))
+        expect_error("malformed lumped CSV " + name, ["plot", files[0], path, "-o", target], 2,
+                     ["%s:%d:" % (path, line), needle], folder=d, before=before, untouched=keep)
+        os.unlink(path)
+
+
 def test_stdin():
     d = fresh_dir("stdin")
     for mode in ("devnull", "closed", "pipe"):
@@ -639,7 +745,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="stickslip-plot-") as tmp:
         TMP = tmp
         for t in (test_study, test_svg_golden, test_summary, test_reproducible, test_png, test_csv_input,
-                  test_errors, test_stdin):
+                  test_errors, test_lumped, test_stdin):
             if STUDY is None and t is not test_study:
                 check(t.__name__ + ": needs the study's figures", False)
                 continue
