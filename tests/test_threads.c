@@ -20,7 +20,10 @@
  *     by all threads at once) with ss_config_set_number and a resolve, as
  *     `stickslip map` does per cell; ss_config_sticks; and, for one input in
  *     eight, ss_param_boundaries in drive.rpm (bisection to adjacent
- *     doubles on a working copy).
+ *     doubles on a working copy);
+ *   - for one input in eight, a random lumped string (2-8 nodes, every drive
+ *     mode, Coulomb or exponential friction, exact, CVODE or auto) through
+ *     ss_chain_run, every sample hashed.
  * The digests are computed once in the main thread, then N_THREADS threads
  * each recompute all of them ROUNDS times, each in its own order (so that
  * different inputs and the same input both run at once), and compare bit
@@ -294,6 +297,57 @@ static void config_part(digest *d, rng *r, int index)
     ss_config_free(&work);
 }
 
+static int on_chain_sample(void *user, const ss_chain_sample *o)
+{
+    traj_hash *h = user;
+    const double v[9] = {o->t, o->bit_angle, o->bit_speed, o->bit_torque, o->friction_torque,
+                         o->drive_speed, o->drive_torque, o->surface_torque, o->twist};
+    h->h = fnv_bytes(h->h, v, sizeof v);
+    h->h = fnv_bytes(h->h, &o->phase, sizeof o->phase);
+    h->rows++;
+    return 0;
+}
+
+/* The lumped string (both paths, every drive, both laws): a short run. */
+static void chain_part(digest *d, rng *r)
+{
+    size_t n = 2 + (size_t)(rng_next(r) % 7);
+    ss_chain *c = ss_chain_create(n);
+    if (!c)
+        return;
+    for (size_t i = 0; i < n; i++) {
+        c->inertia[i] = logu(r, 0.1, 10.0);
+        c->ground_damping[i] = u01(r) < 0.5 ? 0.0 : logu(r, 0.01, 1.0);
+        if (i + 1 < n) {
+            c->stiffness[i] = logu(r, 0.1, 10.0);
+            c->damping[i] = logu(r, 0.001, 1.0);
+        }
+    }
+    int mode = (int)(rng_next(r) % 3);
+    c->drive.mode = mode;
+    c->drive.speed = uni(r, 0.5, 3.0);
+    c->drive.torque = uni(r, 1.0, 5.0);
+    c->drive.kp = logu(r, 0.1, 10.0);
+    c->drive.ki = logu(r, 0.1, 10.0);
+    c->ground_damping[0] += mode == SS_DRIVE_TORQUE ? 1.0 : 0.0;
+    c->friction.law = rng_next(r) % 2 ? &ss_friction_exponential : &ss_friction_coulomb;
+    c->friction.kinetic_torque = uni(r, 0.2, 1.0);
+    c->friction.static_torque = c->friction.kinetic_torque * uni(r, 1.0, 2.5);
+    c->friction.stribeck_speed = logu(r, 0.1, 3.0);
+    ss_chain_options o = {(int)(rng_next(r) % 3), 20.0, 0.05, 0.0, 0.0, 0};
+    if (o.method == SS_METHOD_EXACT && c->friction.law->speed_dependent)
+        o.method = SS_METHOD_AUTO;
+    traj_hash th = {0xcbf29ce484222325ULL, 0};
+    ss_chain_summary sum;
+    ss_error err;
+    put_err(d, ss_chain_run(c, &o, on_chain_sample, &th, &sum, &err), &err);
+    put_u(d, th.h);
+    put_i(d, th.rows);
+    put_i(d, sum.events);
+    put_i(d, sum.method);
+    ss_chain_free(&c);
+}
+
 static void compute(int index, digest *d)
 {
     memset(d, 0, sizeof *d);
@@ -377,6 +431,8 @@ static void compute(int index, digest *d)
     put_i(d, ss_setting_find("section.7.length") != NULL);
     /* configuration */
     config_part(d, &r, index);
+    if (index % 8 == 3)
+        chain_part(d, &r);
 }
 
 static int same(const digest *a, const digest *b)
