@@ -53,3 +53,4 @@ stickslip_test(test_chain_cvode)
 # CSV history, cycle paths, map, critical, the Navarro-Lopez & Cortes case.
 add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lumped.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_exact)
+stickslip_test(test_chain_properties)
