@@ -59,6 +59,21 @@ static const figure_info figures[PLOT_N_FIGURES] = {
      "", ""},
 };
 
+/* The captions and labels that differ for the lumped string: the bit is
+ * relative to the top drive, and the torque on it is the last element's. */
+static const figure_info lumped_figures[2] = {
+    {"displacement", "fig2-displacement", "Angular displacement of the bit relative to the top drive",
+     "Fig. 2  relative angular displacement", TIME, "relative angular displacement " THETA_BR " [rad]", "t [s]",
+     THETA_BR " [rad]"},
+    {"torque", "fig3-torque", "Torque from the drill string to the bit", "Fig. 3  torque on the bit", TIME,
+     "torque of the last element on the bit [N m]", "t [s]", "torque on the bit [N m]"},
+};
+
+static const figure_info *figure_of(const plot_set *set, plot_figure f)
+{
+    return set->lumped && f <= PLOT_TORQUE ? &lumped_figures[f] : &figures[f];
+}
+
 static const char *const format_names[PLOT_N_FORMATS] = {"svg", "png", "pdf"};
 static const char *const format_devices[PLOT_N_FORMATS] = {"svg", "pngcairo", "pdfcairo"};
 
@@ -317,8 +332,9 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
     plwidth(1.0);
     plcol0(COL_INK);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    plmtex("b", 3.0, 0.5, 0.5, panel ? figures[f].xlabel_short : figures[f].xlabel);
-    plmtex("l", label_offset(&r), 0.5, 0.5, panel ? figures[f].ylabel_short : figures[f].ylabel);
+    const figure_info *fi = figure_of(set, f);
+    plmtex("b", 3.0, 0.5, 0.5, panel ? fi->xlabel_short : fi->xlabel);
+    plmtex("l", label_offset(&r), 0.5, 0.5, panel ? fi->ylabel_short : fi->ylabel);
 }
 
 /* The legend, one entry per curve, placed at (x, y) relative to the
@@ -357,7 +373,7 @@ static void draw_single(page *pg, const plot_set *set, plot_figure f)
     plvpor(0.0, 1.0, y1, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);
     plschr(0.0, 1.15 * pg->text);
-    plmtex("t", -1.7, 0.5, 0.5, figures[f].caption);
+    plmtex("t", -1.7, 0.5, 0.5, figure_of(set, f)->caption);
     plschr(0.0, 0.9 * pg->text);
     plmtex("t", -3.6, 0.5, 0.5, set->title);
     plvpor(x1 + 0.015, 0.995, y0, y1);
@@ -376,7 +392,7 @@ static void draw_summary(page *pg, const plot_set *set)
         double x0 = col_x[i % 3], y0 = row_y[i / 3];
         draw_axes(pg, set, (plot_figure)i, x0, x0 + width, y0, y0 + height, 1);
         plschr(0.0, pg->text);
-        plmtex("t", 1.2, 0.5, 0.5, figures[i].panel);
+        plmtex("t", 1.2, 0.5, 0.5, figure_of(set, (plot_figure)i)->panel);
     }
     plvpor(0.0, 1.0, row_y[0] + height, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);

@@ -47,6 +47,7 @@ typedef struct plot_set {
     plot_curve curves[SS_MAX_CASES];
     size_t n;
     char title[256]; /* the case set, PLplot text (see cli_figures_escape) */
+    int lumped;      /* a lumped string is drawn: captions say "top drive", not "rotary table" */
 } plot_set;
 
 /* Rows a curve may hold: memory stays below ~50 MB per curve. */

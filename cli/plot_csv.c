@@ -197,6 +197,8 @@ int plot_set_read_csv(plot_set *set, const char *path)
                               LUMPED->header);
                 break;
             }
+            if (lay == LUMPED)
+                set->lumped = 1;
             continue;
         }
         double v[MAX_NUMBERS];

@@ -208,8 +208,10 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
         if (ss_config_chain(cfg, i, &ch, &err))
             return cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
                             c->config_path ? c->config_path : "", c->config_path ? ": " : "", err.message);
-        if (i == 0)
+        if (i == 0) {
             chain_title(c, ch, set->title, sizeof set->title);
+            set->lumped = 1;
+        }
         char label[64];
         case_label(p, i, label, sizeof label);
         plot_curve *cv = plot_set_add(set, label, ch->drive.mode == SS_DRIVE_SPEED ? ch->drive.speed : NAN);
