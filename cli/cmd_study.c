@@ -97,6 +97,9 @@ int cli_cmd_study(int argc, char **argv)
     double critical[8];
     size_t n_models = ss_damping_model_count();
     int st = cli_load_params(&c, &p);
+    if (!st && p.string_model == SS_STRING_LUMPED)
+        return cli_fail(CLI_EXIT_INPUT, "study: the paper's study is of the pendulum (string.model = pendulum); for "
+                        "the lumped string use cycle, simulate, plot, map or critical with --model lumped");
     if (!st)
         st = cli_cycles_compute(&p, cycles);
     for (size_t m = 0; !st && m < n_models && m < 8; m++)
