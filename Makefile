@@ -109,7 +109,11 @@ memcheck: build
 	  echo "cli-plot-csv 0 $$bin plot --what velocity input.csv input4.csv -o velocity.svg"; \
 	  echo "cli-bad-config 2 $$bin params -c $$src/tests/bad_input/configs/random-bytes.bin"; \
 	  echo "cli-bad-csv 2 $$bin plot $$src/tests/bad_input/csv/time-backwards.csv -o bad.svg"; \
-	  echo "cli-dev-full 1 $$bin simulate --duration 2 -o /dev/full"; } >>runs && \
+	  echo "cli-dev-full 1 $$bin simulate --duration 2 -o /dev/full"; \
+	  echo "cli-lumped-cycle 0 $$bin cycle --model lumped --elements 10 --duration 20 --json"; \
+	  echo "cli-lumped-pi 0 $$bin simulate --model lumped --elements 10 -s drive.mode=pi -s drive.inertia=500 --duration 5 -o lumped.csv"; \
+	  echo "cli-lumped-nlc 0 $$bin cycle -c $$src/examples/navarro-lopez-cortes.ini --duration 60 --settle 30"; \
+	  echo "cli-lumped-plot 0 $$bin plot --model lumped --elements 5 --what all -o lumped.svg"; } >>runs && \
 	xargs -P $(MEMCHECK_JOBS) -L 1 sh -c "$$MEMCHECK_RUN" run <runs || exit 1; \
 	echo "memcheck: $$(wc -l <runs) runs in $$(( $$(date +%s) - t0 )) s, $(MEMCHECK_JOBS) at a time; logs in $(MEMCHECK_DIR)"; \
 	if ls *.fail >/dev/null 2>&1; then echo "memcheck: FAILED: $$(ls *.fail | sed 's/\.fail$$//' | tr '\n' ' ')"; exit 1; fi
