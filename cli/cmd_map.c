@@ -378,8 +378,12 @@ int cli_cmd_map(int argc, char **argv)
         snprintf(img.xlabel, sizeof img.xlabel, "%s", x.key);
         snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
         snprintf(img.field, sizeof img.field, "%s", field_labels[field]);
-        snprintf(img.title, sizeof img.title, "%s; black: exact stick-slip boundary (damping model %s)",
-                 field_labels[field], p.model->name);
+        if (p.string_model == SS_STRING_LUMPED)
+            snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of %zu-node runs (bisected)",
+                     field_labels[field], p.nodes);
+        else
+            snprintf(img.title, sizeof img.title, "%s; black: exact stick-slip boundary (damping model %s)",
+                     field_labels[field], p.model->name);
         st = map_image_render(&img, image_format, image);
     }
     if (st)
