@@ -1,9 +1,19 @@
 /*
  * The CVODE path of the lumped string (src/chain_impl.h): SUNDIALS CVODE
- * (BDF, dense direct solver, analytic Jacobian) integrates the equations of
+ * (BDF, banded direct solver, analytic Jacobian) integrates the equations of
  * ss_chain_derivative phase by phase, restarted (CVodeReInit) at every mode
  * switch. Any friction law works: the slip friction is evaluated at the
  * current bit speed.
+ *
+ * CVODE's vector is the shared state in another order, interleaved along the
+ * string:  z, w_0, u_0, w_1, u_1, ..., u_{n-2}, w_{n-1}, theta_bit  (z at 0,
+ * w_i at 2i + 1, u_i at 2i + 2, theta_bit at 2n). Each speed couples to its
+ * neighbours' speeds and twists (two places away at most), the twists to
+ * their two speeds, z to w_0, theta_bit to w_{n-1}: a Jacobian of upper and
+ * lower bandwidth 2, so a Newton solve costs O(n), not O(n^3) as dense. The
+ * right-hand side and the samples go through the shared layout (a gather
+ * into workspace allocated once per run); the Jacobian is written into the
+ * band directly from the chain's coefficients.
  *
  * Phases and their root functions (CVODE's rootfinding):
  *   stick   the bit is locked (w_bit = 0 exactly, kept so in the output);
@@ -61,8 +71,8 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunmatrix/sunmatrix_band.h>
 
 #include "chain_impl.h"
 #include "error.h"
@@ -72,16 +82,44 @@
 #define CV_LIFT_ULPS 64.0
 #define CV_BAND_ULPS 128.0
 #define CV_MAX_STEPS 100000L  /* per CVode call; the run goes on after more */
+#define CV_BANDWIDTH 2        /* upper and lower, of the interleaved order */
 
 typedef struct cv_run {
     const ss_chain *c;
     int phase;       /* enum ss_phase of the integration in progress */
-    size_t bit;      /* index of w_bit in y */
+    size_t bit;      /* index of w_bit in CVODE's vector */
     double rtol, atol;
     double peak;     /* slip: largest |w_bit| at the maxima so far in this phase */
-    double *scratch; /* [state size] derivative in the root function */
+    size_t *perm;    /* [state size] shared index of CVODE's component p */
+    double *ys;      /* [state size] a state in the shared layout */
+    double *dys;     /* [state size] its derivative in the shared layout */
     char msg[256];   /* CVODE's last message */
 } cv_run;
+
+/* Place of the shared components in CVODE's vector (header comment). */
+#define CV_INTEGRAL 0
+#define CV_SPEED(i) (2 * (i) + 1)
+#define CV_TWIST(i) (2 * (i) + 2)
+#define CV_BIT_ANGLE(c) (2 * (c)->nodes)
+
+static void cv_fill_perm(const ss_chain *c, size_t *perm)
+{
+    perm[CV_INTEGRAL] = SS_CHAIN_INTEGRAL(c);
+    for (size_t i = 0; i < c->nodes; i++)
+        perm[CV_SPEED(i)] = SS_CHAIN_SPEED(c, i);
+    for (size_t i = 0; i + 1 < c->nodes; i++)
+        perm[CV_TWIST(i)] = SS_CHAIN_TWIST(c, i);
+    perm[CV_BIT_ANGLE(c)] = SS_CHAIN_BIT_ANGLE(c);
+}
+
+/* CVODE's vector y into the shared layout, in r->ys (returned). */
+static const double *cv_shared(const cv_run *r, const double *y)
+{
+    size_t n = ss_chain_state_size(r->c);
+    for (size_t p = 0; p < n; p++)
+        r->ys[r->perm[p]] = y[p];
+    return r->ys;
+}
 
 static void cv_message(int code, const char *module, const char *function, char *msg, void *user)
 {
@@ -104,37 +142,73 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
     cv_run *r = user;
     const double *y = N_VGetArrayPointer(yv);
     (void)t;
-    ss_chain_derivative(r->c, r->phase, cv_friction(r, y), y, N_VGetArrayPointer(dyv));
+    double *dy = N_VGetArrayPointer(dyv);
+    size_t n = ss_chain_state_size(r->c);
+    ss_chain_derivative(r->c, r->phase, cv_friction(r, y), cv_shared(r, y), r->dys);
+    for (size_t p = 0; p < n; p++)
+        dy[p] = r->dys[r->perm[p]];
     return 0;
 }
 
-/* Column j of the Jacobian is f(e_j) - f(0) with the friction left out (the
- * equations are affine in y), plus the slope of the slip friction. */
+/* Element (i, j) of the band (signed indices: the macro takes i - j). */
+static void cv_band_set(SUNMatrix jac, size_t i, size_t j, double v)
+{
+    SM_ELEMENT_B(jac, (sunindextype)i, (sunindextype)j) = v;
+}
+
+/* The Jacobian of ss_chain_derivative (affine in the state but for the
+ * slip friction) in CVODE's order, written into the band:
+ * J_i w_i' = k_{i-1} u_{i-1} + c_{i-1} (w_{i-1} - w_i) - k_i u_i
+ * - c_i (w_i - w_{i+1}) - d_i w_i (+ motor at 0, + friction at the bit),
+ * u_i' = w_i - w_{i+1}, z' = speed - w_0 (PI), theta_bit' = w_bit; the rows
+ * that ss_chain_derivative holds at zero (w_0 under SPEED, w_bit in stick,
+ * z unless PI) are zero. */
 static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *user, N_Vector t1, N_Vector t2,
                   N_Vector t3)
 {
     cv_run *r = user;
     const ss_chain *c = r->c;
-    size_t n = ss_chain_state_size(c);
-    double *e = N_VGetArrayPointer(t1), *f0 = N_VGetArrayPointer(t2), *fe = N_VGetArrayPointer(t3);
+    const size_t nodes = c->nodes, b = nodes - 1;
     (void)t;
     (void)fy;
-    memset(e, 0, n * sizeof *e);
-    ss_chain_derivative(c, r->phase, 0.0, e, f0);
-    for (size_t j = 0; j < n; j++) {
-        e[j] = 1.0;
-        ss_chain_derivative(c, r->phase, 0.0, e, fe);
-        e[j] = 0.0;
-        double *col = SM_COLUMN_D(jac, j);
-        for (size_t i = 0; i < n; i++)
-            col[i] = fe[i] - f0[i];
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    SUNMatZero(jac);
+    for (size_t i = 0; i < b; i++) {
+        cv_band_set(jac, CV_TWIST(i), CV_SPEED(i), 1.0);
+        cv_band_set(jac, CV_TWIST(i), CV_SPEED(i + 1), -1.0);
     }
-    if (r->phase != SS_PHASE_STICK) {
-        double w = N_VGetArrayPointer(yv)[r->bit];
-        double sw = w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : (double)r->phase;
-        double slope = ss_friction_law_of(&c->friction)->kinetic_slope(&c->friction, fabs(w));
-        SM_COLUMN_D(jac, r->bit)[r->bit] += -(double)r->phase * sw * slope / c->inertia[c->nodes - 1];
+    for (size_t i = 0; i < nodes; i++) {
+        if ((i == 0 && c->drive.mode == SS_DRIVE_SPEED) || (i == b && r->phase == SS_PHASE_STICK))
+            continue;
+        const size_t row = CV_SPEED(i);
+        double diag = -c->ground_damping[i];
+        if (i > 0) {
+            cv_band_set(jac, row, CV_TWIST(i - 1), c->stiffness[i - 1] / c->inertia[i]);
+            cv_band_set(jac, row, CV_SPEED(i - 1), c->damping[i - 1] / c->inertia[i]);
+            diag -= c->damping[i - 1];
+        }
+        if (i < b) {
+            cv_band_set(jac, row, CV_TWIST(i), -c->stiffness[i] / c->inertia[i]);
+            cv_band_set(jac, row, CV_SPEED(i + 1), c->damping[i] / c->inertia[i]);
+            diag -= c->damping[i];
+        }
+        if (i == 0 && c->drive.mode == SS_DRIVE_PI) {
+            diag -= c->drive.kp;
+            cv_band_set(jac, row, CV_INTEGRAL, c->drive.ki / c->inertia[0]);
+        }
+        if (i == b) { /* slip: the slope of the friction at the bit speed */
+            double w = N_VGetArrayPointer(yv)[r->bit];
+            double sw = w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : (double)r->phase;
+            double slope = ss_friction_law_of(&c->friction)->kinetic_slope(&c->friction, fabs(w));
+            diag += -(double)r->phase * sw * slope;
+        }
+        cv_band_set(jac, row, row, diag / c->inertia[i]);
     }
+    if (c->drive.mode == SS_DRIVE_PI)
+        cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0), -1.0);
+    cv_band_set(jac, CV_BIT_ANGLE(c), CV_SPEED(b), 1.0);
     return 0;
 }
 
@@ -163,25 +237,27 @@ static double cv_band(const ss_chain *c, const double *y)
 static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
 {
     cv_run *r = user;
-    const double *y = N_VGetArrayPointer(yv);
+    const double *y = N_VGetArrayPointer(yv), *ys = cv_shared(r, y);
     (void)t;
     if (r->phase == SS_PHASE_STICK) {
-        double h = ss_chain_hold_torque(r->c, y), lim = r->c->friction.static_torque + cv_band(r->c, y);
+        double h = ss_chain_hold_torque(r->c, ys), lim = r->c->friction.static_torque + cv_band(r->c, ys);
         g[0] = h - lim;
         g[1] = h + lim;
     } else {
+        /* dw_bit = (H + friction) / J_bit, as ss_chain_derivative has it,
+         * without the rest of the derivative */
         double f = cv_friction(r, y);
-        ss_chain_derivative(r->c, r->phase, f, y, r->scratch);
-        /* s dw_bit, lifted by its rounding level so that a steady slide
-         * (dw_bit = 0 to rounding) gives no roots */
         const ss_chain *c = r->c;
         size_t b = c->nodes - 1;
-        double wb = y[r->bit], wa = y[SS_CHAIN_SPEED(c, b - 1)];
-        double terms = fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) + fabs(c->damping[b - 1] * (wa - wb)) +
+        double dwb = (ss_chain_hold_torque(c, ys) + f) / c->inertia[b];
+        /* s dw_bit, lifted by its rounding level so that a steady slide
+         * (dw_bit = 0 to rounding) gives no roots */
+        double wb = y[r->bit], wa = ys[SS_CHAIN_SPEED(c, b - 1)];
+        double terms = fabs(c->stiffness[b - 1] * ys[SS_CHAIN_TWIST(c, b - 1)]) + fabs(c->damping[b - 1] * (wa - wb)) +
                        fabs(c->ground_damping[b] * wb) + fabs(f);
         double lift = CV_LIFT_ULPS * DBL_EPSILON * terms / c->inertia[b];
-        g[0] = r->phase * y[r->bit];
-        g[1] = r->phase * r->scratch[r->bit] + lift;
+        g[0] = r->phase * wb;
+        g[1] = r->phase * dwb + lift;
     }
     return 0;
 }
@@ -207,11 +283,13 @@ static double cv_sample_friction(const ss_chain *c, int phase, const double *y)
     return ss_chain_slip_friction(c, phase, y[SS_CHAIN_SPEED(c, c->nodes - 1)]);
 }
 
-static int cv_emit(const ss_chain *c, double t, const double *y, int phase, int event, ss_chain_sample_fn fn,
+/* The sample of CVODE's vector y at time t in `phase`. */
+static int cv_emit(const cv_run *r, double t, const double *y, int phase, int event, ss_chain_sample_fn fn,
                    void *user, ss_chain_summary *sum)
 {
     ss_chain_sample s;
-    ss_chain_sample_fill(c, t, y, phase, cv_sample_friction(c, phase, y), event, &s);
+    const double *ys = cv_shared(r, y);
+    ss_chain_sample_fill(r->c, t, ys, phase, cv_sample_friction(r->c, phase, ys), event, &s);
     sum->rows++;
     sum->t_end = t;
     return fn ? fn(user, &s) : 0;
@@ -224,7 +302,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
     const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const double duration = o->duration, dt = o->dt;
-    cv_run run = {c, SS_PHASE_STICK, SS_CHAIN_SPEED(c, c->nodes - 1), rtol, atol, 0.0, NULL, ""};
+    cv_run run = {c, SS_PHASE_STICK, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
     SUNContext ctx = NULL;
     N_Vector yv = NULL;
     SUNMatrix mat = NULL;
@@ -232,22 +310,27 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     void *mem = NULL;
     int st = SS_OK;
 
-    run.scratch = malloc(n * sizeof *run.scratch);
-    if (!run.scratch || SUNContext_Create(NULL, &ctx) != 0 || !ctx) {
+    run.perm = malloc(n * sizeof *run.perm);
+    run.ys = malloc(n * sizeof *run.ys);
+    run.dys = malloc(n * sizeof *run.dys);
+    if (!run.perm || !run.ys || !run.dys || SUNContext_Create(NULL, &ctx) != 0 || !ctx) {
         st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
         goto done;
     }
     yv = N_VNew_Serial((sunindextype)n, ctx);
-    mat = yv ? SUNDenseMatrix((sunindextype)n, (sunindextype)n, ctx) : NULL;
-    ls = mat ? SUNLinSol_Dense(yv, mat, ctx) : NULL;
+    mat = yv ? SUNBandMatrix((sunindextype)n, CV_BANDWIDTH, CV_BANDWIDTH, ctx) : NULL;
+    ls = mat ? SUNLinSol_Band(yv, mat, ctx) : NULL;
     mem = ls ? CVodeCreate(CV_BDF, ctx) : NULL;
     if (!mem) {
         st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
         goto done;
     }
     double *y = N_VGetArrayPointer(yv);
-    ss_chain_initial_state(c, y);
-    run.phase = ss_chain_stick_decision(c, y);
+    cv_fill_perm(c, run.perm);
+    ss_chain_initial_state(c, run.ys);
+    for (size_t p = 0; p < n; p++)
+        y[p] = run.ys[run.perm[p]];
+    run.phase = ss_chain_stick_decision(c, run.ys);
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
         CVodeInit(mem, cv_rhs, 0.0, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
         CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
@@ -268,7 +351,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         int grid_left = tk <= duration;
         /* A grid time at (or within rounding of) the state's time. */
         while (grid_left && tk - t <= 4.0 * DBL_EPSILON * fabs(tk)) {
-            if (cv_emit(c, tk, y, run.phase, 0, fn, user, sum)) {
+            if (cv_emit(&run, tk, y, run.phase, 0, fn, user, sum)) {
                 st = SS_STOPPED;
                 goto done;
             }
@@ -297,7 +380,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         }
         /* A root: the grid sample at the same time comes first. */
         if (grid_left && tk == t) {
-            if (cv_emit(c, tk, y, run.phase, 0, fn, user, sum)) {
+            if (cv_emit(&run, tk, y, run.phase, 0, fn, user, sum)) {
                 st = SS_STOPPED;
                 goto done;
             }
@@ -310,7 +393,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         }
         int next;
         if (run.phase == SS_PHASE_STICK) {
-            next = ss_chain_stick_decision(c, y);
+            next = ss_chain_stick_decision(c, cv_shared(&run, y));
             if (next == SS_PHASE_STICK) /* a tie at the limit just crossed */
                 next = found[0] ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
         } else {
@@ -320,12 +403,12 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 run.peak = fmax(run.peak, fabs(y[run.bit]));
             }
             if (!at_zero && found[1] > 0 && peaked &&
-                fabs(y[run.bit]) <= cv_graze(&run, y))
+                fabs(y[run.bit]) <= cv_graze(&run, cv_shared(&run, y)))
                 at_zero = 1; /* a trough that grazes zero */
             if (!at_zero)
                 continue;
             y[run.bit] = 0.0;
-            next = ss_chain_stick_decision(c, y);
+            next = ss_chain_stick_decision(c, cv_shared(&run, y));
         }
         /* Restart (a switch, or a slip going on from w_bit = 0). */
         if (t - t_restart <= 1e-12 * (fabs(t) + duration)) {
@@ -347,7 +430,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                                   duration, t);
                 goto done;
             }
-            if (cv_emit(c, t, y, run.phase, 1, fn, user, sum) || cv_emit(c, t, y, next, 1, fn, user, sum)) {
+            if (cv_emit(&run, t, y, run.phase, 1, fn, user, sum) || cv_emit(&run, t, y, next, 1, fn, user, sum)) {
                 sum->events++;
                 sum->breakaways += run.phase == SS_PHASE_STICK;
                 st = SS_STOPPED;
@@ -376,6 +459,8 @@ done:
         N_VDestroy(yv);
     if (ctx)
         SUNContext_Free(&ctx);
-    free(run.scratch);
+    free(run.perm);
+    free(run.ys);
+    free(run.dys);
     return st;
 }

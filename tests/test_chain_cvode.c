@@ -12,11 +12,16 @@
  *     under each drive;
  *  3. grazing: T_S - T_K at (1 +- 1e-6) times the exact critical difference
  *     (ss_critical_torque_difference): sticks again above, not below;
- *  4. error paths: a CVODE failure, the event limit and a stopping callback
+ *  4. long chains (40 to 80 nodes, the banded Jacobian in CVODE's
+ *     interleaved order) under each drive against the exact modal path
+ *     (Coulomb, a breakaway at least): switch sequences, switch times and
+ *     grid bit speeds;
+ *  5. error paths: a CVODE failure, the event limit and a stopping callback
  *     give their status and a one-line message, and nothing on stderr.
  * Everything at rtol = atol = 1e-10 (the defaults).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -419,6 +424,105 @@ static void test_backward(int count, long *backward_cases)
     }
 }
 
+/* ---- 4. long chains against the exact modal path ----------------------- */
+
+static void test_long_chains(int per_mode, double *worst_event, double *worst_speed)
+{
+    const char *names[3] = {"speed", "torque", "pi"};
+    for (int mode = 0; mode < 3; mode++)
+        for (int k = 0; k < per_mode; k++) {
+            size_t nodes = 40 + (size_t)(urand() * 41.0);
+            double zeta = loguniform(0.002, 0.03);
+            ss_chain *c = random_chain(nodes, mode, zeta);
+            CHECK(c != NULL, "chain");
+            if (!c)
+                return;
+            /* a string of 4 random elements cut into n: the inertias of the
+             * pipe shrink and its stiffnesses grow with n (periods of a
+             * second or so) */
+            double cut = (double)nodes / 4.0;
+            for (size_t i = 1; i + 1 < nodes; i++)
+                c->inertia[i] /= cut;
+            for (size_t i = 0; i + 1 < nodes; i++) {
+                c->stiffness[i] *= cut;
+                double m = c->inertia[i] * c->inertia[i + 1] / (c->inertia[i] + c->inertia[i + 1]);
+                c->damping[i] = 2.0 * zeta * sqrt(c->stiffness[i] * m);
+            }
+            c->friction.law = &ss_friction_coulomb;
+            /* stick-slip: a breakaway after 0.5 to 2 s of winding up at the
+             * set speed, T_S well above T_K */
+            double flex = 0.0;
+            for (size_t i = 0; i + 1 < nodes; i++)
+                flex += 1.0 / c->stiffness[i];
+            c->friction.static_torque = c->drive.speed * uniform(0.5, 2.0) / flex;
+            c->friction.kinetic_torque = c->friction.static_torque / uniform(1.5, 3.0);
+            if (mode == SS_DRIVE_TORQUE) { /* past T_S, the set speed after breakaway */
+                c->drive.torque = c->friction.static_torque * uniform(1.1, 1.5);
+                c->ground_damping[0] = (c->drive.torque - c->friction.kinetic_torque) / c->drive.speed;
+            } else if (mode == SS_DRIVE_PI) {
+                c->drive.kp = c->friction.kinetic_torque / c->drive.speed * loguniform(0.1, 2.0);
+                c->drive.ki = c->friction.kinetic_torque / c->drive.speed * loguniform(0.3, 3.0);
+            }
+            recs A = {0}, B = {0};
+            ss_chain_options o = {SS_METHOD_CVODE, 10.0, 0.01, 0.0, 0.0, 0};
+            ss_error err;
+            int st = ss_chain_run(c, &o, on_chain, &A, NULL, &err);
+            CHECK(st == SS_OK && !A.oom, "long %s %zu: cvode status %d: %s", names[mode], nodes, st,
+                  st ? err.message : "");
+            o.method = SS_METHOD_EXACT;
+            int se = st ? st : ss_chain_run(c, &o, on_chain, &B, NULL, &err);
+            CHECK(!B.oom, "long %s %zu: out of memory", names[mode], nodes);
+            if (!st && se) /* a phase the modal path cannot take: no reference */
+                printf("long %s %zu nodes: no exact reference (%s)\n", names[mode], nodes, err.message);
+            double vmax = DBL_MIN;
+            for (size_t i = 0; i < B.n; i++)
+                vmax = fmax(vmax, fabs(B.r[i].speed));
+            size_t ia = 0, ib = 0, switches = 0;
+            while (!st && !se) {
+                while (ia < A.n && !A.r[ia].event)
+                    ia++;
+                while (ib < B.n && !B.r[ib].event)
+                    ib++;
+                if (ia + 1 >= A.n || ib + 1 >= B.n) {
+                    CHECK(ia + 1 >= A.n && ib + 1 >= B.n, "long %s %zu: switch counts differ", names[mode], nodes);
+                    break;
+                }
+                CHECK(A.r[ia].phase == B.r[ib].phase && A.r[ia + 1].phase == B.r[ib + 1].phase,
+                      "long %s %zu: switch %zu %d->%d, exact %d->%d", names[mode], nodes, switches, A.r[ia].phase,
+                      A.r[ia + 1].phase, B.r[ib].phase, B.r[ib + 1].phase);
+                double e = fabs(A.r[ia].t - B.r[ib].t) / fmax(B.r[ib].t, 1.0);
+                *worst_event = fmax(*worst_event, e);
+                CHECK(e <= 1e-6, "long %s %zu: switch at %.12g, exact %.12g", names[mode], nodes, A.r[ia].t,
+                      B.r[ib].t);
+                switches++;
+                ia += 2;
+                ib += 2;
+            }
+            if (!st && !se) {
+                CHECK(switches >= 1, "long %s %zu: %zu switches", names[mode], nodes, switches);
+                /* grid samples: the k-th non-event sample of each */
+                size_t ja = 0, jb = 0;
+                for (;;) {
+                    while (ja < A.n && A.r[ja].event)
+                        ja++;
+                    while (jb < B.n && B.r[jb].event)
+                        jb++;
+                    if (ja >= A.n || jb >= B.n)
+                        break;
+                    double d = fabs(A.r[ja].speed - B.r[jb].speed) / vmax;
+                    *worst_speed = fmax(*worst_speed, d);
+                    CHECK(A.r[ja].t == B.r[jb].t && d <= 1e-5, "long %s %zu: t %.9g, bit speed %.12g, exact %.12g",
+                          names[mode], nodes, A.r[ja].t, A.r[ja].speed, B.r[jb].speed);
+                    ja++;
+                    jb++;
+                }
+            }
+            free(A.r);
+            free(B.r);
+            ss_chain_free(&c);
+        }
+}
+
 /* ---- 3. grazing at the exact critical friction difference --------------- */
 
 typedef struct after_slip {
@@ -512,7 +616,7 @@ static void test_grazing(int count)
     }
 }
 
-/* ---- 4. error paths: status, message, silence --------------------------- */
+/* ---- 5. error paths: status, message, silence --------------------------- */
 
 static int stop_after = 0;
 
@@ -610,6 +714,11 @@ int main(void)
     CHECK(vg || backward >= 3, "only %ld chains slip backwards", backward);
     test_grazing(vg ? 2 : 8);
     test_graze_band();
+    double long_event = 0.0, long_speed = 0.0;
+    test_long_chains(vg ? 1 : 2, &long_event, &long_speed);
+    printf("long chains against the exact path: worst switch time %.3g (relative to max(t, 1 s)), grid bit speed "
+           "%.3g (of the largest)\n",
+           long_event, long_speed);
     test_errors();
     printf("pendulum: %ld cases, %ld switches (%ld into back-slip), %ld mismatched; worst: event %.3g (relative to max(t, period)), "
            "bit speed %.3g, bit torque %.3g (of their ranges)\n",
