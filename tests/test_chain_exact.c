@@ -522,8 +522,17 @@ static void test_rk(int drive, long steps)
         double *y1 = malloc(ns * sizeof *y1), *y2 = malloc(ns * sizeof *y2);
         memcpy(y1, r.y + j0 * ns, ns * sizeof *y1);
         memcpy(y2, y1, ns * sizeof *y2);
-        rk4(c, phase, fr, y1, r.t[j0], r.t[j1], steps);
-        rk4(c, phase, fr, y2, r.t[j0], r.t[j1], 2 * steps);
+        /* Enough RK4 steps for the chain's fastest rate: h (omega_max + c/J)
+         * <= 1/200, so that the extrapolated reference is far below 1e-10. */
+        double rate = 0.0;
+        for (size_t i = 0; i + 1 < n; i++) {
+            double jmin = fmin(c->inertia[i] > 0.0 ? c->inertia[i] : INFINITY, c->inertia[i + 1]);
+            rate = fmax(rate, 2.0 * sqrt(c->stiffness[i] / jmin) + 2.0 * c->damping[i] / jmin);
+        }
+        long need = (long)ceil((r.t[j1] - r.t[j0]) * rate * 200.0);
+        long use = need > steps ? need : steps;
+        rk4(c, phase, fr, y1, r.t[j0], r.t[j1], use);
+        rk4(c, phase, fr, y2, r.t[j0], r.t[j1], 2 * use);
         const double *ye = r.y + j1 * ns;
         double scale[3] = {0, 0, 0}; /* twists, speeds, the rest */
         for (size_t j = j0; j <= j1; j++)
