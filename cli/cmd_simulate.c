@@ -63,12 +63,9 @@ static int lumped(const cli_common *c, const ss_config *cfg, const ss_params *p,
         return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would write %.3g rows (more than %.0e)", duration,
                         dt, floor(duration / dt) + 1.0, CLI_MAX_ROWS);
     ss_chain_options o;
-    memset(&o, 0, sizeof o);
     ss_error err;
-    if (ss_config_solver(cfg, &o, &err))
+    if (ss_config_solver(cfg, duration, dt, &o, &err))
         return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
-    o.duration = duration;
-    o.dt = dt;
     ss_chain *ch = NULL;
     int st = cli_lumped_chain(c, cfg, (size_t)case_no - 1, &ch);
     if (!st)

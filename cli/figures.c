@@ -15,17 +15,6 @@
 /* Characters of the config file and overrides that a title shows. */
 #define TITLE_SOURCE_CHARS 64
 
-void cli_figures_escape(const char *text, char *out, size_t size)
-{
-    size_t k = 0;
-    for (const char *p = text; *p && k + 3 < size; p++) {
-        if (*p == '#')
-            out[k++] = '#';
-        out[k++] = *p;
-    }
-    out[k] = '\0';
-}
-
 void cli_figures_title(const cli_common *c, const ss_params *p, char *out, size_t size)
 {
     char source[200], friction[64];

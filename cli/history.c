@@ -49,24 +49,29 @@ int cli_history_write(const char *path, const ss_system *sys, const ss_run_optio
     ss_error err;
     ss_run_summary sum;
     int rs = ss_trajectory_run(sys, opts, write_row, &sink, &sum, &err);
-    if (sink.too_many) {
-        cli_output_abort(&out);
-        return cli_fail(CLI_EXIT_INPUT, "%s: more than %.0e rows; use a larger --dt or a shorter run", path,
-                        CLI_MAX_ROWS);
-    }
-    if (rs == SS_STOPPED || ferror(out.fp)) {
-        int io = cli_output_commit(&out); /* reports the write error */
-        return io ? io : cli_fail(CLI_EXIT_IO, "cannot write %s", path);
-    }
-    if (rs < 0) {
-        cli_output_abort(&out);
-        return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "simulate: %s", err.message);
-    }
-    if (rs == SS_STEADY_SLIDING) {
+    if (rs == SS_STEADY_SLIDING && !sink.too_many) {
         /* Only a run bounded by cycles alone stops like this. */
         cli_output_abort(&out);
         return cli_fail(CLI_EXIT_INPUT, "%s: the bit settles to steady sliding at t = %g s, so the cycles never end; "
                         "give --duration", path, sum.steady_from);
     }
-    return cli_output_commit(&out);
+    return cli_history_finish(&out, path, sink.too_many, rs, &err);
+}
+
+int cli_history_finish(cli_output *out, const char *path, int too_many, int rs, const ss_error *err)
+{
+    if (too_many) {
+        cli_output_abort(out);
+        return cli_fail(CLI_EXIT_INPUT, "%s: more than %.0e rows; use a larger --dt or a shorter run", path,
+                        CLI_MAX_ROWS);
+    }
+    if (rs == SS_STOPPED || ferror(out->fp)) {
+        int io = cli_output_commit(out); /* reports the write error */
+        return io ? io : cli_fail(CLI_EXIT_IO, "cannot write %s", path);
+    }
+    if (rs < 0) {
+        cli_output_abort(out);
+        return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "simulate: %s", err->message);
+    }
+    return cli_output_commit(out);
 }

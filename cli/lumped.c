@@ -213,18 +213,5 @@ int cli_lumped_history_write(const char *path, const ss_chain *ch, const ss_chai
     chain_sink sink = {out.fp, 0, 0};
     fputs(header, out.fp);
     int rs = ss_chain_run(ch, o, write_row, &sink, NULL, &err);
-    if (sink.too_many) {
-        cli_output_abort(&out);
-        return cli_fail(CLI_EXIT_INPUT, "%s: more than %.0e rows; use a larger --dt or a shorter run", path,
-                        CLI_MAX_ROWS);
-    }
-    if (rs == SS_STOPPED || ferror(out.fp)) {
-        int io = cli_output_commit(&out);
-        return io ? io : cli_fail(CLI_EXIT_IO, "cannot write %s", path);
-    }
-    if (rs < 0) {
-        cli_output_abort(&out);
-        return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "simulate: %s", err.message);
-    }
-    return cli_output_commit(&out);
+    return cli_history_finish(&out, path, sink.too_many, rs, &err);
 }

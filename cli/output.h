@@ -22,4 +22,10 @@ int cli_output_commit(cli_output *out);
 /* Closes and removes the temporary; the target is left untouched. */
 void cli_output_abort(cli_output *out);
 
+/* The end of a CSV history written to out (cli/history.c): rs is the run's
+ * status, err its error. Too many rows or a failed run discard the file; a
+ * write error is reported; else the file is committed. Exit status. */
+struct ss_error;
+int cli_history_finish(cli_output *out, const char *path, int too_many, int rs, const struct ss_error *err);
+
 #endif

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "figures.h"
 #include "plot.h"
 
 void plot_set_init(plot_set *set, const char *title)
@@ -155,9 +156,9 @@ int plot_set_simulate(plot_set *set, const ss_params *p, const ss_run_options *o
 #define TITLE_SOURCE_CHARS 64
 #define PLOT_PI 3.14159265358979323846
 
-/* Text shown literally by PLplot ('#' doubled), as cli_figures_escape
- * (figures.c is not part of every program that draws curves). */
-static void escape(const char *text, char *out, size_t size)
+/* Text shown literally by PLplot (declared in figures.h; here, because
+ * every program that draws links this file). */
+void cli_figures_escape(const char *text, char *out, size_t size)
 {
     size_t k = 0;
     for (const char *p = text; *p && k + 3 < size; p++) {
@@ -178,7 +179,7 @@ static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size
         k += snprintf(raw + k, sizeof raw - (size_t)k, " -s %s", c->overrides[i]);
     if (k >= (int)sizeof raw)
         snprintf(raw + sizeof raw - 4, 4, "...");
-    escape(raw, source, sizeof source);
+    cli_figures_escape(raw, source, sizeof source);
     if (ch->drive.mode == SS_DRIVE_SPEED)
         snprintf(drive, sizeof drive, "speed drive %.6g rpm", ch->drive.speed * 60.0 / (2.0 * PLOT_PI));
     else if (ch->drive.mode == SS_DRIVE_TORQUE)
@@ -197,12 +198,9 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
         return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would draw more than %ld points per curve",
                         duration, dt, PLOT_MAX_ROWS);
     ss_chain_options o;
-    memset(&o, 0, sizeof o);
     ss_error err;
-    if (ss_config_solver(cfg, &o, &err))
+    if (ss_config_solver(cfg, duration, dt, &o, &err))
         return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
-    o.duration = duration;
-    o.dt = dt;
     for (size_t i = 0; i < p->n_cases; i++) {
         ss_chain *ch = NULL;
         if (ss_config_chain(cfg, i, &ch, &err))

@@ -186,8 +186,11 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
     return SS_OK;
 }
 
-int ss_config_solver(const ss_config *cfg, ss_chain_options *o, ss_error *err)
+int ss_config_solver(const ss_config *cfg, double duration, double dt, ss_chain_options *o, ss_error *err)
 {
+    memset(o, 0, sizeof *o);
+    o->duration = duration;
+    o->dt = dt;
     const char *method = ss_config_name(cfg, SS_SET_SOLVER_METHOD);
     o->method = strcmp(method, "exact") == 0 ? SS_METHOD_EXACT : strcmp(method, "cvode") == 0 ? SS_METHOD_CVODE : SS_METHOD_AUTO;
     o->rtol = value_or(cfg, SS_SET_SOLVER_RTOL, 1e-10);
@@ -200,17 +203,15 @@ int ss_config_solver(const ss_config *cfg, ss_chain_options *o, ss_error *err)
 int ss_config_chain_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycle, ss_error *err)
 {
     ss_chain_options o;
-    memset(&o, 0, sizeof o);
-    int st = ss_config_solver(cfg, &o, err);
+    double duration = value_or(cfg, SS_SET_RUN_DURATION, 60.0);
+    /* Ranges come from samples; a thousand per run at least, 1 ms at most. */
+    int st = ss_config_solver(cfg, duration, fmin(1e-3, duration / 1000.0), &o, err);
     if (st)
         return st;
-    o.duration = value_or(cfg, SS_SET_RUN_DURATION, 60.0);
     double settle = value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
     if (!(settle < o.duration))
         return ss_error_set(err, SS_ERR_INPUT, "run.settle", "run.settle = %g: must be below run.duration = %g (s)",
                             settle, o.duration);
-    /* Ranges come from samples; a thousand per run at least, 1 ms at most. */
-    o.dt = fmin(1e-3, o.duration / 1000.0);
     ss_chain *ch = NULL;
     st = ss_config_chain(cfg, i, &ch, err);
     if (st)

@@ -118,9 +118,10 @@ ss_system ss_params_system(const ss_params *params, size_t i);
  * law. Free with ss_chain_free. Resolves the config itself. */
 struct ss_chain;
 int ss_config_chain(const ss_config *cfg, size_t i, struct ss_chain **chain, ss_error *err);
-/* The solver keys (solver.method, solver.rtol, solver.atol) into opts. */
+/* Run options: the solver keys (solver.method, solver.rtol, solver.atol)
+ * with the given duration and sampling step. */
 struct ss_chain_options;
-int ss_config_solver(const ss_config *cfg, struct ss_chain_options *opts, ss_error *err);
+int ss_config_solver(const ss_config *cfg, double duration, double dt, struct ss_chain_options *opts, ss_error *err);
 
 /* Friction case i of the lumped string, run from rest for run.duration and
  * measured after run.settle (ss_chain_analyse), with the solver keys. */
