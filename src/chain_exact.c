@@ -88,6 +88,18 @@
 #include "chain_impl.h"
 #include "error.h"
 
+/* CMPLX is C11, but glibc defines it for GCC only. A complex number has the
+ * representation of two doubles (C11 6.2.5), so a union builds one exactly
+ * (re + im * I would turn an infinite part into NaNs). */
+static inline double complex complex_of(double re, double im)
+{
+    union {
+        double parts[2];
+        double complex z;
+    } u = {{re, im}};
+    return u.z;
+}
+
 /* LAPACK (reference Fortran ABI, hidden character lengths last). */
 extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
                    double *wr, double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr,
@@ -284,8 +296,8 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
         if (wi[j] != 0.0 && j + 1 < m) {
             for (int i = 0; i < m; i++) {
                 double re = vr[i + (size_t)j * m], im = vr[i + (size_t)(j + 1) * m];
-                V[i + (size_t)j * m] = CMPLX(re, im);
-                V[i + (size_t)(j + 1) * m] = CMPLX(re, -im);
+                V[i + (size_t)j * m] = complex_of(re, im);
+                V[i + (size_t)(j + 1) * m] = complex_of(re, -im);
             }
             j++;
         } else {
@@ -336,7 +348,7 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
     md->grow = 0.0;
     for (int j = 0; j < m; j++) {
         int pair = wi[j] != 0.0 && j + 1 < m;
-        md->lam[nt] = CMPLX(wr[j], wi[j]);
+        md->lam[nt] = complex_of(wr[j], wi[j]);
         md->wt[nt] = pair ? 2.0 : 1.0;
         if (wr[j] > md->grow)
             md->grow = wr[j];
@@ -387,7 +399,7 @@ static void basis(const xmode *md, double s, double complex *E, double complex *
         double complex z = lam * s;
         double re = creal(z), im = cimag(z);
         double e = exp(re);
-        double complex ez = im == 0.0 ? CMPLX(e, 0.0) : CMPLX(e * cos(im), e * sin(im));
+        double complex ez = im == 0.0 ? complex_of(e, 0.0) : complex_of(e * cos(im), e * sin(im));
         E[t] = ez;
         ex[t] = e;
         if (fabs(re) + fabs(im) < 1.0) {
