@@ -1,7 +1,7 @@
 #!/bin/sh
 # Installs the build into a temporary prefix, then compiles and runs
-# examples/library.c against it through pkg-config: the installed header,
-# libraries and stickslip.pc are complete and usable.
+# examples/library.c and examples/chain.c against it through pkg-config: the
+# installed header, libraries and stickslip.pc are complete and usable.
 # usage: test_install.sh BUILD_DIR SOURCE_DIR
 set -eu
 build=$1
@@ -22,5 +22,13 @@ echo "$out"
 # Table 1 (Tang et al. 2015): period 4.51 s for mu_S = 0.85; Sect. 4: 0.236.
 echo "$out" | grep -q "period 4.51" || { echo "unexpected period"; exit 1; }
 echo "$out" | grep -q "critical mu_S - mu_K = 0.236" || { echo "unexpected critical difference"; exit 1; }
+# The lumped string needs LAPACK and CVODE: pkg-config --static lists them.
+cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/chain.c" $(pkg-config --cflags stickslip) \
+    "$(pkg-config --variable=libdir stickslip)/libstickslip.a" $(pkg-config --static --libs-only-other --libs-only-l stickslip | sed 's/-lstickslip//') \
+    -o "$prefix/chain"
+out=$("$prefix/chain")
+echo "$out"
+# Navarro-Lopez & Cortes (2007) report stick-slip at this operating point.
+echo "$out" | grep -q "stick-slip yes, period 8.31" || { echo "unexpected lumped result"; exit 1; }
 "$prefix/bin/stickslip" --version
 echo "1 passed, 0 failed"
