@@ -36,6 +36,11 @@ def config_seeds():
     put("config", "examples-lumped.ini", read("examples", "lumped.ini"))
     put("config", "tests-paper.ini", read("tests", "cli", "configs", "paper.ini"))
     put("config", "tests-lumped.ini", read("tests", "cli", "configs", "lumped.ini"))
+    put("config", "examples-navarro-lopez-cortes.ini", read("examples", "navarro-lopez-cortes.ini"))
+    put("config", "lumped-pi.ini", "[string]\nmodel = lumped\nelements = 6\n[section.1]\nlength = 2800\nod = 0.127\n"
+        "id = 0.1086\n[section.2]\nlength = 200\nod = 0.1651\nid = 0.0572\n[bit]\nradius = 0.108\nwob = 160e3\n"
+        "inertia = 20\n[drive]\nrpm = 100\nmode = pi\ninertia = 500\ntuning = stiff\n[friction]\nmu_s = 0.9\n"
+        "mu_k = 0.5\nlaw = exponential\nstribeck_speed = 2\n[damping]\nratio = 0.1\n[solver]\nmethod = cvode\n")
     lines = paper.splitlines()
     valid = {
         "viscous-bit.ini": paper.replace("model = paper", "model = viscous-bit"),
@@ -147,6 +152,9 @@ def csv_seeds():
                           "--duration", "3", "--dt", "0.05"],
         "lumped.csv": ["-c", os.path.join(ROOT, "examples", "lumped.ini"), "--duration", "0.05"],
         "viscous-bit.csv": ["-s", "damping.model=viscous-bit", "--duration", "2", "--dt", "0.05"],
+        "chain.csv": ["--model", "lumped", "--elements", "4", "--duration", "3", "--dt", "0.05"],
+        "chain-pi.csv": ["--model", "lumped", "--elements", "4", "-s", "drive.mode=pi", "-s", "drive.inertia=500",
+                         "--duration", "3", "--dt", "0.1"],
     }
     with tempfile.TemporaryDirectory() as d:
         for name, args in runs.items():
