@@ -778,6 +778,8 @@ int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_c
     ss_chain_summary local = {0};
     if (!sum)
         sum = &local;
+    *sum = (ss_chain_summary){0};
+    sum->method = SS_METHOD_EXACT;
     xrun r;
     memset(&r, 0, sizeof r);
     r.c = c;
