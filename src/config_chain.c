@@ -7,6 +7,9 @@
  *    c_e = (c/K) k_e in parallel with every spring: stiffness-proportional
  *    (Rayleigh) damping whose series sum is c on K again. viscous-bit puts c
  *    between the bit and the ground. The paper's reading has no chain form.
+ *  - string.mass_damping alpha adds alpha J_i from every node below the
+ *    drive to the ground: with kelvin-voigt this is Rayleigh damping
+ *    alpha M + beta K, beta = c/K.
  *  - the PI drive's soft tuning is the impedance match of the
  *    "soft torque" idea: kp = Z = J_p sqrt(G rho) of the top section, and
  *    ki = J_td w1^2, which cancels the drive inertia's reactance at w1, the
@@ -89,6 +92,10 @@ static int place_damping(const ss_config *cfg, const ss_params *p, ss_chain *ch,
 {
     size_t b = ch->nodes - 1;
     ch->ground_damping[0] += value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
+    /* Rayleigh's mass-proportional part (mud drag), below the drive. */
+    double alpha = value_or(cfg, SS_SET_STRING_MASS_DAMPING, 0.0);
+    for (size_t i = 1; i <= b; i++)
+        ch->ground_damping[i] += alpha * ch->inertia[i];
     if (p->chain_given && p->damping == 0.0)
         return SS_OK; /* dampers node by node, or none */
     const char *model = p->model->name;

@@ -45,6 +45,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "the seed's one-inertia pendulum, or the lumped string of string.elements elements"},
     [SS_SET_STRING_ELEMENTS] = {"string", "elements", NUM, "", "50", 1.0, 0, "a whole number from 1 to 100000",
      "elements of the lumped string, shared among sections by wave travel time"},
+    [SS_SET_STRING_MASS_DAMPING] = {"string", "mass_damping", NUM, "1/s", "0", 0.0, 0, ">= 0",
+     "lumped string: Rayleigh alpha, a damper alpha J_i from every node below the drive to the ground"},
     [SS_SET_BIT_INERTIA] = {"bit", "inertia", NUM, "kg m^2", "0", 0.0, 0, ">= 0",
      "lumped string: inertia added at the bit node (bit and BHA not given as sections)"},
     [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque or pi",

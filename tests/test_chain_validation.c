@@ -246,7 +246,19 @@ static void test_lumping_and_tuning(void)
     /* Kelvin-Voigt placement: c_e / k_e = c / K in every element. */
     for (size_t i = 0; i + 1 < ch->nodes; i++)
         CHECK_REL(ch->damping[i] / ch->stiffness[i], p.damping / p.stiffness, 1e-13, "c_e / k_e");
+    for (size_t i = 0; i < ch->nodes; i++)
+        CHECK(ch->ground_damping[i] == 0.0, "no ground damper at node %zu without mass damping", i);
     ss_chain_free(&ch);
+    /* Rayleigh's mass-proportional part: alpha J_i below the drive. */
+    CHECK(ss_config_set(cfg, "string.mass_damping", "0.25", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_OK, "%s", err.message);
+    if (ch) {
+        CHECK(ch->ground_damping[0] == 0.0, "no mass damping on the drive");
+        for (size_t i = 1; i < ch->nodes; i++)
+            CHECK_REL(ch->ground_damping[i], 0.25 * ch->inertia[i], 1e-15, "alpha J_i");
+        ss_chain_free(&ch);
+    }
+    CHECK(ss_config_set(cfg, "string.mass_damping", "0", &err) == SS_OK, "%s", err.message);
     CHECK(ss_config_set(cfg, "drive.tuning", "stiff", &err) == SS_OK, "%s", err.message);
     CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_OK, "%s", err.message);
     if (ch) {
