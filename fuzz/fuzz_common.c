@@ -119,9 +119,12 @@ void fuzz_check_params(const ss_params *p)
                       p->kinetic_torque);
         if (!p->friction_from_torques && (!isfinite(p->mu_s[i]) || p->mu_s[i] < p->mu_k))
             fuzz_fail("case %zu: mu_s = %g, mu_k = %g", i + 1, p->mu_s[i], p->mu_k);
+        /* The pendulum of each case must be valid; a lumped string is checked
+         * as a chain instead (fuzz_config.c), and with a torque drive has no
+         * table speed. */
         ss_system sys = ss_params_system(p, i);
         ss_error err;
-        if (ss_system_check(&sys, &err))
+        if (!no_speed && ss_system_check(&sys, &err))
             fuzz_fail("case %zu: resolved system fails ss_system_check: %s", i + 1, err.message);
     }
 }
