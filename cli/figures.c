@@ -12,23 +12,11 @@
 
 /* Figure points per curve at most: far more than a page has pixels. */
 #define FIGURE_MAX_POINTS 200000.0
-/* Characters of the config file and overrides that a title shows. */
-#define TITLE_SOURCE_CHARS 64
 
 void cli_figures_title(const cli_common *c, const ss_params *p, char *out, size_t size)
 {
     char source[200], friction[64];
-    if (cli_is_paper_default(c)) {
-        snprintf(source, sizeof source, "Paper's case, Tang et al. (2015) Sect. 3.1");
-    } else {
-        char raw[TITLE_SOURCE_CHARS + 1];
-        int k = snprintf(raw, sizeof raw, "%s", c->config_path ? c->config_path : "paper's case");
-        for (size_t i = 0; i < c->n_overrides && k > 0 && (size_t)k < sizeof raw; i++)
-            k += snprintf(raw + k, sizeof raw - (size_t)k, " -s %s", c->overrides[i]);
-        if (k >= (int)sizeof raw)
-            snprintf(raw + sizeof raw - 4, 4, "...");
-        cli_figures_escape(raw, source, sizeof source);
-    }
+    cli_figures_source(c, source, sizeof source);
     if (p->friction_from_torques)
         snprintf(friction, sizeof friction, "T#dK#u = %.6g N m", p->kinetic_torque);
     else

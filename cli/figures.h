@@ -23,6 +23,10 @@ typedef struct cli_figures {
  * T_K), the table speed, xi and the damping model. */
 void cli_figures_title(const cli_common *c, const ss_params *p, char *out, size_t size);
 
+/* Where the configuration comes from, for a title: the paper's case, or
+ * the config file and the -s overrides (shortened), in PLplot text. */
+void cli_figures_source(const cli_common *c, char *out, size_t size);
+
 /* Text shown literally by PLplot (its escape character '#' doubled). */
 void cli_figures_escape(const char *text, char *out, size_t size);
 

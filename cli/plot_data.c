@@ -169,17 +169,27 @@ void cli_figures_escape(const char *text, char *out, size_t size)
     out[k] = '\0';
 }
 
-/* The case set of a lumped string in PLplot text: where it comes from, then
- * the chain (nodes, drive, friction law) and what the bit is relative to. */
-static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size_t size)
+void cli_figures_source(const cli_common *c, char *out, size_t size)
 {
-    char raw[TITLE_SOURCE_CHARS + 1], source[2 * TITLE_SOURCE_CHARS + 4], drive[80];
+    if (cli_is_paper_default(c)) {
+        snprintf(out, size, "Paper's case, Tang et al. (2015) Sect. 3.1");
+        return;
+    }
+    char raw[TITLE_SOURCE_CHARS + 1];
     int k = snprintf(raw, sizeof raw, "%s", c->config_path ? c->config_path : "paper's case");
     for (size_t i = 0; i < c->n_overrides && k > 0 && (size_t)k < sizeof raw; i++)
         k += snprintf(raw + k, sizeof raw - (size_t)k, " -s %s", c->overrides[i]);
     if (k >= (int)sizeof raw)
         snprintf(raw + sizeof raw - 4, 4, "...");
-    cli_figures_escape(raw, source, sizeof source);
+    cli_figures_escape(raw, out, size);
+}
+
+/* The case set of a lumped string in PLplot text: where it comes from, then
+ * the chain (nodes, drive, friction law) and what the bit is relative to. */
+static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size_t size)
+{
+    char source[200], drive[80];
+    cli_figures_source(c, source, sizeof source);
     if (ch->drive.mode == SS_DRIVE_SPEED)
         snprintf(drive, sizeof drive, "speed drive %.6g rpm", ch->drive.speed * 60.0 / (2.0 * PLOT_PI));
     else if (ch->drive.mode == SS_DRIVE_TORQUE)
