@@ -114,14 +114,12 @@ double cli_history_grid_rows(const ss_run_options *opts);
 #define CLI_MAX_ROWS 1e8
 
 /* The lumped string (cli/lumped.c). The chain of friction case i, errors
- * reported; params' lumped block (text, or into json when it is not NULL);
- * cycle statistics of every case; the CSV time history. */
+ * reported; params' lumped block of a chain (text, or into json when it is
+ * not NULL); cycle statistics of every case (p->nodes nodes); the CSV time
+ * history. */
 int cli_lumped_chain(const cli_common *c, const ss_config *cfg, size_t i, ss_chain **chain);
-int cli_lumped_params(const cli_common *c, const ss_config *cfg, const ss_params *p, struct cJSON *json);
-int cli_lumped_cycles(const cli_common *c, ss_config *cfg, const ss_params *p, double duration, double settle,
-                      ss_chain_cycle *cycles, size_t *nodes);
-void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration,
-                             double settle);
-struct cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration,
-                                     double settle);
+void cli_lumped_params(const ss_chain *chain, struct cJSON *json);
+int cli_lumped_cycles(ss_config *cfg, const ss_params *p, double duration, double settle, ss_chain_cycle *cycles);
+void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle);
+struct cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle);
 int cli_lumped_history_write(const char *path, const ss_chain *chain, const ss_chain_options *opts);

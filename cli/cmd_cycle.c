@@ -150,15 +150,14 @@ static int lumped_cycle(const cli_common *c, double duration, double settle)
     if (!st)
         st = lumped_window(cfg, &duration, &settle);
     static ss_chain_cycle cycles[SS_MAX_CASES];
-    size_t nodes = 0;
     if (!st)
-        st = cli_lumped_cycles(c, cfg, &p, duration, settle, cycles, &nodes);
+        st = cli_lumped_cycles(cfg, &p, duration, settle, cycles);
     ss_config_free(&cfg);
     if (st)
         return st;
     if (c->json)
-        return cli_json_print(cli_lumped_cycles_json(&p, cycles, nodes, duration, settle));
-    cli_lumped_cycles_print(&p, cycles, nodes, duration, settle);
+        return cli_json_print(cli_lumped_cycles_json(&p, cycles, duration, settle));
+    cli_lumped_cycles_print(&p, cycles, duration, settle);
     return cli_finish_stdout();
 }
 

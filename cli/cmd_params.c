@@ -79,28 +79,24 @@ int cli_cmd_params(int argc, char **argv)
         ss_config_free(&cfg);
         return st;
     }
-    int lumped = p.string_model == SS_STRING_LUMPED;
+    /* The lumped string's chain is built before anything is printed, so
+     * an error leaves stdout empty. */
+    ss_chain *ch = NULL;
+    if (p.string_model == SS_STRING_LUMPED)
+        st = cli_lumped_chain(&c, cfg, 0, &ch);
+    ss_config_free(&cfg);
+    if (st)
+        return st;
     if (c.json) {
         cJSON *root = cli_params_json(&p);
-        st = lumped ? cli_lumped_params(&c, cfg, &p, root) : 0;
-        ss_config_free(&cfg);
-        if (st) {
-            cJSON_Delete(root);
-            return st;
-        }
+        if (ch)
+            cli_lumped_params(ch, root);
+        ss_chain_free(&ch);
         return cli_json_print(root);
     }
-    if (lumped) {
-        /* Build the chain first: an error leaves stdout empty. */
-        ss_chain *ch = NULL;
-        st = cli_lumped_chain(&c, cfg, 0, &ch);
-        ss_chain_free(&ch);
-    }
-    if (!st) {
-        cli_params_print(&p, cli_is_paper_default(&c));
-        if (lumped)
-            st = cli_lumped_params(&c, cfg, &p, NULL);
-    }
-    ss_config_free(&cfg);
-    return st ? st : cli_finish_stdout();
+    cli_params_print(&p, cli_is_paper_default(&c));
+    if (ch)
+        cli_lumped_params(ch, NULL);
+    ss_chain_free(&ch);
+    return cli_finish_stdout();
 }

@@ -47,16 +47,13 @@ static int parse_start(const char *text, const ss_params *p, ss_start *start)
 }
 
 /* The lumped string's history (cli/lumped.c): from rest, for --duration. */
-static int lumped(const cli_common *c, const ss_config *cfg, const ss_params *p, double duration, double dt,
-                  double cycles, double case_no, const char *start_text)
+static int lumped(const cli_common *c, const ss_config *cfg, double duration, double dt, double cycles,
+                  double case_no, const char *start_text)
 {
     if (cycles > 0.0)
         return cli_fail(CLI_EXIT_INPUT, "--cycles: the lumped string runs for --duration (it has no exact cycle)");
     if (strcmp(start_text, "rest") != 0 && strcmp(start_text, "paper") != 0)
         return cli_fail(CLI_EXIT_INPUT, "--start %.40s: the lumped string starts at rest (--start rest)", start_text);
-    if (!(case_no >= 1.0 && case_no <= (double)p->n_cases && case_no == floor(case_no)))
-        return cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,
-                        p->n_cases);
     if (isinf(duration))
         duration = 20.0;
     if (floor(duration / dt) + 1.0 > CLI_MAX_ROWS)
@@ -125,16 +122,16 @@ int cli_cmd_simulate(int argc, char **argv)
     int st = cli_load_config(&c, &cfg);
     if (!st)
         st = cli_resolve(&c, cfg, &p);
+    if (!st && !(case_no >= 1.0 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
+        st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,
+                      p.n_cases);
     if (!st && p.string_model == SS_STRING_LUMPED)
-        st = lumped(&c, cfg, &p, duration, dt, cycles, case_no, start_text);
+        st = lumped(&c, cfg, duration, dt, cycles, case_no, start_text);
     else if (!st)
         st = -1;
     ss_config_free(&cfg);
     if (st >= 0)
         return st;
-    if (!(case_no >= 1.0 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
-        return cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,
-                        p.n_cases);
     ss_run_options opts;
     memset(&opts, 0, sizeof opts);
     if ((st = parse_start(start_text, &p, &opts.start)))

@@ -40,12 +40,8 @@ static size_t chain_frequencies(const ss_chain *ch, double w[3])
     return found;
 }
 
-int cli_lumped_params(const cli_common *c, const ss_config *cfg, const ss_params *p, cJSON *json)
+void cli_lumped_params(const ss_chain *ch, cJSON *json)
 {
-    ss_chain *ch = NULL;
-    int st = cli_lumped_chain(c, cfg, 0, &ch);
-    if (st)
-        return st;
     double w[3] = {NAN, NAN, NAN};
     size_t nw = chain_frequencies(ch, w);
     const char *law = ss_friction_law_of(&ch->friction)->name;
@@ -80,25 +76,15 @@ int cli_lumped_params(const cli_common *c, const ss_config *cfg, const ss_params
             printf("%s%.5g", i ? ", " : "", w[i]);
         printf(" rad/s (drive held, bit free)\n");
     }
-    ss_chain_free(&ch);
-    (void)p;
-    return 0;
 }
 
-int cli_lumped_cycles(const cli_common *c, ss_config *cfg, const ss_params *p, double duration, double settle,
-                      ss_chain_cycle *cycles, size_t *nodes)
+int cli_lumped_cycles(ss_config *cfg, const ss_params *p, double duration, double settle, ss_chain_cycle *cycles)
 {
     ss_error err;
     if (ss_config_set_number(cfg, "run.duration", duration, &err) || ss_config_set_number(cfg, "run.settle", settle, &err))
         return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
     for (size_t i = 0; i < p->n_cases; i++) {
-        ss_chain *ch = NULL;
-        int st = cli_lumped_chain(c, cfg, i, &ch);
-        if (st)
-            return st;
-        *nodes = ch->nodes;
-        ss_chain_free(&ch);
-        st = ss_config_chain_cycle(cfg, i, &cycles[i], &err);
+        int st = ss_config_chain_cycle(cfg, i, &cycles[i], &err);
         if (st) {
             char label[64];
             cli_case_label(p, i, label, sizeof label);
@@ -109,9 +95,9 @@ int cli_lumped_cycles(const cli_common *c, ss_config *cfg, const ss_params *p, d
     return 0;
 }
 
-void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration, double settle)
+void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
 {
-    printf("Lumped string, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", nodes, settle, duration,
+    printf("Lumped string, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", p->nodes, settle, duration,
            p->n_cases ? method_name(cy[0].method) : "");
     static const char row[] = "  %-4s %10s  %-10s %10s %8s %15s %9s %9s\n";
     printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "stick-slip", "period [s]", "stick",
@@ -134,12 +120,11 @@ void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, size_
     }
 }
 
-cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, size_t nodes, double duration,
-                              double settle)
+cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "model", "lumped");
-    cJSON_AddNumberToObject(root, "nodes", (double)nodes);
+    cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
     cli_json_number(root, "duration_s", duration);
     cli_json_number(root, "settle_s", settle);
     cJSON *cases = cJSON_AddArrayToObject(root, "cases");

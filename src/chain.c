@@ -144,31 +144,25 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
     if (!summary)
         summary = &local;
     *summary = (ss_chain_summary){0};
-    switch (o->method) {
-    case SS_METHOD_EXACT:
+    if (o->method == SS_METHOD_EXACT) {
         summary->method = SS_METHOD_EXACT;
         return ss_chain_run_exact(c, o, fn, user, summary, err);
-    case SS_METHOD_CVODE:
-        summary->method = SS_METHOD_CVODE;
-        return ss_chain_run_cvode(c, o, fn, user, summary, err);
-    case SS_METHOD_AUTO:
-        if (ss_chain_exact_applies(c)) {
-            ss_error local_err;
-            summary->method = SS_METHOD_EXACT;
-            /* An exact run refuses before its first sample (status
-             * SS_ERR_NUMERIC, key "solver.method") when a phase is not
-             * diagonalisable; CVODE takes over then. */
-            st = ss_chain_run_exact(c, o, fn, user, summary, &local_err);
-            if (!(st == SS_ERR_NUMERIC && summary->rows == 0)) {
-                if (st < 0 && err)
-                    *err = local_err;
-                return st;
-            }
-            *summary = (ss_chain_summary){0};
-        }
-        summary->method = SS_METHOD_CVODE;
-        return ss_chain_run_cvode(c, o, fn, user, summary, err);
-    default:
-        return ss_error_set(err, SS_ERR_INPUT, "solver.method", "method %d: must be auto, exact or cvode", o->method);
     }
+    if (o->method == SS_METHOD_AUTO && ss_chain_exact_applies(c)) {
+        ss_error local_err;
+        summary->method = SS_METHOD_EXACT;
+        /* An exact run refuses before its first sample (status
+         * SS_ERR_NUMERIC, key "solver.method") when a phase is not
+         * diagonalisable; CVODE takes over then. */
+        st = ss_chain_run_exact(c, o, fn, user, summary, &local_err);
+        if (!(st == SS_ERR_NUMERIC && summary->rows == 0)) {
+            if (st < 0 && err)
+                *err = local_err;
+            return st;
+        }
+        *summary = (ss_chain_summary){0};
+    }
+    /* SS_METHOD_CVODE, or AUTO without the exact path (methods were checked). */
+    summary->method = SS_METHOD_CVODE;
+    return ss_chain_run_cvode(c, o, fn, user, summary, err);
 }
