@@ -54,6 +54,9 @@ int cli_load_params(const cli_common *c, ss_params *params);
  * freed with ss_config_free; and its resolution with errors reported. */
 int cli_load_config(const cli_common *c, ss_config **cfg);
 int cli_resolve(const cli_common *c, const ss_config *cfg, ss_params *params);
+/* Reports a configuration error (the file's name, then the message):
+ * exit status 1 when out of memory, else 2. */
+int cli_config_fail(const cli_common *c, const ss_error *err);
 
 /* True when no -c and no -s were given: the paper's own case. */
 int cli_is_paper_default(const cli_common *c);

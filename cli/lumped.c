@@ -14,10 +14,7 @@
 int cli_lumped_chain(const cli_common *c, const ss_config *cfg, size_t i, ss_chain **chain)
 {
     ss_error err;
-    if (ss_config_chain(cfg, i, chain, &err))
-        return cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
-                        c->config_path ? c->config_path : "", c->config_path ? ": " : "", err.message);
-    return 0;
+    return ss_config_chain(cfg, i, chain, &err) ? cli_config_fail(c, &err) : 0;
 }
 
 static const char *drive_name(int mode)

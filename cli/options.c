@@ -376,13 +376,16 @@ int cli_load_config(const cli_common *c, ss_config **out)
     return st;
 }
 
+int cli_config_fail(const cli_common *c, const ss_error *err)
+{
+    return cli_fail(err->status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
+                    c->config_path ? c->config_path : "", c->config_path ? ": " : "", err->message);
+}
+
 int cli_resolve(const cli_common *c, const ss_config *cfg, ss_params *params)
 {
     ss_error err;
-    if (ss_config_resolve(cfg, params, &err))
-        return cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
-                        c->config_path ? c->config_path : "", c->config_path ? ": " : "", err.message);
-    return 0;
+    return ss_config_resolve(cfg, params, &err) ? cli_config_fail(c, &err) : 0;
 }
 
 int cli_load_params(const cli_common *c, ss_params *params)

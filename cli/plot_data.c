@@ -114,6 +114,18 @@ static int take_chain_sample(void *user, const ss_chain_sample *s)
     return 0;
 }
 
+/* After case i's run into a curve: the points that did not fit, or memory,
+ * or 0 (the run's own status is the caller's). */
+static int curve_outcome(const sink *k, size_t i)
+{
+    if (k->failed && k->curve->n >= (size_t)PLOT_MAX_ROWS)
+        return cli_fail(CLI_EXIT_INPUT, "case %zu: more than %ld points per curve; use a larger --dt or a shorter "
+                        "--duration", i + 1, PLOT_MAX_ROWS);
+    if (k->failed)
+        return cli_fail(CLI_EXIT_IO, "out of memory for case %zu's %zu points", i + 1, k->curve->n);
+    return 0;
+}
+
 /* The legend entry of case i in PLplot text: mu_S = 0.85 or T_S = ... N m. */
 static void case_label(const ss_params *p, size_t i, char *out, size_t size)
 {
@@ -138,11 +150,9 @@ int plot_set_simulate(plot_set *set, const ss_params *p, const ss_run_options *o
         sink k = {c, 0};
         ss_error err;
         int rs = ss_trajectory_run(&sys, opts, take_sample, &k, NULL, &err);
-        if (k.failed && c->n >= (size_t)PLOT_MAX_ROWS)
-            return cli_fail(CLI_EXIT_INPUT, "case %zu: more than %ld points per curve; use a larger --dt or a shorter "
-                            "--duration", i + 1, PLOT_MAX_ROWS);
-        if (k.failed)
-            return cli_fail(CLI_EXIT_IO, "out of memory for case %zu's %zu points", i + 1, c->n);
+        int st = curve_outcome(&k, i);
+        if (st)
+            return st;
         if (rs < 0)
             return cli_fail(rs == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "case %zu: %s", i + 1, err.message);
     }
@@ -214,8 +224,7 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
     for (size_t i = 0; i < p->n_cases; i++) {
         ss_chain *ch = NULL;
         if (ss_config_chain(cfg, i, &ch, &err))
-            return cli_fail(err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
-                            c->config_path ? c->config_path : "", c->config_path ? ": " : "", err.message);
+            return cli_config_fail(c, &err);
         if (i == 0) {
             chain_title(c, ch, set->title, sizeof set->title);
             set->lumped = 1;
@@ -230,11 +239,9 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
         sink k = {cv, 0};
         int rs = ss_chain_run(ch, &o, take_chain_sample, &k, NULL, &err);
         ss_chain_free(&ch);
-        if (k.failed && cv->n >= (size_t)PLOT_MAX_ROWS)
-            return cli_fail(CLI_EXIT_INPUT, "case %zu: more than %ld points per curve; use a larger --dt or a shorter "
-                            "--duration", i + 1, PLOT_MAX_ROWS);
-        if (k.failed)
-            return cli_fail(CLI_EXIT_IO, "out of memory for case %zu's %zu points", i + 1, cv->n);
+        int st = curve_outcome(&k, i);
+        if (st)
+            return st;
         if (rs < 0) {
             char what[64];
             cli_case_label(p, i, what, sizeof what);
