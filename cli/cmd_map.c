@@ -334,9 +334,12 @@ int cli_cmd_map(int argc, char **argv)
             y.key);
     long invalid = 0;
     size_t which = (size_t)case_no - 1;
+    /* A pendulum cell takes about a microsecond, a lumped one a run of
+     * run.duration: hand out lumped cells one at a time. */
+    int chunk = p.string_model == SS_STRING_LUMPED ? 1 : 16;
     for (long j = 0; j < y.n && !ferror(out.fp); j++) {
         double yv = axis_value(&y, j);
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, chunk)
         for (long i = 0; i < x.n; i++) {
             int t = 0;
 #ifdef _OPENMP

@@ -129,6 +129,11 @@ int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_erro
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
                             "solver.method = exact needs friction.law = coulomb (law here: %s); use cvode or auto",
                             ss_friction_law_of(&c->friction)->name);
+    if (o->method == SS_METHOD_EXACT && c->nodes > SS_CHAIN_EXACT_MAX_NODES)
+        return ss_error_set(err, SS_ERR_INPUT, "solver.method",
+                            "solver.method = exact takes at most %d nodes (its decomposition is O(nodes^3)); this chain "
+                            "has %zu: use cvode or auto",
+                            SS_CHAIN_EXACT_MAX_NODES, c->nodes);
     if (o->method < SS_METHOD_AUTO || o->method > SS_METHOD_CVODE)
         return ss_error_set(err, SS_ERR_INPUT, "solver.method", "method %d: must be auto, exact or cvode", o->method);
     return SS_OK;
@@ -148,7 +153,7 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
         summary->method = SS_METHOD_EXACT;
         return ss_chain_run_exact(c, o, fn, user, summary, err);
     }
-    if (o->method == SS_METHOD_AUTO && ss_chain_exact_applies(c)) {
+    if (o->method == SS_METHOD_AUTO && ss_chain_exact_applies(c) && c->nodes <= SS_CHAIN_EXACT_AUTO_NODES) {
         ss_error local_err;
         summary->method = SS_METHOD_EXACT;
         /* An exact run refuses before its first sample (status

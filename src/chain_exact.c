@@ -742,7 +742,7 @@ static int emit(ss_chain_sample_fn fn, void *user, ss_chain_summary *sum, const 
 {
     sum->rows++;
     sum->t_end = smp->t;
-    return fn(user, smp) ? SS_STOPPED : SS_OK;
+    return fn && fn(user, smp) ? SS_STOPPED : SS_OK;
 }
 
 int ss_chain_exact_applies(const ss_chain *c)

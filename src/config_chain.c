@@ -94,8 +94,13 @@ static int place_damping(const ss_config *cfg, const ss_params *p, ss_chain *ch,
     ch->ground_damping[0] += value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
     /* Rayleigh's mass-proportional part (mud drag), below the drive. */
     double alpha = value_or(cfg, SS_SET_STRING_MASS_DAMPING, 0.0);
-    for (size_t i = 1; i <= b; i++)
+    for (size_t i = 1; i <= b; i++) {
         ch->ground_damping[i] += alpha * ch->inertia[i];
+        if (!isfinite(ch->ground_damping[i]))
+            return ss_error_set(err, SS_ERR_INPUT, "string.mass_damping",
+                                "string.mass_damping = %g: alpha J at node %zu (J = %g kg m^2) is not finite", alpha, i,
+                                ch->inertia[i]);
+    }
     if (p->chain_given && p->damping == 0.0)
         return SS_OK; /* dampers node by node, or none */
     const char *model = p->model->name;

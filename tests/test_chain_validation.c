@@ -8,7 +8,10 @@
  *    exact pendulum (ss_trajectory_run, rest start) to 1e-9;
  *  - the exact and CVODE paths agree on Coulomb cases of the paper's string;
  *  - the lumping of sections keeps Eq. 4's series stiffness and the total
- *    polar inertia, and the soft PI gain is Z = J_p sqrt(G rho).
+ *    polar inertia, and the soft PI gain is Z = J_p sqrt(G rho);
+ *  - the choice of path: auto takes the exact path for Coulomb chains up to
+ *    SS_CHAIN_EXACT_AUTO_NODES nodes and CVODE beyond; exact refuses more
+ *    than SS_CHAIN_EXACT_MAX_NODES (chain.h).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -272,8 +275,53 @@ static void test_lumping_and_tuning(void)
     ss_config_free(&cfg);
 }
 
+/* A uniform chain of n nodes turned at 1 rad/s against a Coulomb bit. */
+static ss_chain *uniform_chain(size_t n)
+{
+    ss_chain *ch = ss_chain_create(n);
+    CHECK(ch != NULL, "chain of %zu nodes", n);
+    if (!ch)
+        return NULL;
+    for (size_t i = 0; i < n; i++)
+        ch->inertia[i] = 1.0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        ch->stiffness[i] = 1e4;
+        ch->damping[i] = 1.0;
+    }
+    ch->drive.mode = SS_DRIVE_SPEED;
+    ch->drive.speed = 1.0;
+    ch->friction.static_torque = 10.0;
+    ch->friction.kinetic_torque = 8.0;
+    return ch;
+}
+
+static void test_path_choice(void)
+{
+    ss_chain_options o = {SS_METHOD_AUTO, 0.05, 0.05, 0.0, 0.0, 0};
+    ss_chain_summary sum;
+    ss_error err;
+    ss_chain *small = uniform_chain(20), *large = uniform_chain(SS_CHAIN_EXACT_AUTO_NODES + 1),
+             *huge = uniform_chain(SS_CHAIN_EXACT_MAX_NODES + 1);
+    if (small && large && huge) {
+        CHECK(ss_chain_run(small, &o, NULL, NULL, &sum, &err) >= 0 && sum.method == SS_METHOD_EXACT,
+              "auto, 20 nodes: the exact path (method %d)", sum.method);
+        CHECK(ss_chain_run(large, &o, NULL, NULL, &sum, &err) >= 0 && sum.method == SS_METHOD_CVODE,
+              "auto, %d nodes: CVODE (method %d)", SS_CHAIN_EXACT_AUTO_NODES + 1, sum.method);
+        o.method = SS_METHOD_EXACT;
+        CHECK(ss_chain_run(huge, &o, NULL, NULL, &sum, &err) == SS_ERR_INPUT && strcmp(err.key, "solver.method") == 0,
+              "exact refuses %d nodes (key %s)", SS_CHAIN_EXACT_MAX_NODES + 1, err.key);
+        o.method = SS_METHOD_CVODE;
+        CHECK(ss_chain_run(huge, &o, NULL, NULL, &sum, &err) >= 0 && sum.method == SS_METHOD_CVODE,
+              "CVODE takes %d nodes: %s", SS_CHAIN_EXACT_MAX_NODES + 1, err.message);
+    }
+    ss_chain_free(&small);
+    ss_chain_free(&large);
+    ss_chain_free(&huge);
+}
+
 int main(void)
 {
+    test_path_choice();
     test_lumping_and_tuning();
     test_one_element_is_the_pendulum("kelvin-voigt", "0.85");
     test_one_element_is_the_pendulum("kelvin-voigt", "0.65");

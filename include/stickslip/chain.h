@@ -78,9 +78,18 @@ enum ss_chain_end {
 int ss_chain_natural_frequencies(const ss_chain *chain, int top, int bit, double *omega,
                                  size_t count, size_t *found, ss_error *err);
 
+/* The exact path decomposes each phase's matrix (2 states a node) once per
+ * run, O(nodes^3) time and O(nodes^2) memory: AUTO takes it up to
+ * SS_CHAIN_EXACT_AUTO_NODES nodes (about 2 s of decomposition there; CVODE,
+ * O(nodes) a step, is faster beyond), and EXACT refuses chains of more than
+ * SS_CHAIN_EXACT_MAX_NODES (minutes of decomposition, a few hundred MB). */
+#define SS_CHAIN_EXACT_AUTO_NODES 256
+#define SS_CHAIN_EXACT_MAX_NODES 1024
+
 enum ss_chain_method {
-    SS_METHOD_AUTO = 0,  /* exact when the law is not speed dependent and the phases are diagonalisable, else CVODE */
-    SS_METHOD_EXACT = 1, /* modal closed form per phase (Coulomb only) */
+    SS_METHOD_AUTO = 0,  /* exact when the law is not speed dependent, the chain has at most
+                            SS_CHAIN_EXACT_AUTO_NODES nodes and the phases are diagonalisable, else CVODE */
+    SS_METHOD_EXACT = 1, /* modal closed form per phase (Coulomb only, at most SS_CHAIN_EXACT_MAX_NODES nodes) */
     SS_METHOD_CVODE = 2  /* SUNDIALS CVODE, BDF, restarted at every switch */
 };
 
@@ -126,7 +135,7 @@ int ss_chain_options_check(const ss_chain *chain, const ss_chain_options *opts, 
 /* Runs from the rest start to opts->duration, writing samples on the grid
  * t = k dt and twice at every switch (end of the old phase, start of the
  * new one). SS_OK, SS_STOPPED (callback returned non-zero) or an error;
- * summary may be NULL. */
+ * fn and summary may be NULL. */
 int ss_chain_run(const ss_chain *chain, const ss_chain_options *opts, ss_chain_sample_fn fn,
                  void *user, ss_chain_summary *summary, ss_error *err);
 
