@@ -168,7 +168,9 @@ static void format_cell(double xv, double yv, cell *c)
         *p++ = c->stick_slip ? '1' : '0';
         for (int k = 0; k < 5; k++) {
             *p++ = ',';
-            if (k > 0 || c->stick_slip) /* no period without stick-slip */
+            /* no period without stick-slip; a value without meaning (the ssi
+             * of a bit that never turns: its mean speed is 0) is left empty */
+            if ((k > 0 || c->stick_slip) && isfinite(values[k]))
                 p += cli_format_double(p, (size_t)(end - p), values[k]);
         }
     }

@@ -111,10 +111,20 @@ void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, doubl
         else
             snprintf(period, sizeof period, "-");
         snprintf(range, sizeof range, "%.4g .. %.4g", cy[i].bit_speed_min + 0.0, cy[i].bit_speed_max + 0.0);
-        printf("  %-4zu %10s  %-10s %10s %8.3f %15s %9.3g %9.3g\n", i + 1, label,
+        char ssi_speed[32] = "-", ssi_torque[32] = "-"; /* none when the mean is 0 */
+        if (isfinite(cy[i].ssi_speed))
+            snprintf(ssi_speed, sizeof ssi_speed, "%.3g", cy[i].ssi_speed);
+        if (isfinite(cy[i].ssi_torque))
+            snprintf(ssi_torque, sizeof ssi_torque, "%.3g", cy[i].ssi_torque);
+        printf("  %-4zu %10s  %-10s %10s %8.3f %15s %9s %9s\n", i + 1, label,
                cy[i].stick_slip ? "yes" : cy[i].stuck ? "stuck" : "no", period, cy[i].stick_fraction, range,
-               cy[i].ssi_speed, cy[i].ssi_torque);
+               ssi_speed, ssi_torque);
     }
+    for (size_t i = 0; i < p->n_cases; i++)
+        if (cy[i].exact_until > 0.0)
+            printf("  case %zu: the exact path handed over to cvode at t = %.6g s (its rounding could not resolve "
+                   "the bit's speed)\n",
+                   i + 1, cy[i].exact_until);
 }
 
 cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
@@ -133,6 +143,7 @@ cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, doub
         cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
         cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
         cJSON_AddStringToObject(o, "method", method_name(y->method));
+        cli_json_number(o, "exact_until_s", y->exact_until > 0.0 ? y->exact_until : NAN);
         cJSON_AddBoolToObject(o, "stick_slip", y->stick_slip);
         cJSON_AddBoolToObject(o, "stuck", y->stuck);
         cJSON_AddNumberToObject(o, "breakaways", (double)y->breakaways);

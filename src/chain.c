@@ -151,15 +151,28 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
     *summary = (ss_chain_summary){0};
     if (o->method == SS_METHOD_EXACT) {
         summary->method = SS_METHOD_EXACT;
-        return ss_chain_run_exact(c, o, fn, user, summary, err);
+        return ss_chain_run_exact(c, o, fn, user, summary, NULL, err);
     }
     if (o->method == SS_METHOD_AUTO && ss_chain_exact_applies(c) && c->nodes <= SS_CHAIN_EXACT_AUTO_NODES) {
         ss_error local_err;
+        ss_chain_resume from = {0.0, malloc(ss_chain_state_size(c) * sizeof(double)), 0, 0};
+        if (!from.y)
+            return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
         summary->method = SS_METHOD_EXACT;
         /* An exact run refuses before its first sample (status
          * SS_ERR_NUMERIC, key "solver.method") when a phase is not
-         * diagonalisable; CVODE takes over then. */
-        st = ss_chain_run_exact(c, o, fn, user, summary, &local_err);
+         * diagonalisable; CVODE takes over then from rest. When the exact
+         * path's rounding cannot follow the bit any more, CVODE goes on from
+         * where it stopped. */
+        st = ss_chain_run_exact(c, o, fn, user, summary, &from, &local_err);
+        if (st == SS_CHAIN_HANDOVER) {
+            summary->method = SS_METHOD_CVODE;
+            summary->exact_until = from.t;
+            st = ss_chain_run_cvode(c, o, fn, user, summary, &from, err);
+            free(from.y);
+            return st;
+        }
+        free(from.y);
         if (!(st == SS_ERR_NUMERIC && summary->rows == 0)) {
             if (st < 0 && err)
                 *err = local_err;
@@ -169,5 +182,5 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
     }
     /* SS_METHOD_CVODE, or AUTO without the exact path (methods were checked). */
     summary->method = SS_METHOD_CVODE;
-    return ss_chain_run_cvode(c, o, fn, user, summary, err);
+    return ss_chain_run_cvode(c, o, fn, user, summary, NULL, err);
 }

@@ -83,6 +83,7 @@ int ss_chain_analyse(const ss_chain *chain, const ss_chain_options *opts, double
     if (st < 0)
         return st;
     cycle->method = sum.method;
+    cycle->exact_until = sum.exact_until;
     double span = a.prev.t - a.first.t;
     if (!a.started || !(span > 0.0))
         return ss_error_set(err, SS_ERR_INPUT, "settle", "no samples after the settling time %g s: use a longer run",

@@ -3,7 +3,8 @@
  * (BDF, banded direct solver, analytic Jacobian) integrates the equations of
  * ss_chain_derivative phase by phase, restarted (CVodeReInit) at every mode
  * switch. Any friction law works: the slip friction is evaluated at the
- * current bit speed.
+ * current bit speed. A run starts from rest, or goes on from where the exact
+ * path handed it over (ss_chain_resume: time, state, phase, grid index).
  *
  * CVODE's vector is the shared state in another order, interleaved along the
  * string:  z, w_0, u_0, w_1, u_1, ..., u_{n-2}, w_{n-1}, theta_bit  (z at 0,
@@ -296,7 +297,7 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
 }
 
 int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
-                       ss_chain_summary *sum, ss_error *err)
+                       ss_chain_summary *sum, const ss_chain_resume *from, ss_error *err)
 {
     const size_t n = ss_chain_state_size(c);
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
@@ -327,12 +328,21 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     }
     double *y = N_VGetArrayPointer(yv);
     cv_fill_perm(c, run.perm);
-    ss_chain_initial_state(c, run.ys);
+    double t = 0.0;     /* time of the state in y */
+    double kgrid = 0.0; /* next grid index (exact as a double up to 2^53) */
+    if (from) {
+        memcpy(run.ys, from->y, n * sizeof *run.ys);
+        run.phase = from->phase;
+        t = from->t;
+        kgrid = (double)from->grid;
+    } else {
+        ss_chain_initial_state(c, run.ys);
+        run.phase = ss_chain_stick_decision(c, run.ys);
+    }
     for (size_t p = 0; p < n; p++)
         y[p] = run.ys[run.perm[p]];
-    run.phase = ss_chain_stick_decision(c, run.ys);
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
-        CVodeInit(mem, cv_rhs, 0.0, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
+        CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
         CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
         CVodeSetMaxNumSteps(mem, CV_MAX_STEPS) != CV_SUCCESS || CVodeRootInit(mem, 2, cv_roots) != CV_SUCCESS ||
         CVodeSetNoInactiveRootWarn(mem) != CV_SUCCESS || cv_set_directions(mem, run.phase) != CV_SUCCESS) {
@@ -341,10 +351,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         goto done;
     }
 
-    double t = 0.0;         /* time of the state in y */
-    double kgrid = 0.0;     /* next grid index (exact as a double up to 2^53) */
     int peaked = 0;         /* slip: |w_bit| has had a maximum in this phase */
-    double t_restart = 0.0; /* time of the last restart */
+    double t_restart = t;   /* time of the last restart */
     long stalls = 0;        /* consecutive restarts without time advancing */
     for (;;) {
         double tk = kgrid * dt;

@@ -765,15 +765,36 @@ int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_c
                               ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,
                               ss_error *err);
 
+static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
+                     ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,
+                     ss_chain_resume *handover, ss_error *err);
+
 int ss_chain_run_exact(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
-                       ss_chain_summary *sum, ss_error *err)
+                       ss_chain_summary *sum, ss_chain_resume *handover, ss_error *err)
 {
-    return ss_chain_exact_run_states(c, o, fn, user, NULL, NULL, sum, err);
+    return exact_run(c, o, fn, user, NULL, NULL, sum, handover, err);
 }
 
 int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                               ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,
                               ss_error *err)
+{
+    return exact_run(c, o, fn, user, state_fn, state_user, sum, NULL, err);
+}
+
+/* False stops: slips that end at w_bit = 0 with the bit still driven on,
+ * s H > T_K (+ a margin of 1e-6 T_S and the tie margin), so accelerating in
+ * its direction. In exact arithmetic there are none: H is continuous, and a
+ * bit that decelerates to zero has s H <= T_K there. The slip goes on from
+ * w_bit = 0 (no switch is written, as on CVODE's path); FALSE_STOPS_MAX of
+ * them in a row mean that the bit's speed is below the rounding of its
+ * modal sum (a state many orders of magnitude above the friction's scale),
+ * and the run is handed over. */
+#define FALSE_STOPS_MAX 16
+
+static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
+                     ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,
+                     ss_chain_resume *handover, ss_error *err)
 {
     ss_chain_summary local = {0};
     if (!sum)
@@ -831,7 +852,7 @@ int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_c
     ss_chain_initial_state(c, y);
     int phase = ss_chain_stick_decision(c, y);
     double t0 = 0.0;
-    long k = 0, zero_run = 0;
+    long k = 0, zero_run = 0, false_stops = 0;
     ss_chain_sample smp;
     st = SS_OK;
     for (;;) {
@@ -926,6 +947,30 @@ int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_c
             y[SS_CHAIN_SPEED(c, b)] = 0.0;
             fr_old = r.friction;
             next = ss_chain_stick_decision(c, y);
+            double margin = 1e-6 * ts + TIE_ULPS * DBL_EPSILON *
+                                            (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
+                                             fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + ts);
+            int driven_on = (double)phase * ss_chain_hold_torque(c, y) - c->friction.kinetic_torque > margin;
+            if (driven_on || next == phase) {
+                if (++false_stops < FALSE_STOPS_MAX) {
+                    t0 = t_ev;
+                    continue;
+                }
+                if (handover) {
+                    handover->t = t_ev;
+                    memcpy(handover->y, y, r.ns * sizeof *y);
+                    handover->phase = phase;
+                    handover->grid = k;
+                    st = SS_CHAIN_HANDOVER;
+                } else {
+                    st = ss_error_set(err, SS_ERR_NUMERIC, "solver.method",
+                                      "exact path: at t = %.9g s the bit's speed is below the rounding of its modal "
+                                      "sum (%d slips in a row ended with the bit driven on); use cvode or auto",
+                                      t_ev, FALSE_STOPS_MAX);
+                }
+                break;
+            }
+            false_stops = 0;
         }
         ss_chain_sample_fill(c, t_ev, y, phase, fr_old, 1, &smp);
         if (state_fn && (state_fn(state_user, t_ev, y, phase, 1) || state_fn(state_user, t_ev, y, next, 1))) {

@@ -54,11 +54,29 @@ void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phas
  * slip in the direction of H. */
 int ss_chain_stick_decision(const ss_chain *c, const double *y);
 
-/* The two paths, after ss_chain_check and option checks by ss_chain_run. */
+/* Where a run stands between two phases: its time, its full state (w_bit =
+ * 0 at a slip's end), the phase it goes on in, and the next grid index. */
+typedef struct ss_chain_resume {
+    double t;
+    double *y; /* ss_chain_state_size entries, owned by the caller */
+    int phase;
+    long grid;
+} ss_chain_resume;
+
+/* ss_chain_run_exact's status when it hands the run over (see below). */
+#define SS_CHAIN_HANDOVER 100
+
+/* The two paths, after ss_chain_check and option checks by ss_chain_run;
+ * both add to *sum. The exact path, when its rounding can no longer resolve
+ * the bit's speed (a string whose state is many orders of magnitude above
+ * the friction's scale: slips that end with the bit accelerating), fails
+ * with SS_ERR_NUMERIC, or, given a resume, fills it and returns
+ * SS_CHAIN_HANDOVER (its samples so far written). CVODE starts from rest,
+ * or from a resume. */
 int ss_chain_run_exact(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn,
-                       void *user, ss_chain_summary *sum, ss_error *err);
+                       void *user, ss_chain_summary *sum, ss_chain_resume *handover, ss_error *err);
 int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn,
-                       void *user, ss_chain_summary *sum, ss_error *err);
+                       void *user, ss_chain_summary *sum, const ss_chain_resume *from, ss_error *err);
 /* 1 when the exact path can take this chain (Coulomb law; the caller
  * learns of non-diagonalisable phases from ss_chain_run_exact's error). */
 int ss_chain_exact_applies(const ss_chain *c);

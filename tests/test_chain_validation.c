@@ -11,7 +11,10 @@
  *    polar inertia, and the soft PI gain is Z = J_p sqrt(G rho);
  *  - the choice of path: auto takes the exact path for Coulomb chains up to
  *    SS_CHAIN_EXACT_AUTO_NODES nodes and CVODE beyond; exact refuses more
- *    than SS_CHAIN_EXACT_MAX_NODES (chain.h).
+ *    than SS_CHAIN_EXACT_MAX_NODES (chain.h);
+ *  - a state far above the friction's scale: exact fails naming
+ *    solver.method, auto hands over to CVODE and ends where CVODE from rest
+ *    ends, with the same switches.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -319,9 +322,61 @@ static void test_path_choice(void)
     ss_chain_free(&huge);
 }
 
+typedef struct last_sample {
+    ss_chain_sample s;
+    long rows;
+    int ordered; /* sample times never decrease, and only switches repeat a time */
+} last_sample;
+
+static int keep_last(void *user, const ss_chain_sample *s)
+{
+    last_sample *l = user;
+    if (l->rows > 0 && (s->t < l->s.t || (s->t == l->s.t && !(s->event && l->s.event))))
+        l->ordered = 0;
+    l->s = *s;
+    l->rows++;
+    return 0;
+}
+
+/* A torque drive 1e10 times the bit's static limit: the string's speeds
+ * dwarf the bit's, whose slip speed is then below the rounding of the exact
+ * path's modal sums. exact must say so; auto must hand over to CVODE and
+ * end where a CVODE run from rest ends. */
+static void test_handover(void)
+{
+    ss_chain *ch = uniform_chain(5);
+    if (!ch)
+        return;
+    ch->drive.mode = SS_DRIVE_TORQUE;
+    ch->drive.torque = 1e11;
+    ss_chain_options o = {SS_METHOD_EXACT, 0.5, 0.01, 0.0, 0.0, 0};
+    ss_chain_summary sum;
+    ss_error err;
+    int st = ss_chain_run(ch, &o, NULL, NULL, &sum, &err);
+    CHECK(st == SS_ERR_NUMERIC && strcmp(err.key, "solver.method") == 0 && strstr(err.message, "use cvode"),
+          "exact says its rounding cannot follow the bit (status %d: %s)", st, err.message);
+    last_sample a = {.ordered = 1}, b = {.ordered = 1};
+    o.method = SS_METHOD_AUTO;
+    st = ss_chain_run(ch, &o, keep_last, &a, &sum, &err);
+    CHECK(st == SS_OK && sum.method == SS_METHOD_CVODE && sum.exact_until > 0.0 && sum.exact_until < o.duration,
+          "auto hands over to CVODE (status %d, method %d, at t = %g s)", st, sum.method, sum.exact_until);
+    CHECK(a.ordered && a.rows == 51 + 2 * sum.events, "auto: %ld rows in order (%ld switches)", a.rows, sum.events);
+    o.method = SS_METHOD_CVODE;
+    ss_chain_summary sc;
+    CHECK(ss_chain_run(ch, &o, keep_last, &b, &sc, &err) == SS_OK && sc.exact_until == 0.0, "cvode: %s",
+          err.message);
+    CHECK(sc.events == sum.events && sc.breakaways == sum.breakaways, "switches: auto %ld, cvode %ld", sum.events,
+          sc.events);
+    CHECK(a.s.t == b.s.t && a.s.phase == b.s.phase, "both end at t = %g s", b.s.t);
+    CHECK_REL(a.s.bit_speed, b.s.bit_speed, 1e-6, "bit speed at the end, auto against cvode");
+    CHECK_REL(a.s.drive_speed, b.s.drive_speed, 1e-6, "drive speed at the end, auto against cvode");
+    ss_chain_free(&ch);
+}
+
 int main(void)
 {
     test_path_choice();
+    test_handover();
     test_lumping_and_tuning();
     test_one_element_is_the_pendulum("kelvin-voigt", "0.85");
     test_one_element_is_the_pendulum("kelvin-voigt", "0.65");

@@ -125,7 +125,10 @@ typedef struct ss_chain_summary {
     long events;     /* mode switches */
     long breakaways; /* stick -> slip switches */
     double t_end;    /* time of the last sample */
-    int method;      /* the path used: SS_METHOD_EXACT or SS_METHOD_CVODE */
+    int method;      /* the path that ended the run: SS_METHOD_EXACT or SS_METHOD_CVODE */
+    double exact_until; /* AUTO: when the exact path handed the run to CVODE, because its rounding could no
+                           longer resolve the bit's speed (a state far above the friction's scale); 0: no
+                           hand-over */
 } ss_chain_summary;
 
 /* The checks ss_chain_run makes before it starts: the chain, the options,
@@ -151,7 +154,8 @@ typedef struct ss_chain_cycle {
     double surface_torque_min, surface_torque_max, surface_torque_mean; /* N m */
     double ssi_speed;        /* (max - min) / (2 mean) of the bit speed */
     double ssi_torque;       /* (max - min) / mean of the surface torque */
-    int method;              /* path used */
+    int method;              /* path that ended the run */
+    double exact_until;      /* as ss_chain_summary's: CVODE from then on; 0: no hand-over */
 } ss_chain_cycle;
 
 /* Runs as ss_chain_run and measures over [settle, duration]: ranges from
