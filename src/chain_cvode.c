@@ -45,7 +45,9 @@
  * same decision (in a tie: the direction of the crossed limit). A switch
  * writes two samples at its time (old phase and friction, then new), after
  * a grid sample at the same time. More than 1000 consecutive restarts within
- * 1e-12 (|t| + duration) of each other are chattering: SS_ERR_NUMERIC.
+ * 1e-12 (|t| + duration) of each other are chattering: SS_ERR_NUMERIC; so
+ * is a run that needs more than 10^6 + 10^5 steps per simulated second (a
+ * lightly damped mode far faster than the run's time scale).
  * CVODE never prints: its messages go to a handler that keeps the last one
  * for the error report.
  *
@@ -83,6 +85,12 @@
 #define CV_LIFT_ULPS 64.0
 #define CV_BAND_ULPS 128.0
 #define CV_MAX_STEPS 100000L  /* per CVode call; the run goes on after more */
+/* Steps a run may take: 10^6 plus 10^5 per simulated second (runs of the
+ * paper's string and the NL&C case take 80 to 250 per second). Beyond, the
+ * chain has a lightly damped mode too fast for BDF to step over: an error,
+ * not hours of stepping. */
+#define CV_STEPS_BASE 1e6
+#define CV_STEPS_PER_SECOND 1e5
 #define CV_BANDWIDTH 2        /* upper and lower, of the interleaved order */
 
 typedef struct cv_run {
@@ -353,6 +361,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
 
     int peaked = 0;         /* slip: |w_bit| has had a maximum in this phase */
     double t_restart = t;   /* time of the last restart */
+    const double t_begin = t;
+    long steps_before = 0; /* steps taken before the last restart */
     long stalls = 0;        /* consecutive restarts without time advancing */
     for (;;) {
         double tk = kgrid * dt;
@@ -371,6 +381,15 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             break;
         double tout = grid_left ? tk : duration, tret = t;
         int flag = CVode(mem, tout, yv, &tret, CV_NORMAL);
+        long steps_now = 0;
+        CVodeGetNumSteps(mem, &steps_now);
+        if ((double)(steps_before + steps_now) > CV_STEPS_BASE + CV_STEPS_PER_SECOND * (tret - t_begin)) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "solver.method",
+                              "cvode path: %ld steps by t = %.6g s: the chain has a lightly damped mode too fast to "
+                              "step over (use solver.method = exact with Coulomb friction, or add damping)",
+                              steps_before + steps_now, tret);
+            goto done;
+        }
         if (flag == CV_TOO_MUCH_WORK)
             continue; /* time advanced: a step budget, not a failure */
         if (flag < 0) {
@@ -450,6 +469,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         run.phase = next;
         peaked = 0;
         run.peak = 0.0;
+        steps_before += steps_now;
         if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, next) != CV_SUCCESS) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
                               run.msg[0] ? run.msg : "(no message)");

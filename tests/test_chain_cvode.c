@@ -16,8 +16,9 @@
  *     interleaved order) under each drive against the exact modal path
  *     (Coulomb, a breakaway at least): switch sequences, switch times and
  *     grid bit speeds;
- *  5. error paths: a CVODE failure, the event limit and a stopping callback
- *     give their status and a one-line message, and nothing on stderr.
+ *  5. error paths: a CVODE failure, the event limit, the step budget and a
+ *     stopping callback give their status and a one-line message, and
+ *     nothing on stderr.
  * Everything at rtol = atol = 1e-10 (the defaults).
  */
 #define _POSIX_C_SOURCE 200809L
@@ -701,9 +702,44 @@ static void test_errors(void)
     ss_chain_free(&c);
 }
 
+/* The step budget: an undamped mode of 10^6 rad/s (a stiff spring between
+ * two unit inertias) cannot be stepped over by BDF; the run must stop with
+ * an error after its budget (10^6 steps and 10^5 a simulated second), long
+ * before its 20 s, and the exact path must run it. */
+static void test_step_budget(void)
+{
+    ss_chain *c = ss_chain_create(3);
+    CHECK(c != NULL, "chain");
+    if (!c)
+        return;
+    for (int i = 0; i < 3; i++)
+        c->inertia[i] = 1.0;
+    c->stiffness[0] = 1e12;
+    c->stiffness[1] = 1e-3;
+    c->drive.mode = SS_DRIVE_SPEED;
+    c->drive.speed = 2.0 * PI;
+    c->friction.static_torque = 10.0;
+    c->friction.kinetic_torque = 8.0;
+    ss_chain_options o = {SS_METHOD_CVODE, 20.0, 0.01, 0.0, 0.0, 0};
+    ss_chain_summary sum;
+    ss_error err;
+    long rows = 0, bytes;
+    stop_after = 1 << 30;
+    int st = run_quiet(c, &o, &rows, &sum, &err, &bytes);
+    CHECK(st == SS_ERR_NUMERIC && strcmp(err.key, "solver.method") == 0 && one_line(err.message) &&
+              sum.t_end < 1.0 && bytes == 0,
+          "step budget: status %d at t = %g s, '%s'", st, sum.t_end, err.message);
+    o.method = SS_METHOD_AUTO;
+    st = ss_chain_run(c, &o, NULL, NULL, &sum, &err);
+    CHECK(st == SS_OK && sum.method == SS_METHOD_EXACT && sum.t_end == 20.0, "exact path: status %d", st);
+    ss_chain_free(&c);
+}
+
 int main(void)
 {
     int vg = UNDER_VALGRIND();
+    if (!vg)
+        test_step_budget(); /* 10^6 CVODE steps: minutes under valgrind */
     worst W = {0};
     test_paper(&W);
     test_random(vg ? 6 : 50, &W);
