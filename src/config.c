@@ -204,6 +204,9 @@ static int parse_list(const char *key, const char *text, const ss_setting *s, sl
                                 sizeof item - 1);
         memcpy(item, p, len);
         item[len] = '\0';
+        if (strchr(item, ','))
+            return ss_error_set(err, SS_ERR_INPUT, key,
+                                "%s = '%s': separate the values by spaces (the decimal mark is '.')", key, item);
         int st = parse_number(key, item, s, &out->v[n], err);
         if (st)
             return st;
@@ -509,14 +512,14 @@ static int resolve_chain(const ss_config *cfg, ss_params *p, ss_error *err)
                             "chain.inertia has %zu value: needs at least two nodes (top drive and bit)", nj);
     if (nk != nj - 1)
         return ss_error_set(err, SS_ERR_INPUT, "chain.stiffness",
-                            "chain.stiffness has %zu values: needs %zu, one per spring between the %zu nodes", nk,
-                            nj - 1, nj);
+                            "chain.stiffness has %zu value%s: needs %zu, one per spring between the %zu nodes", nk,
+                            nk == 1 ? "" : "s", nj - 1, nj);
     if (nc && nc != nj - 1)
         return ss_error_set(err, SS_ERR_INPUT, "chain.damping",
-                            "chain.damping has %zu values: needs %zu, one per spring", nc, nj - 1);
+                            "chain.damping has %zu value%s: needs %zu, one per spring", nc, nc == 1 ? "" : "s", nj - 1);
     if (ng && ng != nj)
         return ss_error_set(err, SS_ERR_INPUT, "chain.ground_damping",
-                            "chain.ground_damping has %zu values: needs %zu, one per node", ng, nj);
+                            "chain.ground_damping has %zu value%s: needs %zu, one per node", ng, ng == 1 ? "" : "s", nj);
     double compliance = 0.0, shape = 0.0, inertia = 0.0;
     for (size_t i = 0; i < nk; i++)
         compliance += 1.0 / k[i];
