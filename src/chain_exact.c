@@ -122,6 +122,7 @@ typedef struct xmode {
     double *A;               /* [m*m] row-major, unscaled */
     double *f[2];            /* [m] forcing: stick / forward slip, backward slip */
     double complex *lam;     /* [nt] eigenvalues of the terms */
+    double complex *inv_lam; /* [nt] 1 / lam (0 for lam = 0), so that sampling does no complex division */
     double *wt;              /* [nt] 1 (real) or 2 (first of a complex pair) */
     double complex *v;       /* [nt*m] V columns of the terms, scaled coordinates */
     double complex *vi;      /* [nt*m] rows of V^-1 of the terms */
@@ -222,7 +223,7 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
     md->scale = malloc((size_t)m * sizeof(double));
     md->A = malloc(mm * sizeof(double));
     md->f[0] = malloc(2 * (size_t)m * sizeof(double));
-    md->lam = malloc((size_t)m * (sizeof(double complex) * (3 + N_OUT) + sizeof(double)));
+    md->lam = malloc((size_t)m * (sizeof(double complex) * (4 + N_OUT) + sizeof(double)));
     md->v = malloc(2 * mm * sizeof(double complex));
     md->c[0] = malloc((size_t)N_OUT * (size_t)m * sizeof(double));
     /* LAPACK scratch */
@@ -343,12 +344,14 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
     md->g[1] = gbuf + m;
     for (int o = 0; o < N_OUT; o++)
         md->R[o] = gbuf + (size_t)(2 + o) * m;
+    md->inv_lam = gbuf + (size_t)(2 + N_OUT) * m;
     md->vi = md->v + mm;
     int nt = 0;
     md->grow = 0.0;
     for (int j = 0; j < m; j++) {
         int pair = wi[j] != 0.0 && j + 1 < m;
         md->lam[nt] = complex_of(wr[j], wi[j]);
+        md->inv_lam[nt] = wr[j] == 0.0 && wi[j] == 0.0 ? 0.0 : 1.0 / md->lam[nt];
         md->wt[nt] = pair ? 2.0 : 1.0;
         if (wr[j] > md->grow)
             md->grow = wr[j];
@@ -414,10 +417,12 @@ static void basis(const xmode *md, double s, double complex *E, double complex *
             if (Q)
                 Q[t] = 0.5 * s * s * h2;
         } else {
-            double complex p1 = (ez - 1.0) / z;
-            P[t] = s * p1;
+            /* |z| >= 1, so lam != 0: P = s phi1(z) = (e^z - 1) / lam,
+             * Q = s^2 phi2(z) = s (phi1(z) - 1) / lam */
+            double complex il = md->inv_lam[t];
+            P[t] = (ez - 1.0) * il;
             if (Q)
-                Q[t] = s * s * (p1 - 1.0) / z;
+                Q[t] = s * (P[t] / s - 1.0) * il;
         }
     }
 }
