@@ -10,7 +10,9 @@
  *    recomputed here from the formula;
  *  - under a speed drive the drive turns at its speed;
  *  - the first breakaway from rest (the first time |H| = T_S) is the same
- *    by the exact and the CVODE paths for Coulomb chains (to 1e-6).
+ *    by the exact and the CVODE paths for Coulomb chains (to 1e-6);
+ *  - auto takes the exact path for every Coulomb chain, without handing
+ *    over to CVODE (these chains are of ordinary scale).
  */
 #include <math.h>
 #include <stdint.h>
@@ -126,8 +128,13 @@ static void run_one(ss_chain *c, int method, double duration, watcher *w)
     w->torque_scale = c->friction.static_torque + c->drive.torque + 1.0;
     ss_chain_options o = {method, duration, duration / 500.0, 0.0, 0.0, 0};
     ss_error err;
-    int st = ss_chain_run(c, &o, watch, w, NULL, &err);
+    ss_chain_summary sum;
+    int st = ss_chain_run(c, &o, watch, w, &sum, &err);
     CHECK(st == SS_OK, "run (method %d, %zu nodes, drive %d): %s", method, c->nodes, c->drive.mode, err.message);
+    /* Chains of ordinary scale never need the exact path's hand-over. */
+    if (st == SS_OK && method == SS_METHOD_AUTO && !ss_friction_law_of(&c->friction)->speed_dependent)
+        CHECK(sum.method == SS_METHOD_EXACT && sum.exact_until == 0.0, "auto, Coulomb: exact path (method %d, "
+              "hand-over at %g s)", sum.method, sum.exact_until);
 }
 
 int main(void)
