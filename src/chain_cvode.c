@@ -83,7 +83,7 @@
 #define CV_ZENO_RESTARTS 1000 /* consecutive restarts without time advancing */
 #define CV_GRAZE_FACTOR 100.0
 #define CV_LIFT_ULPS 64.0
-#define CV_BAND_ULPS 128.0
+#define CV_BAND_TIES 4.0 /* the stick band, in tie margins (128 ulps) */
 #define CV_MAX_STEPS 100000L  /* per CVode call; the run goes on after more */
 /* Steps a run may take: 10^6 plus 10^5 per simulated second (runs of the
  * paper's string and the NL&C case take 80 to 250 per second). Beyond, the
@@ -237,10 +237,7 @@ static double cv_graze(const cv_run *r, const double *y)
 
 static double cv_band(const ss_chain *c, const double *y)
 {
-    size_t b = c->nodes - 1;
-    return CV_BAND_ULPS * DBL_EPSILON *
-           (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
-            fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + c->friction.static_torque);
+    return CV_BAND_TIES * ss_chain_hold_tie(c, y);
 }
 
 static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)

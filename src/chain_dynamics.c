@@ -101,13 +101,18 @@ void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phas
     out->event = event;
 }
 
-int ss_chain_stick_decision(const ss_chain *c, const double *y)
+double ss_chain_hold_tie(const ss_chain *c, const double *y)
 {
     size_t b = c->nodes - 1;
+    return 32.0 * DBL_EPSILON *
+           (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
+            fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + c->friction.static_torque);
+}
+
+int ss_chain_stick_decision(const ss_chain *c, const double *y)
+{
     double hold = ss_chain_hold_torque(c, y);
-    double tol = 32.0 * DBL_EPSILON *
-                 (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
-                  fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + c->friction.static_torque);
+    double tol = ss_chain_hold_tie(c, y);
     if (hold > c->friction.static_torque + tol)
         return SS_PHASE_SLIP_FORWARD;
     if (hold < -c->friction.static_torque - tol)

@@ -872,9 +872,7 @@ static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_samp
             sd[1] = (side){ts, 1.0, 0.0};
             nsd = 2;
             double hold = ss_chain_hold_torque(c, y);
-            double tol = TIE_ULPS * DBL_EPSILON *
-                         (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
-                          fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + ts);
+            double tol = ss_chain_hold_tie(c, y);
             for (int q = 0; q < 2; q++) {
                 if (sd[q].c0 + sd[q].sg * hold > tol)
                     continue;
@@ -952,9 +950,7 @@ static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_samp
             y[SS_CHAIN_SPEED(c, b)] = 0.0;
             fr_old = r.friction;
             next = ss_chain_stick_decision(c, y);
-            double margin = 1e-6 * ts + TIE_ULPS * DBL_EPSILON *
-                                            (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
-                                             fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + ts);
+            double margin = 1e-6 * ts + ss_chain_hold_tie(c, y);
             int driven_on = (double)phase * ss_chain_hold_torque(c, y) - c->friction.kinetic_torque > margin;
             if (driven_on || next == phase) {
                 if (++false_stops < FALSE_STOPS_MAX) {

@@ -49,6 +49,9 @@ double ss_chain_slip_friction(const ss_chain *c, int s, double w);
  * (the sample reports T_f = -friction, the pendulum's sign). */
 void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phase, double friction,
                           int event, ss_chain_sample *out);
+/* The tie margin of the hold torque H: 32 ulps of its terms (the last
+ * element's spring and damper torques) and of T_S. */
+double ss_chain_hold_tie(const ss_chain *c, const double *y);
 /* The phase a stuck bit enters at hold torque H: stick while |H| <= T_S
  * (within a tie margin of 32 ulps of the terms of H, as the pendulum), else
  * slip in the direction of H. */

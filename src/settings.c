@@ -7,11 +7,14 @@
 #include <math.h>
 
 #include "settings.h"
+#include "stickslip/chain.h"
 
 #define NUM SS_VALUE_NUMBER
 #define LIST SS_VALUE_LIST
 #define NAME SS_VALUE_NAME
 #define TEXT SS_VALUE_TEXT
+#define DIGITS(x) #x
+#define NUMBER_TEXT(x) DIGITS(x) /* a macro's value as text */
 
 static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_MATERIAL_DENSITY] = {"material", "density", NUM, "kg/m^3", "7850", 0.0, 1, "> 0", "density of every section that gives none"},
@@ -73,7 +76,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_CHAIN_GROUND_DAMPING] = {"chain", "ground_damping", LIST, "N m s/rad", NULL, 0.0, 0, ">= 0",
      "dampers from each node to the ground"},
     [SS_SET_SOLVER_METHOD] = {"solver", "method", NAME, "", "auto", -INFINITY, 0, "auto, exact or cvode",
-     "lumped string: exact modal path (Coulomb), SUNDIALS CVODE, or exact when it applies (Coulomb, <= 256 nodes)"},
+     "lumped string: exact modal path (Coulomb), SUNDIALS CVODE, or exact when it applies (Coulomb, <= "
+     NUMBER_TEXT(SS_CHAIN_EXACT_AUTO_NODES) " nodes)"},
     [SS_SET_SOLVER_RTOL] = {"solver", "rtol", NUM, "", "1e-10", 0.0, 1, "> 0 and < 1", "CVODE relative tolerance"},
     [SS_SET_SOLVER_ATOL] = {"solver", "atol", NUM, "rad/s", "1e-10", 0.0, 1, "> 0", "CVODE absolute tolerance"},
     [SS_SET_RUN_DURATION] = {"run", "duration", NUM, "s", "60", 0.0, 1, "> 0",
