@@ -37,36 +37,37 @@ if(NOT STICKSLIP_REVISION)
 endif()
 
 set(STICKSLIP_SOURCES
-  src/status.c
-  src/error.c
-  src/damping_paper.c
-  src/damping_viscous_bit.c
-  src/damping_kelvin_voigt.c
-  src/damping_registry.c
-  src/system.c
-  src/oscillator.c
-  src/solver.c
-  src/cycle.c
-  src/critical.c
-  src/string_model.c
-  src/number.c
-  src/settings.c
-  src/config.c
-  src/paper_case.c
-  src/trajectory.c
-  src/boundary.c
-  src/param_boundary.c
-  src/friction_coulomb.c
-  src/friction_exponential.c
-  src/friction_registry.c
-  src/chain.c
-  src/chain_dynamics.c
-  src/chain_modes.c
-  src/chain_exact.c
-  src/chain_cvode.c
-  src/chain_analysis.c
-  src/chain_build.c
-  src/config_chain.c
+  src/core/error.c
+  src/core/status.c
+  src/laws/damping_kelvin_voigt.c
+  src/laws/damping_paper.c
+  src/laws/damping_registry.c
+  src/laws/damping_viscous_bit.c
+  src/laws/friction_coulomb.c
+  src/laws/friction_exponential.c
+  src/laws/friction_registry.c
+  src/model/string_model.c
+  src/pendulum/boundary.c
+  src/pendulum/critical.c
+  src/pendulum/cycle.c
+  src/pendulum/oscillator.c
+  src/pendulum/solver.c
+  src/pendulum/system.c
+  src/pendulum/trajectory.c
+  src/config/config.c
+  src/config/config_chain.c
+  src/config/number.c
+  src/config/paper_case.c
+  src/config/settings.c
+  src/sweep/param_boundary.c
+  src/chain/chain.c
+  src/chain/chain_analysis.c
+  src/chain/chain_build.c
+  src/chain/chain_cvode.c
+  src/chain/chain_dynamics.c
+  src/chain/chain_exact.c
+  src/chain/chain_modes.c
+  src/chain/chain_run.c
 )
 # LAPACK (eigen-decompositions of the lumped string) and SUNDIALS CVODE with
 # its serial vector and dense solver (Debian: liblapack-dev, libsundials-dev,

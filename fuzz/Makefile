@@ -20,7 +20,7 @@ LDFLAGS = $(SAN) -fsanitize=fuzzer
 LDLIBS = $(shell pkg-config --libs inih) -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
          -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband $(shell pkg-config --libs lapack) -lm
 
-LIB_OBJ = $(patsubst ../src/%.c,$(B)/obj/src/%.o,$(wildcard ../src/*.c))
+LIB_OBJ = $(patsubst ../src/%.c,$(B)/obj/src/%.o,$(wildcard ../src/*/*.c))
 cli = $(patsubst %,$(B)/obj/cli/%.o,$(1))
 COMMON = $(B)/obj/fuzz/fuzz_common.o $(B)/libstickslip-fuzz.a
 

@@ -6,17 +6,17 @@
 #ifndef STICKSLIP_H
 #define STICKSLIP_H
 
-#include "stickslip/status.h"
-#include "stickslip/damping.h"
-#include "stickslip/system.h"
-#include "stickslip/solver.h"
-#include "stickslip/analysis.h"
-#include "stickslip/string_model.h"
-#include "stickslip/config.h"
-#include "stickslip/trajectory.h"
-#include "stickslip/boundary.h"
-#include "stickslip/param_boundary.h"
-#include "stickslip/friction.h"
-#include "stickslip/chain.h"
+#include "stickslip/core/status.h"
+#include "stickslip/laws/damping.h"
+#include "stickslip/pendulum/system.h"
+#include "stickslip/pendulum/solver.h"
+#include "stickslip/pendulum/analysis.h"
+#include "stickslip/model/string_model.h"
+#include "stickslip/config/config.h"
+#include "stickslip/pendulum/trajectory.h"
+#include "stickslip/pendulum/boundary.h"
+#include "stickslip/sweep/param_boundary.h"
+#include "stickslip/laws/friction.h"
+#include "stickslip/chain/chain.h"
 
 #endif

@@ -1,6 +1,6 @@
 /*
  * The dimensionless stick-slip boundary and the boundaries in single keys.
- * gamma*(xi) (src/boundary.c) must reproduce the paper's critical
+ * gamma*(xi) (src/pendulum/boundary.c) must reproduce the paper's critical
  * difference (Sect. 4: 0.236) and the consistent models' 0.27336
  * (MODEL.md); the boundary in drive.rpm and bit.wob must match the closed
  * forms that follow from gamma = (T_S - T_K - a - b)/(phi sqrt(KJ)) =

@@ -1,5 +1,5 @@
 /*
- * The CVODE path of the lumped string (src/chain_cvode.c) against
+ * The CVODE path of the lumped string (src/chain/chain_cvode.c) against
  * independent answers:
  *  1. a 2-node chain (drive at constant speed, one bit inertia) is the
  *     seed's pendulum: switch times, phases and grid samples of bit speed
@@ -541,7 +541,7 @@ static int on_restick(void *user, const ss_chain_sample *s)
     return 0;
 }
 
-/* Within the graze tolerance (header of src/chain_cvode.c, ~7e-9 rad/s
+/* Within the graze tolerance (header of src/chain/chain_cvode.c, ~7e-9 rad/s
  * here) a trough counts as touching zero: T_S - T_K = (1 +- rel) critical
  * with troughs of about -+4.7e-3 rel rad/s stick again on both sides. */
 static void test_graze_band(void)

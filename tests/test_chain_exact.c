@@ -1,5 +1,5 @@
 /*
- * The exact (modal) path of the lumped string, src/chain_exact.c:
+ * The exact (modal) path of the lumped string, src/chain/chain_exact.c:
  *  1. a 2-node chain (drive at SPEED, one spring, the bit) is the library's
  *     exact pendulum (ss_trajectory_run): Kelvin-Voigt <-> damping[0],
  *     viscous-bit <-> ground_damping[1]; the paper's cases and random sets
@@ -21,11 +21,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "chain_impl.h"
+#include "chain/chain_impl.h"
 #include "check.h"
 #include "stickslip.h"
 
-/* Test entry of src/chain_exact.c (in no header). */
+/* Test entry of src/chain/chain_exact.c (in no header). */
 typedef int (*ss_chain_exact_state_fn)(void *user, double t, const double *y, int phase, int event);
 int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                               ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,

@@ -71,7 +71,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "stickslip/chain.h"
+#include "stickslip/chain/chain.h"
 
 static const double PI = 3.14159265358979323846;
 static int verbose = 0;
@@ -266,7 +266,7 @@ static void test_reference_uniform(void)
 
 static void test_convergence(void)
 {
-    /* The paper's string (src/paper_case.c): 2800 m drill pipe over 200 m of collars. */
+    /* The paper's string (src/config/paper_case.c): 2800 m drill pipe over 200 m of collars. */
     const ss_section paper[] = {
         {2800.0, 0.127, 0.1086, 7850.0, 80e9},
         {200.0, 0.1651, 0.0572, 7850.0, 80e9},

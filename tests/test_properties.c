@@ -21,7 +21,7 @@
  *     finite, except t1 = +inf (and x1 = NaN) of the last, steady, phase.
  *     A second step after SS_STEADY_SLIDING returns it again.
  * (2) Event times. Slips: t1 > t0 strictly. Sticks: t1 >= t0. What the
- *     library guarantees (src/solver.c make_stick, decide_at_rest): a stick
+ *     library guarantees (src/pendulum/solver.c make_stick, decide_at_rest): a stick
  *     lasts fl(t0 + max(0, (T_S - H(x0))/(K phi))) - t0, where the bit is
  *     held only if H(x0) <= T_S + tol, tol = 32 ulps of the torques H was
  *     computed from. So a zero-length stick happens only at a tie, when

@@ -1,0 +1,139 @@
+/*
+ * Configuration: every input is a key "section.name" (numbered string
+ * sections "section.N.name", N = 1 top to bottom), set from text exactly as
+ * it appears in an INI file or a -s override. Keys are described once in a
+ * table (name, unit, default, allowed range, doc) that drives parsing,
+ * validation, --help and docs. ss_config_resolve checks the whole set and
+ * turns it into the lumped parameters of each friction case.
+ */
+#ifndef STICKSLIP_CONFIG_H
+#define STICKSLIP_CONFIG_H
+
+#include <stddef.h>
+
+#include "stickslip/laws/damping.h"
+#include "stickslip/core/status.h"
+#include "stickslip/pendulum/system.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SS_MAX_CASES 64     /* values in the friction.mu_s list */
+#define SS_MAX_SECTIONS 1000
+#define SS_MAX_TEXT 64      /* longest text value, with its NUL */
+
+enum ss_value_kind {
+    SS_VALUE_NUMBER, /* one finite number */
+    SS_VALUE_LIST,   /* whitespace-separated finite numbers */
+    SS_VALUE_NAME,   /* one of a fixed set of names */
+    SS_VALUE_TEXT    /* free text (printable, < SS_MAX_TEXT bytes) */
+};
+
+typedef struct ss_setting {
+    const char *section;       /* "bit"; "section" for section.N */
+    const char *name;          /* "wob" */
+    int kind;                  /* enum ss_value_kind */
+    const char *unit;          /* "N", "" for none */
+    const char *default_value; /* text of the default, or NULL: none */
+    double min;                /* lower bound (-INFINITY: none) */
+    int min_exclusive;         /* 1: value > min; 0: value >= min */
+    const char *allowed;       /* what is allowed, for messages */
+    const char *doc;           /* one line */
+} ss_setting;
+
+size_t ss_setting_count(void);
+const ss_setting *ss_setting_at(size_t i);
+
+/* Opaque set of key values. */
+typedef struct ss_config ss_config;
+
+/* An empty configuration (nothing set); NULL when out of memory. */
+ss_config *ss_config_create(void);
+/* Frees *cfg and sets it to NULL; NULL and *cfg == NULL are fine. */
+void ss_config_free(ss_config **cfg);
+
+/* Sets key from text, replacing any earlier value. SS_ERR_INPUT for an
+ * unknown key or a value that does not parse or is out of range. */
+int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *err);
+/* Sets a numeric key (a list key gets a one-value list) from a double,
+ * with the same range checks as ss_config_set. */
+int ss_config_set_number(ss_config *cfg, const char *key, double value, ss_error *err);
+/* 1 and *value if the numeric key holds a value (a list: its first), else 0. */
+int ss_config_number(const ss_config *cfg, const char *key, double *value);
+/* The description of a key ("section.2.length" finds section.N.length), or
+ * NULL if there is no such key. */
+const ss_setting *ss_setting_find(const char *key);
+/* An independent copy (free with ss_config_free), or NULL when out of memory. */
+ss_config *ss_config_copy(const ss_config *cfg);
+/* 1 if key holds a value, 0 if not (or if it is no valid key). */
+int ss_config_is_set(const ss_config *cfg, const char *key);
+/* Sets the paper's case (Sect. 3.1), the embedded default. */
+int ss_config_load_paper(ss_config *cfg, ss_error *err);
+
+/* The resolved inputs: lumped parameters and one static torque per case. */
+typedef struct ss_params {
+    size_t n_sections;        /* 0 when given as [lumped] */
+    double inertia;           /* J, kg m^2 (Eq. 1) */
+    double stiffness;         /* K_D, N m/rad (Eq. 4) */
+    double damping;           /* c, N m s/rad (Eq. 16) */
+    double damping_ratio;     /* xi (Eq. 16) */
+    double natural_frequency; /* omega_n, rad/s (Eq. 15) */
+    double rpm;               /* table speed, rev/min */
+    double table_speed;       /* phi, rad/s */
+    double bit_radius;        /* R_B, m, NAN if not given */
+    double effective_radius;  /* Rbar = 2/3 R_B, m (Eq. 7), NAN if not given */
+    double wob;               /* W_B, N, NAN if not given */
+    int friction_from_torques; /* 1: torques given directly, no mu */
+    double mu_k;              /* NAN when torques are given */
+    double kinetic_torque;    /* T_K, N m (Eq. 11) */
+    size_t n_cases;
+    double mu_s[SS_MAX_CASES];          /* NAN when torques are given */
+    double static_torque[SS_MAX_CASES]; /* T_S, N m (Eq. 9) */
+    const ss_damping_model *model;
+    double start_theta_rel; /* start.theta_rel, NAN if not given */
+    double start_bit_speed; /* start.bit_speed, NAN if not given */
+    int string_model;       /* enum ss_string_model (string.model) */
+    size_t nodes;           /* nodes of the lumped string (elements + 1; 2 for [lumped]) */
+    int chain_given;        /* 1: the string is given node by node ([chain]) */
+} ss_params;
+
+enum ss_string_model {
+    SS_STRING_PENDULUM = 0, /* the seed's one-inertia pendulum */
+    SS_STRING_LUMPED = 1    /* the lumped string of include/stickslip/chain/chain.h */
+};
+
+int ss_config_resolve(const ss_config *cfg, ss_params *params, ss_error *err);
+/* The lumped system of case i (i < n_cases). */
+ss_system ss_params_system(const ss_params *params, size_t i);
+
+/* The lumped string of friction case i (i < n_cases) as the config gives
+ * it: nodes, springs and dampers from [section.N] (ss_chain_from_sections,
+ * string.elements, drive.inertia, bit.inertia), from [chain] node by node,
+ * or from [lumped] (one spring, one inertia: the pendulum as a chain); the
+ * damper of damping.ratio/coefficient placed as damping.model says
+ * (kelvin-voigt: c_e = (c/K) k_e in every element, the default for the
+ * lumped string; viscous-bit: c at the bit; paper is refused), the drive
+ * (drive.mode, PI gains from drive.tuning or drive.kp/ki) and the friction
+ * law. Free with ss_chain_free. Resolves the config itself. */
+struct ss_chain;
+int ss_config_chain(const ss_config *cfg, size_t i, struct ss_chain **chain, ss_error *err);
+/* Run options: the solver keys (solver.method, solver.rtol, solver.atol)
+ * with the given duration and sampling step. */
+struct ss_chain_options;
+int ss_config_solver(const ss_config *cfg, double duration, double dt, struct ss_chain_options *opts, ss_error *err);
+
+/* Friction case i of the lumped string, run from rest for run.duration and
+ * measured after run.settle (ss_chain_analyse), with the solver keys. */
+struct ss_chain_cycle;
+int ss_config_chain_cycle(const ss_config *cfg, size_t i, struct ss_chain_cycle *cycle, ss_error *err);
+
+/* Parses a number as a config value: C syntax of a decimal floating
+ * constant, whatever the locale; finite; surrounding blanks allowed.
+ * 0 on success, SS_ERR_INPUT if not (err->message says why, without key). */
+int ss_number_parse(const char *text, double *value, ss_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

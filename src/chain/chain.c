@@ -1,0 +1,113 @@
+/*
+ * The lumped string as a value: allocation and validation of its nodes,
+ * springs, dampers, drive and friction (src/chain/chain_impl.h). Running it
+ * is src/chain/chain_run.c.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "chain/chain_impl.h"
+#include "core/error.h"
+
+ss_chain *ss_chain_create(size_t nodes)
+{
+    if (nodes < 2 || nodes > ((size_t)1 << 24))
+        return NULL;
+    ss_chain *c = calloc(1, sizeof *c);
+    double *block = calloc(4 * nodes, sizeof *block);
+    if (!c || !block) {
+        free(c);
+        free(block);
+        return NULL;
+    }
+    c->nodes = nodes;
+    c->inertia = block;
+    c->stiffness = block + nodes;
+    c->damping = block + 2 * nodes;
+    c->ground_damping = block + 3 * nodes;
+    c->friction.law = &ss_friction_coulomb;
+    return c;
+}
+
+void ss_chain_free(ss_chain **chain)
+{
+    if (!chain || !*chain)
+        return;
+    free((*chain)->inertia);
+    free(*chain);
+    *chain = NULL;
+}
+
+static int check_array(const double *v, size_t count, size_t first, const char *name, int positive,
+                       ss_error *err)
+{
+    for (size_t i = first; i < count; i++) {
+        int bad = !isfinite(v[i]) || (positive ? !(v[i] > 0.0) : !(v[i] >= 0.0));
+        if (bad) {
+            char key[64];
+            snprintf(key, sizeof key, "chain.%s.%zu", name, i + 1);
+            return ss_error_set(err, SS_ERR_INPUT, key, "%s = %g: must be finite and %s", key, v[i],
+                                positive ? "> 0" : ">= 0");
+        }
+    }
+    return SS_OK;
+}
+
+static int check_number(double v, const char *key, int positive, ss_error *err)
+{
+    if (isfinite(v) && (positive ? v > 0.0 : v >= 0.0))
+        return SS_OK;
+    return ss_error_set(err, SS_ERR_INPUT, key, "%s = %g: must be finite and %s", key, v,
+                        positive ? "> 0" : ">= 0");
+}
+
+int ss_chain_check(const ss_chain *c, ss_error *err)
+{
+    if (!c || c->nodes < 2 || !c->inertia)
+        return ss_error_set(err, SS_ERR_INPUT, "chain", "the string needs at least two nodes (drive and bit)");
+    size_t n = c->nodes;
+    int speed = c->drive.mode == SS_DRIVE_SPEED;
+    int st = check_array(c->inertia, n, speed ? 1 : 0, "inertia", 1, err);
+    if (!st)
+        st = check_array(c->stiffness, n - 1, 0, "stiffness", 1, err);
+    if (!st)
+        st = check_array(c->damping, n - 1, 0, "damping", 0, err);
+    if (!st)
+        st = check_array(c->ground_damping, n, 0, "ground_damping", 0, err);
+    if (st)
+        return st;
+    switch (c->drive.mode) {
+    case SS_DRIVE_SPEED:
+        st = check_number(c->drive.speed, "drive.speed", 1, err);
+        break;
+    case SS_DRIVE_TORQUE:
+        st = check_number(c->drive.torque, "drive.torque", 0, err);
+        break;
+    case SS_DRIVE_PI:
+        st = check_number(c->drive.speed, "drive.speed", 1, err);
+        if (!st)
+            st = check_number(c->drive.kp, "drive.kp", 0, err);
+        if (!st)
+            st = check_number(c->drive.ki, "drive.ki", 0, err);
+        break;
+    default:
+        return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque or pi",
+                            c->drive.mode);
+    }
+    if (st)
+        return st;
+    const ss_friction *f = &c->friction;
+    st = check_number(f->kinetic_torque, "friction.kinetic_torque", 0, err);
+    if (!st)
+        st = check_number(f->static_torque, "friction.static_torque", 0, err);
+    if (st)
+        return st;
+    if (f->static_torque < f->kinetic_torque)
+        return ss_error_set(err, SS_ERR_INPUT, "friction.static_torque",
+                            "static torque %g N m is below the kinetic torque %g N m: must be >= it",
+                            f->static_torque, f->kinetic_torque);
+    if (ss_friction_law_of(f)->speed_dependent)
+        return check_number(f->stribeck_speed, "friction.stribeck_speed", 1, err);
+    return SS_OK;
+}

@@ -1,0 +1,491 @@
+/*
+ * The CVODE path of the lumped string (src/chain/chain_impl.h): SUNDIALS CVODE
+ * (BDF, banded direct solver, analytic Jacobian) integrates the equations of
+ * ss_chain_derivative phase by phase, restarted (CVodeReInit) at every mode
+ * switch. Any friction law works: the slip friction is evaluated at the
+ * current bit speed. A run starts from rest, or goes on from where the exact
+ * path handed it over (ss_chain_resume: time, state, phase, grid index).
+ *
+ * CVODE's vector is the shared state in another order, interleaved along the
+ * string:  z, w_0, u_0, w_1, u_1, ..., u_{n-2}, w_{n-1}, theta_bit  (z at 0,
+ * w_i at 2i + 1, u_i at 2i + 2, theta_bit at 2n). Each speed couples to its
+ * neighbours' speeds and twists (two places away at most), the twists to
+ * their two speeds, z to w_0, theta_bit to w_{n-1}: a Jacobian of upper and
+ * lower bandwidth 2, so a Newton solve costs O(n), not O(n^3) as dense. The
+ * right-hand side and the samples go through the shared layout (a gather
+ * into workspace allocated once per run); the Jacobian is written into the
+ * band directly from the chain's coefficients.
+ *
+ * Phases and their root functions (CVODE's rootfinding):
+ *   stick   the bit is locked (w_bit = 0 exactly, kept so in the output);
+ *           g0 = H - (T_S + band) rising, g1 = H + (T_S + band) falling,
+ *           H = ss_chain_hold_torque. band = 128 eps (|k u| + |c w| + T_S)
+ *           of the last element, four times the tie margin of
+ *           ss_chain_stick_decision, so that at a root the decision sees
+ *           the limit passed (a stick entered inside the tie margin still
+ *           sees its root); it moves a breakaway by ~1e-13 relative.
+ *   slip s  (s = +1 forward, -1 backward) friction ss_chain_slip_friction;
+ *           g0 = s w_bit falling (the bit speed reaches zero), g1 = s dw_bit
+ *           + lift either way (extrema of |w_bit|; lift = 64 eps (sum of
+ *           the sizes of the torques on the bit) / J_bit, dw_bit's rounding
+ *           level, keeps a steady slide free of roots). CVODE sees sign changes only at step ends, so a dip
+ *           of w_bit below zero shorter than a step would go unseen; g1's
+ *           sign changes are half an oscillation apart and are not missed.
+ *           A trough of |w_bit| (g1 rising, after a peak in the same phase)
+ *           counts as the bit reaching zero when |w_bit| <= graze =
+ *           100 (atol + rtol v), v the larger of the node speeds there and
+ *           the phase's largest peak of |w_bit|: 1.6e-7 rad/s, about 4 times
+ *           CVODE's measured error of the trough (4.3e-8 rad/s after a peak
+ *           of 15 rad/s, defaults, paper's numbers), so a touch that the
+ *           error keeps above zero is not missed (tests/test_chain_cvode.c,
+ *           troughs of -+4.7e-10 rad/s both stick); troughs inside the band
+ *           count as sticking.
+ * At a zero (or a graze) w_bit is set to 0 and ss_chain_stick_decision picks
+ * the next phase (stick, or slip in the direction of H); at a stick root the
+ * same decision (in a tie: the direction of the crossed limit). A switch
+ * writes two samples at its time (old phase and friction, then new), after
+ * a grid sample at the same time. More than 1000 consecutive restarts within
+ * 1e-12 (|t| + duration) of each other are chattering: SS_ERR_NUMERIC; so
+ * is a run that needs more than 10^6 + 10^5 steps per simulated second (a
+ * lightly damped mode far faster than the run's time scale).
+ * CVODE never prints: its messages go to a handler that keeps the last one
+ * for the error report.
+ *
+ * Accuracy: rtol (default 1e-10) and atol (default 1e-10, on every state
+ * component: speeds in rad/s, twists and angles in rad) are CVODE's local
+ * error controls, not bounds on the result: the global error is some tens
+ * of times larger. Grid samples are CVODE's interpolant at t = k dt. Against
+ * the exact 1-DOF pendulum from rest (tests/test_chain_cvode.c: the paper's
+ * 5 friction cases x 2 damping models over 60 s and 50 random sets over 8
+ * periods, rtol = atol = 1e-10) switch times agree to 4.6e-8 of
+ * max(t, natural period) (asserted: 1e-7; the error grows with the number
+ * of cycles), grid bit speeds to 1.1e-7 and bit torques to 9e-8 of their
+ * largest values (asserted: 3e-7). Near the critical friction difference
+ * the outcome (stick again or not) is right when the first trough of the
+ * bit speed lies outside the graze band above (1.6e-7 rad/s for the
+ * paper's numbers: 3.4e-8 of the critical T_S - T_K).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunmatrix/sunmatrix_band.h>
+
+#include "chain/chain_path.h"
+#include "core/error.h"
+
+#define CV_ZENO_RESTARTS 1000 /* consecutive restarts without time advancing */
+#define CV_GRAZE_FACTOR 100.0
+#define CV_LIFT_ULPS 64.0
+#define CV_BAND_TIES 4.0 /* the stick band, in tie margins (128 ulps) */
+#define CV_MAX_STEPS 100000L  /* per CVode call; the run goes on after more */
+/* Steps a run may take: 10^6 plus 10^5 per simulated second (runs of the
+ * paper's string and the NL&C case take 80 to 250 per second). Beyond, the
+ * chain has a lightly damped mode too fast for BDF to step over: an error,
+ * not hours of stepping. */
+#define CV_STEPS_BASE 1e6
+#define CV_STEPS_PER_SECOND 1e5
+#define CV_BANDWIDTH 2        /* upper and lower, of the interleaved order */
+
+typedef struct cv_run {
+    const ss_chain *c;
+    int phase;       /* enum ss_phase of the integration in progress */
+    size_t bit;      /* index of w_bit in CVODE's vector */
+    double rtol, atol;
+    double peak;     /* slip: largest |w_bit| at the maxima so far in this phase */
+    size_t *perm;    /* [state size] shared index of CVODE's component p */
+    double *ys;      /* [state size] a state in the shared layout */
+    double *dys;     /* [state size] its derivative in the shared layout */
+    char msg[256];   /* CVODE's last message */
+} cv_run;
+
+/* Place of the shared components in CVODE's vector (header comment). */
+#define CV_INTEGRAL 0
+#define CV_SPEED(i) (2 * (i) + 1)
+#define CV_TWIST(i) (2 * (i) + 2)
+#define CV_BIT_ANGLE(c) (2 * (c)->nodes)
+
+static void cv_fill_perm(const ss_chain *c, size_t *perm)
+{
+    perm[CV_INTEGRAL] = SS_CHAIN_INTEGRAL(c);
+    for (size_t i = 0; i < c->nodes; i++)
+        perm[CV_SPEED(i)] = SS_CHAIN_SPEED(c, i);
+    for (size_t i = 0; i + 1 < c->nodes; i++)
+        perm[CV_TWIST(i)] = SS_CHAIN_TWIST(c, i);
+    perm[CV_BIT_ANGLE(c)] = SS_CHAIN_BIT_ANGLE(c);
+}
+
+/* CVODE's vector y into the shared layout, in r->ys (returned). */
+static const double *cv_shared(const cv_run *r, const double *y)
+{
+    size_t n = ss_chain_state_size(r->c);
+    for (size_t p = 0; p < n; p++)
+        r->ys[r->perm[p]] = y[p];
+    return r->ys;
+}
+
+static void cv_message(int code, const char *module, const char *function, char *msg, void *user)
+{
+    cv_run *r = user;
+    (void)code;
+    (void)module;
+    snprintf(r->msg, sizeof r->msg, "%s: %s", function ? function : "cvode", msg ? msg : "");
+    for (char *p = r->msg; *p; p++)
+        if ((unsigned char)*p < 0x20 || (unsigned char)*p >= 0x7f)
+            *p = ' ';
+}
+
+static double cv_friction(const cv_run *r, const double *y)
+{
+    return r->phase == SS_PHASE_STICK ? 0.0 : ss_chain_slip_friction(r->c, r->phase, y[r->bit]);
+}
+
+static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
+{
+    cv_run *r = user;
+    const double *y = N_VGetArrayPointer(yv);
+    (void)t;
+    double *dy = N_VGetArrayPointer(dyv);
+    size_t n = ss_chain_state_size(r->c);
+    ss_chain_derivative(r->c, r->phase, cv_friction(r, y), cv_shared(r, y), r->dys);
+    for (size_t p = 0; p < n; p++)
+        dy[p] = r->dys[r->perm[p]];
+    return 0;
+}
+
+/* Element (i, j) of the band (signed indices: the macro takes i - j). */
+static void cv_band_set(SUNMatrix jac, size_t i, size_t j, double v)
+{
+    SM_ELEMENT_B(jac, (sunindextype)i, (sunindextype)j) = v;
+}
+
+/* The Jacobian of ss_chain_derivative (affine in the state but for the
+ * slip friction) in CVODE's order, written into the band:
+ * J_i w_i' = k_{i-1} u_{i-1} + c_{i-1} (w_{i-1} - w_i) - k_i u_i
+ * - c_i (w_i - w_{i+1}) - d_i w_i (+ motor at 0, + friction at the bit),
+ * u_i' = w_i - w_{i+1}, z' = speed - w_0 (PI), theta_bit' = w_bit; the rows
+ * that ss_chain_derivative holds at zero (w_0 under SPEED, w_bit in stick,
+ * z unless PI) are zero. */
+static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *user, N_Vector t1, N_Vector t2,
+                  N_Vector t3)
+{
+    cv_run *r = user;
+    const ss_chain *c = r->c;
+    const size_t nodes = c->nodes, b = nodes - 1;
+    (void)t;
+    (void)fy;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    SUNMatZero(jac);
+    for (size_t i = 0; i < b; i++) {
+        cv_band_set(jac, CV_TWIST(i), CV_SPEED(i), 1.0);
+        cv_band_set(jac, CV_TWIST(i), CV_SPEED(i + 1), -1.0);
+    }
+    for (size_t i = 0; i < nodes; i++) {
+        if ((i == 0 && c->drive.mode == SS_DRIVE_SPEED) || (i == b && r->phase == SS_PHASE_STICK))
+            continue;
+        const size_t row = CV_SPEED(i);
+        double diag = -c->ground_damping[i];
+        if (i > 0) {
+            cv_band_set(jac, row, CV_TWIST(i - 1), c->stiffness[i - 1] / c->inertia[i]);
+            cv_band_set(jac, row, CV_SPEED(i - 1), c->damping[i - 1] / c->inertia[i]);
+            diag -= c->damping[i - 1];
+        }
+        if (i < b) {
+            cv_band_set(jac, row, CV_TWIST(i), -c->stiffness[i] / c->inertia[i]);
+            cv_band_set(jac, row, CV_SPEED(i + 1), c->damping[i] / c->inertia[i]);
+            diag -= c->damping[i];
+        }
+        if (i == 0 && c->drive.mode == SS_DRIVE_PI) {
+            diag -= c->drive.kp;
+            cv_band_set(jac, row, CV_INTEGRAL, c->drive.ki / c->inertia[0]);
+        }
+        if (i == b) { /* slip: the slope of the friction at the bit speed */
+            double w = N_VGetArrayPointer(yv)[r->bit];
+            double sw = w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : (double)r->phase;
+            double slope = ss_friction_law_of(&c->friction)->kinetic_slope(&c->friction, fabs(w));
+            diag += -(double)r->phase * sw * slope;
+        }
+        cv_band_set(jac, row, row, diag / c->inertia[i]);
+    }
+    if (c->drive.mode == SS_DRIVE_PI)
+        cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0), -1.0);
+    cv_band_set(jac, CV_BIT_ANGLE(c), CV_SPEED(b), 1.0);
+    return 0;
+}
+
+static double cv_speed_scale(const ss_chain *c, const double *y)
+{
+    double m = 0.0;
+    for (size_t i = 0; i < c->nodes; i++)
+        m = fmax(m, fabs(y[SS_CHAIN_SPEED(c, i)]));
+    return m;
+}
+
+/* |w_bit| at or below this at a trough counts as zero (header comment). */
+static double cv_graze(const cv_run *r, const double *y)
+{
+    return CV_GRAZE_FACTOR * (r->atol + r->rtol * fmax(cv_speed_scale(r->c, y), r->peak));
+}
+
+static double cv_band(const ss_chain *c, const double *y)
+{
+    return CV_BAND_TIES * ss_chain_hold_tie(c, y);
+}
+
+static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
+{
+    cv_run *r = user;
+    const double *y = N_VGetArrayPointer(yv), *ys = cv_shared(r, y);
+    (void)t;
+    if (r->phase == SS_PHASE_STICK) {
+        double h = ss_chain_hold_torque(r->c, ys), lim = r->c->friction.static_torque + cv_band(r->c, ys);
+        g[0] = h - lim;
+        g[1] = h + lim;
+    } else {
+        /* dw_bit = (H + friction) / J_bit, as ss_chain_derivative has it,
+         * without the rest of the derivative */
+        double f = cv_friction(r, y);
+        const ss_chain *c = r->c;
+        size_t b = c->nodes - 1;
+        double dwb = (ss_chain_hold_torque(c, ys) + f) / c->inertia[b];
+        /* s dw_bit, lifted by its rounding level so that a steady slide
+         * (dw_bit = 0 to rounding) gives no roots */
+        double wb = y[r->bit], wa = ys[SS_CHAIN_SPEED(c, b - 1)];
+        double terms = fabs(c->stiffness[b - 1] * ys[SS_CHAIN_TWIST(c, b - 1)]) + fabs(c->damping[b - 1] * (wa - wb)) +
+                       fabs(c->ground_damping[b] * wb) + fabs(f);
+        double lift = CV_LIFT_ULPS * DBL_EPSILON * terms / c->inertia[b];
+        g[0] = r->phase * wb;
+        g[1] = r->phase * dwb + lift;
+    }
+    return 0;
+}
+
+static int cv_set_directions(void *mem, int phase)
+{
+    int dir[2];
+    if (phase == SS_PHASE_STICK) {
+        dir[0] = 1;
+        dir[1] = -1;
+    } else {
+        dir[0] = -1;
+        dir[1] = 0;
+    }
+    return CVodeSetRootDirection(mem, dir);
+}
+
+/* The rock's torque on the bit in `phase` at state y. */
+static double cv_sample_friction(const ss_chain *c, int phase, const double *y)
+{
+    if (phase == SS_PHASE_STICK)
+        return -ss_chain_hold_torque(c, y);
+    return ss_chain_slip_friction(c, phase, y[SS_CHAIN_SPEED(c, c->nodes - 1)]);
+}
+
+/* The sample of CVODE's vector y at time t in `phase`. */
+static int cv_emit(const cv_run *r, double t, const double *y, int phase, int event, ss_chain_sample_fn fn,
+                   void *user, ss_chain_summary *sum)
+{
+    ss_chain_sample s;
+    const double *ys = cv_shared(r, y);
+    ss_chain_sample_fill(r->c, t, ys, phase, cv_sample_friction(r->c, phase, ys), event, &s);
+    sum->rows++;
+    sum->t_end = t;
+    return fn ? fn(user, &s) : 0;
+}
+
+int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
+                       ss_chain_summary *sum, const ss_chain_resume *from, ss_error *err)
+{
+    const size_t n = ss_chain_state_size(c);
+    const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
+    const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
+    const double duration = o->duration, dt = o->dt;
+    cv_run run = {c, SS_PHASE_STICK, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
+    SUNContext ctx = NULL;
+    N_Vector yv = NULL;
+    SUNMatrix mat = NULL;
+    SUNLinearSolver ls = NULL;
+    void *mem = NULL;
+    int st = SS_OK;
+
+    run.perm = malloc(n * sizeof *run.perm);
+    run.ys = malloc(n * sizeof *run.ys);
+    run.dys = malloc(n * sizeof *run.dys);
+    if (!run.perm || !run.ys || !run.dys || SUNContext_Create(NULL, &ctx) != 0 || !ctx) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
+        goto done;
+    }
+    yv = N_VNew_Serial((sunindextype)n, ctx);
+    mat = yv ? SUNBandMatrix((sunindextype)n, CV_BANDWIDTH, CV_BANDWIDTH, ctx) : NULL;
+    ls = mat ? SUNLinSol_Band(yv, mat, ctx) : NULL;
+    mem = ls ? CVodeCreate(CV_BDF, ctx) : NULL;
+    if (!mem) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
+        goto done;
+    }
+    double *y = N_VGetArrayPointer(yv);
+    cv_fill_perm(c, run.perm);
+    double t = 0.0;     /* time of the state in y */
+    double kgrid = 0.0; /* next grid index (exact as a double up to 2^53) */
+    if (from) {
+        memcpy(run.ys, from->y, n * sizeof *run.ys);
+        run.phase = from->phase;
+        t = from->t;
+        kgrid = (double)from->grid;
+    } else {
+        ss_chain_initial_state(c, run.ys);
+        run.phase = ss_chain_stick_decision(c, run.ys);
+    }
+    for (size_t p = 0; p < n; p++)
+        y[p] = run.ys[run.perm[p]];
+    if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
+        CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
+        CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
+        CVodeSetMaxNumSteps(mem, CV_MAX_STEPS) != CV_SUCCESS || CVodeRootInit(mem, 2, cv_roots) != CV_SUCCESS ||
+        CVodeSetNoInactiveRootWarn(mem) != CV_SUCCESS || cv_set_directions(mem, run.phase) != CV_SUCCESS) {
+        st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: setup failed: %s",
+                          run.msg[0] ? run.msg : "(no message)");
+        goto done;
+    }
+
+    int peaked = 0;         /* slip: |w_bit| has had a maximum in this phase */
+    double t_restart = t;   /* time of the last restart */
+    const double t_begin = t;
+    long steps_before = 0; /* steps taken before the last restart */
+    long stalls = 0;        /* consecutive restarts without time advancing */
+    for (;;) {
+        double tk = kgrid * dt;
+        int grid_left = tk <= duration;
+        /* A grid time at (or within rounding of) the state's time. */
+        while (grid_left && tk - t <= 4.0 * DBL_EPSILON * fabs(tk)) {
+            if (cv_emit(&run, tk, y, run.phase, 0, fn, user, sum)) {
+                st = SS_STOPPED;
+                goto done;
+            }
+            kgrid += 1.0;
+            tk = kgrid * dt;
+            grid_left = tk <= duration;
+        }
+        if (!grid_left && duration - t <= 4.0 * DBL_EPSILON * duration)
+            break;
+        double tout = grid_left ? tk : duration, tret = t;
+        int flag = CVode(mem, tout, yv, &tret, CV_NORMAL);
+        long steps_now = 0;
+        CVodeGetNumSteps(mem, &steps_now);
+        if ((double)(steps_before + steps_now) > CV_STEPS_BASE + CV_STEPS_PER_SECOND * (tret - t_begin)) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "solver.method",
+                              "cvode path: %ld steps by t = %.6g s: the chain has a lightly damped mode too fast to "
+                              "step over (use solver.method = exact with Coulomb friction, or add damping)",
+                              steps_before + steps_now, tret);
+            goto done;
+        }
+        if (flag == CV_TOO_MUCH_WORK)
+            continue; /* time advanced: a step budget, not a failure */
+        if (flag < 0) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: CVODE failed at t = %.9g s (flag %d): %s", tret,
+                              flag, run.msg[0] ? run.msg : "(no message)");
+            goto done;
+        }
+        if (run.phase == SS_PHASE_STICK)
+            y[run.bit] = 0.0;
+        t = tret;
+        if (flag != CV_ROOT_RETURN) {
+            if (!grid_left)
+                break;
+            continue; /* the grid sample at tout is written at the top */
+        }
+        /* A root: the grid sample at the same time comes first. */
+        if (grid_left && tk == t) {
+            if (cv_emit(&run, tk, y, run.phase, 0, fn, user, sum)) {
+                st = SS_STOPPED;
+                goto done;
+            }
+            kgrid += 1.0;
+        }
+        int found[2] = {0, 0};
+        if (CVodeGetRootInfo(mem, found) != CV_SUCCESS) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: no root information at t = %.9g s", t);
+            goto done;
+        }
+        int next;
+        if (run.phase == SS_PHASE_STICK) {
+            next = ss_chain_stick_decision(c, cv_shared(&run, y));
+            if (next == SS_PHASE_STICK) /* a tie at the limit just crossed */
+                next = found[0] ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
+        } else {
+            int at_zero = found[0] != 0;
+            if (!at_zero && found[1] < 0) {
+                peaked = 1; /* a maximum of |w_bit| */
+                run.peak = fmax(run.peak, fabs(y[run.bit]));
+            }
+            if (!at_zero && found[1] > 0 && peaked &&
+                fabs(y[run.bit]) <= cv_graze(&run, cv_shared(&run, y)))
+                at_zero = 1; /* a trough that grazes zero */
+            if (!at_zero)
+                continue;
+            y[run.bit] = 0.0;
+            next = ss_chain_stick_decision(c, cv_shared(&run, y));
+        }
+        /* Restart (a switch, or a slip going on from w_bit = 0). */
+        if (t - t_restart <= 1e-12 * (fabs(t) + duration)) {
+            if (++stalls >= CV_ZENO_RESTARTS) {
+                st = ss_error_set(err, SS_ERR_NUMERIC, "",
+                                  "cvode path: %ld mode switches at t = %.9g s without time advancing "
+                                  "(chattering); try other tolerances",
+                                  stalls, t);
+                goto done;
+            }
+        } else {
+            stalls = 0;
+        }
+        t_restart = t;
+        if (next != run.phase) {
+            if (sum->events >= max_events) {
+                st = ss_error_set(err, SS_ERR_EVENT_LIMIT, "solver.max_events",
+                                  "more than %ld mode switches before t = %g s (at t = %.9g s)", max_events,
+                                  duration, t);
+                goto done;
+            }
+            if (cv_emit(&run, t, y, run.phase, 1, fn, user, sum) || cv_emit(&run, t, y, next, 1, fn, user, sum)) {
+                sum->events++;
+                sum->breakaways += run.phase == SS_PHASE_STICK;
+                st = SS_STOPPED;
+                goto done;
+            }
+            sum->events++;
+            sum->breakaways += run.phase == SS_PHASE_STICK;
+        }
+        run.phase = next;
+        peaked = 0;
+        run.peak = 0.0;
+        steps_before += steps_now;
+        if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, next) != CV_SUCCESS) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
+                              run.msg[0] ? run.msg : "(no message)");
+            goto done;
+        }
+    }
+
+done:
+    CVodeFree(&mem);
+    if (ls)
+        SUNLinSolFree(ls);
+    if (mat)
+        SUNMatDestroy(mat);
+    if (yv)
+        N_VDestroy(yv);
+    if (ctx)
+        SUNContext_Free(&ctx);
+    free(run.perm);
+    free(run.ys);
+    free(run.dys);
+    return st;
+}

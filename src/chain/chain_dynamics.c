@@ -1,0 +1,121 @@
+/*
+ * The equations of motion of the lumped string, shared by the exact and the
+ * CVODE paths (src/chain/chain_impl.h gives the state layout). Node i has inertia
+ * J_i; spring i (stiffness k_i, parallel damper c_i) joins nodes i and i+1;
+ * node i has a damper d_i to the ground. With u_i = theta_i - theta_{i+1},
+ * the torque transmitted by element i is tau_i = k_i u_i + c_i (w_i - w_{i+1}),
+ * and  J_i w_i' = tau_{i-1} - tau_i - d_i w_i  (+ motor torque at node 0,
+ * + friction at the bit),  u_i' = w_i - w_{i+1},  z' = speed - w_0.
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "chain/chain_impl.h"
+
+static double element_torque(const ss_chain *c, const double *y, size_t i)
+{
+    const double *w = y + SS_CHAIN_SPEED(c, 0);
+    return c->stiffness[i] * y[SS_CHAIN_TWIST(c, i)] + c->damping[i] * (w[i] - w[i + 1]);
+}
+
+void ss_chain_initial_state(const ss_chain *c, double *y)
+{
+    memset(y, 0, ss_chain_state_size(c) * sizeof *y);
+    if (c->drive.mode == SS_DRIVE_SPEED)
+        y[SS_CHAIN_SPEED(c, 0)] = c->drive.speed;
+}
+
+double ss_chain_motor_torque(const ss_chain *c, const double *y)
+{
+    double w0 = y[SS_CHAIN_SPEED(c, 0)];
+    switch (c->drive.mode) {
+    case SS_DRIVE_TORQUE:
+        return c->drive.torque;
+    case SS_DRIVE_PI:
+        return c->drive.kp * (c->drive.speed - w0) + c->drive.ki * y[SS_CHAIN_INTEGRAL(c)];
+    default:
+        return element_torque(c, y, 0) + c->ground_damping[0] * w0;
+    }
+}
+
+double ss_chain_hold_torque(const ss_chain *c, const double *y)
+{
+    size_t b = c->nodes - 1;
+    return element_torque(c, y, b - 1) - c->ground_damping[b] * y[SS_CHAIN_SPEED(c, b)];
+}
+
+double ss_chain_surface_torque(const ss_chain *c, const double *y)
+{
+    return element_torque(c, y, 0);
+}
+
+double ss_chain_slip_friction(const ss_chain *c, int s, double w)
+{
+    return -(double)s * ss_friction_kinetic(&c->friction, fabs(w));
+}
+
+void ss_chain_derivative(const ss_chain *c, int phase, double friction, const double *y, double *dy)
+{
+    size_t n = c->nodes, b = n - 1;
+    const double *w = y + SS_CHAIN_SPEED(c, 0);
+    double *dw = dy + SS_CHAIN_SPEED(c, 0);
+    double below = 0.0; /* torque of the element above the current node */
+    for (size_t i = 0; i + 1 < n; i++)
+        dy[SS_CHAIN_TWIST(c, i)] = w[i] - w[i + 1];
+    for (size_t i = 0; i < n; i++) {
+        double above = below;
+        below = i < b ? element_torque(c, y, i) : 0.0;
+        double net = above - below - c->ground_damping[i] * w[i];
+        if (i == 0)
+            net += c->drive.mode == SS_DRIVE_SPEED ? 0.0 : ss_chain_motor_torque(c, y);
+        if (i == b)
+            net += friction;
+        dw[i] = net / c->inertia[i];
+    }
+    if (c->drive.mode == SS_DRIVE_SPEED)
+        dw[0] = 0.0;
+    if (phase == SS_PHASE_STICK)
+        dw[b] = 0.0;
+    dy[SS_CHAIN_INTEGRAL(c)] = c->drive.mode == SS_DRIVE_PI ? c->drive.speed - w[0] : 0.0;
+    dy[SS_CHAIN_BIT_ANGLE(c)] = w[b];
+}
+
+void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phase, double friction,
+                          int event, ss_chain_sample *out)
+{
+    size_t b = c->nodes - 1;
+    double twist = 0.0;
+    for (size_t i = 0; i < b; i++)
+        twist += y[SS_CHAIN_TWIST(c, i)];
+    out->t = t;
+    out->bit_angle = y[SS_CHAIN_BIT_ANGLE(c)];
+    out->bit_speed = y[SS_CHAIN_SPEED(c, b)];
+    out->bit_torque = element_torque(c, y, b - 1);
+    out->friction_torque = -friction; /* reported as T_f, the pendulum's sign */
+    out->drive_speed = y[SS_CHAIN_SPEED(c, 0)];
+    out->drive_torque = ss_chain_motor_torque(c, y);
+    out->surface_torque = element_torque(c, y, 0);
+    out->twist = twist;
+    out->phase = phase;
+    out->event = event;
+}
+
+double ss_chain_hold_tie(const ss_chain *c, const double *y)
+{
+    size_t b = c->nodes - 1;
+    return 32.0 * DBL_EPSILON *
+           (fabs(c->stiffness[b - 1] * y[SS_CHAIN_TWIST(c, b - 1)]) +
+            fabs(c->damping[b - 1] * y[SS_CHAIN_SPEED(c, b - 1)]) + c->friction.static_torque);
+}
+
+int ss_chain_stick_decision(const ss_chain *c, const double *y)
+{
+    double hold = ss_chain_hold_torque(c, y);
+    double tol = ss_chain_hold_tie(c, y);
+    if (hold > c->friction.static_torque + tol)
+        return SS_PHASE_SLIP_FORWARD;
+    if (hold < -c->friction.static_torque - tol)
+        return SS_PHASE_SLIP_BACKWARD;
+    return SS_PHASE_STICK;
+}

@@ -1,0 +1,737 @@
+/*
+ * Config values: storage of the keys of src/config/settings.c, parsing and range
+ * checks as each key is set, and resolution of the whole set into the
+ * lumped parameters of each case (Eqs. 1-11, 15-16). Cross-key rules
+ * (either sections or [lumped]; either mu or torques; either damping ratio
+ * or coefficient; mu_s >= mu_k) are checked here.
+ */
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "stickslip/config/config.h"
+#include "config/settings.h"
+#include "stickslip/model/string_model.h"
+#include "stickslip/laws/friction.h"
+#include "config/config_impl.h"
+
+typedef struct slot {
+    int set;
+    size_t n;
+    double v[SS_MAX_CASES];
+    char text[SS_MAX_TEXT];
+} slot;
+
+typedef struct section_slot {
+    int set;
+    double v;
+    char text[SS_MAX_TEXT];
+} section_slot;
+
+#define SECTION_KEY(id) ((id) - SS_SET_FIRST_SECTION_KEY)
+
+typedef struct section_values {
+    int mentioned;
+    section_slot key[SS_SECTION_KEY_COUNT];
+} section_values;
+
+struct ss_config {
+    slot global[SS_SET_COUNT];
+    size_t n_sections;
+    section_values *sections;
+};
+
+ss_config *ss_config_create(void)
+{
+    return calloc(1, sizeof(ss_config));
+}
+
+void ss_config_free(ss_config **cfg)
+{
+    if (cfg && *cfg) {
+        free((*cfg)->sections);
+        free(*cfg);
+        *cfg = NULL;
+    }
+}
+
+/* Copy of a user's text fit for a one-line message. */
+static void printable(char *out, size_t size, const char *in)
+{
+    size_t j = 0;
+    for (size_t i = 0; in[i] && j + 4 < size; i++) {
+        unsigned char ch = (unsigned char)in[i];
+        out[j++] = (ch >= 0x20 && ch < 0x7f) ? (char)ch : '?';
+        if (i >= 48) {
+            out[j++] = '.';
+            out[j++] = '.';
+            out[j++] = '.';
+            break;
+        }
+    }
+    out[j] = '\0';
+}
+
+typedef struct key_ref {
+    size_t setting;  /* index in the table */
+    size_t section;  /* N - 1 for section.N keys */
+    int numbered;    /* 1 for section.N keys */
+} key_ref;
+
+static void list_names(char *out, size_t size, const char *section)
+{
+    size_t used = 0;
+    out[0] = '\0';
+    for (size_t i = 0; i < ss_setting_count(); i++) {
+        const ss_setting *s = ss_setting_at(i);
+        if (strcmp(s->section, section) == 0 && used < size)
+            used += (size_t)snprintf(out + used, size - used, "%s%s", used ? ", " : "", s->name);
+    }
+}
+
+static int parse_key(const char *key, key_ref *ref, ss_error *err)
+{
+    char shown[64];
+    printable(shown, sizeof shown, key ? key : "");
+    const char *dot = key ? strchr(key, '.') : NULL;
+    if (!dot || dot == key)
+        return ss_error_set(err, SS_ERR_INPUT, shown, "key '%s': must be SECTION.KEY, e.g. bit.wob", shown);
+    size_t seclen = (size_t)(dot - key);
+    const char *name = dot + 1;
+    ref->numbered = 0;
+    ref->section = 0;
+    if (seclen == 7 && strncmp(key, "section", 7) == 0) {
+        const char *p = name;
+        size_t n = 0;
+        int digits = 0;
+        while (*p >= '0' && *p <= '9' && digits < 8) {
+            n = n * 10 + (size_t)(*p - '0');
+            p++;
+            digits++;
+        }
+        if (digits == 0 || *p != '.' || n == 0 || n > SS_MAX_SECTIONS)
+            return ss_error_set(err, SS_ERR_INPUT, shown,
+                                "key '%s': string sections are section.N.KEY with N from 1 to %d", shown,
+                                SS_MAX_SECTIONS);
+        ref->numbered = 1;
+        ref->section = n - 1;
+        name = p + 1;
+    }
+    int known_section = 0;
+    for (size_t i = 0; i < ss_setting_count(); i++) {
+        const ss_setting *s = ss_setting_at(i);
+        if (strlen(s->section) != seclen || strncmp(s->section, key, seclen) != 0)
+            continue;
+        known_section = 1;
+        if (strcmp(s->name, name) == 0) {
+            ref->setting = i;
+            return SS_OK;
+        }
+    }
+    if (!known_section)
+        return ss_error_set(err, SS_ERR_INPUT, shown,
+                            "key '%s': unknown section; sections are material, section.N, bit, drive, friction, "
+                            "damping, lumped, start, string, chain, solver, run",
+                            shown);
+    char names[200], section[16];
+    snprintf(section, sizeof section, "%.*s", (int)(seclen < 15 ? seclen : 15), key);
+    list_names(names, sizeof names, section);
+    return ss_error_set(err, SS_ERR_INPUT, shown, "key '%s': unknown key; [%s%s] has %s", shown, section,
+                        ref->numbered ? ".N" : "", names);
+}
+
+static int grow_sections(ss_config *cfg, size_t n, ss_error *err)
+{
+    if (n <= cfg->n_sections)
+        return SS_OK;
+    section_values *more = realloc(cfg->sections, n * sizeof *more);
+    if (!more)
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for %zu sections", n);
+    memset(more + cfg->n_sections, 0, (n - cfg->n_sections) * sizeof *more);
+    cfg->sections = more;
+    cfg->n_sections = n;
+    return SS_OK;
+}
+
+static int range_error(const char *key, const char *text, const ss_setting *s, ss_error *err)
+{
+    char shown[64];
+    printable(shown, sizeof shown, text);
+    return ss_error_set(err, SS_ERR_INPUT, key, "%s = %s: must be %s%s%s%s", key, shown, s->allowed,
+                        *s->unit ? " (" : "", s->unit, *s->unit ? ")" : "");
+}
+
+static int in_range(const ss_setting *s, double v)
+{
+    return s->min_exclusive ? v > s->min : v >= s->min;
+}
+
+/* One number: parse and range-check. */
+static int parse_number(const char *key, const char *text, const ss_setting *s, double *v, ss_error *err)
+{
+    ss_error perr;
+    if (ss_number_parse(text, v, &perr)) {
+        char shown[64];
+        printable(shown, sizeof shown, text);
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s = '%s': %s; must be a%s number%s%s%s%s%s", key, shown,
+                            perr.message, isinf(s->min) ? " finite" : "", isinf(s->min) ? "" : " ",
+                            isinf(s->min) ? "" : s->allowed, *s->unit ? " (" : "", s->unit, *s->unit ? ")" : "");
+    }
+    if (!in_range(s, *v))
+        return range_error(key, text, s, err);
+    return SS_OK;
+}
+
+static int parse_list(const char *key, const char *text, const ss_setting *s, slot *out, ss_error *err)
+{
+    char item[1024];
+    const char *p = text;
+    size_t n = 0;
+    for (;;) {
+        while (isspace((unsigned char)*p))
+            p++;
+        if (!*p)
+            break;
+        size_t len = strcspn(p, " \t\r\n\v\f");
+        if (n == SS_MAX_CASES)
+            return ss_error_set(err, SS_ERR_INPUT, key, "%s: more than %d values; at most %d", key,
+                                SS_MAX_CASES, SS_MAX_CASES);
+        if (len >= sizeof item)
+            return ss_error_set(err, SS_ERR_INPUT, key, "%s: a value of %zu characters; at most %zu", key, len,
+                                sizeof item - 1);
+        memcpy(item, p, len);
+        item[len] = '\0';
+        if (strchr(item, ','))
+            return ss_error_set(err, SS_ERR_INPUT, key,
+                                "%s = '%s': separate the values by spaces (the decimal mark is '.')", key, item);
+        int st = parse_number(key, item, s, &out->v[n], err);
+        if (st)
+            return st;
+        n++;
+        p += len;
+    }
+    if (n == 0)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s is empty: give one or more numbers %s", key, s->allowed);
+    out->n = n;
+    return SS_OK;
+}
+
+static int parse_text(const char *key, const char *text, ss_error *err)
+{
+    size_t len = strlen(text);
+    if (len == 0 || len >= SS_MAX_TEXT)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s: text must have 1 to %d characters", key, SS_MAX_TEXT - 1);
+    for (size_t i = 0; i < len; i++) {
+        unsigned char ch = (unsigned char)text[i];
+        if (ch < 0x20 || ch == 0x7f)
+            return ss_error_set(err, SS_ERR_INPUT, key, "%s: text must not hold control characters", key);
+    }
+    return SS_OK;
+}
+
+/* Whether name is one of the allowed names of NAME key `id`. */
+static int name_allowed(size_t id, const char *name)
+{
+    static const char *const string_models[] = {"pendulum", "lumped", NULL};
+    static const char *const drive_modes[] = {"speed", "torque", "pi", NULL};
+    static const char *const tunings[] = {"soft", "stiff", NULL};
+    static const char *const methods[] = {"auto", "exact", "cvode", NULL};
+    const char *const *names = NULL;
+    switch (id) {
+    case SS_SET_DAMPING_MODEL:
+        return ss_damping_model_find(name) != NULL;
+    case SS_SET_FRICTION_LAW:
+        return ss_friction_law_find(name) != NULL;
+    case SS_SET_STRING_MODEL:
+        names = string_models;
+        break;
+    case SS_SET_DRIVE_MODE:
+        names = drive_modes;
+        break;
+    case SS_SET_DRIVE_TUNING:
+        names = tunings;
+        break;
+    case SS_SET_SOLVER_METHOD:
+        names = methods;
+        break;
+    default:
+        return 0;
+    }
+    for (; *names; names++)
+        if (strcmp(*names, name) == 0)
+            return 1;
+    return 0;
+}
+
+static int store_section_key(ss_config *cfg, const key_ref *ref, section_slot *value, ss_error *err)
+{
+    int st = grow_sections(cfg, ref->section + 1, err);
+    if (st)
+        return st;
+    value->set = 1;
+    section_values *sv = &cfg->sections[ref->section];
+    sv->mentioned = 1;
+    sv->key[ref->setting - SS_SET_FIRST_SECTION_KEY] = *value;
+    return SS_OK;
+}
+
+int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *err)
+{
+    key_ref ref;
+    int st = parse_key(key, &ref, err);
+    if (st)
+        return st;
+    if (!value)
+        value = "";
+    const ss_setting *s = ss_setting_at(ref.setting);
+    if (ref.numbered) {
+        section_slot tmp = {0, 0.0, ""};
+        if (s->kind == SS_VALUE_TEXT) {
+            if ((st = parse_text(key, value, err)))
+                return st;
+            snprintf(tmp.text, sizeof tmp.text, "%s", value);
+        } else if ((st = parse_number(key, value, s, &tmp.v, err))) {
+            return st;
+        }
+        return store_section_key(cfg, &ref, &tmp, err);
+    }
+    slot tmp;
+    memset(&tmp, 0, sizeof tmp);
+    switch (s->kind) {
+    case SS_VALUE_NUMBER:
+        st = parse_number(key, value, s, &tmp.v[0], err);
+        tmp.n = 1;
+        break;
+    case SS_VALUE_LIST:
+        st = parse_list(key, value, s, &tmp, err);
+        break;
+    case SS_VALUE_NAME: {
+        char name[SS_MAX_TEXT];
+        size_t b = strspn(value, " \t"), len = strlen(value + b);
+        while (len && isspace((unsigned char)value[b + len - 1]))
+            len--;
+        snprintf(name, sizeof name, "%.*s", (int)(len < SS_MAX_TEXT - 1 ? len : SS_MAX_TEXT - 1), value + b);
+        if (len >= SS_MAX_TEXT || !name_allowed(ref.setting, name))
+            st = range_error(key, value, s, err);
+        else
+            snprintf(tmp.text, sizeof tmp.text, "%s", name);
+        break;
+    }
+    default:
+        st = parse_text(key, value, err);
+        if (!st)
+            snprintf(tmp.text, sizeof tmp.text, "%s", value);
+        break;
+    }
+    if (st)
+        return st;
+    tmp.set = 1;
+    cfg->global[ref.setting] = tmp;
+    return SS_OK;
+}
+
+int ss_config_set_number(ss_config *cfg, const char *key, double value, ss_error *err)
+{
+    key_ref ref;
+    int st = parse_key(key, &ref, err);
+    if (st)
+        return st;
+    const ss_setting *s = ss_setting_at(ref.setting);
+    if (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s is not a numeric key", key);
+    if (!isfinite(value) || !in_range(s, value)) {
+        char text[32];
+        snprintf(text, sizeof text, "%.17g", value);
+        return range_error(key, text, s, err);
+    }
+    if (ref.numbered) {
+        section_slot tmp = {0, value, ""};
+        return store_section_key(cfg, &ref, &tmp, err);
+    }
+    slot *g = &cfg->global[ref.setting];
+    g->set = 1;
+    g->n = 1;
+    g->v[0] = value;
+    return SS_OK;
+}
+
+const ss_setting *ss_setting_find(const char *key)
+{
+    key_ref ref;
+    return parse_key(key, &ref, NULL) ? NULL : ss_setting_at(ref.setting);
+}
+
+int ss_config_number(const ss_config *cfg, const char *key, double *value)
+{
+    key_ref ref;
+    if (!cfg || parse_key(key, &ref, NULL))
+        return 0;
+    const ss_setting *s = ss_setting_at(ref.setting);
+    if (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST)
+        return 0;
+    if (ref.numbered) {
+        if (ref.section >= cfg->n_sections)
+            return 0;
+        const section_slot *k = &cfg->sections[ref.section].key[ref.setting - SS_SET_FIRST_SECTION_KEY];
+        if (k->set)
+            *value = k->v;
+        return k->set;
+    }
+    const slot *g = &cfg->global[ref.setting];
+    if (g->set)
+        *value = g->v[0];
+    return g->set;
+}
+
+ss_config *ss_config_copy(const ss_config *cfg)
+{
+    ss_config *c = malloc(sizeof *c);
+    if (!c)
+        return NULL;
+    *c = *cfg;
+    c->sections = NULL;
+    if (cfg->n_sections) {
+        c->sections = malloc(cfg->n_sections * sizeof *c->sections);
+        if (!c->sections) {
+            free(c);
+            return NULL;
+        }
+        memcpy(c->sections, cfg->sections, cfg->n_sections * sizeof *c->sections);
+    }
+    return c;
+}
+
+int ss_config_is_set(const ss_config *cfg, const char *key)
+{
+    key_ref ref;
+    if (!cfg || parse_key(key, &ref, NULL))
+        return 0;
+    if (!ref.numbered)
+        return cfg->global[ref.setting].set;
+    if (ref.section >= cfg->n_sections)
+        return 0;
+    return cfg->sections[ref.section].key[ref.setting - SS_SET_FIRST_SECTION_KEY].set;
+}
+
+/* ---- resolution ---- */
+
+static const slot *global(const ss_config *cfg, enum ss_setting_id id)
+{
+    return &cfg->global[id];
+}
+
+static double number_or(const slot *s, double fallback)
+{
+    return s->set ? s->v[0] : fallback;
+}
+
+static int missing(const char *key, const char *why, ss_error *err)
+{
+    return ss_error_set(err, SS_ERR_INPUT, key, "%s is missing: %s", key, why);
+}
+
+static int exclusive(const char *a, const char *b, ss_error *err)
+{
+    return ss_error_set(err, SS_ERR_INPUT, a, "%s and %s are both given: give one of them", a, b);
+}
+
+int ss_config_sections(const ss_config *cfg, ss_section **out, ss_error *err)
+{
+    *out = NULL;
+    ss_section *sec = malloc(cfg->n_sections * sizeof *sec);
+    if (!sec)
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+    double rho = number_or(global(cfg, SS_SET_MATERIAL_DENSITY), 7850.0);
+    double g = number_or(global(cfg, SS_SET_MATERIAL_SHEAR_MODULUS), 80e9);
+    static const char *const required[] = {"length", "od", "id"};
+    for (size_t i = 0; i < cfg->n_sections; i++) {
+        const section_values *sv = &cfg->sections[i];
+        char key[64];
+        int st = SS_OK;
+        if (!sv->mentioned) {
+            snprintf(key, sizeof key, "section.%zu", i + 1);
+            st = ss_error_set(err, SS_ERR_INPUT, key, "%s is missing: sections are numbered 1 to %zu without gaps",
+                              key, cfg->n_sections);
+        }
+        for (size_t k = 0; k < 3 && !st; k++) {
+            if (!sv->key[k].set) {
+                snprintf(key, sizeof key, "section.%zu.%s", i + 1, required[k]);
+                st = missing(key, "every section needs length, od and id (m)", err);
+            }
+        }
+        if (st) {
+            free(sec);
+            return st;
+        }
+        const section_slot *k = sv->key;
+        sec[i].length = k[SECTION_KEY(SS_SET_SECTION_LENGTH)].v;
+        sec[i].od = k[SECTION_KEY(SS_SET_SECTION_OD)].v;
+        sec[i].id = k[SECTION_KEY(SS_SET_SECTION_ID)].v;
+        const section_slot *kr = &k[SECTION_KEY(SS_SET_SECTION_DENSITY)];
+        const section_slot *kg = &k[SECTION_KEY(SS_SET_SECTION_SHEAR_MODULUS)];
+        sec[i].density = kr->set ? kr->v : rho;
+        sec[i].shear_modulus = kg->set ? kg->v : g;
+    }
+    *out = sec;
+    return SS_OK;
+}
+
+const double *ss_config_list(const ss_config *cfg, size_t id, size_t *n)
+{
+    const slot *s = global(cfg, (enum ss_setting_id)id);
+    *n = s->set ? s->n : 0;
+    return s->set ? s->v : NULL;
+}
+
+const char *ss_config_name(const ss_config *cfg, size_t id)
+{
+    const slot *s = global(cfg, (enum ss_setting_id)id);
+    return s->set ? s->text : ss_setting_at(id)->default_value;
+}
+
+/* [chain]: node by node. The pendulum's equivalents are the series
+ * stiffness and the Rayleigh inertia sum J_i s_i^2 with s_i the static twist
+ * shape (0 at the drive, 1 at the bit), which gives Eqs. 2-3's one third for
+ * a uniform string. */
+static int resolve_chain(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    size_t nj, nk, nc, ng;
+    const double *j = ss_config_list(cfg, SS_SET_CHAIN_INERTIA, &nj);
+    const double *k = ss_config_list(cfg, SS_SET_CHAIN_STIFFNESS, &nk);
+    ss_config_list(cfg, SS_SET_CHAIN_DAMPING, &nc);
+    ss_config_list(cfg, SS_SET_CHAIN_GROUND_DAMPING, &ng);
+    if (cfg->n_sections || global(cfg, SS_SET_LUMPED_INERTIA)->set || global(cfg, SS_SET_LUMPED_STIFFNESS)->set)
+        return ss_error_set(err, SS_ERR_INPUT, "chain", "[chain] and [section.N] or [lumped] are given: give one");
+    if (!j)
+        return missing("chain.inertia", "[chain] needs inertia (top drive first, bit last) and stiffness", err);
+    if (nj < 2)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.inertia",
+                            "chain.inertia has %zu value: needs at least two nodes (top drive and bit)", nj);
+    if (nk != nj - 1)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.stiffness",
+                            "chain.stiffness has %zu value%s: needs %zu, one per spring between the %zu nodes", nk,
+                            nk == 1 ? "" : "s", nj - 1, nj);
+    if (nc && nc != nj - 1)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.damping",
+                            "chain.damping has %zu value%s: needs %zu, one per spring", nc, nc == 1 ? "" : "s", nj - 1);
+    if (ng && ng != nj)
+        return ss_error_set(err, SS_ERR_INPUT, "chain.ground_damping",
+                            "chain.ground_damping has %zu value%s: needs %zu, one per node", ng, ng == 1 ? "" : "s", nj);
+    double compliance = 0.0, shape = 0.0, inertia = 0.0;
+    for (size_t i = 0; i < nk; i++)
+        compliance += 1.0 / k[i];
+    for (size_t i = 1; i < nj; i++) {
+        shape += 1.0 / k[i - 1] / compliance;
+        inertia += j[i] * shape * shape;
+    }
+    p->n_sections = 0;
+    p->chain_given = 1;
+    p->nodes = nj;
+    p->inertia = inertia;
+    p->stiffness = 1.0 / compliance;
+    if (!isfinite(p->inertia) || !isfinite(p->stiffness) || !(p->stiffness > 0.0) || !(p->inertia > 0.0))
+        return ss_error_set(err, SS_ERR_INPUT, "chain.stiffness",
+                            "[chain]: equivalent inertia %g, stiffness %g are not finite and > 0", p->inertia, p->stiffness);
+    return SS_OK;
+}
+
+static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    const slot *lj = global(cfg, SS_SET_LUMPED_INERTIA), *lk = global(cfg, SS_SET_LUMPED_STIFFNESS);
+    if (global(cfg, SS_SET_CHAIN_INERTIA)->set || global(cfg, SS_SET_CHAIN_STIFFNESS)->set)
+        return resolve_chain(cfg, p, err);
+    if (global(cfg, SS_SET_CHAIN_DAMPING)->set || global(cfg, SS_SET_CHAIN_GROUND_DAMPING)->set)
+        return missing("chain.inertia", "chain dampers need the [chain] string (inertia and stiffness)", err);
+    if (lj->set || lk->set) {
+        if (cfg->n_sections)
+            return ss_error_set(err, SS_ERR_INPUT, "lumped", "both [lumped] and [section.N] are given: give one");
+        if (!lj->set)
+            return missing("lumped.inertia", "[lumped] needs inertia and stiffness", err);
+        if (!lk->set)
+            return missing("lumped.stiffness", "[lumped] needs inertia and stiffness", err);
+        p->n_sections = 0;
+        p->nodes = 2;
+        p->inertia = lj->v[0];
+        p->stiffness = lk->v[0];
+        return SS_OK;
+    }
+    if (cfg->n_sections == 0)
+        return missing("section.1", "give the string as [section.1], [section.2], ... or as [lumped]", err);
+    ss_section *sec;
+    int st = ss_config_sections(cfg, &sec, err);
+    if (st)
+        return st;
+    st = ss_string_equivalent(sec, cfg->n_sections, &p->inertia, &p->stiffness, err);
+    free(sec);
+    p->n_sections = cfg->n_sections;
+    return st;
+}
+
+static int resolve_friction(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    const slot *mus = global(cfg, SS_SET_FRICTION_MU_S), *muk = global(cfg, SS_SET_FRICTION_MU_K);
+    const slot *ts = global(cfg, SS_SET_FRICTION_STATIC_TORQUE), *tk = global(cfg, SS_SET_FRICTION_KINETIC_TORQUE);
+    const slot *radius = global(cfg, SS_SET_BIT_RADIUS), *wob = global(cfg, SS_SET_BIT_WOB);
+    p->bit_radius = number_or(radius, NAN);
+    p->effective_radius = radius->set ? ss_effective_radius(radius->v[0]) : NAN;
+    p->wob = number_or(wob, NAN);
+    if (ts->set || tk->set) {
+        if (mus->set)
+            return exclusive("friction.mu_s", "friction.static_torque", err);
+        if (muk->set)
+            return exclusive("friction.mu_k", "friction.kinetic_torque", err);
+        if (!ts->set)
+            return missing("friction.static_torque", "torques need static_torque and kinetic_torque (N m)", err);
+        if (!tk->set)
+            return missing("friction.kinetic_torque", "torques need static_torque and kinetic_torque (N m)", err);
+        p->friction_from_torques = 1;
+        p->mu_k = NAN;
+        p->kinetic_torque = tk->v[0];
+        p->n_cases = ts->n;
+        for (size_t i = 0; i < ts->n; i++) {
+            if (ts->v[i] < tk->v[0])
+                return ss_error_set(err, SS_ERR_INPUT, "friction.static_torque",
+                                    "friction.static_torque = %g: must be >= friction.kinetic_torque = %g (N m)",
+                                    ts->v[i], tk->v[0]);
+            p->mu_s[i] = NAN;
+            p->static_torque[i] = ts->v[i];
+        }
+        return SS_OK;
+    }
+    if (!mus->set)
+        return missing("friction.mu_s", "give mu_s and mu_k, or static_torque and kinetic_torque", err);
+    if (!muk->set)
+        return missing("friction.mu_k", "give mu_s and mu_k, or static_torque and kinetic_torque", err);
+    if (!radius->set)
+        return missing("bit.radius", "friction coefficients need the bit radius (m)", err);
+    if (!wob->set)
+        return missing("bit.wob", "friction coefficients need the weight on bit (N)", err);
+    double arm = wob->v[0] * p->effective_radius; /* W_B Rbar, Eqs. 9 and 11 */
+    p->friction_from_torques = 0;
+    p->mu_k = muk->v[0];
+    p->kinetic_torque = p->mu_k * arm;
+    p->n_cases = mus->n;
+    for (size_t i = 0; i < mus->n; i++) {
+        if (mus->v[i] < p->mu_k)
+            return ss_error_set(err, SS_ERR_INPUT, "friction.mu_s",
+                                "friction.mu_s = %g: must be >= friction.mu_k = %g", mus->v[i], p->mu_k);
+        p->mu_s[i] = mus->v[i];
+        p->static_torque[i] = mus->v[i] * arm;
+    }
+    if (!isfinite(arm) || !isfinite(p->static_torque[p->n_cases - 1]))
+        return ss_error_set(err, SS_ERR_INPUT, "bit.wob", "bit.wob * bit.radius = %g: friction torque not finite",
+                            arm);
+    return SS_OK;
+}
+
+/* string.model and string.elements: which model, and the lumped string's size. */
+static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    p->string_model = strcmp(ss_config_name(cfg, SS_SET_STRING_MODEL), "lumped") == 0 ? SS_STRING_LUMPED
+                                                                                        : SS_STRING_PENDULUM;
+    if (p->string_model == SS_STRING_LUMPED && !global(cfg, SS_SET_DAMPING_MODEL)->set)
+        p->model = &ss_damping_kelvin_voigt; /* the paper's reading has no chain form */
+    const slot *elements = global(cfg, SS_SET_STRING_ELEMENTS);
+    double e = number_or(elements, 50.0);
+    if (!(e >= 1.0 && e <= 100000.0 && e == floor(e)))
+        return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                            "string.elements = %g: must be a whole number from 1 to 100000", e);
+    if (p->chain_given) {
+        if (p->string_model != SS_STRING_LUMPED)
+            return ss_error_set(err, SS_ERR_INPUT, "string.model",
+                                "[chain] is a lumped string: set string.model = lumped (or --model lumped)");
+        if (elements->set && (size_t)e != p->nodes - 1)
+            return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                                "string.elements = %g, but [chain] has %zu nodes (%zu elements): leave it out", e,
+                                p->nodes, p->nodes - 1);
+        return SS_OK;
+    }
+    if (p->n_sections == 0) {
+        /* [lumped]: one spring and one inertia, the pendulum as a chain. */
+        if (elements->set && e != 1.0)
+            return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                                "string.elements = %g: a [lumped] string is one element; give [section.N] to divide it",
+                                e);
+        p->nodes = 2;
+        return SS_OK;
+    }
+    if (e < (double)p->n_sections)
+        return ss_error_set(err, SS_ERR_INPUT, "string.elements",
+                            "string.elements = %g: must be at least the number of sections (%zu)", e, p->n_sections);
+    p->nodes = (size_t)e + 1;
+    return SS_OK;
+}
+
+int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
+{
+    memset(p, 0, sizeof *p);
+    int st = resolve_string(cfg, p, err);
+    if (st)
+        return st;
+    const slot *rpm = global(cfg, SS_SET_DRIVE_RPM);
+    /* A lumped string driven by a constant torque needs no speed. */
+    int torque_drive = strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "torque") == 0 &&
+                       strcmp(ss_config_name(cfg, SS_SET_STRING_MODEL), "lumped") == 0;
+    if (!rpm->set && !torque_drive)
+        return missing("drive.rpm", "give the rotary table speed (rev/min)", err);
+    p->rpm = rpm->set ? rpm->v[0] : NAN;
+    p->table_speed = p->rpm * 2.0 * 3.14159265358979323846 / 60.0;
+    if ((st = resolve_friction(cfg, p, err)))
+        return st;
+    const slot *ratio = global(cfg, SS_SET_DAMPING_RATIO), *coef = global(cfg, SS_SET_DAMPING_COEFFICIENT);
+    double critical = 2.0 * sqrt(p->stiffness) * sqrt(p->inertia); /* Eq. 16, no overflow in K J */
+    if (ratio->set && coef->set)
+        return exclusive("damping.ratio", "damping.coefficient", err);
+    if (ratio->set) {
+        p->damping_ratio = ratio->v[0];
+        p->damping = ratio->v[0] * critical;
+    } else if (coef->set) {
+        p->damping = coef->v[0];
+        p->damping_ratio = coef->v[0] / critical;
+    } else if (p->chain_given) {
+        p->damping = 0.0; /* [chain] gives its dampers node by node */
+        p->damping_ratio = 0.0;
+    } else {
+        return missing("damping.ratio", "give damping.ratio or damping.coefficient", err);
+    }
+    if (p->chain_given && (ratio->set || coef->set) &&
+        (global(cfg, SS_SET_CHAIN_DAMPING)->set || global(cfg, SS_SET_CHAIN_GROUND_DAMPING)->set))
+        return exclusive(ratio->set ? "damping.ratio" : "damping.coefficient", "chain.damping", err);
+    if (!isfinite(p->damping_ratio) || !isfinite(p->damping))
+        return ss_error_set(err, SS_ERR_INPUT, ratio->set ? "damping.ratio" : "damping.coefficient",
+                            "damping c = %g N m s/rad with critical damping 2 sqrt(K J) = %g: the damping ratio is "
+                            "not finite",
+                            p->damping, critical);
+    const slot *model = global(cfg, SS_SET_DAMPING_MODEL);
+    p->model = model->set ? ss_damping_model_find(model->text) : &ss_damping_paper;
+    p->natural_frequency = sqrt(p->stiffness / p->inertia);
+    p->start_theta_rel = number_or(global(cfg, SS_SET_START_THETA_REL), NAN);
+    p->start_bit_speed = number_or(global(cfg, SS_SET_START_BIT_SPEED), NAN);
+    if ((st = resolve_string_model(cfg, p, err)))
+        return st;
+    if (number_or(global(cfg, SS_SET_SOLVER_RTOL), 1e-10) >= 1.0)
+        return ss_error_set(err, SS_ERR_INPUT, "solver.rtol", "solver.rtol = %g: must be > 0 and < 1",
+                            number_or(global(cfg, SS_SET_SOLVER_RTOL), 1e-10));
+    for (size_t i = 0; i < p->n_cases && p->string_model == SS_STRING_PENDULUM; i++) {
+        ss_system sys = ss_params_system(p, i); /* the lumped string is checked as a chain */
+        if ((st = ss_system_check(&sys, err)))
+            return st;
+    }
+    return SS_OK;
+}
+
+ss_system ss_params_system(const ss_params *p, size_t i)
+{
+    ss_system s;
+    s.inertia = p->inertia;
+    s.stiffness = p->stiffness;
+    s.damping = p->damping;
+    s.table_speed = p->table_speed;
+    s.static_torque = p->static_torque[i < p->n_cases ? i : 0];
+    s.kinetic_torque = p->kinetic_torque;
+    s.model = p->model;
+    return s;
+}

@@ -1,0 +1,234 @@
+/*
+ * From a config to the lumped string (ss_config_chain): the chain's nodes and
+ * springs, its dampers, the top drive and the bit friction law, and the
+ * solver keys (ss_config_solver). docs/lumped.md gives the rules:
+ *  - damping.ratio / damping.coefficient define c on the pendulum's
+ *    equivalents (Eq. 16). kelvin-voigt (the lumped default) puts
+ *    c_e = (c/K) k_e in parallel with every spring: stiffness-proportional
+ *    (Rayleigh) damping whose series sum is c on K again. viscous-bit puts c
+ *    between the bit and the ground. The paper's reading has no chain form.
+ *  - string.mass_damping alpha adds alpha J_i from every node below the
+ *    drive to the ground: with kelvin-voigt this is Rayleigh damping
+ *    alpha M + beta K, beta = c/K.
+ *  - the PI drive's soft tuning is the impedance match of the
+ *    "soft torque" idea: kp = Z = J_p sqrt(G rho) of the top section, and
+ *    ki = J_td w1^2, which cancels the drive inertia's reactance at w1, the
+ *    string's first natural frequency with the drive held and the bit free;
+ *    stiff is kp = 100 Z (the drive reflects 98 % of a torsional wave) and
+ *    ki = kp w1.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "config/config_impl.h"
+#include "core/error.h"
+#include "config/settings.h"
+#include "stickslip/chain/chain.h"
+
+static double value_or(const ss_config *cfg, size_t id, double fallback)
+{
+    size_t n;
+    const double *v = ss_config_list(cfg, id, &n);
+    return v ? v[0] : fallback;
+}
+
+/* Nodes and springs; *impedance gets Z of the top element. */
+static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **out, double *impedance, ss_error *err)
+{
+    double drive_inertia = value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
+    if (p->chain_given) {
+        size_t n, nc, ng;
+        size_t nk;
+        const double *j = ss_config_list(cfg, SS_SET_CHAIN_INERTIA, &n);
+        const double *k = ss_config_list(cfg, SS_SET_CHAIN_STIFFNESS, &nk);
+        const double *c = ss_config_list(cfg, SS_SET_CHAIN_DAMPING, &nc);
+        const double *g = ss_config_list(cfg, SS_SET_CHAIN_GROUND_DAMPING, &ng);
+        if (ss_config_is_set(cfg, "drive.inertia"))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.inertia",
+                                "drive.inertia is given with [chain]: the first chain.inertia is the top drive's");
+        ss_chain *ch = ss_chain_create(n);
+        if (!ch)
+            return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for %zu nodes", n);
+        for (size_t i = 0; i < n; i++) {
+            ch->inertia[i] = j[i];
+            ch->ground_damping[i] = g ? g[i] : 0.0;
+            if (i + 1 < n) {
+                ch->stiffness[i] = k[i];
+                ch->damping[i] = c ? c[i] : 0.0;
+            }
+        }
+        *impedance = sqrt(ch->stiffness[0] * ch->inertia[1]);
+        *out = ch;
+        return SS_OK;
+    }
+    if (p->n_sections == 0) {
+        ss_chain *ch = ss_chain_create(2);
+        if (!ch)
+            return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+        ch->inertia[0] = drive_inertia;
+        ch->inertia[1] = p->inertia + value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
+        ch->stiffness[0] = p->stiffness;
+        *impedance = sqrt(p->stiffness * p->inertia);
+        *out = ch;
+        return SS_OK;
+    }
+    ss_section *sec;
+    int st = ss_config_sections(cfg, &sec, err);
+    if (st)
+        return st;
+    st = ss_chain_from_sections(sec, p->n_sections, p->nodes - 1, drive_inertia, value_or(cfg, SS_SET_BIT_INERTIA, 0.0),
+                                out, err);
+    if (!st) {
+        const double pi = 3.14159265358979323846;
+        double d2 = sec[0].od * sec[0].od, i2 = sec[0].id * sec[0].id;
+        *impedance = pi * (d2 * d2 - i2 * i2) / 32.0 * sqrt(sec[0].shear_modulus * sec[0].density);
+    }
+    free(sec);
+    return st;
+}
+
+static int place_damping(const ss_config *cfg, const ss_params *p, ss_chain *ch, ss_error *err)
+{
+    size_t b = ch->nodes - 1;
+    ch->ground_damping[0] += value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
+    /* Rayleigh's mass-proportional part (mud drag), below the drive. */
+    double alpha = value_or(cfg, SS_SET_STRING_MASS_DAMPING, 0.0);
+    for (size_t i = 1; i <= b; i++) {
+        ch->ground_damping[i] += alpha * ch->inertia[i];
+        if (!isfinite(ch->ground_damping[i]))
+            return ss_error_set(err, SS_ERR_INPUT, "string.mass_damping",
+                                "string.mass_damping = %g: alpha J at node %zu (J = %g kg m^2) is not finite", alpha, i,
+                                ch->inertia[i]);
+    }
+    if (p->chain_given && p->damping == 0.0)
+        return SS_OK; /* dampers node by node, or none */
+    const char *model = p->model->name;
+    if (strcmp(model, "kelvin-voigt") == 0) {
+        double ratio = p->damping / p->stiffness; /* c/K = c_e/k_e, so the series sum is c on K */
+        for (size_t i = 0; i < b; i++)
+            ch->damping[i] += ratio * ch->stiffness[i];
+        return SS_OK;
+    }
+    if (strcmp(model, "viscous-bit") == 0) {
+        ch->ground_damping[b] += p->damping;
+        return SS_OK;
+    }
+    return ss_error_set(err, SS_ERR_INPUT, "damping.model",
+                        "damping.model = %s has no lumped-string form (its stick threshold leaves out the damper): "
+                        "use kelvin-voigt or viscous-bit",
+                        model);
+}
+
+static int set_drive(const ss_config *cfg, const ss_params *p, ss_chain *ch, double impedance, ss_error *err)
+{
+    const char *mode = ss_config_name(cfg, SS_SET_DRIVE_MODE);
+    ss_drive *d = &ch->drive;
+    d->speed = p->table_speed;
+    if (strcmp(mode, "speed") == 0) {
+        d->mode = SS_DRIVE_SPEED;
+        return SS_OK;
+    }
+    if (!p->chain_given && !ss_config_is_set(cfg, "drive.inertia"))
+        return ss_error_set(err, SS_ERR_INPUT, "drive.inertia",
+                            "drive.inertia is missing: drive.mode = %s needs the top drive's inertia (kg m^2)", mode);
+    if (strcmp(mode, "torque") == 0) {
+        d->mode = SS_DRIVE_TORQUE;
+        if (!ss_config_is_set(cfg, "drive.torque"))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.torque",
+                                "drive.torque is missing: drive.mode = torque needs the motor torque (N m)");
+        d->torque = value_or(cfg, SS_SET_DRIVE_TORQUE, 0.0);
+        return SS_OK;
+    }
+    d->mode = SS_DRIVE_PI;
+    int kp_set = ss_config_is_set(cfg, "drive.kp"), ki_set = ss_config_is_set(cfg, "drive.ki");
+    double w1 = 0.0;
+    if (!kp_set || !ki_set) {
+        size_t found = 0;
+        int st = ss_chain_natural_frequencies(ch, SS_END_FIXED, SS_END_FREE, &w1, 1, &found, err);
+        if (st)
+            return st;
+        if (found < 1)
+            return ss_error_set(err, SS_ERR_NUMERIC, "drive.tuning", "the string has no natural frequency to tune to");
+    }
+    int stiff = strcmp(ss_config_name(cfg, SS_SET_DRIVE_TUNING), "stiff") == 0;
+    d->kp = kp_set ? value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : 1.0) * impedance;
+    d->ki = ki_set ? value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w1 : ch->inertia[0] * w1 * w1;
+    return SS_OK;
+}
+
+static int set_friction(const ss_config *cfg, const ss_params *p, size_t i, ss_chain *ch, ss_error *err)
+{
+    ss_friction *f = &ch->friction;
+    f->law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
+    f->static_torque = p->static_torque[i];
+    f->kinetic_torque = p->kinetic_torque;
+    f->stribeck_speed = value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
+    if (f->law && f->law->speed_dependent && isnan(f->stribeck_speed))
+        return ss_error_set(err, SS_ERR_INPUT, "friction.stribeck_speed",
+                            "friction.stribeck_speed is missing: friction.law = %s needs omega_s (rad/s)", f->law->name);
+    return SS_OK;
+}
+
+int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *err)
+{
+    *out = NULL;
+    ss_params p;
+    int st = ss_config_resolve(cfg, &p, err);
+    if (st)
+        return st;
+    if (i >= p.n_cases)
+        return ss_error_set(err, SS_ERR_INPUT, "friction.mu_s", "friction case %zu: there are %zu", i + 1, p.n_cases);
+    ss_chain *ch = NULL;
+    double impedance = 0.0;
+    st = build_topology(cfg, &p, &ch, &impedance, err);
+    if (!st)
+        st = place_damping(cfg, &p, ch, err);
+    if (!st)
+        st = set_friction(cfg, &p, i, ch, err);
+    if (!st)
+        st = set_drive(cfg, &p, ch, impedance, err);
+    if (!st)
+        st = ss_chain_check(ch, err);
+    if (st) {
+        ss_chain_free(&ch);
+        return st;
+    }
+    *out = ch;
+    return SS_OK;
+}
+
+int ss_config_solver(const ss_config *cfg, double duration, double dt, ss_chain_options *o, ss_error *err)
+{
+    memset(o, 0, sizeof *o);
+    o->duration = duration;
+    o->dt = dt;
+    const char *method = ss_config_name(cfg, SS_SET_SOLVER_METHOD);
+    o->method = strcmp(method, "exact") == 0 ? SS_METHOD_EXACT : strcmp(method, "cvode") == 0 ? SS_METHOD_CVODE : SS_METHOD_AUTO;
+    o->rtol = value_or(cfg, SS_SET_SOLVER_RTOL, 1e-10);
+    o->atol = value_or(cfg, SS_SET_SOLVER_ATOL, 1e-10);
+    if (!(o->rtol < 1.0))
+        return ss_error_set(err, SS_ERR_INPUT, "solver.rtol", "solver.rtol = %g: must be > 0 and < 1", o->rtol);
+    return SS_OK;
+}
+
+int ss_config_chain_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycle, ss_error *err)
+{
+    ss_chain_options o;
+    double duration = value_or(cfg, SS_SET_RUN_DURATION, 60.0);
+    /* Ranges come from samples; a thousand per run at least, 1 ms at most. */
+    int st = ss_config_solver(cfg, duration, fmin(1e-3, duration / 1000.0), &o, err);
+    if (st)
+        return st;
+    double settle = value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
+    if (!(settle < o.duration))
+        return ss_error_set(err, SS_ERR_INPUT, "run.settle", "run.settle = %g: must be below run.duration = %g (s)",
+                            settle, o.duration);
+    ss_chain *ch = NULL;
+    st = ss_config_chain(cfg, i, &ch, err);
+    if (st)
+        return st;
+    st = ss_chain_analyse(ch, &o, settle, cycle, err);
+    ss_chain_free(&ch);
+    return st;
+}

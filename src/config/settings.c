@@ -1,0 +1,97 @@
+/*
+ * The table of config keys: name, kind, unit, default, lower bound and doc,
+ * described once and used for parsing, validation, --help and the docs.
+ * Order here is the order of the reference in --help and README; the
+ * identifiers of src/config/settings.h index it.
+ */
+#include <math.h>
+
+#include "config/settings.h"
+#include "stickslip/chain/chain.h"
+
+#define NUM SS_VALUE_NUMBER
+#define LIST SS_VALUE_LIST
+#define NAME SS_VALUE_NAME
+#define TEXT SS_VALUE_TEXT
+#define DIGITS(x) #x
+#define NUMBER_TEXT(x) DIGITS(x) /* a macro's value as text */
+
+static const ss_setting settings[SS_SET_COUNT] = {
+    [SS_SET_MATERIAL_DENSITY] = {"material", "density", NUM, "kg/m^3", "7850", 0.0, 1, "> 0", "density of every section that gives none"},
+    [SS_SET_MATERIAL_SHEAR_MODULUS] = {"material", "shear_modulus", NUM, "Pa", "80e9", 0.0, 1, "> 0",
+     "shear modulus G of every section that gives none"},
+    [SS_SET_SECTION_LENGTH] = {"section", "length", NUM, "m", NULL, 0.0, 1, "> 0", "length L of section N (N = 1 at the top)"},
+    [SS_SET_SECTION_OD] = {"section", "od", NUM, "m", NULL, 0.0, 1, "> 0", "outer diameter D"},
+    [SS_SET_SECTION_ID] = {"section", "id", NUM, "m", NULL, 0.0, 0, ">= 0 and < od", "inner diameter d (0: solid)"},
+    [SS_SET_SECTION_DENSITY] = {"section", "density", NUM, "kg/m^3", "material.density", 0.0, 1, "> 0", "density rho of this section"},
+    [SS_SET_SECTION_SHEAR_MODULUS] = {"section", "shear_modulus", NUM, "Pa", "material.shear_modulus", 0.0, 1, "> 0",
+     "shear modulus G of this section"},
+    [SS_SET_SECTION_NAME] = {"section", "name", TEXT, "", "\"section N\"", -INFINITY, 0, "printable text", "label, e.g. drill pipe"},
+    [SS_SET_BIT_RADIUS] = {"bit", "radius", NUM, "m", NULL, 0.0, 1, "> 0", "bit radius R_B (friction arm 2/3 R_B, Eq. 7)"},
+    [SS_SET_BIT_WOB] = {"bit", "wob", NUM, "N", NULL, 0.0, 1, "> 0", "weight on bit W_B"},
+    [SS_SET_DRIVE_RPM] = {"drive", "rpm", NUM, "rev/min", NULL, 0.0, 1, "> 0", "rotary table speed"},
+    [SS_SET_FRICTION_MU_S] = {"friction", "mu_s", LIST, "", NULL, 0.0, 0, ">= mu_k", "static coefficient(s): one case each"},
+    [SS_SET_FRICTION_MU_K] = {"friction", "mu_k", NUM, "", NULL, 0.0, 0, ">= 0", "kinetic coefficient"},
+    [SS_SET_FRICTION_STATIC_TORQUE] = {"friction", "static_torque", LIST, "N m", NULL, 0.0, 0, ">= kinetic_torque",
+     "static torque limit(s) T_S instead of mu_s (one case each)"},
+    [SS_SET_FRICTION_KINETIC_TORQUE] = {"friction", "kinetic_torque", NUM, "N m", NULL, 0.0, 0, ">= 0", "kinetic torque T_K instead of mu_k"},
+    [SS_SET_DAMPING_RATIO] = {"damping", "ratio", NUM, "", NULL, 0.0, 0, ">= 0", "damping ratio xi (Eq. 16); or give coefficient"},
+    [SS_SET_DAMPING_COEFFICIENT] = {"damping", "coefficient", NUM, "N m s/rad", NULL, 0.0, 0, ">= 0", "damping coefficient c; or give ratio"},
+    [SS_SET_DAMPING_MODEL] = {"damping", "model", NAME, "", "paper", -INFINITY, 0, "paper, viscous-bit or kelvin-voigt",
+     "where the damper acts (docs/model.md)"},
+    [SS_SET_LUMPED_INERTIA] = {"lumped", "inertia", NUM, "kg m^2", NULL, 0.0, 1, "> 0", "inertia J instead of [section.N]"},
+    [SS_SET_LUMPED_STIFFNESS] = {"lumped", "stiffness", NUM, "N m/rad", NULL, 0.0, 1, "> 0", "stiffness K instead of [section.N]"},
+    [SS_SET_START_THETA_REL] = {"start", "theta_rel", NUM, "rad", NULL, -INFINITY, 0, "finite", "initial theta_B - phi t for --start state"},
+    [SS_SET_START_BIT_SPEED] = {"start", "bit_speed", NUM, "rad/s", NULL, -INFINITY, 0, "finite", "initial bit speed for --start state"},
+    /* The lumped string, its top drive and bit friction (issue 6, docs/lumped.md). */
+    [SS_SET_STRING_MODEL] = {"string", "model", NAME, "", "pendulum", -INFINITY, 0, "pendulum or lumped",
+     "the seed's one-inertia pendulum, or the lumped string of string.elements elements"},
+    [SS_SET_STRING_ELEMENTS] = {"string", "elements", NUM, "", "50", 1.0, 0, "a whole number from 1 to 100000",
+     "elements of the lumped string, shared among sections by wave travel time"},
+    [SS_SET_STRING_MASS_DAMPING] = {"string", "mass_damping", NUM, "1/s", "0", 0.0, 0, ">= 0",
+     "lumped string: Rayleigh alpha, a damper alpha J_i from every node below the drive to the ground"},
+    [SS_SET_BIT_INERTIA] = {"bit", "inertia", NUM, "kg m^2", "0", 0.0, 0, ">= 0",
+     "lumped string: inertia added at the bit node (bit and BHA not given as sections)"},
+    [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque or pi",
+     "lumped string: top drive at drive.rpm, at constant drive.torque, or PI-controlled to drive.rpm"},
+    [SS_SET_DRIVE_TORQUE] = {"drive", "torque", NUM, "N m", NULL, 0.0, 0, ">= 0", "motor torque of drive.mode = torque"},
+    [SS_SET_DRIVE_INERTIA] = {"drive", "inertia", NUM, "kg m^2", NULL, 0.0, 1, "> 0",
+     "top drive inertia (drive.mode = torque or pi)"},
+    [SS_SET_DRIVE_DAMPING] = {"drive", "damping", NUM, "N m s/rad", "0", 0.0, 0, ">= 0",
+     "damper from the top drive to the ground"},
+    [SS_SET_DRIVE_TUNING] = {"drive", "tuning", NAME, "", "soft", -INFINITY, 0, "soft or stiff",
+     "PI gains from Z = J_p sqrt(G rho): soft kp = Z, ki = J_td w1^2; stiff kp = 100 Z, ki = kp w1"},
+    [SS_SET_DRIVE_KP] = {"drive", "kp", NUM, "N m s/rad", NULL, 0.0, 0, ">= 0", "PI proportional gain (instead of drive.tuning)"},
+    [SS_SET_DRIVE_KI] = {"drive", "ki", NUM, "N m/rad", NULL, 0.0, 0, ">= 0", "PI integral gain (instead of drive.tuning)"},
+    [SS_SET_FRICTION_LAW] = {"friction", "law", NAME, "", "coulomb", -INFINITY, 0, "coulomb or exponential",
+     "lumped string: bit friction law (exponential: T_K + (T_S - T_K) exp(-|w|/stribeck_speed))"},
+    [SS_SET_FRICTION_STRIBECK_SPEED] = {"friction", "stribeck_speed", NUM, "rad/s", NULL, 0.0, 1, "> 0",
+     "omega_s of the exponential law (1/gamma)"},
+    [SS_SET_CHAIN_INERTIA] = {"chain", "inertia", LIST, "kg m^2", NULL, 0.0, 1, "> 0",
+     "the lumped string node by node, top drive first, bit last (instead of sections)"},
+    [SS_SET_CHAIN_STIFFNESS] = {"chain", "stiffness", LIST, "N m/rad", NULL, 0.0, 1, "> 0",
+     "springs between consecutive nodes (one fewer than inertias)"},
+    [SS_SET_CHAIN_DAMPING] = {"chain", "damping", LIST, "N m s/rad", NULL, 0.0, 0, ">= 0",
+     "dampers in parallel with the springs (instead of damping.ratio)"},
+    [SS_SET_CHAIN_GROUND_DAMPING] = {"chain", "ground_damping", LIST, "N m s/rad", NULL, 0.0, 0, ">= 0",
+     "dampers from each node to the ground"},
+    [SS_SET_SOLVER_METHOD] = {"solver", "method", NAME, "", "auto", -INFINITY, 0, "auto, exact or cvode",
+     "lumped string: exact modal path (Coulomb), SUNDIALS CVODE, or exact when it applies (Coulomb, <= "
+     NUMBER_TEXT(SS_CHAIN_EXACT_AUTO_NODES) " nodes)"},
+    [SS_SET_SOLVER_RTOL] = {"solver", "rtol", NUM, "", "1e-10", 0.0, 1, "> 0 and < 1", "CVODE relative tolerance"},
+    [SS_SET_SOLVER_ATOL] = {"solver", "atol", NUM, "rad/s", "1e-10", 0.0, 1, "> 0", "CVODE absolute tolerance"},
+    [SS_SET_RUN_DURATION] = {"run", "duration", NUM, "s", "60", 0.0, 1, "> 0",
+     "lumped string: length of each analysed run from rest (cycle, map, critical)"},
+    [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
+     "lumped string: time left out before measuring the cycle"},
+};
+
+size_t ss_setting_count(void)
+{
+    return SS_SET_COUNT;
+}
+
+const ss_setting *ss_setting_at(size_t i)
+{
+    return i < ss_setting_count() ? &settings[i] : NULL;
+}

@@ -1,0 +1,165 @@
+/*
+ * The damped free response in closed form for every regime (see
+ * oscillator.h): evaluation, derivative and zeros. This is Eq. 14 of the
+ * seed paper without its particular solution, extended to xi = 0, xi = 1
+ * and xi > 1.
+ */
+#include "pendulum/oscillator.h"
+
+#include <math.h>
+
+ss_oscillator ss_oscillator_make(double sigma, double omega_n)
+{
+    ss_oscillator o;
+    o.sigma = sigma;
+    /* (omega - sigma)(omega + sigma) keeps digits when xi is near 1. */
+    o.delta = (omega_n - sigma) * (omega_n + sigma);
+    o.w = sqrt(fabs(o.delta));
+    if (o.delta > 0.0)
+        o.regime = SS_REGIME_UNDERDAMPED;
+    else if (o.delta < 0.0)
+        o.regime = SS_REGIME_OVERDAMPED;
+    else
+        o.regime = SS_REGIME_CRITICAL;
+    return o;
+}
+
+ss_response ss_response_from_initial(const ss_oscillator *o, double y0, double v0)
+{
+    /* y(0) = p C(0) = p; y'(0) = -sigma p + q (C'(0) = 0, S'(0) = 1). */
+    ss_response r = {y0, v0 + o->sigma * y0};
+    return r;
+}
+
+ss_response ss_response_derivative(const ss_oscillator *o, ss_response r)
+{
+    /* C' = -delta S, S' = C. */
+    ss_response d = {r.q - o->sigma * r.p, -o->delta * r.p - o->sigma * r.q};
+    return d;
+}
+
+ss_response ss_response_combine(double alpha, ss_response a, double beta, ss_response b)
+{
+    ss_response r = {alpha * a.p + beta * b.p, alpha * a.q + beta * b.q};
+    return r;
+}
+
+static void basis(const ss_oscillator *o, double tau, double *c, double *s)
+{
+    switch (o->regime) {
+    case SS_REGIME_UNDERDAMPED:
+        *c = cos(o->w * tau);
+        *s = sin(o->w * tau) / o->w;
+        break;
+    case SS_REGIME_OVERDAMPED:
+        *c = cosh(o->w * tau);
+        *s = sinh(o->w * tau) / o->w;
+        break;
+    default:
+        *c = 1.0;
+        *s = tau;
+        break;
+    }
+}
+
+double ss_response_value(const ss_oscillator *o, ss_response r, double tau)
+{
+    double c, s;
+    if (o->regime == SS_REGIME_OVERDAMPED && o->w * tau > 20.0) {
+        /* exp(-sigma t) and cosh/sinh(k t) would overflow separately for
+         * long times; combine the exponents (k < sigma). */
+        double slow = 0.5 * exp((o->w - o->sigma) * tau);
+        double fast = 0.5 * exp(-(o->w + o->sigma) * tau);
+        return r.p * (slow + fast) + r.q * (slow - fast) / o->w;
+    }
+    basis(o, tau, &c, &s);
+    return exp(-o->sigma * tau) * (r.p * c + r.q * s);
+}
+
+void ss_response_derivatives(const ss_oscillator *o, ss_response r, double tau, double out[3])
+{
+    ss_response d1 = ss_response_derivative(o, r), d2 = ss_response_derivative(o, d1);
+    if (o->regime == SS_REGIME_OVERDAMPED && o->w * tau > 20.0) {
+        out[0] = ss_response_value(o, r, tau);
+        out[1] = ss_response_value(o, d1, tau);
+        out[2] = ss_response_value(o, d2, tau);
+        return;
+    }
+    double c, s;
+    basis(o, tau, &c, &s);
+    double e = exp(-o->sigma * tau);
+    out[0] = e * (r.p * c + r.q * s);
+    out[1] = e * (d1.p * c + d1.q * s);
+    out[2] = e * (d2.p * c + d2.q * s);
+}
+
+double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after)
+{
+    const double pi = 3.14159265358979323846;
+    if (r.p == 0.0 && r.q == 0.0)
+        return INFINITY; /* identically zero: no isolated zero */
+    if (tau_after < 0.0)
+        tau_after = 0.0;
+    switch (o->regime) {
+    case SS_REGIME_UNDERDAMPED: {
+        /* p cos(theta) + (q/w) sin(theta) = 0, theta = w tau. */
+        double theta0;
+        if (r.q == 0.0) {
+            theta0 = 0.5 * pi;
+        } else {
+            theta0 = atan(-r.p * o->w / r.q);
+            if (theta0 <= 0.0)
+                theta0 += pi;
+        }
+        double k = ceil((tau_after * o->w - theta0) / pi);
+        if (k < 0.0)
+            k = 0.0;
+        double tau = (theta0 + k * pi) / o->w;
+        while (tau <= tau_after)
+            tau = (theta0 + (k += 1.0) * pi) / o->w;
+        return tau;
+    }
+    case SS_REGIME_CRITICAL: {
+        if (r.q == 0.0)
+            return INFINITY;
+        double tau = -r.p / r.q;
+        return tau > tau_after ? tau : INFINITY;
+    }
+    default: {
+        /* p cosh(k tau) + (q/k) sinh(k tau) = 0: tanh(k tau) = -p k / q. */
+        if (r.q == 0.0)
+            return INFINITY;
+        double z = -r.p * o->w / r.q;
+        if (!(z > 0.0 && z < 1.0))
+            return INFINITY;
+        double tau = atanh(z) / o->w;
+        return tau > tau_after ? tau : INFINITY;
+    }
+    }
+}
+
+int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_response g, double tau_end, int n,
+                                double values[])
+{
+    double tau = ss_response_zero_after(o, r, 0.0);
+    if (!(tau < tau_end) || n <= 0)
+        return 0;
+    if (o->regime != SS_REGIME_UNDERDAMPED) {
+        values[0] = ss_response_value(o, g, tau); /* the only zero */
+        return 1;
+    }
+    const double pi = 3.14159265358979323846;
+    double step = pi / o->w, shrink = -exp(-o->sigma * step);
+    double v = ss_response_value(o, g, tau);
+    int k = 0;
+    for (; k < n && tau < tau_end; k++, tau += step, v *= shrink)
+        values[k] = v;
+    return k;
+}
+
+double ss_response_envelope(const ss_oscillator *o, ss_response r, double tau)
+{
+    if (o->regime != SS_REGIME_UNDERDAMPED)
+        return INFINITY;
+    return exp(-o->sigma * tau) * hypot(r.p, r.q / o->w);
+}

@@ -1,0 +1,121 @@
+/*
+ * Boundaries of stick-slip in one config key (see param_boundary.h): a grid
+ * scan of the exact predicate, then bisection of each change down to two
+ * adjacent doubles. The configuration is copied once and the key set from
+ * doubles, so a scan costs about a microsecond per point.
+ */
+#include "stickslip/sweep/param_boundary.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "stickslip/pendulum/analysis.h"
+#include "stickslip/chain/chain.h"
+#include "stickslip/config/config.h"
+
+int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *err)
+{
+    ss_params p;
+    int st = ss_config_resolve(cfg, &p, err);
+    if (st)
+        return st;
+    if (which >= p.n_cases)
+        return ss_error_set(err, SS_ERR_INPUT, "case", "case %zu: there are %zu friction cases", which + 1,
+                            p.n_cases);
+    if (p.string_model == SS_STRING_LUMPED) {
+        /* The lumped string: a breakaway after the settling time. */
+        ss_chain_cycle cy;
+        if ((st = ss_config_chain_cycle(cfg, which, &cy, err)))
+            return st;
+        *sticks = cy.stick_slip;
+        return SS_OK;
+    }
+    ss_system sys = ss_params_system(&p, which);
+    *sticks = ss_breakaway_trough(&sys, sys.static_torque - sys.kinetic_torque) <= 0.0;
+    return SS_OK;
+}
+
+/* The predicate at key = v; -1 when that configuration is invalid. */
+static int sticks_at(ss_config *work, const char *key, size_t which, double v, ss_error *err)
+{
+    int sticks = 0;
+    if (ss_config_set_number(work, key, v, err) || ss_config_sticks(work, which, &sticks, err))
+        return -1;
+    return sticks;
+}
+
+void ss_param_refine(ss_config *work, const char *key, size_t which, double lo, double hi, int sticks_at_lo,
+                     double *value)
+{
+    ss_error err;
+    for (int it = 0; it < 200; it++) {
+        double mid = lo + 0.5 * (hi - lo);
+        if (!(mid > lo && mid < hi) || !(mid != lo && mid != hi))
+            break;
+        int m = sticks_at(work, key, which, mid, &err);
+        if (m < 0)
+            break; /* invalid inside: keep the bracket found */
+        if (m == sticks_at_lo)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *value = sticks_at_lo ? lo : hi; /* the side that sticks */
+}
+
+static double grid_value(const ss_param_scan *scan, int i)
+{
+    if (i == scan->points - 1)
+        return scan->hi;
+    double u = (double)i / (scan->points - 1);
+    return scan->log_spacing ? scan->lo * pow(scan->hi / scan->lo, u) : scan->lo + (scan->hi - scan->lo) * u;
+}
+
+int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_scan *scan, ss_param_boundary *out,
+                        int max_out, int *found, int *sticks_at_lo, ss_error *err)
+{
+    const ss_setting *s = ss_setting_find(key);
+    *found = 0;
+    *sticks_at_lo = -1;
+    if (!s || (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST))
+        return ss_error_set(err, SS_ERR_INPUT, key ? key : "", "'%s': not a numeric config key (see stickslip keys)",
+                            key ? key : "");
+    if (!(isfinite(scan->lo) && isfinite(scan->hi) && scan->lo < scan->hi) || scan->points < 2 ||
+        (scan->log_spacing && !(scan->lo > 0.0)))
+        return ss_error_set(err, SS_ERR_INPUT, key, "range %g to %g with %d points: need lo < hi%s and >= 2 points",
+                            scan->lo, scan->hi, scan->points, scan->log_spacing ? ", lo > 0 for a log grid" : "");
+    size_t which = s->kind == SS_VALUE_LIST ? 0 : scan->which;
+    ss_config *work = ss_config_copy(cfg);
+    if (!work)
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+    ss_error point_err;
+    int prev = -1, st = SS_OK;
+    double prev_v = NAN;
+    for (int i = 0; i < scan->points; i++) {
+        double v = grid_value(scan, i);
+        int now = sticks_at(work, key, which, v, &point_err);
+        if (now < 0) {
+            prev = -1; /* no bracket across an invalid point */
+            continue;
+        }
+        if (*sticks_at_lo < 0)
+            *sticks_at_lo = now;
+        if (prev >= 0 && now != prev) {
+            double value;
+            ss_param_refine(work, key, which, prev_v, v, prev, &value);
+            if (*found < max_out) {
+                out[*found].value = value;
+                out[*found].stick_slip_above = now;
+            }
+            (*found)++;
+        }
+        prev = now;
+        prev_v = v;
+    }
+    if (*sticks_at_lo < 0)
+        st = ss_error_set(err, SS_ERR_INPUT, key, "%s: no valid configuration in %g to %g (%s)", key, scan->lo,
+                          scan->hi, point_err.message);
+    ss_config_free(&work);
+    return st;
+}
