@@ -1,5 +1,5 @@
 /* `stickslip keys`: the configuration reference, printed from the one table
- * of settings in the library (src/settings.c). */
+ * of settings in the library (src/config/settings.c). */
 #include <string.h>
 
 #include "cli.h"
