@@ -27,6 +27,11 @@ double peer_horizon(void)
     return 1.5 * 2.0 * PEER_PI / wd;
 }
 
+double peer_max_step(void)
+{
+    return peer_horizon() / 3.0; /* 1.5 damped periods / 3 = half a period */
+}
+
 void peer_case_make(peer_case *pc, double mu_s, double rpm)
 {
     pc->mu_s = mu_s;
@@ -46,10 +51,13 @@ double peer_period(const peer_case *pc, double t1, double x1)
 static void usage(const char *tool)
 {
     fprintf(stderr,
-            "usage: %s [--n-mu N] [--n-rpm N] [--mu LO:HI] [--rpm LO:HI] [--rtol R] [--atol A]\n"
-            "          [--hmax H] [--method NAME] [--crit-tol W] [--reps N] [--out FILE.csv]\n"
+            "usage: %s [--mode fair|naive] [--n-mu N] [--n-rpm N] [--mu LO:HI] [--rpm LO:HI]\n"
+            "          [--rtol R] [--atol A] [--hmax H] [--method NAME] [--crit-tol W] [--reps N]\n"
+            "          [--out FILE.csv]\n"
             "Classifies every cell of the grid mu_S x rpm (stick-slip or not, period), then\n"
-            "bisects for the critical mu_S - mu_K at %g rpm; prints one JSON line.\n",
+            "bisects for the critical mu_S - mu_K at %g rpm; prints one JSON line.\n"
+            "--mode fair (default): step-end sign tests on v and on the acceleration (cannot\n"
+            "miss a stick); naive: on v only. Tolerances default to the peer's for the mode.\n",
             tool, PEER_CRIT_RPM);
 }
 
@@ -71,8 +79,9 @@ int peer_options_parse(int argc, char **argv, peer_options *o, const char *tool)
     o->mu_hi = 1.0;
     o->rpm_lo = 40.0;
     o->rpm_hi = 160.0;
-    o->rtol = 1e-10;
-    o->atol = 1e-12;
+    o->fair = 1;
+    o->rtol = NAN;
+    o->atol = NAN;
     o->hmax = 0.0;
     o->crit_tol = 1e-9;
     o->reps = 1;
@@ -87,6 +96,8 @@ int peer_options_parse(int argc, char **argv, peer_options *o, const char *tool)
             return 1;
         } else if (!v) {
             bad = 1;
+        } else if (!strcmp(a, "--mode")) {
+            o->fair = !strcmp(v, "fair"), bad = !o->fair && strcmp(v, "naive");
         } else if (!strcmp(a, "--n-mu")) {
             o->n_mu = atoi(v), bad = o->n_mu < 1;
         } else if (!strcmp(a, "--n-rpm")) {
@@ -120,6 +131,15 @@ int peer_options_parse(int argc, char **argv, peer_options *o, const char *tool)
         i++;
     }
     return 0;
+}
+
+void peer_default_tolerances(peer_options *o, double naive_rtol, double naive_atol, double fair_rtol,
+                             double fair_atol)
+{
+    if (isnan(o->rtol))
+        o->rtol = o->fair ? fair_rtol : naive_rtol;
+    if (isnan(o->atol))
+        o->atol = o->fair ? fair_atol : naive_atol;
 }
 
 static double grid_value(double lo, double hi, int i, int n)

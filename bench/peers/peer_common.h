@@ -11,6 +11,24 @@
  *   start (t = 0): the breakaway state x = -T_S/K, x' = -phi.
  * A cell is stick-slip iff v returns to 0 during this first slip; then
  * period = t1 + (T_S + K x1) / (K phi), with t1, x1 at that event.
+ *
+ * Two modes of the peers (--mode):
+ *   naive  the usual way: a sign test of v at the end of each accepted step
+ *          (or the integrator's root finding on v, which looks at the same
+ *          step ends); a dip of v below zero and back within one step is
+ *          not seen, so sticks near the boundary are missed.
+ *   fair   a peer that cannot miss a stick: after each accepted step it also
+ *          tests the sign of the bit's acceleration a = x''. A change from
+ *          a < 0 to a >= 0 is a trough of v inside the step; the peer
+ *          locates it, reads v there and stops: v > 0 there means no
+ *          stick-slip (later troughs are shallower), v <= 0 means
+ *          stick-slip, and the zero of v is located between the step's
+ *          start and the trough (v decreases there). A zero of v at a step
+ *          end ends the slip as in the naive mode. a obeys the homogeneous
+ *          slip equation, so its zeros are pi/omega_d apart; a step shorter
+ *          than that holds at most one, and the sign test on a cannot miss
+ *          it (peer_max_step caps the step there; it never binds in
+ *          practice, the integrators' own steps are far shorter).
  */
 #ifndef PEER_COMMON_H
 #define PEER_COMMON_H
@@ -40,6 +58,9 @@ void peer_case_make(peer_case *pc, double mu_s, double rpm);
  * are shallower, so a slip that has not ended by then never ends. */
 double peer_horizon(void);
 
+/* pi / omega_d: the spacing of the zeros of the bit's acceleration. */
+double peer_max_step(void);
+
 typedef struct peer_result {
     int stick_slip;  /* 1: v returned to 0 in the first slip */
     double period;   /* s; NAN without stick-slip */
@@ -56,7 +77,9 @@ typedef struct peer_options {
     int n_mu, n_rpm;            /* grid points; the ends are included */
     double mu_lo, mu_hi;        /* mu_S range */
     double rpm_lo, rpm_hi;      /* rpm range */
-    double rtol, atol;          /* the integrator's tolerances */
+    int fair;                   /* 1: --mode fair (trough test), 0: --mode naive */
+    double rtol, atol;          /* the integrator's tolerances; NAN: the peer's
+                                 * default for its mode (peer_default_tolerances) */
     double hmax;                /* largest step, s; 0: the integrator's own choice */
     double crit_tol;            /* bisection stops at this width in mu_S */
     int reps;                   /* timed passes over the grid (median) */
@@ -67,6 +90,11 @@ typedef struct peer_options {
 /* Defaults, then the command line. Prints usage and returns non-zero on a
  * bad option (or --help). */
 int peer_options_parse(int argc, char **argv, peer_options *o, const char *tool);
+
+/* Fills rtol and atol left unset (NAN) on the command line with the peer's
+ * defaults for the chosen mode. */
+void peer_default_tolerances(peer_options *o, double naive_rtol, double naive_atol, double fair_rtol,
+                             double fair_atol);
 
 /* Runs the map (timed, reps passes), writes the CSV, bisects for the
  * critical difference and prints the JSON summary line. settings is a JSON

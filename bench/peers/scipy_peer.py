@@ -2,20 +2,37 @@
 """scipy_peer: the map as a researcher would write it today with SciPy.
 
 The first slip, J x'' + c x' + K x + T_K = 0 from the breakaway state
-x = -T_S/K, x' = -phi, is integrated by scipy.integrate.solve_ivp with a
-terminal event on the bit speed v = x' + phi (direction -1: v starts at
-exactly 0 and rises, so only a decreasing crossing ends the slip). Method
-DOP853 (--method RK45 or others of solve_ivp), rtol 1e-10, atol 1e-12: the
-tightest a careful user would pick (x is about 30 rad, x' 4 to 17 rad/s,
-so rtol governs; SciPy accepts rtol down to 100 * machine epsilon), no
-max_step (--hmax sets one). The
-horizon is 1.5 damped periods, as in peer_common.h. Stick-slip iff the
-event fires; period = t1 + (T_S + K x1) / (K phi).
+x = -T_S/K, x' = -phi, is integrated by scipy.integrate.solve_ivp (method
+DOP853; --method RK45 or others of solve_ivp) with a terminal event on the
+bit speed v = x' + phi (direction -1: v starts at exactly 0 and rises, so
+only a decreasing crossing ends the slip). The horizon is 1.5 damped
+periods, as in peer_common.h. Stick-slip iff the slip ends; period =
+t1 + (T_S + K x1) / (K phi).
 
-solve_ivp evaluates the event at the end of each accepted step and looks
-for a root only between two step ends of opposite sign: a dip of v below
-zero and back within one step is not seen. This is the usual way, kept on
-purpose.
+solve_ivp evaluates the events at the end of each accepted step and looks
+for a root (brentq on the step's dense output) only between two step ends
+of opposite sign: a dip of v below zero and back within one step is not
+seen.
+
+--mode naive: the event on v alone, the usual way, kept on purpose; rtol
+1e-10, atol 1e-12 by default, the tightest a careful user would pick (x is
+about 30 rad, x' 4 to 17 rad/s, so rtol governs), no max_step (--hmax).
+
+--mode fair (the default; cannot miss a stick, peer_common.h): a second
+terminal event on the acceleration a = x'' (direction +1: from a < 0 to
+a >= 0, a trough of v). Chosen over a check of the dense output after each
+step because it is the same sign test with solve_ivp's own root location,
+and it cannot miss: a obeys the homogeneous slip equation, its zeros are
+pi/omega_d apart, and max_step is capped there, so a step holds at most one
+zero of a and a trough always shows as a sign change of a between step
+ends (a dense-output check would have to sample inside the step, and can
+miss what falls between samples). At the trough, v > 0 means no
+stick-slip; v <= 0 means v dipped through zero inside the step: the cell is
+integrated again, identically, with dense_output, and the zero of v is
+found by brentq on the last step's interpolant between its start and the
+trough (v decreases there). Default tolerances rtol 1e-8, atol 1e-10: the
+loosest (in decades, atol = rtol / 100) at which the peer meets the
+benchmark's equal-accuracy criterion (README.md).
 
 Same command line, grid, bisection and output (CSV, one JSON line) as the
 C peers (peer_common.c); run with the Debian interpreter /usr/bin/python3,
@@ -31,6 +48,7 @@ import time
 import numpy
 import scipy
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 # The seed paper's string (Sect. 3.1); equal to `stickslip params --json`.
 J = 124.69237068363785       # kg m^2
@@ -49,9 +67,10 @@ def horizon():
 
 
 T_END = horizon()
+MAX_STEP = T_END / 3.0  # pi / omega_d: the spacing of the zeros of the acceleration
 
 
-def classify(mu_s, rpm, method, rtol, atol, hmax):
+def classify(mu_s, rpm, method, rtol, atol, hmax, fair):
     """(stick_slip, period, steps) of one cell."""
     phi = rpm * 2.0 * math.pi / 60.0
     ts = mu_s * WR
@@ -65,15 +84,36 @@ def classify(mu_s, rpm, method, rtol, atol, hmax):
     bit_speed.terminal = True
     bit_speed.direction = -1
 
-    sol = solve_ivp(rhs, (0.0, T_END), [-ts / K, -phi], method=method, rtol=rtol, atol=atol,
-                    max_step=hmax if hmax > 0.0 else math.inf, events=bit_speed)
-    if sol.status < 0:
-        raise RuntimeError("solve_ivp failed at mu_S %r, rpm %r: %s" % (mu_s, rpm, sol.message))
+    def accel(t, y):
+        return -(C * y[1] + K * y[0] + tk) / J
+    accel.terminal = True
+    accel.direction = 1
+
+    max_step = hmax if hmax > 0.0 else math.inf
+    if fair:
+        max_step = min(max_step, MAX_STEP)
+    events = [bit_speed, accel] if fair else [bit_speed]
+
+    def run(dense):
+        sol = solve_ivp(rhs, (0.0, T_END), [-ts / K, -phi], method=method, rtol=rtol, atol=atol,
+                        max_step=max_step, events=events, dense_output=dense)
+        if sol.status < 0:
+            raise RuntimeError("solve_ivp failed at mu_S %r, rpm %r: %s" % (mu_s, rpm, sol.message))
+        return sol
+
+    def stick(t1, x1):
+        return 1, t1 + (ts + K * x1) / (K * phi), steps
+
+    sol = run(False)
     steps = len(sol.t) - 1
     if sol.t_events[0].size:
-        t1 = float(sol.t_events[0][0])
-        x1 = float(sol.y_events[0][0][0])
-        return 1, t1 + (ts + K * x1) / (K * phi), steps
+        return stick(float(sol.t_events[0][0]), float(sol.y_events[0][0][0]))
+    if fair and sol.t_events[1].size and sol.y_events[1][0][1] + phi <= 0.0:
+        # The trough is below zero: v went through zero inside the last step.
+        sol = run(True)
+        t_tr = float(sol.t_events[1][0])
+        t1 = brentq(lambda t: sol.sol(t)[1] + phi, float(sol.t[-2]), t_tr, xtol=1e-12)
+        return stick(t1, float(sol.sol(t1)[0]))
     return 0, math.nan, steps
 
 
@@ -94,8 +134,9 @@ def main():
     ap.add_argument("--n-rpm", type=int, default=7)
     ap.add_argument("--mu", type=rng, default=(0.55, 1.0))
     ap.add_argument("--rpm", type=rng, default=(40.0, 160.0))
-    ap.add_argument("--rtol", type=float, default=1e-10)
-    ap.add_argument("--atol", type=float, default=1e-12)
+    ap.add_argument("--mode", choices=("fair", "naive"), default="fair")
+    ap.add_argument("--rtol", type=float, help="default: 1e-8 (fair), 1e-10 (naive)")
+    ap.add_argument("--atol", type=float, help="default: 1e-10 (fair), 1e-12 (naive)")
     ap.add_argument("--hmax", type=float, default=0.0, help="largest step, s (0: none, the default)")
     ap.add_argument("--method", default="DOP853")
     ap.add_argument("--crit-tol", type=float, default=1e-9)
@@ -103,9 +144,14 @@ def main():
     ap.add_argument("--out")
     a = ap.parse_args()
     (mu_lo, mu_hi), (rpm_lo, rpm_hi) = a.mu, a.rpm
+    fair = a.mode == "fair"
+    if a.rtol is None:
+        a.rtol = 1e-8 if fair else 1e-10
+    if a.atol is None:
+        a.atol = 1e-10 if fair else 1e-12
 
     def cell(mu_s, rpm):
-        return classify(mu_s, rpm, a.method, a.rtol, a.atol, a.hmax)
+        return classify(mu_s, rpm, a.method, a.rtol, a.atol, a.hmax, fair)
 
     cell(mu_lo, rpm_lo)  # warm-up: imports, caches
     cells = [(grid_value(mu_lo, mu_hi, i, a.n_mu), grid_value(rpm_lo, rpm_hi, j, a.n_rpm))
@@ -142,8 +188,10 @@ def main():
     n = len(cells)
     print(json.dumps({
         "tool": "SciPy solve_ivp",
-        "method": "%s%s, terminal event on v (direction -1)"
-                  % (a.method, " h<=%g s" % a.hmax if a.hmax > 0.0 else ""),
+        "method": "%s%s, terminal events on %s"
+                  % (a.method, " h<=%g s" % a.hmax if a.hmax > 0.0 else "",
+                     "v (direction -1) and the acceleration (+1)" if fair else "v (direction -1)"),
+        "mode": a.mode,
         "rtol": a.rtol, "atol": a.atol, "hmax": a.hmax,
         "versions": "scipy %s, numpy %s, python %s" % (scipy.__version__, numpy.__version__,
                                                        sys.version.split()[0]),

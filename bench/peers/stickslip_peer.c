@@ -8,12 +8,16 @@
  * summary also carries the library's direct value,
  * ss_critical_torque_difference / (W_B Rbar), the reference of the table.
  *
- * Check mode (--check FILE.csv) referees a peer: for each cell of the
- * peer's CSV it compares the peer's classification with ss_cycle_analyse's
+ * Check mode (--check FILE.csv...) referees a peer: for each cell of the
+ * peer's CSVs it compares the peer's classification with ss_cycle_analyse's
  * and splits the disagreements by the exact first trough of the bit speed,
- * ss_breakaway_trough(sys, T_S - T_K): "grazing" when |trough| < band * phi
- * (--band, default 1e-3), where the bit speed only touches zero and a
- * step-end sign test may miss it. Prints one JSON line.
+ * ss_breakaway_trough(sys, T_S - T_K): inside the band when
+ * |trough| < band * phi (--band, default 1e-6), where no integrator at a
+ * finite tolerance can be asked to decide, outside it otherwise. Where both
+ * find stick-slip it takes the largest relative period difference. A peer
+ * meets the benchmark's equal accuracy when no cell outside the band
+ * differs and that period difference is at most --period-tol (default
+ * 1e-6). Prints one JSON line.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -98,8 +102,17 @@ static void json_number(double v)
         fputs("null", stdout);
 }
 
-/* Referees the peer CSV at path (columns mu_s,rpm,stick_slip,period). */
-static int check(const char *path, double band)
+/* Per-run tallies of the referee. */
+typedef struct tally {
+    long cells, in_band, diff_in, diff_out, missed, extra, both;
+    double max_trough_diff; /* largest |trough|/phi among disagreements */
+    double max_period_err;  /* largest relative period error where both stick */
+    double examples[5][4];
+    int n_ex;
+} tally;
+
+/* Referees one peer CSV at path (columns mu_s,rpm,stick_slip,period). */
+static int check_file(const char *path, double band, tally *t)
 {
     FILE *f = fopen(path, "r");
     if (!f) {
@@ -112,11 +125,6 @@ static int check(const char *path, double band)
         fclose(f);
         return 1;
     }
-    long cells = 0, grazing = 0, diff_graze = 0, diff_non = 0, missed = 0, extra = 0, both = 0;
-    double max_trough_diff = 0.0;   /* largest |trough|/phi among disagreements */
-    double max_period_err = 0.0;    /* largest relative period error where both stick */
-    double examples[5][4];
-    int n_ex = 0;
     while (fgets(line, sizeof line, f)) {
         double mu, rpm, period;
         int ss;
@@ -139,43 +147,31 @@ static int check(const char *path, double band)
         ss_system s = cell_system(&pc);
         double trough = ss_breakaway_trough(&s, pc.ts - pc.tk);
         double rel = fabs(trough) / pc.phi;
-        int graze = rel < band;
-        cells++;
-        grazing += graze;
+        int inside = rel < band;
+        t->cells++;
+        t->in_band += inside;
         if (ss != ref.stick_slip) {
-            if (graze)
-                diff_graze++;
+            if (inside)
+                t->diff_in++;
             else
-                diff_non++;
+                t->diff_out++;
             if (ref.stick_slip)
-                missed++;
+                t->missed++;
             else
-                extra++;
-            max_trough_diff = fmax(max_trough_diff, rel);
-            if (n_ex < 5) {
-                examples[n_ex][0] = mu, examples[n_ex][1] = rpm;
-                examples[n_ex][2] = trough / pc.phi, examples[n_ex][3] = ss;
-                n_ex++;
+                t->extra++;
+            t->max_trough_diff = fmax(t->max_trough_diff, rel);
+            if (t->n_ex < 5) {
+                t->examples[t->n_ex][0] = mu, t->examples[t->n_ex][1] = rpm;
+                t->examples[t->n_ex][2] = trough / pc.phi, t->examples[t->n_ex][3] = ss;
+                t->n_ex++;
             }
         } else if (ss) {
-            both++;
-            max_period_err = fmax(max_period_err, fabs(period / ref.period - 1.0));
+            t->both++;
+            t->max_period_err = fmax(t->max_period_err, fabs(period / ref.period - 1.0));
         }
     }
     fclose(f);
-    printf("{\"file\": \"%s\", \"band\": %.17g, \"cells\": %ld, \"grazing_cells\": %ld, "
-           "\"differ_grazing\": %ld, \"differ_nongrazing\": %ld, \"peer_missed_stick\": %ld, "
-           "\"peer_extra_stick\": %ld, \"both_stick\": %ld, \"max_trough_over_phi_differing\": ",
-           path, band, cells, grazing, diff_graze, diff_non, missed, extra, both);
-    json_number(n_ex ? max_trough_diff : NAN);
-    printf(", \"max_period_rel_err\": ");
-    json_number(both ? max_period_err : NAN);
-    printf(", \"examples\": [");
-    for (int k = 0; k < n_ex; k++)
-        printf("%s{\"mu_s\": %.17g, \"rpm\": %.17g, \"trough_over_phi\": %.6g, \"peer_stick_slip\": %d}",
-               k ? ", " : "", examples[k][0], examples[k][1], examples[k][2], (int)examples[k][3]);
-    printf("]}\n");
-    return fflush(stdout) ? 1 : 0;
+    return 0;
 bad:
     fprintf(stderr, "stickslip_peer: %s: bad row: %s", path, line);
 fail:
@@ -183,19 +179,55 @@ fail:
     return 1;
 }
 
+/* Referees the n CSVs in paths as one set of cells; prints the JSON line. */
+static int check(char **paths, int n, double band, double period_tol)
+{
+    tally t;
+    memset(&t, 0, sizeof t);
+    for (int k = 0; k < n; k++)
+        if (check_file(paths[k], band, &t))
+            return 1;
+    int equal = t.diff_out == 0 && !(t.max_period_err > period_tol);
+    printf("{\"files\": %d, \"band\": %.17g, \"period_tol\": %.17g, \"cells\": %ld, \"cells_in_band\": %ld, "
+           "\"differ_in_band\": %ld, \"differ_outside_band\": %ld, \"peer_missed_stick\": %ld, "
+           "\"peer_extra_stick\": %ld, \"both_stick\": %ld, \"max_trough_over_phi_differing\": ",
+           n, band, period_tol, t.cells, t.in_band, t.diff_in, t.diff_out, t.missed, t.extra, t.both);
+    json_number(t.n_ex ? t.max_trough_diff : NAN);
+    printf(", \"max_period_rel_err\": ");
+    json_number(t.both ? t.max_period_err : NAN);
+    printf(", \"equal_accuracy\": %s, \"examples\": [", equal ? "true" : "false");
+    for (int k = 0; k < t.n_ex; k++)
+        printf("%s{\"mu_s\": %.17g, \"rpm\": %.17g, \"trough_over_phi\": %.6g, \"peer_stick_slip\": %d}",
+               k ? ", " : "", t.examples[k][0], t.examples[k][1], t.examples[k][2], (int)t.examples[k][3]);
+    printf("]}\n");
+    return fflush(stdout) ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     if (check_constants())
         return 1;
-    if (argc >= 3 && !strcmp(argv[1], "--check")) {
-        double band = 1e-3;
-        if (argc == 5 && !strcmp(argv[3], "--band"))
-            band = atof(argv[4]);
-        else if (argc != 3) {
-            fprintf(stderr, "usage: stickslip_peer --check FILE.csv [--band B]\n");
+    if (argc >= 2 && !strcmp(argv[1], "--check")) {
+        double band = 1e-6, period_tol = 1e-6;
+        int n = 0;
+        while (2 + n < argc && strncmp(argv[2 + n], "--", 2))
+            n++;
+        int bad = n == 0;
+        for (int i = 2 + n; i < argc && !bad; i += 2) {
+            if (i + 1 >= argc)
+                bad = 1;
+            else if (!strcmp(argv[i], "--band"))
+                band = atof(argv[i + 1]), bad = !(band >= 0.0);
+            else if (!strcmp(argv[i], "--period-tol"))
+                period_tol = atof(argv[i + 1]), bad = !(period_tol >= 0.0);
+            else
+                bad = 1;
+        }
+        if (bad) {
+            fprintf(stderr, "usage: stickslip_peer --check FILE.csv... [--band B] [--period-tol P]\n");
             return 2;
         }
-        return check(argv[2], band);
+        return check(argv + 2, n, band, period_tol);
     }
     peer_options o;
     int st = peer_options_parse(argc, argv, &o, "stickslip_peer");
