@@ -10,15 +10,15 @@
  * with Newton iteration on a dense 2x2 Jacobian (SUNDenseMatrix,
  * SUNLinSol_Dense, analytic Jacobian); --method bdf uses BDF instead, and
  * --method adams-fp Adams with fixed-point iteration (no linear solver).
- * Tolerances a careful user would pick: rtol 1e-10, atol 1e-12 on both
- * components (x is about 30 rad, x' 4 to 17 rad/s). The horizon is a stop
- * time (peer_common.h); --hmax H caps the step (CVodeSetMaxStep). One CVODE memory serves every cell through
+ * Scalar tolerances on both components (x is about 30 rad, x' 4 to
+ * 17 rad/s). The horizon is a stop time (peer_common.h); --hmax H caps the
+ * step (CVodeSetMaxStep). One CVODE memory serves every cell through
  * CVodeReInit, the cheapest correct way to run many cases.
  *
  * CVODE looks for a sign change of g between consecutive step ends (then
  * refines it by its Illinois-type secant iteration on the interpolant), so
  * in --mode naive (root function v only; rtol 1e-10, atol 1e-12 by
- * default) a dip of v below zero and back within one step goes unseen,
+ * default, what a careful user would pick) a dip of v below zero and back within one step goes unseen,
  * like the step-end test of the other peers; its steps are shorter than
  * theirs.
  *
@@ -33,9 +33,9 @@
  * Illinois iteration on CVODE's interpolant (CVodeGetDky) between the
  * step's start and the trough (v decreases there). The step is capped at
  * pi/omega_d (peer_max_step) so that it holds at most one zero of a. Default
- * tolerances rtol 1e-8, atol 1e-10: the loosest (in decades, atol = rtol /
+ * tolerances rtol 1e-7, atol 1e-9: the loosest (in decades, atol = rtol /
  * 100) at which the peer meets the benchmark's equal-accuracy criterion
- * (README.md).
+ * (README.md; tolscan.sh).
  */
 #include <math.h>
 #include <stdio.h>
@@ -207,7 +207,7 @@ int main(int argc, char **argv)
     peer_case first;
     peer_case_make(&first, o.mu_lo, o.rpm_lo);
     p.pc = &first;
-    peer_default_tolerances(&o, 1e-10, 1e-12, 1e-8, 1e-10);
+    peer_default_tolerances(&o, 1e-10, 1e-12, 1e-7, 1e-9);
     p.fair = o.fair;
     int rootdir[2] = {-1, +1}; /* v falling, a rising */
     double cap = o.fair ? peer_max_step() : 0.0;

@@ -28,10 +28,11 @@
  * located between the step's start and the trough. Both are bracketed
  * zeros, refined by the Illinois variant of regula falsi on the step
  * length (stepper calls), which needs a few calls where bisection needs 38:
- * the strongest peer is the fair one. Every step is capped at pi/omega_d (peer_max_step), so that it
- * holds at most one zero of a. Default tolerances rtol 1e-8, atol 1e-10:
- * the loosest (in decades, atol = rtol / 100) at which the peer meets the
- * benchmark's equal-accuracy criterion (README.md).
+ * the strongest peer is the fair one. Every step is capped at pi/omega_d
+ * (peer_max_step), so that it holds at most one zero of a. Default
+ * tolerances rtol 1e-6, atol 1e-8: the loosest (in decades, atol =
+ * rtol / 100) at which the peer meets the benchmark's equal-accuracy
+ * criterion (README.md; tolscan.sh).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -222,7 +223,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "gsl_peer: unknown --method %s (rk8pd, rkf45, rkck)\n", name);
         return 2;
     }
-    peer_default_tolerances(&o, 1e-10, 1e-12, 1e-8, 1e-10);
+    peer_default_tolerances(&o, 1e-10, 1e-12, 1e-6, 1e-8);
     gsl_set_error_handler_off(); /* report through return codes instead of abort() */
     gsl_peer g;
     memset(&g, 0, sizeof g);
@@ -246,7 +247,8 @@ int main(int argc, char **argv)
     snprintf(settings, sizeof settings,
              "\"method\": \"%s%s, %s + bisection\", \"mode\": \"%s\", \"rtol\": %.3g, \"atol\": %.3g, "
              "\"hmax\": %.3g, \"versions\": \"GSL %s\"",
-             name, hmax_text, o.fair ? "sign tests on v and the acceleration" : "step-end sign test on v",
+             name, hmax_text,
+             o.fair ? "sign tests on v and the acceleration, Illinois" : "step-end sign test on v, bisection",
              o.fair ? "fair" : "naive", o.rtol, o.atol, o.hmax, GSL_VERSION);
     st = peer_run("GSL odeiv2", settings, classify, &g, &o);
     gsl_odeiv2_evolve_free(g.evolve);

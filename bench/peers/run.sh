@@ -1,5 +1,5 @@
 #!/bin/sh
-# The peer benchmark (issue 4), run by `make bench-peers`: stickslip beside
+# The peer benchmark (issues 4 and 10), run by `make bench-peers`: stickslip beside
 # the way a researcher would compute the same map today, on the same model,
 # grid ranges and machine, in one run. Installs the benchmark-only Debian
 # packages (scripts/install-deps.sh --bench: python3-scipy, libgsl-dev,
@@ -7,27 +7,37 @@
 # library in build/, runs every row, referees each peer's cells with
 # stickslip_peer --check, and prints one table (table.py).
 #
-# Rows: tool, method, rtol/atol, grid mu_S x rpm (points, ends included).
-#   stickslip   ss_cycle_analyse, exact                          901 x 481
-#   GSL odeiv2  rk8pd 1e-10/1e-12 (what a careful user picks)    901 x 481
-#               rk8pd 1e-13/1e-15 (the tightest that is sensible) 901 x 241
-#               rk8pd 1e-10/1e-12, step capped at 0.02 s          451 x 121
-#   CVODE       Adams, Newton/dense 1e-10/1e-12                  451 x 121
-#               Adams, Newton/dense 1e-13/1e-15                   226 x 61
-#   SciPy       DOP853 1e-10/1e-12                                226 x 17
-#               DOP853 1e-13/1e-15                                181 x 9
-#               RK45 1e-10/1e-12                                   91 x 7
-# Grids are sized so each row takes roughly 5-20 s (SciPy's are finer in
+# Every peer is measured both ways (peer_common.h):
+#   fair   cannot miss a stick (sign tests on v and on the acceleration),
+#          at the loosest tolerances that meet equal accuracy (tolscan.sh);
+#   naive  the step-end sign test on v, at what a careful user picks.
+# Rows: tool, mode, method, rtol/atol, map grid mu_S x rpm (points, ends
+# included).
+#   stickslip   ss_cycle_analyse, exact                     901 x 481
+#   GSL odeiv2  fair  rk8pd 1e-6/1e-8                       901 x 481
+#               naive rk8pd 1e-10/1e-12                     451 x 241
+#   CVODE       fair  Adams, Newton/dense 1e-7/1e-9         451 x 121
+#               naive Adams, Newton/dense 1e-10/1e-12       226 x 61
+#   SciPy       fair  DOP853 1e-7/1e-9                      226 x 17
+#               naive DOP853 1e-10/1e-12                    226 x 17
+# Grids are sized so each row takes a few seconds (SciPy's are finer in
 # mu_S than in rpm, to put cells near the stick-slip boundary); time per
-# cell is the figure. A benchmark, not a test: exits 0 whatever it shows.
+# cell is the figure, single thread. Each row also classifies three
+# boundary strips (rpm 40, 100, 160; 201 points of mu_S within 2e-5 of the
+# exact critical value, troughs from about -1e-4 to +1e-4 phi), not timed;
+# stickslip_peer --check referees map and strips together: cells differing
+# outside the band |trough| < BAND * phi, and the largest relative period
+# error (equal accuracy: none, and at most 1e-6). A benchmark, not a test:
+# exits 0 whatever it shows. The full run takes about 1-2 minutes.
 #
-# usage: bench/peers/run.sh [--quick]   (--quick: small grids, a smoke run)
-# environment: BAND (grazing band in units of phi, default 1e-3),
+# usage: bench/peers/run.sh [--quick]   (--quick: grids and strips / 10,
+#                                        a smoke run of a few seconds)
+# environment: BAND (equal-accuracy band in units of phi, default 1e-6),
 #              STICKSLIP_BUILD (the library's build directory, default build)
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-band=${BAND:-1e-3}
+band=${BAND:-1e-6}
 lib=${STICKSLIP_BUILD:-$root/build}
 quick=0
 [ "${1:-}" = "--quick" ] && quick=1
@@ -54,14 +64,40 @@ grid() {
     fi
 }
 
+# The boundary strips: rpm:critical mu_S, from the library's closed form
+# (the cells are the referee's choice; the peers are not told the answer).
+strip_points=201
+[ "$quick" -eq 1 ] && strip_points=21
+strips=""
+for r in 40 100 160; do
+    strips="$strips $r:$("$lib/stickslip" critical -s drive.rpm="$r" --json |
+        $py -c 'import json, sys; print(repr(json.load(sys.stdin)["mu_s"]))')"
+done
+
 n=0
-# row COMMAND...: runs one peer, then referees its CSV.
+# row N_MU N_RPM COMMAND...: runs one peer on the map (timed) and on the
+# strips, then referees all its cells.
 row() {
     id=$(printf '%02d' "$n")
     n=$((n + 1))
+    n_mu=$1
+    n_rpm=$2
+    shift 2
     echo "bench-peers: [$id] $*" >&2
-    "$@" --out "$out/$id.csv" > "$out/$id.json"
-    "$here/build/stickslip_peer" --check "$out/$id.csv" --band "$band" > "$out/$id.check.json"
+    # shellcheck disable=SC2046
+    "$@" $(grid "$n_mu" "$n_rpm") --out "$out/$id.csv" > "$out/$id.json"
+    files="$out/$id.csv"
+    k=0
+    for s in $strips; do
+        r=${s%%:*}
+        c=${s#*:}
+        range=$($py -c "import sys; c = float(sys.argv[1]); print('%r:%r' % (c - 2e-5, c + 2e-5))" "$c")
+        "$@" --n-mu "$strip_points" --n-rpm 1 --rpm "$r:$r" --mu "$range" --out "$out/$id.strip$k.csv" > /dev/null
+        files="$files $out/$id.strip$k.csv"
+        k=$((k + 1))
+    done
+    # shellcheck disable=SC2086
+    "$here/build/stickslip_peer" --check $files --band "$band" --period-tol 1e-6 > "$out/$id.check.json"
 }
 
 {
@@ -72,24 +108,13 @@ row() {
 } > "$out/machine.txt"
 
 b=$here/build
-# shellcheck disable=SC2046
-row "$b/stickslip_peer" $(grid 901 481) --reps 5 --crit-tol 0
-# shellcheck disable=SC2046
-row "$b/gsl_peer" $(grid 901 481) --method rk8pd --rtol 1e-10 --atol 1e-12
-# shellcheck disable=SC2046
-row "$b/gsl_peer" $(grid 901 241) --method rk8pd --rtol 1e-13 --atol 1e-15
-# shellcheck disable=SC2046
-row "$b/gsl_peer" $(grid 451 121) --method rk8pd --rtol 1e-10 --atol 1e-12 --hmax 0.02
-# shellcheck disable=SC2046
-row "$b/cvode_peer" $(grid 451 121) --method adams --rtol 1e-10 --atol 1e-12
-# shellcheck disable=SC2046
-row "$b/cvode_peer" $(grid 226 61) --method adams --rtol 1e-13 --atol 1e-15
-# shellcheck disable=SC2046
-row $py "$here/scipy_peer.py" $(grid 226 17) --method DOP853 --rtol 1e-10 --atol 1e-12
-# shellcheck disable=SC2046
-row $py "$here/scipy_peer.py" $(grid 181 9) --method DOP853 --rtol 1e-13 --atol 1e-15
-# shellcheck disable=SC2046
-row $py "$here/scipy_peer.py" $(grid 91 7) --method RK45 --rtol 1e-10 --atol 1e-12
+row 901 481 "$b/stickslip_peer" --reps 5 --crit-tol 0
+row 901 481 "$b/gsl_peer" --mode fair --method rk8pd --rtol 1e-6 --atol 1e-8
+row 451 241 "$b/gsl_peer" --mode naive --method rk8pd --rtol 1e-10 --atol 1e-12
+row 451 121 "$b/cvode_peer" --mode fair --method adams --rtol 1e-7 --atol 1e-9
+row 226 61 "$b/cvode_peer" --mode naive --method adams --rtol 1e-10 --atol 1e-12
+row 226 17 $py "$here/scipy_peer.py" --mode fair --method DOP853 --rtol 1e-7 --atol 1e-9
+row 226 17 $py "$here/scipy_peer.py" --mode naive --method DOP853 --rtol 1e-10 --atol 1e-12
 
 {
     echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"

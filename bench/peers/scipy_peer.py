@@ -30,9 +30,9 @@ miss what falls between samples). At the trough, v > 0 means no
 stick-slip; v <= 0 means v dipped through zero inside the step: the cell is
 integrated again, identically, with dense_output, and the zero of v is
 found by brentq on the last step's interpolant between its start and the
-trough (v decreases there). Default tolerances rtol 1e-8, atol 1e-10: the
+trough (v decreases there). Default tolerances rtol 1e-7, atol 1e-9: the
 loosest (in decades, atol = rtol / 100) at which the peer meets the
-benchmark's equal-accuracy criterion (README.md).
+benchmark's equal-accuracy criterion (README.md; tolscan.sh).
 
 Same command line, grid, bisection and output (CSV, one JSON line) as the
 C peers (peer_common.c); run with the Debian interpreter /usr/bin/python3,
@@ -135,8 +135,8 @@ def main():
     ap.add_argument("--mu", type=rng, default=(0.55, 1.0))
     ap.add_argument("--rpm", type=rng, default=(40.0, 160.0))
     ap.add_argument("--mode", choices=("fair", "naive"), default="fair")
-    ap.add_argument("--rtol", type=float, help="default: 1e-8 (fair), 1e-10 (naive)")
-    ap.add_argument("--atol", type=float, help="default: 1e-10 (fair), 1e-12 (naive)")
+    ap.add_argument("--rtol", type=float, help="default: 1e-7 (fair), 1e-10 (naive)")
+    ap.add_argument("--atol", type=float, help="default: 1e-9 (fair), 1e-12 (naive)")
     ap.add_argument("--hmax", type=float, default=0.0, help="largest step, s (0: none, the default)")
     ap.add_argument("--method", default="DOP853")
     ap.add_argument("--crit-tol", type=float, default=1e-9)
@@ -146,9 +146,9 @@ def main():
     (mu_lo, mu_hi), (rpm_lo, rpm_hi) = a.mu, a.rpm
     fair = a.mode == "fair"
     if a.rtol is None:
-        a.rtol = 1e-8 if fair else 1e-10
+        a.rtol = 1e-7 if fair else 1e-10
     if a.atol is None:
-        a.atol = 1e-10 if fair else 1e-12
+        a.atol = 1e-9 if fair else 1e-12
 
     def cell(mu_s, rpm):
         return classify(mu_s, rpm, a.method, a.rtol, a.atol, a.hmax, fair)

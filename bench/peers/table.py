@@ -1,20 +1,25 @@
 #!/usr/bin/env python3
 """table: the one table of the peer benchmark, from a run directory.
 
-run.sh leaves, per row NN, NN.json (the peer's summary line) and
-NN.check.json (stickslip_peer --check of the peer's CSV), plus machine.txt.
-This prints the machine, then one line per tool and setting: time per map
-cell, the ratio to stickslip, the critical mu_S - mu_K at 100 rpm found by
-the peer's own bisection and its error against the library's exact value,
-and the cells whose classification differs from stickslip's, split by the
-exact first trough of the bit speed into grazing (|trough| < band * phi)
-and non-grazing; then the issue's targets, as figures (not a test).
-Standard library only.
+run.sh leaves, per row NN, NN.json (the peer's summary line of its timed
+map) and NN.check.json (stickslip_peer --check of the peer's map and
+boundary-strip cells), plus machine.txt. This prints the machine, then one
+line per tool and mode: time per map cell, the ratio to stickslip, the
+critical mu_S - mu_K at 100 rpm found by the peer's own bisection and its
+error against the library's exact value, the cells whose classification
+differs from stickslip's outside and inside the band |exact first trough|
+< band * phi, the largest relative period error, and whether the row meets
+equal accuracy (no cell differs outside the band, period error at most the
+referee's tolerance). Then the ratios of each peer to stickslip and the
+issue's target, stickslip >= 20x faster per cell than the fair GSL peer,
+as figures (not a test). Standard library only.
 """
 import glob
 import json
 import os
 import sys
+
+TARGET_VS_FAIR_GSL = 20.0  # issue 10, section 3
 
 
 def load(path):
@@ -26,107 +31,114 @@ def fmt_time(s):
     if s < 1e-6:
         return "%.0f ns" % (s * 1e9)
     if s < 1e-3:
-        return "%.1f us" % (s * 1e6)
+        return "%.2f us" % (s * 1e6)
     if s < 1.0:
         return "%.2f ms" % (s * 1e3)
     return "%.2f s" % s
 
 
-def fmt_g(v, digits=2):
-    return "-" if v is None else "%.*e" % (digits, v)
+def fmt_ratio(r):
+    return "%.1fx" % r if r < 100 else "%.0fx" % r
+
+
+def mode_label(summ):
+    if summ["tool"] == "stickslip":
+        return "exact"
+    return "fair" if summ.get("mode") == "fair" else "naive (step-end sign test)"
+
+
+def integrator(summ):
+    """The tool's integrator name, short: 'GSL rk8pd', 'CVODE Adams', ..."""
+    tool = {"GSL odeiv2": "GSL", "SUNDIALS CVODE": "CVODE", "SciPy solve_ivp": "SciPy"}.get(summ["tool"],
+                                                                                          summ["tool"])
+    return "%s %s" % (tool, summ["method"].split(",")[0].split(" Newton")[0])
 
 
 def main():
     run = sys.argv[1]
     rows = []
     for p in sorted(glob.glob(os.path.join(run, "[0-9][0-9].json"))):
-        summ = load(p)
-        check = load(p[:-5] + ".check.json")
-        rows.append((summ, check))
+        rows.append((load(p), load(p[:-5] + ".check.json")))
     if not rows or rows[0][0]["tool"] != "stickslip":
         sys.exit("table: no stickslip row first in %s" % run)
     ref = rows[0][0]
     exact = ref["exact_critical_delta_mu"]
     band = rows[0][1]["band"]
+    period_tol = rows[0][1]["period_tol"]
 
     with open(os.path.join(run, "machine.txt")) as f:
         sys.stdout.write(f.read())
     print("model:    seed paper's string, 'paper' damping (J %.17g, K %.17g, c %.15g, W_B*Rbar 11520 N m, "
           "mu_K 0.5)" % (124.69237068363785, 335.5743189767831, 40.9113956612396))
     print("map:      mu_S in [%g, %g] x rpm in [%g, %g]; peers integrate the first slip to %.4g s "
-          "(1.5 damped periods)" % (ref["mu_range"][0], ref["mu_range"][1], ref["rpm_range"][0],
-                                     ref["rpm_range"][1], ref["horizon_s"]))
+          "(1.5 damped periods) at most" % (ref["mu_range"][0], ref["mu_range"][1], ref["rpm_range"][0],
+                                            ref["rpm_range"][1], ref["horizon_s"]))
     print("exact:    critical mu_S - mu_K at 100 rpm = %.17g (ss_critical_torque_difference)" % exact)
-    print("grazing:  |exact first trough of the bit speed| < %g * phi (ss_breakaway_trough)" % band)
+    print("equal accuracy: no cell differs from the exact verdict where |exact first trough of the bit speed| "
+          ">= %g * phi (ss_breakaway_trough), and periods within %g relative;" % (band, period_tol))
+    print("          refereed on each row's map and on %d boundary-strip cells (rpm 40, 100, 160)"
+          % (rows[0][1]["cells"] - ref["cells"]))
     print()
 
-    head = ("tool", "method", "rtol", "grid", "work/cell", "time/cell", "x stickslip", "critical dmu", "error",
-            "differ graz.", "differ non-g.", "deepest miss", "period err")
+    head = ("tool", "mode", "rtol/atol", "grid", "steps/cell", "time/cell", "x stickslip", "critical dmu",
+            "error", "differ out/in band", "deepest miss", "period err", "equal accuracy")
     table = []
     for summ, check in rows:
-        tol = "exact" if summ["tool"] == "stickslip" else "%g" % summ["rtol"]
-        err = summ["critical_delta_mu"] - exact
+        exact_row = summ["tool"] == "stickslip"
+        deepest = check["max_trough_over_phi_differing"]
         table.append((
-            summ["tool"], summ["method"].split(",")[0], tol,
+            "stickslip ss_cycle_analyse" if exact_row else integrator(summ),
+            mode_label(summ),
+            "-" if exact_row else "%g/%g" % (summ["rtol"], summ["atol"]),
             "%dx%d" % tuple(summ["grid"]),
             "%.1f" % summ["mean_work"],
             fmt_time(summ["per_cell_s"]),
-            "%.0f" % (summ["per_cell_s"] / ref["per_cell_s"]),
+            fmt_ratio(summ["per_cell_s"] / ref["per_cell_s"]),
             "%.12f" % summ["critical_delta_mu"],
-            "%+.1e" % err,
-            "%d" % check["differ_grazing"],
-            "%d" % check["differ_nongrazing"],
-            fmt_g(check["max_trough_over_phi_differing"], 1) + (" phi" if check["max_trough_over_phi_differing"]
-                                                                 else ""),
-            fmt_g(check["max_period_rel_err"], 1),
+            "%+.1e" % (summ["critical_delta_mu"] - exact),
+            "%d / %d" % (check["differ_outside_band"], check["differ_in_band"]),
+            "-" if deepest is None else "%.1e phi" % deepest,
+            "-" if check["max_period_rel_err"] is None else "%.1e" % check["max_period_rel_err"],
+            "yes" if check["equal_accuracy"] else "NO",
         ))
     widths = [max(len(r[i]) for r in table + [head]) for i in range(len(head))]
     line = "  ".join("%-*s" % (w, h) for w, h in zip(widths, head))
     print(line)
     print("-" * len(line))
     for r in table:
-        print("  ".join("%-*s" % (w, c) for w, c in zip(widths, r)))
+        print("  ".join("%-*s" % (w, c) for w, c in zip(widths, r)).rstrip())
     print()
-    print("work/cell: mean accepted steps per cell (stickslip: closed-form phases per cycle).")
-    print("time/cell: median of the timed passes over the grid (classification and period of every cell);")
-    print("x stickslip: peer time per cell / stickslip time per cell. critical: bisection on the tool's own")
-    print("classification at 100 rpm (peers to a bracket of %.0e, stickslip to the last bit). differ: cells"
+    print("steps/cell: mean accepted steps per map cell (stickslip: closed-form phases per cycle). time/cell:")
+    print("median of the timed passes over the map grid, single thread (classification and period of every")
+    print("cell). x stickslip: peer time per cell / stickslip time per cell. critical: bisection on the tool's")
+    print("own classification at 100 rpm (peers to a bracket of %.0e, stickslip to the last bit). differ: map"
           % max(s["critical_bracket"] for s, _ in rows[1:]))
-    print("classified otherwise than by stickslip; deepest miss: largest |exact trough|/phi among them; period err:")
-    print("largest relative period difference from stickslip where both find stick-slip.")
+    print("and strip cells classified otherwise than by stickslip, outside / inside the band; deepest miss:")
+    print("largest |exact trough|/phi among them; period err: largest relative period difference from")
+    print("stickslip where both find stick-slip. fair: sign tests on v and on the acceleration, cannot miss")
+    print("a stick; naive: the usual step-end sign test on v.")
     print()
 
-    # The issue's targets, as figures.
-    peers = [(s, c) for s, c in rows[1:]]
-    tightest = {}  # per tool and integrator, the smallest rtol without a step cap
-    for s, c in peers:
-        key = (s["tool"], s["method"].split(",")[0].split(" h<=")[0])
-        if s.get("hmax", 0.0) == 0.0 and (key not in tightest or s["rtol"] < tightest[key][0]["rtol"]):
-            tightest[key] = (s, c)
-    fast = min(tightest.values(), key=lambda sc: sc[0]["per_cell_s"])[0]
-    speedup = fast["per_cell_s"] / ref["per_cell_s"]
-    print("targets (benchmark figures, not tests):")
-    print("  >= 10000x faster per cell than the fastest peer at its tightest tolerance: %.0fx "
-          "(vs %s %s, rtol %g)  %s" % (speedup, fast["tool"], fast["method"].split(",")[0], fast["rtol"],
-                                        "met" if speedup >= 1e4 else "NOT met"))
+    print("per cell, each peer / stickslip (%s per cell):" % fmt_time(ref["per_cell_s"]))
+    for summ, check in rows[1:]:
+        print("  %-5s %-16s / stickslip = %8s   (rtol %g; %s)"
+              % (summ.get("mode", "?"), integrator(summ), fmt_ratio(summ["per_cell_s"] / ref["per_cell_s"]),
+                 summ["rtol"], "meets equal accuracy" if check["equal_accuracy"] else "does NOT meet equal accuracy"))
+    print()
+    fair_gsl = [(s, c) for s, c in rows[1:] if s["tool"] == "GSL odeiv2" and s.get("mode") == "fair"]
+    print("target (issue 10, a benchmark figure, not a test):")
+    if fair_gsl:
+        s, c = fair_gsl[0]
+        ratio = s["per_cell_s"] / ref["per_cell_s"]
+        print("  ==> stickslip is %.1fx faster per cell than the fair %s peer (rtol %g, %s), single thread;"
+              % (ratio, integrator(s), s["rtol"], "equal accuracy" if c["equal_accuracy"] else "NOT at equal accuracy"))
+        print("      target >= %gx: %s" % (TARGET_VS_FAIR_GSL,
+                                          "met" if ratio >= TARGET_VS_FAIR_GSL and c["equal_accuracy"] else "NOT met"))
+    else:
+        print("  no fair GSL row in this run")
     own = abs(ref["critical_delta_mu"] - exact)
     print("  critical difference exact to 1e-10: stickslip's bisection is off by %.1e  %s"
           % (own, "met" if own <= 1e-10 else "NOT met"))
-    for s, _ in peers:
-        if s["tool"].startswith("SciPy"):
-            print("  SciPy (%s, rtol %g) is off by %.1e (issue: about 2e-3)"
-                  % (s["method"].split(",")[0], s["rtol"], s["critical_delta_mu"] - exact))
-    bad = [(s, c) for s, c in peers if c["differ_nongrazing"]]
-    print("  classification identical to every peer off grazing cells: %s"
-          % ("met" if not bad else "NOT met: " + "; ".join(
-              "%s %s rtol %g: %d cells, all %s, deepest |trough| %.1e phi"
-              % (s["tool"], s["method"].split(",")[0], s["rtol"], c["differ_nongrazing"],
-                 "missed sticks" if c["peer_extra_stick"] == 0 else "mixed",
-                 c["max_trough_over_phi_differing"]) for s, c in bad)))
-    missed = sum(c["peer_missed_stick"] for _, c in peers)
-    extra = sum(c["peer_extra_stick"] for _, c in peers)
-    print("  all disagreements: %d cells where a peer missed the bit's return to zero, %d where it saw "
-          "one that is not there" % (missed, extra))
 
 
 if __name__ == "__main__":
