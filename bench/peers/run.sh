@@ -22,9 +22,11 @@
 #               naive DOP853 1e-10/1e-12                    226 x 17
 # Grids are sized so each row takes a few seconds (SciPy's are finer in
 # mu_S than in rpm, to put cells near the stick-slip boundary); time per
-# cell is the figure, single thread. Each row also classifies three
-# boundary strips (rpm 40, 100, 160; 201 points of mu_S within 2e-5 of the
-# exact critical value, troughs from about -1e-4 to +1e-4 phi), not timed;
+# cell is the figure, single thread (median of 5 passes for stickslip, of 3
+# for the GSL rows and fair CVODE, 1 pass otherwise). Each row also
+# classifies three boundary strips (rpm 40, 100, 160; 201 points of mu_S
+# within 2e-5 of the exact critical value, troughs from about -1e-4 to
+# +1e-4 phi), not timed;
 # stickslip_peer --check referees map and strips together: cells differing
 # outside the band |trough| < BAND * phi, and the largest relative period
 # error (equal accuracy: none, and at most 1e-6). A benchmark, not a test:
@@ -109,9 +111,9 @@ row() {
 
 b=$here/build
 row 901 481 "$b/stickslip_peer" --reps 5 --crit-tol 0
-row 901 481 "$b/gsl_peer" --mode fair --method rk8pd --rtol 1e-6 --atol 1e-8
-row 451 241 "$b/gsl_peer" --mode naive --method rk8pd --rtol 1e-10 --atol 1e-12
-row 451 121 "$b/cvode_peer" --mode fair --method adams --rtol 1e-7 --atol 1e-9
+row 901 481 "$b/gsl_peer" --reps 3 --mode fair --method rk8pd --rtol 1e-6 --atol 1e-8
+row 451 241 "$b/gsl_peer" --reps 3 --mode naive --method rk8pd --rtol 1e-10 --atol 1e-12
+row 451 121 "$b/cvode_peer" --reps 3 --mode fair --method adams --rtol 1e-7 --atol 1e-9
 row 226 61 "$b/cvode_peer" --mode naive --method adams --rtol 1e-10 --atol 1e-12
 row 226 17 $py "$here/scipy_peer.py" --mode fair --method DOP853 --rtol 1e-7 --atol 1e-9
 row 226 17 $py "$here/scipy_peer.py" --mode naive --method DOP853 --rtol 1e-10 --atol 1e-12
