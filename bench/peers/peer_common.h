@@ -27,8 +27,8 @@
  *          end ends the slip as in the naive mode. a obeys the homogeneous
  *          slip equation, so its zeros are pi/omega_d apart; a step shorter
  *          than that holds at most one, and the sign test on a cannot miss
- *          it (peer_max_step caps the step there; it never binds in
- *          practice, the integrators' own steps are far shorter).
+ *          it (peer_max_step caps the step there, a safeguard: the
+ *          integrators' own steps average under 1 s).
  */
 #ifndef PEER_COMMON_H
 #define PEER_COMMON_H
