@@ -100,13 +100,59 @@ foreach(lib stickslip_static stickslip_shared)
 endforeach()
 set_target_properties(stickslip_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
+# The program links SUNDIALS, LAPACK, BLAS and their Fortran run-time
+# statically when Debian ships the archives (libsundials-dev, liblapack-dev,
+# libblas-dev, libgfortran-NN-dev through gfortran): the pendulum's commands
+# then load none of them at start-up (issue 10 §2), and the lumped string's
+# code is in the program, mapped but only read when used. Where an archive is
+# missing it falls back to the shared library (named in a configure message).
+option(STICKSLIP_STATIC_NUMERICS "Link the program's SUNDIALS/LAPACK/BLAS statically when the archives exist" ON)
+set(STICKSLIP_CLI_NUMERICS "")
+set(STICKSLIP_CLI_NUMERICS_SHARED "")
+function(stickslip_static_or_shared var name shared)
+  set(found "")
+  if(STICKSLIP_STATIC_NUMERICS)
+    find_library(STICKSLIP_STATIC_${name} NAMES lib${name}.a)
+    if(NOT STICKSLIP_STATIC_${name})
+      # The compiler's own run-time archives (libgfortran.a, libquadmath.a).
+      execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=lib${name}.a
+                      OUTPUT_VARIABLE compiler_archive OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      if(IS_ABSOLUTE "${compiler_archive}" AND EXISTS "${compiler_archive}")
+        set(STICKSLIP_STATIC_${name} "${compiler_archive}" CACHE FILEPATH "lib${name}.a" FORCE)
+      endif()
+    endif()
+    set(found ${STICKSLIP_STATIC_${name}})
+  endif()
+  if(found)
+    set(${var} ${${var}} ${found} PARENT_SCOPE)
+  else()
+    if(STICKSLIP_STATIC_NUMERICS)
+      message(STATUS "stickslip: no lib${name}.a, the program loads ${shared} at start-up")
+    endif()
+    set(${var} ${${var}} ${shared} PARENT_SCOPE)
+  endif()
+endfunction()
+foreach(component cvode sunlinsoldense sunlinsolband sunmatrixdense sunmatrixband nvecserial)
+  stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS sundials_${component} ${SUNDIALS_${component}_LIBRARY})
+endforeach()
+stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS lapack PkgConfig::LAPACK)
+stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS blas PkgConfig::LAPACK)
+stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS gfortran gfortran)
+stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS quadmath quadmath)
+list(REMOVE_DUPLICATES STICKSLIP_CLI_NUMERICS)
+
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+# inih is small and ships libinih.a: linked in, one library fewer to load.
+set(STICKSLIP_CLI_INIH "")
+stickslip_static_or_shared(STICKSLIP_CLI_INIH inih PkgConfig::INIH)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 find_package(OpenMP REQUIRED COMPONENTS C) # stickslip map runs its cells in parallel
-# The figures (cli/plot*.c, cli/figures.c, cli/cmd_plot.c): PLplot, CLI only.
+# The figures (cli/plot*.c, cli/figures.c, cli/cmd_plot.c): PLplot, CLI only,
+# and only in the plotting module (below).
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 add_executable(stickslip
+  $<TARGET_OBJECTS:stickslip_objects>
   cli/main.c
   cli/options.c
   cli/output.c
@@ -121,7 +167,8 @@ add_executable(stickslip
   cli/map_image.c
   cli/format.c
   cli/history.c
-  cli/plot.c
+  cli/plot_names.c
+  cli/plot_loader.c
   cli/plot_data.c
   cli/plot_csv.c
   cli/figures.c
@@ -131,14 +178,40 @@ add_executable(stickslip
 target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_definitions(stickslip PRIVATE
   STICKSLIP_VERSION="${PROJECT_VERSION}" STICKSLIP_REVISION="${STICKSLIP_REVISION}")
-target_link_libraries(stickslip PRIVATE stickslip_static PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT OpenMP::OpenMP_C)
+target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${INIH_INCLUDE_DIRS})
+target_link_libraries(stickslip PRIVATE "$<LINK_GROUP:RESCAN,${STICKSLIP_CLI_NUMERICS}>" m
+                      ${STICKSLIP_CLI_INIH} PkgConfig::CJSON OpenMP::OpenMP_C ${CMAKE_DL_LIBS})
+# libgfortran.a's unwinder from libgcc_eh.a, not libgcc_s.so: one library
+# fewer at start-up. libgomp (the map's threads) and cJSON (no archive in
+# Debian) stay shared: bench_startup puts each at about 0.1 ms.
+if(STICKSLIP_STATIC_gfortran AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang" AND NOT STICKSLIP_SANITIZE)
+  target_link_options(stickslip PRIVATE -static-libgcc)
+endif()
+
+# The plotting module (cli/plot_module.h): every PLplot call, loaded by the
+# program with dlopen only when it draws, so that PLplot and its libraries
+# never slow the start of the commands that do not. stickslip-plot.so sits
+# beside the program in the build tree and in LIBDIR/stickslip when installed;
+# the program looks in both, the second by this path from its own folder.
+file(RELATIVE_PATH STICKSLIP_PLOT_MODULE_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}/stickslip")
+set_source_files_properties(cli/plot_loader.c PROPERTIES
+  COMPILE_DEFINITIONS "STICKSLIP_PLOT_MODULE_REL=\"${STICKSLIP_PLOT_MODULE_REL}\"")
+add_library(stickslip_plot MODULE cli/plot_module.c cli/plot.c cli/plot_names.c cli/map_image_draw.c)
+set_target_properties(stickslip_plot PROPERTIES OUTPUT_NAME stickslip-plot PREFIX "" SUFFIX ".so"
+                      C_VISIBILITY_PRESET hidden)
+target_include_directories(stickslip_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stickslip_plot PRIVATE PkgConfig::PLPLOT m)
+if(NOT STICKSLIP_SANITIZE AND NOT CMAKE_C_FLAGS MATCHES "sanitize")
+  target_link_options(stickslip_plot PRIVATE -Wl,--no-undefined) # all it needs is PLplot, libm and libc
+endif()
+add_dependencies(stickslip stickslip_plot) # building the program builds what it draws with
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
 # bench_plot: drawing time of the study's figures (README, "Figures"); not in ctest.
-add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/format.c)
+add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_names.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/format.c)
 target_include_directories(bench_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(bench_plot PRIVATE stickslip_static PkgConfig::INIH PkgConfig::PLPLOT)
 set_target_properties(bench_plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
@@ -150,6 +223,7 @@ install(TARGETS stickslip_static stickslip_shared stickslip
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS stickslip_plot LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/stickslip)
 file(RELATIVE_PATH STICKSLIP_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(stickslip.pc.in ${CMAKE_CURRENT_BINARY_DIR}/stickslip.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stickslip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -15,3 +15,9 @@ target_compile_definitions(bench_core PRIVATE STICKSLIP_BENCH_FLAGS="${STICKSLIP
 # bench_chain: the lumped string's two paths (issue 6).
 add_executable(bench_chain bench_chain.c)
 target_link_libraries(bench_chain PRIVATE stickslip_static)
+
+# bench_startup: process start of the program's commands beside an empty C
+# program's (issue 10 §2); `make bench` runs it on build/stickslip.
+add_executable(bench_startup bench_startup.c)
+add_executable(startup_floor startup_floor.c)
+add_dependencies(bench_startup startup_floor)

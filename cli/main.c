@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot_module.h"
 
 static const char program_help[] =
     "usage: stickslip [COMMAND] [OPTIONS]\n"
@@ -33,6 +34,22 @@ static const char program_help[] =
     "'stickslip COMMAND --help' describes a command. Exit status: 0 success, 1 I/O failure,\n"
     "2 usage or input error.\n";
 
+/* Whether command cmd (argv[0]) will draw figures: plot and study always,
+ * map with --image; none with --help. Those load the plotting module first
+ * (plot_module.h), so that a missing module is reported before their work;
+ * every other command never loads it, nor PLplot. */
+static int will_draw(const char *cmd, int argc, char **argv)
+{
+    int image = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+            return 0;
+        if (strcmp(argv[i], "--image") == 0)
+            image = 1;
+    }
+    return strcmp(cmd, "plot") == 0 || strcmp(cmd, "study") == 0 || (strcmp(cmd, "map") == 0 && image);
+}
+
 int main(int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "--version") == 0) {
@@ -43,8 +60,11 @@ int main(int argc, char **argv)
                       strcmp(argv[1], "help") == 0)) {
         return cli_print_help(program_help, cli_common_help);
     }
-    if (argc < 2 || argv[1][0] == '-')
+    if (argc < 2 || argv[1][0] == '-') {
+        if (will_draw("study", argc, argv) && cli_plot_module_require())
+            return CLI_EXIT_IO;
         return cli_cmd_study(argc, argv);
+    }
     static const struct {
         const char *name;
         int (*run)(int, char **);
@@ -54,8 +74,11 @@ int main(int argc, char **argv)
         {"plot", cli_cmd_plot},
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (strcmp(argv[1], commands[i].name) == 0)
+        if (strcmp(argv[1], commands[i].name) == 0) {
+            if (will_draw(argv[1], argc - 1, argv + 1) && cli_plot_module_require())
+                return CLI_EXIT_IO;
             return commands[i].run(argc - 1, argv + 1);
+        }
     return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys, "
                                     "plot, map (see stickslip --help)",
                     argv[1]);

@@ -1,14 +1,11 @@
 /*
- * Drawing the stability map (see map_image.h) with PLplot through the
- * plotting module's guarded page (plot_render_drawer): the field as an
- * image with a colour bar (white = 0, no stick-slip, through yellow and
- * red to dark red), the exact boundary points in black, joined where
- * consecutive rows each cross it once.
+ * The stability map's picture (see map_image.h): the grid and the boundary
+ * points kept while the map runs. Drawing it is map_image_draw.c, in the
+ * plotting module (plot_module.h).
  */
 #include "map_image.h"
 
 #include <math.h>
-#include <plplot/plplot.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -70,79 +67,4 @@ int map_image_add_boundary(map_image *m, double x, double y, long row)
     m->brow[m->nb] = row;
     m->nb++;
     return 0;
-}
-
-static int draw_map(const void *ctx, double text, double width_px, double height_px)
-{
-    (void)width_px;
-    (void)height_px;
-    const map_image *m = ctx;
-    double vmax = 0.0;
-    for (size_t k = 0; k < (size_t)m->gx * (size_t)m->gy; k++)
-        if (m->value[k] > vmax)
-            vmax = m->value[k];
-    if (!(vmax > 0.0))
-        vmax = 1.0;
-    const double **rows = malloc((size_t)m->gx * sizeof *rows);
-    if (!rows)
-        return -1;
-    for (int i = 0; i < m->gx; i++)
-        rows[i] = m->value + (size_t)i * (size_t)m->gy;
-    /* white -> yellow -> red -> dark red */
-    static const PLFLT pos[4] = {0.0, 0.3, 0.7, 1.0}, r[4] = {1.0, 1.0, 0.85, 0.4}, g[4] = {1.0, 0.9, 0.15, 0.0},
-                       b[4] = {1.0, 0.3, 0.1, 0.05};
-    plscmap1l(1, 4, pos, r, g, b, NULL);
-    pladv(0);
-    plschr(0.0, text * 1.1);
-    plvpor(0.11, 0.80, 0.12, 0.88);
-    double dx = m->nx > 1 ? 0.5 * (m->x1 - m->x0) / (m->nx - 1) : 0.5, dy = m->ny > 1 ? 0.5 * (m->y1 - m->y0) / (m->ny - 1) : 0.5;
-    double wx0 = m->x0 - dx, wx1 = m->x1 + dx, wy0 = m->y0 - dy, wy1 = m->y1 + dy;
-    plwind(wx0, wx1, wy0, wy1);
-    plimagefr(rows, m->gx, m->gy, wx0, wx1, wy0, wy1, 0.0, vmax, 0.0, vmax, NULL, NULL);
-    free(rows);
-    plcol0(COL_INK);
-    plwidth(1.0);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab(m->xlabel, m->ylabel, "");
-    plmtex("t", 2.2, 0.5, 0.5, m->title);
-    /* the boundary: dots, joined along runs of rows that cross it once */
-    plwidth(2.0);
-    size_t prev = (size_t)-1, prev2 = (size_t)-1; /* the two row points before k */
-    for (size_t k = 0; k < m->nb; k++) {
-        PLFLT x = m->bx[k], y = m->by[k];
-        plpoin(1, &x, &y, 1);
-        if (m->brow[k] < 0)
-            continue; /* found along a column */
-        size_t next = k + 1;
-        while (next < m->nb && m->brow[next] < 0)
-            next++;
-        int single = next >= m->nb || m->brow[next] != m->brow[k];
-        if (prev != (size_t)-1 && single && m->brow[prev] == m->brow[k] - 1 &&
-            (prev2 == (size_t)-1 || m->brow[prev2] != m->brow[prev])) {
-            PLFLT lx[2] = {m->bx[prev], m->bx[k]}, ly[2] = {m->by[prev], m->by[k]};
-            plline(2, lx, ly);
-        }
-        prev2 = prev;
-        prev = k;
-    }
-    plwidth(1.0);
-    PLFLT cw, ch;
-    PLINT label_opts[1] = {PL_COLORBAR_LABEL_RIGHT};
-    const char *labels[1] = {m->field};
-    const char *axis_opts[1] = {"bcvtm"};
-    PLFLT ticks[1] = {0.0};
-    PLINT sub_ticks[1] = {0};
-    PLINT n_values[1] = {2};
-    PLFLT range[2] = {0.0, vmax};
-    const PLFLT *values[1] = {range};
-    plcolorbar(&cw, &ch, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT, 0.03, 0.0,
-               0.04, 1.0, 0, COL_INK, 0, 0.0, 0.0, 0, 0.0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks,
-               n_values, values);
-    return 0;
-}
-
-int map_image_render(const map_image *m, plot_format fmt, const char *path)
-{
-    plot_drawer d = {1000.0, 760.0, draw_map, m};
-    return plot_render_drawer(&d, fmt, path);
 }

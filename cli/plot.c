@@ -10,7 +10,9 @@
  * would make plinit show its menu and read stdin), the output file is set
  * before plinit (else it prompts), its error messages go to a buffer
  * (plsError) and its fatal errors, which would call exit(), jump back here
- * (plsexit) and become one "stickslip: " error line.
+ * (plsexit) and become one "stickslip: " error line. This file is part of the
+ * plotting module (stickslip-plot.so, plot_module.h), loaded only when a
+ * figure is drawn.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "plot.h"
@@ -26,11 +28,9 @@
 #include "cli.h"
 #include "output.h"
 
-/* ---- names ---- */
+/* ---- captions and labels (the names are in plot_names.c) ---- */
 
 typedef struct figure_info {
-    const char *name;    /* --what */
-    const char *file;    /* base file name */
     const char *caption; /* the paper's caption: the page's title */
     const char *panel;   /* the panel's title on the summary sheet */
     const char *xlabel, *ylabel;             /* on a page of its own */
@@ -43,29 +43,29 @@ typedef struct figure_info {
 #define STICK_LABEL "stick: " OMEGA_BR " = #[0x2212]#gf"
 
 static const figure_info figures[PLOT_N_FIGURES] = {
-    {"displacement", "fig2-displacement", "Angular displacement of the bit relative to the rotary table",
+    {"Angular displacement of the bit relative to the rotary table",
      "Fig. 2  relative angular displacement", TIME, "relative angular displacement " THETA_BR " [rad]", "t [s]",
      THETA_BR " [rad]"},
-    {"torque", "fig3-torque", "Driving torque from the drill string to the bit", "Fig. 3  driving torque", TIME,
+    {"Driving torque from the drill string to the bit", "Fig. 3  driving torque", TIME,
      "driving torque K(#gft #[0x2212] #gh#dB#u) [N m]", "t [s]", "K(#gft #[0x2212] #gh#dB#u) [N m]"},
-    {"friction", "fig4-friction", "Frictional torque on the bit", "Fig. 4  frictional torque on the bit", TIME,
+    {"Frictional torque on the bit", "Fig. 4  frictional torque on the bit", TIME,
      "frictional torque T#df#u [N m]", "t [s]", "T#df#u [N m]"},
-    {"velocity", "fig5-velocity", "Relative angular velocity of the bit", "Fig. 5  relative angular velocity", TIME,
+    {"Relative angular velocity of the bit", "Fig. 5  relative angular velocity", TIME,
      "relative angular velocity " OMEGA_BR " [rad/s]", "t [s]", OMEGA_BR " [rad/s]"},
-    {"phase", "fig6-phase", "Phase trajectory of the relative motion of the bit", "Fig. 6  phase trajectory",
+    {"Phase trajectory of the relative motion of the bit", "Fig. 6  phase trajectory",
      "relative angular displacement " THETA_BR " [rad]", "relative angular velocity " OMEGA_BR " [rad/s]",
      THETA_BR " [rad]", OMEGA_BR " [rad/s]"},
-    {"all", "summary", "Torsional stick-slip of the bit: the quantities of Figs. 2-6 (Tang et al. 2015)", "", "", "",
+    {"Torsional stick-slip of the bit: the quantities of Figs. 2-6 (Tang et al. 2015)", "", "", "",
      "", ""},
 };
 
 /* The captions and labels that differ for the lumped string: the bit is
  * relative to the top drive, and the torque on it is the last element's. */
 static const figure_info lumped_figures[2] = {
-    {"displacement", "fig2-displacement", "Angular displacement of the bit relative to the top drive",
+    {"Angular displacement of the bit relative to the top drive",
      "Fig. 2  relative angular displacement", TIME, "relative angular displacement " THETA_BR " [rad]", "t [s]",
      THETA_BR " [rad]"},
-    {"torque", "fig3-torque", "Torque from the drill string to the bit", "Fig. 3  torque on the bit", TIME,
+    {"Torque from the drill string to the bit", "Fig. 3  torque on the bit", TIME,
      "torque of the last element on the bit [N m]", "t [s]", "torque on the bit [N m]"},
 };
 
@@ -74,32 +74,7 @@ static const figure_info *figure_of(const plot_set *set, plot_figure f)
     return set->lumped && f <= PLOT_TORQUE ? &lumped_figures[f] : &figures[f];
 }
 
-static const char *const format_names[PLOT_N_FORMATS] = {"svg", "png", "pdf"};
 static const char *const format_devices[PLOT_N_FORMATS] = {"svg", "pngcairo", "pdfcairo"};
-
-const char *plot_figure_name(plot_figure f) { return figures[f].name; }
-const char *plot_figure_file(plot_figure f) { return figures[f].file; }
-const char *plot_format_name(plot_format fmt) { return format_names[fmt]; }
-
-int plot_figure_parse(const char *text, plot_figure *f)
-{
-    for (int i = 0; i < PLOT_N_FIGURES; i++)
-        if (strcmp(text, figures[i].name) == 0) {
-            *f = (plot_figure)i;
-            return 0;
-        }
-    return -1;
-}
-
-int plot_format_parse(const char *text, plot_format *fmt)
-{
-    for (int i = 0; i < PLOT_N_FORMATS; i++)
-        if (strcmp(text, format_names[i]) == 0) {
-            *fmt = (plot_format)i;
-            return 0;
-        }
-    return -1;
-}
 
 /* ---- colours (cmap0 indices) ---- */
 
@@ -406,16 +381,6 @@ static void draw_summary(page *pg, const plot_set *set)
 }
 
 /* ---- PLplot, kept from exiting or prompting ---- */
-
-#if defined(__SANITIZE_ADDRESS__)
-/* Under LeakSanitizer (make asan): fontconfig's caches, filled when the cairo
- * devices draw text, and libltdl's handles of PLplot's drivers live as long
- * as the process; they are not leaks of ours. */
-const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\nleak:libltdl.so\n"; }
-const char *__lsan_default_options(void);
-const char *__lsan_default_options(void) { return "print_suppressions=0"; }
-#endif
 
 static jmp_buf plplot_jump;
 static int plplot_active = 0; /* 1 while a PLplot call that may plexit runs */

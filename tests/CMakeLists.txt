@@ -58,3 +58,8 @@ stickslip_test(test_chain_properties)
 # the library's files (includes from the sources, calls from the objects).
 add_test(NAME test_layout COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layout/check_layout.py
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/CMakeFiles/stickslip_objects.dir)
+# What the program loads (issue 10 §2): the commands that draw nothing load
+# none of PLplot, SUNDIALS, LAPACK (LD_DEBUG=libs); plot, map --image and the
+# study load PLplot through the plotting module; without the module they fail
+# with one line (Python 3 standard library only; no timing).
+add_test(NAME test_startup COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/startup/test_startup.py $<TARGET_FILE:stickslip>)

@@ -1,7 +1,8 @@
 #!/bin/sh
 # Installs the build into a temporary prefix, then compiles and runs
 # examples/library.c and examples/chain.c against it through pkg-config: the
-# installed header, libraries and stickslip.pc are complete and usable.
+# installed header, libraries and stickslip.pc are complete and usable; the
+# installed program draws a figure through its plotting module.
 # usage: test_install.sh BUILD_DIR SOURCE_DIR
 set -eu
 build=$1
@@ -31,4 +32,8 @@ echo "$out"
 # Navarro-Lopez & Cortes (2007) report stick-slip at this operating point.
 echo "$out" | grep -q "stick-slip yes, period 8.31" || { echo "unexpected lumped result"; exit 1; }
 "$prefix/bin/stickslip" --version
+# The installed program finds its plotting module (LIBDIR/stickslip/) and draws.
+[ -n "$(find "$prefix" -path '*/stickslip/stickslip-plot.so')" ] || { echo "no plotting module installed"; exit 1; }
+"$prefix/bin/stickslip" plot --what phase -o "$prefix/phase.svg" </dev/null
+grep -q "</svg>" "$prefix/phase.svg" || { echo "the installed program drew no figure"; exit 1; }
 echo "1 passed, 0 failed"
