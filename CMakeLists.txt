@@ -39,6 +39,7 @@ endif()
 set(STICKSLIP_SOURCES
   src/core/error.c
   src/core/status.c
+  src/core/return_map.c
   src/laws/damping_kelvin_voigt.c
   src/laws/damping_paper.c
   src/laws/damping_registry.c
@@ -68,6 +69,7 @@ set(STICKSLIP_SOURCES
   src/chain/chain_exact.c
   src/chain/chain_modes.c
   src/chain/chain_run.c
+  src/chain/chain_verdict.c
 )
 # LAPACK (eigen-decompositions of the lumped string) and SUNDIALS CVODE with
 # its serial vector and dense solver (Debian: liblapack-dev, libsundials-dev,

@@ -125,4 +125,10 @@ void cli_lumped_params(const ss_chain *chain, struct cJSON *json);
 int cli_lumped_cycles(ss_config *cfg, const ss_params *p, double duration, double settle, ss_chain_cycle *cycles);
 void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle);
 struct cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle);
+/* Verdicts (ss_config_chain_verdict) of every case, their table and JSON;
+ * the per-case JSON fields, shared by cycle and map. */
+int cli_lumped_verdicts(ss_config *cfg, const ss_params *p, ss_chain_verdict *v);
+void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v);
+struct cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v);
+void cli_lumped_verdict_fields(struct cJSON *o, const ss_chain_verdict *v);
 int cli_lumped_history_write(const char *path, const ss_chain *chain, const ss_chain_options *opts);

@@ -18,11 +18,23 @@ static const char help[] =
     "drive_torque_min_Nm, drive_torque_max_Nm, steady_twist_rad}], damping_model}; timings are\n"
     "null when there is no stick-slip.\n"
     "\n"
-    "With string.model = lumped (--model lumped): each case runs from rest for --duration seconds\n"
-    "and is measured after --settle seconds: stick-slip, period, stick fraction, bit speed and\n"
-    "surface torque ranges and means, and the severity indices SSI speed = (max - min)/(2 mean) of\n"
-    "the bit speed and SSI torque = (max - min)/mean of the surface torque. JSON: {model, nodes,\n"
-    "duration_s, settle_s, cases: [{mu_s, mu_k, static_torque_Nm, kinetic_torque_Nm, method,\n"
+    "With string.model = lumped (--model lumped): each case runs from rest until its verdict is\n"
+    "proven (docs/lumped.md, Verdicts): stick-slip (the state at breakaways repeats every k\n"
+    "breakaways; period and statistics over exactly that cycle), sliding (the bit provably never\n"
+    "sticks again), stuck (it provably never breaks away), irregular (breakaways kept coming, no\n"
+    "cycle of up to verdict.k_max), or undecided (run.max_duration, 5000 s, ran out). JSON: {model,\n"
+    "nodes, measure: \"verdict\", max_duration_s, tolerance, k_max, cases: [{mu_s, mu_k,\n"
+    "static_torque_Nm, kinetic_torque_Nm, method, exact_until_s, verdict, stick_slip (null when\n"
+    "undecided), stuck, cycle_breakaways, verdict_time_s, cycle_tolerance, contraction,\n"
+    "window_start_s, breakaways, period_s, period_spread_s, stick_fraction, bit_speed_min_rad_s,\n"
+    "bit_speed_max_rad_s, bit_speed_mean_rad_s, surface_torque_min_Nm, surface_torque_max_Nm,\n"
+    "surface_torque_mean_Nm, ssi_speed, ssi_torque}]}.\n"
+    "With --duration/--settle (or run.duration/run.settle) each case is instead measured over that\n"
+    "fixed window, as before, and says so (measure: \"window\"): stick-slip, period, stick fraction,\n"
+    "bit speed and surface torque ranges and means, and the severity indices SSI speed =\n"
+    "(max - min)/(2 mean) of the bit speed and SSI torque = (max - min)/mean of the surface torque.\n"
+    "JSON: {model, nodes, duration_s, settle_s, measure, cases: [{mu_s, mu_k, static_torque_Nm,\n"
+    "kinetic_torque_Nm, method,\n"
     "exact_until_s, stick_slip, stuck, breakaways, period_s, period_spread_s, stick_fraction,\n"
     "bit_speed_min_rad_s, bit_speed_max_rad_s, bit_speed_mean_rad_s, surface_torque_min_Nm,\n"
     "surface_torque_max_Nm, surface_torque_mean_Nm, ssi_speed, ssi_torque}]}. method is the path\n"
@@ -30,9 +42,10 @@ static const char help[] =
     "(its rounding could not resolve the bit's speed any more).\n"
     "\n"
     "options:\n"
-    "  --duration S          lumped string: length of each run (default run.duration, 60 s)\n"
-    "  --settle S            lumped string: time left out before measuring (default run.settle,\n"
-    "                        30 s, or half of a shorter --duration)\n"
+    "  --duration S          lumped string: measure a fixed window instead of a verdict: length of\n"
+    "                        each run (default run.duration, 60 s)\n"
+    "  --settle S            lumped string: fixed window: time left out before measuring (default\n"
+    "                        run.settle, 30 s, or half of a shorter --duration)\n"
     "%s";
 
 /* Table 1 of the paper: slip, stick, period for mu_S = 0.85, 0.80, 0.75. */
@@ -149,6 +162,18 @@ static int lumped_cycle(const cli_common *c, double duration, double settle)
     int st = cli_load_config(c, &cfg);
     if (!st)
         st = cli_resolve(c, cfg, &p);
+    if (!st && isnan(duration) && isnan(settle) && !ss_config_chain_windowed(cfg)) {
+        static ss_chain_verdict verdicts[SS_MAX_CASES];
+        st = cli_lumped_verdicts(cfg, &p, verdicts);
+        if (!st && c->json)
+            st = cli_json_print(cli_lumped_verdicts_json(cfg, &p, verdicts));
+        else if (!st) {
+            cli_lumped_verdicts_print(cfg, &p, verdicts);
+            st = cli_finish_stdout();
+        }
+        ss_config_free(&cfg);
+        return st;
+    }
     if (!st)
         st = lumped_window(cfg, &duration, &settle);
     static ss_chain_cycle cycles[SS_MAX_CASES];

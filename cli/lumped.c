@@ -96,6 +96,8 @@ void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, doubl
 {
     printf("Lumped string, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", p->nodes, settle, duration,
            p->n_cases ? method_name(cy[0].method) : "");
+    printf("  (a fixed window, as run.duration/run.settle or --duration/--settle asked: no verdict is proven;\n"
+           "   leave them out for one)\n");
     static const char row[] = "  %-4s %10s  %-10s %10s %8s %15s %9s %9s\n";
     printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "stick-slip", "period [s]", "stick",
            "bit speed", "SSI", "SSI");
@@ -134,6 +136,7 @@ cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, doub
     cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
     cli_json_number(root, "duration_s", duration);
     cli_json_number(root, "settle_s", settle);
+    cJSON_AddStringToObject(root, "measure", "window");
     cJSON *cases = cJSON_AddArrayToObject(root, "cases");
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_cycle *y = &cy[i];
@@ -158,6 +161,139 @@ cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, doub
         cli_json_number(o, "surface_torque_mean_Nm", y->surface_torque_mean);
         cli_json_number(o, "ssi_speed", y->ssi_speed);
         cli_json_number(o, "ssi_torque", y->ssi_torque);
+        cJSON_AddItemToArray(cases, o);
+    }
+    return root;
+}
+
+/* ---- verdicts (ss_chain_decide) ---- */
+
+int cli_lumped_verdicts(ss_config *cfg, const ss_params *p, ss_chain_verdict *v)
+{
+    ss_error err;
+    for (size_t i = 0; i < p->n_cases; i++) {
+        int st = ss_config_chain_verdict(cfg, i, &v[i], &err);
+        if (st) {
+            char label[64];
+            cli_case_label(p, i, label, sizeof label);
+            if (st == SS_ERR_INPUT && err.key[0])
+                return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
+            return cli_fail(st == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "case %zu (%s): %s", i + 1, label,
+                            err.message);
+        }
+    }
+    return 0;
+}
+
+static double config_value(const ss_config *cfg, const char *key, double fallback)
+{
+    double v = fallback;
+    ss_config_number(cfg, key, &v);
+    return v;
+}
+
+void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v)
+{
+    printf("Lumped string, %zu nodes: verdict from rest within run.max_duration = %.6g s (%s path)\n", p->nodes,
+           config_value(cfg, "run.max_duration", SS_VERDICT_MAX_DURATION), p->n_cases ? method_name(v[0].method) : "");
+    static const char row[] = "  %-4s %10s  %-10s %4s %10s %9s %8s %15s %9s %9s\n";
+    printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "verdict", "k", "period [s]", "after [s]",
+           "stick", "bit speed", "SSI", "SSI");
+    printf(row, "", "", "", "", "", "", "fraction", "range [rad/s]", "speed", "torque");
+    for (size_t i = 0; i < p->n_cases; i++) {
+        const ss_chain_verdict *y = &v[i];
+        const ss_chain_cycle *cy = &y->stats;
+        char label[32], k[16] = "-", period[32] = "-", range[48] = "-", frac[16] = "-";
+        char ssi_speed[32] = "-", ssi_torque[32] = "-";
+        if (p->friction_from_torques)
+            snprintf(label, sizeof label, "%.6g", p->static_torque[i]);
+        else
+            snprintf(label, sizeof label, "%.4g", p->mu_s[i]);
+        if (y->cycle_breakaways > 0)
+            snprintf(k, sizeof k, "%d", y->cycle_breakaways);
+        if (isfinite(cy->period))
+            snprintf(period, sizeof period, "%.6g", cy->period);
+        if (isfinite(cy->stick_fraction))
+            snprintf(frac, sizeof frac, "%.3f", cy->stick_fraction);
+        if (isfinite(cy->bit_speed_min))
+            snprintf(range, sizeof range, "%.4g .. %.4g", cy->bit_speed_min + 0.0, cy->bit_speed_max + 0.0);
+        if (isfinite(cy->ssi_speed))
+            snprintf(ssi_speed, sizeof ssi_speed, "%.3g", cy->ssi_speed);
+        if (isfinite(cy->ssi_torque))
+            snprintf(ssi_torque, sizeof ssi_torque, "%.3g", cy->ssi_torque);
+        printf("  %-4zu %10s  %-10s %4s %10s %9.5g %8s %15s %9s %9s\n", i + 1, label, ss_verdict_name(y->verdict), k,
+               period, y->time, frac, range, ssi_speed, ssi_torque);
+    }
+    for (size_t i = 0; i < p->n_cases; i++) {
+        const ss_chain_verdict *y = &v[i];
+        if (y->verdict == SS_VERDICT_STICK_SLIP)
+            printf("  case %zu: the state at breakaways repeats every %d breakaway%s within %.3g (scaled), statistics "
+                   "over that cycle, from t = %.6g s\n",
+                   i + 1, y->cycle_breakaways, y->cycle_breakaways == 1 ? "" : "s", y->tolerance, y->window_start);
+        else if (y->verdict == SS_VERDICT_IRREGULAR)
+            printf("  case %zu: irregular: breakaways kept coming but no cycle of up to verdict.k_max breakaways "
+                   "repeated; statistics over the window %.6g .. %.6g s\n",
+                   i + 1, y->window_start, y->time);
+        else if (y->verdict == SS_VERDICT_UNDECIDED)
+            printf("  case %zu: undecided: run.max_duration ran out before a verdict was proven (%ld breakaways); "
+                   "raise it\n",
+                   i + 1, y->breakaways);
+        if (y->exact_until > 0.0)
+            printf("  case %zu: the exact path handed over to cvode at t = %.6g s (its rounding could not resolve "
+                   "the bit's speed)\n",
+                   i + 1, y->exact_until);
+    }
+}
+
+/* The verdict fields of one case (cycle and map share them). */
+void cli_lumped_verdict_fields(cJSON *o, const ss_chain_verdict *y)
+{
+    const ss_chain_cycle *cy = &y->stats;
+    cJSON_AddStringToObject(o, "verdict", ss_verdict_name(y->verdict));
+    if (y->verdict == SS_VERDICT_UNDECIDED)
+        cJSON_AddNullToObject(o, "stick_slip");
+    else
+        cJSON_AddBoolToObject(o, "stick_slip", y->verdict == SS_VERDICT_STICK_SLIP || y->verdict == SS_VERDICT_IRREGULAR);
+    cJSON_AddBoolToObject(o, "stuck", y->verdict == SS_VERDICT_STUCK);
+    cJSON_AddNumberToObject(o, "cycle_breakaways", (double)y->cycle_breakaways);
+    cli_json_number(o, "verdict_time_s", y->time);
+    cli_json_number(o, "cycle_tolerance", y->tolerance);
+    cli_json_number(o, "contraction", y->contraction);
+    cli_json_number(o, "window_start_s", y->window_start);
+    cJSON_AddNumberToObject(o, "breakaways", (double)y->breakaways);
+    cli_json_number(o, "period_s", cy->period);
+    cli_json_number(o, "period_spread_s", cy->period_spread);
+    cli_json_number(o, "stick_fraction", cy->stick_fraction);
+    cli_json_number(o, "bit_speed_min_rad_s", cy->bit_speed_min);
+    cli_json_number(o, "bit_speed_max_rad_s", cy->bit_speed_max);
+    cli_json_number(o, "bit_speed_mean_rad_s", cy->bit_speed_mean);
+    cli_json_number(o, "surface_torque_min_Nm", cy->surface_torque_min);
+    cli_json_number(o, "surface_torque_max_Nm", cy->surface_torque_max);
+    cli_json_number(o, "surface_torque_mean_Nm", cy->surface_torque_mean);
+    cli_json_number(o, "ssi_speed", cy->ssi_speed);
+    cli_json_number(o, "ssi_torque", cy->ssi_torque);
+}
+
+cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "model", "lumped");
+    cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
+    cJSON_AddStringToObject(root, "measure", "verdict");
+    cli_json_number(root, "max_duration_s", config_value(cfg, "run.max_duration", SS_VERDICT_MAX_DURATION));
+    cli_json_number(root, "tolerance", config_value(cfg, "verdict.tolerance", SS_VERDICT_TOLERANCE));
+    cli_json_number(root, "k_max", config_value(cfg, "verdict.k_max", SS_VERDICT_K_MAX));
+    cJSON *cases = cJSON_AddArrayToObject(root, "cases");
+    for (size_t i = 0; i < p->n_cases; i++) {
+        const ss_chain_verdict *y = &v[i];
+        cJSON *o = cJSON_CreateObject();
+        cli_json_number(o, "mu_s", p->mu_s[i]);
+        cli_json_number(o, "mu_k", p->mu_k);
+        cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
+        cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
+        cJSON_AddStringToObject(o, "method", method_name(y->method));
+        cli_json_number(o, "exact_until_s", y->exact_until > 0.0 ? y->exact_until : NAN);
+        cli_lumped_verdict_fields(o, y);
         cJSON_AddItemToArray(cases, o);
     }
     return root;

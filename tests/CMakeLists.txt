@@ -54,6 +54,7 @@ stickslip_test(test_chain_cvode)
 add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lumped.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_exact)
 stickslip_test(test_chain_properties)
+stickslip_test(test_chain_verdict)
 # The layout of src/ (issue 10): no include circle and no call circle between
 # the library's files (includes from the sources, calls from the objects).
 add_test(NAME test_layout COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layout/check_layout.py

@@ -302,7 +302,8 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
 }
 
 int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
-                       ss_chain_summary *sum, const ss_chain_resume *from, ss_error *err)
+                       ss_chain_summary *sum, const ss_chain_resume *from, const ss_chain_hooks *hooks,
+                       ss_error *err)
 {
     const size_t n = ss_chain_state_size(c);
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
@@ -454,7 +455,10 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                                   duration, t);
                 goto done;
             }
-            if (cv_emit(&run, t, y, run.phase, 1, fn, user, sum) || cv_emit(&run, t, y, next, 1, fn, user, sum)) {
+            /* The state at the switch, for the caller's return map (chain_path.h). */
+            int stop = hooks && hooks->on_switch &&
+                       hooks->on_switch(hooks->user, t, cv_shared(&run, y), run.phase, next);
+            if (stop || cv_emit(&run, t, y, run.phase, 1, fn, user, sum) || cv_emit(&run, t, y, next, 1, fn, user, sum)) {
                 sum->events++;
                 sum->breakaways += run.phase == SS_PHASE_STICK;
                 st = SS_STOPPED;

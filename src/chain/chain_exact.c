@@ -741,6 +741,62 @@ static int search(xrun *r, const side *sd, int nsd, double s, double s_max, doub
     return SS_ERR_NUMERIC;
 }
 
+/* ---- certificates (src/chain/chain_verdict.c asks for them) ---------------- */
+
+/* When every mode of the phase decays (Re l_k < 0), its event output is
+ *     F(s) = F* + sum_k Re(w_k c_k e^{l_k s}),  c_k = alpha_k + beta_k / l_k,
+ *     F* = d - sum_k Re(w_k beta_k / l_k),
+ * so |F(s) - F*| <= B(s) = sum_k w_k |c_k| e^{Re l_k s}, decreasing in s. A
+ * slip in direction sg never ends after s_c if sg F* - B(s_c) > margin; a
+ * stick never ends after s_c if T_S - |F*| - B(s_c) > margin. The margin
+ * covers the rounding of the modal coefficients (relative m eps cond(V) <=
+ * about 1e-9 under the path's condition limit, taken as 1e-8 of the terms)
+ * and the tie margin of the events. Returns the smallest such s_c (by
+ * bisection on B, to 1e-6 relative), or INFINITY: a mode that does not decay,
+ * a steady value on the wrong side, or a proof later than 1e12 s. */
+static double certified_after(const xrun *r)
+{
+    const xmode *md = r->md;
+    int o = r->ev_out;
+    double fstar = md->d[o], terms = fabs(md->d[o]), b0 = 0.0, sigma = INFINITY;
+    for (int t = 0; t < md->nt; t++) {
+        double re = creal(md->lam[t]);
+        if (!(re < 0.0))
+            return INFINITY;
+        double complex bl = r->be[o][t] * md->inv_lam[t];
+        double w = md->wt[t];
+        fstar -= w * creal(bl);
+        double ck = w * cabs(r->al[o][t] + bl);
+        b0 += ck;
+        terms += w * (cabs(r->al[o][t]) + cabs(bl));
+        sigma = fmin(sigma, -re);
+    }
+    double margin = 1e-8 * terms + TIE_ULPS * DBL_EPSILON * terms;
+    double gap;
+    if (r->phase == SS_PHASE_STICK)
+        gap = r->c->friction.static_torque - fabs(fstar) - margin;
+    else
+        gap = (double)r->phase * fstar - margin;
+    if (!(gap > 0.0))
+        return INFINITY;
+    if (b0 < gap)
+        return 0.0;
+    /* B(s) <= b0 e^{-sigma s}: an upper end of the bracket. */
+    double hi = log(b0 / gap) / sigma * 1.0000001, lo = 0.0;
+    if (!(hi < 1e12))
+        return INFINITY;
+    for (int it = 0; it < 200 && hi - lo > 1e-6 * hi; it++) {
+        double mid = 0.5 * (lo + hi), b = 0.0;
+        for (int t = 0; t < md->nt; t++)
+            b += md->wt[t] * cabs(r->al[o][t] + r->be[o][t] * md->inv_lam[t]) * exp(creal(md->lam[t]) * mid);
+        if (b < gap)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    return hi;
+}
+
 /* ---- the run ------------------------------------------------------------- */
 
 static int emit(ss_chain_sample_fn fn, void *user, ss_chain_summary *sum, const ss_chain_sample *smp)
@@ -772,19 +828,20 @@ int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_c
 
 static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                      ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,
-                     ss_chain_resume *handover, ss_error *err);
+                     ss_chain_resume *handover, const ss_chain_hooks *hooks, ss_error *err);
 
 int ss_chain_run_exact(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
-                       ss_chain_summary *sum, ss_chain_resume *handover, ss_error *err)
+                       ss_chain_summary *sum, ss_chain_resume *handover, const ss_chain_hooks *hooks,
+                       ss_error *err)
 {
-    return exact_run(c, o, fn, user, NULL, NULL, sum, handover, err);
+    return exact_run(c, o, fn, user, NULL, NULL, sum, handover, hooks, err);
 }
 
 int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                               ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,
                               ss_error *err)
 {
-    return exact_run(c, o, fn, user, state_fn, state_user, sum, NULL, err);
+    return exact_run(c, o, fn, user, state_fn, state_user, sum, NULL, NULL, err);
 }
 
 /* False stops: slips that end at w_bit = 0 with the bit still driven on,
@@ -799,7 +856,7 @@ int ss_chain_exact_run_states(const ss_chain *c, const ss_chain_options *o, ss_c
 
 static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                      ss_chain_exact_state_fn state_fn, void *state_user, ss_chain_summary *sum,
-                     ss_chain_resume *handover, ss_error *err)
+                     ss_chain_resume *handover, const ss_chain_hooks *hooks, ss_error *err)
 {
     ss_chain_summary local = {0};
     if (!sum)
@@ -886,7 +943,14 @@ static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_samp
             s_start = sd[0].from = departure_length(&r, &sd[0]);
             immediate = s_start == 0.0;
         }
-        double s_max = o->duration - t0, s_ev = 0.0;
+        double t_stop = o->duration, s_ev = 0.0;
+        /* A phase proven to last for ever (certified_after, below) ends the
+         * run once it has passed the time of its proof without an event. */
+        double s_cert = hooks && hooks->certify && !immediate ? certified_after(&r) : INFINITY;
+        int proven = t0 + s_cert < t_stop;
+        if (proven)
+            t_stop = t0 + s_cert;
+        double s_max = t_stop - t0;
         int found;
         if (immediate) {
             found = 1;
@@ -901,9 +965,9 @@ static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_samp
             }
         }
         double t_ev = t0 + s_ev;
-        if (found && t_ev > o->duration)
+        if (found && t_ev > t_stop)
             found = 0;
-        double t_last = found ? t_ev : o->duration;
+        double t_last = found ? t_ev : t_stop;
         /* Grid samples of this phase. */
         for (;; k++) {
             double tk = (double)k * o->dt;
@@ -923,8 +987,13 @@ static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_samp
                 goto out;
             }
         }
-        if (!found)
+        if (!found) {
+            if (proven) {
+                sum->t_end = t_stop;
+                st = phase == SS_PHASE_STICK ? SS_STEADY_STUCK : SS_STEADY_SLIDING;
+            }
             break;
+        }
         zero_run = s_ev == 0.0 ? zero_run + 1 : 0;
         if (zero_run > 8) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "exact path: phases of zero length repeat at t = %.17g s", t_ev);
@@ -974,6 +1043,10 @@ static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_samp
             false_stops = 0;
         }
         ss_chain_sample_fill(c, t_ev, y, phase, fr_old, 1, &smp);
+        if (hooks && hooks->on_switch && hooks->on_switch(hooks->user, t_ev, y, phase, next)) {
+            st = SS_STOPPED;
+            break;
+        }
         if (state_fn && (state_fn(state_user, t_ev, y, phase, 1) || state_fn(state_user, t_ev, y, next, 1))) {
             st = SS_STOPPED;
             break;

@@ -18,6 +18,20 @@ typedef struct ss_chain_resume {
     long grid;
 } ss_chain_resume;
 
+/* What a caller beyond the samples may ask of a run (src/chain/chain_verdict.c):
+ * on_switch gets the full state at every mode switch (w_bit = 0 at a slip's
+ * end; the old phase and the new), and may stop the run by returning
+ * non-zero (SS_STOPPED). certify (exact path only) ends the run, once a
+ * phase is proven to last for ever, with SS_STEADY_SLIDING (a slip whose
+ * bit speed provably never returns to zero) or SS_STEADY_STUCK (a stick
+ * whose hold torque provably stays inside +-T_S); sum->t_end is then the
+ * time from which it is proven. NULL hooks: neither. */
+typedef struct ss_chain_hooks {
+    int (*on_switch)(void *user, double t, const double *y, int from_phase, int to_phase);
+    void *user;
+    int certify;
+} ss_chain_hooks;
+
 /* ss_chain_run_exact's status when it hands the run over (see below). */
 #define SS_CHAIN_HANDOVER 100
 
@@ -29,9 +43,14 @@ typedef struct ss_chain_resume {
  * SS_CHAIN_HANDOVER (its samples so far written). CVODE starts from rest,
  * or from a resume. */
 int ss_chain_run_exact(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn,
-                       void *user, ss_chain_summary *sum, ss_chain_resume *handover, ss_error *err);
+                       void *user, ss_chain_summary *sum, ss_chain_resume *handover,
+                       const ss_chain_hooks *hooks, ss_error *err);
 int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn,
-                       void *user, ss_chain_summary *sum, const ss_chain_resume *from, ss_error *err);
+                       void *user, ss_chain_summary *sum, const ss_chain_resume *from,
+                       const ss_chain_hooks *hooks, ss_error *err);
+/* ss_chain_run with hooks (NULL: ss_chain_run itself). */
+int ss_chain_run_hooked(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
+                        const ss_chain_hooks *hooks, ss_chain_summary *summary, ss_error *err);
 /* 1 when the exact path can take this chain (Coulomb law; the caller
  * learns of non-diagonalisable phases from ss_chain_run_exact's error). */
 int ss_chain_exact_applies(const ss_chain *c);

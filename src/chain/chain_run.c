@@ -42,6 +42,12 @@ int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_erro
 int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                  ss_chain_summary *summary, ss_error *err)
 {
+    return ss_chain_run_hooked(c, o, fn, user, NULL, summary, err);
+}
+
+int ss_chain_run_hooked(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
+                        const ss_chain_hooks *hooks, ss_chain_summary *summary, ss_error *err)
+{
     int st = ss_chain_options_check(c, o, err);
     if (st)
         return st;
@@ -51,7 +57,7 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
     *summary = (ss_chain_summary){0};
     if (o->method == SS_METHOD_EXACT) {
         summary->method = SS_METHOD_EXACT;
-        return ss_chain_run_exact(c, o, fn, user, summary, NULL, err);
+        return ss_chain_run_exact(c, o, fn, user, summary, NULL, hooks, err);
     }
     if (o->method == SS_METHOD_AUTO && ss_chain_exact_applies(c) && c->nodes <= SS_CHAIN_EXACT_AUTO_NODES) {
         ss_error local_err;
@@ -64,11 +70,11 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
          * diagonalisable; CVODE takes over then from rest. When the exact
          * path's rounding cannot follow the bit any more, CVODE goes on from
          * where it stopped. */
-        st = ss_chain_run_exact(c, o, fn, user, summary, &from, &local_err);
+        st = ss_chain_run_exact(c, o, fn, user, summary, &from, hooks, &local_err);
         if (st == SS_CHAIN_HANDOVER) {
             summary->method = SS_METHOD_CVODE;
             summary->exact_until = from.t;
-            st = ss_chain_run_cvode(c, o, fn, user, summary, &from, err);
+            st = ss_chain_run_cvode(c, o, fn, user, summary, &from, hooks, err);
             free(from.y);
             return st;
         }
@@ -82,5 +88,5 @@ int ss_chain_run(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_f
     }
     /* SS_METHOD_CVODE, or AUTO without the exact path (methods were checked). */
     summary->method = SS_METHOD_CVODE;
-    return ss_chain_run_cvode(c, o, fn, user, summary, NULL, err);
+    return ss_chain_run_cvode(c, o, fn, user, summary, NULL, hooks, err);
 }

@@ -84,6 +84,14 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "lumped string: length of each analysed run from rest (cycle, map, critical)"},
     [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
      "lumped string: time left out before measuring the cycle"},
+    [SS_SET_RUN_MAX_DURATION] = {"run", "max_duration", NUM, "s", NUMBER_TEXT(SS_VERDICT_MAX_DURATION), 0.0, 1, "> 0",
+     "lumped string: budget of simulated time for a verdict (stick-slip, sliding, stuck, irregular; "
+     "undecided when it runs out); run.duration or run.settle instead measure a fixed window"},
+    [SS_SET_VERDICT_TOLERANCE] = {"verdict", "tolerance", NUM, "", NUMBER_TEXT(SS_VERDICT_TOLERANCE), 0.0, 1,
+     "> 0 and < 1", "lumped string: scaled distance within which the state at breakaways must repeat"},
+    [SS_SET_VERDICT_K_MAX] = {"verdict", "k_max", NUM, "", NUMBER_TEXT(SS_VERDICT_K_MAX), 1.0, 0,
+     "a whole number from 1 to " NUMBER_TEXT(SS_VERDICT_K_LIMIT),
+     "lumped string: longest stick-slip cycle looked for, in breakaways"},
 };
 
 size_t ss_setting_count(void)

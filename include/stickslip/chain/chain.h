@@ -164,6 +164,55 @@ typedef struct ss_chain_cycle {
 int ss_chain_analyse(const ss_chain *chain, const ss_chain_options *opts, double settle,
                      ss_chain_cycle *cycle, ss_error *err);
 
+/* The verdict of a run from rest (src/chain/chain_verdict.c, docs/lumped.md
+ * "Verdicts"): the run goes on until one of these is proven, or the budget
+ * of simulated time runs out. */
+enum ss_verdict {
+    SS_VERDICT_UNDECIDED = 0,  /* the budget ran out before anything was proven */
+    SS_VERDICT_STICK_SLIP = 1, /* the state at breakaways repeats: a k-cycle within the tolerance */
+    SS_VERDICT_SLIDING = 2,    /* a slip proven never to end (exact path: modal transient bound) */
+    SS_VERDICT_STUCK = 3,      /* a stick proven never to end (exact path: modal transient bound) */
+    SS_VERDICT_IRREGULAR = 4   /* breakaways kept coming, no k-cycle (k <= k_max) repeated */
+};
+/* "stick-slip", "sliding", "stuck", "irregular", "undecided". */
+const char *ss_verdict_name(int verdict);
+
+#define SS_VERDICT_TOLERANCE 1e-8 /* default: scaled distance of the last breakaway state from the cycle */
+#define SS_VERDICT_K_MAX 16       /* default: longest cycle looked for, in breakaways */
+#define SS_VERDICT_K_LIMIT 256
+#define SS_VERDICT_MAX_DURATION 5000.0 /* default budget, s of simulated time */
+
+typedef struct ss_chain_verdict_options {
+    double max_duration; /* budget of simulated time, s, > 0 */
+    double tolerance;    /* relative, < 1; 0: SS_VERDICT_TOLERANCE */
+    int k_max;           /* 0: SS_VERDICT_K_MAX; at most SS_VERDICT_K_LIMIT */
+} ss_chain_verdict_options;
+
+typedef struct ss_chain_verdict {
+    int verdict;          /* enum ss_verdict */
+    int cycle_breakaways; /* stick-slip: k, the breakaways in one period of the cycle; else 0 */
+    double time;          /* simulated time it took: when the proof was complete, or the budget */
+    double tolerance;     /* stick-slip: bound on the scaled distance of the last breakaway state from the
+                             cycle (see src/core/return_map.h); else NAN */
+    double contraction;   /* stick-slip: observed contraction of the k-th return map; NAN at the rounding floor */
+    double window_start;  /* start of the statistics' span (the cycle's first breakaway; irregular: the
+                             window of the last 3 k_max intervals); NAN when there are none */
+    long breakaways;      /* in the whole run */
+    int method;           /* path that ended the run */
+    double exact_until;   /* as ss_chain_summary's */
+    /* stick-slip: over exactly the k intervals of the cycle (period: their sum); irregular: over the window
+     * (period NAN, period_spread the spread of its intervals); sliding/stuck/undecided: NAN but for
+     * stick_fraction (0 sliding, 1 stuck) and stuck. stick_slip: 1 for stick-slip and irregular. */
+    ss_chain_cycle stats;
+} ss_chain_verdict;
+
+int ss_chain_verdict_options_check(const ss_chain_verdict_options *vo, ss_error *err);
+/* Runs from rest (opts as for ss_chain_run; its duration is replaced by
+ * the budget vo->max_duration) until a verdict is proven. SS_OK with *out
+ * filled (undecided included), or an error of the run. */
+int ss_chain_decide(const ss_chain *chain, const ss_chain_options *opts, const ss_chain_verdict_options *vo,
+                    ss_chain_verdict *out, ss_error *err);
+
 #ifdef __cplusplus
 }
 #endif

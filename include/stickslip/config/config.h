@@ -127,6 +127,15 @@ int ss_config_solver(const ss_config *cfg, double duration, double dt, struct ss
  * measured after run.settle (ss_chain_analyse), with the solver keys. */
 struct ss_chain_cycle;
 int ss_config_chain_cycle(const ss_config *cfg, size_t i, struct ss_chain_cycle *cycle, ss_error *err);
+/* 1 when run.duration or run.settle is set: the lumped string is then
+ * measured over that window (ss_config_chain_cycle), else judged
+ * (ss_config_chain_verdict). */
+int ss_config_chain_windowed(const ss_config *cfg);
+/* Friction case i of the lumped string judged from rest (ss_chain_decide)
+ * within run.max_duration, with verdict.tolerance, verdict.k_max and the
+ * solver keys. */
+struct ss_chain_verdict;
+int ss_config_chain_verdict(const ss_config *cfg, size_t i, struct ss_chain_verdict *v, ss_error *err);
 
 /* Parses a number as a config value: C syntax of a decimal floating
  * constant, whatever the locale; finite; surrounding blanks allowed.

@@ -17,6 +17,7 @@ extern "C" {
     X(SS_OK, 0, "success")                                                   \
     X(SS_STEADY_SLIDING, 1, "the bit slides steadily and never sticks again") \
     X(SS_STOPPED, 2, "stopped by the caller's callback")                     \
+    X(SS_STEADY_STUCK, 3, "the bit stays stuck for ever")                    \
     X(SS_ERR_INPUT, -1, "invalid input")                                     \
     X(SS_ERR_EVENT_LIMIT, -2, "event limit reached")                         \
     X(SS_ERR_NOMEM, -3, "out of memory")                                     \

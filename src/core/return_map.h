@@ -1,0 +1,56 @@
+/*
+ * Internal: a periodic-orbit detector on a return map, independent of the
+ * model. A model hands it its state at every return to a section (for the
+ * strings: the state at each breakaway, w_bit = 0 and |H| = T_S, without
+ * absolute angles), each entry tagged with a group (twists, speeds, PI
+ * integral; for a distributed string: strains, velocities, ...) that is
+ * scaled by its own largest magnitude. It keeps the last 3 k_max + 1 states
+ * and, after each push, looks for the smallest k <= k_max whose iterates of
+ * the k-th return map have settled: with delta_j the scaled distance
+ * between returns n - j k and n - (j + 1) k (j = 0, 1, 2) and the observed
+ * contraction r = max(delta_0/delta_1, delta_1/delta_2) < 1, the distance of
+ * the last return from the fixed point is at most delta_0 r/(1 - r) if the
+ * map contracts at that rate; a cycle is accepted when delta_0 plus that
+ * bound is within the tolerance, or when all three distances are within a
+ * thousandth of it (the rounding floor, where r is noise). A k-cycle whose
+ * returns d apart (d a proper divisor of k) are within SS_RETURN_MAP_ALIAS
+ * is taken for a d-cycle still settling, and not accepted. The rate is
+ * observed, not proven: the report says so (docs/lumped.md).
+ */
+#ifndef STICKSLIP_RETURN_MAP_H
+#define STICKSLIP_RETURN_MAP_H
+
+#include <stddef.h>
+
+#define SS_RETURN_MAP_GROUPS 4
+#define SS_RETURN_MAP_ALIAS 1e-3 /* a k-cycle with returns d | k apart this close is a d-cycle settling */
+
+typedef struct ss_return_map {
+    size_t size;       /* entries of a state */
+    const int *group;  /* [size] group of each entry, 0 .. SS_RETURN_MAP_GROUPS - 1 */
+    int k_max;
+    double tol;
+    int depth;          /* 3 k_max + 1 stored returns */
+    long count;         /* returns pushed */
+    double *states;     /* [depth * size] ring */
+    double *times;      /* [depth] ring */
+} ss_return_map;
+
+typedef struct ss_return_cycle {
+    int k;              /* returns in the cycle */
+    double period;      /* time between returns n - k and n */
+    double distance;    /* delta_0, scaled */
+    double contraction; /* r, NAN when at the rounding floor */
+    double bound;       /* delta_0 + delta_0 r/(1 - r), or max delta at the floor */
+} ss_return_cycle;
+
+/* 0, or -1 when out of memory. group is borrowed for the map's life. */
+int ss_return_map_init(ss_return_map *m, size_t size, const int *group, int k_max, double tol);
+void ss_return_map_free(ss_return_map *m);
+/* Records the state x at a return at time t; 1 with *out filled when a
+ * cycle is found (the smallest k), else 0. */
+int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cycle *out);
+/* Time of return n - back (back < depth and <= count - 1). */
+double ss_return_map_time(const ss_return_map *m, long back);
+
+#endif

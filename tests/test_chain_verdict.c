@@ -1,0 +1,225 @@
+/*
+ * Verdicts of the lumped string (ss_chain_decide, src/chain/chain_verdict.c)
+ * against what a long explicit run shows afterwards. A stick-slip verdict
+ * predicts the breakaways to come: a run well past the proof must break
+ * away at intervals that repeat with the reported period every k
+ * breakaways, and under a speed drive the bit's mean speed over the cycle
+ * must be the drive's (a periodic twist). A sliding verdict predicts no
+ * stick after its proof, a stuck one no breakaway. Random chains in every
+ * drive mode and both friction laws; the exact path's stick-slip verdicts
+ * are also met by CVODE's (an independent integration). Undecided (a
+ * budget too small) and irregular (a cycle longer than verdict k_max) are
+ * produced on purpose. No timings.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip.h"
+
+typedef struct rng {
+    uint64_t s;
+} rng;
+
+static double u01(rng *r)
+{
+    r->s ^= r->s << 13;
+    r->s ^= r->s >> 7;
+    r->s ^= r->s << 17;
+    return (double)(r->s >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static double logu(rng *r, double a, double b)
+{
+    return a * pow(b / a, u01(r));
+}
+
+static ss_chain *random_chain(rng *r, int mode, int coulomb)
+{
+    size_t n = 2 + (size_t)(u01(r) * 7.0);
+    ss_chain *c = ss_chain_create(n);
+    for (size_t i = 0; i < n; i++) {
+        c->inertia[i] = logu(r, 0.1, 10.0);
+        c->ground_damping[i] = u01(r) < 0.6 ? 0.0 : logu(r, 0.01, 1.0);
+        if (i + 1 < n) {
+            c->stiffness[i] = logu(r, 0.3, 30.0);
+            c->damping[i] = logu(r, 0.01, 1.0);
+        }
+    }
+    c->drive.mode = mode;
+    c->drive.speed = logu(r, 0.1, 3.0);
+    c->drive.torque = logu(r, 0.5, 5.0);
+    c->drive.kp = logu(r, 0.1, 10.0);
+    c->drive.ki = logu(r, 0.1, 10.0);
+    if (mode == SS_DRIVE_TORQUE)
+        c->ground_damping[0] += 0.5;
+    c->friction.law = coulomb ? &ss_friction_coulomb : &ss_friction_exponential;
+    c->friction.kinetic_torque = logu(r, 0.1, 2.0);
+    c->friction.static_torque = c->friction.kinetic_torque * (1.0 + 1.5 * u01(r));
+    c->friction.stribeck_speed = logu(r, 0.1, 3.0);
+    return c;
+}
+
+/* What a long explicit run shows: breakaway times, stick entries, and the
+ * smallest bit speed (times its direction) after a given time. */
+#define MAX_B 4096
+typedef struct record {
+    double after;
+    double breakaway[MAX_B];
+    long nb;
+    long sticks_after, breakaways_after;
+    ss_chain_sample prev;
+    int have;
+} record;
+
+static int rec_fn(void *user, const ss_chain_sample *s)
+{
+    record *r = user;
+    if (r->have && s->event && r->prev.event && s->t == r->prev.t) {
+        if (r->prev.phase == SS_PHASE_STICK && s->phase != SS_PHASE_STICK) {
+            if (r->nb < MAX_B)
+                r->breakaway[r->nb++] = s->t;
+            if (s->t > r->after)
+                r->breakaways_after++;
+        }
+        if (r->prev.phase != SS_PHASE_STICK && s->phase == SS_PHASE_STICK && s->t > r->after)
+            r->sticks_after++;
+    }
+    r->prev = *s;
+    r->have = 1;
+    return 0;
+}
+
+static void explicit_run(const ss_chain *c, int method, double duration, double after, record *r)
+{
+    memset(r, 0, sizeof *r);
+    r->after = after;
+    ss_chain_options o = {method, duration, 0.01, 0, 0, 0};
+    ss_error err;
+    int st = ss_chain_run(c, &o, rec_fn, r, NULL, &err);
+    CHECK(st == SS_OK, "explicit run: %s", err.message);
+}
+
+static long counts[5], irregular_made, tried_irregular;
+
+/* The verdict of c, checked against a long explicit run. */
+static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
+{
+    ss_chain_options o = {method, 1.0, 0.01, 0, 0, 0};
+    ss_chain_verdict_options vo = {1500.0, 0.0, 0};
+    ss_error err;
+    int st = ss_chain_decide(c, &o, &vo, v, &err);
+    CHECK(st == SS_OK, "decide: %s", err.message);
+    if (st)
+        return;
+    counts[v->verdict]++;
+    if (getenv("VERDICT_DEBUG"))
+        printf("mode %d law %s nodes %zu: %s k %d t %g nb %ld\n", c->drive.mode, c->friction.law->name, c->nodes,
+               ss_verdict_name(v->verdict), v->cycle_breakaways, v->time, v->breakaways);
+    record *r = malloc(sizeof *r);
+    if (v->verdict == SS_VERDICT_STICK_SLIP) {
+        int k = v->cycle_breakaways;
+        double T = v->stats.period;
+        CHECK(k >= 1 && k <= SS_VERDICT_K_MAX && T > 0.0, "k %d, period %g", k, T);
+        CHECK(v->tolerance <= SS_VERDICT_TOLERANCE, "tolerance %g", v->tolerance);
+        explicit_run(c, method, v->time + 4.0 * T + 1.0, v->time, r);
+        /* the breakaway of the proof, then every breakaway after it */
+        long i0 = -1;
+        for (long i = 0; i < r->nb; i++)
+            if (fabs(r->breakaway[i] - v->time) <= 1e-9 * (1.0 + v->time))
+                i0 = i;
+        CHECK(i0 >= k, "the proof's breakaway at %.17g not in the explicit run", v->time);
+        if (i0 >= k) {
+            CHECK_REL(r->breakaway[i0] - r->breakaway[i0 - k], T, 1e-9, "period over the cycle");
+            long later = 0;
+            for (long i = i0 + k; i < r->nb; i++, later++)
+                CHECK_REL(r->breakaway[i] - r->breakaway[i - k], T, 1e-6, "period of the breakaways after the proof");
+            CHECK(later >= 2 * k, "only %ld breakaways after the proof in 4 periods", later);
+        }
+        if (c->drive.mode == SS_DRIVE_SPEED)
+            CHECK_REL(v->stats.bit_speed_mean, c->drive.speed, 1e-7, "mean bit speed over the cycle = drive speed");
+        CHECK(v->stats.stick_fraction > 0.0 && v->stats.stick_fraction < 1.0, "stick fraction %g",
+              v->stats.stick_fraction);
+        ss_chain_verdict w;
+        w.verdict = SS_VERDICT_UNDECIDED;
+        if (irregular_made < 3 && tried_irregular++ < 8) {
+            /* Irregular on purpose: a tolerance no return can meet (1e-300, and the rounding floor a
+             * thousandth of it), with budget for every k <= k_max to be tried: breakaways keep coming. */
+            ss_chain_verdict_options strict = {v->time + (3.0 * SS_VERDICT_K_MAX + 4.0) * T, 1e-300, 0};
+            st = ss_chain_decide(c, &o, &strict, &w, &err);
+            /* (a return that repeats bit for bit, distance 0, still proves the cycle) */
+            CHECK(st == SS_OK && (w.verdict == SS_VERDICT_IRREGULAR ||
+                                  (w.verdict == SS_VERDICT_STICK_SLIP && w.tolerance == 0.0)),
+                  "tolerance 1e-300: %s", ss_verdict_name(w.verdict));
+        }
+        if (w.verdict == SS_VERDICT_IRREGULAR) {
+            CHECK(w.stats.stick_slip == 1 && isnan(w.stats.period) && w.stats.breakaways == 3 * SS_VERDICT_K_MAX,
+                  "irregular: stick-slip without a period over 3 k_max intervals");
+            if (c->drive.mode == SS_DRIVE_SPEED)
+                CHECK_REL(w.stats.bit_speed_mean * (w.time - w.window_start) / (w.time - w.window_start), c->drive.speed,
+                          1e-2, "irregular window's mean bit speed near the drive's");
+            irregular_made++;
+        }
+        /* Undecided on purpose: a budget that ends before the first breakaway. */
+        ss_chain_verdict_options tiny = {0.5 * r->breakaway[0], 0.0, 0};
+        st = ss_chain_decide(c, &o, &tiny, &w, &err);
+        CHECK(st == SS_OK && w.verdict == SS_VERDICT_UNDECIDED && w.time == tiny.max_duration,
+              "budget %g s before the first breakaway: %s at %g", tiny.max_duration, ss_verdict_name(w.verdict), w.time);
+    } else if (v->verdict == SS_VERDICT_SLIDING || v->verdict == SS_VERDICT_STUCK) {
+        explicit_run(c, method, v->time + 1000.0, v->time, r);
+        if (v->verdict == SS_VERDICT_SLIDING)
+            CHECK(r->sticks_after == 0, "sliding from %g s, yet %ld sticks after", v->time, r->sticks_after);
+        else
+            CHECK(r->breakaways_after == 0, "stuck from %g s, yet %ld breakaways after", v->time,
+                  r->breakaways_after);
+    }
+    free(r);
+}
+
+static void random_chains(void)
+{
+    rng r = {0x9e3779b97f4a7c15ull};
+    int per = UNDER_VALGRIND() ? 2 : 10;
+    long cross = 0;
+    for (int mode = 0; mode < 3; mode++)
+        for (int law = 0; law < 2; law++)
+            for (int i = 0; i < per; i++) {
+                ss_chain *c = random_chain(&r, mode, law == 0);
+                ss_chain_verdict v;
+                check_verdict(c, SS_METHOD_AUTO, &v);
+                if (law == 0 && v.verdict == SS_VERDICT_STICK_SLIP && c->nodes <= 5) {
+                    /* CVODE, an independent integration, finds the same cycle. */
+                    ss_chain_options o = {SS_METHOD_CVODE, 1.0, 0.01, 1e-12, 1e-12, 0};
+                    ss_chain_verdict_options vo = {1500.0, 1e-6, 0};
+                    ss_chain_verdict w;
+                    ss_error err;
+                    int st = ss_chain_decide(c, &o, &vo, &w, &err);
+                    CHECK(st == SS_OK, "cvode decide: %s", err.message);
+                    CHECK(w.verdict == SS_VERDICT_STICK_SLIP, "cvode verdict %s", ss_verdict_name(w.verdict));
+                    if (w.verdict == SS_VERDICT_STICK_SLIP) {
+                        CHECK(w.cycle_breakaways == v.cycle_breakaways, "cvode k %d, exact k %d", w.cycle_breakaways,
+                              v.cycle_breakaways);
+                        CHECK_REL(w.stats.period, v.stats.period, 1e-5, "cvode period");
+                        CHECK_REL(w.stats.stick_fraction, v.stats.stick_fraction, 1e-3, "cvode stick fraction");
+                    }
+                    cross++;
+                }
+                ss_chain_free(&c);
+            }
+    printf("random chains: %ld stick-slip, %ld sliding, %ld stuck, %ld irregular, %ld undecided; %ld cycles met "
+           "by cvode\n",
+           counts[SS_VERDICT_STICK_SLIP], counts[SS_VERDICT_SLIDING], counts[SS_VERDICT_STUCK],
+           counts[SS_VERDICT_IRREGULAR], counts[SS_VERDICT_UNDECIDED], cross);
+    printf("%ld irregular verdicts made on purpose (tolerance 1e-300)\n", irregular_made);
+    CHECK(counts[SS_VERDICT_STICK_SLIP] > 0 && counts[SS_VERDICT_SLIDING] > 0 && counts[SS_VERDICT_STUCK] > 0,
+          "the main verdicts met");
+    CHECK(UNDER_VALGRIND() || irregular_made > 0, "an irregular verdict made");
+}
+
+int main(void)
+{
+    random_chains();
+    return check_report("test_chain_verdict");
+}
