@@ -3,6 +3,7 @@
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -58,6 +59,18 @@ static int parse_range(const char *text, double *lo, double *hi)
     return 0;
 }
 
+/* The progress bar of a lumped scan on a terminal (each point a run). */
+static void critical_progress(void *user, int done, int total)
+{
+    (void)user;
+    int width = 40, filled = (int)((long)width * done / total);
+    fprintf(stderr, "\rcritical [%.*s%*s] %3d%%", filled, "########################################",
+            width - filled, "", (int)(100L * done / total));
+    if (done == total)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
 static int critical_param(const cli_common *c, const char *key, const char *range, double points, double case_no)
 {
     const ss_setting *s = ss_setting_find(key);
@@ -73,7 +86,7 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
         st = cli_resolve(c, cfg, &p); /* the base configuration must be valid */
     if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
         st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
-    ss_param_scan scan = {0.0, 0.0, (int)points, 0, (size_t)case_no - 1};
+    ss_param_scan scan = {0.0, 0.0, (int)points, 0, (size_t)case_no - 1, NULL, NULL};
     double v0 = 0.0;
     if (!st && range) {
         st = parse_range(range, &scan.lo, &scan.hi);
@@ -90,6 +103,10 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
             scan.lo = 0.0;
             scan.hi = 1.0;
         }
+    }
+    if (!st && p.string_model == SS_STRING_LUMPED && isatty(2)) {
+        scan.progress = critical_progress;
+        scan.progress_user = NULL;
     }
     ss_param_boundary found[64];
     int n = 0, at_lo = -1;
@@ -109,6 +126,10 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
                 cJSON_AddNullToObject(o, "value");
                 cJSON_AddNullToObject(o, "stick_slip_above");
                 cJSON_AddBoolToObject(o, "stick_slip", at_lo == 1);
+            } else if (found[i].kind) {
+                cli_json_number(o, "value", found[i].value);
+                cJSON_AddStringToObject(o, "verdict",
+                                        found[i].kind == SS_STICKS_UNDECIDED ? "undecided" : "irregular");
             } else {
                 cli_json_number(o, "value", found[i].value);
                 cJSON_AddBoolToObject(o, "stick_slip_above", found[i].stick_slip_above);
@@ -123,9 +144,14 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
     if (shown == 0)
         printf("%s: no boundary between %.6g and %.6g: %s throughout (damping model %s)\n", key, scan.lo, scan.hi,
                at_lo == 1 ? "stick-slip" : "no stick-slip", p.model->name);
-    for (int i = 0; i < shown; i++)
-        printf("%s: stick-slip %s %.12g (damping model %s)\n", key, found[i].stick_slip_above ? "above" : "below",
-               found[i].value, p.model->name);
+    for (int i = 0; i < shown; i++) {
+        if (found[i].kind)
+            printf("%s: %s at %.12g (no boundary placed across it; raise run.max_duration)\n", key,
+                   found[i].kind == SS_STICKS_UNDECIDED ? "undecided" : "irregular", found[i].value);
+        else
+            printf("%s: stick-slip %s %.12g (damping model %s)\n", key, found[i].stick_slip_above ? "above" : "below",
+                   found[i].value, p.model->name);
+    }
     if (n > shown)
         printf("(%d more boundaries not shown)\n", n - shown);
     return cli_finish_stdout();

@@ -68,7 +68,7 @@ static void check_one_boundary(const char *key, double want, int above, double r
     ss_config *cfg = paper_config(NULL);
     double v0;
     CHECK(ss_config_number(cfg, key, &v0), "%s has a value", key);
-    ss_param_scan scan = {v0 / 1000.0, v0 * 1000.0, 601, 1, 0};
+    ss_param_scan scan = {v0 / 1000.0, v0 * 1000.0, 601, 1, 0, NULL, NULL};
     ss_param_boundary b[8];
     int n = 0, at_lo = -1;
     ss_error err;

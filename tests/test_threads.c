@@ -264,7 +264,7 @@ static void config_part(digest *d, rng *r, int index)
         put_err(d, ss_config_sticks(cfg, 0, &sticks, &err), &err);
         put_i(d, sticks);
         if (index % 8 == 0) {
-            ss_param_scan scan = {10.0, 300.0, 12, 0, 0};
+            ss_param_scan scan = {10.0, 300.0, 12, 0, 0, NULL, NULL};
             ss_param_boundary out[8];
             int found = 0, at_lo = -2;
             put_err(d, ss_param_boundaries(cfg, "drive.rpm", &scan, out, 8, &found, &at_lo, &err), &err);

@@ -23,12 +23,23 @@ int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *
     if (which >= p.n_cases)
         return ss_error_set(err, SS_ERR_INPUT, "case", "case %zu: there are %zu friction cases", which + 1,
                             p.n_cases);
-    if (p.string_model == SS_STRING_LUMPED) {
-        /* The lumped string: a breakaway after the settling time. */
+    if (p.string_model == SS_STRING_LUMPED && ss_config_chain_windowed(cfg)) {
+        /* The lumped string over a fixed window: a breakaway after the settling time. */
         ss_chain_cycle cy;
         if ((st = ss_config_chain_cycle(cfg, which, &cy, err)))
             return st;
         *sticks = cy.stick_slip;
+        return SS_OK;
+    }
+    if (p.string_model == SS_STRING_LUMPED) {
+        /* Its verdict: neither yes nor no when undecided or irregular. */
+        ss_chain_verdict v;
+        if ((st = ss_config_chain_verdict(cfg, which, &v, err)))
+            return st;
+        *sticks = v.verdict == SS_VERDICT_STICK_SLIP ? 1
+                  : v.verdict == SS_VERDICT_UNDECIDED ? SS_STICKS_UNDECIDED
+                  : v.verdict == SS_VERDICT_IRREGULAR ? SS_STICKS_IRREGULAR
+                                                      : 0;
         return SS_OK;
     }
     ss_system sys = ss_params_system(&p, which);
@@ -54,8 +65,8 @@ void ss_param_refine(ss_config *work, const char *key, size_t which, double lo, 
         if (!(mid > lo && mid < hi) || !(mid != lo && mid != hi))
             break;
         int m = sticks_at(work, key, which, mid, &err);
-        if (m < 0)
-            break; /* invalid inside: keep the bracket found */
+        if (m < 0 || m > 1)
+            break; /* invalid, undecided or irregular inside: keep the bracket found */
         if (m == sticks_at_lo)
             lo = mid;
         else
@@ -95,8 +106,21 @@ int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_sc
     for (int i = 0; i < scan->points; i++) {
         double v = grid_value(scan, i);
         int now = sticks_at(work, key, which, v, &point_err);
+        if (scan->progress)
+            scan->progress(scan->progress_user, i + 1, scan->points);
         if (now < 0) {
             prev = -1; /* no bracket across an invalid point */
+            continue;
+        }
+        if (now > 1) {
+            /* Undecided or irregular: reported as such, and no bracket across it. */
+            if (*found < max_out) {
+                out[*found].value = v;
+                out[*found].stick_slip_above = 0;
+                out[*found].kind = now;
+            }
+            (*found)++;
+            prev = -1;
             continue;
         }
         if (*sticks_at_lo < 0)
@@ -107,6 +131,7 @@ int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_sc
             if (*found < max_out) {
                 out[*found].value = value;
                 out[*found].stick_slip_above = now;
+                out[*found].kind = 0;
             }
             (*found)++;
         }

@@ -15,13 +15,22 @@
 extern "C" {
 #endif
 
+/* ss_config_sticks' answers beside 0 and 1 (the lumped string's verdicts
+ * that prove neither), and ss_param_boundary's kind for such grid points. */
+#define SS_STICKS_UNDECIDED 2
+#define SS_STICKS_IRREGULAR 3
+
 typedef struct ss_param_boundary {
-    double value;         /* the key's critical value */
+    double value;         /* the key's critical value (kind 0), or the grid point (kinds 2, 3) */
     int stick_slip_above; /* 1: stick-slip for values above it */
+    int kind;             /* 0: a boundary; SS_STICKS_UNDECIDED / SS_STICKS_IRREGULAR: a grid point with that
+                             verdict, across which no boundary is placed */
 } ss_param_boundary;
 
-/* 1 in *sticks if case `which` of cfg sticks and slips, else 0. Errors of
- * resolution are returned (SS_ERR_INPUT) with err filled. */
+/* 1 in *sticks if case `which` of cfg sticks and slips, else 0; for the
+ * lumped string judged by its verdict (no run.duration/run.settle),
+ * SS_STICKS_UNDECIDED or SS_STICKS_IRREGULAR when it proves neither.
+ * Errors of resolution are returned (SS_ERR_INPUT) with err filled. */
 int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *err);
 
 /* Bisects key between lo and hi (the predicate is sticks_at_lo at lo and
@@ -35,6 +44,9 @@ typedef struct ss_param_scan {
     int points;      /* grid points, >= 2 */
     int log_spacing; /* 1: geometric grid (needs lo > 0) */
     size_t which;    /* friction case; list keys (mu_s, static_torque) use case 0 */
+    /* optional: called after each grid point (done of total), e.g. for a progress bar */
+    void (*progress)(void *user, int done, int total);
+    void *progress_user;
 } ss_param_scan;
 
 /* Finds the boundaries of stick-slip in key over the scan's range (grid
