@@ -31,10 +31,18 @@ static const char help[] =
     "the peak bit speed is phi and the torque range and ssi are 0 (steady sliding). ssi, the\n"
     "stick-slip severity index, is (max - min) / (2 mean) of the bit speed over the limit cycle.\n"
     "Cells whose parameters are invalid (e.g. mu_s below mu_k) have empty fields.\n"
-    "With string.model = lumped each cell is a run from rest of run.duration seconds measured after\n"
-    "run.settle (stickslip cycle --model lumped): stick_slip is a breakaway after settling, the\n"
-    "torque range is the surface torque's, ssi the bit speed's (max - min)/(2 mean); the boundary\n"
-    "is bisected on that classification.\n"
+    "With string.model = lumped each cell is judged from rest by its verdict (stickslip cycle --model\n"
+    "lumped; docs/lumped.md, Verdicts), and three columns follow ssi: measure (verdict), verdict\n"
+    "(stick-slip, sliding, stuck, irregular or undecided) and cycle_breakaways (k: the breakaways in\n"
+    "one period of the proven cycle; empty otherwise). stick_slip is 1 for stick-slip and irregular,\n"
+    "0 for sliding and stuck, empty for undecided (run.max_duration ran out: raise it); period_s is\n"
+    "the proven cycle's (its k breakaway intervals), and stick_fraction, peak, torque range (of the\n"
+    "surface torque) and ssi are over exactly that cycle (irregular: over its last intervals, no\n"
+    "period). Sliding has torque range and ssi 0 (the limit is steady), stuck stick_fraction 1.\n"
+    "With run.duration or run.settle given (-s or the config), each cell is instead a run of\n"
+    "run.duration seconds measured after run.settle, as before: measure is window, verdict and\n"
+    "cycle_breakaways are empty, and stick_slip is a breakaway after settling. The boundary is\n"
+    "bisected on the same classification; none is placed next to an undecided or irregular cell.\n"
     "With --image, the boundary drawn is exact: every change between neighbouring cells is refined\n"
     "by bisection on the criterion (see stickslip critical --param).\n"
     "Runs on all cores (OpenMP; OMP_NUM_THREADS to change).\n"
@@ -46,7 +54,7 @@ static const char help[] =
     "  -o FILE               output CSV (default -: standard output)\n"
     "  --image FILE          also draw the map as a heat map with the exact boundary (.svg, .png, .pdf)\n"
     "  --field NAME          what the heat map shows: ssi (default), period, stick_fraction, peak,\n"
-    "                        torque_range\n"
+    "                        torque_range; lumped undecided cells are grey, irregular ones blue\n"
     "  --quiet               no progress bar on stderr\n"
     "%s";
 
@@ -97,26 +105,60 @@ static double axis_value(const axis *a, long i)
     return a->lo + (a->hi - a->lo) * ((double)i / (double)(a->n - 1));
 }
 
+/* The map is of the lumped string: its rows have the verdict columns. Set
+ * before any cell is computed, read-only after. */
+static int map_lumped;
+
 typedef struct cell {
     int valid, stick_slip;
+    int open;    /* lumped: undecided or irregular, no boundary placed next to it */
+    int verdict; /* lumped: enum ss_verdict, or -1 measured over the run.duration window */
+    int k;       /* lumped stick-slip: cycle_breakaways */
     double period, stick_fraction, peak, torque_range, ssi;
     char text[256]; /* the CSV row, formatted by the thread that computed it */
 } cell;
 
-/* A lumped-string cell: a run from rest, measured after run.settle. */
+/* A lumped-string cell: its verdict from rest (ss_config_chain_verdict), or
+ * with run.duration/run.settle set a run measured after run.settle. */
 static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
 {
     ss_error err;
-    ss_chain_cycle cy;
-    if (ss_config_chain_cycle(work, which, &cy, &err))
+    out->verdict = -1;
+    out->period = out->stick_fraction = out->peak = out->torque_range = out->ssi = NAN;
+    if (ss_config_chain_windowed(work)) {
+        ss_chain_cycle cy;
+        if (ss_config_chain_cycle(work, which, &cy, &err))
+            return;
+        out->valid = 1;
+        out->stick_slip = cy.stick_slip;
+        out->period = cy.stick_slip ? cy.period : NAN;
+        out->stick_fraction = cy.stick_fraction;
+        out->peak = cy.bit_speed_max;
+        out->torque_range = cy.surface_torque_max - cy.surface_torque_min;
+        out->ssi = cy.ssi_speed;
         return;
+    }
+    ss_chain_verdict v;
+    if (ss_config_chain_verdict(work, which, &v, &err))
+        return;
+    const ss_chain_cycle *cy = &v.stats;
     out->valid = 1;
-    out->stick_slip = cy.stick_slip;
-    out->period = cy.stick_slip ? cy.period : NAN;
-    out->stick_fraction = cy.stick_fraction;
-    out->peak = cy.bit_speed_max;
-    out->torque_range = cy.surface_torque_max - cy.surface_torque_min;
-    out->ssi = cy.ssi_speed;
+    out->verdict = v.verdict;
+    out->stick_slip = v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR;
+    out->open = v.verdict == SS_VERDICT_UNDECIDED || v.verdict == SS_VERDICT_IRREGULAR;
+    out->stick_fraction = cy->stick_fraction;
+    if (v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR) {
+        out->k = v.cycle_breakaways;
+        out->period = cy->period; /* NAN when irregular */
+        out->peak = cy->bit_speed_max;
+        out->torque_range = cy->surface_torque_max - cy->surface_torque_min;
+        out->ssi = cy->ssi_speed;
+    } else if (v.verdict == SS_VERDICT_SLIDING) {
+        /* The limit is steady sliding (its steady bit speed is not reported). */
+        out->torque_range = out->ssi = 0.0;
+    } else if (v.verdict == SS_VERDICT_STUCK) {
+        out->peak = out->torque_range = 0.0; /* the limit is at rest; ssi has no meaning */
+    }
 }
 
 static void compute_cell(ss_config *work, const axis *x, double xv, const axis *y, double yv, size_t which,
@@ -152,9 +194,41 @@ static void compute_cell(ss_config *work, const axis *x, double xv, const axis *
     }
 }
 
+/* A lumped cell's row: the pendulum's columns, then measure, verdict and
+ * cycle_breakaways; empty fields where a value has no meaning. */
+static void format_lumped_cell(double xv, double yv, cell *c)
+{
+    char *p = c->text, *end = c->text + sizeof c->text - 2;
+    double values[5] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
+    p += cli_format_double(p, (size_t)(end - p), xv);
+    *p++ = ',';
+    p += cli_format_double(p, (size_t)(end - p), yv);
+    *p++ = ',';
+    if (c->valid && c->verdict != SS_VERDICT_UNDECIDED)
+        *p++ = c->stick_slip ? '1' : '0';
+    for (int k = 0; k < 5; k++) {
+        *p++ = ',';
+        if (c->valid && isfinite(values[k]))
+            p += cli_format_double(p, (size_t)(end - p), values[k]);
+    }
+    if (c->valid)
+        p += snprintf(p, (size_t)(end - p), ",%s,%s,", c->verdict < 0 ? "window" : "verdict",
+                      c->verdict < 0 ? "" : ss_verdict_name(c->verdict));
+    else
+        p += snprintf(p, (size_t)(end - p), ",,,");
+    if (c->valid && c->verdict == SS_VERDICT_STICK_SLIP)
+        p += snprintf(p, (size_t)(end - p), "%d", c->k);
+    *p++ = '\n';
+    *p = '\0';
+}
+
 /* The cell's CSV row, built by hand (printf would cost more than the cell). */
 static void format_cell(double xv, double yv, cell *c)
 {
+    if (map_lumped) {
+        format_lumped_cell(xv, yv, c);
+        return;
+    }
     char *p = c->text, *end = c->text + sizeof c->text - 2;
     double values[6] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
     p += cli_format_double(p, (size_t)(end - p), xv);
@@ -184,7 +258,7 @@ static const char *const field_labels[] = {"stick-slip severity index", "period 
 
 static double field_value(const cell *c, int field)
 {
-    if (!c->valid)
+    if (!c->valid || (c->open && !c->stick_slip)) /* invalid or undecided */
         return NAN;
     switch (field) {
     case 1: return c->stick_slip ? c->period : 0.0;
@@ -203,7 +277,8 @@ static int add_boundaries(map_image *img, ss_config *work, const axis *x, const 
     ss_error err;
     double yv = axis_value(y, j), v;
     for (long i = 0; i + 1 < x->n; i++) {
-        if (!row[i].valid || !row[i + 1].valid || row[i].stick_slip == row[i + 1].stick_slip)
+        if (!row[i].valid || !row[i + 1].valid || row[i].open || row[i + 1].open ||
+            row[i].stick_slip == row[i + 1].stick_slip)
             continue;
         ss_config_set_number(work, y->key, yv, &err);
         ss_param_refine(work, x->key, which, axis_value(x, i), axis_value(x, i + 1), row[i].stick_slip, &v);
@@ -211,7 +286,7 @@ static int add_boundaries(map_image *img, ss_config *work, const axis *x, const 
             return -1;
     }
     for (long i = 0; prev_row && i < x->n; i++) {
-        if (!row[i].valid || prev_row[i] < 0 || prev_row[i] == row[i].stick_slip)
+        if (!row[i].valid || row[i].open || prev_row[i] < 0 || prev_row[i] == row[i].stick_slip)
             continue;
         double xv = axis_value(x, i);
         ss_config_set_number(work, x->key, xv, &err);
@@ -332,8 +407,10 @@ int cli_cmd_map(int argc, char **argv)
         return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
     int show = !quiet && isatty(2);
-    fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_rad_s,torque_range_Nm,ssi\n", x.key,
-            y.key);
+    map_lumped = p.string_model == SS_STRING_LUMPED;
+    int map_windowed = map_lumped && ss_config_chain_windowed(work[0]);
+    fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_rad_s,torque_range_Nm,ssi%s\n", x.key,
+            y.key, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
     long invalid = 0;
     size_t which = (size_t)case_no - 1;
     /* A pendulum cell takes about a microsecond, a lumped one a run of
@@ -356,14 +433,19 @@ int cli_cmd_map(int argc, char **argv)
             fputs(row[i].text, out.fp);
         }
         if (image) {
-            for (long i = 0; i < x.n; i++)
+            for (long i = 0; i < x.n; i++) {
                 map_image_set(&img, i, j, field_value(&row[i], field));
+                map_image_mark(&img, i, j,
+                               !row[i].valid || !row[i].open ? MAP_MARK_NONE
+                               : row[i].stick_slip           ? MAP_MARK_IRREGULAR
+                                                             : MAP_MARK_UNDECIDED);
+            }
             if (add_boundaries(&img, work[0], &x, &y, j, row, j > 0 ? prev_row : NULL, which)) {
                 oom = 1;
                 break;
             }
             for (long i = 0; i < x.n; i++)
-                prev_row[i] = row[i].valid ? (signed char)row[i].stick_slip : -1;
+                prev_row[i] = row[i].valid && !row[i].open ? (signed char)row[i].stick_slip : -1;
         }
         if (show)
             progress(j + 1, y.n);
@@ -384,8 +466,8 @@ int cli_cmd_map(int argc, char **argv)
         snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
         snprintf(img.field, sizeof img.field, "%s", field_labels[field]);
         if (p.string_model == SS_STRING_LUMPED)
-            snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of %zu-node runs (bisected)",
-                     field_labels[field], p.nodes);
+            snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of %zu-node %s",
+                     field_labels[field], p.nodes, map_windowed ? "runs (bisected)" : "verdicts (bisected)");
         else
             snprintf(img.title, sizeof img.title, "%s; black: exact stick-slip boundary (damping model %s)",
                      field_labels[field], p.model->name);

@@ -2,8 +2,9 @@
  * Drawing the stability map (see map_image.h) with PLplot through the
  * plotting module's guarded page (plot_render_drawer): the field as an
  * image with a colour bar (white = 0, no stick-slip, through yellow and
- * red to dark red), the exact boundary points in black, joined where
- * consecutive rows each cross it once.
+ * red to dark red), marked cells (undecided grey, irregular blue) over it,
+ * the exact boundary points in black, joined where consecutive rows each
+ * cross it once.
  */
 #include "map_image.h"
 
@@ -26,7 +27,8 @@ int map_image_init(map_image *m, long nx, long ny, double x0, double x1, double 
     m->y0 = y0;
     m->y1 = y1;
     m->value = malloc((size_t)m->gx * (size_t)m->gy * sizeof *m->value);
-    if (!m->value)
+    m->mark = calloc((size_t)m->gx * (size_t)m->gy, 1);
+    if (!m->value || !m->mark)
         return -1;
     for (size_t k = 0; k < (size_t)m->gx * (size_t)m->gy; k++)
         m->value[k] = NAN;
@@ -36,6 +38,7 @@ int map_image_init(map_image *m, long nx, long ny, double x0, double x1, double 
 void map_image_free(map_image *m)
 {
     free(m->value);
+    free(m->mark);
     free(m->bx);
     free(m->by);
     free(m->brow);
@@ -46,6 +49,13 @@ void map_image_set(map_image *m, long i, long j, double v)
 {
     long gi = i * m->gx / m->nx, gj = j * m->gy / m->ny;
     m->value[gi * m->gy + gj] = v;
+}
+
+void map_image_mark(map_image *m, long i, long j, int mark)
+{
+    long gi = i * m->gx / m->nx, gj = j * m->gy / m->ny;
+    m->mark[gi * m->gy + gj] = (unsigned char)mark;
+    m->marked |= mark != MAP_MARK_NONE;
 }
 
 int map_image_add_boundary(map_image *m, double x, double y, long row)
@@ -98,13 +108,48 @@ static int draw_map(const void *ctx, double text, double width_px, double height
     double dx = m->nx > 1 ? 0.5 * (m->x1 - m->x0) / (m->nx - 1) : 0.5, dy = m->ny > 1 ? 0.5 * (m->y1 - m->y0) / (m->ny - 1) : 0.5;
     double wx0 = m->x0 - dx, wx1 = m->x1 + dx, wy0 = m->y0 - dy, wy1 = m->y1 + dy;
     plwind(wx0, wx1, wy0, wy1);
-    plimagefr(rows, m->gx, m->gy, wx0, wx1, wy0, wy1, 0.0, vmax, 0.0, vmax, NULL, NULL);
+    /* plimagefr takes the data at cell corners: without a transformation it
+     * would draw gx - 1 by gy - 1 cells and drop the last row and column.
+     * The corners of the gx by gy cells, index i at x = xg[i], instead. */
+    PLFLT *xg = malloc(((size_t)m->gx + 1) * sizeof *xg), *yg = malloc(((size_t)m->gy + 1) * sizeof *yg);
+    if (!xg || !yg) {
+        free(rows);
+        free(xg);
+        free(yg);
+        return -1;
+    }
+    for (int i = 0; i <= m->gx; i++)
+        xg[i] = wx0 + (wx1 - wx0) * i / m->gx;
+    for (int j = 0; j <= m->gy; j++)
+        yg[j] = wy0 + (wy1 - wy0) * j / m->gy;
+    PLcGrid grid = {xg, yg, NULL, m->gx + 1, m->gy + 1, 0};
+    plimagefr(rows, m->gx, m->gy, 0.0, m->gx, 0.0, m->gy, 0.0, vmax, 0.0, vmax, pltr1, &grid);
     free(rows);
+    free(xg);
+    free(yg);
+    if (m->marked) {
+        /* marked cells over the field: grey undecided, blue irregular */
+        plscol0(COL_FIRST_CURVE, 160, 160, 160);
+        plscol0(COL_FIRST_CURVE + 1, 70, 130, 210);
+        double cx = (wx1 - wx0) / m->gx, cy = (wy1 - wy0) / m->gy;
+        for (int i = 0; i < m->gx; i++)
+            for (int j = 0; j < m->gy; j++) {
+                int k = m->mark[(size_t)i * (size_t)m->gy + (size_t)j];
+                if (!k)
+                    continue;
+                PLFLT fx[4] = {wx0 + i * cx, wx0 + (i + 1) * cx, wx0 + (i + 1) * cx, wx0 + i * cx};
+                PLFLT fy[4] = {wy0 + j * cy, wy0 + j * cy, wy0 + (j + 1) * cy, wy0 + (j + 1) * cy};
+                plcol0(k == MAP_MARK_UNDECIDED ? COL_FIRST_CURVE : COL_FIRST_CURVE + 1);
+                plfill(4, fx, fy);
+            }
+    }
     plcol0(COL_INK);
     plwidth(1.0);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     pllab(m->xlabel, m->ylabel, "");
-    plmtex("t", 2.2, 0.5, 0.5, m->title);
+    plmtex("t", m->marked ? 3.0 : 2.2, 0.5, 0.5, m->title);
+    if (m->marked)
+        plmtex("t", 1.2, 0.5, 0.5, "grey: undecided, blue: irregular (neither verdict proven: no boundary drawn)");
     /* the boundary: dots, joined along runs of rows that cross it once */
     plwidth(2.0);
     size_t prev = (size_t)-1, prev2 = (size_t)-1; /* the two row points before k */

@@ -23,13 +23,21 @@ typedef struct map_image {
     double *bx, *by;    /* boundary points, in map coordinates */
     long *brow;         /* the row (or -1 - column) each was found on */
     size_t nb, cap;
+    unsigned char *mark; /* gx * gy, as value: MAP_MARK_* (0: none) */
+    int marked;          /* some cell is marked */
 } map_image;
+
+/* Cells drawn in a colour of their own instead of the field's (the lumped
+ * string's verdicts that prove neither stick-slip nor its absence). */
+enum { MAP_MARK_NONE = 0, MAP_MARK_UNDECIDED = 1, MAP_MARK_IRREGULAR = 2 };
 
 /* 0, or -1 when out of memory. */
 int map_image_init(map_image *m, long nx, long ny, double x0, double x1, double y0, double y1);
 void map_image_free(map_image *m);
 /* The value of cell (i, j) of the map (kept if it is the cell sampled). */
 void map_image_set(map_image *m, long i, long j, double v);
+/* Marks cell (i, j) of the map (kept if it is the cell sampled). */
+void map_image_mark(map_image *m, long i, long j, int mark);
 /* A point of the boundary found on map row `row` (or column -1 - c). */
 int map_image_add_boundary(map_image *m, double x, double y, long row);
 /* Draws it (exit status; errors reported). */
