@@ -2,6 +2,7 @@
  * which the string sticks and slips (Sect. 4: 0.236 for the paper's case). */
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -17,19 +18,24 @@ static const char help[] =
     "delta_mu and mu_s are null when the friction is given as torques, and every value is null when\n"
     "stick-slip cannot occur (damping ratio >= 1).\n"
     "With string.model = lumped there is no closed form: the static friction is scanned from the\n"
-    "kinetic one to three times it (41 points), each point a run from rest (run.duration,\n"
-    "run.settle), and the boundary refined by bisection; the output is that of --param.\n"
+    "kinetic one to three times it (41 points), each point judged by its verdict from rest\n"
+    "(stickslip cycle; with run.duration/run.settle set, a run measured over that window), and the\n"
+    "boundary refined by bisection; the output is that of --param.\n"
     "\n"
     "With --param KEY: the values of any numeric key (friction.mu_s, drive.rpm, bit.wob,\n"
     "damping.ratio, section.2.length, ...) at which stick-slip appears or disappears, all else\n"
     "fixed, found on a grid over the range and refined to adjacent doubles. JSON: {param, value,\n"
     "stick_slip_above}, a list of them when there are several, or value null with stick_slip\n"
-    "(true/false throughout the range) when there is none.\n"
+    "(true/false throughout the range) when there is none. On the lumped string no boundary is\n"
+    "placed across a grid point whose verdict is undecided or irregular: JSON lists each as {param,\n"
+    "value, verdict}, the text one line per run of consecutive such points (\"undecided from A to B\n"
+    "(N points)\").\n"
     "\n"
     "options:\n"
     "  --param KEY           find the boundary in KEY instead of mu_S - mu_K\n"
-    "  --range LO:HI         range of KEY (default: its value /1000 to *1000, geometric)\n"
-    "  --points N            grid points over the range (default 601)\n"
+    "  --range LO:HI         range of KEY (default: its value /1000 to *1000, geometric; the lumped\n"
+    "                        string: /10 to *10)\n"
+    "  --points N            grid points over the range (default 601; the lumped string 41)\n"
     "  --case N              friction case for keys other than mu_s/static_torque (default 1)\n"
     "%s";
 
@@ -71,19 +77,30 @@ static void critical_progress(void *user, int done, int total)
     fflush(stderr);
 }
 
+/* The lumped string's default scan: LUMPED_POINTS geometric points from
+ * the key's value / LUMPED_FACTOR to * LUMPED_FACTOR. */
+#define LUMPED_POINTS 41
+#define LUMPED_FACTOR 10.0
+
 static int critical_param(const cli_common *c, const char *key, const char *range, double points, double case_no)
 {
     const ss_setting *s = ss_setting_find(key);
     if (!s || (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST) || strcmp(s->section, "start") == 0)
         return cli_fail(CLI_EXIT_INPUT, "--param '%.60s': must be a numeric key of the model (see stickslip keys)",
                         key);
-    if (!(points >= 2 && points <= 1e6 && points == floor(points)))
+    if (!isnan(points) && !(points >= 2 && points <= 1e6 && points == floor(points)))
         return cli_fail(CLI_EXIT_INPUT, "--points %g: must be a whole number from 2 to 1e6", points);
     ss_config *cfg = NULL;
     int st = cli_load_config(c, &cfg);
     ss_params p;
     if (!st)
         st = cli_resolve(c, cfg, &p); /* the base configuration must be valid */
+    /* Each point of the lumped string is a run from rest (a verdict within
+     * run.max_duration): fewer points over a narrower default range. */
+    int lumped = !st && p.string_model == SS_STRING_LUMPED;
+    if (isnan(points))
+        points = lumped ? LUMPED_POINTS : 601;
+    double decades = lumped ? LUMPED_FACTOR : 1000.0;
     if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
         st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
     ss_param_scan scan = {0.0, 0.0, (int)points, 0, (size_t)case_no - 1, NULL, NULL};
@@ -96,8 +113,8 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
             st = cli_fail(CLI_EXIT_INPUT, "--param %s: the key has no value in this configuration; give --range LO:HI",
                           key);
         else if (v0 > 0.0) {
-            scan.lo = v0 / 1000.0;
-            scan.hi = v0 * 1000.0;
+            scan.lo = v0 / decades;
+            scan.hi = v0 * decades;
             scan.log_spacing = 1;
         } else {
             scan.lo = 0.0;
@@ -108,21 +125,28 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
         scan.progress = critical_progress;
         scan.progress_user = NULL;
     }
-    ss_param_boundary found[64];
+    /* each grid point gives at most one entry (a boundary below it, or its own verdict) */
+    ss_param_boundary *found = st ? NULL : malloc((size_t)scan.points * sizeof *found);
     int n = 0, at_lo = -1;
     ss_error err;
-    if (!st && ss_param_boundaries(cfg, key, &scan, found, 64, &n, &at_lo, &err))
+    if (!st && !found)
+        st = cli_fail(CLI_EXIT_IO, "critical: out of memory");
+    if (!st && ss_param_boundaries(cfg, key, &scan, found, scan.points, &n, &at_lo, &err))
         st = cli_fail(CLI_EXIT_INPUT, "critical: %s", err.message);
     ss_config_free(&cfg);
-    if (st)
+    if (st) {
+        free(found);
         return st;
-    int shown = n < 64 ? n : 64;
+    }
+    int boundaries = 0;
+    for (int i = 0; i < n; i++)
+        boundaries += found[i].kind == 0;
     if (c->json) {
-        cJSON *root = shown > 1 ? cJSON_CreateArray() : NULL;
-        for (int i = 0; i < shown || (shown == 0 && i == 0); i++) {
+        cJSON *root = n > 1 ? cJSON_CreateArray() : NULL;
+        for (int i = 0; i < n || (n == 0 && i == 0); i++) {
             cJSON *o = cJSON_CreateObject();
             cJSON_AddStringToObject(o, "param", key);
-            if (shown == 0) {
+            if (n == 0) {
                 cJSON_AddNullToObject(o, "value");
                 cJSON_AddNullToObject(o, "stick_slip_above");
                 cJSON_AddBoolToObject(o, "stick_slip", at_lo == 1);
@@ -139,21 +163,38 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
             else
                 cJSON_AddItemToArray(root, o);
         }
+        free(found);
         return cli_json_print(root);
     }
-    if (shown == 0)
-        printf("%s: no boundary between %.6g and %.6g: %s throughout (damping model %s)\n", key, scan.lo, scan.hi,
-               at_lo == 1 ? "stick-slip" : "no stick-slip", p.model->name);
-    for (int i = 0; i < shown; i++) {
-        if (found[i].kind)
-            printf("%s: %s at %.12g (no boundary placed across it; raise run.max_duration)\n", key,
-                   found[i].kind == SS_STICKS_UNDECIDED ? "undecided" : "irregular", found[i].value);
-        else
+    if (boundaries == 0 && at_lo < 0)
+        printf("%s: no boundary between %.6g and %.6g: no point decided (damping model %s)\n", key, scan.lo, scan.hi,
+               p.model->name);
+    else if (boundaries == 0)
+        printf("%s: no boundary between %.6g and %.6g: %s%s (damping model %s)\n", key, scan.lo, scan.hi,
+               at_lo == 1 ? "stick-slip" : "no stick-slip", n ? " at every decided point" : " throughout",
+               p.model->name);
+    for (int i = 0; i < n; i++) {
+        if (found[i].kind == 0) {
             printf("%s: stick-slip %s %.12g (damping model %s)\n", key, found[i].stick_slip_above ? "above" : "below",
                    found[i].value, p.model->name);
+            continue;
+        }
+        /* a run of consecutive grid points with the same verdict: one line */
+        int last = i;
+        while (last + 1 < n && found[last + 1].kind == found[i].kind && found[last + 1].point == found[last].point + 1)
+            last++;
+        const char *what = found[i].kind == SS_STICKS_UNDECIDED ? "undecided" : "irregular";
+        const char *hint = found[i].kind == SS_STICKS_UNDECIDED
+                               ? "run.max_duration ran out; raise it"
+                               : "breakaways without a repeating cycle; verdict.k_max may be too small";
+        if (last == i)
+            printf("%s: %s at %.12g (no boundary placed across it: %s)\n", key, what, found[i].value, hint);
+        else
+            printf("%s: %s from %.12g to %.12g (%d points; no boundary placed across them: %s)\n", key, what,
+                   found[i].value, found[last].value, last - i + 1, hint);
+        i = last;
     }
-    if (n > shown)
-        printf("(%d more boundaries not shown)\n", n - shown);
+    free(found);
     return cli_finish_stdout();
 }
 
@@ -162,7 +203,7 @@ int cli_cmd_critical(int argc, char **argv)
     cli_common c;
     memset(&c, 0, sizeof c);
     const char *param = NULL, *range = NULL;
-    double points = 601, case_no = 1;
+    double points = NAN, case_no = 1; /* NAN: the default (601; the lumped string 41) */
     const char *scan_option = NULL; /* --range, --points or --case: need --param */
     for (int i = 1; i < argc; i++) {
         int r = cli_common_option(&c, argc, argv, &i);

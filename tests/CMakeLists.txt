@@ -55,6 +55,8 @@ add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lum
 stickslip_test(test_chain_exact)
 # Verdicts of the lumped string through the CLI (issue 10 §1).
 add_test(NAME test_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# map on the lumped string by verdicts, against cycle and long simulate runs.
+add_test(NAME test_map_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_map_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_properties)
 stickslip_test(test_chain_verdict)
 # The layout of src/ (issue 10): no include circle and no call circle between

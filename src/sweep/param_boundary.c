@@ -101,7 +101,7 @@ int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_sc
     if (!work)
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
     ss_error point_err;
-    int prev = -1, st = SS_OK;
+    int prev = -1, st = SS_OK, any = 0; /* any: a valid point (decided or not) */
     double prev_v = NAN;
     for (int i = 0; i < scan->points; i++) {
         double v = grid_value(scan, i);
@@ -112,12 +112,14 @@ int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_sc
             prev = -1; /* no bracket across an invalid point */
             continue;
         }
+        any = 1;
         if (now > 1) {
             /* Undecided or irregular: reported as such, and no bracket across it. */
             if (*found < max_out) {
                 out[*found].value = v;
                 out[*found].stick_slip_above = 0;
                 out[*found].kind = now;
+                out[*found].point = i;
             }
             (*found)++;
             prev = -1;
@@ -132,13 +134,14 @@ int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_sc
                 out[*found].value = value;
                 out[*found].stick_slip_above = now;
                 out[*found].kind = 0;
+                out[*found].point = i;
             }
             (*found)++;
         }
         prev = now;
         prev_v = v;
     }
-    if (*sticks_at_lo < 0)
+    if (!any)
         st = ss_error_set(err, SS_ERR_INPUT, key, "%s: no valid configuration in %g to %g (%s)", key, scan->lo,
                           scan->hi, point_err.message);
     ss_config_free(&work);

@@ -25,6 +25,8 @@ typedef struct ss_param_boundary {
     int stick_slip_above; /* 1: stick-slip for values above it */
     int kind;             /* 0: a boundary; SS_STICKS_UNDECIDED / SS_STICKS_IRREGULAR: a grid point with that
                              verdict, across which no boundary is placed */
+    int point;            /* kinds 2, 3: the grid point's index (0 .. points - 1); kind 0: that of the grid
+                             point above the boundary */
 } ss_param_boundary;
 
 /* 1 in *sticks if case `which` of cfg sticks and slips, else 0; for the
@@ -51,8 +53,10 @@ typedef struct ss_param_scan {
 
 /* Finds the boundaries of stick-slip in key over the scan's range (grid
  * points where the configuration is invalid are skipped). Writes up to
- * max_out into out, the count found into *found, and in *sticks_at_lo the
- * state at the first valid point (-1 if none was valid). */
+ * max_out into out (boundaries and undecided/irregular points, in grid
+ * order), the count found into *found, and in *sticks_at_lo the state at
+ * the first decided point (-1 if none was). An error (SS_ERR_INPUT) when
+ * no point was valid. */
 int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_scan *scan, ss_param_boundary *out,
                         int max_out, int *found, int *sticks_at_lo, ss_error *err);
 
