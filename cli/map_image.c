@@ -23,7 +23,8 @@ int map_image_init(map_image *m, long nx, long ny, double x0, double x1, double 
     m->y0 = y0;
     m->y1 = y1;
     m->value = malloc((size_t)m->gx * (size_t)m->gy * sizeof *m->value);
-    if (!m->value)
+    m->mark = calloc((size_t)m->gx * (size_t)m->gy, 1);
+    if (!m->value || !m->mark)
         return -1;
     for (size_t k = 0; k < (size_t)m->gx * (size_t)m->gy; k++)
         m->value[k] = NAN;
@@ -33,6 +34,7 @@ int map_image_init(map_image *m, long nx, long ny, double x0, double x1, double 
 void map_image_free(map_image *m)
 {
     free(m->value);
+    free(m->mark);
     free(m->bx);
     free(m->by);
     free(m->brow);
@@ -43,6 +45,13 @@ void map_image_set(map_image *m, long i, long j, double v)
 {
     long gi = i * m->gx / m->nx, gj = j * m->gy / m->ny;
     m->value[gi * m->gy + gj] = v;
+}
+
+void map_image_mark(map_image *m, long i, long j, int mark)
+{
+    long gi = i * m->gx / m->nx, gj = j * m->gy / m->ny;
+    m->mark[gi * m->gy + gj] = (unsigned char)mark;
+    m->marked |= mark != MAP_MARK_NONE;
 }
 
 int map_image_add_boundary(map_image *m, double x, double y, long row)

@@ -15,13 +15,24 @@
 extern "C" {
 #endif
 
+/* ss_config_sticks' answers beside 0 and 1 (the lumped string's verdicts
+ * that prove neither), and ss_param_boundary's kind for such grid points. */
+#define SS_STICKS_UNDECIDED 2
+#define SS_STICKS_IRREGULAR 3
+
 typedef struct ss_param_boundary {
-    double value;         /* the key's critical value */
+    double value;         /* the key's critical value (kind 0), or the grid point (kinds 2, 3) */
     int stick_slip_above; /* 1: stick-slip for values above it */
+    int kind;             /* 0: a boundary; SS_STICKS_UNDECIDED / SS_STICKS_IRREGULAR: a grid point with that
+                             verdict, across which no boundary is placed */
+    int point;            /* kinds 2, 3: the grid point's index (0 .. points - 1); kind 0: that of the grid
+                             point above the boundary */
 } ss_param_boundary;
 
-/* 1 in *sticks if case `which` of cfg sticks and slips, else 0. Errors of
- * resolution are returned (SS_ERR_INPUT) with err filled. */
+/* 1 in *sticks if case `which` of cfg sticks and slips, else 0; for the
+ * lumped string judged by its verdict (no run.duration/run.settle),
+ * SS_STICKS_UNDECIDED or SS_STICKS_IRREGULAR when it proves neither.
+ * Errors of resolution are returned (SS_ERR_INPUT) with err filled. */
 int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *err);
 
 /* Bisects key between lo and hi (the predicate is sticks_at_lo at lo and
@@ -35,12 +46,17 @@ typedef struct ss_param_scan {
     int points;      /* grid points, >= 2 */
     int log_spacing; /* 1: geometric grid (needs lo > 0) */
     size_t which;    /* friction case; list keys (mu_s, static_torque) use case 0 */
+    /* optional: called after each grid point (done of total), e.g. for a progress bar */
+    void (*progress)(void *user, int done, int total);
+    void *progress_user;
 } ss_param_scan;
 
 /* Finds the boundaries of stick-slip in key over the scan's range (grid
  * points where the configuration is invalid are skipped). Writes up to
- * max_out into out, the count found into *found, and in *sticks_at_lo the
- * state at the first valid point (-1 if none was valid). */
+ * max_out into out (boundaries and undecided/irregular points, in grid
+ * order), the count found into *found, and in *sticks_at_lo the state at
+ * the first decided point (-1 if none was). An error (SS_ERR_INPUT) when
+ * no point was valid. */
 int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_scan *scan, ss_param_boundary *out,
                         int max_out, int *found, int *sticks_at_lo, ss_error *err);
 
