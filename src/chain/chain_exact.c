@@ -15,7 +15,7 @@
  * Each A is scaled to energy coordinates (twist sqrt(k_i), speed sqrt(J_i),
  * integral sqrt(k_i) of the PI), where a lightly damped string is nearly
  * normal, and decomposed once per run with LAPACK dgeev: A = V L V^-1
- * (V^-1 by zgesv). In modal coordinates eta = V^-1 y, a phase from eta0 is
+ * (V^-1 by zgetrf/zgetrs, a block of columns at a time). In modal coordinates eta = V^-1 y, a phase from eta0 is
  *     eta_k(s) = eta0_k exp(l_k s) + g_k s phi1(l_k s),  g = V^-1 f,
  * phi1(z) = (e^z - 1)/z (by series for |z| < 1). This form needs no
  * particular solution, so singular phases are exact too: a stuck bit under
@@ -76,8 +76,17 @@
  * with Richardson-extrapolated RK4 to ~1e-13.
  *
  * Cost: two m x m eigen-decompositions per run (m <= 2n + 1); per phase an
- * O(m^2) projection; per grid sample and per search step O(m).
- * Workspaces are allocated once per run.
+ * O(m^2) projection; per grid sample and per search step O(N_OUT) for each
+ * term that has not decayed: real eigenvalues are summed in real
+ * arithmetic, in ascending order, so that the terms whose e^{l s} is
+ * exactly 0 (a stiff mode long after the switch) are a prefix whose
+ * constant contributions (-beta/l) are summed once per phase. Memory: V
+ * and V^-1 are kept in real form (a real eigenvalue's row of V^-1 only by
+ * its real part: its imaginary part is rounding that no output sees), m^2
+ * doubles each per phase, A by its O(m) entries; the decomposition needs
+ * 2 m^2 doubles more (the complex V's LU factors; dgeev works on A in
+ * the place of V^-1), so a run peaks at about 6 m^2 doubles, 192 n^2
+ * bytes. Workspaces are allocated once per run.
  */
 #include <complex.h>
 #include <float.h>
@@ -104,33 +113,43 @@ static inline double complex complex_of(double re, double im)
 extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
                    double *wr, double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr,
                    double *work, const int *lwork, int *info, size_t len_jobvl, size_t len_jobvr);
-extern void zgesv_(const int *n, const int *nrhs, double complex *a, const int *lda, int *ipiv,
-                   double complex *b, const int *ldb, int *info);
+extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
+extern void zgetrs_(const char *trans, const int *n, const int *nrhs, const double complex *a, const int *lda,
+                    const int *ipiv, double complex *b, const int *ldb, int *info, size_t len_trans);
 
 #define COND_MAX 1e7 /* refused above: cond_1 of the energy-scaled V */
 #define TIE_ULPS 32.0      /* tie margin, ulps of the terms */
 #define MAX_ORDER 4        /* derivatives tried when a phase starts on its boundary */
 #define MAX_SEARCH 50000000L /* search steps per phase before giving up */
+#define DEAD_Z (-745.5)    /* exp(z) is exactly 0 below about -745.13: a term decayed to nothing */
 
 enum { O_WB, O_BITTQ, O_W0, O_MOTOR, O_SURF, O_TWIST, O_HOLD, N_OUT };
 
 typedef struct xmode {
     int phase; /* SS_PHASE_STICK or SS_PHASE_SLIP_FORWARD (slip in either direction) */
-    int m, nt; /* reduced size; stored modal terms */
+    int m;     /* reduced size */
+    int nr, nc; /* real terms; complex terms (the first of each conjugate pair) */
     int *idx;  /* [m] full-state index of each reduced coordinate */
-    double *scale;           /* [m] energy scaling */
-    double *A;               /* [m*m] row-major, unscaled */
-    double *f[2];            /* [m] forcing: stick / forward slip, backward slip */
-    double complex *lam;     /* [nt] eigenvalues of the terms */
-    double complex *inv_lam; /* [nt] 1 / lam (0 for lam = 0), so that sampling does no complex division */
-    double *wt;              /* [nt] 1 (real) or 2 (first of a complex pair) */
-    double complex *v;       /* [nt*m] V columns of the terms, scaled coordinates */
-    double complex *vi;      /* [nt*m] rows of V^-1 of the terms */
-    double complex *g[2];    /* [nt] modal forcing */
-    double *c[N_OUT];        /* [m] output rows on the unscaled reduced state */
-    double d[N_OUT];         /* output constants (the fixed coordinates) */
-    double complex *R[N_OUT]; /* [nt] output rows in modal coordinates */
-    double grow;             /* max Re l_k if > 0, else 0 */
+    double *scale; /* [m] energy scaling */
+    int *acs, *ari; /* A by columns, unscaled: column j is entries acs[j] .. acs[j+1]-1 */
+    double *av;     /* of rows ari[] and values av[] (A has O(m) of them) */
+    double *f[2];   /* [m] forcing: stick / forward slip, backward slip */
+    double *c[N_OUT]; /* [m] output rows on the unscaled reduced state */
+    double d[N_OUT];  /* output constants (the fixed coordinates) */
+    double *V; /* [m*m] right eigenvectors, scaled coordinates, column-major, in dgeev's real form
+                  (a pair x +- iy as its columns x and y) */
+    double *W; /* [m*m] V^-1 of that real form, row j at W + j*m */
+    /* real terms, eigenvalue ascending, so that at any s > 0 the terms decayed to 0 are a prefix */
+    int *jr;              /* [nr] column of V */
+    double *lr, *ilr;     /* [nr] eigenvalue, 1 / eigenvalue (0 for 0) */
+    double *gr[2];        /* [nr] modal forcing */
+    double *Rr;           /* [nr*N_OUT] output rows in modal coordinates, term-major */
+    /* complex terms (each counts twice: the conjugate is not stored) */
+    int *jc;                       /* [nc] first column of the pair */
+    double complex *lc, *ilc;      /* [nc] */
+    double complex *gc[2];         /* [nc] */
+    double complex *Rc;            /* [nc*N_OUT] */
+    double grow;                   /* max Re l_k if > 0, else 0 */
 } xmode;
 
 typedef struct xrun {
@@ -141,17 +160,23 @@ typedef struct xrun {
     const xmode *md;
     int phase;
     double t0, friction;
-    double *y0;             /* [ns] full state at the phase start */
-    double complex *eta0;   /* [nt] */
-    const double complex *gk;
-    double complex *al[N_OUT], *be[N_OUT], *ga[N_OUT]; /* [nt] */
-    double *aal, *abe, *m2; /* [nt] |alpha|, |beta| and w|gamma l| of the event output */
+    double *y0; /* [ns] full state at the phase start */
     int ev_out;
+    /* real terms: eta0, alpha and beta of every output (term-major), and of
+     * the event output gamma = alpha l + beta, |alpha|, |beta|, |gamma l| */
+    const double *gr;
+    double *er, *alr, *ber, *gar, *aar, *abr, *m2r;
+    /* the terms decayed to 0 (a prefix of k terms) as constants: the outputs
+     * (kr[k*N_OUT + o]), the bit angle th0[k] + s th1[k], the event
+     * output's magnitude mg[k] */
+    double *kr, *th0, *th1, *mg;
+    /* complex terms, the same (weights 2 included in aac, abc, m2c) */
+    const double complex *gc;
+    double complex *ec, *alc, *bec, *gac;
+    double *aac, *abc, *m2c;
     /* scratch */
-    double complex *E, *P, *Q, *eta; /* [nt] */
-    double *ex;                      /* [nt] exp(Re l s) */
-    double *w1, *w2, *w3, *w4;       /* [mmax] */
-    double *y;                       /* [ns] */
+    double *w1, *w2, *w3, *w4; /* [mmax] */
+    double *y;                 /* [ns] */
 } xrun;
 
 /* ---- the modes ---------------------------------------------------------- */
@@ -202,51 +227,43 @@ static void mode_free(xmode *md)
 {
     free(md->idx);
     free(md->scale);
-    free(md->A);
-    free(md->f[0]);
-    free(md->lam);
-    free(md->v);
-    free(md->c[0]);
+    free(md->ari);
+    free(md->av);
+    free(md->lc);
+    free(md->V);
+    free(md->W);
     memset(md, 0, sizeof *md);
 }
 
-static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
+typedef struct keyed {
+    double key;
+    int j;
+} keyed;
+
+static int keyed_order(const void *pa, const void *pb)
+{
+    const keyed *a = pa, *b = pb;
+    if (a->key != b->key)
+        return a->key < b->key ? -1 : 1;
+    return (a->j > b->j) - (a->j < b->j);
+}
+
+/* A (by columns), f, the outputs and the energy-scaled A (column-major,
+ * into a) from unit vectors on a linear copy of the chain. */
+static int mode_matrices(const ss_chain *c, xmode *md, double *a, ss_error *err)
 {
     size_t ns = ss_chain_state_size(c);
-    memset(md, 0, sizeof *md);
-    md->phase = phase;
-    md->idx = malloc(ns * sizeof *md->idx);
-    if (!md->idx)
-        return ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
-    int m = md->m = reduced_index(c, phase, md->idx);
-    size_t mm = (size_t)m * (size_t)m;
-    md->scale = malloc((size_t)m * sizeof(double));
-    md->A = malloc(mm * sizeof(double));
-    md->f[0] = malloc(2 * (size_t)m * sizeof(double));
-    md->lam = malloc((size_t)m * (sizeof(double complex) * (4 + N_OUT) + sizeof(double)));
-    md->v = malloc(2 * mm * sizeof(double complex));
-    md->c[0] = malloc((size_t)N_OUT * (size_t)m * sizeof(double));
-    /* LAPACK scratch */
-    double *a = malloc(mm * sizeof(double)), *vr = malloc(mm * sizeof(double));
-    double *wr = malloc(2 * (size_t)m * sizeof(double));
-    double complex *V = malloc(mm * sizeof(double complex)), *Vi = malloc(mm * sizeof(double complex));
-    int *ipiv = malloc((size_t)m * sizeof(int));
-    double *y = calloc(ns, sizeof(double)), *dy = malloc(ns * sizeof(double));
-    double *out = malloc(N_OUT * sizeof(double));
-    double *work = NULL;
+    int m = md->m, phase = md->phase;
+    size_t cap = 8 * (size_t)m + 8, nnz = 0;
+    double *y = calloc(ns, sizeof(double)), *dy = malloc(ns * sizeof(double)), out[N_OUT];
+    md->ari = malloc(cap * sizeof *md->ari);
+    md->av = malloc(cap * sizeof *md->av);
     int st = SS_OK;
-    if (!md->scale || !md->A || !md->f[0] || !md->lam || !md->v || !md->c[0] || !a || !vr || !wr || !V ||
-        !Vi || !ipiv || !y || !dy || !out) {
+    if (!y || !dy || !md->ari || !md->av) {
         st = ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
         goto done;
     }
-    md->f[1] = md->f[0] + m;
-    for (int o = 1; o < N_OUT; o++)
-        md->c[o] = md->c[0] + (size_t)o * (size_t)m;
-    for (int i = 0; i < m; i++)
-        md->scale[i] = coordinate_scale(c, md->idx[i]);
-
-    /* A from unit vectors on the linear copy of the chain. */
+    memset(a, 0, (size_t)m * (size_t)m * sizeof *a);
     ss_chain lin = *c;
     lin.drive.speed = 0.0;
     lin.drive.torque = 0.0;
@@ -254,12 +271,33 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
         memset(y, 0, ns * sizeof *y);
         y[md->idx[j]] = 1.0;
         ss_chain_derivative(&lin, phase, 0.0, y, dy);
-        for (int i = 0; i < m; i++)
-            md->A[(size_t)i * m + j] = dy[md->idx[i]];
+        md->acs[j] = (int)nnz;
+        for (int i = 0; i < m; i++) {
+            double v = dy[md->idx[i]];
+            if (v == 0.0)
+                continue;
+            if (nnz == cap) {
+                cap *= 2;
+                int *ri = realloc(md->ari, cap * sizeof *ri);
+                if (ri)
+                    md->ari = ri;
+                double *rv = realloc(md->av, cap * sizeof *rv);
+                if (rv)
+                    md->av = rv;
+                if (!ri || !rv) {
+                    st = ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
+                    goto done;
+                }
+            }
+            md->ari[nnz] = i;
+            md->av[nnz++] = v;
+            a[i + (size_t)j * m] = md->scale[i] * v / md->scale[j];
+        }
         outputs_of(&lin, phase, y, out);
         for (int o = 0; o < N_OUT; o++)
             md->c[o][j] = out[o];
     }
+    md->acs[m] = (int)nnz;
     /* f and the output constants from the fixed coordinates alone. */
     ss_chain_initial_state(c, y);
     for (int dir = 0; dir < 2; dir++) {
@@ -271,14 +309,69 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
     outputs_of(c, phase, y, out);
     for (int o = 0; o < N_OUT; o++)
         md->d[o] = out[o];
+done:
+    free(y);
+    free(dy);
+    return st;
+}
 
-    /* Energy-scaled A, column-major, and its eigen-decomposition. */
+static double dot(const double *x, const double *y, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += x[i] * y[i];
+    return s;
+}
+
+static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
+{
+    size_t ns = ss_chain_state_size(c);
+    memset(md, 0, sizeof *md);
+    md->phase = phase;
+    md->idx = malloc((ns + 3 * ns + 2) * sizeof *md->idx);
+    if (!md->idx)
+        return ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
+    int m = md->m = reduced_index(c, phase, md->idx);
+    size_t mm = (size_t)m * (size_t)m;
+    md->jr = md->idx + ns;
+    md->jc = md->jr + ns;
+    md->acs = md->jc + ns;
+    md->scale = malloc((size_t)m * (7 + 2 * N_OUT) * sizeof(double));
+    md->lc = malloc((size_t)m * (4 + N_OUT) * sizeof(double complex));
+    md->V = malloc(mm * sizeof(double));
+    md->W = malloc(mm * sizeof(double));
+    double *wr = malloc(3 * (size_t)m * sizeof(double));
+    int *ipiv = malloc((size_t)m * sizeof(int));
+    keyed *order = malloc((size_t)m * sizeof *order);
+    double *work = NULL;
+    int st = SS_OK;
+    if (!md->scale || !md->lc || !md->V || !md->W || !wr || !ipiv || !order) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
+        goto done;
+    }
+    md->f[0] = md->scale + m;
+    md->f[1] = md->f[0] + m;
+    for (int o = 0; o < N_OUT; o++)
+        md->c[o] = md->f[1] + m + (size_t)o * m;
+    md->lr = md->c[N_OUT - 1] + m;
+    md->ilr = md->lr + m;
+    md->gr[0] = md->ilr + m;
+    md->gr[1] = md->gr[0] + m;
+    md->Rr = md->gr[1] + m;
+    md->ilc = md->lc + m;
+    md->gc[0] = md->ilc + m;
+    md->gc[1] = md->gc[0] + m;
+    md->Rc = md->gc[1] + m;
     for (int i = 0; i < m; i++)
-        for (int j = 0; j < m; j++)
-            a[i + (size_t)j * m] = md->scale[i] * md->A[(size_t)i * m + j] / md->scale[j];
+        md->scale[i] = coordinate_scale(c, md->idx[i]);
+    /* W holds the energy-scaled A for dgeev (destroyed there), then V^-1. */
+    double *a = md->W, *vr = md->V;
+    st = mode_matrices(c, md, a, err);
+    if (st)
+        goto done;
     int info = 0, lwork = -1, one = 1;
     double wq = 0.0;
-    double *wi = wr + m;
+    double *wi = wr + m, *colsum = wi + m;
     dgeev_("N", "V", &m, a, &m, wr, wi, NULL, &one, vr, &m, &wq, &lwork, &info, 1, 1);
     lwork = info == 0 && wq >= 1.0 ? (int)wq : 4 * m;
     work = malloc((size_t)lwork * sizeof(double));
@@ -293,42 +386,67 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
                           phase == SS_PHASE_STICK ? "stick" : "slip", info);
         goto done;
     }
+    /* The complex V (column j + 1 of a pair the conjugate of column j),
+     * its LU factors, and V^-1 by blocks of columns of the identity (the
+     * solve treats each column alone, so this is V^-1 of one zgesv). Kept
+     * of V^-1: the real part of the row of a real eigenvalue (its imaginary
+     * part is rounding, which no output sees: its column of V and its
+     * output rows are real), the row of the first of each pair as its real
+     * part (row j of W) and imaginary part (row j + 1). */
+    double complex *Vf = malloc(mm * sizeof *Vf), *B = NULL;
+    int nb = m < 64 ? m : 64;
+    if (Vf)
+        B = malloc((size_t)m * (size_t)nb * sizeof *B);
+    if (!Vf || !B) {
+        free(Vf);
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
+        goto done;
+    }
     for (int j = 0; j < m; j++) {
         if (wi[j] != 0.0 && j + 1 < m) {
             for (int i = 0; i < m; i++) {
                 double re = vr[i + (size_t)j * m], im = vr[i + (size_t)(j + 1) * m];
-                V[i + (size_t)j * m] = complex_of(re, im);
-                V[i + (size_t)(j + 1) * m] = complex_of(re, -im);
+                Vf[i + (size_t)j * m] = complex_of(re, im);
+                Vf[i + (size_t)(j + 1) * m] = complex_of(re, -im);
             }
             j++;
         } else {
             for (int i = 0; i < m; i++)
-                V[i + (size_t)j * m] = vr[i + (size_t)j * m];
+                Vf[i + (size_t)j * m] = vr[i + (size_t)j * m];
         }
     }
     double vnorm = 0.0, vinorm = 0.0;
     for (int j = 0; j < m; j++) {
         double col = 0.0;
-        for (int i = 0; i < m; i++) {
-            col += cabs(V[i + (size_t)j * m]);
-            Vi[i + (size_t)j * m] = i == j ? 1.0 : 0.0;
-        }
+        for (int i = 0; i < m; i++)
+            col += cabs(Vf[i + (size_t)j * m]);
         vnorm = fmax(vnorm, col);
     }
-    double complex *Vf = (double complex *)malloc(mm * sizeof(double complex));
-    if (!Vf) {
-        st = ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
-        goto done;
+    zgetrf_(&m, &m, Vf, &m, ipiv, &info);
+    double *W = md->W;
+    for (int c0 = 0; c0 < m && info == 0; c0 += nb) {
+        int w = m - c0 < nb ? m - c0 : nb;
+        memset(B, 0, (size_t)m * (size_t)w * sizeof *B);
+        for (int k = 0; k < w; k++)
+            B[c0 + k + (size_t)k * m] = 1.0;
+        zgetrs_("N", &m, &w, Vf, &m, ipiv, B, &m, &info, 1);
+        for (int k = 0; k < w && info == 0; k++) {
+            const double complex *col = B + (size_t)k * m;
+            double sum = 0.0;
+            for (int i = 0; i < m; i++)
+                sum += cabs(col[i]);
+            vinorm = fmax(vinorm, sum);
+            for (int i = 0; i < m; i++) {
+                W[(size_t)i * m + c0 + k] = creal(col[i]);
+                if (wi[i] != 0.0 && i + 1 < m) {
+                    W[(size_t)(i + 1) * m + c0 + k] = cimag(col[i]);
+                    i++;
+                }
+            }
+        }
     }
-    memcpy(Vf, V, mm * sizeof *Vf);
-    zgesv_(&m, &m, Vf, &m, ipiv, Vi, &m, &info);
     free(Vf);
-    for (int j = 0; j < m && info == 0; j++) {
-        double col = 0.0;
-        for (int i = 0; i < m; i++)
-            col += cabs(Vi[i + (size_t)j * m]);
-        vinorm = fmax(vinorm, col);
-    }
+    free(B);
     double cond = vnorm * vinorm;
     if (info != 0 || !(cond <= COND_MAX)) {
         st = ss_error_set(err, SS_ERR_NUMERIC, "solver.method",
@@ -337,103 +455,133 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
         goto done;
     }
 
-    /* The stored terms: real eigenvalues and the first of each pair. */
-    md->wt = (double *)(md->lam + m);
-    double complex *gbuf = (double complex *)(md->wt + m);
-    md->g[0] = gbuf;
-    md->g[1] = gbuf + m;
-    for (int o = 0; o < N_OUT; o++)
-        md->R[o] = gbuf + (size_t)(2 + o) * m;
-    md->inv_lam = gbuf + (size_t)(2 + N_OUT) * m;
-    md->vi = md->v + mm;
-    int nt = 0;
+    /* The terms: real eigenvalues, ascending, and the first of each pair. */
+    int nr = 0, nc = 0;
     md->grow = 0.0;
     for (int j = 0; j < m; j++) {
-        int pair = wi[j] != 0.0 && j + 1 < m;
-        md->lam[nt] = complex_of(wr[j], wi[j]);
-        md->inv_lam[nt] = wr[j] == 0.0 && wi[j] == 0.0 ? 0.0 : 1.0 / md->lam[nt];
-        md->wt[nt] = pair ? 2.0 : 1.0;
         if (wr[j] > md->grow)
             md->grow = wr[j];
-        for (int i = 0; i < m; i++) {
-            md->v[(size_t)nt * m + i] = V[i + (size_t)j * m];
-            md->vi[(size_t)nt * m + i] = Vi[j + (size_t)i * m];
-        }
-        for (int dir = 0; dir < 2; dir++) {
-            double complex s = 0.0;
-            for (int i = 0; i < m; i++)
-                s += md->vi[(size_t)nt * m + i] * (md->scale[i] * md->f[dir][i]);
-            md->g[dir][nt] = s;
-        }
-        for (int o = 0; o < N_OUT; o++) {
-            double complex s = 0.0;
-            for (int i = 0; i < m; i++)
-                s += md->c[o][i] / md->scale[i] * md->v[(size_t)nt * m + i];
-            md->R[o][nt] = s;
-        }
-        nt++;
-        if (pair)
+        if (wi[j] != 0.0 && j + 1 < m) {
+            md->jc[nc] = j;
+            md->lc[nc] = complex_of(wr[j], wi[j]);
+            md->ilc[nc] = 1.0 / md->lc[nc];
+            nc++;
             j++;
+        } else {
+            order[nr++] = (keyed){wr[j], j};
+        }
     }
-    md->nt = nt;
+    qsort(order, (size_t)nr, sizeof *order, keyed_order);
+    md->nr = nr;
+    md->nc = nc;
+    double *sf = colsum, *cs = wr + m; /* scaled forcing; output row over scale (wi is no longer needed) */
+    for (int t = 0; t < nr; t++) {
+        md->jr[t] = order[t].j;
+        md->lr[t] = order[t].key;
+        /* as the complex division of the general term, so that 1/l rounds alike */
+        double complex lam = complex_of(order[t].key, 0.0);
+        md->ilr[t] = order[t].key == 0.0 ? 0.0 : creal(1.0 / lam);
+    }
+    for (int dir = 0; dir < 2; dir++) {
+        for (int i = 0; i < m; i++)
+            sf[i] = md->scale[i] * md->f[dir][i];
+        for (int t = 0; t < nr; t++)
+            md->gr[dir][t] = dot(md->W + (size_t)md->jr[t] * m, sf, m);
+        for (int t = 0; t < nc; t++) {
+            const double *wj = md->W + (size_t)md->jc[t] * m;
+            md->gc[dir][t] = complex_of(dot(wj, sf, m), dot(wj + m, sf, m));
+        }
+    }
+    for (int o = 0; o < N_OUT; o++) {
+        for (int i = 0; i < m; i++)
+            cs[i] = md->c[o][i] / md->scale[i];
+        for (int t = 0; t < nr; t++)
+            md->Rr[(size_t)t * N_OUT + o] = dot(cs, md->V + (size_t)md->jr[t] * m, m);
+        for (int t = 0; t < nc; t++) {
+            const double *vj = md->V + (size_t)md->jc[t] * m;
+            md->Rc[(size_t)t * N_OUT + o] = complex_of(dot(cs, vj, m), dot(cs, vj + m, m));
+        }
+    }
 done:
-    free(a);
-    free(vr);
     free(wr);
-    free(V);
-    free(Vi);
     free(ipiv);
-    free(y);
-    free(dy);
-    free(out);
+    free(order);
     free(work);
     return st;
 }
 
 /* ---- closed forms -------------------------------------------------------- */
 
-/* e^z, s phi1(z s / s) = (e^{l s} - 1)/l and (e^{l s} - 1 - l s)/l^2 for
- * z = l s; Q only when wanted. */
-static void basis(const xmode *md, double s, double complex *E, double complex *P, double complex *Q,
-                  double *ex)
+/* For one term, z = l s: E = e^z, P = s phi1(z) = (e^z - 1)/l and, when Q is
+ * not NULL, Q = s^2 phi2(z) = (e^z - 1 - z)/l^2 (by series for |z| < 1). */
+static inline void real_basis(double l, double il, double s, double *E, double *P, double *Q)
 {
-    for (int t = 0; t < md->nt; t++) {
-        double complex lam = md->lam[t];
-        double complex z = lam * s;
-        double re = creal(z), im = cimag(z);
-        double e = exp(re);
-        double complex ez = im == 0.0 ? complex_of(e, 0.0) : complex_of(e * cos(im), e * sin(im));
-        E[t] = ez;
-        ex[t] = e;
-        if (fabs(re) + fabs(im) < 1.0) {
-            /* Horner on the factorial series: phi1 = 1 + z/2 (1 + z/3 (1 + ...)) */
-            double complex h1 = 1.0, h2 = 1.0;
-            for (int k = 20; k >= 2; k--) {
-                h1 = 1.0 + z * h1 / (double)k;
-                h2 = 1.0 + z * h2 / (double)(k + 1);
-            }
-            /* h1 = phi1(z) = 1 + z/2! + z^2/3! + ...; h2 = 2 phi2(z) */
-            P[t] = s * h1;
-            if (Q)
-                Q[t] = 0.5 * s * s * h2;
-        } else {
-            /* |z| >= 1, so lam != 0: P = s phi1(z) = (e^z - 1) / lam,
-             * Q = s^2 phi2(z) = s (phi1(z) - 1) / lam */
-            double complex il = md->inv_lam[t];
-            P[t] = (ez - 1.0) * il;
-            if (Q)
-                Q[t] = s * (P[t] / s - 1.0) * il;
+    double z = l * s;
+    double e = z < DEAD_Z ? 0.0 : exp(z);
+    *E = e;
+    if (fabs(z) < 1.0) {
+        /* Horner on the factorial series: phi1 = 1 + z/2 (1 + z/3 (1 + ...)) */
+        double h1 = 1.0, h2 = 1.0;
+        for (int k = 20; k >= 2; k--) {
+            h1 = 1.0 + z * h1 / (double)k;
+            h2 = 1.0 + z * h2 / (double)(k + 1);
         }
+        /* h1 = phi1(z) = 1 + z/2! + z^2/3! + ...; h2 = 2 phi2(z) */
+        *P = s * h1;
+        if (Q)
+            *Q = 0.5 * s * s * h2;
+    } else {
+        *P = (e - 1.0) * il;
+        if (Q)
+            *Q = s * (*P / s - 1.0) * il;
     }
 }
 
-static double modal_sum(const xrun *r, const double complex *al, const double complex *be)
+static inline void complex_basis(double complex l, double complex il, double s, double complex *E,
+                                 double complex *P, double complex *Q, double *ex)
 {
-    double acc = 0.0;
-    const xmode *md = r->md;
-    for (int t = 0; t < md->nt; t++)
-        acc += md->wt[t] * (creal(al[t] * r->E[t]) + creal(be[t] * r->P[t]));
-    return acc;
+    double complex z = l * s;
+    double re = creal(z), im = cimag(z);
+    double e = re < DEAD_Z ? 0.0 : exp(re);
+    double complex ez = e == 0.0 ? 0.0 : complex_of(e * cos(im), e * sin(im));
+    *E = ez;
+    *ex = e;
+    if (fabs(re) + fabs(im) < 1.0) {
+        double complex h1 = 1.0, h2 = 1.0;
+        for (int k = 20; k >= 2; k--) {
+            h1 = 1.0 + z * h1 / (double)k;
+            h2 = 1.0 + z * h2 / (double)(k + 1);
+        }
+        *P = s * h1;
+        if (Q)
+            *Q = 0.5 * s * s * h2;
+    } else {
+        *P = (ez - 1.0) * il;
+        if (Q)
+            *Q = s * (*P / s - 1.0) * il;
+    }
+}
+
+/* Re(a b) without the C99 Annex G checks of a full complex product. */
+static inline double re_mul(double complex a, double complex b)
+{
+    return creal(a) * creal(b) - cimag(a) * cimag(b);
+}
+
+/* How many real terms have decayed to exactly 0 at s (a prefix). */
+static int dead_prefix(const xmode *md, double s)
+{
+    if (!(s > 0.0))
+        return 0;
+    int lo = 0, hi = md->nr; /* lr[t] s < DEAD_Z for t < lo; not for t >= hi */
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (md->lr[mid] * s < DEAD_Z)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
 }
 
 /* Starts a phase at t0 from the full state y0. */
@@ -441,33 +589,54 @@ static void phase_setup(xrun *r, int phase, double t0, const double *y0)
 {
     const ss_chain *c = r->c;
     const xmode *md = &r->mode[phase == SS_PHASE_STICK ? 0 : 1];
-    int m = md->m, nt = md->nt;
+    int m = md->m, nr = md->nr, nc = md->nc, back = phase == SS_PHASE_SLIP_BACKWARD;
     r->md = md;
     r->phase = phase;
     r->t0 = t0;
     memcpy(r->y0, y0, r->ns * sizeof *y0);
     r->friction = phase == SS_PHASE_STICK ? 0.0 : ss_chain_slip_friction(c, phase, 1.0);
-    r->gk = md->g[phase == SS_PHASE_SLIP_BACKWARD ? 1 : 0];
+    r->gr = md->gr[back];
+    r->gc = md->gc[back];
+    int ev = r->ev_out = phase == SS_PHASE_STICK ? O_HOLD : O_WB;
     for (int i = 0; i < m; i++)
         r->w1[i] = md->scale[i] * y0[md->idx[i]];
-    for (int t = 0; t < nt; t++) {
-        double complex s = 0.0;
-        const double complex *row = md->vi + (size_t)t * m;
-        for (int i = 0; i < m; i++)
-            s += row[i] * r->w1[i];
-        r->eta0[t] = s;
-    }
     for (int o = 0; o < N_OUT; o++)
-        for (int t = 0; t < nt; t++) {
-            r->al[o][t] = md->R[o][t] * r->eta0[t];
-            r->be[o][t] = md->R[o][t] * r->gk[t];
-            r->ga[o][t] = r->al[o][t] * md->lam[t] + r->be[o][t];
+        r->kr[o] = 0.0;
+    r->th0[0] = r->th1[0] = r->mg[0] = 0.0;
+    for (int t = 0; t < nr; t++) {
+        double e0 = r->er[t] = dot(md->W + (size_t)md->jr[t] * m, r->w1, m), g = r->gr[t];
+        const double *R = md->Rr + (size_t)t * N_OUT;
+        double *al = r->alr + (size_t)t * N_OUT, *be = r->ber + (size_t)t * N_OUT;
+        double *k0 = r->kr + (size_t)t * N_OUT, *k1 = k0 + N_OUT;
+        double il = md->ilr[t];
+        for (int o = 0; o < N_OUT; o++) {
+            al[o] = R[o] * e0;
+            be[o] = R[o] * g;
+            k1[o] = k0[o] + be[o] * -il; /* decayed: E = 0, P = -1/l */
         }
-    int o = r->ev_out = phase == SS_PHASE_STICK ? O_HOLD : O_WB;
-    for (int t = 0; t < nt; t++) {
-        r->aal[t] = md->wt[t] * cabs(r->al[o][t]);
-        r->abe[t] = md->wt[t] * cabs(r->be[o][t]);
-        r->m2[t] = md->wt[t] * cabs(r->ga[o][t] * md->lam[t]);
+        r->gar[t] = al[ev] * md->lr[t] + be[ev];
+        r->aar[t] = fabs(al[ev]);
+        r->abr[t] = fabs(be[ev]);
+        r->m2r[t] = fabs(r->gar[t] * md->lr[t]);
+        /* decayed, the bit angle's term is al P + be Q with P = -1/l, Q = -(1/l + s)/l */
+        r->th0[t + 1] = r->th0[t] + (al[O_WB] * -il + be[O_WB] * (-il * il));
+        r->th1[t + 1] = r->th1[t] + be[O_WB] * -il;
+        r->mg[t + 1] = r->mg[t] + r->abr[t] * fabs(il);
+    }
+    for (int t = 0; t < nc; t++) {
+        const double *wj = md->W + (size_t)md->jc[t] * m;
+        double complex e0 = r->ec[t] = complex_of(dot(wj, r->w1, m), dot(wj + m, r->w1, m));
+        double complex g = r->gc[t];
+        const double complex *R = md->Rc + (size_t)t * N_OUT;
+        double complex *al = r->alc + (size_t)t * N_OUT, *be = r->bec + (size_t)t * N_OUT;
+        for (int o = 0; o < N_OUT; o++) {
+            al[o] = R[o] * e0;
+            be[o] = R[o] * g;
+        }
+        r->gac[t] = al[ev] * md->lc[t] + be[ev];
+        r->aac[t] = 2.0 * cabs(al[ev]);
+        r->abc[t] = 2.0 * cabs(be[ev]);
+        r->m2c[t] = 2.0 * cabs(r->gac[t] * md->lc[t]);
     }
 }
 
@@ -475,45 +644,71 @@ static void phase_setup(xrun *r, int phase, double t0, const double *y0)
 static void state_at(xrun *r, double s)
 {
     const xmode *md = r->md;
-    int m = md->m, nt = md->nt;
-    basis(md, s, r->E, r->P, r->Q, r->ex);
+    int m = md->m, slip = r->phase != SS_PHASE_STICK;
+    double *ys = r->w2, th = 0.0;
+    memset(ys, 0, (size_t)m * sizeof *ys);
+    for (int t = 0; t < md->nr; t++) {
+        double E, P, Q;
+        real_basis(md->lr[t], md->ilr[t], s, &E, &P, &Q);
+        double eta = r->er[t] * E + r->gr[t] * P;
+        const double *v = md->V + (size_t)md->jr[t] * m;
+        for (int i = 0; i < m; i++)
+            ys[i] += v[i] * eta;
+        if (slip)
+            th += r->alr[(size_t)t * N_OUT + O_WB] * P + r->ber[(size_t)t * N_OUT + O_WB] * Q;
+    }
+    for (int t = 0; t < md->nc; t++) {
+        double complex E, P, Q;
+        double ex;
+        complex_basis(md->lc[t], md->ilc[t], s, &E, &P, &Q, &ex);
+        double complex eta = r->ec[t] * E + r->gc[t] * P;
+        double er = 2.0 * creal(eta), ei = 2.0 * cimag(eta);
+        const double *x = md->V + (size_t)md->jc[t] * m, *yv = x + m;
+        for (int i = 0; i < m; i++)
+            ys[i] += x[i] * er - yv[i] * ei;
+        if (slip)
+            th += 2.0 * (re_mul(r->alc[(size_t)t * N_OUT + O_WB], P) + re_mul(r->bec[(size_t)t * N_OUT + O_WB], Q));
+    }
     memcpy(r->y, r->y0, r->ns * sizeof *r->y);
-    for (int t = 0; t < nt; t++)
-        r->eta[t] = r->eta0[t] * r->E[t] + r->gk[t] * r->P[t];
-    for (int i = 0; i < m; i++) {
-        double acc = 0.0;
-        for (int t = 0; t < nt; t++)
-            acc += md->wt[t] * creal(md->v[(size_t)t * m + i] * r->eta[t]);
-        r->y[md->idx[i]] = acc / md->scale[i];
-    }
-    if (r->phase != SS_PHASE_STICK) {
-        double th = 0.0;
-        for (int t = 0; t < nt; t++)
-            th += md->wt[t] * creal(r->al[O_WB][t] * r->P[t] + r->be[O_WB][t] * r->Q[t]);
+    for (int i = 0; i < m; i++)
+        r->y[md->idx[i]] = ys[i] / md->scale[i];
+    if (slip)
         r->y[SS_CHAIN_BIT_ANGLE(r->c)] = r->y0[SS_CHAIN_BIT_ANGLE(r->c)] + th;
-    }
 }
 
-/* A grid sample at s into the phase, from the modal outputs. */
+/* A grid sample at s into the phase, from the modal outputs: the terms
+ * decayed to 0 by their constants, the others O(N_OUT) each. */
 static void sample_at(xrun *r, double t, double s, ss_chain_sample *out)
 {
     const xmode *md = r->md;
-    basis(md, s, r->E, r->P, r->Q, r->ex);
-    double v[N_OUT];
+    int slip = r->phase != SS_PHASE_STICK, k0 = dead_prefix(md, s);
+    double v[N_OUT], th = r->th0[k0] + s * r->th1[k0];
     for (int o = 0; o < N_OUT; o++)
-        v[o] = md->d[o] + modal_sum(r, r->al[o], r->be[o]);
-    double theta = r->y0[SS_CHAIN_BIT_ANGLE(r->c)];
-    if (r->phase != SS_PHASE_STICK) {
-        double th = 0.0;
-        for (int t2 = 0; t2 < md->nt; t2++)
-            th += md->wt[t2] * creal(r->al[O_WB][t2] * r->P[t2] + r->be[O_WB][t2] * r->Q[t2]);
-        theta += th;
+        v[o] = r->kr[(size_t)k0 * N_OUT + o];
+    for (int k = k0; k < md->nr; k++) {
+        double E, P, Q = 0.0;
+        real_basis(md->lr[k], md->ilr[k], s, &E, &P, slip ? &Q : NULL);
+        const double *al = r->alr + (size_t)k * N_OUT, *be = r->ber + (size_t)k * N_OUT;
+        for (int o = 0; o < N_OUT; o++)
+            v[o] += al[o] * E + be[o] * P;
+        th += al[O_WB] * P + be[O_WB] * Q;
     }
+    for (int k = 0; k < md->nc; k++) {
+        double complex E, P, Q = 0.0;
+        double ex;
+        complex_basis(md->lc[k], md->ilc[k], s, &E, &P, slip ? &Q : NULL, &ex);
+        const double complex *al = r->alc + (size_t)k * N_OUT, *be = r->bec + (size_t)k * N_OUT;
+        for (int o = 0; o < N_OUT; o++)
+            v[o] += 2.0 * (re_mul(al[o], E) + re_mul(be[o], P));
+        th += 2.0 * (re_mul(al[O_WB], P) + re_mul(be[O_WB], Q));
+    }
+    for (int o = 0; o < N_OUT; o++)
+        v[o] += md->d[o];
     out->t = t;
-    out->bit_angle = theta;
-    out->bit_speed = r->phase == SS_PHASE_STICK ? 0.0 : v[O_WB];
+    out->bit_angle = r->y0[SS_CHAIN_BIT_ANGLE(r->c)] + (slip ? th : 0.0);
+    out->bit_speed = slip ? v[O_WB] : 0.0;
     out->bit_torque = v[O_BITTQ];
-    out->friction_torque = r->phase == SS_PHASE_STICK ? v[O_HOLD] : -r->friction; /* T_f, as ss_chain_sample_fill */
+    out->friction_torque = slip ? -r->friction : v[O_HOLD]; /* T_f, as ss_chain_sample_fill */
     out->drive_speed = v[O_W0];
     out->drive_torque = v[O_MOTOR];
     out->surface_torque = v[O_SURF];
@@ -539,14 +734,16 @@ static int departure(xrun *r, const side *sd, double *val)
     const double *f = md->f[r->phase == SS_PHASE_SLIP_BACKWARD ? 1 : 0], *cr = md->c[r->ev_out];
     double *v = r->w1, *mag = r->w2, *nv = r->w3, *nmag = r->w4;
     for (int i = 0; i < m; i++) {
-        double acc = f[i], ab = fabs(f[i]);
-        for (int j = 0; j < m; j++) {
-            double a = md->A[(size_t)i * m + j] * r->y0[md->idx[j]];
-            acc += a;
-            ab += fabs(a);
+        v[i] = f[i];
+        mag[i] = fabs(f[i]);
+    }
+    for (int j = 0; j < m; j++) {
+        double yj = r->y0[md->idx[j]];
+        for (int q = md->acs[j]; q < md->acs[j + 1]; q++) {
+            double a = md->av[q] * yj;
+            v[md->ari[q]] += a;
+            mag[md->ari[q]] += fabs(a);
         }
-        v[i] = acc;
-        mag[i] = ab;
     }
     for (int order = 1; order <= MAX_ORDER; order++) {
         double d = 0.0, tol = 0.0;
@@ -560,16 +757,13 @@ static int departure(xrun *r, const side *sd, double *val)
             return order;
         }
         /* the next derivative, A v, with the magnitudes carried along */
-        for (int i = 0; i < m; i++) {
-            double acc = 0.0, ab = 0.0;
-            for (int j = 0; j < m; j++) {
-                double a = md->A[(size_t)i * m + j];
-                acc += a * v[j];
-                ab += fabs(a) * mag[j];
+        memset(nv, 0, (size_t)m * sizeof *nv);
+        memset(nmag, 0, (size_t)m * sizeof *nmag);
+        for (int j = 0; j < m; j++)
+            for (int q = md->acs[j]; q < md->acs[j + 1]; q++) {
+                nv[md->ari[q]] += md->av[q] * v[j];
+                nmag[md->ari[q]] += fabs(md->av[q]) * mag[j];
             }
-            nv[i] = acc;
-            nmag[i] = ab;
-        }
         double *sw = v;
         v = nv;
         nv = sw;
@@ -584,13 +778,15 @@ static int departure(xrun *r, const side *sd, double *val)
 static double deriv_bound(const xrun *r, int k, double h)
 {
     const xmode *md = r->md;
-    const double complex *ga = r->ga[r->ev_out];
     double acc = 0.0;
-    for (int t = 0; t < md->nt; t++) {
-        double complex lam = md->lam[t];
-        double lk = pow(cabs(lam), k - 1);
+    for (int t = 0; t < md->nr; t++) {
+        double re = md->lr[t];
+        acc += fabs(r->gar[t]) * pow(fabs(re), k - 1) * (re > 0.0 ? exp(re * h) : 1.0);
+    }
+    for (int t = 0; t < md->nc; t++) {
+        double complex lam = md->lc[t];
         double re = creal(lam);
-        acc += md->wt[t] * cabs(ga[t]) * lk * (re > 0.0 ? exp(re * h) : 1.0);
+        acc += 2.0 * cabs(r->gac[t]) * pow(cabs(lam), k - 1) * (re > 0.0 ? exp(re * h) : 1.0);
     }
     return acc;
 }
@@ -625,14 +821,23 @@ static void event_output(xrun *r, double s, double *L, double *L1, double *L2)
 {
     const xmode *md = r->md;
     int o = r->ev_out;
-    basis(md, s, r->E, r->P, NULL, r->ex);
     double a = md->d[o], a1 = 0.0, a2 = 0.0;
-    for (int t = 0; t < md->nt; t++) {
-        double w = md->wt[t];
-        double complex gE = r->ga[o][t] * r->E[t];
-        a += w * (creal(r->al[o][t] * r->E[t]) + creal(r->be[o][t] * r->P[t]));
-        a1 += w * creal(gE);
-        a2 += w * creal(gE * md->lam[t]);
+    for (int t = 0; t < md->nr; t++) {
+        double E, P;
+        real_basis(md->lr[t], md->ilr[t], s, &E, &P, NULL);
+        double gE = r->gar[t] * E;
+        a += r->alr[(size_t)t * N_OUT + o] * E + r->ber[(size_t)t * N_OUT + o] * P;
+        a1 += gE;
+        a2 += gE * md->lr[t];
+    }
+    for (int t = 0; t < md->nc; t++) {
+        double complex E, P;
+        double ex;
+        complex_basis(md->lc[t], md->ilc[t], s, &E, &P, NULL, &ex);
+        double complex gE = r->gac[t] * E;
+        a += 2.0 * (re_mul(r->alc[(size_t)t * N_OUT + o], E) + re_mul(r->bec[(size_t)t * N_OUT + o], P));
+        a1 += 2.0 * creal(gE);
+        a2 += 2.0 * re_mul(gE, md->lc[t]);
     }
     *L = a;
     *L1 = a1;
@@ -683,20 +888,27 @@ static double graze_point(xrun *r, const side *sd, double s, double tol)
 static int search(xrun *r, const side *sd, int nsd, double s, double s_max, double *s_ev)
 {
     const xmode *md = r->md;
-    int nt = md->nt, o = r->ev_out;
+    int o = r->ev_out;
     double hcap = md->grow > 0.0 ? 1.0 / md->grow : INFINITY;
-    const double complex *al = r->al[o], *be = r->be[o], *ga = r->ga[o];
     for (long it = 0; it < MAX_SEARCH; it++) {
-        double L = md->d[o], L1 = 0.0, mag = fabs(md->d[o]), M2 = 0.0;
-        basis(md, s, r->E, r->P, NULL, r->ex);
-        for (int t = 0; t < nt; t++) {
-            double complex E = r->E[t], P = r->P[t];
-            double w = md->wt[t];
-            L += w * (creal(al[t] * E) + creal(be[t] * P));
-            L1 += w * creal(ga[t] * E);
-            mag += r->aal[t] * r->ex[t] + r->abe[t] * (fabs(creal(P)) + fabs(cimag(P)));
-            double re = creal(md->lam[t]);
-            M2 += r->m2[t] * r->ex[t] * (re > 0.0 ? exp(re * hcap) : 1.0);
+        int k0 = dead_prefix(md, s);
+        double L = md->d[o] + r->kr[(size_t)k0 * N_OUT + o], L1 = 0.0, mag = fabs(md->d[o]) + r->mg[k0], M2 = 0.0;
+        for (int t = k0; t < md->nr; t++) {
+            double E, P, re = md->lr[t];
+            real_basis(re, md->ilr[t], s, &E, &P, NULL);
+            L += r->alr[(size_t)t * N_OUT + o] * E + r->ber[(size_t)t * N_OUT + o] * P;
+            L1 += r->gar[t] * E;
+            mag += r->aar[t] * E + r->abr[t] * fabs(P);
+            M2 += r->m2r[t] * E * (re > 0.0 ? exp(re * hcap) : 1.0);
+        }
+        for (int t = 0; t < md->nc; t++) {
+            double complex E, P;
+            double ex, re = creal(md->lc[t]);
+            complex_basis(md->lc[t], md->ilc[t], s, &E, &P, NULL, &ex);
+            L += 2.0 * (re_mul(r->alc[(size_t)t * N_OUT + o], E) + re_mul(r->bec[(size_t)t * N_OUT + o], P));
+            L1 += 2.0 * re_mul(r->gac[t], E);
+            mag += r->aac[t] * ex + r->abc[t] * (fabs(creal(P)) + fabs(cimag(P)));
+            M2 += r->m2c[t] * ex * (re > 0.0 ? exp(re * hcap) : 1.0);
         }
         double h = INFINITY;
         int kmin = -1;
@@ -818,33 +1030,39 @@ static int exact_run(const ss_chain *c, const ss_chain_options *o, ss_chain_samp
         return st;
     }
     size_t mmax = (size_t)r.mode[1].m > (size_t)r.mode[0].m ? (size_t)r.mode[1].m : (size_t)r.mode[0].m;
-    size_t nc = (size_t)(3 * N_OUT + 5) * mmax, nd = 2 * r.ns + 8 * mmax;
+    /* doubles: y0, y; w1..w4; real terms er, alr, ber, gar, aar, abr, m2r,
+     * kr, th0, th1, mg; complex terms aac, abc, m2c. Complex: ec, alc, bec, gac. */
+    size_t nd = 2 * r.ns + 4 * mmax + (8 + 3 * N_OUT) * mmax + N_OUT + 3 + 3 * mmax;
+    size_t nc = (2 + 2 * N_OUT) * mmax;
     r.y0 = malloc(nd * sizeof(double) + nc * sizeof(double complex));
     if (!r.y0) {
         run_free(&r);
         return ss_error_set(err, SS_ERR_NOMEM, "", "exact path: out of memory");
     }
     double complex *cb = (double complex *)(r.y0 + nd);
-    for (int k = 0; k < N_OUT; k++) {
-        r.al[k] = cb + (size_t)(3 * k) * mmax;
-        r.be[k] = cb + (size_t)(3 * k + 1) * mmax;
-        r.ga[k] = cb + (size_t)(3 * k + 2) * mmax;
-    }
-    cb += (size_t)(3 * N_OUT) * mmax;
-    r.eta0 = cb;
-    r.E = cb + mmax;
-    r.P = cb + 2 * mmax;
-    r.Q = cb + 3 * mmax;
-    r.eta = cb + 4 * mmax;
+    r.ec = cb;
+    r.alc = r.ec + mmax;
+    r.bec = r.alc + (size_t)N_OUT * mmax;
+    r.gac = r.bec + (size_t)N_OUT * mmax;
     r.y = r.y0 + r.ns;
-    r.aal = r.y + r.ns;
-    r.abe = r.aal + mmax;
-    r.m2 = r.abe + mmax;
-    r.ex = r.m2 + mmax;
-    r.w1 = r.ex + mmax;
+    r.w1 = r.y + r.ns;
     r.w2 = r.w1 + mmax;
     r.w3 = r.w2 + mmax;
     r.w4 = r.w3 + mmax;
+    r.er = r.w4 + mmax;
+    r.alr = r.er + mmax;
+    r.ber = r.alr + (size_t)N_OUT * mmax;
+    r.gar = r.ber + (size_t)N_OUT * mmax;
+    r.aar = r.gar + mmax;
+    r.abr = r.aar + mmax;
+    r.m2r = r.abr + mmax;
+    r.kr = r.m2r + mmax;
+    r.th0 = r.kr + (size_t)N_OUT * (mmax + 1);
+    r.th1 = r.th0 + mmax + 1;
+    r.mg = r.th1 + mmax + 1;
+    r.aac = r.mg + mmax + 1;
+    r.abc = r.aac + mmax;
+    r.m2c = r.abc + mmax;
 
     long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const size_t b = c->nodes - 1;
