@@ -512,6 +512,23 @@ done:
 
 /* ---- closed forms -------------------------------------------------------- */
 
+/* phi1(z) = sum_j z^j / (j+1)! and 2 phi2(z) = sum_j 2 z^j / (j+2)!, j < 20
+ * (|z| < 1: the first term left out is below 1e-19 of the sum), as
+ * correctly rounded coefficients for Horner's rule. */
+static const double PHI1[20] = {1.0, 0.5, 0.16666666666666666, 0.041666666666666664, 0.008333333333333333,
+                                0.001388888888888889, 0.0001984126984126984, 2.48015873015873e-05,
+                                2.7557319223985893e-06, 2.755731922398589e-07, 2.505210838544172e-08,
+                                2.08767569878681e-09, 1.6059043836821613e-10, 1.1470745597729725e-11,
+                                7.647163731819816e-13, 4.779477332387385e-14, 2.8114572543455206e-15,
+                                1.5619206968586225e-16, 8.22063524662433e-18, 4.110317623312165e-19};
+static const double PHI2[20] = {1.0, 0.3333333333333333, 0.08333333333333333, 0.016666666666666666,
+                                0.002777777777777778, 0.0003968253968253968, 4.96031746031746e-05,
+                                5.5114638447971785e-06, 5.511463844797178e-07, 5.010421677088344e-08,
+                                4.17535139757362e-09, 3.2118087673643227e-10, 2.294149119545945e-11,
+                                1.5294327463639633e-12, 9.55895466477477e-14, 5.622914508691041e-15,
+                                3.123841393717245e-16, 1.644127049324866e-17, 8.22063524662433e-19,
+                                3.9145882126782525e-20};
+
 /* For one term, z = l s: E = e^z, P = s phi1(z) = (e^z - 1)/l and, when Q is
  * not NULL, Q = s^2 phi2(z) = (e^z - 1 - z)/l^2 (by series for |z| < 1). */
 static inline void real_basis(double l, double il, double s, double *E, double *P, double *Q)
@@ -520,20 +537,20 @@ static inline void real_basis(double l, double il, double s, double *E, double *
     double e = z < DEAD_Z ? 0.0 : exp(z);
     *E = e;
     if (fabs(z) < 1.0) {
-        /* Horner on the factorial series: phi1 = 1 + z/2 (1 + z/3 (1 + ...)) */
-        double h1 = 1.0, h2 = 1.0;
-        for (int k = 20; k >= 2; k--) {
-            h1 = 1.0 + z * h1 / (double)k;
-            h2 = 1.0 + z * h2 / (double)(k + 1);
-        }
-        /* h1 = phi1(z) = 1 + z/2! + z^2/3! + ...; h2 = 2 phi2(z) */
+        double h1 = PHI1[19];
+        for (int j = 18; j >= 0; j--)
+            h1 = h1 * z + PHI1[j];
         *P = s * h1;
-        if (Q)
+        if (Q) {
+            double h2 = PHI2[19];
+            for (int j = 18; j >= 0; j--)
+                h2 = h2 * z + PHI2[j];
             *Q = 0.5 * s * s * h2;
+        }
     } else {
         *P = (e - 1.0) * il;
         if (Q)
-            *Q = s * (*P / s - 1.0) * il;
+            *Q = (*P - s) * il;
     }
 }
 
@@ -547,18 +564,26 @@ static inline void complex_basis(double complex l, double complex il, double s, 
     *E = ez;
     *ex = e;
     if (fabs(re) + fabs(im) < 1.0) {
-        double complex h1 = 1.0, h2 = 1.0;
-        for (int k = 20; k >= 2; k--) {
-            h1 = 1.0 + z * h1 / (double)k;
-            h2 = 1.0 + z * h2 / (double)(k + 1);
+        double h1r = PHI1[19], h1i = 0.0;
+        for (int j = 18; j >= 0; j--) {
+            double t = h1r * re - h1i * im + PHI1[j];
+            h1i = h1r * im + h1i * re;
+            h1r = t;
         }
-        *P = s * h1;
-        if (Q)
-            *Q = 0.5 * s * s * h2;
+        *P = s * complex_of(h1r, h1i);
+        if (Q) {
+            double h2r = PHI2[19], h2i = 0.0;
+            for (int j = 18; j >= 0; j--) {
+                double t = h2r * re - h2i * im + PHI2[j];
+                h2i = h2r * im + h2i * re;
+                h2r = t;
+            }
+            *Q = 0.5 * s * s * complex_of(h2r, h2i);
+        }
     } else {
         *P = (ez - 1.0) * il;
         if (Q)
-            *Q = s * (*P / s - 1.0) * il;
+            *Q = (*P - s) * il;
     }
 }
 
