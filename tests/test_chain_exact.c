@@ -692,6 +692,67 @@ static void test_errors(void)
     ss_chain_free(&c);
 }
 
+/* ---- 6. grid samples against the full state ------------------------------- */
+
+/* A stiff string with strong Kelvin-Voigt damping: its fast overdamped modes
+ * decay to exactly 0 (e^{l s} underflows) within milliseconds of a switch,
+ * so most grid samples take those terms as the per-phase constants of the
+ * output rows. Every grid sample's outputs must agree with the outputs of
+ * the full state at that instant (ss_chain_sample_fill on the state that
+ * the run hands to the state hook, which sums every modal term into the
+ * state first), to rounding. */
+static void test_outputs(int count)
+{
+    for (int k = 0; k < count; k++) {
+        int drive = k % 3;
+        size_t n = 10 + (size_t)(urand() * 30.0);
+        ss_chain *c = random_chain(n, drive);
+        for (size_t i = 0; i + 1 < n; i++) {
+            c->stiffness[i] *= logu(10.0, 1000.0);
+            c->damping[i] = 0.05 * c->stiffness[i];
+        }
+        char label[64];
+        snprintf(label, sizeof label, "outputs drive %d n %zu #%d", drive, n, k);
+        ss_chain_options o = {SS_METHOD_EXACT, 5.0, 1e-3, 0.0, 0.0, 0};
+        srec r = {0};
+        crec a = {0};
+        r.ns = ss_chain_state_size(c);
+        ss_error err;
+        int st = ss_chain_exact_run_states(c, &o, crec_fn, &a, srec_fn, &r, NULL, &err);
+        CHECK(st == SS_OK, "%s: status %d (%s)", label, st, err.message);
+        CHECK(a.n == r.n, "%s: %zu samples, %zu states", label, a.n, r.n);
+        double scale[7] = {0};
+        for (size_t j = 0; j < a.n; j++) {
+            const ss_chain_sample *p = &a.s[j];
+            double v[7] = {p->bit_angle, p->bit_speed, p->bit_torque, p->drive_speed,
+                           p->drive_torque, p->surface_torque, p->twist};
+            for (int q = 0; q < 7; q++)
+                scale[q] = fmax(scale[q], fabs(v[q]));
+        }
+        double worst = 0.0;
+        for (size_t j = 0; st == SS_OK && j < a.n && j < r.n; j++) {
+            if (r.event[j])
+                continue;
+            const double *y = r.y + j * r.ns;
+            ss_chain_sample ref;
+            ss_chain_sample_fill(c, r.t[j], y, r.phase[j], 0.0, 0, &ref);
+            const ss_chain_sample *p = &a.s[j];
+            double v[7] = {p->bit_angle, p->bit_speed, p->bit_torque, p->drive_speed,
+                           p->drive_torque, p->surface_torque, p->twist};
+            double w[7] = {ref.bit_angle, ref.bit_speed, ref.bit_torque, ref.drive_speed,
+                           ref.drive_torque, ref.surface_torque, ref.twist};
+            for (int q = 0; q < 7; q++)
+                worst = fmax(worst, fabs(v[q] - w[q]) / (scale[q] + 1e-300));
+            CHECK(p->t == r.t[j] && p->phase == r.phase[j], "%s: sample %zu at %g, state at %g", label, j, p->t,
+                  r.t[j]);
+        }
+        CHECK(worst <= 1e-9, "%s: grid outputs differ from the full state's by %.3g of their range", label, worst);
+        srec_free(&r);
+        free(a.s);
+        ss_chain_free(&c);
+    }
+}
+
 int main(void)
 {
     int vg = UNDER_VALGRIND();
@@ -706,6 +767,7 @@ int main(void)
     for (int drive = 0; drive < 3; drive++)
         test_rk(drive, vg ? 2000 : 40000);
     test_grazing(vg ? 2 : 20);
+    test_outputs(vg ? 2 : 12);
     test_errors();
     return check_report("test_chain_exact");
 }
