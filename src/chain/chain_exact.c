@@ -991,21 +991,46 @@ static int search(xrun *r, const side *sd, int nsd, double s, double s_max, doub
  * and the tie margin of the events. Returns the smallest such s_c (by
  * bisection on B, to 1e-6 relative), or INFINITY: a mode that does not decay,
  * a steady value on the wrong side, or a proof later than 1e12 s. */
+/* The bound B(s) of the comment above, over the real terms (weight 1) and
+ * the complex ones (weight 2: the conjugate is not stored). */
+static double transient_bound(const xrun *r, double s)
+{
+    const xmode *md = r->md;
+    int o = r->ev_out;
+    double b = 0.0;
+    for (int t = 0; t < md->nr; t++) {
+        size_t k = (size_t)t * N_OUT + o;
+        b += fabs(r->alr[k] + r->ber[k] * md->ilr[t]) * exp(md->lr[t] * s);
+    }
+    for (int t = 0; t < md->nc; t++) {
+        size_t k = (size_t)t * N_OUT + o;
+        b += 2.0 * cabs(r->alc[k] + r->bec[k] * md->ilc[t]) * exp(creal(md->lc[t]) * s);
+    }
+    return b;
+}
+
 static double certified_after(const xrun *r)
 {
     const xmode *md = r->md;
     int o = r->ev_out;
-    double fstar = md->d[o], terms = fabs(md->d[o]), b0 = 0.0, sigma = INFINITY;
-    for (int t = 0; t < md->nt; t++) {
-        double re = creal(md->lam[t]);
+    double fstar = md->d[o], terms = fabs(md->d[o]), sigma = INFINITY;
+    for (int t = 0; t < md->nr; t++) {
+        if (!(md->lr[t] < 0.0))
+            return INFINITY;
+        size_t k = (size_t)t * N_OUT + o;
+        double bl = r->ber[k] * md->ilr[t];
+        fstar -= bl;
+        terms += fabs(r->alr[k]) + fabs(bl);
+        sigma = fmin(sigma, -md->lr[t]);
+    }
+    for (int t = 0; t < md->nc; t++) {
+        double re = creal(md->lc[t]);
         if (!(re < 0.0))
             return INFINITY;
-        double complex bl = r->be[o][t] * md->inv_lam[t];
-        double w = md->wt[t];
-        fstar -= w * creal(bl);
-        double ck = w * cabs(r->al[o][t] + bl);
-        b0 += ck;
-        terms += w * (cabs(r->al[o][t]) + cabs(bl));
+        size_t k = (size_t)t * N_OUT + o;
+        double complex bl = r->bec[k] * md->ilc[t];
+        fstar -= 2.0 * creal(bl);
+        terms += 2.0 * (cabs(r->alc[k]) + cabs(bl));
         sigma = fmin(sigma, -re);
     }
     double margin = 1e-8 * terms + TIE_ULPS * DBL_EPSILON * terms;
@@ -1016,6 +1041,7 @@ static double certified_after(const xrun *r)
         gap = (double)r->phase * fstar - margin;
     if (!(gap > 0.0))
         return INFINITY;
+    double b0 = transient_bound(r, 0.0);
     if (b0 < gap)
         return 0.0;
     /* B(s) <= b0 e^{-sigma s}: an upper end of the bracket. */
@@ -1023,10 +1049,8 @@ static double certified_after(const xrun *r)
     if (!(hi < 1e12))
         return INFINITY;
     for (int it = 0; it < 200 && hi - lo > 1e-6 * hi; it++) {
-        double mid = 0.5 * (lo + hi), b = 0.0;
-        for (int t = 0; t < md->nt; t++)
-            b += md->wt[t] * cabs(r->al[o][t] + r->be[o][t] * md->inv_lam[t]) * exp(creal(md->lam[t]) * mid);
-        if (b < gap)
+        double mid = 0.5 * (lo + hi);
+        if (transient_bound(r, mid) < gap)
             hi = mid;
         else
             lo = mid;
