@@ -98,6 +98,8 @@ struct cJSON;
 int cli_json_print(struct cJSON *root);
 /* Adds v as a number, or null when it is not finite. */
 void cli_json_number(struct cJSON *obj, const char *key, double v);
+/* The same as an item (for arrays): a number that reads back exactly, or null. */
+struct cJSON *cli_json_number_item(double v);
 
 void cli_params_print(const ss_params *p, int paper_reference);
 struct cJSON *cli_params_json(const ss_params *p);

@@ -58,7 +58,7 @@ cJSON *cli_params_json(const ss_params *p)
     cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
     cJSON *ts = cJSON_AddArrayToObject(o, "static_torque_Nm");
     for (size_t i = 0; i < p->n_cases; i++)
-        cJSON_AddItemToArray(ts, cJSON_CreateNumber(p->static_torque[i]));
+        cJSON_AddItemToArray(ts, cli_json_number_item(p->static_torque[i]));
     cJSON_AddStringToObject(o, "damping_model", p->model->name);
     cJSON_AddNumberToObject(o, "sections", (double)p->n_sections);
     return o;

@@ -1,17 +1,31 @@
-/* JSON output through cJSON (Debian's libcjson): numbers print so they
- * read back exactly (%.15g, else %.17g), and NaN/Inf become null. */
+/* JSON output through cJSON (Debian's libcjson). Numbers are written as
+ * the shortest of %.15g, %.16g and %.17g that reads back as exactly the
+ * same double (cJSON's own printer accepts %.15g when it reads back within
+ * an ulp or so, which is not a round trip), and NaN/Inf become null. The
+ * program never calls setlocale, so printf's decimal point is '.'. */
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "cli.h"
 
+cJSON *cli_json_number_item(double v)
+{
+    if (!isfinite(v))
+        return cJSON_CreateNull();
+    char text[32];
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(text, sizeof text, "%.*g", digits, v);
+        if (strtod(text, NULL) == v)
+            break;
+    }
+    return cJSON_CreateRaw(text);
+}
+
 void cli_json_number(cJSON *obj, const char *key, double v)
 {
-    if (isfinite(v))
-        cJSON_AddNumberToObject(obj, key, v);
-    else
-        cJSON_AddNullToObject(obj, key);
+    cJSON_AddItemToObject(obj, key, cli_json_number_item(v));
 }
 
 int cli_json_print(cJSON *root)

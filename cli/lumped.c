@@ -54,7 +54,7 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         cJSON_AddStringToObject(o, "friction_law", law);
         cJSON *f = cJSON_AddArrayToObject(o, "natural_frequencies_rad_s");
         for (size_t i = 0; i < nw; i++)
-            cJSON_AddItemToArray(f, cJSON_CreateNumber(w[i]));
+            cJSON_AddItemToArray(f, cli_json_number_item(w[i]));
     } else {
         printf("Lumped string (docs/lumped.md)\n");
         printf("  nodes                  %-10zu (%zu elements; node 0 the top drive)\n", ch->nodes, ch->nodes - 1);

@@ -1207,6 +1207,12 @@ def test_map():
         else:
             ok = ok and row[3] == "" and close(float(row[5]), phi) and float(row[6]) == 0 and float(row[7]) == 0
         check("map cell mu_s=%s rpm=%s agrees with cycle" % (row[0], row[1]), ok, repr((row, case)))
+        if case["stick_slip"]:
+            # The same computation written by two printers that both round-trip
+            # (the map's CSV, cycle's JSON): the same doubles, to the last bit.
+            check("map cell mu_s=%s rpm=%s: period and peak read back as cycle's JSON doubles" % (row[0], row[1]),
+                  float(row[3]) == case["period_s"] and float(row[5]) == case["peak_bit_speed_rad_s"],
+                  repr((row[3], case["period_s"], row[5], case["peak_bit_speed_rad_s"])))
     for rpm, cells in by_rpm.items():
         c = run(["critical", "--param", "friction.mu_s", "--json", "-s", "drive.rpm=%r" % rpm])
         crit = json.loads(c.out)["value"]

@@ -80,8 +80,8 @@ for cell in cells():
           f"{label}: stick_slip {cell['stick_slip']!r} vs cycle {case['stick_slip']}")
     if cell["verdict"] == "stick-slip":
         k, period = int(cell["cycle_breakaways"]), float(cell["period_s"])
-        # The same computation; the CSV is exact, cJSON's %.15g loses up to an ulp or two.
-        check(k == case["cycle_breakaways"] and abs(period - case["period_s"]) <= 1e-15 * period,
+        # The same computation, and both outputs round-trip (CSV and JSON): equal doubles.
+        check(k == case["cycle_breakaways"] and period == case["period_s"],
               f"{label}: k {k}, period {period} vs cycle {case['cycle_breakaways']}, {case['period_s']}")
         # A long explicit run: its breakaways after the verdict repeat k apart with the period.
         t, _ = history(cell, case["verdict_time_s"] + 5 * period)
