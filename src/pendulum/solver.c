@@ -58,7 +58,8 @@ static double slip_speed(const ss_solver *s, const ss_oscillator *o, ss_response
  * and v'' come in closed form from one exponential and one sincos) from a
  * first guess (half-cosine inversion between two extrema, else regula
  * falsi), kept inside the shrinking bracket (bisection when a
- * step leaves it or stalls), until the step is a few ulps. */
+ * step leaves it or stalls), until the step is a few ulps (tested before
+ * the bracket: a converged step may round onto an end of it). */
 static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_response d1, int sign, double lo,
                             double glo, double hi, double ghi, int between_extrema)
 {
@@ -89,6 +90,11 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
         double den = 2.0 * g1 * g1 - g * g2;
         double step = (den != 0.0) ? 2.0 * g * g1 / den : NAN;
         double next = tau - step;
+        /* Converged first: a step below half an ulp of tau can round next
+         * onto an end of the bracket, and testing "inside" first would then
+         * bisect the whole remaining bracket for nothing. */
+        if (fabs(step) <= 4.0 * DBL_EPSILON * fabs(tau))
+            return next; /* converged to within a few ulps */
         /* Bisect when the step leaves the bracket or does not at least
          * halve the one before it (slow progress on a flat stretch). */
         if (!(next > lo && next < hi) || !(fabs(step) <= 0.5 * fabs(dxold))) {
@@ -98,8 +104,6 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
         } else {
             dxold = dx;
             dx = step;
-            if (fabs(step) <= 4.0 * DBL_EPSILON * fabs(tau))
-                return next; /* converged to within a few ulps */
         }
         tau = next;
     }
