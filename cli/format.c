@@ -8,9 +8,16 @@
  * decimal reader returns the same double. Trailing zeros are dropped (20,
  * 0.5, 1e-06 print short). The text is assembled by hand: this runs for
  * every number of a map or a time history, and printf costs more than the
- * conversion. Values whose scale needs a power of ten beyond
- * 1e27 fall back to printf's %.17g, which is exact but slower. Requires a
- * long double wider than double (x86-64); elsewhere it uses %.17g.
+ * conversion. For speed the decimal exponent comes from the binary one and
+ * a table of powers of ten (floor(log10) only within 1e-12 of a power of
+ * ten, where the two could differ), and the 17 digits stay in registers
+ * (eight per 64-bit word, converted in all lanes at once) and are stored
+ * whole, so that no load waits on byte stores; the text is the same as
+ * with log10 and digit-by-digit assembly (tests/test_format.c compares).
+ * Values whose scale needs a power of ten beyond 1e27 fall back to printf's
+ * %.17g, which is exact but slower. Requires a long double wider than
+ * double, 128-bit integers and little-endian order (x86-64); elsewhere it
+ * uses %.17g.
  */
 #include <float.h>
 #include <math.h>
@@ -20,7 +27,8 @@
 
 #include "cli.h"
 
-#if LDBL_MANT_DIG >= 64
+#if LDBL_MANT_DIG >= 64 && defined(__SIZEOF_INT128__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define FORMAT_FAST 1
 static const long double pow10_exact[28] = {
     1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,  1e7L,  1e8L,  1e9L,  1e10L, 1e11L, 1e12L, 1e13L,
     1e14L, 1e15L, 1e16L, 1e17L, 1e18L, 1e19L, 1e20L, 1e21L, 1e22L, 1e23L, 1e24L, 1e25L, 1e26L, 1e27L,
@@ -31,38 +39,68 @@ static long double scale(double a, int k)
 {
     return k >= 0 ? (long double)a * pow10_exact[k] : (long double)a / pow10_exact[-k];
 }
-#endif
 
-/* Appends text to out (capacity size, used *len); keeps it terminated. */
-static void put(char *out, size_t size, size_t *len, const char *text, size_t n)
-{
-    if (*len + n >= size)
-        n = *len + 1 < size ? size - 1 - *len : 0;
-    memcpy(out + *len, text, n);
-    *len += n;
-    out[*len] = '\0';
-}
+/* 10^j as the nearest double, j = P10_LO .. P10_HI: the decimal exponents
+ * the scaling handles (16 - e within +-27) and one beyond at each end. */
+#define P10_LO (-12)
+#define P10_HI 45
+static const double pow10_double[P10_HI - P10_LO + 1] = {
+    1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0,  1e1,  1e2,
+    1e3,   1e4,   1e5,   1e6,  1e7,  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17,
+    1e18,  1e19,  1e20,  1e21, 1e22, 1e23, 1e24, 1e25, 1e26, 1e27, 1e28, 1e29, 1e30, 1e31, 1e32,
+    1e33,  1e34,  1e35,  1e36, 1e37, 1e38, 1e39, 1e40, 1e41, 1e42, 1e43, 1e44, 1e45,
+};
 
-static void put_zeros(char *out, size_t size, size_t *len, int n)
+/* floor(log10(a)) for finite a > 0, as the C library's log10 gives it. */
+static int decimal_exponent(double a)
 {
-    static const char zeros[] = "000000000000000000000000";
-    put(out, size, len, zeros, (size_t)(n < 24 ? n : 24));
-}
-
-size_t cli_format_double(char *out, size_t size, double v)
-{
-    if (size == 0)
-        return 0;
-#if LDBL_MANT_DIG >= 64
-    size_t len = 0;
-    if (v == 0.0) {
-        put(out, size, &len, "0", 1);
-        return len;
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    int b = (int)((bits >> 52) & 0x7ff) - 1023; /* a in [2^b, 2^(b+1)) for normal a */
+    /* floor(b log10 2) for |b| < 1000 (315653 / 2^20 = log10 2 to 1e-7);
+     * the true exponent is that or one more. */
+    int e = (int)(((long)b * 315653L) >> 20);
+    if (b > -1022 && e >= P10_LO && e < P10_HI) {
+        if (a >= pow10_double[e + 1 - P10_LO])
+            e++;
+        /* Away from a power of ten log10 cannot round across an integer
+         * (its error is below 1e-14 here): the comparison is its floor. */
+        if (e >= P10_LO && e < P10_HI && a > pow10_double[e - P10_LO] * (1.0 + 1e-12) &&
+            a < pow10_double[e + 1 - P10_LO] * (1.0 - 1e-12))
+            return e;
     }
-    if (!isfinite(v))
-        return (size_t)snprintf(out, size, "%.17g", v);
+    return (int)floor(log10(a));
+}
+
+/* The digits of x (< 10^8) as eight ASCII bytes, most significant first
+ * in memory (little-endian): division by 100 and by 10 in all lanes at once
+ * (10486 / 2^20 and 103 / 2^10 are exact quotients below 10^4 and 10^2). */
+static inline uint64_t eight_digits(uint32_t x)
+{
+    uint64_t v = (uint64_t)(x / 10000u) | ((uint64_t)(x % 10000u) << 32);
+    uint64_t q = ((v * 10486u) >> 20) & 0x0000007F0000007FULL;
+    v = q | ((v - q * 100u) << 16);
+    q = ((v * 103u) >> 10) & 0x000F000F000F000FULL;
+    return q | ((v - q * 10u) << 8);
+}
+
+__extension__ typedef unsigned __int128 u128;
+
+static void store16(char *p, u128 w)
+{
+    memcpy(p, &w, sizeof w);
+}
+
+/* The text of v into out, which has room for FORMAT_ROOM bytes; its length.
+ * The digits stay in registers (the first, then 16 in one 128-bit word) and
+ * are stored whole, so no load waits on the byte stores before it; stores
+ * may write scratch bytes past the end of the text. */
+#define FORMAT_ROOM 64
+static size_t format_into(char *out, double v)
+{
+    char *p = out;
     double a = fabs(v);
-    int e = (int)floor(log10(a)); /* decimal exponent, maybe off by one */
+    int e = decimal_exponent(a);
     uint64_t d = 0;
     int ok = 0;
     for (int tries = 0; tries < 3 && !ok; tries++) {
@@ -75,7 +113,8 @@ size_t cli_format_double(char *out, size_t size, double v)
         else if (m < 1e16L - 0.5L)
             e--;
         else {
-            d = (uint64_t)(m + 0.5L);
+            /* m + 0.5 < 1e17 < 2^63: the signed conversion is exact */
+            d = (uint64_t)(int64_t)(m + 0.5L);
             if (d >= 100000000000000000ULL) { /* rounded up to 10^17 */
                 d /= 10;
                 e++;
@@ -84,46 +123,79 @@ size_t cli_format_double(char *out, size_t size, double v)
         }
     }
     if (!ok)
-        return (size_t)snprintf(out, size, "%.17g", v);
-    char digits[18];
-    for (int i = 16; i >= 0; i--, d /= 10)
-        digits[i] = (char)('0' + d % 10);
-    int n = 17;
-    while (n > 1 && digits[n - 1] == '0')
-        n--;
+        return (size_t)snprintf(out, FORMAT_ROOM, "%.17g", v);
+    /* d = d0 (one digit), then 16 digits: hi (8) and lo (8) */
+    uint32_t top = (uint32_t)(d / 100000000u), lo = (uint32_t)(d % 100000000u);
+    char d0 = (char)('0' + top / 100000000u);
+    uint64_t dh = eight_digits(top % 100000000u), dl = eight_digits(lo);
+    /* n significant digits: 17 less the trailing zeros (zero bytes at the
+     * top of dl, then of dh) */
+    int n = dl ? 17 - __builtin_clzll(dl) / 8 : dh ? 9 - __builtin_clzll(dh) / 8 : 1;
+    const uint64_t ascii = 0x3030303030303030ULL;
+    u128 w = (u128)(dh + ascii) | ((u128)(dl + ascii) << 64);
     if (v < 0.0)
-        put(out, size, &len, "-", 1);
+        *p++ = '-';
     if (e >= 17 || e < -5) {
         /* d.ddde+XX, as %g writes it */
-        char exp[8];
         int ae = e < 0 ? -e : e;
-        put(out, size, &len, digits, 1);
-        if (n > 1) {
-            put(out, size, &len, ".", 1);
-            put(out, size, &len, digits + 1, (size_t)(n - 1));
-        }
-        int el = 0;
-        exp[el++] = 'e';
-        exp[el++] = e < 0 ? '-' : '+';
+        p[0] = d0;
+        p[1] = '.';
+        store16(p + 2, w);
+        p += n > 1 ? n + 1 : 1;
+        *p++ = 'e';
+        *p++ = e < 0 ? '-' : '+';
         if (ae >= 100)
-            exp[el++] = (char)('0' + ae / 100);
-        exp[el++] = (char)('0' + ae / 10 % 10);
-        exp[el++] = (char)('0' + ae % 10);
-        put(out, size, &len, exp, (size_t)el);
+            *p++ = (char)('0' + ae / 100);
+        *p++ = (char)('0' + ae / 10 % 10);
+        *p++ = (char)('0' + ae % 10);
     } else if (e >= 0 && n <= e + 1) {
-        /* an integer: the digits, then zeros up to the units */
-        put(out, size, &len, digits, (size_t)n);
-        put_zeros(out, size, &len, e + 1 - n);
+        /* an integer: the digits, then zeros up to the units (the digits
+         * after the n-th are zeros) */
+        p[0] = d0;
+        store16(p + 1, w);
+        p += e + 1;
     } else if (e >= 0) {
-        put(out, size, &len, digits, (size_t)(e + 1));
-        put(out, size, &len, ".", 1);
-        put(out, size, &len, digits + e + 1, (size_t)(n - e - 1));
+        /* e + 1 digits, the point, the rest (e <= 15 here) */
+        p[0] = d0;
+        store16(p + 1, w);
+        p[e + 1] = '.';
+        store16(p + e + 2, w >> (8 * e));
+        p += n + 1;
     } else {
         /* 0.000ddd: -e - 1 zeros after the point */
-        put(out, size, &len, "0.", 2);
-        put_zeros(out, size, &len, -e - 1);
-        put(out, size, &len, digits, (size_t)n);
+        memcpy(p, "0.00000", 8);
+        p += 1 - e;
+        p[0] = d0;
+        store16(p + 1, w);
+        p += n;
     }
+    *p = '\0';
+    return (size_t)(p - out);
+}
+#endif
+
+size_t cli_format_double(char *out, size_t size, double v)
+{
+    if (size == 0)
+        return 0;
+#ifdef FORMAT_FAST
+    if (v == 0.0) {
+        if (size > 1)
+            *out++ = '0';
+        *out = '\0';
+        return size > 1 ? 1 : 0;
+    }
+    if (!isfinite(v))
+        return (size_t)snprintf(out, size, "%.17g", v);
+    if (size >= FORMAT_ROOM)
+        return format_into(out, v);
+    /* A short buffer: the text is cut to fit, always terminated. */
+    char text[FORMAT_ROOM];
+    size_t len = format_into(text, v);
+    if (len >= size)
+        len = size - 1;
+    memcpy(out, text, len);
+    out[len] = '\0';
     return len;
 #else
     return (size_t)snprintf(out, size, "%.17g", v);

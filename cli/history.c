@@ -1,6 +1,11 @@
 /* CSV time histories: one row per sample of the exact solution, numbers
- * printed so they read back exactly, written atomically (output.h). */
+ * printed so they read back exactly, written atomically (output.h). Rows
+ * are assembled by hand into a buffer of the sink's own and written in
+ * large blocks: fprintf per row cost more than the solution. A column that
+ * repeats its last value (the friction torque in slip, the speeds in stick)
+ * reuses its text; the text is the same as formatting it again. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -9,11 +14,50 @@
 static const char header[] =
     "t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase\n";
 
+#define SINK_BUFFER (1 << 16)
+#define ROW_MAX 256 /* 6 numbers of at most 25 characters, the phase, commas */
+#define NUMBER_ROOM 64 /* cli_format_double's room for its fast path */
+#define NUMBER_COPY 32 /* bytes copied for a repeated number (its text is <= 25) */
+
+typedef struct column {
+    double last;   /* the value last written, when have */
+    size_t at, len; /* where its text is in the buffer */
+    int have;
+} column;
+
 typedef struct csv_sink {
     FILE *fp;
     long rows;
-    int too_many;
+    int too_many, failed;
+    size_t used;
+    column col[6];
+    char buf[SINK_BUFFER];
 } csv_sink;
+
+static void sink_flush(csv_sink *sink)
+{
+    if (sink->used && fwrite(sink->buf, 1, sink->used, sink->fp) != sink->used)
+        sink->failed = 1;
+    sink->used = 0;
+    for (int k = 0; k < 6; k++)
+        sink->col[k].have = 0;
+}
+
+/* Appends the text of v at p; when v repeats the column's last value (bit
+ * for bit, so -0 and 0 keep their own texts) its text is copied from the
+ * row before, else formatted in place. */
+static char *put_number(csv_sink *sink, column *c, char *p, double v)
+{
+    if (c->have && memcmp(&v, &c->last, sizeof v) == 0) {
+        memcpy(p, sink->buf + c->at, NUMBER_COPY); /* fixed size: the bytes past the text are overwritten */
+    } else {
+        c->len = cli_format_double(p, NUMBER_ROOM, v);
+        c->last = v;
+        c->have = 1;
+    }
+    c->at = (size_t)(p - sink->buf);
+    return p + c->len;
+}
 
 static int write_row(void *user, const ss_sample *s)
 {
@@ -22,15 +66,24 @@ static int write_row(void *user, const ss_sample *s)
         sink->too_many = 1;
         return 1;
     }
-    char f[6][32];
-    cli_format_double(f[0], sizeof f[0], s->t);
-    cli_format_double(f[1], sizeof f[1], s->theta_rel);
-    cli_format_double(f[2], sizeof f[2], s->omega_rel);
-    cli_format_double(f[3], sizeof f[3], s->bit_speed);
-    cli_format_double(f[4], sizeof f[4], s->drive_torque);
-    cli_format_double(f[5], sizeof f[5], s->friction_torque);
-    fprintf(sink->fp, "%s,%s,%s,%s,%s,%s,%s\n", f[0], f[1], f[2], f[3], f[4], f[5], ss_phase_name(s->phase));
-    return ferror(sink->fp) ? 1 : 0;
+    if (sink->used + ROW_MAX + NUMBER_ROOM > sizeof sink->buf) {
+        sink_flush(sink);
+        if (sink->failed || ferror(sink->fp))
+            return 1;
+    }
+    const double v[6] = {s->t, s->theta_rel, s->omega_rel, s->bit_speed, s->drive_torque, s->friction_torque};
+    char *p = sink->buf + sink->used;
+    for (int k = 0; k < 6; k++) {
+        p = put_number(sink, &sink->col[k], p, v[k]);
+        *p++ = ',';
+    }
+    const char *phase = ss_phase_name(s->phase);
+    size_t n = strlen(phase);
+    memcpy(p, phase, n);
+    p += n;
+    *p++ = '\n';
+    sink->used = (size_t)(p - sink->buf);
+    return 0;
 }
 
 double cli_history_grid_rows(const ss_run_options *opts)
@@ -44,18 +97,27 @@ int cli_history_write(const char *path, const ss_system *sys, const ss_run_optio
     int st = cli_output_open(&out, path);
     if (st)
         return st;
-    csv_sink sink = {out.fp, 0, 0};
+    csv_sink *sink = malloc(sizeof *sink);
+    if (!sink) {
+        cli_output_abort(&out);
+        return cli_fail(CLI_EXIT_IO, "%s: out of memory", path);
+    }
+    memset(sink, 0, sizeof *sink);
+    sink->fp = out.fp;
     fputs(header, out.fp);
     ss_error err;
     ss_run_summary sum;
-    int rs = ss_trajectory_run(sys, opts, write_row, &sink, &sum, &err);
-    if (rs == SS_STEADY_SLIDING && !sink.too_many) {
+    int rs = ss_trajectory_run(sys, opts, write_row, sink, &sum, &err);
+    sink_flush(sink);
+    int too_many = sink->too_many;
+    free(sink);
+    if (rs == SS_STEADY_SLIDING && !too_many) {
         /* Only a run bounded by cycles alone stops like this. */
         cli_output_abort(&out);
         return cli_fail(CLI_EXIT_INPUT, "%s: the bit settles to steady sliding at t = %g s, so the cycles never end; "
                         "give --duration", path, sum.steady_from);
     }
-    return cli_history_finish(&out, path, sink.too_many, rs, &err);
+    return cli_history_finish(&out, path, too_many, rs, &err);
 }
 
 int cli_history_finish(cli_output *out, const char *path, int too_many, int rs, const ss_error *err)

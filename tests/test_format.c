@@ -2,10 +2,14 @@
  * The CSV number formatter (cli/format.c) against the C library's strtod:
  * every printed value must read back as exactly the same double, over
  * random bit patterns of every magnitude, integers, and decimal-looking
- * values; short values stay short.
+ * values; short values stay short. The text is also compared with a plain
+ * reference of the same rule (floor(log10), scaling in long double, digits
+ * one by one): the fast assembly must not change a byte.
  */
 #include <float.h>
+#include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -21,12 +25,90 @@ static uint64_t next_random(void)
     return state;
 }
 
+
+#if LDBL_MANT_DIG >= 64 && defined(__SIZEOF_INT128__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define HAVE_REFERENCE 1
+/* The rule of cli/format.c written plainly (its first version). */
+static void reference_format(char *out, double v)
+{
+    if (v == 0.0) {
+        strcpy(out, "0");
+        return;
+    }
+    double a = fabs(v);
+    int e = (int)floor(log10(a));
+    uint64_t d = 0;
+    int ok = 0;
+    for (int tries = 0; tries < 3 && !ok; tries++) {
+        int k = 16 - e;
+        if (k > 27 || k < -27)
+            break;
+        long double p10 = 1.0L;
+        for (int i = 0; i < (k < 0 ? -k : k); i++)
+            p10 *= 10.0L; /* exact up to 1e27 */
+        long double m = k >= 0 ? (long double)a * p10 : (long double)a / p10;
+        if (m >= 1e17L - 0.5L)
+            e++;
+        else if (m < 1e16L - 0.5L)
+            e--;
+        else {
+            d = (uint64_t)(m + 0.5L);
+            if (d >= 100000000000000000ULL) {
+                d /= 10;
+                e++;
+            }
+            ok = 1;
+        }
+    }
+    if (!ok) {
+        sprintf(out, "%.17g", v);
+        return;
+    }
+    char digits[18];
+    for (int i = 16; i >= 0; i--, d /= 10)
+        digits[i] = (char)('0' + d % 10);
+    int n = 17;
+    while (n > 1 && digits[n - 1] == '0')
+        n--;
+    char *p = out;
+    if (v < 0.0)
+        *p++ = '-';
+    if (e >= 17 || e < -5) {
+        p += sprintf(p, "%c", digits[0]);
+        if (n > 1)
+            p += sprintf(p, ".%.*s", n - 1, digits + 1);
+        sprintf(p, "e%c%02d", e < 0 ? '-' : '+', e < 0 ? -e : e);
+    } else if (e >= 0 && n <= e + 1) {
+        sprintf(p, "%.*s%0*d", n, digits, e + 1 - n, 0);
+        if (e + 1 - n == 0)
+            sprintf(p, "%.*s", n, digits);
+    } else if (e >= 0) {
+        sprintf(p, "%.*s.%.*s", e + 1, digits, n - e - 1, digits + e + 1);
+    } else {
+        sprintf(p, "0.%0*d%.*s", -e - 1, 0, n, digits);
+        if (-e - 1 == 0)
+            sprintf(p, "0.%.*s", n, digits);
+    }
+}
+#endif
+
 static void round_trip(double v)
 {
     char text[64];
-    cli_format_double(text, sizeof text, v);
+    size_t len = cli_format_double(text, sizeof text, v);
     double back = strtod(text, NULL);
     CHECK(back == v || (v == 0.0 && back == 0.0), "%.17g printed as '%s' reads back as %.17g", v, text, back);
+    CHECK(len == strlen(text), "%.17g: length %zu for '%s'", v, len, text);
+#ifdef HAVE_REFERENCE
+    char want[64];
+    reference_format(want, v);
+    CHECK(strcmp(text, want) == 0, "%.17g printed as '%s', the reference rule gives '%s'", v, text, want);
+#endif
+    /* a short buffer gets the same text cut to fit */
+    char shorter[8];
+    cli_format_double(shorter, sizeof shorter, v);
+    CHECK(strncmp(shorter, text, sizeof shorter - 1) == 0 && strlen(shorter) <= sizeof shorter - 1,
+          "%.17g: '%s' cut to 7 is '%s'", v, text, shorter);
 }
 
 int main(void)
@@ -46,8 +128,15 @@ int main(void)
         round_trip((double)(i % 1000) * 0.001);
         round_trip(0.1 * i);
     }
-    for (int e = -320; e <= 308; e++, n++)
-        round_trip(pow(10.0, e));
+    for (int e = -320; e <= 308; e++, n++) {
+        /* powers of ten and their neighbours, where the exponent is decided */
+        double p = pow(10.0, e);
+        round_trip(p);
+        for (int k = 1; k <= 3; k++, n += 2) {
+            round_trip(nextafter(p, 0.0) * (1.0 - 1e-16 * (k - 1)));
+            round_trip(nextafter(p, INFINITY) * (1.0 + 1e-16 * (k - 1)));
+        }
+    }
     round_trip(DBL_MAX);
     round_trip(DBL_MIN);
     round_trip(4.9406564584124654e-324);
