@@ -18,6 +18,7 @@ stickslip_test(test_closed_forms)
 # End-to-end tests of the command-line program (Python 3 standard library only).
 add_test(NAME test_cli COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_cli.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_boundary)
+stickslip_test(test_params_patch)
 # The CLI's number formatter, compiled in from cli/.
 add_executable(test_format test_format.c ${CMAKE_SOURCE_DIR}/cli/format.c)
 target_link_libraries(test_format PRIVATE stickslip_static)

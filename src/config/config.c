@@ -723,6 +723,124 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     return SS_OK;
 }
 
+/* ---- patching resolved parameters (a sweep's fast path) ----
+ * Each patch recomputes exactly what ss_config_resolve computes from the
+ * key, from the same inputs (held in p) and with the same expressions, and
+ * runs the same checks; it commits only when they all pass, so a value the
+ * general path would reject is left to it (and to its error message). */
+
+int ss_params_patch_find(const ss_params *p, const char *key)
+{
+    key_ref ref;
+    if (!p || parse_key(key, &ref, NULL) || ref.numbered)
+        return 0;
+    switch (ref.setting) {
+    case SS_SET_DRIVE_RPM:
+    case SS_SET_BIT_WOB:
+        break;
+    case SS_SET_FRICTION_MU_S:
+    case SS_SET_FRICTION_MU_K:
+        if (p->friction_from_torques)
+            return 0; /* exclusive with the torques: the general path says so */
+        break;
+    case SS_SET_FRICTION_STATIC_TORQUE:
+    case SS_SET_FRICTION_KINETIC_TORQUE:
+        if (!p->friction_from_torques)
+            return 0;
+        break;
+    default:
+        return 0;
+    }
+    return (int)ref.setting + 1;
+}
+
+int ss_params_patch(ss_params *p, int code, double value)
+{
+    if (code <= 0 || (size_t)code > ss_setting_count())
+        return 1;
+    size_t id = (size_t)code - 1;
+    const ss_setting *s = ss_setting_at(id);
+    if (!isfinite(value) || !in_range(s, value)) /* ss_config_set_number's check */
+        return 1;
+    /* The new values, committed only if every check passes. A number set
+     * over a list leaves one case (ss_config_set_number): single. */
+    double rpm = p->rpm, phi = p->table_speed, wob = p->wob, mu_k = p->mu_k, tk = p->kinetic_torque;
+    double mu0 = NAN, ts[SS_MAX_CASES];
+    size_t n = p->n_cases;
+    int single = 0;
+    switch (id) {
+    case SS_SET_DRIVE_RPM:
+        rpm = value;
+        phi = rpm * 2.0 * 3.14159265358979323846 / 60.0;
+        break;
+    case SS_SET_BIT_WOB:
+        wob = value;
+        break;
+    case SS_SET_FRICTION_MU_S:
+        single = 1;
+        mu0 = value;
+        break;
+    case SS_SET_FRICTION_MU_K:
+        mu_k = value;
+        break;
+    case SS_SET_FRICTION_STATIC_TORQUE:
+        single = 1;
+        ts[0] = value;
+        break;
+    case SS_SET_FRICTION_KINETIC_TORQUE:
+        tk = value;
+        break;
+    default:
+        return 1;
+    }
+    if (single)
+        n = 1;
+    /* resolve_friction's values and checks */
+    if (p->friction_from_torques) {
+        for (size_t i = 0; i < n; i++) {
+            if (!(single && i == 0))
+                ts[i] = p->static_torque[i];
+            if (ts[i] < tk)
+                return 1;
+        }
+    } else {
+        double arm = wob * p->effective_radius; /* W_B Rbar, Eqs. 9 and 11 */
+        tk = mu_k * arm;
+        for (size_t i = 0; i < n; i++) {
+            double mu = single ? mu0 : p->mu_s[i];
+            if (mu < mu_k)
+                return 1;
+            ts[i] = mu * arm;
+        }
+        if (!isfinite(arm) || !isfinite(ts[n - 1]))
+            return 1;
+    }
+    /* ss_config_resolve's last check */
+    for (size_t i = 0; i < n && p->string_model == SS_STRING_PENDULUM; i++) {
+        ss_system sys = ss_params_system(p, i);
+        sys.table_speed = phi;
+        sys.static_torque = ts[i];
+        sys.kinetic_torque = tk;
+        if (ss_system_check(&sys, NULL))
+            return 1;
+    }
+    p->rpm = rpm;
+    p->table_speed = phi;
+    p->wob = wob;
+    p->kinetic_torque = tk;
+    if (!p->friction_from_torques)
+        p->mu_k = mu_k;
+    if (single) {
+        /* the cases after the first are gone: zero, as resolve leaves them */
+        for (size_t i = 1; i < p->n_cases; i++)
+            p->mu_s[i] = p->static_torque[i] = 0.0;
+        p->mu_s[0] = p->friction_from_torques ? NAN : mu0;
+        p->n_cases = 1;
+    }
+    memcpy(p->static_torque, ts, n * sizeof ts[0]);
+    return 0;
+}
+
 ss_system ss_params_system(const ss_params *p, size_t i)
 {
     ss_system s;

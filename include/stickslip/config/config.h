@@ -104,6 +104,19 @@ enum ss_string_model {
 };
 
 int ss_config_resolve(const ss_config *cfg, ss_params *params, ss_error *err);
+/* A sweep's fast path. For drive.rpm and bit.wob, friction.mu_s and
+ * friction.mu_k (friction from coefficients) or friction.static_torque and
+ * friction.kinetic_torque (torques given), the resolved parameters depend on
+ * the key only through the friction torques or the table speed: given p =
+ * ss_config_resolve(cfg), ss_params_patch(p, ss_params_patch_find(p, key),
+ * v) makes p bit for bit what ss_config_set_number(cfg, key, v) followed by
+ * ss_config_resolve would give, without resolving the rest again. Patches
+ * compose (p then holds the resolve of cfg with every patched key set).
+ * ss_params_patch_find returns 0 for any other key (use the general path);
+ * ss_params_patch returns 0 when done, 1 (p untouched) when the code is 0
+ * or the general path would fail for that value (it gives the error). */
+int ss_params_patch_find(const ss_params *params, const char *key);
+int ss_params_patch(ss_params *params, int code, double value);
 /* The lumped system of case i (i < n_cases). */
 ss_system ss_params_system(const ss_params *params, size_t i);
 
