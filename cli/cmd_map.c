@@ -5,8 +5,14 @@
  * speed, drive-torque range and the stick-slip severity index
  * ssi = (max - min) / (2 mean) of the bit speed over the limit cycle (the
  * mean is phi exactly, the minimum 0 when the bit sticks; 0 for steady
- * sliding). Rows are computed in parallel (OpenMP) one grid row at a time
- * and streamed, so memory does not grow with the number of cells.
+ * sliding). The grid is cut into blocks of cells in output order; threads
+ * (OpenMP) compute and format whole blocks and write them in order, so
+ * memory grows with the number of threads, not of cells or of a row. A
+ * pendulum cell whose keys change only the friction torques or the table
+ * speed patches the resolved parameters (ss_params_patch, bit for bit the
+ * same as resolving again); other keys set and resolve the config. Axis
+ * values (up to AXIS_TABLE_MAX of them) and repeated fields are formatted
+ * once.
  */
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -99,9 +105,46 @@ static double axis_value(const axis *a, long i)
 
 typedef struct cell {
     int valid, stick_slip;
+    int steady; /* a pendulum cell in steady sliding: its fields but the peak are fixed */
     double period, stick_fraction, peak, torque_range, ssi;
-    char text[256]; /* the CSV row, formatted by the thread that computed it */
 } cell;
+
+#define ROW_TEXT 256       /* room for one CSV row (8 numbers of <= 25 characters) */
+#define NUMBER_ROOM 64     /* cli_format_double's room for its fast path */
+#define AXIS_TABLE_MAX 65536 /* x values formatted once when there are at most this many */
+#define BLOCK_CELLS 1024   /* pendulum cells per block (a lumped cell is a block of its own) */
+
+/* The text of the value a field last had: a repeat is copied, not formatted. */
+typedef struct text_cache {
+    double value;
+    int have;
+    size_t len;
+    char text[NUMBER_ROOM];
+} text_cache;
+
+static char *put_cached(text_cache *c, char *p, double v)
+{
+    if (!c->have || memcmp(&v, &c->value, sizeof v) != 0) {
+        c->len = cli_format_double(c->text, sizeof c->text, v);
+        c->value = v;
+        c->have = 1;
+    }
+    memcpy(p, c->text, 32); /* fixed size (texts are <= 25): the bytes past it are overwritten later */
+    return p + c->len;
+}
+
+/* One thread's state: its config (general path), its resolved parameters
+ * (fast path: the resolve of the base config with the swept keys at the
+ * values they were last patched to), the block's cells and text. */
+typedef struct worker {
+    ss_config *work;
+    ss_params p;
+    int cx, cy; /* ss_params_patch codes of the keys, 0: general path */
+    cell *cells;
+    char *text;
+    size_t len;
+    text_cache y, peak;
+} worker;
 
 /* A lumped-string cell: a run from rest, measured after run.settle. */
 static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
@@ -119,20 +162,24 @@ static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
     out->ssi = cy.ssi_speed;
 }
 
-static void compute_cell(ss_config *work, const axis *x, double xv, const axis *y, double yv, size_t which,
-                         cell *out)
+static void compute_cell(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
 {
     ss_error err;
-    ss_params p;
+    ss_params general;
+    const ss_params *p = &w->p;
     memset(out, 0, sizeof *out);
-    if (ss_config_set_number(work, x->key, xv, &err) || ss_config_set_number(work, y->key, yv, &err) ||
-        ss_config_resolve(work, &p, &err))
-        return;
-    if (p.string_model == SS_STRING_LUMPED) {
-        compute_lumped_cell(work, which < p.n_cases ? which : 0, out);
+    if (!w->cx || ss_params_patch(&w->p, w->cx, xv) || ss_params_patch(&w->p, w->cy, yv)) {
+        /* the general path: other keys, or a value a patch refuses */
+        if (ss_config_set_number(w->work, x->key, xv, &err) || ss_config_set_number(w->work, y->key, yv, &err) ||
+            ss_config_resolve(w->work, &general, &err))
+            return;
+        p = &general;
+    }
+    if (p->string_model == SS_STRING_LUMPED) {
+        compute_lumped_cell(w->work, which < p->n_cases ? which : 0, out);
         return;
     }
-    ss_system sys = ss_params_system(&p, which < p.n_cases ? which : 0);
+    ss_system sys = ss_params_system(p, which < p->n_cases ? which : 0);
     ss_cycle cy;
     if (ss_cycle_analyse(&sys, 0, &cy, &err))
         return;
@@ -147,35 +194,49 @@ static void compute_cell(ss_config *work, const axis *x, double xv, const axis *
          * minimum is 0 (the stick): ssi = peak / (2 phi). */
         out->ssi = cy.peak_bit_speed / (2.0 * sys.table_speed);
     } else {
+        out->steady = 1;
         out->period = NAN;
         out->peak = sys.table_speed;
     }
 }
 
-/* The cell's CSV row, built by hand (printf would cost more than the cell). */
-static void format_cell(double xv, double yv, cell *c)
+/* The cell's CSV row at p, built by hand (printf would cost more than the
+ * cell); x_text is the x value's text when formatted once (else NULL).
+ * Returns the end of the row. */
+static char *format_cell(worker *w, double xv, const char *x_text, size_t x_len, double yv, const cell *c, char *p)
 {
-    char *p = c->text, *end = c->text + sizeof c->text - 2;
-    double values[6] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
-    p += cli_format_double(p, (size_t)(end - p), xv);
+    if (x_text) {
+        memcpy(p, x_text, 32);
+        p += x_len;
+    } else {
+        p += cli_format_double(p, NUMBER_ROOM, xv);
+    }
     *p++ = ',';
-    p += cli_format_double(p, (size_t)(end - p), yv);
+    p = put_cached(&w->y, p, yv);
     *p++ = ',';
     if (!c->valid) {
         memcpy(p, ",,,,,", 5);
         p += 5;
+    } else if (c->steady) {
+        /* steady sliding: no period, stick fraction 0, the peak is phi, no
+         * torque range, ssi 0 (as the general branch would write them) */
+        memcpy(p, "0,,0,", 5);
+        p = put_cached(&w->peak, p + 5, c->peak);
+        memcpy(p, ",0,0", 4);
+        p += 4;
     } else {
+        double values[5] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
         *p++ = c->stick_slip ? '1' : '0';
         for (int k = 0; k < 5; k++) {
             *p++ = ',';
             /* no period without stick-slip; a value without meaning (the ssi
              * of a bit that never turns: its mean speed is 0) is left empty */
             if ((k > 0 || c->stick_slip) && isfinite(values[k]))
-                p += cli_format_double(p, (size_t)(end - p), values[k]);
+                p += cli_format_double(p, NUMBER_ROOM, values[k]);
         }
     }
     *p++ = '\n';
-    *p = '\0';
+    return p;
 }
 
 static const char *const field_names[] = {"ssi", "period", "stick_fraction", "peak", "torque_range"};
@@ -196,22 +257,23 @@ static double field_value(const cell *c, int field)
 }
 
 /* Exact boundary points of this row (between neighbouring cells in x) and
- * of the columns between the previous row and this one (in y). */
-static int add_boundaries(map_image *img, ss_config *work, const axis *x, const axis *y, long j, const cell *row,
-                          const signed char *prev_row, size_t which)
+ * of the columns between the previous row and this one (in y); row and
+ * prev_row classify the cells: 1 stick-slip, 0 not, -1 invalid. */
+static int add_boundaries(map_image *img, ss_config *work, const axis *x, const axis *y, long j,
+                          const signed char *row, const signed char *prev_row, size_t which)
 {
     ss_error err;
     double yv = axis_value(y, j), v;
     for (long i = 0; i + 1 < x->n; i++) {
-        if (!row[i].valid || !row[i + 1].valid || row[i].stick_slip == row[i + 1].stick_slip)
+        if (row[i] < 0 || row[i + 1] < 0 || row[i] == row[i + 1])
             continue;
         ss_config_set_number(work, y->key, yv, &err);
-        ss_param_refine(work, x->key, which, axis_value(x, i), axis_value(x, i + 1), row[i].stick_slip, &v);
+        ss_param_refine(work, x->key, which, axis_value(x, i), axis_value(x, i + 1), row[i], &v);
         if (map_image_add_boundary(img, v, yv, j))
             return -1;
     }
     for (long i = 0; prev_row && i < x->n; i++) {
-        if (!row[i].valid || prev_row[i] < 0 || prev_row[i] == row[i].stick_slip)
+        if (row[i] < 0 || prev_row[i] < 0 || prev_row[i] == row[i])
             continue;
         double xv = axis_value(x, i);
         ss_config_set_number(work, x->key, xv, &err);
@@ -310,69 +372,133 @@ int cli_cmd_map(int argc, char **argv)
 #ifdef _OPENMP
     threads = omp_get_max_threads();
 #endif
-    ss_config **work = calloc((size_t)threads, sizeof *work);
-    cell *row = malloc((size_t)x.n * sizeof *row);
-    signed char *prev_row = image ? malloc((size_t)x.n) : NULL;
+    size_t which = (size_t)case_no - 1;
+    /* A pendulum cell takes about a microsecond, a lumped one a run of
+     * run.duration: a lumped cell is a block of its own. */
+    long block = p.string_model == SS_STRING_LUMPED ? 1 : BLOCK_CELLS;
+    long total = x.n * y.n, blocks = (total + block - 1) / block;
+    /* The fast path: both keys patch the resolved parameters. */
+    int cx = 0, cy = 0;
+    if (p.string_model == SS_STRING_PENDULUM && (cx = ss_params_patch_find(&p, x.key)) != 0)
+        cy = ss_params_patch_find(&p, y.key);
+    if (!cy)
+        cx = 0;
+    worker *workers = calloc((size_t)threads, sizeof *workers);
+    /* x values formatted once, NUMBER_ROOM bytes each (when few enough) */
+    char *x_text = x.n <= AXIS_TABLE_MAX ? malloc((size_t)x.n * NUMBER_ROOM) : NULL;
+    size_t *x_len = x_text ? malloc((size_t)x.n * sizeof *x_len) : NULL;
+    signed char *row_cls = image ? malloc((size_t)x.n) : NULL, *prev_cls = image ? malloc((size_t)x.n) : NULL;
     map_image img;
     memset(&img, 0, sizeof img);
-    int oom = !work || !row || (image && (!prev_row || map_image_init(&img, x.n, y.n, x.lo, x.hi, y.lo, y.hi)));
-    for (int t = 0; !oom && t < threads; t++)
-        oom = !(work[t] = ss_config_copy(base));
+    int oom = !workers || (x.n <= AXIS_TABLE_MAX && (!x_text || !x_len)) ||
+              (image && (!row_cls || !prev_cls || map_image_init(&img, x.n, y.n, x.lo, x.hi, y.lo, y.hi)));
+    for (int t = 0; !oom && t < threads; t++) {
+        worker *w = &workers[t];
+        w->work = ss_config_copy(base);
+        w->cells = malloc((size_t)block * sizeof *w->cells);
+        w->text = malloc((size_t)block * ROW_TEXT);
+        oom = !w->work || !w->cells || !w->text;
+        ss_error err;
+        if (!oom && ss_config_resolve(base, &w->p, &err))
+            cx = cy = 0; /* resolved once above: cannot happen */
+    }
+    for (int t = 0; !oom && t < threads; t++) {
+        workers[t].cx = cx;
+        workers[t].cy = cy;
+    }
+    for (long i = 0; x_text && i < x.n; i++)
+        x_len[i] = cli_format_double(x_text + (size_t)i * NUMBER_ROOM, NUMBER_ROOM, axis_value(&x, i));
     ss_config_free(&base);
     cli_output out;
     if (!oom && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
         oom = -1;
     if (oom) {
-        for (int t = 0; work && t < threads; t++)
-            ss_config_free(&work[t]);
-        free(work);
-        free(row);
-        free(prev_row);
+        for (int t = 0; workers && t < threads; t++) {
+            ss_config_free(&workers[t].work);
+            free(workers[t].cells);
+            free(workers[t].text);
+        }
+        free(workers);
+        free(x_text);
+        free(x_len);
+        free(row_cls);
+        free(prev_cls);
         map_image_free(&img);
         return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
     int show = !quiet && isatty(2);
     fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_rad_s,torque_range_Nm,ssi\n", x.key,
             y.key);
-    long invalid = 0;
-    size_t which = (size_t)case_no - 1;
-    /* A pendulum cell takes about a microsecond, a lumped one a run of
-     * run.duration: hand out lumped cells one at a time. */
-    int chunk = p.string_model == SS_STRING_LUMPED ? 1 : 16;
-    for (long j = 0; j < y.n && !ferror(out.fp); j++) {
-        double yv = axis_value(&y, j);
-#pragma omp parallel for schedule(dynamic, chunk)
-        for (long i = 0; i < x.n; i++) {
-            int t = 0;
+    long invalid = 0, done = 0;
+    int stop = 0; /* 1: a write failed or the image ran out of memory */
+    int shown = -1;
+#pragma omp parallel for ordered schedule(dynamic, 1)
+    for (long b = 0; b < blocks; b++) {
+        int t = 0;
 #ifdef _OPENMP
-            t = omp_get_thread_num();
+        t = omp_get_thread_num();
 #endif
-            double xv = axis_value(&x, i);
-            compute_cell(work[t], &x, xv, &y, yv, which, &row[i]);
-            format_cell(xv, yv, &row[i]);
+        worker *w = &workers[t];
+        long c0 = b * block, c1 = c0 + block < total ? c0 + block : total;
+        int skip;
+#pragma omp atomic read
+        skip = stop;
+        char *q = w->text;
+        for (long k = c0; !skip && k < c1; k++) {
+            long i = k % x.n, j = k / x.n;
+            double xv = axis_value(&x, i), yv = axis_value(&y, j);
+            cell *cl = &w->cells[k - c0];
+            compute_cell(w, &x, xv, &y, yv, which, cl);
+            q = format_cell(w, xv, x_text ? x_text + (size_t)i * NUMBER_ROOM : NULL, x_text ? x_len[i] : 0, yv, cl,
+                            q);
         }
-        for (long i = 0; i < x.n; i++) {
-            invalid += !row[i].valid;
-            fputs(row[i].text, out.fp);
-        }
-        if (image) {
-            for (long i = 0; i < x.n; i++)
-                map_image_set(&img, i, j, field_value(&row[i], field));
-            if (add_boundaries(&img, work[0], &x, &y, j, row, j > 0 ? prev_row : NULL, which)) {
-                oom = 1;
-                break;
+        w->len = (size_t)(q - w->text);
+#pragma omp ordered
+        {
+            if (!stop) {
+                if (fwrite(w->text, 1, w->len, out.fp) != w->len || ferror(out.fp)) {
+#pragma omp atomic write
+                    stop = 1;
+                }
+                for (long k = c0; !stop && k < c1; k++) {
+                    const cell *cl = &w->cells[k - c0];
+                    invalid += !cl->valid;
+                    if (!image)
+                        continue;
+                    long i = k % x.n, j = k / x.n;
+                    map_image_set(&img, i, j, field_value(cl, field));
+                    row_cls[i] = cl->valid ? (signed char)cl->stick_slip : -1;
+                    if (i + 1 < x.n)
+                        continue;
+                    /* the row is complete: its boundary points */
+                    if (add_boundaries(&img, w->work, &x, &y, j, row_cls, j > 0 ? prev_cls : NULL, which)) {
+                        oom = 1;
+#pragma omp atomic write
+                        stop = 1;
+                    }
+                    signed char *swap = prev_cls;
+                    prev_cls = row_cls;
+                    row_cls = swap;
+                }
+                done += c1 - c0;
+                int percent = (int)(100 * done / total);
+                if (show && percent != shown) {
+                    shown = percent;
+                    progress(done, total);
+                }
             }
-            for (long i = 0; i < x.n; i++)
-                prev_row[i] = row[i].valid ? (signed char)row[i].stick_slip : -1;
         }
-        if (show)
-            progress(j + 1, y.n);
     }
-    for (int t = 0; t < threads; t++)
-        ss_config_free(&work[t]);
-    free(work);
-    free(row);
-    free(prev_row);
+    for (int t = 0; t < threads; t++) {
+        ss_config_free(&workers[t].work);
+        free(workers[t].cells);
+        free(workers[t].text);
+    }
+    free(workers);
+    free(x_text);
+    free(x_len);
+    free(row_cls);
+    free(prev_cls);
     if (oom) {
         cli_output_abort(&out);
         map_image_free(&img);

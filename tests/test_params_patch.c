@@ -5,8 +5,9 @@
  * case with friction coefficients and five cases, the same with
  * kelvin-voigt damping, and one with torques given). Whenever both patches
  * succeed the general path must succeed too and give identical parameters
- * (memcmp of the whole ss_params); a key the fast path does not handle
- * must say so (code 0), and the fast path must actually be taken often.
+ * (memcmp of the whole ss_params), also along chains of cells patched in
+ * place one after another as stickslip map does; a key the fast path does
+ * not handle must say so (code 0), and the fast path must be taken often.
  */
 #include <math.h>
 #include <stdint.h>
@@ -73,44 +74,53 @@ int main(void)
         ss_params p0;
         ss_error err;
         CHECK(ss_config_resolve(base, &p0, &err) == 0, "base %d resolves: %s", which, err.message);
-        for (int t = 0; t < 20000; t++, trials++) {
+        for (int t = 0; t < 4000; t++) {
             size_t kx = (size_t)uniform(0.0, (double)N_KEYS), ky = (size_t)uniform(0.0, (double)N_KEYS);
             if (kx == ky)
                 continue;
-            double vx = uniform(keys[kx].lo, keys[kx].hi), vy = uniform(keys[ky].lo, keys[ky].hi);
-            /* the general path */
-            ss_config *cfg = ss_config_copy(base);
-            ss_params pg;
-            int sg = ss_config_set_number(cfg, keys[kx].key, vx, &err) ||
-                     ss_config_set_number(cfg, keys[ky].key, vy, &err) || ss_config_resolve(cfg, &pg, &err);
-            ss_config_free(&cfg);
-            /* the fast path */
+            /* a chain of cells, patched in place one after another as the
+             * map does (a refused patch leaves the parameters as they were) */
             ss_params pf;
             memcpy(&pf, &p0, sizeof pf);
             int cx = ss_params_patch_find(&pf, keys[kx].key), cy = ss_params_patch_find(&pf, keys[ky].key);
             if (!cx || !cy) {
                 unhandled++;
-                CHECK(ss_params_patch(&pf, 0, vx) == 1 && memcmp(&pf, &p0, sizeof pf) == 0,
+                trials++;
+                CHECK(ss_params_patch(&pf, 0, 1.0) == 1 && memcmp(&pf, &p0, sizeof pf) == 0,
                       "code 0 leaves the parameters alone");
                 continue;
             }
-            ss_params before;
-            memcpy(&before, &pf, sizeof before);
-            int rx = ss_params_patch(&pf, cx, vx);
-            if (rx)
-                CHECK(memcmp(&pf, &before, sizeof pf) == 0, "a refused patch of %s leaves p untouched",
-                      keys[kx].key);
-            int ry = rx ? 1 : ss_params_patch(&pf, cy, vy);
-            if (rx || ry) {
-                fell_back++;
-                continue;
+            for (int cell = 0; cell < 8; cell++, trials++) {
+                double vx = uniform(keys[kx].lo, keys[kx].hi), vy = uniform(keys[ky].lo, keys[ky].hi);
+                /* the general path */
+                ss_config *cfg = ss_config_copy(base);
+                ss_params pg;
+                int sg = ss_config_set_number(cfg, keys[kx].key, vx, &err) ||
+                         ss_config_set_number(cfg, keys[ky].key, vy, &err) || ss_config_resolve(cfg, &pg, &err);
+                ss_config_free(&cfg);
+                /* the fast path */
+                ss_params before;
+                memcpy(&before, &pf, sizeof before);
+                int rx = ss_params_patch(&pf, cx, vx);
+                if (rx)
+                    CHECK(memcmp(&pf, &before, sizeof pf) == 0, "a refused patch of %s leaves p untouched",
+                          keys[kx].key);
+                memcpy(&before, &pf, sizeof before);
+                int ry = rx ? 1 : ss_params_patch(&pf, cy, vy);
+                if (ry && !rx)
+                    CHECK(memcmp(&pf, &before, sizeof pf) == 0, "a refused patch of %s leaves p untouched",
+                          keys[ky].key);
+                if (rx || ry) {
+                    fell_back++;
+                    continue;
+                }
+                fast++;
+                CHECK(sg == 0, "base %d, %s = %.17g, %s = %.17g: patched, but the general path fails (%s)", which,
+                      keys[kx].key, vx, keys[ky].key, vy, err.message);
+                CHECK(sg != 0 || memcmp(&pf, &pg, sizeof pf) == 0,
+                      "base %d, cell %d, %s = %.17g, %s = %.17g: patched parameters differ from the resolved ones",
+                      which, cell, keys[kx].key, vx, keys[ky].key, vy);
             }
-            fast++;
-            CHECK(sg == 0, "base %d, %s = %.17g, %s = %.17g: patched, but the general path fails (%s)", which,
-                  keys[kx].key, vx, keys[ky].key, vy, err.message);
-            CHECK(sg != 0 || memcmp(&pf, &pg, sizeof pf) == 0,
-                  "base %d, %s = %.17g, %s = %.17g: patched parameters differ from the resolved ones", which,
-                  keys[kx].key, vx, keys[ky].key, vy);
         }
         ss_config_free(&base);
     }
