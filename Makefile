@@ -31,6 +31,7 @@ asan: deps
 bench: build
 	./$(BUILD)/bench/bench_core
 	./$(BUILD)/bench/bench_chain
+	./$(BUILD)/bench/bench_map
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan

@@ -15,3 +15,10 @@ target_compile_definitions(bench_core PRIVATE STICKSLIP_BENCH_FLAGS="${STICKSLIP
 # bench_chain: the lumped string's two paths (issue 6).
 add_executable(bench_chain bench_chain.c)
 target_link_libraries(bench_chain PRIVATE stickslip_static)
+
+# bench_map: the pendulum map and the time history against their floors
+# (issue 10 section 2): in process, then the CLI itself as a child process.
+add_executable(bench_map bench_map.c)
+target_link_libraries(bench_map PRIVATE stickslip_static)
+target_compile_definitions(bench_map PRIVATE STICKSLIP_CLI="$<TARGET_FILE:stickslip>")
+add_dependencies(bench_map stickslip)

@@ -72,6 +72,85 @@ static int decimal_exponent(double a)
     return (int)floor(log10(a));
 }
 
+/* x rounded to an integer in the current rounding mode (fistp: no switch
+ * of the x87 control word, unlike a cast). */
+static inline long long round_current(long double x)
+{
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    long long r;
+    __asm__("fistpll %0" : "=m"(r) : "t"(x) : "st");
+    return r;
+#else
+    return llrintl(x);
+#endif
+}
+
+__extension__ typedef unsigned __int128 u128;
+
+static const uint64_t pow5[28] = {
+    1ULL,
+    5ULL,
+    25ULL,
+    125ULL,
+    625ULL,
+    3125ULL,
+    15625ULL,
+    78125ULL,
+    390625ULL,
+    1953125ULL,
+    9765625ULL,
+    48828125ULL,
+    244140625ULL,
+    1220703125ULL,
+    6103515625ULL,
+    30517578125ULL,
+    152587890625ULL,
+    762939453125ULL,
+    3814697265625ULL,
+    19073486328125ULL,
+    95367431640625ULL,
+    476837158203125ULL,
+    2384185791015625ULL,
+    11920928955078125ULL,
+    59604644775390625ULL,
+    298023223876953125ULL,
+    1490116119384765625ULL,
+    7450580596923828125ULL,
+};
+
+/* floor(m + 0.5) for m = scale(a, k), 0 <= k <= 27, a normal and m below
+ * 2^64, in integers: a 10^k = M 5^k 2^(E + k) exactly (M 5^k < 2^116),
+ * rounded to 64 significant bits to nearest, ties to even, as the long
+ * double product is. No x87 instruction: faster than scale(). */
+static uint64_t scaled_half_up(double a, int k)
+{
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    uint64_t mant = (bits & ((1ULL << 52) - 1)) | (1ULL << 52);
+    int s = (int)((bits >> 52) & 0x7ff) - 1075 + k; /* a 10^k = n 2^s */
+    u128 n = (u128)mant * pow5[k];
+    uint64_t hi = (uint64_t)(n >> 64);
+    int len = hi ? 128 - __builtin_clzll(hi) : 64 - __builtin_clzll((uint64_t)n);
+    if (len > 64) {
+        int sh = len - 64;
+        u128 rem = n & (((u128)1 << sh) - 1), half = (u128)1 << (sh - 1);
+        uint64_t r = (uint64_t)(n >> sh);
+        if (rem > half || (rem == half && (r & 1u))) {
+            if (++r == 0) { /* carried into bit 64 */
+                r = 1ULL << 63;
+                sh++;
+            }
+        }
+        n = r;
+        s += sh;
+    }
+    if (s >= 0)
+        return (uint64_t)(n << s);
+    if (s <= -127)
+        return 0;
+    return (uint64_t)((n + ((u128)1 << (-s - 1))) >> -s);
+}
+
 /* The digits of x (< 10^8) as eight ASCII bytes, most significant first
  * in memory (little-endian): division by 100 and by 10 in all lanes at once
  * (10486 / 2^20 and 103 / 2^10 are exact quotients below 10^4 and 10^2). */
@@ -83,8 +162,6 @@ static inline uint64_t eight_digits(uint32_t x)
     q = ((v * 103u) >> 10) & 0x000F000F000F000FULL;
     return q | ((v - q * 10u) << 8);
 }
-
-__extension__ typedef unsigned __int128 u128;
 
 static void store16(char *p, u128 w)
 {
@@ -107,14 +184,32 @@ static size_t format_into(char *out, double v)
         int k = 16 - e;
         if (k > 27 || k < -27)
             break;
+        if (k >= 0 && a >= DBL_MIN) {
+            /* the same decisions on D = floor(m + 0.5): m >= 1e17 - 0.5
+             * exactly when D >= 1e17, m < 1e16 - 0.5 when D < 1e16 */
+            uint64_t dd = scaled_half_up(a, k);
+            if (dd >= 100000000000000000ULL)
+                e++;
+            else if (dd < 10000000000000000ULL)
+                e--;
+            else {
+                d = dd;
+                ok = 1;
+            }
+            continue;
+        }
         long double m = scale(a, k);
         if (m >= 1e17L - 0.5L)
             e++;
         else if (m < 1e16L - 0.5L)
             e--;
         else {
-            /* m + 0.5 < 1e17 < 2^63: the signed conversion is exact */
-            d = (uint64_t)(int64_t)(m + 0.5L);
+            /* floor(m + 0.5) (exact: m + 0.5 < 1e17 < 2^63) by rounding in
+             * the current mode, not by a cast: a cast switches the x87
+             * rounding mode twice, which stalls the pipeline */
+            long double x = m + 0.5L;
+            long long r = round_current(x);
+            d = (uint64_t)((long double)r > x ? r - 1 : r);
             if (d >= 100000000000000000ULL) { /* rounded up to 10^17 */
                 d /= 10;
                 e++;
