@@ -6,7 +6,8 @@
  *      fewest libm calls that classify a cell and give its period (the first
  *      trough of the bit speed in closed form; if it reaches zero, Newton on
  *      the slip's end, then the stick time T_S - H over K phi), with its
- *      mean libm calls per cell and its agreement with ss_cycle_analyse;
+ *      mean libm calls per cell (sqrt counted, sin and cos of one argument
+ *      as one sincos) and its agreement with ss_cycle_analyse;
  *   2. the cost per cell of setting the two keys and resolving the config
  *      beside patching the resolved parameters (ss_params_patch).
  * Then the CLI itself as a child process (OMP_NUM_THREADS=1) writing to a
@@ -79,7 +80,7 @@ static floor_cell minimal_cell(const ss_system *sys, int counting)
     floor_cell out = {0, NAN};
     double J = sys->inertia, K = sys->stiffness, phi = sys->table_speed;
     double s = sys->damping / (2.0 * J), wn = sqrt(K / J), w = sqrt((wn - s) * (wn + s));
-    CALLS(2);
+    CALLS(2); /* sqrt, sqrt */
     double p = (sys->kinetic_torque - sys->static_torque) / K, q = (-phi + s * p) / w;
     /* y' = e^{-s t} (a cos + b sin), y'' = e^{-s t} (c cos + d sin) */
     double a = -s * p + w * q, b = -s * q - w * p;
@@ -91,7 +92,7 @@ static floor_cell minimal_cell(const ss_system *sys, int counting)
     if (th <= 0.0)
         th += 3.14159265358979323846;
     double tp = th / w, ep = exp(-s * tp), ct = cos(th), st = sin(th), decay = exp(-s * 3.14159265358979323846 / w);
-    CALLS(5);
+    CALLS(4); /* atan, exp, sincos (one call: the compiler pairs them), exp */
     double dv = ep * (a * ct + b * st); /* y' at the peak */
     double vpeak = phi + dv, vmin = phi - dv * decay;
     if (vmin > 0.0)
@@ -104,7 +105,7 @@ static floor_cell minimal_cell(const ss_system *sys, int counting)
     double y = 0.0;
     for (int it = 0; it < 20; it++) {
         double wt = w * t, e = exp(-s * t), cw = cos(wt), sw = sin(wt);
-        CALLS(3);
+        CALLS(2); /* exp, sincos */
         double v = phi + e * (a * cw + b * sw), v1 = e * (c * cw + d * sw);
         y = e * (p * cw + q * sw);
         double step = v / v1;

@@ -15,6 +15,7 @@
  * once.
  */
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -431,6 +432,7 @@ int cli_cmd_map(int argc, char **argv)
             y.key);
     long invalid = 0, done = 0;
     int stop = 0; /* 1: a write failed or the image ran out of memory */
+    int write_errno = 0;
     int shown = -1;
 #pragma omp parallel for ordered schedule(dynamic, 1)
     for (long b = 0; b < blocks; b++) {
@@ -457,6 +459,7 @@ int cli_cmd_map(int argc, char **argv)
         {
             if (!stop) {
                 if (fwrite(w->text, 1, w->len, out.fp) != w->len || ferror(out.fp)) {
+                    write_errno = errno; /* errno is the writing thread's own */
 #pragma omp atomic write
                     stop = 1;
                 }
@@ -517,10 +520,13 @@ int cli_cmd_map(int argc, char **argv)
                      field_labels[field], p.model->name);
         st = map_image_render(&img, image_format, image);
     }
-    if (st)
+    if (st) {
         cli_output_abort(&out);
-    else
+    } else {
+        if (write_errno)
+            errno = write_errno; /* for the report of the failed write */
         st = cli_output_commit(&out);
+    }
     map_image_free(&img);
     if (!st && invalid)
         fprintf(stderr, "stickslip: map: %ld of %ld cells have invalid parameters (empty fields)\n", invalid,

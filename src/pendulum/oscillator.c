@@ -24,26 +24,6 @@ ss_oscillator ss_oscillator_make(double sigma, double omega_n)
     return o;
 }
 
-ss_response ss_response_from_initial(const ss_oscillator *o, double y0, double v0)
-{
-    /* y(0) = p C(0) = p; y'(0) = -sigma p + q (C'(0) = 0, S'(0) = 1). */
-    ss_response r = {y0, v0 + o->sigma * y0};
-    return r;
-}
-
-ss_response ss_response_derivative(const ss_oscillator *o, ss_response r)
-{
-    /* C' = -delta S, S' = C. */
-    ss_response d = {r.q - o->sigma * r.p, -o->delta * r.p - o->sigma * r.q};
-    return d;
-}
-
-ss_response ss_response_combine(double alpha, ss_response a, double beta, ss_response b)
-{
-    ss_response r = {alpha * a.p + beta * b.p, alpha * a.q + beta * b.q};
-    return r;
-}
-
 static void basis(const ss_oscillator *o, double tau, double *c, double *s)
 {
     switch (o->regime) {

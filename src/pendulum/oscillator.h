@@ -32,12 +32,29 @@ typedef struct ss_response {
 } ss_response;
 
 ss_oscillator ss_oscillator_make(double sigma, double omega_n);
-/* The response with y(0) = y0, y'(0) = v0. */
-ss_response ss_response_from_initial(const ss_oscillator *o, double y0, double v0);
+/* The response with y(0) = y0, y'(0) = v0. Inline, as the next two: the
+ * solver calls them in its inner loops. */
+static inline ss_response ss_response_from_initial(const ss_oscillator *o, double y0, double v0)
+{
+    /* y(0) = p C(0) = p; y'(0) = -sigma p + q (C'(0) = 0, S'(0) = 1). */
+    ss_response r = {y0, v0 + o->sigma * y0};
+    return r;
+}
+
 /* Its time derivative, again a free response. */
-ss_response ss_response_derivative(const ss_oscillator *o, ss_response r);
+static inline ss_response ss_response_derivative(const ss_oscillator *o, ss_response r)
+{
+    /* C' = -delta S, S' = C. */
+    ss_response d = {r.q - o->sigma * r.p, -o->delta * r.p - o->sigma * r.q};
+    return d;
+}
+
 /* alpha * a + beta * b. */
-ss_response ss_response_combine(double alpha, ss_response a, double beta, ss_response b);
+static inline ss_response ss_response_combine(double alpha, ss_response a, double beta, ss_response b)
+{
+    ss_response r = {alpha * a.p + beta * b.p, alpha * a.q + beta * b.q};
+    return r;
+}
 double ss_response_value(const ss_oscillator *o, ss_response r, double tau);
 /* y(tau), y'(tau) and y''(tau) together, sharing one exponential and one
  * sincos. */
