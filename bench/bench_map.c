@@ -20,7 +20,8 @@
  * Figures are medians of repetitions, in CPU time (the machine may be
  * shared; the child's user + sys time, so its writes count, with its wall
  * time beside), each printed beside its target as a ratio. A benchmark, not a
- * test: it exits 0 whether or not targets are met. Run by `make bench`.
+ * test: it exits 0 whether or not targets are met. Run by `make bench`;
+ * `bench_map PROGRAM` runs another build's stickslip as the child.
  */
 #define _DEFAULT_SOURCE /* wait4 */
 #define _POSIX_C_SOURCE 200809L
@@ -227,7 +228,7 @@ static child_run run_cli(char *const argv[], const char *out_path)
     if (pid == 0) {
         setenv("OMP_NUM_THREADS", "1", 1);
         execv(argv[0], argv);
-        perror("bench_map: exec " STICKSLIP_CLI);
+        fprintf(stderr, "bench_map: cannot run %s\n", argv[0]);
         _exit(127);
     }
     int status;
@@ -271,13 +272,16 @@ static child_run run_cli_median(char *const argv[], const char *out_path)
     return r;
 }
 
+/* met: 1 yes, 0 no, -1 no target (a ratio to a floor) */
 static void row(const char *what, const char *figure, const char *target, double ratio, int met)
 {
-    printf("%-58s %-24s %-22s %8.2f  %s\n", what, figure, target, ratio, met ? "yes" : "NO");
+    printf("%-58s %-24s %-22s %8.2f  %s\n", what, figure, target, ratio, met > 0 ? "yes" : met == 0 ? "NO" : "-");
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    /* the program to run: this build's, or another given (to compare builds) */
+    const char *cli = argc > 1 ? argv[1] : STICKSLIP_CLI;
     double t_start = now_s();
     ss_error err;
     ss_config *paper = ss_config_create();
@@ -327,11 +331,11 @@ int main(void)
         return 1;
     }
     close(fd);
-    char *map_square[] = {STICKSLIP_CLI, "map", "--x", "friction.mu_s=0.5:1:1000", "--y", "drive.rpm=20:200:1000",
+    char *map_square[] = {(char *)cli, "map", "--x", "friction.mu_s=0.5:1:1000", "--y", "drive.rpm=20:200:1000",
                           "--quiet", "-o", tmp, NULL};
-    char *map_narrow[] = {STICKSLIP_CLI, "map", "--x", "friction.mu_s=0.5:1:1000000", "--y", "drive.rpm=20:200:2",
+    char *map_narrow[] = {(char *)cli, "map", "--x", "friction.mu_s=0.5:1:1000000", "--y", "drive.rpm=20:200:2",
                           "--quiet", "-o", tmp, NULL};
-    char *simulate[] = {STICKSLIP_CLI, "simulate", "--dt", "1e-4", "--duration", "600", "-o", tmp, NULL};
+    char *simulate[] = {(char *)cli, "simulate", "--dt", "1e-4", "--duration", "600", "-o", tmp, NULL};
     child_run sq = run_cli_median(map_square, tmp), na = run_cli_median(map_narrow, tmp),
               si = run_cli_median(simulate, tmp);
     /* CPU time of the child (user + sys: the writes count) on a shared
@@ -341,18 +345,18 @@ int main(void)
            "single thread\n");
     printf("in process: %d x %d cells, median of %d (CPU time); CLI: %s, OMP_NUM_THREADS=1, median of %d\n"
            "(CPU time of the child, user + sys; wall time in brackets)\n\n",
-           GRID_X, GRID_Y, REPS, STICKSLIP_CLI, CLI_REPS);
+           GRID_X, GRID_Y, REPS, cli, CLI_REPS);
     printf("%-58s %-24s %-22s %8s  %s\n", "measure", "figure", "target (floor)", "ratio", "met");
     char fig[64], tgt[64], what[96];
     snprintf(fig, sizeof fig, "%.3f us/cell", t_analyse * 1e6);
     snprintf(tgt, sizeof tgt, "floor %.3f us/cell", t_floor * 1e6);
-    row("ss_cycle_analyse vs the minimal closed-form cell", fig, tgt, t_analyse / t_floor, 0);
+    row("ss_cycle_analyse vs the minimal closed-form cell", fig, tgt, t_analyse / t_floor, -1);
     snprintf(what, sizeof what, "  (floor: %.1f libm calls/cell; %ld/%d cells agree, %ld stick;", calls_per_cell,
              agree, GRID_X * GRID_Y, sticks);
     printf("%s period to %.1e)\n", what, worst);
     snprintf(fig, sizeof fig, "%.3f us/cell", t_resolve * 1e6);
     snprintf(tgt, sizeof tgt, "patch %.3f us/cell", t_patch * 1e6);
-    row("keys set + ss_config_resolve vs ss_params_patch (map uses)", fig, tgt, t_resolve / t_patch, 0);
+    row("keys set + ss_config_resolve vs ss_params_patch (map uses)", fig, tgt, t_resolve / t_patch, -1);
     snprintf(fig, sizeof fig, "%.3f us/cell (%.3f)", sq_cell * 1e6, sq.wall / 1e6 * 1e6);
     row("map 1000 x 1000 to CSV, whole CLI", fig, "<= 0.4 us/cell", sq_cell / 0.4e-6, sq_cell <= 0.4e-6);
     snprintf(fig, sizeof fig, "%.3f us/cell (%.3f)", na_cell * 1e6, na.wall / 2e6 * 1e6);

@@ -73,7 +73,19 @@ void ss_response_derivatives(const ss_oscillator *o, ss_response r, double tau, 
     out[2] = e * (d2.p * c + d2.q * s);
 }
 
-double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after)
+double ss_response_zero_phase(const ss_oscillator *o, ss_response r)
+{
+    const double pi = 3.14159265358979323846;
+    if (o->regime != SS_REGIME_UNDERDAMPED || (r.p == 0.0 && r.q == 0.0))
+        return NAN;
+    /* p cos(theta) + (q/w) sin(theta) = 0, theta = w tau. */
+    if (r.q == 0.0)
+        return 0.5 * pi;
+    double theta0 = atan(-r.p * o->w / r.q);
+    return theta0 <= 0.0 ? theta0 + pi : theta0;
+}
+
+double ss_response_zero_after_phase(const ss_oscillator *o, ss_response r, double theta0, double tau_after)
 {
     const double pi = 3.14159265358979323846;
     if (r.p == 0.0 && r.q == 0.0)
@@ -82,15 +94,6 @@ double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_
         tau_after = 0.0;
     switch (o->regime) {
     case SS_REGIME_UNDERDAMPED: {
-        /* p cos(theta) + (q/w) sin(theta) = 0, theta = w tau. */
-        double theta0;
-        if (r.q == 0.0) {
-            theta0 = 0.5 * pi;
-        } else {
-            theta0 = atan(-r.p * o->w / r.q);
-            if (theta0 <= 0.0)
-                theta0 += pi;
-        }
         double k = ceil((tau_after * o->w - theta0) / pi);
         if (k < 0.0)
             k = 0.0;
@@ -116,6 +119,11 @@ double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_
         return tau > tau_after ? tau : INFINITY;
     }
     }
+}
+
+double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after)
+{
+    return ss_response_zero_after_phase(o, r, ss_response_zero_phase(o, r), tau_after);
 }
 
 int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_response g, double tau_end, int n,

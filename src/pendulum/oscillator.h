@@ -61,6 +61,12 @@ double ss_response_value(const ss_oscillator *o, ss_response r, double tau);
 void ss_response_derivatives(const ss_oscillator *o, ss_response r, double tau, double out[3]);
 /* Smallest zero strictly after tau_after, or +INFINITY if there is none. */
 double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after);
+/* The same in two steps, for a caller that asks for several zeros of one
+ * response: the phase theta0 in (0, pi] of its underdamped zeros (w tau =
+ * theta0 + k pi; NAN in other regimes, where it is not used), then the
+ * zero after tau_after given that phase. */
+double ss_response_zero_phase(const ss_oscillator *o, ss_response r);
+double ss_response_zero_after_phase(const ss_oscillator *o, ss_response r, double theta0, double tau_after);
 /* The values of g at the first zeros of r in (0, tau_end), at most n of
  * them; returns how many. Underdamped zeros are evenly spaced by pi/w, so
  * this costs one exponential and one sincos whatever n is. */

@@ -120,8 +120,9 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
     const int sign = seg->phase; /* +1: v > 0 until the end; -1: v < 0 */
     const double phi = s->sys.table_speed;
     double a = 0.0, ga = sign * (phi + seg->xdot0); /* exact at tau = 0 */
+    double theta0 = ss_response_zero_phase(&o, d2); /* one phase for all the extrema */
     for (int k = 0; k < SS_MAX_BRACKETS; k++) {
-        double e = ss_response_zero_after(&o, d2, a); /* next extremum of v */
+        double e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
         double ge = isinf(e) ? sign * phi : sign * slip_speed(s, &o, d1, e); /* v -> phi at the end */
         if (ga > 0.0 && ge <= 0.0) {
             /* The end lies in (a, e]. A long or endless bracket (a monotonic
