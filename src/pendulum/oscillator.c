@@ -137,11 +137,19 @@ int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_respon
         return 1;
     }
     const double pi = 3.14159265358979323846;
-    double step = pi / o->w, shrink = -exp(-o->sigma * step);
-    double v = ss_response_value(o, g, tau);
-    int k = 0;
-    for (; k < n && tau < tau_end; k++, tau += step, v *= shrink)
-        values[k] = v;
+    double step = pi / o->w, v = ss_response_value(o, g, tau);
+    values[0] = v;
+    int k = 1;
+    tau += step;
+    if (k < n && tau < tau_end) {
+        /* the shrink factor only when a second zero falls inside (a phase
+         * that ends between two extrema has just one) */
+        double shrink = -exp(-o->sigma * step);
+        for (; k < n && tau < tau_end; k++, tau += step) {
+            v *= shrink;
+            values[k] = v;
+        }
+    }
     return k;
 }
 
