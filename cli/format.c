@@ -129,26 +129,26 @@ static uint64_t scaled_half_up(double a, int k)
     uint64_t mant = (bits & ((1ULL << 52) - 1)) | (1ULL << 52);
     int s = (int)((bits >> 52) & 0x7ff) - 1075 + k; /* a 10^k = n 2^s */
     u128 n = (u128)mant * pow5[k];
-    uint64_t hi = (uint64_t)(n >> 64);
-    int len = hi ? 128 - __builtin_clzll(hi) : 64 - __builtin_clzll((uint64_t)n);
-    if (len > 64) {
-        int sh = len - 64;
-        u128 rem = n & (((u128)1 << sh) - 1), half = (u128)1 << (sh - 1);
-        uint64_t r = (uint64_t)(n >> sh);
-        if (rem > half || (rem == half && (r & 1u))) {
-            if (++r == 0) { /* carried into bit 64 */
-                r = 1ULL << 63;
-                sh++;
-            }
+    uint64_t hi = (uint64_t)(n >> 64), r = (uint64_t)n;
+    if (hi) {
+        /* more than 64 bits: keep the top 64, rounded (sh <= 52 bits go) */
+        int sh = 64 - __builtin_clzll(hi);
+        uint64_t rem = r & ((1ULL << sh) - 1), half = 1ULL << (sh - 1);
+        r = (uint64_t)(n >> sh);
+        r += (uint64_t)((rem > half) | ((rem == half) & (r & 1u))); /* no branch: a coin toss */
+        if (r == 0) { /* carried into bit 64 */
+            r = 1ULL << 63;
+            sh++;
         }
-        n = r;
         s += sh;
     }
+    /* m = r 2^s; floor(m + 0.5) */
     if (s >= 0)
-        return (uint64_t)(n << s);
-    if (s <= -127)
-        return 0;
-    return (uint64_t)((n + ((u128)1 << (-s - 1))) >> -s);
+        return r << s;
+    int t = -s;
+    if (t >= 64)
+        return t == 64 ? r >> 63 : 0;
+    return (r >> t) + ((r >> (t - 1)) & 1u);
 }
 
 /* The digits of x (< 10^8) as eight ASCII bytes, most significant first
