@@ -9,6 +9,19 @@
 #include "core/error.h"
 #include "stickslip/pendulum/analysis.h"
 
+/* fmax and fmin as the C library gives them here (x86-64: maxsd/minsd,
+ * the other operand when one is NaN), inline: as calls they cost more
+ * than the comparison. */
+static inline double max_of(double x, double y)
+{
+    return (x > y || isnan(y)) ? x : y;
+}
+
+static inline double min_of(double x, double y)
+{
+    return (x < y || isnan(y)) ? x : y;
+}
+
 int ss_cycle_analyse(const ss_system *sys, long max_phases, ss_cycle *cy, ss_error *err)
 {
     ss_solver s;
@@ -33,11 +46,11 @@ int ss_cycle_analyse(const ss_system *sys, long max_phases, ss_cycle *cy, ss_err
             return st;
         ss_segment_range r;
         ss_segment_range_get(&s, &seg, &r);
-        cy->peak_bit_speed = fmax(cy->peak_bit_speed, r.bit_speed_max);
-        cy->theta_min = fmin(cy->theta_min, r.theta_min);
-        cy->theta_max = fmax(cy->theta_max, r.theta_max);
-        cy->torque_min = fmin(cy->torque_min, r.torque_min);
-        cy->torque_max = fmax(cy->torque_max, r.torque_max);
+        cy->peak_bit_speed = max_of(cy->peak_bit_speed, r.bit_speed_max);
+        cy->theta_min = min_of(cy->theta_min, r.theta_min);
+        cy->theta_max = max_of(cy->theta_max, r.theta_max);
+        cy->torque_min = min_of(cy->torque_min, r.torque_min);
+        cy->torque_max = max_of(cy->torque_max, r.torque_max);
         cy->phases++;
         if (seg.phase == SS_PHASE_SLIP_BACKWARD)
             cy->backward_slips++;

@@ -18,6 +18,19 @@
 #include "core/error.h"
 #include "pendulum/oscillator.h"
 
+/* fmax and fmin as the C library gives them here (x86-64: maxsd/minsd,
+ * the other operand when one is NaN), inline: as calls they cost more
+ * than the comparison. */
+static inline double max_of(double x, double y)
+{
+    return (x > y || isnan(y)) ? x : y;
+}
+
+static inline double min_of(double x, double y)
+{
+    return (x < y || isnan(y)) ? x : y;
+}
+
 #define SS_MAX_BRACKETS 64
 #define SS_MAX_ITER 200
 
@@ -172,7 +185,7 @@ static void make_stick(ss_solver *s, double t0, double x0)
     seg->offset = seg->p = seg->q = 0.0;
     /* H = -K x + a grows at K phi while the bit holds (Eq. 9). */
     double wait = (s->sys.static_torque - hold) / (s->sys.stiffness * s->sys.table_speed);
-    seg->t1 = t0 + fmax(wait, 0.0);
+    seg->t1 = t0 + max_of(wait, 0.0);
     seg->x1 = ss_system_breakaway_angle(&s->sys);
 }
 
@@ -300,7 +313,7 @@ int ss_solver_step(ss_solver *s, ss_segment *seg, ss_error *err)
         /* x1 = offset + exp(-sigma tau) (p C + q S): its rounding scales
          * with the size of those terms (|S| <= min(tau, 1/w)). */
         double tau = seg->t1 - seg->t0;
-        double scale = fabs(seg->offset) + fabs(seg->p) + fabs(seg->q) * fmin(tau, 1.0 / s->w);
+        double scale = fabs(seg->offset) + fabs(seg->p) + fabs(seg->q) * min_of(tau, 1.0 / s->w);
         decide_at_rest(s, seg->t1, seg->x1, scale);
     }
     return SS_OK;
@@ -347,11 +360,11 @@ static void response_extremes(const ss_oscillator *o, ss_response f, double c0, 
 {
     double v[3];
     int n = ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
-    *lo = fmin(at_start, at_end);
-    *hi = fmax(at_start, at_end);
+    *lo = min_of(at_start, at_end);
+    *hi = max_of(at_start, at_end);
     for (int k = 0; k < n; k++) {
-        *lo = fmin(*lo, c0 + v[k]);
-        *hi = fmax(*hi, c0 + v[k]);
+        *lo = min_of(*lo, c0 + v[k]);
+        *hi = max_of(*hi, c0 + v[k]);
     }
 }
 
@@ -370,12 +383,12 @@ void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_
     } else {
         ss_segment_sample(s, seg, seg->t1, &b);
     }
-    r->bit_speed_min = fmin(a.bit_speed, b.bit_speed);
-    r->bit_speed_max = fmax(a.bit_speed, b.bit_speed);
-    r->theta_min = fmin(a.theta_rel, b.theta_rel);
-    r->theta_max = fmax(a.theta_rel, b.theta_rel);
-    r->torque_min = fmin(a.drive_torque, b.drive_torque);
-    r->torque_max = fmax(a.drive_torque, b.drive_torque);
+    r->bit_speed_min = min_of(a.bit_speed, b.bit_speed);
+    r->bit_speed_max = max_of(a.bit_speed, b.bit_speed);
+    r->theta_min = min_of(a.theta_rel, b.theta_rel);
+    r->theta_max = max_of(a.theta_rel, b.theta_rel);
+    r->torque_min = min_of(a.drive_torque, b.drive_torque);
+    r->torque_max = max_of(a.drive_torque, b.drive_torque);
     if (seg->phase == SS_PHASE_STICK)
         return; /* linear in time: the ends are the extremes */
     ss_oscillator o = solver_oscillator(s);
