@@ -7,6 +7,7 @@
 #include <math.h>
 
 #include "core/error.h"
+#include "pendulum/solver_note.h"
 #include "stickslip/pendulum/analysis.h"
 
 /* fmax and fmin as the C library gives them here (x86-64: maxsd/minsd,
@@ -41,11 +42,12 @@ int ss_cycle_analyse(const ss_system *sys, long max_phases, ss_cycle *cy, ss_err
     cy->phases = 0;
     for (long k = 0; k < max_phases; k++) {
         ss_segment seg;
-        st = ss_solver_step(&s, &seg, err);
+        ss_slip_note note;
+        st = ss_solver_step_noted(&s, &seg, &note, err);
         if (st < 0)
             return st;
         ss_segment_range r;
-        ss_segment_range_get(&s, &seg, &r);
+        ss_segment_range_noted(&s, &seg, &note, &r);
         cy->peak_bit_speed = max_of(cy->peak_bit_speed, r.bit_speed_max);
         cy->theta_min = min_of(cy->theta_min, r.theta_min);
         cy->theta_max = max_of(cy->theta_max, r.theta_max);

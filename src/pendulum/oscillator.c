@@ -132,13 +132,19 @@ int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_respon
     double tau = ss_response_zero_after(o, r, 0.0);
     if (!(tau < tau_end) || n <= 0)
         return 0;
-    if (o->regime != SS_REGIME_UNDERDAMPED) {
-        values[0] = ss_response_value(o, g, tau); /* the only zero */
-        return 1;
-    }
+    return ss_response_values_from_zero(o, tau, ss_response_value(o, g, tau), tau_end, n, values);
+}
+
+int ss_response_values_from_zero(const ss_oscillator *o, double tau, double value, double tau_end, int n,
+                                 double values[])
+{
+    if (!(tau < tau_end) || n <= 0)
+        return 0;
+    values[0] = value;
+    if (o->regime != SS_REGIME_UNDERDAMPED)
+        return 1; /* the only zero */
     const double pi = 3.14159265358979323846;
-    double step = pi / o->w, v = ss_response_value(o, g, tau);
-    values[0] = v;
+    double step = pi / o->w, v = value;
     int k = 1;
     tau += step;
     if (k < n && tau < tau_end) {

@@ -72,6 +72,9 @@ double ss_response_zero_after_phase(const ss_oscillator *o, ss_response r, doubl
  * this costs one exponential and one sincos whatever n is. */
 int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_response g, double tau_end, int n,
                                 double values[]);
+/* The same given the first zero tau (> 0) and g's value there. */
+int ss_response_values_from_zero(const ss_oscillator *o, double tau, double value, double tau_end, int n,
+                                 double values[]);
 /* An upper bound of |y(tau')| for all tau' >= tau (underdamped only;
  * +INFINITY otherwise). */
 double ss_response_envelope(const ss_oscillator *o, ss_response r, double tau);

@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "pendulum/oscillator.h"
+#include "pendulum/solver_note.h"
 
 /* fmax and fmin as the C library gives them here (x86-64: maxsd/minsd,
  * the other operand when one is NaN), inline: as calls they cost more
@@ -125,7 +126,7 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
 
 /* When does this slip end? Returns SS_OK with *tau_end, SS_STEADY_SLIDING
  * when it never does, or SS_ERR_NUMERIC. */
-static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, ss_error *err)
+static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, ss_slip_note *note, ss_error *err)
 {
     ss_oscillator o = solver_oscillator(s);
     ss_response d1 = ss_response_derivative(&o, segment_response(seg));
@@ -136,7 +137,13 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
     double theta0 = ss_response_zero_phase(&o, d2); /* one phase for all the extrema */
     for (int k = 0; k < SS_MAX_BRACKETS; k++) {
         double e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
-        double ge = isinf(e) ? sign * phi : sign * slip_speed(s, &o, d1, e); /* v -> phi at the end */
+        double y1 = isinf(e) ? 0.0 : ss_response_value(&o, d1, e);
+        double ge = isinf(e) ? sign * phi : sign * (s->sys.table_speed + y1); /* v -> phi at the end */
+        if (k == 0 && note) {
+            note->valid = 1;
+            note->extremum = e;
+            note->d1_value = y1;
+        }
         if (ga > 0.0 && ge <= 0.0) {
             /* The end lies in (a, e]. A long or endless bracket (a monotonic
              * tail, or a barely underdamped swing) is first cut down by
@@ -206,10 +213,10 @@ static void make_slip(ss_solver *s, int phase, double t0, double x0, double xdot
     seg->q = r.q;
 }
 
-static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_error *err)
+static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_slip_note *note, ss_error *err)
 {
     double tau = 0.0;
-    int st = slip_end(s, seg, &tau, err);
+    int st = slip_end(s, seg, &tau, note, err);
     if (st < 0)
         return st;
     if (st == SS_STEADY_SLIDING) {
@@ -292,8 +299,15 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
 
 int ss_solver_step(ss_solver *s, ss_segment *seg, ss_error *err)
 {
+    return ss_solver_step_noted(s, seg, NULL, err);
+}
+
+int ss_solver_step_noted(ss_solver *s, ss_segment *seg, ss_slip_note *note, ss_error *err)
+{
+    if (note)
+        note->valid = 0;
     if (s->next.phase != SS_PHASE_STICK && isnan(s->next.t1)) {
-        int st = resolve_slip_end(s, &s->next, err);
+        int st = resolve_slip_end(s, &s->next, note, err);
         if (st)
             return st;
     }
@@ -356,10 +370,11 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
  * candidates (three, so that a zero at tau = 0 lost to rounding cannot hide
  * the second true extremum). */
 static void response_extremes(const ss_oscillator *o, ss_response f, double c0, double tau_end, double at_start,
-                              double at_end, double *lo, double *hi)
+                              double at_end, const ss_slip_note *first, double *lo, double *hi)
 {
     double v[3];
-    int n = ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
+    int n = first ? ss_response_values_from_zero(o, first->extremum, first->d1_value, tau_end, 3, v)
+                  : ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
     *lo = min_of(at_start, at_end);
     *hi = max_of(at_start, at_end);
     for (int k = 0; k < n; k++) {
@@ -369,6 +384,12 @@ static void response_extremes(const ss_oscillator *o, ss_response f, double c0, 
 }
 
 void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_range *r)
+{
+    ss_segment_range_noted(s, seg, NULL, r);
+}
+
+void ss_segment_range_noted(const ss_solver *s, const ss_segment *seg, const ss_slip_note *note,
+                            ss_segment_range *r)
 {
     const ss_system *sys = &s->sys;
     ss_sample a, b;
@@ -396,9 +417,11 @@ void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_
     ss_response d1 = ss_response_derivative(&o, y);
     double tau_end = seg->t1 - seg->t0;
     const ss_damping_model *m = ss_system_model(sys);
-    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed, &r->bit_speed_min,
-                      &r->bit_speed_max);
-    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, &r->theta_min, &r->theta_max);
+    /* the bit speed's extrema are the zeros of y'', the first one noted
+     * when the slip's end was solved */
+    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed,
+                      note && note->valid ? note : NULL, &r->bit_speed_min, &r->bit_speed_max);
+    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, NULL, &r->theta_min, &r->theta_max);
     if (m->drive_damper == 0.0) {
         /* Drive torque -K x: its extremes are those of x. */
         r->torque_min = -sys->stiffness * r->theta_max;
@@ -407,6 +430,6 @@ void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_
     }
     /* Drive torque -K (offset + y) - d c y'. */
     ss_response torque = ss_response_combine(-sys->stiffness, y, -m->drive_damper * sys->damping, d1);
-    response_extremes(&o, torque, -sys->stiffness * seg->offset, tau_end, a.drive_torque, b.drive_torque,
+    response_extremes(&o, torque, -sys->stiffness * seg->offset, tau_end, a.drive_torque, b.drive_torque, NULL,
                       &r->torque_min, &r->torque_max);
 }
