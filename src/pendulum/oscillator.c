@@ -94,6 +94,8 @@ double ss_response_zero_after_phase(const ss_oscillator *o, ss_response r, doubl
         tau_after = 0.0;
     switch (o->regime) {
     case SS_REGIME_UNDERDAMPED: {
+        if (tau_after == 0.0)
+            return theta0 / o->w; /* k = 0 below (theta0 in (0, pi]), one division */
         double k = ceil((tau_after * o->w - theta0) / pi);
         if (k < 0.0)
             k = 0.0;
