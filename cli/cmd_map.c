@@ -385,13 +385,14 @@ int cli_cmd_map(int argc, char **argv)
     if (!cy)
         cx = 0;
     worker *workers = calloc((size_t)threads, sizeof *workers);
-    /* x values formatted once, NUMBER_ROOM bytes each (when few enough) */
+    /* x values and their texts once, NUMBER_ROOM bytes each (when few enough) */
     char *x_text = x.n <= AXIS_TABLE_MAX ? malloc((size_t)x.n * NUMBER_ROOM) : NULL;
     size_t *x_len = x_text ? malloc((size_t)x.n * sizeof *x_len) : NULL;
+    double *x_value = x_text ? malloc((size_t)x.n * sizeof *x_value) : NULL;
     signed char *row_cls = image ? malloc((size_t)x.n) : NULL, *prev_cls = image ? malloc((size_t)x.n) : NULL;
     map_image img;
     memset(&img, 0, sizeof img);
-    int oom = !workers || (x.n <= AXIS_TABLE_MAX && (!x_text || !x_len)) ||
+    int oom = !workers || (x.n <= AXIS_TABLE_MAX && (!x_text || !x_len || !x_value)) ||
               (image && (!row_cls || !prev_cls || map_image_init(&img, x.n, y.n, x.lo, x.hi, y.lo, y.hi)));
     for (int t = 0; !oom && t < threads; t++) {
         worker *w = &workers[t];
@@ -407,8 +408,10 @@ int cli_cmd_map(int argc, char **argv)
         workers[t].cx = cx;
         workers[t].cy = cy;
     }
-    for (long i = 0; x_text && i < x.n; i++)
-        x_len[i] = cli_format_double(x_text + (size_t)i * NUMBER_ROOM, NUMBER_ROOM, axis_value(&x, i));
+    for (long i = 0; !oom && x_text && i < x.n; i++) {
+        x_value[i] = axis_value(&x, i);
+        x_len[i] = cli_format_double(x_text + (size_t)i * NUMBER_ROOM, NUMBER_ROOM, x_value[i]);
+    }
     ss_config_free(&base);
     cli_output out;
     if (!oom && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
@@ -422,6 +425,7 @@ int cli_cmd_map(int argc, char **argv)
         free(workers);
         free(x_text);
         free(x_len);
+        free(x_value);
         free(row_cls);
         free(prev_cls);
         map_image_free(&img);
@@ -446,13 +450,18 @@ int cli_cmd_map(int argc, char **argv)
 #pragma omp atomic read
         skip = stop;
         char *q = w->text;
+        long ci = c0 % x.n, cj = c0 / x.n; /* the block's first cell; then counted on */
+        double yv = axis_value(&y, cj);
         for (long k = c0; !skip && k < c1; k++) {
-            long i = k % x.n, j = k / x.n;
-            double xv = axis_value(&x, i), yv = axis_value(&y, j);
+            double xv = x_text ? x_value[ci] : axis_value(&x, ci);
             cell *cl = &w->cells[k - c0];
             compute_cell(w, &x, xv, &y, yv, which, cl);
-            q = format_cell(w, xv, x_text ? x_text + (size_t)i * NUMBER_ROOM : NULL, x_text ? x_len[i] : 0, yv, cl,
+            q = format_cell(w, xv, x_text ? x_text + (size_t)ci * NUMBER_ROOM : NULL, x_text ? x_len[ci] : 0, yv, cl,
                             q);
+            if (++ci == x.n) {
+                ci = 0;
+                yv = axis_value(&y, ++cj);
+            }
         }
         w->len = (size_t)(q - w->text);
 #pragma omp ordered
@@ -500,6 +509,7 @@ int cli_cmd_map(int argc, char **argv)
     free(workers);
     free(x_text);
     free(x_len);
+    free(x_value);
     free(row_cls);
     free(prev_cls);
     if (oom) {
