@@ -815,13 +815,15 @@ int ss_params_patch(ss_params *p, int code, double value)
         if (!isfinite(arm) || !isfinite(ts[n - 1]))
             return 1;
     }
-    /* ss_config_resolve's last check */
+    /* ss_config_resolve's last check, ss_system_check of every case: its
+     * conditions on inertia, stiffness and damping alone held for p (which
+     * a resolve accepted) and are unchanged; those on the speed and the
+     * torques are these */
     for (size_t i = 0; i < n && p->string_model == SS_STRING_PENDULUM; i++) {
-        ss_system sys = ss_params_system(p, i);
-        sys.table_speed = phi;
-        sys.static_torque = ts[i];
-        sys.kinetic_torque = tk;
-        if (ss_system_check(&sys, NULL))
+        double rate = p->stiffness * phi;
+        if (!isfinite(phi) || !(phi > 0.0) || !isfinite(ts[i]) || !(ts[i] >= 0.0) || !isfinite(tk) ||
+            !(tk >= 0.0) || ts[i] < tk || !isfinite(p->damping * phi) || !(rate > 0.0 && isfinite(rate)) ||
+            !isfinite((ts[i] + p->damping * phi) / rate))
             return 1;
     }
     p->rpm = rpm;
