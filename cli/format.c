@@ -10,10 +10,14 @@
  * every number of a map or a time history, and printf costs more than the
  * conversion. For speed the decimal exponent comes from the binary one and
  * a table of powers of ten (floor(log10) only within 1e-12 of a power of
- * ten, where the two could differ), and the 17 digits stay in registers
- * (eight per 64-bit word, converted in all lanes at once) and are stored
- * whole, so that no load waits on byte stores; the text is the same as
- * with log10 and digit-by-digit assembly (tests/test_format.c compares).
+ * ten, where the two could differ); a scaling up (values below 1e17) is
+ * done in integers, the exact product M 5^k 2^(E+k) rounded to 64 bits as
+ * the long double product is, and the x87 path rounds with fistp, never a
+ * cast (a cast switches the rounding mode twice, which stalls); the 17
+ * digits stay in registers (eight per 64-bit word, converted in all lanes
+ * at once) and are stored whole, so that no load waits on byte stores. The
+ * text is the same as with log10, long double scaling and digit-by-digit
+ * assembly (tests/test_format.c compares with that plain reference).
  * Values whose scale needs a power of ten beyond 1e27 fall back to printf's
  * %.17g, which is exact but slower. Requires a long double wider than
  * double, 128-bit integers and little-endian order (x86-64); elsewhere it
@@ -27,7 +31,8 @@
 
 #include "cli.h"
 
-#if LDBL_MANT_DIG >= 64 && defined(__SIZEOF_INT128__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#if LDBL_MANT_DIG >= 64 && defined(__SIZEOF_INT128__) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
 #define FORMAT_FAST 1
 static const long double pow10_exact[28] = {
     1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,  1e7L,  1e8L,  1e9L,  1e10L, 1e11L, 1e12L, 1e13L,

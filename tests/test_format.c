@@ -26,7 +26,8 @@ static uint64_t next_random(void)
 }
 
 
-#if LDBL_MANT_DIG >= 64 && defined(__SIZEOF_INT128__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#if LDBL_MANT_DIG >= 64 && defined(__SIZEOF_INT128__) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
 #define HAVE_REFERENCE 1
 /* The rule of cli/format.c written plainly (its first version). */
 static void reference_format(char *out, double v)

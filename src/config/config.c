@@ -762,6 +762,10 @@ int ss_params_patch(ss_params *p, int code, double value)
     const ss_setting *s = ss_setting_at(id);
     if (!isfinite(value) || !in_range(s, value)) /* ss_config_set_number's check */
         return 1;
+    int coefficient_key = id == SS_SET_FRICTION_MU_S || id == SS_SET_FRICTION_MU_K;
+    int torque_key = id == SS_SET_FRICTION_STATIC_TORQUE || id == SS_SET_FRICTION_KINETIC_TORQUE;
+    if ((coefficient_key && p->friction_from_torques) || (torque_key && !p->friction_from_torques))
+        return 1; /* a code found on parameters of the other friction form */
     /* The new values, committed only if every check passes. A number set
      * over a list leaves one case (ss_config_set_number): single. */
     double rpm = p->rpm, phi = p->table_speed, wob = p->wob, mu_k = p->mu_k, tk = p->kinetic_torque;
