@@ -32,6 +32,7 @@ bench: build
 	./$(BUILD)/bench/bench_core
 	./$(BUILD)/bench/bench_chain
 	./$(BUILD)/bench/bench_startup ./$(BUILD)/stickslip
+	./$(BUILD)/bench/bench_map
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan

@@ -21,3 +21,9 @@ target_link_libraries(bench_chain PRIVATE stickslip_static)
 add_executable(bench_startup bench_startup.c)
 add_executable(startup_floor startup_floor.c)
 add_dependencies(bench_startup startup_floor)
+# bench_map: the pendulum map and the time history against their floors
+# (issue 10 section 2): in process, then the CLI itself as a child process.
+add_executable(bench_map bench_map.c)
+target_link_libraries(bench_map PRIVATE stickslip_static)
+target_compile_definitions(bench_map PRIVATE STICKSLIP_CLI="$<TARGET_FILE:stickslip>")
+add_dependencies(bench_map stickslip)

@@ -24,26 +24,6 @@ ss_oscillator ss_oscillator_make(double sigma, double omega_n)
     return o;
 }
 
-ss_response ss_response_from_initial(const ss_oscillator *o, double y0, double v0)
-{
-    /* y(0) = p C(0) = p; y'(0) = -sigma p + q (C'(0) = 0, S'(0) = 1). */
-    ss_response r = {y0, v0 + o->sigma * y0};
-    return r;
-}
-
-ss_response ss_response_derivative(const ss_oscillator *o, ss_response r)
-{
-    /* C' = -delta S, S' = C. */
-    ss_response d = {r.q - o->sigma * r.p, -o->delta * r.p - o->sigma * r.q};
-    return d;
-}
-
-ss_response ss_response_combine(double alpha, ss_response a, double beta, ss_response b)
-{
-    ss_response r = {alpha * a.p + beta * b.p, alpha * a.q + beta * b.q};
-    return r;
-}
-
 static void basis(const ss_oscillator *o, double tau, double *c, double *s)
 {
     switch (o->regime) {
@@ -93,7 +73,19 @@ void ss_response_derivatives(const ss_oscillator *o, ss_response r, double tau, 
     out[2] = e * (d2.p * c + d2.q * s);
 }
 
-double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after)
+double ss_response_zero_phase(const ss_oscillator *o, ss_response r)
+{
+    const double pi = 3.14159265358979323846;
+    if (o->regime != SS_REGIME_UNDERDAMPED || (r.p == 0.0 && r.q == 0.0))
+        return NAN;
+    /* p cos(theta) + (q/w) sin(theta) = 0, theta = w tau. */
+    if (r.q == 0.0)
+        return 0.5 * pi;
+    double theta0 = atan(-r.p * o->w / r.q);
+    return theta0 <= 0.0 ? theta0 + pi : theta0;
+}
+
+double ss_response_zero_after_phase(const ss_oscillator *o, ss_response r, double theta0, double tau_after)
 {
     const double pi = 3.14159265358979323846;
     if (r.p == 0.0 && r.q == 0.0)
@@ -102,15 +94,8 @@ double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_
         tau_after = 0.0;
     switch (o->regime) {
     case SS_REGIME_UNDERDAMPED: {
-        /* p cos(theta) + (q/w) sin(theta) = 0, theta = w tau. */
-        double theta0;
-        if (r.q == 0.0) {
-            theta0 = 0.5 * pi;
-        } else {
-            theta0 = atan(-r.p * o->w / r.q);
-            if (theta0 <= 0.0)
-                theta0 += pi;
-        }
+        if (tau_after == 0.0)
+            return theta0 / o->w; /* k = 0 below (theta0 in (0, pi]), one division */
         double k = ceil((tau_after * o->w - theta0) / pi);
         if (k < 0.0)
             k = 0.0;
@@ -138,22 +123,41 @@ double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_
     }
 }
 
+double ss_response_zero_after(const ss_oscillator *o, ss_response r, double tau_after)
+{
+    return ss_response_zero_after_phase(o, r, ss_response_zero_phase(o, r), tau_after);
+}
+
 int ss_response_values_at_zeros(const ss_oscillator *o, ss_response r, ss_response g, double tau_end, int n,
                                 double values[])
 {
     double tau = ss_response_zero_after(o, r, 0.0);
     if (!(tau < tau_end) || n <= 0)
         return 0;
-    if (o->regime != SS_REGIME_UNDERDAMPED) {
-        values[0] = ss_response_value(o, g, tau); /* the only zero */
-        return 1;
-    }
+    return ss_response_values_from_zero(o, tau, ss_response_value(o, g, tau), tau_end, n, values);
+}
+
+int ss_response_values_from_zero(const ss_oscillator *o, double tau, double value, double tau_end, int n,
+                                 double values[])
+{
+    if (!(tau < tau_end) || n <= 0)
+        return 0;
+    values[0] = value;
+    if (o->regime != SS_REGIME_UNDERDAMPED)
+        return 1; /* the only zero */
     const double pi = 3.14159265358979323846;
-    double step = pi / o->w, shrink = -exp(-o->sigma * step);
-    double v = ss_response_value(o, g, tau);
-    int k = 0;
-    for (; k < n && tau < tau_end; k++, tau += step, v *= shrink)
-        values[k] = v;
+    double step = pi / o->w, v = value;
+    int k = 1;
+    tau += step;
+    if (k < n && tau < tau_end) {
+        /* the shrink factor only when a second zero falls inside (a phase
+         * that ends between two extrema has just one) */
+        double shrink = -exp(-o->sigma * step);
+        for (; k < n && tau < tau_end; k++, tau += step) {
+            v *= shrink;
+            values[k] = v;
+        }
+    }
     return k;
 }
 

@@ -17,6 +17,20 @@
 
 #include "core/error.h"
 #include "pendulum/oscillator.h"
+#include "pendulum/solver_note.h"
+
+/* fmax and fmin as the C library gives them here (x86-64: maxsd/minsd,
+ * the other operand when one is NaN), inline: as calls they cost more
+ * than the comparison. */
+static inline double max_of(double x, double y)
+{
+    return (x > y || isnan(y)) ? x : y;
+}
+
+static inline double min_of(double x, double y)
+{
+    return (x < y || isnan(y)) ? x : y;
+}
 
 #define SS_MAX_BRACKETS 64
 #define SS_MAX_ITER 200
@@ -58,7 +72,8 @@ static double slip_speed(const ss_solver *s, const ss_oscillator *o, ss_response
  * and v'' come in closed form from one exponential and one sincos) from a
  * first guess (half-cosine inversion between two extrema, else regula
  * falsi), kept inside the shrinking bracket (bisection when a
- * step leaves it or stalls), until the step is a few ulps. */
+ * step leaves it or stalls), until the step is a few ulps (tested before
+ * the bracket: a converged step may round onto an end of it). */
 static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_response d1, int sign, double lo,
                             double glo, double hi, double ghi, int between_extrema)
 {
@@ -89,6 +104,11 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
         double den = 2.0 * g1 * g1 - g * g2;
         double step = (den != 0.0) ? 2.0 * g * g1 / den : NAN;
         double next = tau - step;
+        /* Converged first: a step below half an ulp of tau can round next
+         * onto an end of the bracket, and testing "inside" first would then
+         * bisect the whole remaining bracket for nothing. */
+        if (fabs(step) <= 4.0 * DBL_EPSILON * fabs(tau))
+            return next; /* converged to within a few ulps */
         /* Bisect when the step leaves the bracket or does not at least
          * halve the one before it (slow progress on a flat stretch). */
         if (!(next > lo && next < hi) || !(fabs(step) <= 0.5 * fabs(dxold))) {
@@ -98,8 +118,6 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
         } else {
             dxold = dx;
             dx = step;
-            if (fabs(step) <= 4.0 * DBL_EPSILON * fabs(tau))
-                return next; /* converged to within a few ulps */
         }
         tau = next;
     }
@@ -108,7 +126,7 @@ static double solve_bracket(const ss_solver *s, const ss_oscillator *o, ss_respo
 
 /* When does this slip end? Returns SS_OK with *tau_end, SS_STEADY_SLIDING
  * when it never does, or SS_ERR_NUMERIC. */
-static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, ss_error *err)
+static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, ss_slip_note *note, ss_error *err)
 {
     ss_oscillator o = solver_oscillator(s);
     ss_response d1 = ss_response_derivative(&o, segment_response(seg));
@@ -116,9 +134,16 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
     const int sign = seg->phase; /* +1: v > 0 until the end; -1: v < 0 */
     const double phi = s->sys.table_speed;
     double a = 0.0, ga = sign * (phi + seg->xdot0); /* exact at tau = 0 */
+    double theta0 = ss_response_zero_phase(&o, d2); /* one phase for all the extrema */
     for (int k = 0; k < SS_MAX_BRACKETS; k++) {
-        double e = ss_response_zero_after(&o, d2, a); /* next extremum of v */
-        double ge = isinf(e) ? sign * phi : sign * slip_speed(s, &o, d1, e); /* v -> phi at the end */
+        double e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
+        double y1 = isinf(e) ? 0.0 : ss_response_value(&o, d1, e);
+        double ge = isinf(e) ? sign * phi : sign * (s->sys.table_speed + y1); /* v -> phi at the end */
+        if (k == 0 && note) {
+            note->valid = 1;
+            note->extremum = e;
+            note->d1_value = y1;
+        }
         if (ga > 0.0 && ge <= 0.0) {
             /* The end lies in (a, e]. A long or endless bracket (a monotonic
              * tail, or a barely underdamped swing) is first cut down by
@@ -167,7 +192,7 @@ static void make_stick(ss_solver *s, double t0, double x0)
     seg->offset = seg->p = seg->q = 0.0;
     /* H = -K x + a grows at K phi while the bit holds (Eq. 9). */
     double wait = (s->sys.static_torque - hold) / (s->sys.stiffness * s->sys.table_speed);
-    seg->t1 = t0 + fmax(wait, 0.0);
+    seg->t1 = t0 + max_of(wait, 0.0);
     seg->x1 = ss_system_breakaway_angle(&s->sys);
 }
 
@@ -188,10 +213,10 @@ static void make_slip(ss_solver *s, int phase, double t0, double x0, double xdot
     seg->q = r.q;
 }
 
-static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_error *err)
+static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_slip_note *note, ss_error *err)
 {
     double tau = 0.0;
-    int st = slip_end(s, seg, &tau, err);
+    int st = slip_end(s, seg, &tau, note, err);
     if (st < 0)
         return st;
     if (st == SS_STEADY_SLIDING) {
@@ -274,8 +299,15 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
 
 int ss_solver_step(ss_solver *s, ss_segment *seg, ss_error *err)
 {
+    return ss_solver_step_noted(s, seg, NULL, err);
+}
+
+int ss_solver_step_noted(ss_solver *s, ss_segment *seg, ss_slip_note *note, ss_error *err)
+{
+    if (note)
+        note->valid = 0;
     if (s->next.phase != SS_PHASE_STICK && isnan(s->next.t1)) {
-        int st = resolve_slip_end(s, &s->next, err);
+        int st = resolve_slip_end(s, &s->next, note, err);
         if (st)
             return st;
     }
@@ -295,7 +327,7 @@ int ss_solver_step(ss_solver *s, ss_segment *seg, ss_error *err)
         /* x1 = offset + exp(-sigma tau) (p C + q S): its rounding scales
          * with the size of those terms (|S| <= min(tau, 1/w)). */
         double tau = seg->t1 - seg->t0;
-        double scale = fabs(seg->offset) + fabs(seg->p) + fabs(seg->q) * fmin(tau, 1.0 / s->w);
+        double scale = fabs(seg->offset) + fabs(seg->p) + fabs(seg->q) * min_of(tau, 1.0 / s->w);
         decide_at_rest(s, seg->t1, seg->x1, scale);
     }
     return SS_OK;
@@ -338,19 +370,26 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
  * candidates (three, so that a zero at tau = 0 lost to rounding cannot hide
  * the second true extremum). */
 static void response_extremes(const ss_oscillator *o, ss_response f, double c0, double tau_end, double at_start,
-                              double at_end, double *lo, double *hi)
+                              double at_end, const ss_slip_note *first, double *lo, double *hi)
 {
     double v[3];
-    int n = ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
-    *lo = fmin(at_start, at_end);
-    *hi = fmax(at_start, at_end);
+    int n = first ? ss_response_values_from_zero(o, first->extremum, first->d1_value, tau_end, 3, v)
+                  : ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
+    *lo = min_of(at_start, at_end);
+    *hi = max_of(at_start, at_end);
     for (int k = 0; k < n; k++) {
-        *lo = fmin(*lo, c0 + v[k]);
-        *hi = fmax(*hi, c0 + v[k]);
+        *lo = min_of(*lo, c0 + v[k]);
+        *hi = max_of(*hi, c0 + v[k]);
     }
 }
 
 void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_range *r)
+{
+    ss_segment_range_noted(s, seg, NULL, r);
+}
+
+void ss_segment_range_noted(const ss_solver *s, const ss_segment *seg, const ss_slip_note *note,
+                            ss_segment_range *r)
 {
     const ss_system *sys = &s->sys;
     ss_sample a, b;
@@ -365,12 +404,12 @@ void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_
     } else {
         ss_segment_sample(s, seg, seg->t1, &b);
     }
-    r->bit_speed_min = fmin(a.bit_speed, b.bit_speed);
-    r->bit_speed_max = fmax(a.bit_speed, b.bit_speed);
-    r->theta_min = fmin(a.theta_rel, b.theta_rel);
-    r->theta_max = fmax(a.theta_rel, b.theta_rel);
-    r->torque_min = fmin(a.drive_torque, b.drive_torque);
-    r->torque_max = fmax(a.drive_torque, b.drive_torque);
+    r->bit_speed_min = min_of(a.bit_speed, b.bit_speed);
+    r->bit_speed_max = max_of(a.bit_speed, b.bit_speed);
+    r->theta_min = min_of(a.theta_rel, b.theta_rel);
+    r->theta_max = max_of(a.theta_rel, b.theta_rel);
+    r->torque_min = min_of(a.drive_torque, b.drive_torque);
+    r->torque_max = max_of(a.drive_torque, b.drive_torque);
     if (seg->phase == SS_PHASE_STICK)
         return; /* linear in time: the ends are the extremes */
     ss_oscillator o = solver_oscillator(s);
@@ -378,9 +417,11 @@ void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_
     ss_response d1 = ss_response_derivative(&o, y);
     double tau_end = seg->t1 - seg->t0;
     const ss_damping_model *m = ss_system_model(sys);
-    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed, &r->bit_speed_min,
-                      &r->bit_speed_max);
-    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, &r->theta_min, &r->theta_max);
+    /* the bit speed's extrema are the zeros of y'', the first one noted
+     * when the slip's end was solved */
+    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed,
+                      note && note->valid ? note : NULL, &r->bit_speed_min, &r->bit_speed_max);
+    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, NULL, &r->theta_min, &r->theta_max);
     if (m->drive_damper == 0.0) {
         /* Drive torque -K x: its extremes are those of x. */
         r->torque_min = -sys->stiffness * r->theta_max;
@@ -389,6 +430,6 @@ void ss_segment_range_get(const ss_solver *s, const ss_segment *seg, ss_segment_
     }
     /* Drive torque -K (offset + y) - d c y'. */
     ss_response torque = ss_response_combine(-sys->stiffness, y, -m->drive_damper * sys->damping, d1);
-    response_extremes(&o, torque, -sys->stiffness * seg->offset, tau_end, a.drive_torque, b.drive_torque,
+    response_extremes(&o, torque, -sys->stiffness * seg->offset, tau_end, a.drive_torque, b.drive_torque, NULL,
                       &r->torque_min, &r->torque_max);
 }
