@@ -357,6 +357,23 @@ static int add_boundaries(map_image *img, ss_config *work, const axis *x, const 
     return 0;
 }
 
+/* The map's working memory: the threads' states and the axis and row tables. */
+static void buffers_free(worker *workers, int threads, char *x_text, size_t *x_len, double *x_value,
+                         signed char *row_cls, signed char *prev_cls)
+{
+    for (int t = 0; workers && t < threads; t++) {
+        ss_config_free(&workers[t].work);
+        free(workers[t].cells);
+        free(workers[t].text);
+    }
+    free(workers);
+    free(x_text);
+    free(x_len);
+    free(x_value);
+    free(row_cls);
+    free(prev_cls);
+}
+
 static void progress(long done, long total)
 {
     int width = 40, filled = (int)(width * done / total);
@@ -489,17 +506,7 @@ int cli_cmd_map(int argc, char **argv)
     if (!oom && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
         oom = -1;
     if (oom) {
-        for (int t = 0; workers && t < threads; t++) {
-            ss_config_free(&workers[t].work);
-            free(workers[t].cells);
-            free(workers[t].text);
-        }
-        free(workers);
-        free(x_text);
-        free(x_len);
-        free(x_value);
-        free(row_cls);
-        free(prev_cls);
+        buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
         map_image_free(&img);
         return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
@@ -580,17 +587,7 @@ int cli_cmd_map(int argc, char **argv)
             }
         }
     }
-    for (int t = 0; t < threads; t++) {
-        ss_config_free(&workers[t].work);
-        free(workers[t].cells);
-        free(workers[t].text);
-    }
-    free(workers);
-    free(x_text);
-    free(x_len);
-    free(x_value);
-    free(row_cls);
-    free(prev_cls);
+    buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
     if (oom) {
         cli_output_abort(&out);
         map_image_free(&img);

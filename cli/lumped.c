@@ -129,6 +129,20 @@ void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, doubl
                    i + 1, cy[i].exact_until);
 }
 
+/* A case's JSON object with the fields every lumped report starts with: its
+ * friction, the path that ended the run and when auto handed it to CVODE. */
+static cJSON *case_json(const ss_params *p, size_t i, int method, double exact_until)
+{
+    cJSON *o = cJSON_CreateObject();
+    cli_json_number(o, "mu_s", p->mu_s[i]);
+    cli_json_number(o, "mu_k", p->mu_k);
+    cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
+    cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
+    cJSON_AddStringToObject(o, "method", method_name(method));
+    cli_json_number(o, "exact_until_s", exact_until > 0.0 ? exact_until : NAN);
+    return o;
+}
+
 cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
 {
     cJSON *root = cJSON_CreateObject();
@@ -140,13 +154,7 @@ cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, doub
     cJSON *cases = cJSON_AddArrayToObject(root, "cases");
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_cycle *y = &cy[i];
-        cJSON *o = cJSON_CreateObject();
-        cli_json_number(o, "mu_s", p->mu_s[i]);
-        cli_json_number(o, "mu_k", p->mu_k);
-        cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
-        cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
-        cJSON_AddStringToObject(o, "method", method_name(y->method));
-        cli_json_number(o, "exact_until_s", y->exact_until > 0.0 ? y->exact_until : NAN);
+        cJSON *o = case_json(p, i, y->method, y->exact_until);
         cJSON_AddBoolToObject(o, "stick_slip", y->stick_slip);
         cJSON_AddBoolToObject(o, "stuck", y->stuck);
         cJSON_AddNumberToObject(o, "breakaways", (double)y->breakaways);
@@ -286,13 +294,7 @@ cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const 
     cJSON *cases = cJSON_AddArrayToObject(root, "cases");
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_verdict *y = &v[i];
-        cJSON *o = cJSON_CreateObject();
-        cli_json_number(o, "mu_s", p->mu_s[i]);
-        cli_json_number(o, "mu_k", p->mu_k);
-        cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
-        cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
-        cJSON_AddStringToObject(o, "method", method_name(y->method));
-        cli_json_number(o, "exact_until_s", y->exact_until > 0.0 ? y->exact_until : NAN);
+        cJSON *o = case_json(p, i, y->method, y->exact_until);
         cli_lumped_verdict_fields(o, y);
         cJSON_AddItemToArray(cases, o);
     }

@@ -18,27 +18,12 @@ import csv
 import io
 import json
 import os
-import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import tempfile
 
-BIN = os.path.abspath(sys.argv[1])
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True)
-    check(p.returncode == 0, f"{args}: exit {p.returncode}: {p.stderr.strip()}")
-    return p.stdout
+from clitest import check, finish, run  # noqa: E402
 
 
 BASE = ["--model", "lumped", "--elements", "10"]
@@ -116,5 +101,4 @@ with tempfile.TemporaryDirectory() as tmp:
     run("map", *BASE, *GRID, "-s", "run.max_duration=0.5", "-o", os.path.join(tmp, "map.csv"), "--image", png)
     check(os.path.getsize(png) > 1000, "map --image with undecided cells")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

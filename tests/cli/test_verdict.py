@@ -19,27 +19,11 @@ import io
 import json
 import math
 import os
-import subprocess
 import sys
 
-BIN = os.path.abspath(sys.argv[1])
-SRC = os.path.abspath(sys.argv[2])
-passed = failed = 0
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True)
-    check(p.returncode == 0, f"{args}: exit {p.returncode}: {p.stderr.strip()}")
-    return p.stdout
+from clitest import SRC, check, finish, run  # noqa: E402
 
 
 BASE = ["--model", "lumped", "--elements", "20", "-s", "friction.mu_s=1.0"]
@@ -93,5 +77,4 @@ check(case["verdict"] == "undecided" and case["stick_slip"] is None and case["ve
 root = json.loads(run("cycle", *BASE, "-s", "drive.rpm=6", "--duration", "60", "--json"))
 check(root.get("measure") == "window" and "verdict" not in root["cases"][0], "window override: measure window")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
