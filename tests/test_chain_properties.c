@@ -19,24 +19,9 @@
 #include <string.h>
 
 #include "check.h"
+#include "test_random.h"
 #include "stickslip.h"
 
-typedef struct rng {
-    uint64_t s;
-} rng;
-
-static double u01(rng *r)
-{
-    r->s ^= r->s << 13;
-    r->s ^= r->s >> 7;
-    r->s ^= r->s << 17;
-    return (double)(r->s >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double logu(rng *r, double a, double b)
-{
-    return a * pow(b / a, u01(r));
-}
 
 typedef struct watcher {
     const ss_chain *c;

@@ -17,24 +17,9 @@
 #include <string.h>
 
 #include "check.h"
+#include "test_random.h"
 #include "stickslip.h"
 
-typedef struct rng {
-    uint64_t s;
-} rng;
-
-static double u01(rng *r)
-{
-    r->s ^= r->s << 13;
-    r->s ^= r->s >> 7;
-    r->s ^= r->s << 17;
-    return (double)(r->s >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double logu(rng *r, double a, double b)
-{
-    return a * pow(b / a, u01(r));
-}
 
 static ss_chain *random_chain(rng *r, int mode, int coulomb)
 {
