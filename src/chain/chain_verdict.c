@@ -160,7 +160,7 @@ int ss_chain_verdict_options_check(const ss_chain_verdict_options *vo, ss_error 
                             vo->max_duration);
     if (!(vo->tolerance >= 0.0 && vo->tolerance < 1.0))
         return ss_error_set(err, SS_ERR_INPUT, "verdict.tolerance",
-                            "verdict.tolerance = %g: must be >= 0 and < 1 (0: the default %g)", vo->tolerance,
+                            "verdict.tolerance = %g: must be > 0 and < 1 (0 in the options: the default %g)", vo->tolerance,
                             SS_VERDICT_TOLERANCE);
     if (vo->k_max < 0 || vo->k_max > SS_VERDICT_K_LIMIT)
         return ss_error_set(err, SS_ERR_INPUT, "verdict.k_max", "verdict.k_max = %d: must be 0 (default %d) to %d",
