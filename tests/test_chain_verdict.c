@@ -198,7 +198,9 @@ static void random_chains(void)
            counts[SS_VERDICT_STICK_SLIP], counts[SS_VERDICT_SLIDING], counts[SS_VERDICT_STUCK],
            counts[SS_VERDICT_IRREGULAR], counts[SS_VERDICT_UNDECIDED], cross);
     printf("%ld irregular verdicts made on purpose (tolerance 1e-300)\n", irregular_made);
-    CHECK(counts[SS_VERDICT_STICK_SLIP] > 0 && counts[SS_VERDICT_SLIDING] > 0 && counts[SS_VERDICT_STUCK] > 0,
+    /* The coverage of the full set (under valgrind, 2 chains a mode and law meet no stuck one). */
+    CHECK(UNDER_VALGRIND() ||
+              (counts[SS_VERDICT_STICK_SLIP] > 0 && counts[SS_VERDICT_SLIDING] > 0 && counts[SS_VERDICT_STUCK] > 0),
           "the main verdicts met");
     CHECK(UNDER_VALGRIND() || irregular_made > 0, "an irregular verdict made");
 }
