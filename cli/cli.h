@@ -67,6 +67,16 @@ void cli_case_label(const ss_params *p, size_t i, char *out, size_t size);
 /* Text of v that reads back as exactly v (17 significant digits at most,
  * trailing zeros dropped); cli/format.c. */
 size_t cli_format_double(char *out, size_t size, double v); /* returns the length */
+/* The texts of v[0..n-1] (n <= CLI_LIST_MAX) at p, each followed by ',', the
+ * same bytes as cli_format_double, all digits computed before any text is
+ * stored; returns the end. A value with reuse[i] non-null is not formatted:
+ * CLI_LIST_COPY bytes are copied from there and len[i] (set by the caller,
+ * at most 25) taken as its length; otherwise len[i] is set. start[i] is
+ * where text i begins. p needs room for the texts and CLI_LIST_ROOM bytes more. */
+#define CLI_LIST_MAX 8
+#define CLI_LIST_ROOM 64
+#define CLI_LIST_COPY 32
+char *cli_format_list(char *p, const double *v, int n, const char *const *reuse, size_t *len, char **start);
 
 /* Subcommands: argc/argv start at the subcommand's name. */
 int cli_cmd_study(int argc, char **argv);

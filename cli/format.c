@@ -173,14 +173,11 @@ static void store16(char *p, u128 w)
     memcpy(p, &w, sizeof w);
 }
 
-/* The text of v into out, which has room for FORMAT_ROOM bytes; its length.
- * The digits stay in registers (the first, then 16 in one 128-bit word) and
- * are stored whole, so no load waits on the byte stores before it; stores
- * may write scratch bytes past the end of the text. */
 #define FORMAT_ROOM 64
-static size_t format_into(char *out, double v)
+/* The 17 digits d and decimal exponent e of v (finite, nonzero); 0 when
+ * the scaling is out of range (then %.17g prints it). */
+static inline __attribute__((always_inline)) int decode(double v, uint64_t *dp, int *ep)
 {
-    char *p = out;
     double a = fabs(v);
     int e = decimal_exponent(a);
     uint64_t d = 0;
@@ -222,8 +219,19 @@ static size_t format_into(char *out, double v)
             ok = 1;
         }
     }
-    if (!ok)
-        return (size_t)snprintf(out, FORMAT_ROOM, "%.17g", v);
+    *dp = d;
+    *ep = e;
+    return ok;
+}
+
+/* The text of v from its digits d and exponent e (decode) into out, which
+ * has room for FORMAT_ROOM bytes; its length. The digits stay in registers
+ * (the first, then 16 in one 128-bit word) and are stored whole, so no load
+ * waits on the byte stores before it; stores may write scratch bytes past
+ * the end of the text. */
+static inline __attribute__((always_inline)) size_t emit(char *out, double v, uint64_t d, int e)
+{
+    char *p = out;
     /* d = d0 (one digit), then 16 digits: hi (8) and lo (8) */
     uint32_t top = (uint32_t)(d / 100000000u), lo = (uint32_t)(d % 100000000u);
     char d0 = (char)('0' + top / 100000000u);
@@ -272,6 +280,15 @@ static size_t format_into(char *out, double v)
     *p = '\0';
     return (size_t)(p - out);
 }
+/* The text of v (finite, nonzero) into out (FORMAT_ROOM bytes); its length. */
+static size_t format_into(char *out, double v)
+{
+    uint64_t d;
+    int e;
+    if (!decode(v, &d, &e))
+        return (size_t)snprintf(out, FORMAT_ROOM, "%.17g", v);
+    return emit(out, v, d, e);
+}
 #endif
 
 size_t cli_format_double(char *out, size_t size, double v)
@@ -300,4 +317,34 @@ size_t cli_format_double(char *out, size_t size, double v)
 #else
     return (size_t)snprintf(out, size, "%.17g", v);
 #endif
+}
+
+char *cli_format_list(char *p, const double *v, int n, const char *const *reuse, size_t *len, char **start)
+{
+#ifdef FORMAT_FAST
+    /* All the digits first, then all the texts: the conversions of a row
+     * are independent and overlap in the pipeline, which the store of one
+     * text (its place depends on the text before) would serialise. */
+    uint64_t d[CLI_LIST_MAX];
+    int e[CLI_LIST_MAX], ok[CLI_LIST_MAX];
+    for (int i = 0; i < n; i++) {
+        ok[i] = !reuse[i] && v[i] != 0.0 && isfinite(v[i]);
+        if (ok[i])
+            ok[i] = decode(v[i], &d[i], &e[i]);
+    }
+#endif
+    for (int i = 0; i < n; i++) {
+        start[i] = p;
+        if (reuse[i])
+            memmove(p, reuse[i], CLI_LIST_COPY); /* fixed size: the bytes past the text are overwritten */
+#ifdef FORMAT_FAST
+        else if (ok[i])
+            len[i] = emit(p, v[i], d[i], e[i]);
+#endif
+        else
+            len[i] = cli_format_double(p, CLI_LIST_ROOM, v[i]);
+        p += len[i];
+        *p++ = ',';
+    }
+    return p;
 }

@@ -16,8 +16,7 @@ static const char header[] =
 
 #define SINK_BUFFER (1 << 16)
 #define ROW_MAX 256 /* 6 numbers of at most 25 characters, the phase, commas */
-#define NUMBER_ROOM 64 /* cli_format_double's room for its fast path */
-#define NUMBER_COPY 32 /* bytes copied for a repeated number (its text is <= 25) */
+#define NUMBER_ROOM CLI_LIST_ROOM /* cli_format_list's room for the last number */
 
 typedef struct column {
     double last;   /* the value last written, when have */
@@ -43,22 +42,6 @@ static void sink_flush(csv_sink *sink)
         sink->col[k].have = 0;
 }
 
-/* Appends the text of v at p; when v repeats the column's last value (bit
- * for bit, so -0 and 0 keep their own texts) its text is copied from the
- * row before, else formatted in place. */
-static char *put_number(csv_sink *sink, column *c, char *p, double v)
-{
-    if (c->have && memcmp(&v, &c->last, sizeof v) == 0) {
-        memcpy(p, sink->buf + c->at, NUMBER_COPY); /* fixed size: the bytes past the text are overwritten */
-    } else {
-        c->len = cli_format_double(p, NUMBER_ROOM, v);
-        c->last = v;
-        c->have = 1;
-    }
-    c->at = (size_t)(p - sink->buf);
-    return p + c->len;
-}
-
 static int write_row(void *user, const ss_sample *s)
 {
     csv_sink *sink = user;
@@ -72,10 +55,25 @@ static int write_row(void *user, const ss_sample *s)
             return 1;
     }
     const double v[6] = {s->t, s->theta_rel, s->omega_rel, s->bit_speed, s->drive_torque, s->friction_torque};
-    char *p = sink->buf + sink->used;
+    /* A value that repeats its column's last one (bit for bit, so -0 and 0
+     * keep their own texts) has its text copied from the row before; the
+     * others are formatted, all six conversions at once. */
+    const char *reuse[6];
+    size_t len[6];
+    char *start[6];
     for (int k = 0; k < 6; k++) {
-        p = put_number(sink, &sink->col[k], p, v[k]);
-        *p++ = ',';
+        column *c = &sink->col[k];
+        int same = c->have && memcmp(&v[k], &c->last, sizeof v[k]) == 0;
+        reuse[k] = same ? sink->buf + c->at : NULL;
+        len[k] = c->len;
+    }
+    char *p = cli_format_list(sink->buf + sink->used, v, 6, reuse, len, start);
+    for (int k = 0; k < 6; k++) {
+        column *c = &sink->col[k];
+        c->last = v[k];
+        c->len = len[k];
+        c->at = (size_t)(start[k] - sink->buf);
+        c->have = 1;
     }
     const char *phase = ss_phase_name(s->phase);
     size_t n = strlen(phase);

@@ -112,6 +112,34 @@ static void round_trip(double v)
           "%.17g: '%s' cut to 7 is '%s'", v, text, shorter);
 }
 
+/* cli_format_list against cli_format_double, value by value: the same
+ * bytes, commas between, reused texts copied. */
+static void list_same(const double *v, int n)
+{
+    char want[CLI_LIST_MAX * 32], got[CLI_LIST_MAX * (CLI_LIST_ROOM + 1) + CLI_LIST_ROOM];
+    char *w = want;
+    for (int i = 0; i < n; i++) {
+        w += cli_format_double(w, CLI_LIST_ROOM, v[i]);
+        *w++ = ',';
+    }
+    const char *reuse[CLI_LIST_MAX] = {0};
+    size_t len[CLI_LIST_MAX];
+    char *start[CLI_LIST_MAX];
+    char *end = cli_format_list(got, v, n, reuse, len, start);
+    CHECK(end - got == w - want && memcmp(got, want, (size_t)(w - want)) == 0, "list of %d from %.17g: '%.*s' vs '%.*s'",
+          n, v[0], (int)(end - got), got, (int)(w - want), want);
+    /* again, every other text copied from the first list */
+    char again[sizeof got];
+    size_t len2[CLI_LIST_MAX];
+    for (int i = 0; i < n; i++) {
+        reuse[i] = i % 2 ? start[i] : NULL;
+        len2[i] = len[i];
+    }
+    end = cli_format_list(again, v, n, reuse, len2, start);
+    CHECK(end - again == w - want && memcmp(again, want, (size_t)(w - want)) == 0, "reused list of %d from %.17g", n,
+          v[0]);
+}
+
 int main(void)
 {
     long n = 0;
@@ -137,6 +165,46 @@ int main(void)
             round_trip(nextafter(p, 0.0) * (1.0 - 1e-16 * (k - 1)));
             round_trip(nextafter(p, INFINITY) * (1.0 + 1e-16 * (k - 1)));
         }
+    }
+    for (int j = 0; j < 6; j++) {
+        /* the time grids of simulate: k dt and t0 + k dt */
+        static const double dts[6] = {1e-4, 1e-3, 1e-5, 2.5e-5, 0.0037, 1.0 / 3.0};
+        for (int k = 0; k < 200000; k++, n += 2) {
+            round_trip(k * dts[j]);
+            round_trip(0.5 + k * dts[j]);
+        }
+    }
+    for (int i = 0; i < 300000; i++, n++) {
+        /* decimal values with few digits, and their neighbours: the rounding
+         * of the 17th digit (near-halfway cases) */
+        double x = (double)(long long)(next_random() % 100000000000000000ULL) * pow(10.0, (double)(i % 30) - 25.0);
+        round_trip(x);
+        round_trip(nextafter(x, 0.0));
+        round_trip(nextafter(x, INFINITY));
+        double u = (double)(long long)(next_random() % 1000000) * pow(10.0, (double)(i % 20) - 10.0);
+        round_trip(u);
+        round_trip(nextafter(u, INFINITY));
+    }
+    for (int i = 0; i < 200000; i++, n++) {
+        /* rows of six, as simulate writes them: the list formatter */
+        double v[CLI_LIST_MAX];
+        for (int k = 0; k < CLI_LIST_MAX; k++) {
+            uint64_t bits = next_random();
+            memcpy(&v[k], &bits, sizeof v[k]);
+            if (!isfinite(v[k]) || k % 3 == 1)
+                v[k] = ((double)(next_random() >> 11) / 9007199254740992.0 - 0.5) * pow(10.0, (double)(i % 40) - 20.0);
+            if (i % 7 == k)
+                v[k] = i % 2 ? 0.0 : -0.0;
+            if (i % 11 == k)
+                v[k] = i % 3 ? INFINITY : NAN;
+        }
+        list_same(v, 6);
+        list_same(v, 1 + i % CLI_LIST_MAX);
+    }
+    for (int e = -324; e <= 308; e++) {
+        /* subnormals and the largest values through the list too */
+        double v[4] = {pow(10.0, e), -pow(10.0, e), nextafter(pow(10.0, e), 0.0), 4.9406564584124654e-324 * (e + 325)};
+        list_same(v, 4);
     }
     round_trip(DBL_MAX);
     round_trip(DBL_MIN);
