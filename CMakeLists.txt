@@ -64,6 +64,7 @@ set(STICKSLIP_SOURCES
   src/chain/chain.c
   src/chain/chain_analysis.c
   src/chain/chain_build.c
+  src/chain/chain_certify.c
   src/chain/chain_cvode.c
   src/chain/chain_dynamics.c
   src/chain/chain_exact.c

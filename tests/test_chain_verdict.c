@@ -9,7 +9,12 @@
  * drive mode and both friction laws; the exact path's stick-slip verdicts
  * are also met by CVODE's (an independent integration). Undecided (a
  * budget too small) and irregular (a cycle longer than verdict k_max) are
- * produced on purpose. No timings.
+ * produced on purpose. The CVODE path's Lyapunov certificates
+ * (src/chain/chain_certify.c): its sliding and stuck verdicts are checked
+ * by a run 3000 s past them; Coulomb chains forced onto CVODE get the exact
+ * path's sliding/stuck verdicts; and for a few certified slides an
+ * independent RK4 integration from the certified state keeps V <= rho and
+ * the bit slipping. No timings.
  */
 #include <math.h>
 #include <stdint.h>
@@ -19,6 +24,8 @@
 #include "check.h"
 #include "test_random.h"
 #include "stickslip.h"
+#include "chain/chain_certify.h"
+#include "chain/chain_path.h"
 
 
 static ss_chain *random_chain(rng *r, int mode, int coulomb)
@@ -87,7 +94,7 @@ static void explicit_run(const ss_chain *c, int method, double duration, double 
     CHECK(st == SS_OK, "explicit run: %s", err.message);
 }
 
-static long counts[5], irregular_made, tried_irregular;
+static long counts[5], irregular_made, tried_irregular, cvode_certified, coulomb_met, spot_checked;
 
 /* The verdict of c, checked against a long explicit run. */
 static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
@@ -99,7 +106,8 @@ static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
     CHECK(st == SS_OK, "decide: %s", err.message);
     if (st)
         return;
-    counts[v->verdict]++;
+    if (method == SS_METHOD_AUTO)
+        counts[v->verdict]++;
     if (getenv("VERDICT_DEBUG"))
         printf("mode %d law %s nodes %zu: %s k %d t %g nb %ld\n", c->drive.mode, c->friction.law->name, c->nodes,
                ss_verdict_name(v->verdict), v->cycle_breakaways, v->time, v->breakaways);
@@ -153,7 +161,9 @@ static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
         CHECK(st == SS_OK && w.verdict == SS_VERDICT_UNDECIDED && w.time == tiny.max_duration,
               "budget %g s before the first breakaway: %s at %g", tiny.max_duration, ss_verdict_name(w.verdict), w.time);
     } else if (v->verdict == SS_VERDICT_SLIDING || v->verdict == SS_VERDICT_STUCK) {
-        explicit_run(c, method, v->time + 1000.0, v->time, r);
+        int cv = v->method == SS_METHOD_CVODE;
+        cvode_certified += cv;
+        explicit_run(c, method, v->time + (cv ? 3000.0 : 1000.0), v->time, r);
         if (v->verdict == SS_VERDICT_SLIDING)
             CHECK(r->sticks_after == 0, "sliding from %g s, yet %ld sticks after", v->time, r->sticks_after);
         else
@@ -161,6 +171,69 @@ static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
                   r->breakaways_after);
     }
     free(r);
+}
+
+/* RK4 of the slip phase from the certified state y (200 s, step h): V stays
+ * <= rho and the bit slips in the same direction throughout. */
+static void spot_check(const ss_chain *c, const double *y0)
+{
+    size_t ns = 2 * c->nodes + 1, b = c->nodes - 1;
+    double *y = malloc(5 * ns * sizeof *y), *k1 = y + ns, *k2 = k1 + ns, *k3 = k2 + ns, *tmp = k3 + ns;
+    double *k4 = malloc(ns * sizeof *k4);
+    ss_chain_cert *k = ss_chain_cert_create(c, 1e-10, 1e-10);
+    ss_error err;
+    memcpy(y, y0, ns * sizeof *y);
+    int s = y[SS_CHAIN_SPEED(c, b)] > 0.0 ? 1 : -1;
+    double v = 0.0, rho = 0.0, v0 = 0.0, vmax = 0.0, wmin = INFINITY;
+    int have = ss_chain_cert_level(k, s, y, &v0, &rho, &err);
+    CHECK(have == 1 && v0 <= rho, "certificate at the certified state: %d, V %g, rho %g", have, v0, rho);
+    const double h = 1e-3;
+    for (long i = 0; i < 200000 && have == 1; i++) {
+#define RHS(st, out) ss_chain_derivative(c, s, ss_chain_slip_friction(c, s, (st)[SS_CHAIN_SPEED(c, b)]), (st), (out))
+        RHS(y, k1);
+        for (size_t j = 0; j < ns; j++)
+            tmp[j] = y[j] + 0.5 * h * k1[j];
+        RHS(tmp, k2);
+        for (size_t j = 0; j < ns; j++)
+            tmp[j] = y[j] + 0.5 * h * k2[j];
+        RHS(tmp, k3);
+        for (size_t j = 0; j < ns; j++)
+            tmp[j] = y[j] + h * k3[j];
+        RHS(tmp, k4);
+#undef RHS
+        for (size_t j = 0; j < ns; j++)
+            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        wmin = fmin(wmin, s * y[SS_CHAIN_SPEED(c, b)]);
+        if (i % 10 == 9) {
+            ss_chain_cert_level(k, s, y, &v, &rho, &err);
+            vmax = fmax(vmax, v);
+        }
+    }
+    CHECK(vmax <= rho && wmin > 0.0, "after the certificate: max V %g, rho %g, min s w_bit %g", vmax, rho, wmin);
+    CHECK(v < v0, "V decreased over 200 s: %g -> %g", v0, v);
+    if (getenv("VERDICT_DEBUG"))
+        printf("spot check: V0/rho %.3g, max V/rho %.3g, end V/rho %.3g, min w_bit %.3g\n", v0 / rho, vmax / rho,
+               v / rho, wmin);
+    spot_checked++;
+    ss_chain_cert_free(k);
+    free(y);
+    free(k4);
+}
+
+/* A certified slide on CVODE: its state at the certificate, spot-checked. */
+static void spot_check_chain(const ss_chain *c)
+{
+    size_t ns = 2 * c->nodes + 1;
+    double *y = malloc(ns * sizeof *y);
+    ss_chain_options o = {SS_METHOD_CVODE, 1500.0, 0.01, 0, 0, 0};
+    ss_chain_hooks hooks = {NULL, NULL, 1, y};
+    ss_chain_summary sum;
+    ss_error err;
+    int st = ss_chain_run_hooked(c, &o, NULL, NULL, &hooks, &sum, &err);
+    CHECK(st == SS_STEADY_SLIDING, "cvode run with certificates: %s", ss_status_name(st));
+    if (st == SS_STEADY_SLIDING)
+        spot_check(c, y);
+    free(y);
 }
 
 static void random_chains(void)
@@ -174,6 +247,16 @@ static void random_chains(void)
                 ss_chain *c = random_chain(&r, mode, law == 0);
                 ss_chain_verdict v;
                 check_verdict(c, SS_METHOD_AUTO, &v);
+                if (law == 0 && (v.verdict == SS_VERDICT_SLIDING || v.verdict == SS_VERDICT_STUCK)) {
+                    /* Coulomb on CVODE: the same verdict, by the Lyapunov certificate */
+                    ss_chain_verdict w;
+                    check_verdict(c, SS_METHOD_CVODE, &w);
+                    CHECK(w.verdict == v.verdict, "coulomb on cvode: %s, exact: %s", ss_verdict_name(w.verdict),
+                          ss_verdict_name(v.verdict));
+                    coulomb_met += w.verdict == v.verdict;
+                }
+                if (law == 1 && v.verdict == SS_VERDICT_SLIDING && mode != SS_DRIVE_TORQUE && spot_checked < 4)
+                    spot_check_chain(c);
                 if (law == 0 && v.verdict == SS_VERDICT_STICK_SLIP && c->nodes <= 5) {
                     /* CVODE, an independent integration, finds the same cycle. */
                     ss_chain_options o = {SS_METHOD_CVODE, 1.0, 0.01, 1e-12, 1e-12, 0};
@@ -198,9 +281,13 @@ static void random_chains(void)
            counts[SS_VERDICT_STICK_SLIP], counts[SS_VERDICT_SLIDING], counts[SS_VERDICT_STUCK],
            counts[SS_VERDICT_IRREGULAR], counts[SS_VERDICT_UNDECIDED], cross);
     printf("%ld irregular verdicts made on purpose (tolerance 1e-300)\n", irregular_made);
+    printf("%ld sliding/stuck verdicts certified on cvode (each checked 3000 s on); %ld coulomb verdicts met on "
+           "cvode; %ld certified slides spot-checked by rk4\n",
+           cvode_certified, coulomb_met, spot_checked);
     CHECK(counts[SS_VERDICT_STICK_SLIP] > 0 && counts[SS_VERDICT_SLIDING] > 0 && counts[SS_VERDICT_STUCK] > 0,
           "the main verdicts met");
     CHECK(UNDER_VALGRIND() || irregular_made > 0, "an irregular verdict made");
+    CHECK(UNDER_VALGRIND() || (cvode_certified > 0 && spot_checked > 0), "cvode certificates met and spot-checked");
 }
 
 int main(void)

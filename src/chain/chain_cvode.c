@@ -77,6 +77,7 @@
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
 
+#include "chain/chain_certify.h"
 #include "chain/chain_path.h"
 #include "core/error.h"
 
@@ -92,6 +93,9 @@
 #define CV_STEPS_BASE 1e6
 #define CV_STEPS_PER_SECOND 1e5
 #define CV_BANDWIDTH 2        /* upper and lower, of the interleaved order */
+/* Certificates (hooks->certify): a phase is checked when it has lasted
+ * CV_CERT_FIRST s, then each time its length has doubled. */
+#define CV_CERT_FIRST 1.0
 
 typedef struct cv_run {
     const ss_chain *c;
@@ -315,6 +319,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     SUNMatrix mat = NULL;
     SUNLinearSolver ls = NULL;
     void *mem = NULL;
+    ss_chain_cert *cert = NULL;
     int st = SS_OK;
 
     run.perm = malloc(n * sizeof *run.perm);
@@ -329,6 +334,10 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     ls = mat ? SUNLinSol_Band(yv, mat, ctx) : NULL;
     mem = ls ? CVodeCreate(CV_BDF, ctx) : NULL;
     if (!mem) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
+        goto done;
+    }
+    if (hooks && hooks->certify && !(cert = ss_chain_cert_create(c, rtol, atol))) {
         st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
         goto done;
     }
@@ -362,6 +371,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double t_begin = t;
     long steps_before = 0; /* steps taken before the last restart */
     long stalls = 0;        /* consecutive restarts without time advancing */
+    double cert_next = CV_CERT_FIRST; /* phase length of the next certificate check */
     for (;;) {
         double tk = kgrid * dt;
         int grid_left = tk <= duration;
@@ -374,6 +384,23 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             kgrid += 1.0;
             tk = kgrid * dt;
             grid_left = tk <= duration;
+        }
+        /* A phase proven to last for ever (src/chain/chain_certify.c) ends
+         * the run at the time of its proof, as the exact path's do. */
+        if (cert && t - t_restart >= cert_next) {
+            cert_next = 2.0 * (t - t_restart);
+            int proven = ss_chain_cert_check(cert, run.phase, cv_shared(&run, y), err);
+            if (proven < 0) {
+                st = proven;
+                goto done;
+            }
+            if (proven) {
+                if (hooks->certified_state)
+                    memcpy(hooks->certified_state, cv_shared(&run, y), n * sizeof *hooks->certified_state);
+                sum->t_end = t;
+                st = run.phase == SS_PHASE_STICK ? SS_STEADY_STUCK : SS_STEADY_SLIDING;
+                goto done;
+            }
         }
         if (!grid_left && duration - t <= 4.0 * DBL_EPSILON * duration)
             break;
@@ -448,6 +475,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             stalls = 0;
         }
         t_restart = t;
+        cert_next = CV_CERT_FIRST;
         if (next != run.phase) {
             if (sum->events >= max_events) {
                 st = ss_error_set(err, SS_ERR_EVENT_LIMIT, "solver.max_events",
@@ -479,6 +507,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     }
 
 done:
+    ss_chain_cert_free(cert);
     CVodeFree(&mem);
     if (ls)
         SUNLinSolFree(ls);

@@ -21,15 +21,20 @@ typedef struct ss_chain_resume {
 /* What a caller beyond the samples may ask of a run (src/chain/chain_verdict.c):
  * on_switch gets the full state at every mode switch (w_bit = 0 at a slip's
  * end; the old phase and the new), and may stop the run by returning
- * non-zero (SS_STOPPED). certify (exact path only) ends the run, once a
- * phase is proven to last for ever, with SS_STEADY_SLIDING (a slip whose
- * bit speed provably never returns to zero) or SS_STEADY_STUCK (a stick
- * whose hold torque provably stays inside +-T_S); sum->t_end is then the
- * time from which it is proven. NULL hooks: neither. */
+ * non-zero (SS_STOPPED). certify ends the run, once a phase is proven to
+ * last for ever, with SS_STEADY_SLIDING (a slip whose bit speed provably
+ * never returns to zero) or SS_STEADY_STUCK (a stick whose hold torque
+ * provably stays inside +-T_S); sum->t_end is then the time from which it
+ * is proven. The exact path proves it by its modal transient bound
+ * (chain_exact.c, certified_after), CVODE by a Lyapunov function
+ * (chain_certify.c). certified_state, if not NULL (CVODE path only, for
+ * tests), gets the full state at a CVODE certificate (ss_chain_state_size
+ * entries). NULL hooks: none of these. */
 typedef struct ss_chain_hooks {
     int (*on_switch)(void *user, double t, const double *y, int from_phase, int to_phase);
     void *user;
     int certify;
+    double *certified_state;
 } ss_chain_hooks;
 
 /* ss_chain_run_exact's status when it hands the run over (see below). */
