@@ -48,6 +48,10 @@
  * 1e-12 (|t| + duration) of each other are chattering: SS_ERR_NUMERIC; so
  * is a run that needs more than 10^6 + 10^5 steps per simulated second (a
  * lightly damped mode far faster than the run's time scale).
+ * With hooks->certify (verdict runs) a phase that has lasted 1 s, then each
+ * time its length has doubled, is offered to src/chain/chain_certify.c's
+ * Lyapunov certificate; a proven one ends the run (SS_STEADY_SLIDING,
+ * SS_STEADY_STUCK, sum->t_end the check's time), as the exact path's do.
  * CVODE never prints: its messages go to a handler that keeps the last one
  * for the error report.
  *

@@ -9,7 +9,10 @@
  * closed at its breakaway from the switch state itself). The exact path
  * certifies phases that last for ever (chain_exact.c's certified_after:
  * the modal transient bound of a slip whose steady bit speed is positive,
- * or of a stick whose steady hold torque is inside +-T_S): sliding, stuck.
+ * or of a stick whose steady hold torque is inside +-T_S): sliding, stuck;
+ * the CVODE path by a Lyapunov function of the phase's equilibrium
+ * (chain_certify.c: the sublevel set that keeps the bit slipping, or the
+ * hold torque inside +-T_S).
  * A budget that runs out with breakaways still coming and no cycle is
  * irregular (statistics over the last 3 k_max intervals); anything else
  * undecided. A later string model plugs in the same way: its state at
