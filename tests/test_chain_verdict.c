@@ -255,7 +255,7 @@ static void random_chains(void)
                           ss_verdict_name(v.verdict));
                     coulomb_met += w.verdict == v.verdict;
                 }
-                if (law == 1 && v.verdict == SS_VERDICT_SLIDING && mode != SS_DRIVE_TORQUE && spot_checked < 4)
+                if (law == 1 && v.verdict == SS_VERDICT_SLIDING && spot_checked < 6)
                     spot_check_chain(c);
                 if (law == 0 && v.verdict == SS_VERDICT_STICK_SLIP && c->nodes <= 5) {
                     /* CVODE, an independent integration, finds the same cycle. */

@@ -9,7 +9,10 @@
  * the real chain at the reduced origin. The equilibrium y* solves
  * A y* = -f - g F(w*) (dgesv): in a slip w* = drive.speed under SPEED or PI
  * drive (checked against y*'s bit speed), or, Coulomb (F constant), whatever
- * the solve gives in any drive, in the slip's direction; in a stick g F is
+ * the solve gives in any drive, in the slip's direction; exponential law
+ * under TORQUE drive: y*(F) = y0 + F y1 (two solves) and w* the root of
+ * w = y0_b + F(w) y1_b that Newton finds from the current bit speed (tried
+ * again at later checks when it fails); in a stick g F is
  * absent and H* = H(y*) is the steady hold torque (SPEED and PI drives have
  * no equilibrium in stick: A is singular, no certificate). With
  * A_L = A + g F'(w*) e_bit^T, P solves the Lyapunov equation
@@ -34,8 +37,7 @@
  * (sqrt V + sqrt(lambda_max) ||e||_2)^2, and a slip must have it
  * <= rho (1 - 1e-6). This margin is a stated assumption on CVODE's accuracy,
  * not a proven bound. Other speed-dependent laws (no T'' bound known here),
- * slips under TORQUE drive with a speed-dependent law (the equilibrium
- * speed is not explicit), unstable or singular phases and reduced systems
+ * unstable or singular phases and reduced systems
  * above CERT_MAX_DIM states (the O(m^3) setup) get no certificate.
  */
 #include <float.h>
@@ -251,7 +253,7 @@ static int kind_of(int phase)
 
 /* Prepare the phase kind's certificate (header comment): q->state 1 or -1;
  * returns -1 out of memory, else 0. */
-static int prepare(ss_chain_cert *k, int phase)
+static int prepare(ss_chain_cert *k, int phase, const double *yguess)
 {
     const ss_chain *c = k->c;
     cert_kind *q = &k->kind[kind_of(phase)];
@@ -260,8 +262,11 @@ static int prepare(ss_chain_cert *k, int phase)
     const ss_friction_law *law = ss_friction_law_of(&c->friction);
     const int speed_law = law->speed_dependent != 0;
     q->state = -1;
-    if (!stick && speed_law && (law != &ss_friction_exponential || c->drive.mode == SS_DRIVE_TORQUE))
+    if (!stick && speed_law && law != &ss_friction_exponential)
         return 0;
+    /* exponential slip under TORQUE drive: the equilibrium speed is a root
+     * found from the current state; another try at the next check if none */
+    const int torque_slip = !stick && speed_law && c->drive.mode == SS_DRIVE_TORQUE;
     if (stick && c->drive.mode != SS_DRIVE_TORQUE)
         return 0; /* no equilibrium: the twist grows */
     size_t cap = ns;
@@ -284,7 +289,7 @@ static int prepare(ss_chain_cert *k, int phase)
         if (q->idx[j] == SS_CHAIN_SPEED(c, b))
             ib = j;
     size_t mm = (size_t)m * (size_t)m;
-    double *a = malloc(mm * sizeof *a), *chol = malloc(mm * sizeof *chol), *rhs = malloc((size_t)m * sizeof *rhs);
+    double *a = malloc(mm * sizeof *a), *chol = malloc(mm * sizeof *chol), *rhs = malloc(2 * (size_t)m * sizeof *rhs);
     double *x = malloc(ns * sizeof *x), *dx = malloc(ns * sizeof *dx), *x0 = malloc(ns * sizeof *x0);
     int *ipiv = malloc((size_t)m * sizeof *ipiv);
     q->ystar = malloc((size_t)m * sizeof *q->ystar);
@@ -310,7 +315,36 @@ static int prepare(ss_chain_cert *k, int phase)
     ss_chain_initial_state(c, x0);
     ss_chain_derivative(c, dphase, 0.0, x0, dx);
     double fstar = 0.0, wstar = 0.0;
-    if (!stick) {
+    int one = 1, two = 2, info = 0;
+    if (torque_slip && ib >= 0) {
+        /* y*(F) = y0 + F y1: A y0 = -f, A y1 = -g; its bit speed w(F) must
+         * give F = F(w): Newton on w - y0_b - F(w) y1_b from the state's w_bit */
+        for (int i = 0; i < m; i++) {
+            rhs[i] = -dx[q->idx[i]];
+            rhs[m + i] = i == ib ? -1.0 / c->inertia[b] : 0.0;
+        }
+        memcpy(chol, a, mm * sizeof *chol);
+        dgesv_(&m, &two, chol, &m, ipiv, rhs, &m, &info);
+        if (info != 0)
+            goto out;
+        double y0b = rhs[ib], y1b = rhs[m + ib], w = yguess[SS_CHAIN_SPEED(c, b)];
+        int conv = 0;
+        for (int it = 0; it < 100 && (double)s * w > 0.0 && !conv; it++) {
+            double phi = w - y0b - ss_chain_slip_friction(c, s, w) * y1b;
+            double dphi = 1.0 + law->kinetic_slope(&c->friction, fabs(w)) * y1b;
+            double step = phi / dphi;
+            if (!isfinite(step))
+                break;
+            w -= step;
+            conv = fabs(step) <= 1e-14 * fabs(w);
+        }
+        if (!conv || !((double)s * w > 0.0))
+            goto out;
+        wstar = w;
+        fstar = ss_chain_slip_friction(c, s, wstar);
+        for (int i = 0; i < m; i++)
+            q->ystar[i] = rhs[i] + fstar * rhs[m + i];
+    } else if (!stick) {
         if (ib < 0)
             goto out;
         wstar = speed_law ? c->drive.speed : (double)s; /* Coulomb: F does not depend on it */
@@ -318,14 +352,15 @@ static int prepare(ss_chain_cert *k, int phase)
             goto out;
         fstar = ss_chain_slip_friction(c, s, wstar);
     }
-    for (int i = 0; i < m; i++)
-        rhs[i] = -dx[q->idx[i]] - (i == ib ? fstar / c->inertia[b] : 0.0);
-    memcpy(chol, a, mm * sizeof *chol);
-    int one = 1, info = 0;
-    dgesv_(&m, &one, chol, &m, ipiv, rhs, &m, &info);
-    if (info != 0)
-        goto out;
-    memcpy(q->ystar, rhs, (size_t)m * sizeof *rhs);
+    if (!torque_slip) {
+        for (int i = 0; i < m; i++)
+            rhs[i] = -dx[q->idx[i]] - (i == ib ? fstar / c->inertia[b] : 0.0);
+        memcpy(chol, a, mm * sizeof *chol);
+        dgesv_(&m, &one, chol, &m, ipiv, rhs, &m, &info);
+        if (info != 0)
+            goto out;
+        memcpy(q->ystar, rhs, (size_t)m * sizeof *rhs);
+    }
     for (int i = 0; i < m; i++)
         if (!isfinite(q->ystar[i]))
             goto out;
@@ -403,7 +438,7 @@ out:
         int m_keep = q->m;
         kind_free(q);
         q->m = m_keep;
-        q->state = -1;
+        q->state = torque_slip && res == 0 ? 0 : -1;
     }
     return res;
 }
@@ -432,10 +467,10 @@ static double level_of(ss_chain_cert *k, const cert_kind *q, const double *y, do
     return fmax(v, 0.0);
 }
 
-static int ensure(ss_chain_cert *k, int phase, ss_error *err)
+static int ensure(ss_chain_cert *k, int phase, const double *y, ss_error *err)
 {
     cert_kind *q = &k->kind[kind_of(phase)];
-    if (q->state == 0 && prepare(k, phase) < 0) {
+    if (q->state == 0 && prepare(k, phase, y) < 0) {
         q->state = 0;
         return ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (certificate of %d states)", q->m);
     }
@@ -444,7 +479,7 @@ static int ensure(ss_chain_cert *k, int phase, ss_error *err)
 
 int ss_chain_cert_check(ss_chain_cert *k, int phase, const double *y, ss_error *err)
 {
-    int st = ensure(k, phase, err);
+    int st = ensure(k, phase, y, err);
     if (st)
         return st;
     const cert_kind *q = &k->kind[kind_of(phase)];
@@ -461,7 +496,7 @@ int ss_chain_cert_check(ss_chain_cert *k, int phase, const double *y, ss_error *
 
 int ss_chain_cert_level(ss_chain_cert *k, int phase, const double *y, double *v, double *level, ss_error *err)
 {
-    int st = ensure(k, phase, err);
+    int st = ensure(k, phase, y, err);
     if (st)
         return st;
     const cert_kind *q = &k->kind[kind_of(phase)];
