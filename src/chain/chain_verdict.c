@@ -9,7 +9,10 @@
  * closed at its breakaway from the switch state itself). The exact path
  * certifies phases that last for ever (chain_exact.c's certified_after:
  * the modal transient bound of a slip whose steady bit speed is positive,
- * or of a stick whose steady hold torque is inside +-T_S): sliding, stuck.
+ * or of a stick whose steady hold torque is inside +-T_S): sliding, stuck;
+ * the CVODE path by a Lyapunov function of the phase's equilibrium
+ * (chain_certify.c: the sublevel set that keeps the bit slipping, or the
+ * hold torque inside +-T_S).
  * A budget that runs out with breakaways still coming and no cycle is
  * irregular (statistics over the last 3 k_max intervals); anything else
  * undecided. A later string model plugs in the same way: its state at
@@ -196,7 +199,7 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
     }
     for (size_t i = 0; i < m; i++)
         v.group[i] = i < n - 1 ? 0 : i < 2 * n - 1 ? 1 : 2;
-    ss_chain_hooks hooks = {on_switch, &v, 1};
+    ss_chain_hooks hooks = {on_switch, &v, 1, NULL};
     ss_chain_summary sum;
     st = ss_chain_run_hooked(c, &o, accumulate, &v, &hooks, &sum, err);
     out->method = sum.method;
