@@ -234,10 +234,14 @@ void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const s
     }
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_verdict *y = &v[i];
-        if (y->verdict == SS_VERDICT_STICK_SLIP)
-            printf("  case %zu: the state at breakaways repeats every %d breakaway%s within %.3g (scaled), statistics "
-                   "over that cycle, from t = %.6g s\n",
-                   i + 1, y->cycle_breakaways, y->cycle_breakaways == 1 ? "" : "s", y->tolerance, y->window_start);
+        if (y->verdict == SS_VERDICT_STICK_SLIP) {
+            char within[40] = "exactly";
+            if (y->tolerance > 0.0)
+                snprintf(within, sizeof within, "within %.3g (scaled)", y->tolerance);
+            printf("  case %zu: the state at breakaways repeats every %d breakaway%s %s, statistics over that cycle, "
+                   "from t = %.6g s\n",
+                   i + 1, y->cycle_breakaways, y->cycle_breakaways == 1 ? "" : "s", within, y->window_start);
+        }
         else if (y->verdict == SS_VERDICT_IRREGULAR)
             printf("  case %zu: irregular: breakaways kept coming but no cycle of up to verdict.k_max breakaways "
                    "repeated; statistics over the window %.6g .. %.6g s\n",
