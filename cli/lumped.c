@@ -245,7 +245,13 @@ void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const s
         else if (y->verdict == SS_VERDICT_IRREGULAR)
             printf("  case %zu: irregular: breakaways kept coming but no cycle of up to verdict.k_max breakaways "
                    "repeated; statistics over the window %.6g .. %.6g s\n",
-                   i + 1, y->window_start, y->time);
+                   i + 1, y->window_start, y->window_end);
+        else if (y->verdict == SS_VERDICT_UNDECIDED && y->settling_k > 0)
+            printf("  case %zu: undecided: run.max_duration ran out while the state at breakaways was still "
+                   "converging to a cycle of %d breakaway%s (distance %.3g, shrinking %.3g a period); about %.3g s "
+                   "more would prove it: raise run.max_duration\n",
+                   i + 1, y->settling_k, y->settling_k == 1 ? "" : "s", y->settling_bound, y->settling_contraction,
+                   y->settling_more_time);
         else if (y->verdict == SS_VERDICT_UNDECIDED)
             printf("  case %zu: undecided: run.max_duration ran out before a verdict was proven (%ld breakaways); "
                    "raise it\n",
@@ -272,7 +278,15 @@ void cli_lumped_verdict_fields(cJSON *o, const ss_chain_verdict *y)
     cli_json_number(o, "cycle_tolerance", y->tolerance);
     cli_json_number(o, "contraction", y->contraction);
     cli_json_number(o, "window_start_s", y->window_start);
+    cli_json_number(o, "window_end_s", y->window_end);
     cJSON_AddNumberToObject(o, "breakaways", (double)y->breakaways);
+    if (y->settling_k > 0) {
+        /* undecided, still converging to a cycle */
+        cJSON_AddNumberToObject(o, "settling_breakaways", (double)y->settling_k);
+        cli_json_number(o, "settling_bound", y->settling_bound);
+        cli_json_number(o, "settling_contraction", y->settling_contraction);
+        cli_json_number(o, "settling_more_time_s", y->settling_more_time);
+    }
     cli_json_number(o, "period_s", cy->period);
     cli_json_number(o, "period_spread_s", cy->period_spread);
     cli_json_number(o, "stick_fraction", cy->stick_fraction);

@@ -94,9 +94,54 @@ static void explicit_run(const ss_chain *c, int method, double duration, double 
     CHECK(st == SS_OK, "explicit run: %s", err.message);
 }
 
-static long counts[5], irregular_made, tried_irregular, cvode_certified, coulomb_met, spot_checked;
+static long counts[5], irregular_made, cvode_certified, coulomb_met, spot_checked, settling_seen;
 
 /* The verdict of c, checked against a long explicit run. */
+/* The bit angle at the event samples of two given instants. */
+typedef struct angle_probe {
+    double t[2], angle[2];
+} angle_probe;
+
+static int probe_angles(void *user, const ss_chain_sample *s)
+{
+    angle_probe *p = user;
+    for (int i = 0; i < 2; i++)
+        if (s->event && s->t == p->t[i] && isnan(p->angle[i]))
+            p->angle[i] = s->bit_angle;
+    return 0;
+}
+
+/* Irregular on purpose: a cycle of k >= 2 breakaways (period T, proven at
+ * t_proof) judged by a detector that looks only for cycles of up to k - 1
+ * (verdict.k_max), with budget for all of them to be tried: breakaways keep
+ * coming and none repeats. */
+static void irregular_on_purpose(const ss_chain *c, const ss_chain_options *o, int k, double T, double t_proof)
+{
+    if (irregular_made >= 3)
+        return;
+    ss_chain_verdict_options shorter = {t_proof + (3.0 * k + 4.0) * T, 0.0, k - 1};
+    ss_chain_verdict w;
+    ss_error err;
+    int st = ss_chain_decide(c, o, &shorter, &w, &err);
+    CHECK(st == SS_OK && w.verdict == SS_VERDICT_IRREGULAR, "a %d-cycle with k_max %d: %s", k, k - 1,
+          ss_verdict_name(w.verdict));
+    if (w.verdict != SS_VERDICT_IRREGULAR)
+        return;
+    CHECK(w.stats.stick_slip == 1 && isnan(w.stats.period) && w.stats.breakaways == 3 * (k - 1),
+          "irregular: stick-slip without a period over 3 k_max intervals");
+    /* The window's mean bit speed against a plain run's bit angles at the window's two
+     * breakaways (the verdict accumulates it interval by interval). */
+    ss_chain_options ow = *o;
+    ow.duration = w.window_end + 1.0;
+    angle_probe pr = {{w.window_start, w.window_end}, {NAN, NAN}};
+    st = ss_chain_run(c, &ow, probe_angles, &pr, NULL, &err);
+    CHECK(st == SS_OK && isfinite(pr.angle[0]) && isfinite(pr.angle[1]), "plain run: %s", err.message);
+    if (st == SS_OK)
+        CHECK_REL(w.stats.bit_speed_mean, (pr.angle[1] - pr.angle[0]) / (w.window_end - w.window_start), 1e-9,
+                  "irregular window's mean bit speed");
+    irregular_made++;
+}
+
 static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
 {
     ss_chain_options o = {method, 1.0, 0.01, 0, 0, 0};
@@ -137,29 +182,29 @@ static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
               v->stats.stick_fraction);
         ss_chain_verdict w;
         w.verdict = SS_VERDICT_UNDECIDED;
-        if (irregular_made < 3 && tried_irregular++ < 8) {
-            /* Irregular on purpose: a tolerance no return can meet (1e-300, and the rounding floor a
-             * thousandth of it), with budget for every k <= k_max to be tried: breakaways keep coming. */
-            ss_chain_verdict_options strict = {v->time + (3.0 * SS_VERDICT_K_MAX + 4.0) * T, 1e-300, 0};
-            st = ss_chain_decide(c, &o, &strict, &w, &err);
-            /* (a return that repeats bit for bit, distance 0, still proves the cycle) */
-            CHECK(st == SS_OK && (w.verdict == SS_VERDICT_IRREGULAR ||
-                                  (w.verdict == SS_VERDICT_STICK_SLIP && w.tolerance == 0.0)),
-                  "tolerance 1e-300: %s", ss_verdict_name(w.verdict));
-        }
-        if (w.verdict == SS_VERDICT_IRREGULAR) {
-            CHECK(w.stats.stick_slip == 1 && isnan(w.stats.period) && w.stats.breakaways == 3 * SS_VERDICT_K_MAX,
-                  "irregular: stick-slip without a period over 3 k_max intervals");
-            if (c->drive.mode == SS_DRIVE_SPEED)
-                CHECK_REL(w.stats.bit_speed_mean * (w.time - w.window_start) / (w.time - w.window_start), c->drive.speed,
-                          1e-2, "irregular window's mean bit speed near the drive's");
-            irregular_made++;
-        }
+        if (k >= 2)
+            irregular_on_purpose(c, &o, k, T, v->time);
         /* Undecided on purpose: a budget that ends before the first breakaway. */
         ss_chain_verdict_options tiny = {0.5 * r->breakaway[0], 0.0, 0};
         st = ss_chain_decide(c, &o, &tiny, &w, &err);
         CHECK(st == SS_OK && w.verdict == SS_VERDICT_UNDECIDED && w.time == tiny.max_duration,
               "budget %g s before the first breakaway: %s at %g", tiny.max_duration, ss_verdict_name(w.verdict), w.time);
+    } else if (v->verdict == SS_VERDICT_UNDECIDED && v->settling_k > 0) {
+        /* Still converging when the budget ran out: a budget longer by a few of the
+         * estimated times proves the cycle it was converging to. */
+        settling_seen++;
+        CHECK(v->settling_contraction < 1.0 && v->settling_bound > SS_VERDICT_TOLERANCE && v->settling_more_time > 0.0,
+              "settling: r %g, bound %g, more %g s", v->settling_contraction, v->settling_bound,
+              v->settling_more_time);
+        ss_chain_verdict_options longer = {v->time + 4.0 * v->settling_more_time + 100.0, 0.0, 0};
+        ss_chain_verdict w;
+        st = ss_chain_decide(c, &o, &longer, &w, &err);
+        CHECK(st == SS_OK && w.verdict == SS_VERDICT_STICK_SLIP && w.cycle_breakaways > 0 &&
+                  v->settling_k % w.cycle_breakaways == 0,
+              "converging to a %d-cycle, estimated %g s more: with %g s, %s k %d", v->settling_k,
+              v->settling_more_time, longer.max_duration, ss_verdict_name(w.verdict), w.cycle_breakaways);
+        if (w.verdict == SS_VERDICT_STICK_SLIP && w.cycle_breakaways >= 2)
+            irregular_on_purpose(c, &o, w.cycle_breakaways, w.stats.period, w.time);
     } else if (v->verdict == SS_VERDICT_SLIDING || v->verdict == SS_VERDICT_STUCK) {
         int cv = v->method == SS_METHOD_CVODE;
         cvode_certified += cv;
@@ -280,7 +325,9 @@ static void random_chains(void)
            "by cvode\n",
            counts[SS_VERDICT_STICK_SLIP], counts[SS_VERDICT_SLIDING], counts[SS_VERDICT_STUCK],
            counts[SS_VERDICT_IRREGULAR], counts[SS_VERDICT_UNDECIDED], cross);
-    printf("%ld irregular verdicts made on purpose (tolerance 1e-300)\n", irregular_made);
+    printf("%ld irregular verdicts made on purpose (a k-cycle under k_max = k - 1); %ld undecided still converging, each "
+           "proven with a longer budget\n",
+           irregular_made, settling_seen);
     printf("%ld sliding/stuck verdicts certified on cvode (each checked 3000 s on); %ld coulomb verdicts met on "
            "cvode; %ld certified slides spot-checked by rk4\n",
            cvode_certified, coulomb_met, spot_checked);

@@ -14,9 +14,11 @@
  * (chain_certify.c: the sublevel set that keeps the bit slipping, or the
  * hold torque inside +-T_S).
  * A budget that runs out with breakaways still coming and no cycle is
- * irregular (statistics over the last 3 k_max intervals); anything else
- * undecided. A later string model plugs in the same way: its state at
- * breakaways to the return map, its own certificates.
+ * irregular (statistics over the last 3 k_max intervals) unless the return
+ * map still contracts towards a k-cycle (undecided, with that k and an
+ * estimate of the time the proof still needs); anything else undecided.
+ * A later string model plugs in the same way: its state at breakaways to
+ * the return map, its own certificates.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -176,7 +178,8 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
 {
     memset(out, 0, sizeof *out);
     stats_none(&out->stats);
-    out->contraction = out->tolerance = out->window_start = NAN;
+    out->contraction = out->tolerance = out->window_start = out->window_end = NAN;
+    out->settling_bound = out->settling_contraction = out->settling_more_time = NAN;
     int st = ss_chain_verdict_options_check(vo, err);
     if (st)
         return st;
@@ -218,6 +221,7 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
         out->contraction = v.cycle.contraction;
         stats_over(&v, v.cycle.k, &out->stats);
         out->window_start = v.ring[(v.breakaways - v.cycle.k) % v.map.depth].t0;
+        out->window_end = v.ring[(v.breakaways - 1) % v.map.depth].t1;
         out->stats.stick_slip = 1;
         st = SS_OK;
     } else if (st == SS_STEADY_SLIDING || st == SS_STEADY_STUCK) {
@@ -243,7 +247,18 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
                 longest = fmax(longest, g->t1 - g->t0);
             }
             double last = v.ring[(v.breakaways - 1) % v.map.depth].t1;
-            if (sum.t_end - last <= 2.0 * longest) {
+            ss_return_cycle settling;
+            int converging = ss_return_map_settling(&v.map, &settling);
+            if (converging && sum.t_end - last <= 2.0 * longest) {
+                /* Still converging to a k-cycle: undecided, not irregular. The
+                 * bound shrinks by r every k returns: the returns still needed
+                 * for it to reach the tolerance, times the period. */
+                out->settling_k = settling.k;
+                out->settling_bound = settling.bound;
+                out->settling_contraction = settling.contraction;
+                double returns = ceil(log(tol / settling.bound) / log(settling.contraction));
+                out->settling_more_time = returns > 0.0 ? returns * settling.period : settling.period;
+            } else if (sum.t_end - last <= 2.0 * longest) {
                 out->verdict = SS_VERDICT_IRREGULAR;
                 cy.method = sum.method;
                 cy.exact_until = sum.exact_until;
@@ -251,6 +266,7 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
                 cy.period = NAN; /* no period: the window's span is in window_start .. time */
                 out->stats = cy;
                 out->window_start = v.ring[(v.breakaways - w) % v.map.depth].t0;
+                out->window_end = last;
             }
         }
         st = SS_OK;

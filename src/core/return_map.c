@@ -105,3 +105,34 @@ int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cy
     }
     return 0;
 }
+
+int ss_return_map_settling(const ss_return_map *m, ss_return_cycle *out)
+{
+    /* Among the k whose distances shrink, the one nearest a cycle (the
+     * smallest bound; a smaller k when within a factor 4 of it, since a
+     * d-cycle contracts at every multiple of d too). */
+    int found = 0;
+    for (int k = 1; k <= m->k_max; k++) {
+        if (m->count < 3L * k + 1)
+            break;
+        double dl[3];
+        for (int j = 0; j < 3; j++)
+            dl[j] = distance(m, state_back(m, (long)j * k), state_back(m, (long)(j + 1) * k));
+        if (!(dl[1] > 0.0 && dl[2] > 0.0))
+            continue;
+        double r = fmax(dl[0] / dl[1], dl[1] / dl[2]);
+        /* at the rounding floor the distances only fluctuate: nothing converges any more */
+        if (!(r < 1.0) || !(dl[0] > SS_RETURN_MAP_NOISE))
+            continue;
+        double bound = dl[0] + dl[0] * r / (1.0 - r);
+        if (found && !(bound < 0.25 * out->bound))
+            continue;
+        out->k = k;
+        out->period = ss_return_map_time(m, 0) - ss_return_map_time(m, k);
+        out->distance = dl[0];
+        out->contraction = r;
+        out->bound = bound;
+        found = 1;
+    }
+    return found;
+}

@@ -197,7 +197,13 @@ typedef struct ss_chain_verdict {
     double contraction;   /* stick-slip: observed contraction of the k-th return map; NAN at the rounding floor */
     double window_start;  /* start of the statistics' span (the cycle's first breakaway; irregular: the
                              window of the last 3 k_max intervals); NAN when there are none */
+    double window_end;    /* its end: the last breakaway of the cycle or window; NAN when there are none */
     long breakaways;      /* in the whole run */
+    /* undecided with breakaways still coming whose return map contracts towards a cycle not yet settled
+     * within the tolerance (a longer budget would prove it): its k (0: none such), the scaled distance
+     * bound and the contraction per return, and an estimate of the simulated time still needed */
+    int settling_k;
+    double settling_bound, settling_contraction, settling_more_time;
     int method;           /* path that ended the run */
     double exact_until;   /* as ss_chain_summary's */
     /* stick-slip: over exactly the k intervals of the cycle (period: their sum); irregular: over the window
