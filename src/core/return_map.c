@@ -62,6 +62,13 @@ static double distance(const ss_return_map *m, const double *a, const double *b)
     return d;
 }
 
+/* delta_j, j = 0, 1, 2: the distances between returns n - j k and n - (j + 1) k. */
+static void last_distances(const ss_return_map *m, int k, double dl[3])
+{
+    for (int j = 0; j < 3; j++)
+        dl[j] = distance(m, state_back(m, (long)j * k), state_back(m, (long)(j + 1) * k));
+}
+
 int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cycle *out)
 {
     long slot = m->count % m->depth;
@@ -72,8 +79,7 @@ int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cy
         if (m->count < 3L * k + 1)
             break;
         double dl[3];
-        for (int j = 0; j < 3; j++)
-            dl[j] = distance(m, state_back(m, (long)j * k), state_back(m, (long)(j + 1) * k));
+        last_distances(m, k, dl);
         double floor_tol = 1e-3 * m->tol;
         double bound, r = NAN;
         if (dl[0] <= floor_tol && dl[1] <= floor_tol && dl[2] <= floor_tol) {
@@ -116,8 +122,7 @@ int ss_return_map_settling(const ss_return_map *m, ss_return_cycle *out)
         if (m->count < 3L * k + 1)
             break;
         double dl[3];
-        for (int j = 0; j < 3; j++)
-            dl[j] = distance(m, state_back(m, (long)j * k), state_back(m, (long)(j + 1) * k));
+        last_distances(m, k, dl);
         if (!(dl[1] > 0.0 && dl[2] > 0.0))
             continue;
         double r = fmax(dl[0] / dl[1], dl[1] / dl[2]);
