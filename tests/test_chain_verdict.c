@@ -114,17 +114,18 @@ static int probe_angles(void *user, const ss_chain_sample *s)
 /* Irregular on purpose: a cycle of k >= 2 breakaways (period T, proven at
  * t_proof) judged by a detector that looks only for cycles of up to k - 1
  * (verdict.k_max), with budget for all of them to be tried: breakaways keep
- * coming and none repeats. */
+ * coming and none repeats (the distances between returns of its different
+ * phases are of order one: nothing converges either). */
 static void irregular_on_purpose(const ss_chain *c, const ss_chain_options *o, int k, double T, double t_proof)
 {
-    if (irregular_made >= 3)
+    if (irregular_made >= 3 || k < 2)
         return;
     ss_chain_verdict_options shorter = {t_proof + (3.0 * k + 4.0) * T, 0.0, k - 1};
     ss_chain_verdict w;
     ss_error err;
     int st = ss_chain_decide(c, o, &shorter, &w, &err);
-    CHECK(st == SS_OK && w.verdict == SS_VERDICT_IRREGULAR, "a %d-cycle with k_max %d: %s", k, k - 1,
-          ss_verdict_name(w.verdict));
+    CHECK(st == SS_OK && w.verdict == SS_VERDICT_IRREGULAR, "a %d-cycle with k_max %d: %s (settling k %d, bound %g)",
+          k, k - 1, ss_verdict_name(w.verdict), w.settling_k, w.settling_bound);
     if (w.verdict != SS_VERDICT_IRREGULAR)
         return;
     CHECK(w.stats.stick_slip == 1 && isnan(w.stats.period) && w.stats.breakaways == 3 * (k - 1),
@@ -182,8 +183,7 @@ static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
               v->stats.stick_fraction);
         ss_chain_verdict w;
         w.verdict = SS_VERDICT_UNDECIDED;
-        if (k >= 2)
-            irregular_on_purpose(c, &o, k, T, v->time);
+        irregular_on_purpose(c, &o, k, T, v->time);
         /* Undecided on purpose: a budget that ends before the first breakaway. */
         ss_chain_verdict_options tiny = {0.5 * r->breakaway[0], 0.0, 0};
         st = ss_chain_decide(c, &o, &tiny, &w, &err);
@@ -203,7 +203,7 @@ static void check_verdict(const ss_chain *c, int method, ss_chain_verdict *v)
                   v->settling_k % w.cycle_breakaways == 0,
               "converging to a %d-cycle, estimated %g s more: with %g s, %s k %d", v->settling_k,
               v->settling_more_time, longer.max_duration, ss_verdict_name(w.verdict), w.cycle_breakaways);
-        if (w.verdict == SS_VERDICT_STICK_SLIP && w.cycle_breakaways >= 2)
+        if (w.verdict == SS_VERDICT_STICK_SLIP)
             irregular_on_purpose(c, &o, w.cycle_breakaways, w.stats.period, w.time);
     } else if (v->verdict == SS_VERDICT_SLIDING || v->verdict == SS_VERDICT_STUCK) {
         int cv = v->method == SS_METHOD_CVODE;

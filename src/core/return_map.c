@@ -130,7 +130,9 @@ int ss_return_map_settling(const ss_return_map *m, ss_return_cycle *out)
         if (!(r < 1.0) || !(dl[0] > SS_RETURN_MAP_NOISE))
             continue;
         double bound = dl[0] + dl[0] * r / (1.0 - r);
-        if (found && !(bound < 0.25 * out->bound))
+        /* distances of order one between returns of different phases of a longer cycle can fall
+         * three times in a row by chance: a cycle converging is within SS_RETURN_MAP_NEAR */
+        if (!(bound <= SS_RETURN_MAP_NEAR) || (found && !(bound < 0.25 * out->bound)))
             continue;
         out->k = k;
         out->period = ss_return_map_time(m, 0) - ss_return_map_time(m, k);

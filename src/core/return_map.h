@@ -25,6 +25,7 @@
 #define SS_RETURN_MAP_GROUPS 4
 #define SS_RETURN_MAP_ALIAS 1e-3 /* a k-cycle with returns d | k apart this close is a d-cycle settling */
 #define SS_RETURN_MAP_NOISE 1e-12 /* scaled distances below this are the states' rounding, not a convergence */
+#define SS_RETURN_MAP_NEAR 0.1 /* a cycle still converging is within this (scaled) */
 
 typedef struct ss_return_map {
     size_t size;       /* entries of a state */
@@ -58,7 +59,8 @@ int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cy
  * factor 4 of it). 1 with *out filled (k, the period over the last k
  * returns, delta_0, r, the bound), else 0. The cycle it converges to has
  * k breakaways or a divisor of k. Distances at the rounding floor
- * (delta_0 <= SS_RETURN_MAP_NOISE) do not count as converging. */
+ * (delta_0 <= SS_RETURN_MAP_NOISE) or a bound above SS_RETURN_MAP_NEAR do
+ * not count as converging. */
 int ss_return_map_settling(const ss_return_map *m, ss_return_cycle *out);
 /* Time of return n - back (back < depth and <= count - 1). */
 double ss_return_map_time(const ss_return_map *m, long back);
