@@ -129,6 +129,22 @@ void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, doubl
                    i + 1, cy[i].exact_until);
 }
 
+/* The statistics of a measured span (a window, or a proven cycle) into o. */
+static void cycle_stats_json(cJSON *o, const ss_chain_cycle *cy)
+{
+    cli_json_number(o, "period_s", cy->period);
+    cli_json_number(o, "period_spread_s", cy->period_spread);
+    cli_json_number(o, "stick_fraction", cy->stick_fraction);
+    cli_json_number(o, "bit_speed_min_rad_s", cy->bit_speed_min);
+    cli_json_number(o, "bit_speed_max_rad_s", cy->bit_speed_max);
+    cli_json_number(o, "bit_speed_mean_rad_s", cy->bit_speed_mean);
+    cli_json_number(o, "surface_torque_min_Nm", cy->surface_torque_min);
+    cli_json_number(o, "surface_torque_max_Nm", cy->surface_torque_max);
+    cli_json_number(o, "surface_torque_mean_Nm", cy->surface_torque_mean);
+    cli_json_number(o, "ssi_speed", cy->ssi_speed);
+    cli_json_number(o, "ssi_torque", cy->ssi_torque);
+}
+
 /* A case's JSON object with the fields every lumped report starts with: its
  * friction, the path that ended the run and when auto handed it to CVODE. */
 static cJSON *case_json(const ss_params *p, size_t i, int method, double exact_until)
@@ -158,17 +174,7 @@ cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, doub
         cJSON_AddBoolToObject(o, "stick_slip", y->stick_slip);
         cJSON_AddBoolToObject(o, "stuck", y->stuck);
         cJSON_AddNumberToObject(o, "breakaways", (double)y->breakaways);
-        cli_json_number(o, "period_s", y->period);
-        cli_json_number(o, "period_spread_s", y->period_spread);
-        cli_json_number(o, "stick_fraction", y->stick_fraction);
-        cli_json_number(o, "bit_speed_min_rad_s", y->bit_speed_min);
-        cli_json_number(o, "bit_speed_max_rad_s", y->bit_speed_max);
-        cli_json_number(o, "bit_speed_mean_rad_s", y->bit_speed_mean);
-        cli_json_number(o, "surface_torque_min_Nm", y->surface_torque_min);
-        cli_json_number(o, "surface_torque_max_Nm", y->surface_torque_max);
-        cli_json_number(o, "surface_torque_mean_Nm", y->surface_torque_mean);
-        cli_json_number(o, "ssi_speed", y->ssi_speed);
-        cli_json_number(o, "ssi_torque", y->ssi_torque);
+        cycle_stats_json(o, y);
         cJSON_AddItemToArray(cases, o);
     }
     return root;
@@ -287,17 +293,7 @@ void cli_lumped_verdict_fields(cJSON *o, const ss_chain_verdict *y)
         cli_json_number(o, "settling_contraction", y->settling_contraction);
         cli_json_number(o, "settling_more_time_s", y->settling_more_time);
     }
-    cli_json_number(o, "period_s", cy->period);
-    cli_json_number(o, "period_spread_s", cy->period_spread);
-    cli_json_number(o, "stick_fraction", cy->stick_fraction);
-    cli_json_number(o, "bit_speed_min_rad_s", cy->bit_speed_min);
-    cli_json_number(o, "bit_speed_max_rad_s", cy->bit_speed_max);
-    cli_json_number(o, "bit_speed_mean_rad_s", cy->bit_speed_mean);
-    cli_json_number(o, "surface_torque_min_Nm", cy->surface_torque_min);
-    cli_json_number(o, "surface_torque_max_Nm", cy->surface_torque_max);
-    cli_json_number(o, "surface_torque_mean_Nm", cy->surface_torque_mean);
-    cli_json_number(o, "ssi_speed", cy->ssi_speed);
-    cli_json_number(o, "ssi_torque", cy->ssi_torque);
+    cycle_stats_json(o, cy);
 }
 
 cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v)

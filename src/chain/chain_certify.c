@@ -467,24 +467,25 @@ static double level_of(ss_chain_cert *k, const cert_kind *q, const double *y, do
     return fmax(v, 0.0);
 }
 
-static int ensure(ss_chain_cert *k, int phase, const double *y, ss_error *err)
+/* The phase's certificate, prepared on first use (*q set in every case):
+ * 1 when it has one, 0 when not, or the error of the preparation. */
+static int prepared(ss_chain_cert *k, int phase, const double *y, const cert_kind **q, ss_error *err)
 {
-    cert_kind *q = &k->kind[kind_of(phase)];
-    if (q->state == 0 && prepare(k, phase, y) < 0) {
-        q->state = 0;
-        return ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (certificate of %d states)", q->m);
+    cert_kind *kind = &k->kind[kind_of(phase)];
+    *q = kind;
+    if (kind->state == 0 && prepare(k, phase, y) < 0) {
+        kind->state = 0;
+        return ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (certificate of %d states)", kind->m);
     }
-    return SS_OK;
+    return kind->state == 1;
 }
 
 int ss_chain_cert_check(ss_chain_cert *k, int phase, const double *y, ss_error *err)
 {
-    int st = ensure(k, phase, y, err);
-    if (st)
+    const cert_kind *q;
+    int st = prepared(k, phase, y, &q, err);
+    if (st != 1)
         return st;
-    const cert_kind *q = &k->kind[kind_of(phase)];
-    if (q->state != 1)
-        return 0;
     double er, v = level_of(k, q, y, &er);
     double root = sqrt(v) + er;
     if (phase == SS_PHASE_STICK) {
@@ -496,12 +497,10 @@ int ss_chain_cert_check(ss_chain_cert *k, int phase, const double *y, ss_error *
 
 int ss_chain_cert_level(ss_chain_cert *k, int phase, const double *y, double *v, double *level, ss_error *err)
 {
-    int st = ensure(k, phase, y, err);
-    if (st)
+    const cert_kind *q;
+    int st = prepared(k, phase, y, &q, err);
+    if (st != 1)
         return st;
-    const cert_kind *q = &k->kind[kind_of(phase)];
-    if (q->state != 1)
-        return 0;
     double er;
     *v = level_of(k, q, y, &er);
     *level = phase == SS_PHASE_STICK ? INFINITY : q->rho;
