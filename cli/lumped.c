@@ -199,17 +199,19 @@ int cli_lumped_verdicts(ss_config *cfg, const ss_params *p, ss_chain_verdict *v)
     return 0;
 }
 
-static double config_value(const ss_config *cfg, const char *key, double fallback)
+/* The verdict options in force (the config was checked when the verdicts were run). */
+static ss_chain_verdict_options options_of(const ss_config *cfg)
 {
-    double v = fallback;
-    ss_config_number(cfg, key, &v);
-    return v;
+    ss_chain_verdict_options vo = {SS_VERDICT_MAX_DURATION, SS_VERDICT_TOLERANCE, SS_VERDICT_K_MAX};
+    ss_error err;
+    ss_config_verdict_options(cfg, &vo, &err);
+    return vo;
 }
 
 void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v)
 {
     printf("Lumped string, %zu nodes: verdict from rest within run.max_duration = %.6g s (%s path)\n", p->nodes,
-           config_value(cfg, "run.max_duration", SS_VERDICT_MAX_DURATION), p->n_cases ? method_name(v[0].method) : "");
+           options_of(cfg).max_duration, p->n_cases ? method_name(v[0].method) : "");
     static const char row[] = "  %-4s %10s  %-10s %4s %10s %9s %8s %15s %9s %9s\n";
     printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "verdict", "k", "period [s]", "after [s]",
            "stick", "bit speed", "SSI", "SSI");
@@ -302,9 +304,10 @@ cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const 
     cJSON_AddStringToObject(root, "model", "lumped");
     cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
     cJSON_AddStringToObject(root, "measure", "verdict");
-    cli_json_number(root, "max_duration_s", config_value(cfg, "run.max_duration", SS_VERDICT_MAX_DURATION));
-    cli_json_number(root, "tolerance", config_value(cfg, "verdict.tolerance", SS_VERDICT_TOLERANCE));
-    cli_json_number(root, "k_max", config_value(cfg, "verdict.k_max", SS_VERDICT_K_MAX));
+    ss_chain_verdict_options vo = options_of(cfg);
+    cli_json_number(root, "max_duration_s", vo.max_duration);
+    cli_json_number(root, "tolerance", vo.tolerance);
+    cli_json_number(root, "k_max", vo.k_max);
     cJSON *cases = cJSON_AddArrayToObject(root, "cases");
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_verdict *y = &v[i];

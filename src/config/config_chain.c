@@ -238,19 +238,27 @@ int ss_config_chain_windowed(const ss_config *cfg)
     return ss_config_is_set(cfg, "run.duration") || ss_config_is_set(cfg, "run.settle");
 }
 
-int ss_config_chain_verdict(const ss_config *cfg, size_t i, ss_chain_verdict *v, ss_error *err)
+int ss_config_verdict_options(const ss_config *cfg, ss_chain_verdict_options *vo, ss_error *err)
 {
-    ss_chain_verdict_options vo;
-    vo.max_duration = value_or(cfg, SS_SET_RUN_MAX_DURATION, SS_VERDICT_MAX_DURATION);
-    vo.tolerance = value_or(cfg, SS_SET_VERDICT_TOLERANCE, SS_VERDICT_TOLERANCE);
+    vo->max_duration = value_or(cfg, SS_SET_RUN_MAX_DURATION, SS_VERDICT_MAX_DURATION);
+    vo->tolerance = value_or(cfg, SS_SET_VERDICT_TOLERANCE, SS_VERDICT_TOLERANCE);
     double k = value_or(cfg, SS_SET_VERDICT_K_MAX, SS_VERDICT_K_MAX);
     if (!(k >= 1.0 && k <= SS_VERDICT_K_LIMIT && k == floor(k)))
         return ss_error_set(err, SS_ERR_INPUT, "verdict.k_max", "verdict.k_max = %g: must be a whole number from 1 to %d",
                             k, SS_VERDICT_K_LIMIT);
-    vo.k_max = (int)k;
+    vo->k_max = (int)k;
+    return SS_OK;
+}
+
+int ss_config_chain_verdict(const ss_config *cfg, size_t i, ss_chain_verdict *v, ss_error *err)
+{
+    ss_chain_verdict_options vo;
+    int st = ss_config_verdict_options(cfg, &vo, err);
+    if (st)
+        return st;
     ss_chain_options o;
     /* Ranges come from samples every 10 ms and every switch (docs/lumped.md). */
-    int st = ss_config_solver(cfg, vo.max_duration, 1e-2, &o, err);
+    st = ss_config_solver(cfg, vo.max_duration, 1e-2, &o, err);
     if (st)
         return st;
     ss_chain *ch = NULL;

@@ -149,6 +149,11 @@ int ss_config_chain_windowed(const ss_config *cfg);
  * solver keys. */
 struct ss_chain_verdict;
 int ss_config_chain_verdict(const ss_config *cfg, size_t i, struct ss_chain_verdict *v, ss_error *err);
+/* The verdict's options of the config: run.max_duration, verdict.tolerance
+ * and verdict.k_max, their defaults where not set (SS_ERR_INPUT for a
+ * k_max that is not a whole number in range). */
+struct ss_chain_verdict_options;
+int ss_config_verdict_options(const ss_config *cfg, struct ss_chain_verdict_options *vo, ss_error *err);
 
 /* Parses a number as a config value: C syntax of a decimal floating
  * constant, whatever the locale; finite; surrounding blanks allowed.
