@@ -160,6 +160,7 @@ add_executable(stickslip
   cli/options.c
   cli/output.c
   cli/json_out.c
+  cli/progress.c
   cli/cmd_study.c
   cli/cmd_params.c
   cli/cmd_cycle.c

@@ -104,6 +104,10 @@ int cli_finish_stdout(void);
 /* ---- pieces shared between subcommands ---- */
 struct cJSON;
 
+/* The progress bar of a long run on stderr ("\rLABEL [####    ]  40%"), a
+ * newline when done == total; the caller shows it only on a terminal. */
+void cli_progress(const char *label, long done, long total);
+
 /* Prints a JSON document on stdout and frees it; 0 or CLI_EXIT_IO. */
 int cli_json_print(struct cJSON *root);
 /* Adds v as a number, or null when it is not finite. */

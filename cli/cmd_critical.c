@@ -69,12 +69,7 @@ static int parse_range(const char *text, double *lo, double *hi)
 static void critical_progress(void *user, int done, int total)
 {
     (void)user;
-    int width = 40, filled = (int)((long)width * done / total);
-    fprintf(stderr, "\rcritical [%.*s%*s] %3d%%", filled, "########################################",
-            width - filled, "", (int)(100L * done / total));
-    if (done == total)
-        fputc('\n', stderr);
-    fflush(stderr);
+    cli_progress("critical", done, total);
 }
 
 /* The lumped string's default scan: LUMPED_POINTS geometric points from

@@ -374,16 +374,6 @@ static void buffers_free(worker *workers, int threads, char *x_text, size_t *x_l
     free(prev_cls);
 }
 
-static void progress(long done, long total)
-{
-    int width = 40, filled = (int)(width * done / total);
-    fprintf(stderr, "\rmap [%.*s%*s] %3ld%%", filled, "########################################", width - filled,
-            "", 100 * done / total);
-    if (done == total)
-        fputc('\n', stderr);
-    fflush(stderr);
-}
-
 int cli_cmd_map(int argc, char **argv)
 {
     cli_common c;
@@ -582,7 +572,7 @@ int cli_cmd_map(int argc, char **argv)
                 int percent = (int)(100 * done / total);
                 if (show && percent != shown) {
                     shown = percent;
-                    progress(done, total);
+                    cli_progress("map", done, total);
                 }
             }
         }
