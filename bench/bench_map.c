@@ -16,7 +16,13 @@
  *   4. map 1e6 x 2 cells per cell, and its memory beside the 1000 x 1000's
  *      (targets: the same per-cell cost, memory that does not grow with the
  *      row: <= 2 x that of the 1000 x 1000 map)
- *   5. simulate --dt 1e-4 --duration 600, rows per second (target >= 1e7)
+ *   5. simulate --dt 1e-4 --duration 600, rows per second (target >= 1e7),
+ *      to a file, and beside it the floor of that: the same bytes written
+ *      by a child that does nothing else, to a fresh file in the same
+ *      folder, in the same 64 KiB blocks (the kernel's cost of a new file's
+ *      pages alone varies several-fold on a virtual machine, so the two
+ *      alternate), and the program's own work with its rows sent to
+ *      /dev/null.
  * Figures are medians of repetitions, in CPU time (the machine may be
  * shared; the child's user + sys time, so its writes count, with its wall
  * time beside), each printed beside its target as a ratio. A benchmark, not a
@@ -214,11 +220,12 @@ typedef struct child_run {
     double wall, cpu; /* s */
     long maxrss_kb;
     long lines; /* of the output file, header included */
+    long bytes; /* of the output file */
 } child_run;
 
 static child_run run_cli(char *const argv[], const char *out_path)
 {
-    child_run r = {0, 0, 0, 0};
+    child_run r = {0, 0, 0, 0, 0};
     double t0 = now_s();
     pid_t pid = fork();
     if (pid < 0) {
@@ -246,10 +253,53 @@ static child_run run_cli(char *const argv[], const char *out_path)
         char buf[1 << 16];
         size_t n;
         while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+        {
+            r.bytes += (long)n;
             for (size_t k = 0; k < n; k++)
                 r.lines += buf[k] == '\n';
+        }
         fclose(f);
     }
+    if (strcmp(out_path, "/dev/null") != 0)
+        unlink(out_path);
+    return r;
+}
+
+/* The floor of writing a file: a child that writes `bytes` bytes to a new
+ * file at out_path in 64 KiB blocks and does nothing else; its CPU time
+ * (user + sys) and wall time. */
+static child_run run_write_floor(long bytes, const char *out_path)
+{
+    child_run r = {0, 0, 0, 0, bytes};
+    double t0 = now_s();
+    pid_t pid = fork();
+    if (pid < 0) {
+        perror("bench_map: fork");
+        exit(1);
+    }
+    if (pid == 0) {
+        static char block[1 << 16];
+        memset(block, '7', sizeof block);
+        FILE *f = fopen(out_path, "w");
+        if (!f)
+            _exit(1);
+        for (long left = bytes; left > 0; left -= (long)sizeof block) {
+            size_t n = left < (long)sizeof block ? (size_t)left : sizeof block;
+            if (fwrite(block, 1, n, f) != n)
+                _exit(1);
+        }
+        _exit(fclose(f) == 0 ? 0 : 1);
+    }
+    int status;
+    struct rusage ru;
+    if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        fprintf(stderr, "bench_map: writing %s failed\n", out_path);
+        exit(1);
+    }
+    r.wall = now_s() - t0;
+    r.cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+            1e-6 * (double)ru.ru_stime.tv_usec;
+    r.maxrss_kb = ru.ru_maxrss;
     unlink(out_path);
     return r;
 }
@@ -258,7 +308,7 @@ static child_run run_cli(char *const argv[], const char *out_path)
 static child_run run_cli_median(char *const argv[], const char *out_path)
 {
     double wall[CLI_REPS], cpu[CLI_REPS];
-    child_run r = {0, 0, 0, 0};
+    child_run r = {0, 0, 0, 0, 0};
     for (int k = 0; k < CLI_REPS; k++) {
         child_run one = run_cli(argv, out_path);
         wall[k] = one.wall;
@@ -266,6 +316,7 @@ static child_run run_cli_median(char *const argv[], const char *out_path)
         if (one.maxrss_kb > r.maxrss_kb)
             r.maxrss_kb = one.maxrss_kb;
         r.lines = one.lines;
+        r.bytes = one.bytes;
     }
     r.wall = median(wall, CLI_REPS);
     r.cpu = median(cpu, CLI_REPS);
@@ -336,8 +387,24 @@ int main(int argc, char **argv)
     char *map_narrow[] = {(char *)cli, "map", "--x", "friction.mu_s=0.5:1:1000000", "--y", "drive.rpm=20:200:2",
                           "--quiet", "-o", tmp, NULL};
     char *simulate[] = {(char *)cli, "simulate", "--dt", "1e-4", "--duration", "600", "-o", tmp, NULL};
-    child_run sq = run_cli_median(map_square, tmp), na = run_cli_median(map_narrow, tmp),
-              si = run_cli_median(simulate, tmp);
+    char *simulate_null[] = {(char *)cli, "simulate", "--dt", "1e-4", "--duration", "600", "-o", "/dev/null", NULL};
+    child_run sq = run_cli_median(map_square, tmp), na = run_cli_median(map_narrow, tmp);
+    /* simulate to a file and the floor of writing its bytes, alternately */
+    child_run si = run_cli(simulate, tmp), fl;
+    double si_cpu[CLI_REPS], fl_cpu[CLI_REPS], si_wall[CLI_REPS];
+    for (int k = 0; k < CLI_REPS; k++) {
+        child_run one = run_cli(simulate, tmp);
+        fl = run_write_floor(si.bytes, tmp);
+        si_cpu[k] = one.cpu;
+        si_wall[k] = one.wall;
+        fl_cpu[k] = fl.cpu;
+        if (one.maxrss_kb > si.maxrss_kb)
+            si.maxrss_kb = one.maxrss_kb;
+    }
+    si.cpu = median(si_cpu, CLI_REPS);
+    si.wall = median(si_wall, CLI_REPS);
+    fl.cpu = median(fl_cpu, CLI_REPS);
+    child_run sn = run_cli_median(simulate_null, "/dev/null");
     /* CPU time of the child (user + sys: the writes count) on a shared
      * machine; wall time beside it */
     double sq_cell = sq.cpu / 1e6, na_cell = na.cpu / 2e6, rows_s = (double)(si.lines - 1) / si.cpu;
@@ -368,6 +435,14 @@ int main(int argc, char **argv)
     snprintf(fig, sizeof fig, "%.2f M rows/s (%.2f)", rows_s * 1e-6, (double)(si.lines - 1) / si.wall * 1e-6);
     snprintf(what, sizeof what, "simulate --dt 1e-4 --duration 600 to a file (%ld rows)", si.lines - 1);
     row(what, fig, ">= 10 M rows/s", 1e7 / rows_s, rows_s >= 1e7);
+    double rows = (double)(si.lines - 1), floor_rows_s = rows / fl.cpu, null_rows_s = rows / sn.cpu;
+    snprintf(what, sizeof what, "  floor: its %.0f MB written, nothing else (64 KiB blocks)", (double)si.bytes / 1e6);
+    snprintf(fig, sizeof fig, "%.2f M rows/s", floor_rows_s * 1e-6);
+    snprintf(tgt, sizeof tgt, "simulate %.2f M rows/s", rows_s * 1e-6);
+    row(what, fig, tgt, si.cpu / fl.cpu, -1); /* simulate over its floor */
+    snprintf(fig, sizeof fig, "%.2f M rows/s", null_rows_s * 1e-6);
+    row("  simulate's own work: the same rows to /dev/null", fig, ">= 10 M rows/s", 1e7 / null_rows_s,
+        null_rows_s >= 1e7);
     printf("\n(ratio: figure / target, or time over the floor; %.1f MB peak for simulate; checksum %.6g; %.1f s)\n",
            si.maxrss_kb / 1024.0, (double)sink, now_s() - t_start);
     return 0;
