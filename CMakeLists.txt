@@ -71,6 +71,9 @@ set(STICKSLIP_SOURCES
   src/chain/chain_modes.c
   src/chain/chain_run.c
   src/chain/chain_verdict.c
+  src/distributed/dstring.c
+  src/distributed/dstring_ends.c
+  src/distributed/dstring_run.c
 )
 # LAPACK (eigen-decompositions of the lumped string) and SUNDIALS CVODE with
 # its serial vector and dense solver (Debian: liblapack-dev, libsundials-dev,

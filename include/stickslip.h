@@ -18,5 +18,7 @@
 #include "stickslip/sweep/param_boundary.h"
 #include "stickslip/laws/friction.h"
 #include "stickslip/chain/chain.h"
+#include "stickslip/model/drive.h"
+#include "stickslip/distributed/dstring.h"
 
 #endif

@@ -16,25 +16,12 @@
 
 #include "stickslip/laws/friction.h"
 #include "stickslip/core/status.h"
+#include "stickslip/model/drive.h"
 #include "stickslip/model/string_model.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-enum ss_drive_mode {
-    SS_DRIVE_SPEED = 0,  /* node 0 turns at `speed` from t = 0 (the seed's rotary table) */
-    SS_DRIVE_TORQUE = 1, /* constant motor torque `torque` on the inertia of node 0 */
-    SS_DRIVE_PI = 2      /* motor torque kp (speed - w0) + ki * integral of (speed - w0) */
-};
-
-typedef struct ss_drive {
-    int mode;      /* enum ss_drive_mode */
-    double speed;  /* SPEED: imposed speed; PI: set point; rad/s */
-    double torque; /* TORQUE: motor torque, N m */
-    double kp;     /* PI: proportional gain, N m s/rad */
-    double ki;     /* PI: integral gain, N m/rad */
-} ss_drive;
 
 /* The string. Arrays are owned by the chain (ss_chain_create). */
 typedef struct ss_chain {

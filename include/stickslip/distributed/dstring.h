@@ -1,0 +1,104 @@
+/*
+ * The distributed drill string (issue 11, docs/distributed.md): the
+ * torsional wave equation of each section,
+ *     dtau/dt + G J_p dw/dx = 0,   rho J_p dw/dt + dtau/dx = -k_v w - f,
+ * solved along its characteristics. The Riemann invariants a = tau + Z w
+ * (going down) and b = tau - Z w (going up), Z = J_p sqrt(G rho), travel at
+ * c = sqrt(G/rho) unchanged between nodes placed one step's travel apart,
+ * so their transport is exact. The along-string friction f and drag k_v of
+ * each cell act at its node: a massless node with set-valued Coulomb
+ * contact (a stuck node holds any torque up to its static limit), solved
+ * exactly from the waves arriving at it. The top drive (imposed speed, or
+ * an inertia under a motor torque or a PI controller) and the bit (an
+ * inertia or a massless end, with the bit's Coulomb friction on bottom)
+ * close the two ends; an end with inertia is integrated in closed form
+ * over each step against the incoming wave taken linear in time.
+ */
+#ifndef STICKSLIP_DSTRING_H
+#define STICKSLIP_DSTRING_H
+
+#include <stddef.h>
+
+#include "stickslip/chain/chain.h"
+#include "stickslip/core/status.h"
+#include "stickslip/laws/friction.h"
+#include "stickslip/model/drive.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The string on its grid. Node 0 is the top drive, node n-1 the bit;
+ * segment j joins nodes j and j+1 and every segment is one step's travel
+ * time long. Arrays are owned by the string (ss_dstring_create). */
+typedef struct ss_dstring {
+    size_t nodes;            /* n >= 3 */
+    double step;             /* dt, s: the travel time of every segment */
+    double *impedance;       /* [n-1] Z of segment j, N m s/rad */
+    double *md;              /* [n] measured depth of node k, m (md[0] = 0) */
+    double *contact_static;  /* [n] static limit of node k's contact friction, N m (0 at both ends) */
+    double *contact_kinetic; /* [n] its kinetic torque, N m, <= the static limit */
+    double *drag;            /* [n] viscous drag at node k, N m s/rad (0 at both ends) */
+    double stick_speed;      /* 0: exact set-valued stick; > 0: the published band approximation (a
+                                node slower than this at the step before is held up to its static
+                                limit, faster ones slide at the kinetic torque) */
+    ss_drive drive;
+    double drive_inertia; /* kg m^2, > 0 for TORQUE and PI */
+    double drive_damping; /* N m s/rad from the drive to the ground */
+    double bit_inertia;   /* kg m^2 at the bit node; 0: a massless end */
+    ss_friction bit;      /* the bit's Coulomb friction (static, kinetic torques; zeros off bottom) */
+} ss_dstring;
+
+/* A string of `nodes` nodes with every array zeroed; NULL if nodes < 3 or
+ * out of memory. Free with ss_dstring_free, which sets *s to NULL. */
+ss_dstring *ss_dstring_create(size_t nodes);
+void ss_dstring_free(ss_dstring **s);
+/* 0 when every value is finite and in range; else SS_ERR_INPUT naming the
+ * field ("dstring.impedance.3", "drive.inertia", ...). */
+int ss_dstring_check(const ss_dstring *s, ss_error *err);
+
+typedef struct ss_dstring_options {
+    double duration;   /* s, > 0 and finite */
+    long sample_every; /* steps between samples, >= 1 (a sample at t = 0 and every that many steps) */
+} ss_dstring_options;
+
+/* The whole string at a sample, for depth profiles. */
+typedef struct ss_dstring_view {
+    const ss_dstring *string;
+    double t;
+    const double *a, *b; /* [n] the invariants each node sends down (a) and up (b) now */
+    const double *a_prev, *b_prev; /* [n] those it sent one step before (arriving at its neighbours now) */
+    const double *speed; /* [n] rad/s */
+    const signed char *state; /* [n] 0 stuck, +1 / -1 slipping forwards / backwards */
+} ss_dstring_view;
+
+/* The torque in the pipe just above node k (k >= 1; the surface torque
+ * for k = 0: just below the drive), N m. */
+double ss_dstring_view_torque(const ss_dstring_view *v, size_t k);
+
+typedef int (*ss_dstring_view_fn)(void *user, const ss_dstring_view *view);
+
+typedef struct ss_dstring_summary {
+    long steps;      /* steps taken */
+    long rows;       /* samples written */
+    long breakaways; /* of the bit: stick -> slip switches */
+    double t_end;    /* time of the last step */
+    /* Energy (J) from t = 0 to t_end: the work of the drive on the string,
+     * what contact friction, drag, the bit's friction and the drive's
+     * damper dissipated, and what the string holds at the end (waves in
+     * flight and the two inertias). */
+    double work_in, dissipated_contact, dissipated_drag, dissipated_bit, dissipated_drive, stored;
+} ss_dstring_summary;
+
+/* Runs from rest (untwisted, every node stuck) to opts->duration: a sample
+ * (ss_chain_sample; phase is the bit's, event always 0) at t = 0 and every
+ * opts->sample_every steps through fn, and the whole string at the same
+ * instants through view_fn (either may be NULL). SS_OK, SS_STOPPED (a
+ * callback returned non-zero) or an error. */
+int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
+                   ss_dstring_view_fn view_fn, void *view_user, ss_dstring_summary *summary, ss_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,137 @@
+/*
+ * The distributed string as a value: allocation and validation of its grid
+ * (impedances, depths, contact friction and drag per node), its top drive
+ * and its bit (include/stickslip/distributed/dstring.h). Running it is
+ * src/distributed/dstring_run.c; building it from a config and a survey is
+ * src/config/config_distributed.c.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "core/error.h"
+#include "stickslip/distributed/dstring.h"
+
+#define DSTRING_MAX_NODES ((size_t)1 << 26)
+
+ss_dstring *ss_dstring_create(size_t nodes)
+{
+    if (nodes < 3 || nodes > DSTRING_MAX_NODES)
+        return NULL;
+    ss_dstring *s = calloc(1, sizeof *s);
+    double *block = calloc(5 * nodes, sizeof *block);
+    if (!s || !block) {
+        free(s);
+        free(block);
+        return NULL;
+    }
+    s->nodes = nodes;
+    s->impedance = block;
+    s->md = block + nodes;
+    s->contact_static = block + 2 * nodes;
+    s->contact_kinetic = block + 3 * nodes;
+    s->drag = block + 4 * nodes;
+    s->bit.law = &ss_friction_coulomb;
+    return s;
+}
+
+void ss_dstring_free(ss_dstring **s)
+{
+    if (!s || !*s)
+        return;
+    free((*s)->impedance);
+    free(*s);
+    *s = NULL;
+}
+
+static int check_value(double v, const char *key, int positive, ss_error *err)
+{
+    if (isfinite(v) && (positive ? v > 0.0 : v >= 0.0))
+        return SS_OK;
+    return ss_error_set(err, SS_ERR_INPUT, key, "%s = %g: must be finite and %s", key, v, positive ? "> 0" : ">= 0");
+}
+
+static int check_entry(const double *v, size_t i, const char *name, int positive, ss_error *err)
+{
+    if (isfinite(v[i]) && (positive ? v[i] > 0.0 : v[i] >= 0.0))
+        return SS_OK;
+    char key[64];
+    snprintf(key, sizeof key, "dstring.%s.%zu", name, i + 1);
+    return check_value(v[i], key, positive, err);
+}
+
+int ss_dstring_check(const ss_dstring *s, ss_error *err)
+{
+    if (!s || s->nodes < 3 || !s->impedance)
+        return ss_error_set(err, SS_ERR_INPUT, "dstring", "the string needs at least three nodes (drive, one cell, bit)");
+    size_t n = s->nodes;
+    int st = check_value(s->step, "dstring.step", 1, err);
+    for (size_t i = 0; !st && i + 1 < n; i++)
+        st = check_entry(s->impedance, i, "impedance", 1, err);
+    for (size_t i = 0; !st && i < n; i++) {
+        if ((st = check_entry(s->contact_static, i, "contact_static", 0, err)) ||
+            (st = check_entry(s->contact_kinetic, i, "contact_kinetic", 0, err)) ||
+            (st = check_entry(s->drag, i, "drag", 0, err)))
+            break;
+        if (!isfinite(s->md[i]) || (i > 0 && !(s->md[i] > s->md[i - 1])))
+            return ss_error_set(err, SS_ERR_INPUT, "dstring.md", "node %zu at md %g m: depths must increase", i + 1,
+                                s->md[i]);
+        if (s->contact_kinetic[i] > s->contact_static[i])
+            return ss_error_set(err, SS_ERR_INPUT, "contact.mu_k",
+                                "node %zu: kinetic contact torque %g N m above its static limit %g N m", i + 1,
+                                s->contact_kinetic[i], s->contact_static[i]);
+    }
+    if (st)
+        return st;
+    if (s->contact_static[0] != 0.0 || s->contact_static[n - 1] != 0.0 || s->drag[0] != 0.0 || s->drag[n - 1] != 0.0)
+        return ss_error_set(err, SS_ERR_INPUT, "dstring", "the end nodes carry no contact friction or drag "
+                            "(their half cells' go to the nodes next to them)");
+    if ((st = check_value(s->stick_speed, "contact.stick_speed", 0, err)) ||
+        (st = check_value(s->drive_damping, "drive.damping", 0, err)) ||
+        (st = check_value(s->bit_inertia, "bit.inertia", 0, err)))
+        return st;
+    switch (s->drive.mode) {
+    case SS_DRIVE_SPEED:
+        st = check_value(s->drive.speed, "drive.speed", 1, err);
+        break;
+    case SS_DRIVE_TORQUE:
+        if (!(st = check_value(s->drive_inertia, "drive.inertia", 1, err)))
+            st = check_value(s->drive.torque, "drive.torque", 0, err);
+        break;
+    case SS_DRIVE_PI:
+        if (!(st = check_value(s->drive_inertia, "drive.inertia", 1, err)) &&
+            !(st = check_value(s->drive.speed, "drive.speed", 1, err)) &&
+            !(st = check_value(s->drive.kp, "drive.kp", 0, err)))
+            st = check_value(s->drive.ki, "drive.ki", 0, err);
+        break;
+    default:
+        return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque or pi",
+                            s->drive.mode);
+    }
+    if (st)
+        return st;
+    const ss_friction *f = &s->bit;
+    if ((st = check_value(f->kinetic_torque, "friction.kinetic_torque", 0, err)) ||
+        (st = check_value(f->static_torque, "friction.static_torque", 0, err)))
+        return st;
+    if (f->static_torque < f->kinetic_torque)
+        return ss_error_set(err, SS_ERR_INPUT, "friction.static_torque",
+                            "static torque %g N m is below the kinetic torque %g N m: must be >= it",
+                            f->static_torque, f->kinetic_torque);
+    if (ss_friction_law_of(f)->speed_dependent)
+        return ss_error_set(err, SS_ERR_INPUT, "friction.law",
+                            "friction.law = %s: the distributed string takes the Coulomb law at the bit "
+                            "(a speed-dependent law is not solved on it yet)",
+                            ss_friction_law_of(f)->name);
+    return SS_OK;
+}
+
+double ss_dstring_view_torque(const ss_dstring_view *v, size_t k)
+{
+    /* Just above node k, tau = (a_in + b_out) / 2: a_in = a_prev[k-1]
+     * arrived now, b_out = b[k] leaves now (their difference is 2 Z w).
+     * Just below the drive: (a[0] + b_prev[1]) / 2. */
+    if (k == 0)
+        return 0.5 * (v->a[0] + v->b_prev[1]);
+    return 0.5 * (v->a_prev[k - 1] + v->b[k]);
+}

@@ -1,0 +1,279 @@
+/*
+ * The two ends of the distributed string over one step (dstring_impl.h).
+ * The top drive's inertia is linear: its one-step map e^{Mh}, phi_1(Mh),
+ * phi_2(Mh) comes once per run from the exponential of the block matrix
+ * [[Mh, I, 0], [0, 0, I], [0, 0, 0]] (Taylor series after scaling, then
+ * squaring), so a step costs a few products. The bit's inertia with
+ * Coulomb friction is piecewise linear: in slip its speed is
+ *   w(u) = w_s e^{-x} + F0 (1 - e^{-x}) + (A1/Z) u g(x),  x = Z u / J,
+ * with F0 = (a(s) - sigma Fk)/Z, A1 the slope of the arriving wave and
+ * g(x) = 1 - (1 - e^{-x})/x, written so that nothing cancels when x is
+ * small; the end of a slip is the first root of w inside the step, found
+ * by Newton's method inside a bracket that the convexity of w gives.
+ */
+#include <float.h>
+#include <math.h>
+
+#include "distributed/dstring_impl.h"
+
+/* e^B for an n x n matrix (n <= 6), row-major: Taylor to degree 18 on
+ * B / 2^k with ||B / 2^k||_1 <= 1/2 (truncation below 1e-22), then k
+ * squarings. */
+static void small_expm(int n, const double *B, double *E)
+{
+    double norm = 0.0;
+    for (int j = 0; j < n; j++) {
+        double col = 0.0;
+        for (int i = 0; i < n; i++)
+            col += fabs(B[i * n + j]);
+        norm = fmax(norm, col);
+    }
+    int k = 0;
+    double scale = 1.0;
+    while (norm * scale > 0.5) {
+        scale *= 0.5;
+        k++;
+    }
+    double A[36], T[36], R[36], W[36];
+    for (int i = 0; i < n * n; i++)
+        A[i] = B[i] * scale;
+    /* R = I + A (I + A/2 (I + A/3 (...))) by Horner */
+    for (int i = 0; i < n * n; i++)
+        R[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
+    for (int d = 18; d >= 1; d--) {
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double acc = 0.0;
+                for (int l = 0; l < n; l++)
+                    acc += A[i * n + l] * R[l * n + j];
+                T[i * n + j] = acc / d + (i == j ? 1.0 : 0.0);
+            }
+        for (int i = 0; i < n * n; i++)
+            R[i] = T[i];
+    }
+    for (int s = 0; s < k; s++) {
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double acc = 0.0;
+                for (int l = 0; l < n; l++)
+                    acc += R[i * n + l] * R[l * n + j];
+                W[i * n + j] = acc;
+            }
+        for (int i = 0; i < n * n; i++)
+            R[i] = W[i];
+    }
+    for (int i = 0; i < n * n; i++)
+        E[i] = R[i];
+}
+
+void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
+{
+    double J = s->drive_inertia, h = s->step, Z = s->impedance[0];
+    int pi = s->drive.mode == SS_DRIVE_PI;
+    double kp = pi ? s->drive.kp : 0.0, ki = pi ? s->drive.ki : 0.0;
+    double M[2][2] = {{-(kp + Z + s->drive_damping) / J, ki / J}, {pi ? -1.0 : 0.0, 0.0}};
+    double B[36] = {0}, E6[36];
+    for (int i = 0; i < 2; i++) {
+        for (int j = 0; j < 2; j++)
+            B[i * 6 + j] = M[i][j] * h;
+        B[i * 6 + 2 + i] = 1.0;
+        B[(2 + i) * 6 + 4 + i] = 1.0;
+    }
+    small_expm(6, B, E6);
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            m->E[i][j] = E6[i * 6 + j];
+            m->P1[i][j] = E6[i * 6 + 2 + j];
+            m->P2[i][j] = E6[i * 6 + 4 + j];
+        }
+    m->h = h;
+    m->inertia = J;
+    m->kp = kp;
+    m->ki = ki;
+    m->set_point = pi ? s->drive.speed : 0.0;
+    m->u_torque = pi ? 0.0 : s->drive.torque;
+    m->u = pi ? kp * s->drive.speed : s->drive.torque;
+    m->phi_i = pi ? s->drive.speed : 0.0;
+}
+
+void ss_dstring_drive_step(const ss_drive_map *m, double x[2], double b0, double b1)
+{
+    double f0[2] = {(m->u - b0) / m->inertia, m->phi_i};
+    double f1 = -(b1 - b0) / m->inertia; /* its second component is 0 */
+    double y[2];
+    for (int i = 0; i < 2; i++)
+        y[i] = m->E[i][0] * x[0] + m->E[i][1] * x[1] +
+               m->h * (m->P1[i][0] * f0[0] + m->P1[i][1] * f0[1] + m->P2[i][0] * f1);
+    x[0] = y[0];
+    x[1] = y[1];
+}
+
+double ss_dstring_drive_torque(const ss_drive_map *m, const double x[2])
+{
+    return m->kp * (m->set_point - x[0]) + m->ki * x[1] + m->u_torque;
+}
+
+/* 1/m! for m = 1 .. 25 */
+static const double inv_factorial[25] = {
+    1, 0.5, 0.16666666666666666, 0.041666666666666664, 0.0083333333333333332, 0.0013888888888888889,
+    0.00019841269841269841, 2.4801587301587302e-05, 2.7557319223985893e-06, 2.7557319223985888e-07,
+    2.505210838544172e-08, 2.08767569878681e-09, 1.6059043836821613e-10, 1.1470745597729725e-11,
+    7.6471637318198164e-13, 4.7794773323873853e-14, 2.8114572543455206e-15, 1.5619206968586225e-16,
+    8.2206352466243295e-18, 4.1103176233121648e-19, 1.9572941063391263e-20, 8.8967913924505741e-22,
+    3.8681701706306841e-23, 1.6117375710961184e-24, 6.4469502843844736e-26,
+};
+
+/* The functions of x = lambda u a slip is made of: e^{-x}, 1 - e^{-x},
+ * (1 - e^{-x})/x, g(x) = 1 - (1 - e^{-x})/x and
+ * k(x) = 1/2 - 1/x + (1 - e^{-x})/x^2 (the angle's). Below x = 1 g and k
+ * come from their series (alternating, 22 terms: exact to rounding),
+ *   g = sum_{n>=1} (-1)^(n+1) x^n/(n+1)!,  k = sum_{n>=1} (-1)^(n+1) x^n/(n+2)!,
+ * because the closed forms lose digits to cancellation there; above it at
+ * most one digit cancels. */
+typedef struct slip_basis {
+    double decay, e1, e1x, g, k;
+} slip_basis;
+
+static slip_basis basis_at(double x)
+{
+    slip_basis r;
+    r.decay = exp(-x);
+    r.e1 = -expm1(-x);
+    if (x < 1.0) {
+        double g = 0.0, k = 0.0;
+        for (int n = 22; n >= 1; n--) {
+            double sign = (n % 2) ? 1.0 : -1.0;
+            g = g * x + sign * inv_factorial[n];     /* 1/(n+1)! */
+            k = k * x + sign * inv_factorial[n + 1]; /* 1/(n+2)! */
+        }
+        r.g = g * x;
+        r.k = k * x;
+        r.e1x = 1.0 - r.g;
+    } else {
+        r.e1x = r.e1 / x;
+        r.g = 1.0 - r.e1x;
+        r.k = 0.5 - 1.0 / x + r.e1x / x;
+    }
+    return r;
+}
+
+/* A slip from speed ws under forcing F0 (in speed units) and slope q = A1/Z
+ * of the arriving wave, lambda = Z/J: speed, its derivative and the angle
+ * turned after u. */
+typedef struct slip_law {
+    double ws, F0, q, lambda;
+} slip_law;
+
+static double slip_speed(const slip_law *L, double u, double *dw, double *angle)
+{
+    slip_basis r = basis_at(L->lambda * u);
+    if (dw)
+        *dw = L->lambda * (L->F0 - L->ws) * r.decay + L->q * r.e1;
+    if (angle)
+        *angle = L->ws * u * r.e1x + L->F0 * u * r.g + L->q * u * u * r.k;
+    return L->ws * r.decay + L->F0 * r.e1 + L->q * u * r.g;
+}
+
+/* The root of sigma w in (lo, hi] with sigma w(lo) > 0 >= sigma w(hi), w
+ * monotonic between (the bracket the convexity gives): Newton inside the
+ * shrinking bracket, bisection when a step leaves it. */
+static double slip_end(const slip_law *L, int sigma, double lo, double hi)
+{
+    double u = hi;
+    for (int it = 0; it < 200; it++) {
+        double dw, w = sigma * slip_speed(L, u, &dw, NULL);
+        dw *= sigma;
+        if (w > 0.0)
+            lo = u;
+        else
+            hi = u;
+        if (hi - lo <= 4.0 * DBL_EPSILON * hi)
+            break;
+        double next = (dw != 0.0) ? u - w / dw : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        if (next == u)
+            break;
+        u = next;
+    }
+    return hi;
+}
+
+#define BIT_MAX_SWITCHES 16
+
+int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, double a1, ss_bit_step *out)
+{
+    out->angle = 0.0;
+    out->dissipated = 0.0;
+    out->breakaways = 0;
+    double h = b->h, slope = (a1 - a0) / h, s = 0.0, ws = *w;
+    int sg = *sigma, done = 0;
+    for (int sw = 0; sw <= BIT_MAX_SWITCHES && !done; sw++) {
+        double as = a0 + slope * s;
+        if (sg == 0) {
+            /* stuck: the string's torque at the bit is a; free once |a| > Fs */
+            double Fs = b->static_limit;
+            if (fabs(as) > Fs) {
+                sg = as > 0.0 ? 1 : -1;
+                out->breakaways++;
+                continue;
+            }
+            if (fabs(a1) <= Fs) {
+                ws = 0.0;
+                done = 1;
+                break;
+            }
+            /* a linear: it reaches +-Fs (the one a1 is beyond) once in (s, h] */
+            double bound = a1 > 0.0 ? Fs : -Fs, at = s + (bound - as) / slope;
+            s = fmin(fmax(at, s), h);
+            sg = a1 > 0.0 ? 1 : -1;
+            out->breakaways++;
+            ws = 0.0;
+            if (s >= h) {
+                done = 1;
+                break;
+            }
+            continue;
+        }
+        slip_law L = {ws, (as - sg * b->kinetic) / b->impedance, slope / b->impedance, b->impedance / b->inertia};
+        double H = h - s, angle;
+        double wH = slip_speed(&L, H, NULL, &angle);
+        /* sigma w is convex or concave in u (its second derivative has the
+         * sign of sigma (ws - F0 + q/lambda)): a root in (0, H] is where it
+         * ends at or below zero, or below a convex minimum inside */
+        double end = -1.0;
+        if (sg * wH <= 0.0) {
+            end = slip_end(&L, sg, 0.0, H);
+        } else {
+            double c = L.ws - L.F0 + L.q / L.lambda; /* w = F0 - q/lambda + q u + c e^{-lambda u} */
+            if (sg * c > 0.0 && sg * L.q > 0.0 && L.q / (L.lambda * c) < 1.0) {
+                double um = -log(L.q / (L.lambda * c)) / L.lambda;
+                if (um > 0.0 && um < H && sg * slip_speed(&L, um, NULL, NULL) <= 0.0)
+                    end = slip_end(&L, sg, 0.0, um);
+            }
+        }
+        if (end < 0.0) {
+            out->angle += angle;
+            out->dissipated += b->kinetic * sg * angle;
+            ws = wH;
+            done = 1;
+            break;
+        }
+        slip_speed(&L, end, NULL, &angle);
+        out->angle += angle;
+        out->dissipated += b->kinetic * sg * angle;
+        s += end;
+        ws = 0.0;
+        double hold = a0 + slope * s;
+        sg = fabs(hold) <= b->static_limit ? 0 : (hold > 0.0 ? 1 : -1);
+        if (sg != 0)
+            out->breakaways++;
+        if (s >= h)
+            done = 1;
+    }
+    if (!done)
+        return SS_ERR_NUMERIC;
+    *w = ws;
+    *sigma = sg;
+    return SS_OK;
+}

@@ -1,0 +1,290 @@
+/*
+ * Running the distributed string (include/stickslip/distributed/dstring.h,
+ * docs/distributed.md). Each step every node reads the two invariants that
+ * reached it (a from the node above, sent one step ago, b from the node
+ * below) and sends its own: transport between nodes is exact. A massless
+ * node with contact friction and drag C, between impedances Zu above and Zd
+ * below, balances tau_below - tau_above = -C w - F with
+ * tau_above = a_in - Zu w and tau_below = b_in + Zd w, so
+ *     (Zu + Zd + C) w = D - F,   D = a_in - b_in,
+ * and F is set-valued Coulomb: a stuck node stays stuck while |D| <= Fs
+ * (D is the torque that holds it); a slipping one slides at F = sigma Fk
+ * while that leaves w with its sign, else it stops (and sticks if
+ * |D| <= Fs, or turns). The speed is a function of the arriving waves, so a
+ * node cannot chatter: it switches at most once a step. Energy is counted
+ * as the scheme carries it (each invariant a packet held for one step,
+ * energy a^2 dt / 4Z), in which the massless nodes balance it exactly.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "distributed/dstring_impl.h"
+#include "stickslip/pendulum/solver.h"
+
+/* The per-node constants of the inner loop. */
+typedef struct node_law {
+    double up2, down2; /* 2 Zu, 2 Zd */
+    double inv_sum;    /* 1 / (Zu + Zd + C) */
+    double fs, fk, drag;
+} node_law;
+
+/* The contact rule at a massless node: its new speed and state from the
+ * net arriving torque D (see the header comment); *friction gets F. */
+static inline double node_speed(const node_law *L, double D, signed char *state, double w_prev, double band,
+                                double *friction)
+{
+    double F;
+    if (band > 0.0) {
+        /* the published approximation: held up to Fs below the band */
+        if (fabs(w_prev) < band)
+            F = fmin(fmax(D, -L->fs), L->fs);
+        else
+            F = w_prev > 0.0 ? L->fk : -L->fk;
+        double w = (D - F) * L->inv_sum;
+        *state = (signed char)((w > 0.0) - (w < 0.0));
+        *friction = F;
+        return w;
+    }
+    int s = *state;
+    if (s != 0) {
+        double w = (D - s * L->fk) * L->inv_sum;
+        if (s * w > 0.0) {
+            *friction = s * L->fk;
+            return w;
+        }
+    }
+    if (fabs(D) <= L->fs) {
+        *state = 0;
+        *friction = D;
+        return 0.0;
+    }
+    s = D > 0.0 ? 1 : -1;
+    *state = (signed char)s;
+    *friction = s * L->fk;
+    return (D - s * L->fk) * L->inv_sum;
+}
+
+typedef struct run_buffers {
+    double *a, *b, *a_prev, *b_prev, *w;
+    signed char *state;
+    node_law *law;
+} run_buffers;
+
+static void free_buffers(run_buffers *r)
+{
+    free(r->a);
+    free(r->law);
+    free(r->state);
+}
+
+static int alloc_buffers(run_buffers *r, size_t n)
+{
+    memset(r, 0, sizeof *r);
+    r->a = calloc(5 * n, sizeof *r->a);
+    r->law = calloc(n, sizeof *r->law);
+    r->state = calloc(n, sizeof *r->state);
+    if (!r->a || !r->law || !r->state) {
+        free_buffers(r);
+        return SS_ERR_NOMEM;
+    }
+    r->b = r->a + n;
+    r->a_prev = r->a + 2 * n;
+    r->b_prev = r->a + 3 * n;
+    r->w = r->a + 4 * n;
+    return SS_OK;
+}
+
+static int options_check(const ss_dstring *s, const ss_dstring_options *o, long *steps, ss_error *err)
+{
+    if (!o || !(isfinite(o->duration) && o->duration > 0.0))
+        return ss_error_set(err, SS_ERR_INPUT, "run.duration", "duration %g s: must be finite and > 0",
+                            o ? o->duration : NAN);
+    if (o->sample_every < 1)
+        return ss_error_set(err, SS_ERR_INPUT, "dt", "samples every %ld steps: must be >= 1", o->sample_every);
+    double n = floor(o->duration / s->step * (1.0 + 1e-12));
+    if (!(n <= 1e12))
+        return ss_error_set(err, SS_ERR_INPUT, "run.duration",
+                            "duration %g s is %.3g steps of %g s: more than 1e12", o->duration, n, s->step);
+    *steps = (long)n;
+    return SS_OK;
+}
+
+/* Energy in flight: every invariant a packet of one step, a^2 dt / 4Z. */
+static double line_energy(const ss_dstring *s, const double *a, const double *b)
+{
+    double e = 0.0;
+    for (size_t j = 0; j + 1 < s->nodes; j++)
+        e += (a[j] * a[j] + b[j + 1] * b[j + 1]) / (4.0 * s->impedance[j]);
+    return e * s->step;
+}
+
+int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
+                   ss_dstring_view_fn view_fn, void *view_user, ss_dstring_summary *summary, ss_error *err)
+{
+    ss_dstring_summary sum;
+    memset(&sum, 0, sizeof sum);
+    if (summary)
+        *summary = sum;
+    int st = ss_dstring_check(s, err);
+    long steps = 0;
+    if (st || (st = options_check(s, opts, &steps, err)))
+        return st;
+    size_t n = s->nodes;
+    run_buffers r;
+    if (alloc_buffers(&r, n))
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for a string of %zu nodes", n);
+    for (size_t k = 1; k + 1 < n; k++) {
+        node_law *L = &r.law[k];
+        L->up2 = 2.0 * s->impedance[k - 1];
+        L->down2 = 2.0 * s->impedance[k];
+        L->inv_sum = 1.0 / (s->impedance[k - 1] + s->impedance[k] + s->drag[k]);
+        L->fs = s->contact_static[k];
+        L->fk = s->contact_kinetic[k];
+        L->drag = s->drag[k];
+    }
+    /* a massless bit is a node with nothing below it */
+    node_law bit_law = {2.0 * s->impedance[n - 2], 0.0, 1.0 / s->impedance[n - 2], s->bit.static_torque,
+                        s->bit.kinetic_torque, 0.0};
+    ss_bit_node bit = {s->bit_inertia, s->impedance[n - 2], s->bit.static_torque, s->bit.kinetic_torque, s->step};
+    int bit_massive = s->bit_inertia > 0.0;
+    const double h = s->step, Z0 = s->impedance[0], band = s->stick_speed;
+    int speed_mode = s->drive.mode == SS_DRIVE_SPEED;
+    ss_drive_map dm;
+    if (!speed_mode)
+        ss_dstring_drive_map(s, &dm);
+    double x[2] = {0.0, 0.0}; /* the drive's speed and PI integral */
+    double top_angle = 0.0, bit_angle = 0.0, bit_friction = 0.0;
+    double b_top_last = 0.0, a_bit_last = 0.0; /* the waves that reached the ends one step ago */
+    double motor_last = 0.0;
+    int bit_sigma = 0;
+    double bit_speed = 0.0;
+
+    /* t = 0: at rest, the drive turns (SPEED) or its motor starts */
+    double w0 = speed_mode ? s->drive.speed : 0.0;
+    r.a[0] = 2.0 * Z0 * w0;
+    double motor = speed_mode ? Z0 * w0 + s->drive_damping * w0 : ss_dstring_drive_torque(&dm, x);
+    motor_last = motor;
+    long step = 0;
+    for (;;) {
+        double t = (double)step * h;
+        /* the work of the drive and its damper over the coming step (SPEED:
+         * constant over it, as the packets it sends; else the trapezoid of
+         * the step just ended, counted below) */
+        if (speed_mode) {
+            double tau_top = 0.5 * (r.a[0] + r.b_prev[1]);
+            sum.work_in += (tau_top + s->drive_damping * w0) * w0 * h;
+            sum.dissipated_drive += s->drive_damping * w0 * w0 * h;
+        }
+        if (step % opts->sample_every == 0) {
+            double tau_top = 0.5 * (r.a[0] + r.b_prev[1]);
+            ss_chain_sample smp;
+            smp.t = t;
+            smp.bit_angle = bit_angle;
+            smp.bit_speed = bit_speed;
+            smp.bit_torque = 0.5 * (r.a_prev[n - 2] + r.b[n - 1]);
+            smp.friction_torque = bit_friction;
+            smp.drive_speed = w0;
+            smp.drive_torque = motor;
+            smp.surface_torque = tau_top;
+            smp.twist = top_angle - bit_angle;
+            smp.phase = bit_sigma == 0 ? SS_PHASE_STICK : bit_sigma > 0 ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
+            smp.event = 0;
+            sum.rows++;
+            int stop = fn && fn(user, &smp);
+            if (!stop && view_fn) {
+                r.w[0] = w0;
+                r.w[n - 1] = bit_speed;
+                r.state[0] = (signed char)((w0 > 0.0) - (w0 < 0.0));
+                r.state[n - 1] = (signed char)bit_sigma;
+                ss_dstring_view v = {s, t, r.a, r.b, r.a_prev, r.b_prev, r.w, r.state};
+                stop = view_fn(view_user, &v);
+            }
+            if (stop) {
+                st = SS_STOPPED;
+                break;
+            }
+        }
+        if (step == steps)
+            break;
+        step++;
+        /* what was sent is now what arrives */
+        double *tmp = r.a_prev;
+        r.a_prev = r.a;
+        r.a = tmp;
+        tmp = r.b_prev;
+        r.b_prev = r.b;
+        r.b = tmp;
+
+        /* the top drive */
+        double b_top = r.b_prev[1];
+        if (speed_mode) {
+            w0 = s->drive.speed;
+            top_angle = w0 * (double)step * h;
+        } else {
+            double w_before = x[0];
+            ss_dstring_drive_step(&dm, x, b_top_last, b_top);
+            w0 = x[0];
+            motor = ss_dstring_drive_torque(&dm, x);
+            top_angle += 0.5 * (w_before + w0) * h;
+            sum.work_in += 0.5 * (motor_last * w_before + motor * w0) * h;
+            sum.dissipated_drive += 0.5 * s->drive_damping * (w_before * w_before + w0 * w0) * h;
+            motor_last = motor;
+        }
+        b_top_last = b_top;
+        r.a[0] = b_top + 2.0 * Z0 * w0;
+        if (speed_mode)
+            motor = (b_top + Z0 * w0) + s->drive_damping * w0;
+
+        /* the massless nodes along the string */
+        double contact = 0.0, drag = 0.0;
+        for (size_t k = 1; k + 1 < n; k++) {
+            const node_law *L = &r.law[k];
+            double ai = r.a_prev[k - 1], bi = r.b_prev[k + 1], F;
+            double w = node_speed(L, ai - bi, &r.state[k], r.w[k], band, &F);
+            r.w[k] = w;
+            r.a[k] = bi + L->down2 * w;
+            r.b[k] = ai - L->up2 * w;
+            contact += F * w;
+            drag += L->drag * w * w;
+        }
+        sum.dissipated_contact += contact * h;
+        sum.dissipated_drag += drag * h;
+
+        /* the bit */
+        double a_bit = r.a_prev[n - 2];
+        if (bit_massive) {
+            ss_bit_step out;
+            if (ss_dstring_bit_step(&bit, &bit_speed, &bit_sigma, a_bit_last, a_bit, &out)) {
+                st = ss_error_set(err, SS_ERR_NUMERIC, "", "the bit switched more than 16 times in the step at t = %g s",
+                                  t);
+                break;
+            }
+            bit_angle += out.angle;
+            sum.dissipated_bit += out.dissipated;
+            sum.breakaways += out.breakaways;
+            bit_friction = bit_sigma != 0 ? bit_sigma * s->bit.kinetic_torque : a_bit;
+        } else {
+            bit_angle += bit_speed * h; /* the speed held over the step before */
+            signed char state = (signed char)bit_sigma;
+            double F;
+            bit_speed = node_speed(&bit_law, a_bit, &state, bit_speed, band, &F);
+            if (bit_sigma == 0 && state != 0)
+                sum.breakaways++;
+            bit_sigma = state;
+            bit_friction = F;
+            sum.dissipated_bit += F * bit_speed * h;
+        }
+        a_bit_last = a_bit;
+        r.b[n - 1] = a_bit - 2.0 * s->impedance[n - 2] * bit_speed;
+    }
+    sum.steps = step;
+    sum.t_end = (double)step * h;
+    sum.stored = line_energy(s, r.a, r.b) + 0.5 * s->bit_inertia * bit_speed * bit_speed +
+                 (speed_mode ? 0.0 : 0.5 * s->drive_inertia * w0 * w0);
+    free_buffers(&r);
+    if (summary)
+        *summary = sum;
+    return st;
+}
