@@ -38,6 +38,7 @@ endif()
 
 set(STICKSLIP_SOURCES
   src/core/error.c
+  src/core/number.c
   src/core/status.c
   src/core/return_map.c
   src/laws/damping_kelvin_voigt.c
@@ -57,7 +58,6 @@ set(STICKSLIP_SOURCES
   src/pendulum/trajectory.c
   src/config/config.c
   src/config/config_chain.c
-  src/config/number.c
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c

@@ -7,6 +7,7 @@
 #define STICKSLIP_H
 
 #include "stickslip/core/status.h"
+#include "stickslip/core/number.h"
 #include "stickslip/laws/damping.h"
 #include "stickslip/pendulum/system.h"
 #include "stickslip/pendulum/solver.h"

@@ -13,6 +13,7 @@
 
 #include "stickslip/laws/damping.h"
 #include "stickslip/core/status.h"
+#include "stickslip/core/number.h"
 #include "stickslip/pendulum/system.h"
 
 #ifdef __cplusplus
@@ -154,11 +155,6 @@ int ss_config_chain_verdict(const ss_config *cfg, size_t i, struct ss_chain_verd
  * k_max that is not a whole number in range). */
 struct ss_chain_verdict_options;
 int ss_config_verdict_options(const ss_config *cfg, struct ss_chain_verdict_options *vo, ss_error *err);
-
-/* Parses a number as a config value: C syntax of a decimal floating
- * constant, whatever the locale; finite; surrounding blanks allowed.
- * 0 on success, SS_ERR_INPUT if not (err->message says why, without key). */
-int ss_number_parse(const char *text, double *value, ss_error *err);
 
 #ifdef __cplusplus
 }

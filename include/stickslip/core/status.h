@@ -21,7 +21,8 @@ extern "C" {
     X(SS_ERR_INPUT, -1, "invalid input")                                     \
     X(SS_ERR_EVENT_LIMIT, -2, "event limit reached")                         \
     X(SS_ERR_NOMEM, -3, "out of memory")                                     \
-    X(SS_ERR_NUMERIC, -4, "numerical failure")
+    X(SS_ERR_NUMERIC, -4, "numerical failure")                               \
+    X(SS_ERR_IO, -5, "cannot read or write a file")
 
 enum ss_status {
 #define SS_STATUS_ENUM(name, value, text) name = value,

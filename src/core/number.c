@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "core/error.h"
-#include "stickslip/config/config.h"
+#include "stickslip/core/number.h"
 
 static const char *skip_digits(const char *p, int *count)
 {
