@@ -49,6 +49,9 @@ set(STICKSLIP_SOURCES
   src/laws/friction_exponential.c
   src/laws/friction_registry.c
   src/model/string_model.c
+  src/well/soft_string.c
+  src/well/survey.c
+  src/well/survey_csv.c
   src/pendulum/boundary.c
   src/pendulum/critical.c
   src/pendulum/cycle.c

@@ -19,5 +19,7 @@
 #include "stickslip/sweep/param_boundary.h"
 #include "stickslip/laws/friction.h"
 #include "stickslip/chain/chain.h"
+#include "stickslip/well/survey.h"
+#include "stickslip/well/soft_string.h"
 
 #endif

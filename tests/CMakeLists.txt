@@ -60,6 +60,9 @@ add_test(NAME test_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_ve
 add_test(NAME test_map_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_map_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_properties)
 stickslip_test(test_chain_verdict)
+# The well's geometry (issue 11): minimum curvature against hand formulas and a
+# textbook example, the soft-string normal force against closed forms, bad surveys.
+stickslip_test(test_well)
 # The layout of src/ (issue 10): no include circle and no call circle between
 # the library's files (includes from the sources, calls from the objects).
 add_test(NAME test_layout COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layout/check_layout.py

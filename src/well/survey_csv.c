@@ -1,0 +1,206 @@
+/*
+ * Reading a well survey from a CSV file (survey.h): the header
+ * `md_m,inc_deg,azi_deg`, then one station per line, numbers parsed by
+ * ss_number_parse (decimal, whatever the locale). Blank lines, blanks
+ * around lines and fields, CR line ends and '#' comment lines are allowed;
+ * anything else is one SS_ERR_INPUT line "PATH:LINE: what is wrong", the
+ * first error only. Stations are then checked as ss_survey_check does,
+ * its message prefixed by the station's file and line.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "stickslip/core/number.h"
+#include "well/survey_impl.h"
+
+#define LINE_MAX_CHARS 512
+
+static const double pi = 3.14159265358979323846;
+static const char *const field_names[3] = {"md_m", "inc_deg", "azi_deg"};
+
+typedef struct reader {
+    const char *path;
+    FILE *fp;
+    size_t line;
+    ss_survey_station *st;
+    size_t *lines; /* file line of each station */
+    size_t n, cap;
+} reader;
+
+/* Reads the next line into buf (NUL-terminated, without '\n'): 1, 0 at end
+ * of file, or an error (too long, a NUL byte, a read error). */
+static int read_line(reader *r, char *buf, ss_error *err)
+{
+    size_t len = 0;
+    int c, any = 0;
+    while ((c = getc(r->fp)) != EOF) {
+        any = 1;
+        if (c == '\n')
+            break;
+        if (c == '\0')
+            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: a NUL byte: not a text file", r->path,
+                                r->line + 1);
+        if (len + 1 >= LINE_MAX_CHARS)
+            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: line longer than %d characters", r->path,
+                                r->line + 1, LINE_MAX_CHARS - 1);
+        buf[len++] = (char)c;
+    }
+    if (ferror(r->fp))
+        return ss_error_set(err, SS_ERR_IO, "survey", "%s:%zu: read error: %s", r->path, r->line + 1, strerror(errno));
+    buf[len] = '\0';
+    if (!any)
+        return 0;
+    r->line++;
+    return 1;
+}
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    size_t len = strlen(s);
+    while (len > 0 && isspace((unsigned char)s[len - 1]))
+        s[--len] = '\0';
+    return s;
+}
+
+/* Splits line at commas into at most 3 trimmed fields; the number of fields. */
+static size_t split(char *line, char *field[3])
+{
+    size_t n = 0;
+    char *p = line;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        if (comma)
+            *comma = '\0';
+        if (n < 3)
+            field[n] = trim(p);
+        n++;
+        if (!comma)
+            return n;
+        p = comma + 1;
+    }
+}
+
+static int check_header(reader *r, char *line, ss_error *err)
+{
+    char copy[LINE_MAX_CHARS];
+    snprintf(copy, sizeof copy, "%s", line);
+    char *field[3];
+    size_t n = split(line, field);
+    int ok = n == 3;
+    for (size_t i = 0; ok && i < 3; i++)
+        ok = strcmp(field[i], field_names[i]) == 0;
+    if (!ok)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: header '%.60s': expected md_m,inc_deg,azi_deg",
+                            r->path, r->line, copy);
+    return SS_OK;
+}
+
+static int add_station(reader *r, char *line, ss_error *err)
+{
+    char *field[3];
+    size_t n = split(line, field);
+    if (n != 3)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu field%s, expected 3 (md_m,inc_deg,azi_deg)",
+                            r->path, r->line, n, n == 1 ? "" : "s");
+    double v[3];
+    for (size_t i = 0; i < 3; i++) {
+        ss_error perr;
+        if (ss_number_parse(field[i], &v[i], &perr))
+            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %s = '%.40s': %s", r->path, r->line,
+                                field_names[i], field[i], field[i][0] ? "not a finite decimal number" : "empty");
+    }
+    char key[64];
+    snprintf(key, sizeof key, "survey.%zu.md", r->n + 1);
+    if (v[0] < 0.0)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: md_m = %g: must be >= 0 (m)", r->path, r->line, v[0]);
+    if (r->n > 0 && !(v[0] > r->st[r->n - 1].md))
+        return ss_error_set(err, SS_ERR_INPUT, key,
+                            "%s:%zu: md_m = %g: must be greater than %g on line %zu (measured depth strictly increasing)",
+                            r->path, r->line, v[0], r->st[r->n - 1].md, r->lines[r->n - 1]);
+    if (!(v[1] >= 0.0 && v[1] <= 180.0)) {
+        snprintf(key, sizeof key, "survey.%zu.inc", r->n + 1);
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: inc_deg = %g: must be within 0..180 (deg)", r->path,
+                            r->line, v[1]);
+    }
+    if (r->n == SS_SURVEY_MAX_STATIONS)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: more than %d stations", r->path, r->line,
+                            SS_SURVEY_MAX_STATIONS);
+    if (r->n == r->cap) {
+        size_t cap = r->cap ? 2 * r->cap : 64;
+        if (cap > SS_SURVEY_MAX_STATIONS)
+            cap = SS_SURVEY_MAX_STATIONS;
+        ss_survey_station *st = realloc(r->st, cap * sizeof *st);
+        if (st)
+            r->st = st;
+        size_t *lines = st ? realloc(r->lines, cap * sizeof *lines) : NULL;
+        if (!lines)
+            return ss_error_set(err, SS_ERR_NOMEM, "survey", "%s:%zu: out of memory for %zu stations", r->path,
+                                r->line, cap);
+        r->lines = lines;
+        r->cap = cap;
+    }
+    /* deg / 180 * pi: 180 deg is pi exactly. */
+    ss_survey_station s = {v[0], v[1] / 180.0 * pi, v[2] / 180.0 * pi};
+    r->st[r->n] = s;
+    r->lines[r->n] = r->line;
+    r->n++;
+    return SS_OK;
+}
+
+static int read_all(reader *r, ss_error *err)
+{
+    char buf[LINE_MAX_CHARS];
+    int header = 0, rc;
+    while ((rc = read_line(r, buf, err)) == 1) {
+        char *line = trim(buf);
+        if (line[0] == '\0' || line[0] == '#')
+            continue;
+        rc = header ? add_station(r, line, err) : check_header(r, line, err);
+        if (rc)
+            return rc;
+        header = 1;
+    }
+    if (rc)
+        return rc;
+    if (!header)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s: empty: no header md_m,inc_deg,azi_deg", r->path);
+    if (r->n == 0)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s: no stations after the header (%zu lines)", r->path,
+                            r->line);
+    size_t bad;
+    ss_error cerr;
+    if (ss_survey_check_at(r->st, r->n, 0.0, &bad, &cerr)) {
+        if (bad < r->n)
+            return ss_error_set(err, cerr.status, cerr.key, "%s:%zu: %s", r->path, r->lines[bad], cerr.message);
+        return ss_error_set(err, cerr.status, cerr.key, "%s: %s", r->path, cerr.message);
+    }
+    return SS_OK;
+}
+
+int ss_survey_read_csv(const char *path, ss_survey_station **out, size_t *n, ss_error *err)
+{
+    *out = NULL;
+    *n = 0;
+    if (!path)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "no survey file name");
+    reader r = {path, fopen(path, "rb"), 0, NULL, NULL, 0, 0};
+    if (!r.fp)
+        return ss_error_set(err, SS_ERR_IO, "survey", "%s: cannot open: %s", path, strerror(errno));
+    int rc = read_all(&r, err);
+    fclose(r.fp);
+    free(r.lines);
+    if (rc) {
+        free(r.st);
+        return rc;
+    }
+    *out = r.st;
+    *n = r.n;
+    return SS_OK;
+}
