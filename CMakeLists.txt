@@ -38,6 +38,7 @@ endif()
 
 set(STICKSLIP_SOURCES
   src/core/error.c
+  src/core/number.c
   src/core/status.c
   src/core/return_map.c
   src/laws/damping_kelvin_voigt.c
@@ -48,6 +49,9 @@ set(STICKSLIP_SOURCES
   src/laws/friction_exponential.c
   src/laws/friction_registry.c
   src/model/string_model.c
+  src/well/soft_string.c
+  src/well/survey.c
+  src/well/survey_csv.c
   src/pendulum/boundary.c
   src/pendulum/critical.c
   src/pendulum/cycle.c
@@ -57,7 +61,6 @@ set(STICKSLIP_SOURCES
   src/pendulum/trajectory.c
   src/config/config.c
   src/config/config_chain.c
-  src/config/number.c
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c

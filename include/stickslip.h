@@ -7,6 +7,7 @@
 #define STICKSLIP_H
 
 #include "stickslip/core/status.h"
+#include "stickslip/core/number.h"
 #include "stickslip/laws/damping.h"
 #include "stickslip/pendulum/system.h"
 #include "stickslip/pendulum/solver.h"
@@ -18,6 +19,8 @@
 #include "stickslip/sweep/param_boundary.h"
 #include "stickslip/laws/friction.h"
 #include "stickslip/chain/chain.h"
+#include "stickslip/well/survey.h"
+#include "stickslip/well/soft_string.h"
 #include "stickslip/model/drive.h"
 #include "stickslip/distributed/dstring.h"
 
