@@ -61,6 +61,7 @@ set(STICKSLIP_SOURCES
   src/pendulum/trajectory.c
   src/config/config.c
   src/config/config_chain.c
+  src/config/config_distributed.c
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c
@@ -76,6 +77,7 @@ set(STICKSLIP_SOURCES
   src/chain/chain_verdict.c
   src/distributed/dstring.c
   src/distributed/dstring_ends.c
+  src/distributed/dstring_modes.c
   src/distributed/dstring_run.c
 )
 # LAPACK (eigen-decompositions of the lumped string) and SUNDIALS CVODE with
@@ -184,6 +186,7 @@ add_executable(stickslip
   cli/figures.c
   cli/cmd_plot.c
   cli/lumped.c
+  cli/distributed.c
 )
 target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_definitions(stickslip PRIVATE

@@ -99,8 +99,6 @@ int cli_print_help(const char *format, const char *options);
 /* Flushes stdout: CLI_EXIT_OK, or CLI_EXIT_IO (reported) on a write error. */
 int cli_finish_stdout(void);
 
-#endif
-
 /* ---- pieces shared between subcommands ---- */
 struct cJSON;
 
@@ -148,3 +146,25 @@ void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const s
 struct cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v);
 void cli_lumped_verdict_fields(struct cJSON *o, const ss_chain_verdict *v);
 int cli_lumped_history_write(const char *path, const ss_chain *chain, const ss_chain_options *opts);
+/* The CSV time history of a string model's samples (ss_chain_sample): its
+ * header line and a row writer for ss_chain_sample_fn (user: a
+ * cli_chain_sink; stops past CLI_MAX_ROWS rows, setting too_many). */
+typedef struct cli_chain_sink {
+    FILE *fp;
+    long rows;
+    int too_many;
+} cli_chain_sink;
+extern const char cli_chain_history_header[];
+int cli_chain_history_row(void *user, const ss_chain_sample *s);
+
+/* The distributed string (cli/distributed.c): friction case i's string on
+ * a grid whose step divides sample_dt (0: the config's), errors reported;
+ * its CSV history for simulate (profiles at the given times, if any, to
+ * profile_path); params' block. */
+struct ss_dstring;
+int cli_distributed_string(const cli_common *c, const ss_config *cfg, size_t i, double sample_dt,
+                           struct ss_dstring **s);
+int cli_distributed_history_write(const char *path, const struct ss_dstring *s, double duration, double dt,
+                                  const double *profile_times, size_t n_profiles, const char *profile_path);
+
+#endif

@@ -1,5 +1,6 @@
 /* `stickslip simulate`: one friction case's time history as CSV. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -14,6 +15,9 @@ static const char help[] =
     "With string.model = lumped (--model lumped) the run starts at rest and the columns are t_s,\n"
     "bit_angle_rad, bit_speed_rad_s, bit_torque_Nm, friction_torque_Nm, drive_speed_rad_s,\n"
     "drive_torque_Nm (motor), surface_torque_Nm (top element), twist_rad, phase.\n"
+    "With string.model = distributed (--model distributed) the same columns as the lumped string,\n"
+    "from rest, on the wave grid (its step shortened to divide --dt; surface_torque_Nm is the\n"
+    "pipe's just below the drive), and --profile writes depth profiles.\n"
     "\n"
     "options:\n"
     "  --duration S          length of the run in seconds (default 20; with --cycles: until they end)\n"
@@ -23,6 +27,9 @@ static const char help[] =
     "                        untwisted, bit at rest; state: start.theta_rel and start.bit_speed\n"
     "  --case N              which friction.mu_s value to run (1 = first, default)\n"
     "  -o FILE               output file (default -: standard output)\n"
+    "  --profile T1,T2,...   distributed string: depth profiles at these times (s), to\n"
+    "                        --profile-output FILE: t_s, md_m, torque_Nm (just above the node),\n"
+    "                        speed_rad_s, stuck (1 or 0), one row per node\n"
     "%s";
 
 static int parse_start(const char *text, const ss_params *p, ss_start *start)
@@ -44,6 +51,69 @@ static int parse_start(const char *text, const ss_params *p, ss_start *start)
         return cli_fail(CLI_EXIT_INPUT, "--start '%.40s': must be paper, rest or state", text);
     }
     return 0;
+}
+
+/* "T1,T2,...": increasing times >= 0 into t (at most max); their count. */
+static int parse_times(const char *text, double *t, size_t max, size_t *n)
+{
+    *n = 0;
+    const char *p = text;
+    while (*p) {
+        char *end;
+        double v = strtod(p, &end);
+        if (end == p || !isfinite(v) || v < 0.0 || (*end != ',' && *end != '\0'))
+            return cli_fail(CLI_EXIT_INPUT, "--profile '%.40s': must be times in s >= 0 separated by commas", text);
+        if (*n == max)
+            return cli_fail(CLI_EXIT_INPUT, "--profile: at most %zu times", max);
+        if (*n && !(v > t[*n - 1]))
+            return cli_fail(CLI_EXIT_INPUT, "--profile '%.40s': times must increase", text);
+        t[(*n)++] = v;
+        p = *end ? end + 1 : end;
+        if (*end == ',' && !*p)
+            return cli_fail(CLI_EXIT_INPUT, "--profile '%.40s': a time is missing after the last comma", text);
+    }
+    if (*n == 0)
+        return cli_fail(CLI_EXIT_INPUT, "--profile needs at least one time (s)");
+    return 0;
+}
+
+#define MAX_PROFILES 1000
+
+/* The distributed string's history (cli/distributed.c): from rest. */
+static int distributed(const cli_common *c, const ss_config *cfg, double duration, double dt, double cycles,
+                       double case_no, const char *start_text, const char *profile_text, const char *profile_path)
+{
+    if (cycles > 0.0)
+        return cli_fail(CLI_EXIT_INPUT, "--cycles: the distributed string runs for --duration");
+    if (strcmp(start_text, "rest") != 0 && strcmp(start_text, "paper") != 0)
+        return cli_fail(CLI_EXIT_INPUT, "--start %.40s: the distributed string starts at rest (--start rest)",
+                        start_text);
+    if (isinf(duration))
+        duration = 20.0;
+    if (floor(duration / dt) + 1.0 > CLI_MAX_ROWS)
+        return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would write %.3g rows (more than %.0e)", duration,
+                        dt, floor(duration / dt) + 1.0, CLI_MAX_ROWS);
+    static double times[MAX_PROFILES];
+    size_t n_profiles = 0;
+    int st = 0;
+    if (profile_text) {
+        if ((st = parse_times(profile_text, times, MAX_PROFILES, &n_profiles)))
+            return st;
+        if (!profile_path)
+            return cli_fail(CLI_EXIT_INPUT, "--profile needs --profile-output FILE for the profiles");
+        if (times[n_profiles - 1] > duration)
+            return cli_fail(CLI_EXIT_INPUT, "--profile %g s is after the end of the run (--duration %g)",
+                            times[n_profiles - 1], duration);
+    } else if (profile_path) {
+        return cli_fail(CLI_EXIT_INPUT, "--profile-output is given without --profile T1,T2,...");
+    }
+    ss_dstring *s = NULL;
+    st = cli_distributed_string(c, cfg, (size_t)case_no - 1, dt, &s);
+    if (!st)
+        st = cli_distributed_history_write(c->output ? c->output : "-", s, duration, dt, times, n_profiles,
+                                           profile_path);
+    ss_dstring_free(&s);
+    return st;
 }
 
 /* The lumped string's history (cli/lumped.c): from rest, for --duration. */
@@ -76,7 +146,7 @@ int cli_cmd_simulate(int argc, char **argv)
     cli_common c;
     memset(&c, 0, sizeof c);
     double duration = NAN, dt = 1e-3, cycles = 0.0, case_no = 1.0;
-    const char *start_text = "paper";
+    const char *start_text = "paper", *profile_text = NULL, *profile_path = NULL;
     for (int i = 1; i < argc; i++) {
         int r = cli_common_option(&c, argc, argv, &i);
         if (r < 0)
@@ -97,6 +167,10 @@ int cli_cmd_simulate(int argc, char **argv)
             if (i + 1 >= argc)
                 return cli_fail(CLI_EXIT_INPUT, "option --start needs a value: paper, rest or state");
             start_text = argv[++i];
+        } else if (strcmp(a, "--profile") == 0 || strcmp(a, "--profile-output") == 0) {
+            if (i + 1 >= argc)
+                return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);
+            *(strcmp(a, "--profile") == 0 ? &profile_text : &profile_path) = argv[++i];
         } else
             return cli_fail(CLI_EXIT_INPUT, "simulate: unknown option '%.40s' (see stickslip simulate --help)", a);
         if (st)
@@ -125,7 +199,11 @@ int cli_cmd_simulate(int argc, char **argv)
     if (!st && !(case_no >= 1.0 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
         st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,
                       p.n_cases);
-    if (!st && p.string_model == SS_STRING_LUMPED)
+    if (!st && p.string_model != SS_STRING_DISTRIBUTED && (profile_text || profile_path))
+        st = cli_fail(CLI_EXIT_INPUT, "--profile: depth profiles are the distributed string's (--model distributed)");
+    if (!st && p.string_model == SS_STRING_DISTRIBUTED)
+        st = distributed(&c, cfg, duration, dt, cycles, case_no, start_text, profile_text, profile_path);
+    else if (!st && p.string_model == SS_STRING_LUMPED)
         st = lumped(&c, cfg, duration, dt, cycles, case_no, start_text);
     else if (!st)
         st = -1;

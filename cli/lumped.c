@@ -320,18 +320,12 @@ cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const 
 
 /* ---- CSV time history ---- */
 
-static const char header[] = "t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,"
-                             "drive_speed_rad_s,drive_torque_Nm,surface_torque_Nm,twist_rad,phase\n";
+const char cli_chain_history_header[] = "t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,"
+                                       "drive_speed_rad_s,drive_torque_Nm,surface_torque_Nm,twist_rad,phase\n";
 
-typedef struct chain_sink {
-    FILE *fp;
-    long rows;
-    int too_many;
-} chain_sink;
-
-static int write_row(void *user, const ss_chain_sample *s)
+int cli_chain_history_row(void *user, const ss_chain_sample *s)
 {
-    chain_sink *sink = user;
+    cli_chain_sink *sink = user;
     if (++sink->rows > (long)CLI_MAX_ROWS) {
         sink->too_many = 1;
         return 1;
@@ -358,8 +352,8 @@ int cli_lumped_history_write(const char *path, const ss_chain *ch, const ss_chai
     int st = cli_output_open(&out, path);
     if (st)
         return st;
-    chain_sink sink = {out.fp, 0, 0};
-    fputs(header, out.fp);
-    int rs = ss_chain_run(ch, o, write_row, &sink, NULL, &err);
+    cli_chain_sink sink = {out.fp, 0, 0};
+    fputs(cli_chain_history_header, out.fp);
+    int rs = ss_chain_run(ch, o, cli_chain_history_row, &sink, NULL, &err);
     return cli_history_finish(&out, path, sink.too_many, rs, &err);
 }

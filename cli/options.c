@@ -19,7 +19,7 @@
 #define CONFIG_HELP                                                                               \
     "  -c FILE               read the configuration from an INI file (default: the paper's case)\n" \
     "  -s SECTION.KEY=VALUE  set one key on top of it (repeatable), e.g. -s bit.wob=150e3\n" \
-    "  --model NAME          pendulum (the seed's, default) or lumped: -s string.model=NAME\n" \
+    "  --model NAME          pendulum (the seed's, default), lumped or distributed: -s string.model=NAME\n" \
     "  --elements N          elements of the lumped string: -s string.elements=N\n"
 #define HELP_HELP "  -h, --help            this help\n"
 

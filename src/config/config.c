@@ -35,13 +35,30 @@ typedef struct section_slot {
 
 typedef struct section_values {
     int mentioned;
-    section_slot key[SS_SECTION_KEY_COUNT];
+    section_slot key[SS_SECTION_KEY_COUNT]; /* a survey station uses the first SS_STATION_KEY_COUNT */
 } section_values;
+
+/* The numbered groups of keys: string sections section.N.KEY and survey
+ * stations survey.N.KEY (N from 1), each a growing array of values. */
+enum { GROUP_SECTION = 1, GROUP_STATION = 2 };
+typedef struct numbered_group {
+    const char *name;
+    size_t first_key, key_count, max;
+} numbered_group;
+static const numbered_group groups[3] = {
+    {NULL, 0, 0, 0},
+    {"section", SS_SET_FIRST_SECTION_KEY, SS_SECTION_KEY_COUNT, SS_MAX_SECTIONS},
+    {"survey", SS_SET_FIRST_STATION_KEY, SS_STATION_KEY_COUNT, SS_MAX_STATIONS},
+};
+
+typedef struct numbered_values {
+    size_t n;
+    section_values *v;
+} numbered_values;
 
 struct ss_config {
     slot global[SS_SET_COUNT];
-    size_t n_sections;
-    section_values *sections;
+    numbered_values group[3]; /* [GROUP_SECTION], [GROUP_STATION] */
 };
 
 ss_config *ss_config_create(void)
@@ -52,7 +69,8 @@ ss_config *ss_config_create(void)
 void ss_config_free(ss_config **cfg)
 {
     if (cfg && *cfg) {
-        free((*cfg)->sections);
+        free((*cfg)->group[GROUP_SECTION].v);
+        free((*cfg)->group[GROUP_STATION].v);
         free(*cfg);
         *cfg = NULL;
     }
@@ -77,16 +95,19 @@ static void printable(char *out, size_t size, const char *in)
 
 typedef struct key_ref {
     size_t setting;  /* index in the table */
-    size_t section;  /* N - 1 for section.N keys */
-    int numbered;    /* 1 for section.N keys */
+    size_t section;  /* N - 1 for numbered keys */
+    int numbered;    /* GROUP_SECTION for section.N keys, GROUP_STATION for survey.N, else 0 */
 } key_ref;
 
-static void list_names(char *out, size_t size, const char *section)
+static void list_names(char *out, size_t size, const char *section, int group)
 {
     size_t used = 0;
     out[0] = '\0';
     for (size_t i = 0; i < ss_setting_count(); i++) {
         const ss_setting *s = ss_setting_at(i);
+        int station = i >= SS_SET_FIRST_STATION_KEY && i < SS_SET_FIRST_STATION_KEY + SS_STATION_KEY_COUNT;
+        if (strcmp(s->name, "file") == 0 ? group == GROUP_STATION : station != (group == GROUP_STATION))
+            continue;
         if (strcmp(s->section, section) == 0 && used < size)
             used += (size_t)snprintf(out + used, size - used, "%s%s", used ? ", " : "", s->name);
     }
@@ -103,7 +124,10 @@ static int parse_key(const char *key, key_ref *ref, ss_error *err)
     const char *name = dot + 1;
     ref->numbered = 0;
     ref->section = 0;
-    if (seclen == 7 && strncmp(key, "section", 7) == 0) {
+    int group = (seclen == 7 && strncmp(key, "section", 7) == 0) ? GROUP_SECTION
+                : (seclen == 6 && strncmp(key, "survey", 6) == 0 && name[0] >= '0' && name[0] <= '9') ? GROUP_STATION
+                                                                                                     : 0;
+    if (group) {
         const char *p = name;
         size_t n = 0;
         int digits = 0;
@@ -112,11 +136,13 @@ static int parse_key(const char *key, key_ref *ref, ss_error *err)
             p++;
             digits++;
         }
-        if (digits == 0 || *p != '.' || n == 0 || n > SS_MAX_SECTIONS)
+        if (digits == 0 || *p != '.' || n == 0 || n > groups[group].max)
             return ss_error_set(err, SS_ERR_INPUT, shown,
-                                "key '%s': string sections are section.N.KEY with N from 1 to %d", shown,
-                                SS_MAX_SECTIONS);
-        ref->numbered = 1;
+                                group == GROUP_SECTION
+                                    ? "key '%s': string sections are section.N.KEY with N from 1 to %zu"
+                                    : "key '%s': survey stations are survey.N.KEY with N from 1 to %zu",
+                                shown, groups[group].max);
+        ref->numbered = group;
         ref->section = n - 1;
         name = p + 1;
     }
@@ -126,6 +152,12 @@ static int parse_key(const char *key, key_ref *ref, ss_error *err)
         if (strlen(s->section) != seclen || strncmp(s->section, key, seclen) != 0)
             continue;
         known_section = 1;
+        /* a numbered group's keys only with its number, the others only without */
+        int in_group = group && i >= groups[group].first_key && i < groups[group].first_key + groups[group].key_count;
+        int numbered_key = (i >= SS_SET_FIRST_SECTION_KEY && i < SS_SET_FIRST_SECTION_KEY + SS_SECTION_KEY_COUNT) ||
+                           (i >= SS_SET_FIRST_STATION_KEY && i < SS_SET_FIRST_STATION_KEY + SS_STATION_KEY_COUNT);
+        if (group ? !in_group : numbered_key)
+            continue;
         if (strcmp(s->name, name) == 0) {
             ref->setting = i;
             return SS_OK;
@@ -134,26 +166,36 @@ static int parse_key(const char *key, key_ref *ref, ss_error *err)
     if (!known_section)
         return ss_error_set(err, SS_ERR_INPUT, shown,
                             "key '%s': unknown section; sections are material, section.N, bit, drive, friction, "
-                            "damping, lumped, start, string, chain, solver, run",
+                            "damping, lumped, start, string, chain, solver, run, verdict, mud, contact, survey, "
+                            "survey.N",
                             shown);
     char names[200], section[16];
     snprintf(section, sizeof section, "%.*s", (int)(seclen < 15 ? seclen : 15), key);
-    list_names(names, sizeof names, section);
+    list_names(names, sizeof names, section, group);
     return ss_error_set(err, SS_ERR_INPUT, shown, "key '%s': unknown key; [%s%s] has %s", shown, section,
                         ref->numbered ? ".N" : "", names);
 }
 
-static int grow_sections(ss_config *cfg, size_t n, ss_error *err)
+static int grow_group(numbered_values *g, size_t n, ss_error *err)
 {
-    if (n <= cfg->n_sections)
+    if (n <= g->n)
         return SS_OK;
-    section_values *more = realloc(cfg->sections, n * sizeof *more);
+    section_values *more = realloc(g->v, n * sizeof *more);
     if (!more)
-        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for %zu sections", n);
-    memset(more + cfg->n_sections, 0, (n - cfg->n_sections) * sizeof *more);
-    cfg->sections = more;
-    cfg->n_sections = n;
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for %zu numbered entries", n);
+    memset(more + g->n, 0, (n - g->n) * sizeof *more);
+    g->v = more;
+    g->n = n;
     return SS_OK;
+}
+
+/* The stored value of numbered key ref, or NULL when never set. */
+static const section_slot *numbered_slot(const ss_config *cfg, const key_ref *ref)
+{
+    const numbered_values *g = &cfg->group[ref->numbered];
+    if (ref->section >= g->n)
+        return NULL;
+    return &g->v[ref->section].key[ref->setting - groups[ref->numbered].first_key];
 }
 
 static int range_error(const char *key, const char *text, const ss_setting *s, ss_error *err)
@@ -235,7 +277,8 @@ static int parse_text(const char *key, const char *text, ss_error *err)
 /* Whether name is one of the allowed names of NAME key `id`. */
 static int name_allowed(size_t id, const char *name)
 {
-    static const char *const string_models[] = {"pendulum", "lumped", NULL};
+    static const char *const string_models[] = {"pendulum", "lumped", "distributed", NULL};
+    static const char *const booleans[] = {"true", "false", NULL};
     static const char *const drive_modes[] = {"speed", "torque", "pi", NULL};
     static const char *const tunings[] = {"soft", "stiff", NULL};
     static const char *const methods[] = {"auto", "exact", "cvode", NULL};
@@ -254,6 +297,9 @@ static int name_allowed(size_t id, const char *name)
     case SS_SET_DRIVE_TUNING:
         names = tunings;
         break;
+    case SS_SET_BIT_ON_BOTTOM:
+        names = booleans;
+        break;
     case SS_SET_SOLVER_METHOD:
         names = methods;
         break;
@@ -268,13 +314,14 @@ static int name_allowed(size_t id, const char *name)
 
 static int store_section_key(ss_config *cfg, const key_ref *ref, section_slot *value, ss_error *err)
 {
-    int st = grow_sections(cfg, ref->section + 1, err);
+    numbered_values *g = &cfg->group[ref->numbered];
+    int st = grow_group(g, ref->section + 1, err);
     if (st)
         return st;
     value->set = 1;
-    section_values *sv = &cfg->sections[ref->section];
+    section_values *sv = &g->v[ref->section];
     sv->mentioned = 1;
-    sv->key[ref->setting - SS_SET_FIRST_SECTION_KEY] = *value;
+    sv->key[ref->setting - groups[ref->numbered].first_key] = *value;
     return SS_OK;
 }
 
@@ -373,12 +420,10 @@ int ss_config_number(const ss_config *cfg, const char *key, double *value)
     if (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST)
         return 0;
     if (ref.numbered) {
-        if (ref.section >= cfg->n_sections)
-            return 0;
-        const section_slot *k = &cfg->sections[ref.section].key[ref.setting - SS_SET_FIRST_SECTION_KEY];
-        if (k->set)
+        const section_slot *k = numbered_slot(cfg, &ref);
+        if (k && k->set)
             *value = k->v;
-        return k->set;
+        return k && k->set;
     }
     const slot *g = &cfg->global[ref.setting];
     if (g->set)
@@ -392,14 +437,17 @@ ss_config *ss_config_copy(const ss_config *cfg)
     if (!c)
         return NULL;
     *c = *cfg;
-    c->sections = NULL;
-    if (cfg->n_sections) {
-        c->sections = malloc(cfg->n_sections * sizeof *c->sections);
-        if (!c->sections) {
+    for (int g = GROUP_SECTION; g <= GROUP_STATION; g++) {
+        c->group[g].v = NULL;
+        if (!cfg->group[g].n)
+            continue;
+        c->group[g].v = malloc(cfg->group[g].n * sizeof *c->group[g].v);
+        if (!c->group[g].v) {
+            free(c->group[GROUP_SECTION].v);
             free(c);
             return NULL;
         }
-        memcpy(c->sections, cfg->sections, cfg->n_sections * sizeof *c->sections);
+        memcpy(c->group[g].v, cfg->group[g].v, cfg->group[g].n * sizeof *c->group[g].v);
     }
     return c;
 }
@@ -411,9 +459,8 @@ int ss_config_is_set(const ss_config *cfg, const char *key)
         return 0;
     if (!ref.numbered)
         return cfg->global[ref.setting].set;
-    if (ref.section >= cfg->n_sections)
-        return 0;
-    return cfg->sections[ref.section].key[ref.setting - SS_SET_FIRST_SECTION_KEY].set;
+    const section_slot *k = numbered_slot(cfg, &ref);
+    return k && k->set;
 }
 
 /* ---- resolution ---- */
@@ -441,20 +488,20 @@ static int exclusive(const char *a, const char *b, ss_error *err)
 int ss_config_sections(const ss_config *cfg, ss_section **out, ss_error *err)
 {
     *out = NULL;
-    ss_section *sec = malloc(cfg->n_sections * sizeof *sec);
+    ss_section *sec = malloc(cfg->group[GROUP_SECTION].n * sizeof *sec);
     if (!sec)
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
     double rho = number_or(global(cfg, SS_SET_MATERIAL_DENSITY), 7850.0);
     double g = number_or(global(cfg, SS_SET_MATERIAL_SHEAR_MODULUS), 80e9);
     static const char *const required[] = {"length", "od", "id"};
-    for (size_t i = 0; i < cfg->n_sections; i++) {
-        const section_values *sv = &cfg->sections[i];
+    for (size_t i = 0; i < cfg->group[GROUP_SECTION].n; i++) {
+        const section_values *sv = &cfg->group[GROUP_SECTION].v[i];
         char key[64];
         int st = SS_OK;
         if (!sv->mentioned) {
             snprintf(key, sizeof key, "section.%zu", i + 1);
             st = ss_error_set(err, SS_ERR_INPUT, key, "%s is missing: sections are numbered 1 to %zu without gaps",
-                              key, cfg->n_sections);
+                              key, cfg->group[GROUP_SECTION].n);
         }
         for (size_t k = 0; k < 3 && !st; k++) {
             if (!sv->key[k].set) {
@@ -486,6 +533,17 @@ const double *ss_config_list(const ss_config *cfg, size_t id, size_t *n)
     return s->set ? s->v : NULL;
 }
 
+size_t ss_config_station_count(const ss_config *cfg)
+{
+    return cfg->group[GROUP_STATION].n;
+}
+
+const char *ss_config_text(const ss_config *cfg, size_t id)
+{
+    const slot *s = global(cfg, (enum ss_setting_id)id);
+    return s->set ? s->text : NULL;
+}
+
 const char *ss_config_name(const ss_config *cfg, size_t id)
 {
     const slot *s = global(cfg, (enum ss_setting_id)id);
@@ -503,7 +561,7 @@ static int resolve_chain(const ss_config *cfg, ss_params *p, ss_error *err)
     const double *k = ss_config_list(cfg, SS_SET_CHAIN_STIFFNESS, &nk);
     ss_config_list(cfg, SS_SET_CHAIN_DAMPING, &nc);
     ss_config_list(cfg, SS_SET_CHAIN_GROUND_DAMPING, &ng);
-    if (cfg->n_sections || global(cfg, SS_SET_LUMPED_INERTIA)->set || global(cfg, SS_SET_LUMPED_STIFFNESS)->set)
+    if (cfg->group[GROUP_SECTION].n || global(cfg, SS_SET_LUMPED_INERTIA)->set || global(cfg, SS_SET_LUMPED_STIFFNESS)->set)
         return ss_error_set(err, SS_ERR_INPUT, "chain", "[chain] and [section.N] or [lumped] are given: give one");
     if (!j)
         return missing("chain.inertia", "[chain] needs inertia (top drive first, bit last) and stiffness", err);
@@ -546,7 +604,7 @@ static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
     if (global(cfg, SS_SET_CHAIN_DAMPING)->set || global(cfg, SS_SET_CHAIN_GROUND_DAMPING)->set)
         return missing("chain.inertia", "chain dampers need the [chain] string (inertia and stiffness)", err);
     if (lj->set || lk->set) {
-        if (cfg->n_sections)
+        if (cfg->group[GROUP_SECTION].n)
             return ss_error_set(err, SS_ERR_INPUT, "lumped", "both [lumped] and [section.N] are given: give one");
         if (!lj->set)
             return missing("lumped.inertia", "[lumped] needs inertia and stiffness", err);
@@ -558,15 +616,15 @@ static int resolve_string(const ss_config *cfg, ss_params *p, ss_error *err)
         p->stiffness = lk->v[0];
         return SS_OK;
     }
-    if (cfg->n_sections == 0)
+    if (cfg->group[GROUP_SECTION].n == 0)
         return missing("section.1", "give the string as [section.1], [section.2], ... or as [lumped]", err);
     ss_section *sec;
     int st = ss_config_sections(cfg, &sec, err);
     if (st)
         return st;
-    st = ss_string_equivalent(sec, cfg->n_sections, &p->inertia, &p->stiffness, err);
+    st = ss_string_equivalent(sec, cfg->group[GROUP_SECTION].n, &p->inertia, &p->stiffness, err);
     free(sec);
-    p->n_sections = cfg->n_sections;
+    p->n_sections = cfg->group[GROUP_SECTION].n;
     return st;
 }
 
@@ -630,8 +688,18 @@ static int resolve_friction(const ss_config *cfg, ss_params *p, ss_error *err)
 /* string.model and string.elements: which model, and the lumped string's size. */
 static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *err)
 {
-    p->string_model = strcmp(ss_config_name(cfg, SS_SET_STRING_MODEL), "lumped") == 0 ? SS_STRING_LUMPED
-                                                                                        : SS_STRING_PENDULUM;
+    const char *model = ss_config_name(cfg, SS_SET_STRING_MODEL);
+    p->string_model = strcmp(model, "lumped") == 0        ? SS_STRING_LUMPED
+                      : strcmp(model, "distributed") == 0 ? SS_STRING_DISTRIBUTED
+                                                          : SS_STRING_PENDULUM;
+    if (p->string_model == SS_STRING_DISTRIBUTED) {
+        if (p->chain_given || p->n_sections == 0)
+            return ss_error_set(err, SS_ERR_INPUT, "string.model",
+                                "string.model = distributed needs the string as [section.1], [section.2], ... "
+                                "(not [lumped] or [chain])");
+        p->nodes = 0; /* its grid comes with the cells (ss_config_dstring) */
+        return SS_OK;
+    }
     if (p->string_model == SS_STRING_LUMPED && !global(cfg, SS_SET_DAMPING_MODEL)->set)
         p->model = &ss_damping_kelvin_voigt; /* the paper's reading has no chain form */
     const slot *elements = global(cfg, SS_SET_STRING_ELEMENTS);
@@ -673,14 +741,33 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
         return st;
     const slot *rpm = global(cfg, SS_SET_DRIVE_RPM);
     /* A lumped string driven by a constant torque needs no speed. */
+    const char *model_name = ss_config_name(cfg, SS_SET_STRING_MODEL);
+    int distributed = strcmp(model_name, "distributed") == 0;
     int torque_drive = strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "torque") == 0 &&
-                       strcmp(ss_config_name(cfg, SS_SET_STRING_MODEL), "lumped") == 0;
+                       (strcmp(model_name, "lumped") == 0 || distributed);
     if (!rpm->set && !torque_drive)
         return missing("drive.rpm", "give the rotary table speed (rev/min)", err);
     p->rpm = rpm->set ? rpm->v[0] : NAN;
     p->table_speed = p->rpm * 2.0 * 3.14159265358979323846 / 60.0;
-    if ((st = resolve_friction(cfg, p, err)))
+    /* Off bottom the distributed string's bit has no friction: one case
+     * with none, unless the keys are given anyway. */
+    int off_bottom = distributed && strcmp(ss_config_name(cfg, SS_SET_BIT_ON_BOTTOM), "false") == 0;
+    int friction_given = global(cfg, SS_SET_FRICTION_MU_S)->set || global(cfg, SS_SET_FRICTION_MU_K)->set ||
+                         global(cfg, SS_SET_FRICTION_STATIC_TORQUE)->set ||
+                         global(cfg, SS_SET_FRICTION_KINETIC_TORQUE)->set;
+    if (off_bottom && !friction_given) {
+        p->friction_from_torques = 1;
+        p->mu_k = NAN;
+        p->kinetic_torque = 0.0;
+        p->n_cases = 1;
+        p->mu_s[0] = NAN;
+        p->static_torque[0] = 0.0;
+        p->bit_radius = number_or(global(cfg, SS_SET_BIT_RADIUS), NAN);
+        p->effective_radius = p->bit_radius * 2.0 / 3.0;
+        p->wob = number_or(global(cfg, SS_SET_BIT_WOB), NAN);
+    } else if ((st = resolve_friction(cfg, p, err))) {
         return st;
+    }
     const slot *ratio = global(cfg, SS_SET_DAMPING_RATIO), *coef = global(cfg, SS_SET_DAMPING_COEFFICIENT);
     double critical = 2.0 * sqrt(p->stiffness) * sqrt(p->inertia); /* Eq. 16, no overflow in K J */
     if (ratio->set && coef->set)
@@ -691,8 +778,8 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     } else if (coef->set) {
         p->damping = coef->v[0];
         p->damping_ratio = coef->v[0] / critical;
-    } else if (p->chain_given) {
-        p->damping = 0.0; /* [chain] gives its dampers node by node */
+    } else if (p->chain_given || distributed) {
+        p->damping = 0.0; /* [chain] gives its dampers node by node; the distributed string has its drag */
         p->damping_ratio = 0.0;
     } else {
         return missing("damping.ratio", "give damping.ratio or damping.coefficient", err);

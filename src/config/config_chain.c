@@ -120,10 +120,21 @@ static int place_damping(const ss_config *cfg, const ss_params *p, ss_chain *ch,
                         model);
 }
 
-static int set_drive(const ss_config *cfg, const ss_params *p, ss_chain *ch, double impedance, ss_error *err)
+/* The lumped string's first natural frequency for the PI tunings: drive
+ * held, bit free. */
+static int chain_first_mode(void *ctx, double *w1, ss_error *err)
+{
+    size_t found = 0;
+    int st = ss_chain_natural_frequencies(ctx, SS_END_FIXED, SS_END_FREE, w1, 1, &found, err);
+    if (!st && found < 1)
+        st = ss_error_set(err, SS_ERR_NUMERIC, "drive.tuning", "the string has no natural frequency to tune to");
+    return st;
+}
+
+int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
+                    int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, ss_drive *d, ss_error *err)
 {
     const char *mode = ss_config_name(cfg, SS_SET_DRIVE_MODE);
-    ss_drive *d = &ch->drive;
     d->speed = p->table_speed;
     if (strcmp(mode, "speed") == 0) {
         d->mode = SS_DRIVE_SPEED;
@@ -144,16 +155,13 @@ static int set_drive(const ss_config *cfg, const ss_params *p, ss_chain *ch, dou
     int kp_set = ss_config_is_set(cfg, "drive.kp"), ki_set = ss_config_is_set(cfg, "drive.ki");
     double w1 = 0.0;
     if (!kp_set || !ki_set) {
-        size_t found = 0;
-        int st = ss_chain_natural_frequencies(ch, SS_END_FIXED, SS_END_FREE, &w1, 1, &found, err);
+        int st = first_mode(ctx, &w1, err);
         if (st)
             return st;
-        if (found < 1)
-            return ss_error_set(err, SS_ERR_NUMERIC, "drive.tuning", "the string has no natural frequency to tune to");
     }
     int stiff = strcmp(ss_config_name(cfg, SS_SET_DRIVE_TUNING), "stiff") == 0;
     d->kp = kp_set ? value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : 1.0) * impedance;
-    d->ki = ki_set ? value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w1 : ch->inertia[0] * w1 * w1;
+    d->ki = ki_set ? value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w1 : drive_inertia * w1 * w1;
     return SS_OK;
 }
 
@@ -187,7 +195,7 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
     if (!st)
         st = set_friction(cfg, &p, i, ch, err);
     if (!st)
-        st = set_drive(cfg, &p, ch, impedance, err);
+        st = ss_config_drive(cfg, &p, impedance, ch->inertia[0], chain_first_mode, ch, &ch->drive, err);
     if (!st)
         st = ss_chain_check(ch, err);
     if (st) {

@@ -15,4 +15,18 @@ const double *ss_config_list(const ss_config *cfg, size_t id, size_t *n);
 /* The name of NAME key `id`, or its default. */
 const char *ss_config_name(const ss_config *cfg, size_t id);
 
+/* How many survey stations survey.N are numbered (the highest N). */
+size_t ss_config_station_count(const ss_config *cfg);
+/* The text of TEXT key `id`, or NULL when not set. */
+const char *ss_config_text(const ss_config *cfg, size_t id);
+
+/* The top drive of the config (drive.mode, drive.rpm, drive.torque, the PI
+ * gains or their tuning) for any string model: impedance is Z of the top
+ * section, drive_inertia the drive's, and first_mode gives the string's
+ * first natural frequency (drive held, bit free) when a tuning needs it. */
+struct ss_drive;
+int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
+                    int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, struct ss_drive *d,
+                    ss_error *err);
+
 #endif

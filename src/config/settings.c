@@ -92,6 +92,27 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_VERDICT_K_MAX] = {"verdict", "k_max", NUM, "", NUMBER_TEXT(SS_VERDICT_K_MAX), 1.0, 0,
      "a whole number from 1 to " NUMBER_TEXT(SS_VERDICT_K_LIMIT),
      "lumped string: longest stick-slip cycle looked for, in breakaways"},
+    /* The distributed string in its well (issue 11, docs/distributed.md). */
+    [SS_SET_STRING_CELL_LENGTH] = {"string", "cell_length", NUM, "m", "2", 0.0, 1, "> 0",
+     "distributed string: longest cell; the time step is its travel time in the fastest section"},
+    [SS_SET_STRING_VISCOUS_DRAG] = {"string", "viscous_drag", NUM, "N m s/rad per m", "0", 0.0, 0, ">= 0",
+     "distributed string: viscous drag k_v of the mud on the pipe, per metre"},
+    [SS_SET_MUD_DENSITY] = {"mud", "density", NUM, "kg/m^3", "0", 0.0, 0, ">= 0 and below the pipe's",
+     "distributed string: mud density, for the buoyed weight (0: in air)"},
+    [SS_SET_CONTACT_MU_S] = {"contact", "mu_s", NUM, "", "0", 0.0, 0, ">= contact.mu_k",
+     "distributed string: static friction coefficient of the pipe on the hole wall"},
+    [SS_SET_CONTACT_MU_K] = {"contact", "mu_k", NUM, "", "0", 0.0, 0, ">= 0",
+     "distributed string: kinetic friction coefficient of the pipe on the hole wall"},
+    [SS_SET_CONTACT_STICK_SPEED] = {"contact", "stick_speed", NUM, "rad/s", "0", 0.0, 0, ">= 0",
+     "distributed string: 0 exact stick; > 0 the published approximation, a cell slower than this is held "
+     "(Aarsnes & Shor use 1)"},
+    [SS_SET_BIT_ON_BOTTOM] = {"bit", "on_bottom", NAME, "", "true", -INFINITY, 0, "true or false",
+     "distributed string: false lifts the bit off bottom (no bit friction, no WOB in the string)"},
+    [SS_SET_SURVEY_FILE] = {"survey", "file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
+     "well survey: CSV with columns md_m, inc_deg, azi_deg (instead of [survey.N]; vertical when neither)"},
+    [SS_SET_SURVEY_MD] = {"survey", "md", NUM, "m", NULL, 0.0, 0, ">= 0", "measured depth of survey station N"},
+    [SS_SET_SURVEY_INC] = {"survey", "inc", NUM, "deg", NULL, 0.0, 0, "0 to 180", "inclination of station N"},
+    [SS_SET_SURVEY_AZI] = {"survey", "azi", NUM, "deg", "0", -INFINITY, 0, "finite", "azimuth of station N"},
 };
 
 size_t ss_setting_count(void)

@@ -55,11 +55,25 @@ enum ss_setting_id {
     SS_SET_RUN_MAX_DURATION,
     SS_SET_VERDICT_TOLERANCE,
     SS_SET_VERDICT_K_MAX,
+    SS_SET_STRING_CELL_LENGTH,
+    SS_SET_STRING_VISCOUS_DRAG,
+    SS_SET_MUD_DENSITY,
+    SS_SET_CONTACT_MU_S,
+    SS_SET_CONTACT_MU_K,
+    SS_SET_CONTACT_STICK_SPEED,
+    SS_SET_BIT_ON_BOTTOM,
+    SS_SET_SURVEY_FILE,
+    SS_SET_SURVEY_MD,
+    SS_SET_SURVEY_INC,
+    SS_SET_SURVEY_AZI,
     SS_SET_COUNT
 };
 
 /* Keys of a numbered section, first to last, are contiguous in the table. */
 #define SS_SET_FIRST_SECTION_KEY SS_SET_SECTION_LENGTH
 #define SS_SECTION_KEY_COUNT (SS_SET_SECTION_NAME - SS_SET_SECTION_LENGTH + 1)
+/* So are those of a numbered survey station, survey.N. */
+#define SS_SET_FIRST_STATION_KEY SS_SET_SURVEY_MD
+#define SS_STATION_KEY_COUNT (SS_SET_SURVEY_AZI - SS_SET_SURVEY_MD + 1)
 
 #endif

@@ -22,6 +22,7 @@ extern "C" {
 
 #define SS_MAX_CASES 64     /* values in the friction.mu_s list */
 #define SS_MAX_SECTIONS 1000
+#define SS_MAX_STATIONS 100000 /* survey stations, survey.N or a survey file */
 #define SS_MAX_TEXT 64      /* longest text value, with its NUL */
 
 enum ss_value_kind {
@@ -101,7 +102,8 @@ typedef struct ss_params {
 
 enum ss_string_model {
     SS_STRING_PENDULUM = 0, /* the seed's one-inertia pendulum */
-    SS_STRING_LUMPED = 1    /* the lumped string of include/stickslip/chain/chain.h */
+    SS_STRING_LUMPED = 1,   /* the lumped string of include/stickslip/chain/chain.h */
+    SS_STRING_DISTRIBUTED = 2 /* the distributed string of include/stickslip/distributed/dstring.h */
 };
 
 int ss_config_resolve(const ss_config *cfg, ss_params *params, ss_error *err);
@@ -155,6 +157,23 @@ int ss_config_chain_verdict(const ss_config *cfg, size_t i, struct ss_chain_verd
  * k_max that is not a whole number in range). */
 struct ss_chain_verdict_options;
 int ss_config_verdict_options(const ss_config *cfg, struct ss_chain_verdict_options *vo, ss_error *err);
+
+/* The well's survey: survey.file (a CSV, src/well/survey_csv.c) or the
+ * stations [survey.N] (md m, inc and azi in degrees, converted to rad),
+ * checked (ss_survey_check) against a string of string_length m (<= 0:
+ * unchecked). *out malloc'd (free it); NULL and *n = 0 for a vertical well
+ * (neither given). */
+struct ss_survey_station;
+int ss_config_survey(const ss_config *cfg, double string_length, struct ss_survey_station **out, size_t *n,
+                     ss_error *err);
+/* The distributed string of friction case i (string.model = distributed):
+ * its grid from string.cell_length, the soft-string contact friction of the
+ * survey (contact.*, mud.density, bit.on_bottom, bit.wob), string.viscous_drag,
+ * the drive and the bit (src/config/config_distributed.c). sample_dt > 0:
+ * the time step is shortened until it divides sample_dt (samples then fall
+ * on the grid). Free with ss_dstring_free. */
+struct ss_dstring;
+int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, struct ss_dstring **out, ss_error *err);
 
 #ifdef __cplusplus
 }

@@ -23,6 +23,7 @@
 #include "stickslip/core/status.h"
 #include "stickslip/laws/friction.h"
 #include "stickslip/model/drive.h"
+#include "stickslip/model/string_model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -97,6 +98,14 @@ typedef struct ss_dstring_summary {
  * callback returned non-zero) or an error. */
 int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
                    ss_dstring_view_fn view_fn, void *view_user, ss_dstring_summary *summary, ss_error *err);
+
+/* The lowest `count` natural frequencies (rad/s, ascending) of the
+ * continuous string of sections (top to bottom) with its top held and an
+ * inertia bit_inertia (0: free) at the bit: the roots of the sections'
+ * transfer-matrix equation (src/distributed/dstring_modes.c). *found gets
+ * how many were written. */
+int ss_sections_natural_frequencies(const ss_section *sections, size_t n, double bit_inertia, double *omega,
+                                    size_t count, size_t *found, ss_error *err);
 
 #ifdef __cplusplus
 }

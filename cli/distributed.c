@@ -1,0 +1,83 @@
+/*
+ * The distributed string on the command line (issue 11): building it from
+ * the config, its CSV time history (the lumped string's columns, samples on
+ * the grid at t = k dt) and its depth profiles at chosen times (md, torque
+ * just above the node, speed, stuck), each written atomically (output.h).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "output.h"
+
+int cli_distributed_string(const cli_common *c, const ss_config *cfg, size_t i, double sample_dt, ss_dstring **s)
+{
+    ss_error err;
+    return ss_config_dstring(cfg, i, sample_dt, s, &err) ? cli_config_fail(c, &err) : 0;
+}
+
+typedef struct profile_sink {
+    FILE *fp;
+    const double *times;
+    size_t n, next;
+    double half_dt;
+} profile_sink;
+
+static const char profile_header[] = "t_s,md_m,torque_Nm,speed_rad_s,stuck\n";
+
+/* At each sample: the profiles asked for at times within half a sample. */
+static int write_profiles(void *user, const ss_dstring_view *v)
+{
+    profile_sink *ps = user;
+    while (ps->next < ps->n && ps->times[ps->next] < v->t - ps->half_dt)
+        ps->next++; /* before the first sample: never (times are checked >= 0) */
+    while (ps->next < ps->n && ps->times[ps->next] < v->t + ps->half_dt) {
+        const ss_dstring *s = v->string;
+        char f[4][32];
+        for (size_t k = 0; k < s->nodes; k++) {
+            cli_format_double(f[0], sizeof f[0], v->t);
+            cli_format_double(f[1], sizeof f[1], s->md[k]);
+            cli_format_double(f[2], sizeof f[2], ss_dstring_view_torque(v, k));
+            cli_format_double(f[3], sizeof f[3], v->speed[k]);
+            fprintf(ps->fp, "%s,%s,%s,%s,%d\n", f[0], f[1], f[2], f[3], v->state[k] == 0);
+        }
+        ps->next++;
+    }
+    return ferror(ps->fp) ? 1 : 0;
+}
+
+int cli_distributed_history_write(const char *path, const ss_dstring *s, double duration, double dt,
+                                  const double *profile_times, size_t n_profiles, const char *profile_path)
+{
+    long every = (long)llround(dt / s->step);
+    if (every < 1)
+        every = 1;
+    ss_dstring_options o = {duration, every};
+    cli_output out, pout;
+    int st = cli_output_open(&out, path);
+    if (st)
+        return st;
+    profile_sink ps = {NULL, profile_times, n_profiles, 0, 0.5 * (double)every * s->step};
+    if (n_profiles) {
+        if ((st = cli_output_open(&pout, profile_path))) {
+            cli_output_abort(&out);
+            return st;
+        }
+        ps.fp = pout.fp;
+        fputs(profile_header, pout.fp);
+    }
+    cli_chain_sink sink = {out.fp, 0, 0};
+    fputs(cli_chain_history_header, out.fp);
+    ss_error err;
+    int rs = ss_dstring_run(s, &o, cli_chain_history_row, &sink, n_profiles ? write_profiles : NULL, &ps, NULL, &err);
+    if (n_profiles) {
+        if (rs < 0 || sink.too_many) {
+            cli_output_abort(&pout);
+        } else if ((st = cli_output_commit(&pout))) {
+            cli_output_abort(&out);
+            return st;
+        }
+    }
+    return cli_history_finish(&out, path, sink.too_many, rs, &err);
+}

@@ -1,0 +1,272 @@
+/*
+ * From a config to the distributed string (ss_config_dstring): the well's
+ * survey ([survey] file or [survey.N]), the grid, and on it the impedances,
+ * the contact friction and drag of every cell, the drive and the bit
+ * (docs/distributed.md). The grid: one time step h for the whole string,
+ * the travel time of string.cell_length in the fastest section; section i
+ * gets n_i = max(1, round(T_i / h)) cells, T_i = L_i / c_i its travel time,
+ * so each cell is crossed in exactly one step (the transport is exact) and
+ * the section's travel time becomes n_i h: rounded by at most h / 2, with
+ * its length and impedance kept (ss_config_dstring_facts reports the worst
+ * such rounding). Contact: the soft-string normal force (Johancsik et al.
+ * 1984, src/well/soft_string.c) over each half cell, times mu and the
+ * section's outer radius, goes to the cell's node; the half cells at the
+ * two ends go to the nodes next to them (the drive and the bit carry their
+ * own laws).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "config/config_impl.h"
+#include "config/settings.h"
+#include "core/error.h"
+#include "stickslip/distributed/dstring.h"
+#include "stickslip/well/soft_string.h"
+#include "stickslip/well/survey.h"
+
+#define GRAVITY 9.80665
+#define DSTRING_MAX_CELLS 20000000
+
+static const double pi = 3.14159265358979323846;
+
+static double value_or(const ss_config *cfg, size_t id, double fallback)
+{
+    size_t n;
+    const double *v = ss_config_list(cfg, id, &n);
+    return v ? v[0] : fallback;
+}
+
+int ss_config_survey(const ss_config *cfg, double string_length, ss_survey_station **out, size_t *n, ss_error *err)
+{
+    *out = NULL;
+    *n = 0;
+    size_t given = ss_config_station_count(cfg);
+    const char *file = ss_config_text(cfg, SS_SET_SURVEY_FILE);
+    if (file && given)
+        return ss_error_set(err, SS_ERR_INPUT, "survey.file",
+                            "survey.file and [survey.N] stations are both given: give one of them");
+    int st;
+    if (file) {
+        if ((st = ss_survey_read_csv(file, out, n, err)))
+            return st;
+    } else if (given) {
+        ss_survey_station *s = malloc(given * sizeof *s);
+        if (!s)
+            return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for %zu survey stations", given);
+        for (size_t i = 0; i < given; i++) {
+            char key[64];
+            double md, inc, azi = 0.0;
+            snprintf(key, sizeof key, "survey.%zu.md", i + 1);
+            int has_md = ss_config_number(cfg, key, &md);
+            snprintf(key, sizeof key, "survey.%zu.inc", i + 1);
+            int has_inc = ss_config_number(cfg, key, &inc);
+            snprintf(key, sizeof key, "survey.%zu.azi", i + 1);
+            ss_config_number(cfg, key, &azi);
+            if (!has_md || !has_inc) {
+                snprintf(key, sizeof key, "survey.%zu.%s", i + 1, has_md ? "inc" : "md");
+                free(s);
+                return ss_error_set(err, SS_ERR_INPUT, key,
+                                    "%s is missing: survey stations are numbered 1 to %zu without gaps, each with md "
+                                    "(m) and inc (deg)",
+                                    key, given);
+            }
+            if (inc > 180.0) {
+                snprintf(key, sizeof key, "survey.%zu.inc", i + 1);
+                free(s);
+                return ss_error_set(err, SS_ERR_INPUT, key, "%s = %g: must be from 0 to 180 (deg)", key, inc);
+            }
+            s[i].md = md;
+            s[i].inc = inc * pi / 180.0;
+            s[i].azi = azi * pi / 180.0;
+        }
+        *out = s;
+        *n = given;
+    }
+    if (*n && (st = ss_survey_check(*out, *n, string_length, err))) {
+        free(*out);
+        *out = NULL;
+        *n = 0;
+        return st;
+    }
+    return SS_OK;
+}
+
+/* The sections' first natural frequency, drive held, bit free (the PI
+ * tunings'): the continuous string's, not its grid's. */
+typedef struct string_modes {
+    const ss_section *sec;
+    size_t ns;
+    double bit_inertia;
+} string_modes;
+
+static int dstring_first_mode(void *ctx, double *w1, ss_error *err)
+{
+    const string_modes *m = ctx;
+    size_t found = 0;
+    int st = ss_sections_natural_frequencies(m->sec, m->ns, m->bit_inertia, w1, 1, &found, err);
+    if (!st && found < 1)
+        st = ss_error_set(err, SS_ERR_NUMERIC, "drive.tuning", "the string has no natural frequency to tune to");
+    return st;
+}
+
+static double polar_moment(const ss_section *s)
+{
+    double d2 = s->od * s->od, i2 = s->id * s->id;
+    return pi * (d2 - i2) * (d2 + i2) / 32.0;
+}
+
+/* Cells per section and the step (see the header comment). */
+static int make_grid(const ss_config *cfg, const ss_section *sec, size_t ns, double sample_dt, size_t *cells,
+                     double *step, ss_error *err)
+{
+    double cell = value_or(cfg, SS_SET_STRING_CELL_LENGTH, 2.0), c_max = 0.0;
+    for (size_t i = 0; i < ns; i++)
+        c_max = fmax(c_max, sqrt(sec[i].shear_modulus / sec[i].density));
+    double h = cell / c_max, total = 0.0;
+    if (sample_dt > 0.0) {
+        double m = ceil(sample_dt / h * (1.0 - 1e-12));
+        if (!(m <= 1e9))
+            return ss_error_set(err, SS_ERR_INPUT, "dt", "a sampling step of %g s is %.3g grid steps: at most 1e9",
+                                sample_dt, m);
+        h = sample_dt / m; /* a whole number of steps per sample, cells no longer than cell */
+    }
+    for (size_t i = 0; i < ns; i++) {
+        double travel = sec[i].length * sqrt(sec[i].density / sec[i].shear_modulus);
+        double k = fmax(1.0, round(travel / h));
+        total += k;
+        if (!(total <= DSTRING_MAX_CELLS))
+            return ss_error_set(err, SS_ERR_INPUT, "string.cell_length",
+                                "string.cell_length = %g m cuts the string into more than %d cells: give a longer one",
+                                cell, DSTRING_MAX_CELLS);
+        cells[i] = (size_t)k;
+    }
+    *step = h;
+    return SS_OK;
+}
+
+int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstring **out, ss_error *err)
+{
+    *out = NULL;
+    ss_params p;
+    int st = ss_config_resolve(cfg, &p, err);
+    if (st)
+        return st;
+    if (p.string_model != SS_STRING_DISTRIBUTED)
+        return ss_error_set(err, SS_ERR_INPUT, "string.model", "the config's string is not distributed");
+    if (i >= p.n_cases)
+        return ss_error_set(err, SS_ERR_INPUT, "friction.mu_s", "friction case %zu: there are %zu", i + 1, p.n_cases);
+    double mu_s = value_or(cfg, SS_SET_CONTACT_MU_S, 0.0), mu_k = value_or(cfg, SS_SET_CONTACT_MU_K, 0.0);
+    if (mu_s < mu_k)
+        return ss_error_set(err, SS_ERR_INPUT, "contact.mu_s", "contact.mu_s = %g: must be >= contact.mu_k = %g",
+                            mu_s, mu_k);
+    ss_section *sec = NULL;
+    ss_survey_station *survey = NULL;
+    size_t ns = p.n_sections, n_st = 0, *cells = NULL;
+    double *edges = NULL, *normal = NULL;
+    ss_dstring *s = NULL;
+    if ((st = ss_config_sections(cfg, &sec, err)))
+        return st;
+    double length = 0.0, rho_min = INFINITY;
+    for (size_t k = 0; k < ns; k++) {
+        length += sec[k].length;
+        rho_min = fmin(rho_min, sec[k].density);
+    }
+    double mud = value_or(cfg, SS_SET_MUD_DENSITY, 0.0), step = 0.0;
+    if (!(mud < rho_min)) {
+        st = ss_error_set(err, SS_ERR_INPUT, "mud.density",
+                          "mud.density = %g: must be below the pipe's density (%g kg/m^3), or the string floats", mud,
+                          rho_min);
+        goto done;
+    }
+    if ((st = ss_config_survey(cfg, length, &survey, &n_st, err)))
+        goto done;
+    cells = malloc(ns * sizeof *cells);
+    if (!cells) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+        goto done;
+    }
+    if ((st = make_grid(cfg, sec, ns, sample_dt, cells, &step, err)))
+        goto done;
+    size_t segments = 0;
+    for (size_t k = 0; k < ns; k++)
+        segments += cells[k];
+    if (segments < 2) {
+        st = ss_error_set(err, SS_ERR_INPUT, "string.cell_length",
+                          "string.cell_length = %g m leaves one cell: the string needs at least two",
+                          value_or(cfg, SS_SET_STRING_CELL_LENGTH, 2.0));
+        goto done;
+    }
+    size_t n = segments + 1;
+    s = ss_dstring_create(n);
+    edges = malloc((2 * segments + 1) * sizeof *edges);
+    normal = malloc(2 * segments * sizeof *normal);
+    if (!s || !edges || !normal) {
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for a string of %zu cells", segments);
+        goto done;
+    }
+    s->step = step;
+    /* nodes, segment impedances and the half-cell edges */
+    size_t j = 0;
+    double top = 0.0;
+    for (size_t k = 0; k < ns; k++) {
+        double Z = polar_moment(&sec[k]) * sqrt(sec[k].shear_modulus * sec[k].density);
+        double l = sec[k].length / (double)cells[k];
+        for (size_t c = 0; c < cells[k]; c++, j++) {
+            s->impedance[j] = Z;
+            s->md[j] = top + l * (double)c;
+        }
+        top += sec[k].length;
+    }
+    s->md[n - 1] = length;
+    for (j = 0; j < segments; j++) {
+        edges[2 * j] = s->md[j];
+        edges[2 * j + 1] = 0.5 * (s->md[j] + s->md[j + 1]);
+    }
+    edges[2 * segments] = length;
+    int on_bottom = strcmp(ss_config_name(cfg, SS_SET_BIT_ON_BOTTOM), "false") != 0;
+    double bit_tension = on_bottom && isfinite(p.wob) ? -p.wob : 0.0;
+    if ((st = ss_soft_string_normal(sec, ns, survey, n_st, mud, GRAVITY, bit_tension, edges, 2 * segments, normal,
+                                    NULL, err)))
+        goto done;
+    /* contact and drag: piece 2j belongs to node j, piece 2j+1 to node
+     * j+1; the end nodes' pieces to their neighbours */
+    double drag = value_or(cfg, SS_SET_STRING_VISCOUS_DRAG, 0.0);
+    j = 0;
+    for (size_t k = 0; k < ns; k++) {
+        double r = 0.5 * sec[k].od;
+        for (size_t c = 0; c < cells[k]; c++, j++) {
+            for (int half = 0; half < 2; half++) {
+                size_t node = j + (size_t)half;
+                node = node == 0 ? 1 : node == n - 1 ? n - 2 : node;
+                double piece = edges[2 * j + half + 1] - edges[2 * j + half];
+                s->contact_static[node] += mu_s * normal[2 * j + half] * r;
+                s->contact_kinetic[node] += mu_k * normal[2 * j + half] * r;
+                s->drag[node] += drag * piece;
+            }
+        }
+    }
+    s->stick_speed = value_or(cfg, SS_SET_CONTACT_STICK_SPEED, 0.0);
+    s->drive_inertia = value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
+    s->drive_damping = value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
+    s->bit_inertia = value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
+    s->bit.law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
+    s->bit.static_torque = on_bottom ? p.static_torque[i] : 0.0;
+    s->bit.kinetic_torque = on_bottom ? p.kinetic_torque : 0.0;
+    s->bit.stribeck_speed = value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
+    string_modes modes = {sec, ns, s->bit_inertia};
+    st = ss_config_drive(cfg, &p, s->impedance[0], s->drive_inertia, dstring_first_mode, &modes, &s->drive, err);
+    if (!st)
+        st = ss_dstring_check(s, err);
+done:
+    free(sec);
+    free(survey);
+    free(cells);
+    free(edges);
+    free(normal);
+    if (st)
+        ss_dstring_free(&s);
+    *out = s;
+    return st;
+}
