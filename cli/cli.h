@@ -93,6 +93,11 @@ int cli_cmd_plot(int argc, char **argv); /* cmd_plot.c: figures with PLplot */
 extern const char cli_common_help[];
 extern const char cli_config_help[];
 
+/* 0 when `command` runs on the config's string model; else one line on
+ * stderr (the commands not yet available on the distributed string say so)
+ * and CLI_EXIT_INPUT. */
+struct ss_params;
+int cli_model_supported(const struct ss_params *p, const char *command);
 /* Prints a help text (a printf format taking one %s: the options) on stdout;
  * 0, or CLI_EXIT_IO if stdout cannot be written. */
 int cli_print_help(const char *format, const char *options);
@@ -164,6 +169,8 @@ int cli_chain_history_row(void *user, const ss_chain_sample *s);
 struct ss_dstring;
 int cli_distributed_string(const cli_common *c, const ss_config *cfg, size_t i, double sample_dt,
                            struct ss_dstring **s);
+int cli_distributed_facts(const cli_common *c, const ss_config *cfg, size_t i, ss_dstring_facts *facts);
+void cli_distributed_params(const ss_dstring_facts *facts, struct cJSON *json);
 int cli_distributed_history_write(const char *path, const struct ss_dstring *s, double duration, double dt,
                                   const double *profile_times, size_t n_profiles, const char *profile_path);
 

@@ -90,6 +90,8 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
     ss_params p;
     if (!st)
         st = cli_resolve(c, cfg, &p); /* the base configuration must be valid */
+    if (!st)
+        st = cli_model_supported(&p, "critical");
     /* Each point of the lumped string is a run from rest (a verdict within
      * run.max_duration): fewer points over a narrower default range. */
     int lumped = !st && p.string_model == SS_STRING_LUMPED;
@@ -237,6 +239,8 @@ int cli_cmd_critical(int argc, char **argv)
     ss_params p;
     double dt;
     int st = cli_load_params(&c, &p);
+    if (!st)
+        st = cli_model_supported(&p, "critical");
     if (!st && p.string_model == SS_STRING_LUMPED) {
         /* No closed-form criterion: scan the static friction from the
          * kinetic one up, each point a run (run.duration, run.settle). */

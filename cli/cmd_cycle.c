@@ -216,6 +216,8 @@ int cli_cmd_cycle(int argc, char **argv)
     ss_params p;
     ss_cycle cycles[SS_MAX_CASES];
     int st = cli_load_params(&c, &p);
+    if (!st)
+        st = cli_model_supported(&p, "cycle");
     if (!st && p.string_model == SS_STRING_LUMPED)
         return lumped_cycle(&c, duration, settle);
     if (!st && (!isnan(duration) || !isnan(settle)))

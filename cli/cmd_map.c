@@ -442,6 +442,8 @@ int cli_cmd_map(int argc, char **argv)
     int st = cli_load_config(&c, &base);
     if (!st)
         st = cli_resolve(&c, base, &p);
+    if (!st)
+        st = cli_model_supported(&p, "map");
     if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
         st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
     if (st) {

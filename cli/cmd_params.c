@@ -82,8 +82,12 @@ int cli_cmd_params(int argc, char **argv)
     /* The lumped string's chain is built before anything is printed, so
      * an error leaves stdout empty. */
     ss_chain *ch = NULL;
+    ss_dstring_facts facts;
+    int distributed = p.string_model == SS_STRING_DISTRIBUTED;
     if (p.string_model == SS_STRING_LUMPED)
         st = cli_lumped_chain(&c, cfg, 0, &ch);
+    else if (distributed)
+        st = cli_distributed_facts(&c, cfg, 0, &facts);
     ss_config_free(&cfg);
     if (st)
         return st;
@@ -91,12 +95,16 @@ int cli_cmd_params(int argc, char **argv)
         cJSON *root = cli_params_json(&p);
         if (ch)
             cli_lumped_params(ch, root);
+        if (distributed)
+            cli_distributed_params(&facts, root);
         ss_chain_free(&ch);
         return cli_json_print(root);
     }
     cli_params_print(&p, cli_is_paper_default(&c));
     if (ch)
         cli_lumped_params(ch, NULL);
+    if (distributed)
+        cli_distributed_params(&facts, NULL);
     ss_chain_free(&ch);
     return cli_finish_stdout();
 }

@@ -142,6 +142,8 @@ int cli_cmd_plot(int argc, char **argv)
         st = cli_load_config(&c, &cfg);
         if (!st)
             st = cli_resolve(&c, cfg, &p);
+        if (!st)
+            st = cli_model_supported(&p, "plot");
         if (!st && p.string_model == SS_STRING_LUMPED) {
             /* From rest (the chain's only start), titled by the chain. */
             st = plot_set_simulate_chain(&set, &c, cfg, &p, duration, dt);

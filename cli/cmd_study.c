@@ -97,6 +97,9 @@ int cli_cmd_study(int argc, char **argv)
     double critical[8];
     size_t n_models = ss_damping_model_count();
     int st = cli_load_params(&c, &p);
+    if (!st && p.string_model == SS_STRING_DISTRIBUTED)
+        return cli_fail(CLI_EXIT_INPUT, "study: the paper's study is of the pendulum (string.model = pendulum); for "
+                        "the distributed string use simulate and params with --model distributed");
     if (!st && p.string_model == SS_STRING_LUMPED)
         return cli_fail(CLI_EXIT_INPUT, "study: the paper's study is of the pendulum (string.model = pendulum); for "
                         "the lumped string use cycle, simulate, plot, map or critical with --model lumped");

@@ -4,6 +4,7 @@
  * the grid at t = k dt) and its depth profiles at chosen times (md, torque
  * just above the node, speed, stuck), each written atomically (output.h).
  */
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,52 @@ int cli_distributed_string(const cli_common *c, const ss_config *cfg, size_t i, 
 {
     ss_error err;
     return ss_config_dstring(cfg, i, sample_dt, s, &err) ? cli_config_fail(c, &err) : 0;
+}
+
+int cli_distributed_facts(const cli_common *c, const ss_config *cfg, size_t i, ss_dstring_facts *facts)
+{
+    ss_error err;
+    return ss_config_dstring_facts(cfg, i, facts, &err) ? cli_config_fail(c, &err) : 0;
+}
+
+void cli_distributed_params(const ss_dstring_facts *f, cJSON *json)
+{
+    if (json) {
+        cJSON *o = cJSON_AddObjectToObject(json, "distributed");
+        cJSON_AddNumberToObject(o, "nodes", (double)f->nodes);
+        cli_json_number(o, "step_s", f->step);
+        cli_json_number(o, "cell_min_m", f->cell_min);
+        cli_json_number(o, "cell_max_m", f->cell_max);
+        cli_json_number(o, "travel_time_rounding", f->travel_rounding);
+        cJSON_AddNumberToObject(o, "travel_time_rounding_section", (double)f->travel_rounding_section);
+        cli_json_number(o, "length_m", f->length);
+        cli_json_number(o, "breakoff_torque_Nm", f->breakoff_torque);
+        cli_json_number(o, "rotating_torque_Nm", f->kinetic_torque);
+        cli_json_number(o, "breakoff_twist_rad", f->breakoff_twist);
+        cli_json_number(o, "torque_swing_Nm", f->torque_swing);
+        cli_json_number(o, "period_s", f->period);
+        cli_json_number(o, "period_uniform_s", f->period_uniform);
+        cli_json_number(o, "drive_kp_Nms_per_rad", f->kp);
+        cli_json_number(o, "drive_ki_Nm_per_rad", f->ki);
+        return;
+    }
+    printf("Distributed string (docs/distributed.md)\n");
+    printf("  grid                   %zu nodes, step %.4g s, cells %.4g to %.4g m\n", f->nodes, f->step, f->cell_min,
+           f->cell_max);
+    printf("  travel time on the grid off by at most %.2g %% (section %zu)\n", 100.0 * f->travel_rounding,
+           f->travel_rounding_section);
+    printf("  break-off torque       %-10.6g N m  (tau_m = sum of mu_s N r_o, soft string, Johancsik et al. 1984)\n",
+           f->breakoff_torque);
+    printf("  rotating torque        %-10.6g N m  (steady rotation: sum of mu_k N r_o)\n", f->kinetic_torque);
+    printf("  twist at break-off     %-10.6g rad  (every cell at its static limit)\n", f->breakoff_twist);
+    if (isfinite(f->torque_swing))
+        printf("  torque swing           %-10.6g N m  (2 tau_m (1 - mu_k/mu_s), Aarsnes & Shor 2018)\n",
+               f->torque_swing);
+    printf("  fundamental period     %-10.6g s    (transcendental equation, drive held, bit free)\n", f->period);
+    if (isfinite(f->period_uniform))
+        printf("                         %-10.6g s    (4 L / c, uniform pipe)\n", f->period_uniform);
+    if (isfinite(f->kp))
+        printf("  PI drive               kp %.5g N m s/rad, ki %.5g N m/rad\n", f->kp, f->ki);
 }
 
 typedef struct profile_sink {

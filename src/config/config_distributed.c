@@ -270,3 +270,76 @@ done:
     *out = s;
     return st;
 }
+
+int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *f, ss_error *err)
+{
+    memset(f, 0, sizeof *f);
+    ss_dstring *s = NULL;
+    ss_section *sec = NULL;
+    ss_params p;
+    size_t *cells = NULL;
+    double step = 0.0;
+    int st = ss_config_dstring(cfg, i, 0.0, &s, err);
+    if (!st)
+        st = ss_config_resolve(cfg, &p, err);
+    if (!st)
+        st = ss_config_sections(cfg, &sec, err);
+    if (!st && !(cells = malloc(p.n_sections * sizeof *cells)))
+        st = ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+    if (!st)
+        st = make_grid(cfg, sec, p.n_sections, 0.0, cells, &step, err); /* the grid ss_config_dstring made */
+    if (st) {
+        free(cells);
+        free(sec);
+        ss_dstring_free(&s);
+        return st;
+    }
+    size_t n = s->nodes, ns = p.n_sections;
+    f->nodes = n;
+    f->step = s->step;
+    f->cell_min = INFINITY;
+    int uniform = 1;
+    double Z0 = polar_moment(&sec[0]) * sqrt(sec[0].shear_modulus * sec[0].density);
+    double c0 = sqrt(sec[0].shear_modulus / sec[0].density);
+    for (size_t k = 0; k < ns; k++) {
+        double c = sqrt(sec[k].shear_modulus / sec[k].density), travel = sec[k].length / c;
+        double Z = polar_moment(&sec[k]) * sqrt(sec[k].shear_modulus * sec[k].density);
+        double l = sec[k].length / (double)cells[k];
+        f->cell_min = fmin(f->cell_min, l);
+        f->cell_max = fmax(f->cell_max, l);
+        double rounding = fabs((double)cells[k] * s->step - travel) / travel;
+        if (k == 0 || rounding > f->travel_rounding) {
+            f->travel_rounding = rounding;
+            f->travel_rounding_section = k + 1;
+        }
+        uniform = uniform && Z == Z0 && c == c0;
+        f->length += sec[k].length;
+    }
+    double mu_s = value_or(cfg, SS_SET_CONTACT_MU_S, 0.0), mu_k = value_or(cfg, SS_SET_CONTACT_MU_K, 0.0);
+    /* the torque each segment carries when every node below it is held at
+     * its static limit, and the twist it stores (l / (G J) = h / Z) */
+    double below = s->bit.static_torque, twist = 0.0;
+    for (size_t k = n - 1; k > 0; k--) {
+        below += s->contact_static[k];
+        twist += below * s->step / s->impedance[k - 1];
+    }
+    f->breakoff_torque = below;
+    f->breakoff_twist = twist;
+    double kinetic = s->bit.kinetic_torque;
+    for (size_t k = 0; k < n; k++)
+        kinetic += s->contact_kinetic[k];
+    f->kinetic_torque = kinetic;
+    f->torque_swing = mu_s > 0.0 ? 2.0 * (below - s->bit.static_torque) * (1.0 - mu_k / mu_s) : NAN;
+    double w1 = NAN;
+    size_t found = 0;
+    f->period = !ss_sections_natural_frequencies(sec, ns, s->bit_inertia, &w1, 1, &found, err) && found
+                    ? 2.0 * pi / w1
+                    : NAN;
+    f->period_uniform = uniform && s->bit_inertia == 0.0 ? 4.0 * f->length / c0 : NAN;
+    f->kp = s->drive.mode == SS_DRIVE_PI ? s->drive.kp : NAN;
+    f->ki = s->drive.mode == SS_DRIVE_PI ? s->drive.ki : NAN;
+    free(cells);
+    free(sec);
+    ss_dstring_free(&s);
+    return SS_OK;
+}

@@ -175,6 +175,25 @@ int ss_config_survey(const ss_config *cfg, double string_length, struct ss_surve
 struct ss_dstring;
 int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, struct ss_dstring **out, ss_error *err);
 
+/* What the distributed string of friction case i is, on its grid and in
+ * closed form (params --model distributed; docs/distributed.md). */
+typedef struct ss_dstring_facts {
+    size_t nodes;            /* grid nodes (cells + 1) */
+    double step;             /* s */
+    double cell_min, cell_max; /* m */
+    double travel_rounding;  /* largest |n_i h - T_i| / T_i over the sections (travel time on the grid) */
+    size_t travel_rounding_section; /* its section, 1-based */
+    double length;           /* m */
+    double breakoff_torque;  /* tau_m: every static limit along the string (and the bit's on bottom), N m */
+    double kinetic_torque;   /* the same with the kinetic torques: the surface torque of steady rotation, N m */
+    double breakoff_twist;   /* surface twist when the whole string is held at its static limits, rad */
+    double torque_swing;     /* 2 tau_m (1 - mu_k / mu_s) (Aarsnes & Shor 2018); NAN without contact */
+    double period;           /* 2 pi / w1 of the continuous string, drive held, bit free (with bit.inertia) */
+    double period_uniform;   /* 4 L / c when every section has the same c and Z, else NAN */
+    double kp, ki;           /* the PI drive's gains (NAN for other drives) */
+} ss_dstring_facts;
+int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *facts, ss_error *err);
+
 #ifdef __cplusplus
 }
 #endif
