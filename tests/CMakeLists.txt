@@ -60,6 +60,9 @@ add_test(NAME test_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_ve
 add_test(NAME test_map_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_map_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_properties)
 stickslip_test(test_chain_verdict)
+# The distributed string (issue 11): quarter wave, frequency equations,
+# spectrum, energy balance, the closed-form ends against Runge-Kutta.
+stickslip_test(test_dstring)
 # The well's geometry (issue 11): minimum curvature against hand formulas and a
 # textbook example, the soft-string normal force against closed forms, bad surveys.
 stickslip_test(test_well)

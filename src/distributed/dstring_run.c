@@ -67,6 +67,7 @@ static inline double node_speed(const node_law *L, double D, signed char *state,
 }
 
 typedef struct run_buffers {
+    double *block; /* the one allocation the five arrays share (a and b swap with a_prev and b_prev) */
     double *a, *b, *a_prev, *b_prev, *w;
     signed char *state;
     node_law *law;
@@ -74,7 +75,7 @@ typedef struct run_buffers {
 
 static void free_buffers(run_buffers *r)
 {
-    free(r->a);
+    free(r->block);
     free(r->law);
     free(r->state);
 }
@@ -82,10 +83,10 @@ static void free_buffers(run_buffers *r)
 static int alloc_buffers(run_buffers *r, size_t n)
 {
     memset(r, 0, sizeof *r);
-    r->a = calloc(5 * n, sizeof *r->a);
+    r->block = r->a = calloc(5 * n, sizeof *r->a);
     r->law = calloc(n, sizeof *r->law);
     r->state = calloc(n, sizeof *r->state);
-    if (!r->a || !r->law || !r->state) {
+    if (!r->block || !r->law || !r->state) {
         free_buffers(r);
         return SS_ERR_NOMEM;
     }
