@@ -16,8 +16,9 @@ static const char help[] =
     "bit_angle_rad, bit_speed_rad_s, bit_torque_Nm, friction_torque_Nm, drive_speed_rad_s,\n"
     "drive_torque_Nm (motor), surface_torque_Nm (top element), twist_rad, phase.\n"
     "With string.model = distributed (--model distributed) the same columns as the lumped string,\n"
-    "from rest, on the wave grid (its step shortened to divide --dt; surface_torque_Nm is the\n"
-    "pipe's just below the drive), and --profile writes depth profiles.\n"
+    "from rest, on the wave grid (its step shortened to divide --dt; a --dt below the step of\n"
+    "string.cell_length samples every step; surface_torque_Nm is the pipe's just below the\n"
+    "drive), and --profile writes depth profiles.\n"
     "\n"
     "options:\n"
     "  --duration S          length of the run in seconds (default 20; with --cycles: until they end)\n"
@@ -90,9 +91,6 @@ static int distributed(const cli_common *c, const ss_config *cfg, double duratio
                         start_text);
     if (isinf(duration))
         duration = 20.0;
-    if (floor(duration / dt) + 1.0 > CLI_MAX_ROWS)
-        return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would write %.3g rows (more than %.0e)", duration,
-                        dt, floor(duration / dt) + 1.0, CLI_MAX_ROWS);
     static double times[MAX_PROFILES];
     size_t n_profiles = 0;
     int st = 0;
@@ -109,6 +107,10 @@ static int distributed(const cli_common *c, const ss_config *cfg, double duratio
     }
     ss_dstring *s = NULL;
     st = cli_distributed_string(c, cfg, (size_t)case_no - 1, dt, &s);
+    double every = !st ? fmax(1.0, round(dt / s->step)) * s->step : dt; /* the sampling step on the grid */
+    if (!st && floor(duration / every) + 1.0 > CLI_MAX_ROWS)
+        st = cli_fail(CLI_EXIT_INPUT, "--duration %g with samples every %g s would write %.3g rows (more than %.0e)",
+                      duration, every, floor(duration / every) + 1.0, CLI_MAX_ROWS);
     if (!st)
         st = cli_distributed_history_write(c->output ? c->output : "-", s, duration, dt, times, n_profiles,
                                            profile_path);

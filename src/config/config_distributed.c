@@ -125,7 +125,7 @@ static int make_grid(const ss_config *cfg, const ss_section *sec, size_t ns, dou
     for (size_t i = 0; i < ns; i++)
         c_max = fmax(c_max, sqrt(sec[i].shear_modulus / sec[i].density));
     double h = cell / c_max, total = 0.0;
-    if (sample_dt > 0.0) {
+    if (sample_dt >= h) {
         double m = ceil(sample_dt / h * (1.0 - 1e-12));
         if (!(m <= 1e9))
             return ss_error_set(err, SS_ERR_INPUT, "dt", "a sampling step of %g s is %.3g grid steps: at most 1e9",

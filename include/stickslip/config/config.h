@@ -169,9 +169,10 @@ int ss_config_survey(const ss_config *cfg, double string_length, struct ss_surve
 /* The distributed string of friction case i (string.model = distributed):
  * its grid from string.cell_length, the soft-string contact friction of the
  * survey (contact.*, mud.density, bit.on_bottom, bit.wob), string.viscous_drag,
- * the drive and the bit (src/config/config_distributed.c). sample_dt > 0:
- * the time step is shortened until it divides sample_dt (samples then fall
- * on the grid). Free with ss_dstring_free. */
+ * the drive and the bit (src/config/config_distributed.c). sample_dt at
+ * least the step of string.cell_length: the step is shortened until it
+ * divides sample_dt (samples then fall on the grid; a shorter sample_dt
+ * leaves the step as it is). Free with ss_dstring_free. */
 struct ss_dstring;
 int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, struct ss_dstring **out, ss_error *err);
 
