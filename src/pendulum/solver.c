@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "pendulum/oscillator.h"
 #include "pendulum/solver_note.h"
+#include "pendulum/system_inline.h"
 
 /* fmax and fmin as the C library gives them here (x86-64: maxsd/minsd,
  * the other operand when one is NaN), inline: as calls they cost more
@@ -184,7 +185,7 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
 static void make_stick(ss_solver *s, double t0, double x0)
 {
     ss_segment *seg = &s->next;
-    double hold = ss_system_hold_torque(&s->sys, x0);
+    double hold = ss_sys_hold_torque(&s->sys, x0);
     seg->phase = SS_PHASE_STICK;
     seg->t0 = t0;
     seg->x0 = x0;
@@ -193,7 +194,7 @@ static void make_stick(ss_solver *s, double t0, double x0)
     /* H = -K x + a grows at K phi while the bit holds (Eq. 9). */
     double wait = (s->sys.static_torque - hold) / (s->sys.stiffness * s->sys.table_speed);
     seg->t1 = t0 + max_of(wait, 0.0);
-    seg->x1 = ss_system_breakaway_angle(&s->sys);
+    seg->x1 = ss_sys_breakaway_angle(&s->sys);
 }
 
 /* Prepares a slip from (x0, x0'); its end is found when it is stepped to,
@@ -207,7 +208,7 @@ static void make_slip(ss_solver *s, int phase, double t0, double x0, double xdot
     seg->t1 = seg->x1 = NAN;
     seg->x0 = x0;
     seg->xdot0 = xdot0;
-    seg->offset = ss_system_slip_equilibrium(&s->sys, phase);
+    seg->offset = ss_sys_slip_equilibrium(&s->sys, phase);
     ss_response r = ss_response_from_initial(&o, x0 - seg->offset, xdot0);
     seg->p = r.p;
     seg->q = r.q;
@@ -233,8 +234,8 @@ static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_slip_note *note, s
 static void decide_at_rest(ss_solver *s, double t, double x, double x_error_scale)
 {
     const ss_system *sys = &s->sys;
-    const ss_damping_model *m = ss_system_model(sys);
-    double phi = sys->table_speed, hold = ss_system_hold_torque(sys, x);
+    const ss_damping_model *m = ss_sys_model(sys);
+    double phi = sys->table_speed, hold = ss_sys_hold_torque(sys, x);
     /* Net torque on a bit at rest in slip dynamics, before friction:
      * -K x + c phi - b; equal to hold for the consistent models. */
     double drive = -sys->stiffness * x + (1.0 - m->slip_offset) * sys->damping * phi;
@@ -273,7 +274,7 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
     double phi = sys->table_speed;
     switch (kind) {
     case SS_START_PAPER:
-        make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, ss_system_breakaway_angle(sys), -phi);
+        make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, ss_sys_breakaway_angle(sys), -phi);
         return SS_OK;
     case SS_START_REST:
         decide_at_rest(s, 0.0, 0.0, 0.0);
@@ -322,7 +323,7 @@ int ss_solver_step_noted(ss_solver *s, ss_segment *seg, ss_slip_note *note, ss_e
     if (seg->phase == SS_PHASE_STICK) {
         /* Stick ends exactly at the breakaway state (H = T_S). */
         s->breakaways++;
-        make_slip(s, SS_PHASE_SLIP_FORWARD, seg->t1, ss_system_breakaway_angle(&s->sys), -s->sys.table_speed);
+        make_slip(s, SS_PHASE_SLIP_FORWARD, seg->t1, ss_sys_breakaway_angle(&s->sys), -s->sys.table_speed);
     } else {
         /* x1 = offset + exp(-sigma tau) (p C + q S): its rounding scales
          * with the size of those terms (|S| <= min(tau, 1/w)). */
@@ -343,7 +344,7 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
         out->theta_rel = (t == seg->t0) ? seg->x0 : (t == seg->t1) ? seg->x1 : seg->x0 - phi * (t - seg->t0);
         out->omega_rel = -phi;
         out->bit_speed = 0.0;
-        out->friction_torque = ss_system_hold_torque(sys, out->theta_rel);
+        out->friction_torque = ss_sys_hold_torque(sys, out->theta_rel);
     } else {
         ss_oscillator o = solver_oscillator(s);
         ss_response r = segment_response(seg);
@@ -361,7 +362,7 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
         out->bit_speed = out->omega_rel + phi;
         out->friction_torque = seg->phase * sys->kinetic_torque;
     }
-    out->drive_torque = ss_system_drive_torque(sys, out->theta_rel, out->omega_rel);
+    out->drive_torque = ss_sys_drive_torque(sys, out->theta_rel, out->omega_rel);
 }
 
 /* Extremes of c0 + f over [0, tau_end] (tau_end may be +INFINITY, where
@@ -400,7 +401,7 @@ void ss_segment_range_noted(const ss_solver *s, const ss_segment *seg, const ss_
         b.theta_rel = seg->offset;
         b.omega_rel = 0.0;
         b.bit_speed = sys->table_speed;
-        b.drive_torque = ss_system_drive_torque(sys, seg->offset, 0.0);
+        b.drive_torque = ss_sys_drive_torque(sys, seg->offset, 0.0);
     } else {
         ss_segment_sample(s, seg, seg->t1, &b);
     }
@@ -416,7 +417,7 @@ void ss_segment_range_noted(const ss_solver *s, const ss_segment *seg, const ss_
     ss_response y = segment_response(seg);
     ss_response d1 = ss_response_derivative(&o, y);
     double tau_end = seg->t1 - seg->t0;
-    const ss_damping_model *m = ss_system_model(sys);
+    const ss_damping_model *m = ss_sys_model(sys);
     /* the bit speed's extrema are the zeros of y'', the first one noted
      * when the slip's end was solved */
     response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed,

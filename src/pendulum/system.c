@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "core/error.h"
+#include "pendulum/system_inline.h"
 
 static int check_field(double v, int positive, const char *key, const char *unit, ss_error *err)
 {
@@ -64,31 +65,27 @@ double ss_system_damping_ratio(const ss_system *sys)
 
 const ss_damping_model *ss_system_model(const ss_system *sys)
 {
-    return sys->model ? sys->model : &ss_damping_paper;
+    return ss_sys_model(sys);
 }
 
 double ss_system_hold_torque(const ss_system *sys, double x)
 {
-    const ss_damping_model *m = ss_system_model(sys);
-    return -sys->stiffness * x + m->hold_offset * sys->damping * sys->table_speed;
+    return ss_sys_hold_torque(sys, x);
 }
 
 double ss_system_breakaway_angle(const ss_system *sys)
 {
-    const ss_damping_model *m = ss_system_model(sys);
-    return (m->hold_offset * sys->damping * sys->table_speed - sys->static_torque) / sys->stiffness;
+    return ss_sys_breakaway_angle(sys);
 }
 
 double ss_system_slip_equilibrium(const ss_system *sys, int s)
 {
-    const ss_damping_model *m = ss_system_model(sys);
-    return -(s * sys->kinetic_torque + m->slip_offset * sys->damping * sys->table_speed) / sys->stiffness;
+    return ss_sys_slip_equilibrium(sys, s);
 }
 
 double ss_system_drive_torque(const ss_system *sys, double x, double xdot)
 {
-    const ss_damping_model *m = ss_system_model(sys);
-    return -sys->stiffness * x - m->drive_damper * sys->damping * xdot;
+    return ss_sys_drive_torque(sys, x, xdot);
 }
 
 int ss_system_slip_form(const ss_system *sys, ss_slip_form *form, ss_error *err)
