@@ -33,9 +33,28 @@ typedef struct ss_response {
     double p, q;
 } ss_response;
 
-ss_oscillator ss_oscillator_make(double sigma, double omega_n);
-/* The response with y(0) = y0, y'(0) = v0. Inline, as everything below but
- * the envelope: the solver calls these in its inner loops. */
+/* Everything below but the envelope is inline: the solver calls these for
+ * every phase and in its inner loops, and without link-time optimisation a
+ * call into another file is never inlined. */
+
+/* The constants for sigma = xi omega_n and omega_n. */
+static inline ss_oscillator ss_oscillator_make(double sigma, double omega_n)
+{
+    ss_oscillator o;
+    o.sigma = sigma;
+    /* (omega - sigma)(omega + sigma) keeps digits when xi is near 1. */
+    o.delta = (omega_n - sigma) * (omega_n + sigma);
+    o.w = sqrt(fabs(o.delta));
+    if (o.delta > 0.0)
+        o.regime = SS_REGIME_UNDERDAMPED;
+    else if (o.delta < 0.0)
+        o.regime = SS_REGIME_OVERDAMPED;
+    else
+        o.regime = SS_REGIME_CRITICAL;
+    return o;
+}
+
+/* The response with y(0) = y0, y'(0) = v0. */
 static inline ss_response ss_response_from_initial(const ss_oscillator *o, double y0, double v0)
 {
     /* y(0) = p C(0) = p; y'(0) = -sigma p + q (C'(0) = 0, S'(0) = 1). */

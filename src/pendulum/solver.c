@@ -261,7 +261,7 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
     if (st)
         return st;
     s->sys = *sys;
-    s->omega_n = ss_system_natural_frequency(sys);
+    s->omega_n = ss_sys_natural_frequency(sys);
     s->sigma = sys->damping / (2.0 * sys->inertia);
     ss_oscillator o = ss_oscillator_make(s->sigma, s->omega_n);
     s->regime = (int)o.regime;

@@ -37,7 +37,7 @@ int ss_system_check(const ss_system *sys, ss_error *err)
                             "static_torque = %g N m is below kinetic_torque = %g N m: T_S >= T_K is required",
                             sys->static_torque, sys->kinetic_torque);
     /* Derived quantities must stay finite (no overflow in K/J, c/2J). */
-    double wn = ss_system_natural_frequency(sys), sigma = sys->damping / (2.0 * sys->inertia);
+    double wn = ss_sys_natural_frequency(sys), sigma = sys->damping / (2.0 * sys->inertia);
     if (!isfinite(wn) || !(wn > 0.0) || !isfinite(sigma) || !isfinite(sys->damping * sys->table_speed) ||
         !isfinite(ss_system_damping_ratio(sys)))
         return ss_error_set(err, SS_ERR_INPUT, "inertia",
@@ -55,7 +55,7 @@ int ss_system_check(const ss_system *sys, ss_error *err)
 
 double ss_system_natural_frequency(const ss_system *sys)
 {
-    return sqrt(sys->stiffness / sys->inertia);
+    return ss_sys_natural_frequency(sys);
 }
 
 double ss_system_damping_ratio(const ss_system *sys)

@@ -2,14 +2,22 @@
  * Internal: the stick rule's torques and angles of a system (Eqs. 8-11 in
  * relative terms, see system.h) as inline functions. The public
  * ss_system_* functions of the same names return these; the solver calls
- * them for every phase, and the library is built -fPIC, where a call to an
- * exported function of another file cannot be inlined.
+ * them for every phase, and without link-time optimisation a call into
+ * another file is never inlined.
  */
 #ifndef STICKSLIP_PENDULUM_SYSTEM_INLINE_H
 #define STICKSLIP_PENDULUM_SYSTEM_INLINE_H
 
+#include <math.h>
+
 #include "stickslip/laws/damping.h"
 #include "stickslip/pendulum/system.h"
+
+/* ss_system_natural_frequency (Eq. 15) */
+static inline double ss_sys_natural_frequency(const ss_system *sys)
+{
+    return sqrt(sys->stiffness / sys->inertia);
+}
 
 /* ss_system_model */
 static inline const ss_damping_model *ss_sys_model(const ss_system *sys)
