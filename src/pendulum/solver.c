@@ -136,14 +136,37 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
     const double phi = s->sys.table_speed;
     double a = 0.0, ga = sign * (phi + seg->xdot0); /* exact at tau = 0 */
     double theta0 = ss_response_zero_phase(&o, d2); /* one phase for all the extrema */
+    if (note) {
+        /* For the range: the first extremum of x, the first zero of y'. It
+         * does not depend on the end, and taken here, beside the search's
+         * first extremum, the two chains of libm calls overlap. */
+        double t = ss_response_zero_after(&o, d1, 0.0);
+        note->angle.tau = t;
+        note->angle.value = isinf(t) ? 0.0 : ss_response_value(&o, segment_response(seg), t);
+    }
+    double e_next = NAN, y1_next = 0.0; /* the extremum after e, when taken early */
     for (int k = 0; k < SS_MAX_BRACKETS; k++) {
-        double e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
-        double y1 = isinf(e) ? 0.0 : ss_response_value(&o, d1, e);
+        double e, y1;
+        if (!isnan(e_next)) {
+            e = e_next;
+            y1 = y1_next;
+            e_next = NAN;
+        } else {
+            e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
+            y1 = isinf(e) ? 0.0 : ss_response_value(&o, d1, e);
+            if (!(ga > 0.0) && !isinf(e)) {
+                /* v(a) is not beyond zero: (a, e] holds no end, and the walk
+                 * goes on to the extremum after e whatever v(e) is. Taken
+                 * now, the two evaluations overlap (same calls, same bits). */
+                e_next = ss_response_zero_after_phase(&o, d2, theta0, e);
+                y1_next = isinf(e_next) ? 0.0 : ss_response_value(&o, d1, e_next);
+            }
+        }
         double ge = isinf(e) ? sign * phi : sign * (s->sys.table_speed + y1); /* v -> phi at the end */
         if (k == 0 && note) {
             note->valid = 1;
-            note->extremum = e;
-            note->d1_value = y1;
+            note->speed.tau = e;
+            note->speed.value = y1;
         }
         if (ga > 0.0 && ge <= 0.0) {
             /* The end lies in (a, e]. A long or endless bracket (a monotonic
@@ -371,10 +394,10 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
  * candidates (three, so that a zero at tau = 0 lost to rounding cannot hide
  * the second true extremum). */
 static void response_extremes(const ss_oscillator *o, ss_response f, double c0, double tau_end, double at_start,
-                              double at_end, const ss_slip_note *first, double *lo, double *hi)
+                              double at_end, const ss_first_extremum *first, double *lo, double *hi)
 {
     double v[3];
-    int n = first ? ss_response_values_from_zero(o, first->extremum, first->d1_value, tau_end, 3, v)
+    int n = first ? ss_response_values_from_zero(o, first->tau, first->value, tau_end, 3, v)
                   : ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
     *lo = min_of(at_start, at_end);
     *hi = max_of(at_start, at_end);
@@ -418,11 +441,13 @@ void ss_segment_range_noted(const ss_solver *s, const ss_segment *seg, const ss_
     ss_response d1 = ss_response_derivative(&o, y);
     double tau_end = seg->t1 - seg->t0;
     const ss_damping_model *m = ss_sys_model(sys);
-    /* the bit speed's extrema are the zeros of y'', the first one noted
-     * when the slip's end was solved */
-    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed,
-                      note && note->valid ? note : NULL, &r->bit_speed_min, &r->bit_speed_max);
-    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, NULL, &r->theta_min, &r->theta_max);
+    /* the bit speed's extrema are the zeros of y'', x's those of y'; the
+     * first of each noted when the slip's end was solved */
+    int noted = note && note->valid;
+    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed, noted ? &note->speed : NULL,
+                      &r->bit_speed_min, &r->bit_speed_max);
+    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, noted ? &note->angle : NULL,
+                      &r->theta_min, &r->theta_max);
     if (m->drive_damper == 0.0) {
         /* Drive torque -K x: its extremes are those of x. */
         r->torque_min = -sys->stiffness * r->theta_max;
