@@ -14,6 +14,8 @@ if(STICKSLIP_SANITIZE)
 endif()
 stickslip_test(test_vs_ode)
 stickslip_test(test_closed_forms)
+# ss_cycle_analyse against the public solver calls, bit for bit.
+stickslip_test(test_cycle_paths)
 
 # End-to-end tests of the command-line program (Python 3 standard library only).
 add_test(NAME test_cli COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_cli.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
