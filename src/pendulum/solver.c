@@ -155,7 +155,8 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
             e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
             y1 = isinf(e) ? 0.0 : ss_response_value(&o, d1, e);
             if (!(ga > 0.0) && !isinf(e)) {
-                /* v(a) is not beyond zero: (a, e] holds no end, and the walk
+                /* sign v(a) <= 0 (a slip from rest): (a, e] cannot hold the
+                 * end, nor can the slip be found steady at e, so the walk
                  * goes on to the extremum after e whatever v(e) is. Taken
                  * now, the two evaluations overlap (same calls, same bits). */
                 e_next = ss_response_zero_after_phase(&o, d2, theta0, e);
