@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "pendulum/oscillator.h"
 #include "pendulum/solver_note.h"
+#include "pendulum/system_inline.h"
 
 /* fmax and fmin as the C library gives them here (x86-64: maxsd/minsd,
  * the other operand when one is NaN), inline: as calls they cost more
@@ -135,14 +136,38 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
     const double phi = s->sys.table_speed;
     double a = 0.0, ga = sign * (phi + seg->xdot0); /* exact at tau = 0 */
     double theta0 = ss_response_zero_phase(&o, d2); /* one phase for all the extrema */
+    if (note) {
+        /* For the range: the first extremum of x, the first zero of y'. It
+         * does not depend on the end, and taken here, beside the search's
+         * first extremum, the two chains of libm calls overlap. */
+        double t = ss_response_zero_after(&o, d1, 0.0);
+        note->angle.tau = t;
+        note->angle.value = isinf(t) ? 0.0 : ss_response_value(&o, segment_response(seg), t);
+    }
+    double e_next = NAN, y1_next = 0.0; /* the extremum after e, when taken early */
     for (int k = 0; k < SS_MAX_BRACKETS; k++) {
-        double e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
-        double y1 = isinf(e) ? 0.0 : ss_response_value(&o, d1, e);
+        double e, y1;
+        if (!isnan(e_next)) {
+            e = e_next;
+            y1 = y1_next;
+            e_next = NAN;
+        } else {
+            e = ss_response_zero_after_phase(&o, d2, theta0, a); /* next extremum of v */
+            y1 = isinf(e) ? 0.0 : ss_response_value(&o, d1, e);
+            if (!(ga > 0.0) && !isinf(e)) {
+                /* sign v(a) <= 0 (a slip from rest): (a, e] cannot hold the
+                 * end, nor can the slip be found steady at e, so the walk
+                 * goes on to the extremum after e whatever v(e) is. Taken
+                 * now, the two evaluations overlap (same calls, same bits). */
+                e_next = ss_response_zero_after_phase(&o, d2, theta0, e);
+                y1_next = isinf(e_next) ? 0.0 : ss_response_value(&o, d1, e_next);
+            }
+        }
         double ge = isinf(e) ? sign * phi : sign * (s->sys.table_speed + y1); /* v -> phi at the end */
         if (k == 0 && note) {
             note->valid = 1;
-            note->extremum = e;
-            note->d1_value = y1;
+            note->speed.tau = e;
+            note->speed.value = y1;
         }
         if (ga > 0.0 && ge <= 0.0) {
             /* The end lies in (a, e]. A long or endless bracket (a monotonic
@@ -184,7 +209,7 @@ static int slip_end(const ss_solver *s, const ss_segment *seg, double *tau_end, 
 static void make_stick(ss_solver *s, double t0, double x0)
 {
     ss_segment *seg = &s->next;
-    double hold = ss_system_hold_torque(&s->sys, x0);
+    double hold = ss_sys_hold_torque(&s->sys, x0);
     seg->phase = SS_PHASE_STICK;
     seg->t0 = t0;
     seg->x0 = x0;
@@ -193,7 +218,7 @@ static void make_stick(ss_solver *s, double t0, double x0)
     /* H = -K x + a grows at K phi while the bit holds (Eq. 9). */
     double wait = (s->sys.static_torque - hold) / (s->sys.stiffness * s->sys.table_speed);
     seg->t1 = t0 + max_of(wait, 0.0);
-    seg->x1 = ss_system_breakaway_angle(&s->sys);
+    seg->x1 = ss_sys_breakaway_angle(&s->sys);
 }
 
 /* Prepares a slip from (x0, x0'); its end is found when it is stepped to,
@@ -207,7 +232,7 @@ static void make_slip(ss_solver *s, int phase, double t0, double x0, double xdot
     seg->t1 = seg->x1 = NAN;
     seg->x0 = x0;
     seg->xdot0 = xdot0;
-    seg->offset = ss_system_slip_equilibrium(&s->sys, phase);
+    seg->offset = ss_sys_slip_equilibrium(&s->sys, phase);
     ss_response r = ss_response_from_initial(&o, x0 - seg->offset, xdot0);
     seg->p = r.p;
     seg->q = r.q;
@@ -233,8 +258,8 @@ static int resolve_slip_end(ss_solver *s, ss_segment *seg, ss_slip_note *note, s
 static void decide_at_rest(ss_solver *s, double t, double x, double x_error_scale)
 {
     const ss_system *sys = &s->sys;
-    const ss_damping_model *m = ss_system_model(sys);
-    double phi = sys->table_speed, hold = ss_system_hold_torque(sys, x);
+    const ss_damping_model *m = ss_sys_model(sys);
+    double phi = sys->table_speed, hold = ss_sys_hold_torque(sys, x);
     /* Net torque on a bit at rest in slip dynamics, before friction:
      * -K x + c phi - b; equal to hold for the consistent models. */
     double drive = -sys->stiffness * x + (1.0 - m->slip_offset) * sys->damping * phi;
@@ -260,7 +285,7 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
     if (st)
         return st;
     s->sys = *sys;
-    s->omega_n = ss_system_natural_frequency(sys);
+    s->omega_n = ss_sys_natural_frequency(sys);
     s->sigma = sys->damping / (2.0 * sys->inertia);
     ss_oscillator o = ss_oscillator_make(s->sigma, s->omega_n);
     s->regime = (int)o.regime;
@@ -273,7 +298,7 @@ int ss_solver_init(ss_solver *s, const ss_system *sys, const ss_start *start, ss
     double phi = sys->table_speed;
     switch (kind) {
     case SS_START_PAPER:
-        make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, ss_system_breakaway_angle(sys), -phi);
+        make_slip(s, SS_PHASE_SLIP_FORWARD, 0.0, ss_sys_breakaway_angle(sys), -phi);
         return SS_OK;
     case SS_START_REST:
         decide_at_rest(s, 0.0, 0.0, 0.0);
@@ -322,7 +347,7 @@ int ss_solver_step_noted(ss_solver *s, ss_segment *seg, ss_slip_note *note, ss_e
     if (seg->phase == SS_PHASE_STICK) {
         /* Stick ends exactly at the breakaway state (H = T_S). */
         s->breakaways++;
-        make_slip(s, SS_PHASE_SLIP_FORWARD, seg->t1, ss_system_breakaway_angle(&s->sys), -s->sys.table_speed);
+        make_slip(s, SS_PHASE_SLIP_FORWARD, seg->t1, ss_sys_breakaway_angle(&s->sys), -s->sys.table_speed);
     } else {
         /* x1 = offset + exp(-sigma tau) (p C + q S): its rounding scales
          * with the size of those terms (|S| <= min(tau, 1/w)). */
@@ -343,7 +368,7 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
         out->theta_rel = (t == seg->t0) ? seg->x0 : (t == seg->t1) ? seg->x1 : seg->x0 - phi * (t - seg->t0);
         out->omega_rel = -phi;
         out->bit_speed = 0.0;
-        out->friction_torque = ss_system_hold_torque(sys, out->theta_rel);
+        out->friction_torque = ss_sys_hold_torque(sys, out->theta_rel);
     } else {
         ss_oscillator o = solver_oscillator(s);
         ss_response r = segment_response(seg);
@@ -361,7 +386,7 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
         out->bit_speed = out->omega_rel + phi;
         out->friction_torque = seg->phase * sys->kinetic_torque;
     }
-    out->drive_torque = ss_system_drive_torque(sys, out->theta_rel, out->omega_rel);
+    out->drive_torque = ss_sys_drive_torque(sys, out->theta_rel, out->omega_rel);
 }
 
 /* Extremes of c0 + f over [0, tau_end] (tau_end may be +INFINITY, where
@@ -370,10 +395,10 @@ void ss_segment_sample(const ss_solver *s, const ss_segment *seg, double t, ss_s
  * candidates (three, so that a zero at tau = 0 lost to rounding cannot hide
  * the second true extremum). */
 static void response_extremes(const ss_oscillator *o, ss_response f, double c0, double tau_end, double at_start,
-                              double at_end, const ss_slip_note *first, double *lo, double *hi)
+                              double at_end, const ss_first_extremum *first, double *lo, double *hi)
 {
     double v[3];
-    int n = first ? ss_response_values_from_zero(o, first->extremum, first->d1_value, tau_end, 3, v)
+    int n = first ? ss_response_values_from_zero(o, first->tau, first->value, tau_end, 3, v)
                   : ss_response_values_at_zeros(o, ss_response_derivative(o, f), f, tau_end, 3, v);
     *lo = min_of(at_start, at_end);
     *hi = max_of(at_start, at_end);
@@ -400,7 +425,7 @@ void ss_segment_range_noted(const ss_solver *s, const ss_segment *seg, const ss_
         b.theta_rel = seg->offset;
         b.omega_rel = 0.0;
         b.bit_speed = sys->table_speed;
-        b.drive_torque = ss_system_drive_torque(sys, seg->offset, 0.0);
+        b.drive_torque = ss_sys_drive_torque(sys, seg->offset, 0.0);
     } else {
         ss_segment_sample(s, seg, seg->t1, &b);
     }
@@ -416,12 +441,14 @@ void ss_segment_range_noted(const ss_solver *s, const ss_segment *seg, const ss_
     ss_response y = segment_response(seg);
     ss_response d1 = ss_response_derivative(&o, y);
     double tau_end = seg->t1 - seg->t0;
-    const ss_damping_model *m = ss_system_model(sys);
-    /* the bit speed's extrema are the zeros of y'', the first one noted
-     * when the slip's end was solved */
-    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed,
-                      note && note->valid ? note : NULL, &r->bit_speed_min, &r->bit_speed_max);
-    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, NULL, &r->theta_min, &r->theta_max);
+    const ss_damping_model *m = ss_sys_model(sys);
+    /* the bit speed's extrema are the zeros of y'', x's those of y'; the
+     * first of each noted when the slip's end was solved */
+    int noted = note && note->valid;
+    response_extremes(&o, d1, sys->table_speed, tau_end, a.bit_speed, b.bit_speed, noted ? &note->speed : NULL,
+                      &r->bit_speed_min, &r->bit_speed_max);
+    response_extremes(&o, y, seg->offset, tau_end, a.theta_rel, b.theta_rel, noted ? &note->angle : NULL,
+                      &r->theta_min, &r->theta_max);
     if (m->drive_damper == 0.0) {
         /* Drive torque -K x: its extremes are those of x. */
         r->torque_min = -sys->stiffness * r->theta_max;
