@@ -183,6 +183,7 @@ add_executable(stickslip
   cli/plot_loader.c
   cli/plot_data.c
   cli/plot_csv.c
+  cli/depth_plot_data.c
   cli/figures.c
   cli/cmd_plot.c
   cli/lumped.c
@@ -209,7 +210,8 @@ endif()
 file(RELATIVE_PATH STICKSLIP_PLOT_MODULE_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}/stickslip")
 set_source_files_properties(cli/plot_loader.c PROPERTIES
   COMPILE_DEFINITIONS "STICKSLIP_PLOT_MODULE_REL=\"${STICKSLIP_PLOT_MODULE_REL}\"")
-add_library(stickslip_plot MODULE cli/plot_module.c cli/plot.c cli/plot_names.c cli/map_image_draw.c)
+add_library(stickslip_plot MODULE cli/plot_module.c cli/plot.c cli/plot_names.c cli/map_image_draw.c
+            cli/depth_plot_draw.c)
 set_target_properties(stickslip_plot PROPERTIES OUTPUT_NAME stickslip-plot PREFIX "" SUFFIX ".so"
                       C_VISIBILITY_PRESET hidden)
 target_include_directories(stickslip_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -224,9 +226,10 @@ if(BUILD_TESTING)
 endif()
 add_subdirectory(bench)
 # bench_plot: drawing time of the study's figures (README, "Figures"); not in ctest.
-add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_names.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/format.c)
+add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_names.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/format.c
+               cli/distributed.c cli/lumped.c cli/json_out.c)
 target_include_directories(bench_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(bench_plot PRIVATE stickslip_static PkgConfig::INIH PkgConfig::PLPLOT)
+target_link_libraries(bench_plot PRIVATE stickslip_static PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT)
 set_target_properties(bench_plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
 # Installation: headers, libraries, CLI, pkg-config file.

@@ -43,6 +43,10 @@ int cli_common_option(cli_common *c, int argc, char **argv, int *i);
  * usage error reported). */
 int cli_parse_simple(const char *cmd, int argc, char **argv, const char *help, cli_common *c);
 
+/* "T1,T2,...": increasing times in s, >= 0, into t (at most max), their
+ * count in *n; errors name the option (exit status, reported). */
+int cli_parse_times(const char *option, const char *text, double *t, size_t max, size_t *n);
+
 /* Reads the value of option argv[*i] as a number. */
 int cli_number_option(int argc, char **argv, int *i, double *value);
 
@@ -171,6 +175,9 @@ int cli_distributed_string(const cli_common *c, const ss_config *cfg, size_t i, 
                            struct ss_dstring **s);
 int cli_distributed_facts(const cli_common *c, const ss_config *cfg, size_t i, ss_dstring_facts *facts);
 void cli_distributed_params(const ss_dstring_facts *facts, struct cJSON *json);
+/* Options of a run over duration sampled every dt (a whole number of the
+ * grid's steps, at least one). */
+ss_dstring_options cli_distributed_options(const struct ss_dstring *s, double duration, double dt);
 int cli_distributed_history_write(const char *path, const struct ss_dstring *s, double duration, double dt,
                                   const double *profile_times, size_t n_profiles, const char *profile_path);
 

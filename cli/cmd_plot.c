@@ -2,12 +2,15 @@
  * `stickslip plot`: one figure - a single one of the paper's Figs. 2-6 or
  * the summary sheet of all five - drawn either from the configuration (every
  * friction case simulated through the library, like the study) or from CSV
- * files written by `simulate`, overlaid in the order given.
+ * files written by `simulate`, overlaid in the order given; for the
+ * distributed string also its depth profiles at chosen times and the time x
+ * depth picture of its speed (depth_plot.h).
  */
 #include <math.h>
 #include <string.h>
 
 #include "cli.h"
+#include "depth_plot.h"
 #include "figures.h"
 #include "plot.h"
 
@@ -22,13 +25,23 @@ static const char help[] =
     "With string.model = lumped (--model lumped, or such a CSV) the bit is measured relative to\n"
     "the top drive instead of the table, each case runs from rest, and the stick line is drawn\n"
     "at minus the drive speed when the drive turns at a constant one (drive.mode = speed).\n"
+    "The distributed string (--model distributed, or its simulate CSV) draws the same figures as\n"
+    "the lumped one, and from the configuration two more of one friction case (--case):\n"
+    "  --what profile --at T1,T2,...  torque and speed against measured depth (md downwards) at\n"
+    "      those times, one colour each (at most 10), stuck stretches drawn heavy and black in a\n"
+    "      strip beside them;\n"
+    "  --what depth-time  the speed over time (across) and depth (down), stuck cells black, a\n"
+    "      colour bar in rad/s; at most 1000 x 500 cells (every m-th sample, evenly spread nodes).\n"
     "\n"
     "options:\n"
-    "  --what W              displacement, torque, friction, velocity, phase, or all (the summary\n"
-    "                        sheet; the default)\n"
+    "  --what W              displacement, torque, friction, velocity, phase, all (the summary\n"
+    "                        sheet; the default), profile or depth-time (distributed string)\n"
+    "  --at T1,T2,...        --what profile: the profiles' times in s, increasing, <= --duration\n"
+    "  --case N              --what profile, depth-time: the friction case (1 = first, default)\n"
     "  --format F            svg, png or pdf (default: from -o's extension, else svg)\n"
-    "  -o FILE               output file (default: fig2-displacement.svg ... fig6-phase.svg or\n"
-    "                        summary.svg in the current folder, with the format's extension)\n"
+    "  -o FILE               output file (default: fig2-displacement.svg ... fig6-phase.svg,\n"
+    "                        summary.svg, profile.svg or depth-time.svg in the current folder,\n"
+    "                        with the format's extension)\n"
     "  --title TEXT          the line naming the case set under the figure's title\n"
     "  --duration S          simulated time in seconds (default 20; not with CSV files)\n"
     "  --dt S                sampling step in seconds (default 0.001; not with CSV files)\n"
@@ -53,13 +66,56 @@ static int format_of(const char *path)
     return -1;
 }
 
+#define WHAT_ALLOWED "displacement, torque, friction, velocity, phase, all, profile or depth-time"
+
+/* The figures beyond plot_figure: the distributed string's along the depth. */
+enum { DEPTH_NONE, DEPTH_PROFILE, DEPTH_TIME };
+
+/* --what profile or depth-time from the config: friction case case_no's run
+ * into its picture. Exit status. */
+static int depth_figure(int kind, const cli_common *c, const ss_config *cfg, const ss_params *p, double case_no,
+                        double duration, double dt, const double *times, size_t n_times, const char *title,
+                        plot_format fmt, const char *output)
+{
+    if (p->string_model != SS_STRING_DISTRIBUTED)
+        return cli_fail(CLI_EXIT_INPUT, "--what %s: drawn for the distributed string only (--model "
+                        "distributed or string.model = distributed)", kind == DEPTH_PROFILE ? "profile" :
+                        "depth-time");
+    if (isnan(case_no))
+        case_no = 1.0;
+    if (!(case_no >= 1.0 && case_no <= (double)p->n_cases && case_no == floor(case_no)))
+        return cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu (friction cases)", case_no,
+                        p->n_cases);
+    size_t i = (size_t)case_no - 1;
+    int st;
+    if (kind == DEPTH_PROFILE) {
+        depth_profiles d;
+        st = depth_profiles_simulate(&d, c, cfg, p, i, duration, dt, times, n_times);
+        if (!st && title)
+            cli_figures_escape(title, d.title, sizeof d.title);
+        if (!st)
+            st = depth_profiles_render(&d, fmt, output);
+        depth_profiles_free(&d);
+    } else {
+        depth_time d;
+        st = depth_time_simulate(&d, c, cfg, p, i, duration, dt);
+        if (!st && title)
+            cli_figures_escape(title, d.title, sizeof d.title);
+        if (!st)
+            st = depth_time_render(&d, fmt, output);
+        depth_time_free(&d);
+    }
+    return st;
+}
+
 int cli_cmd_plot(int argc, char **argv)
 {
     cli_common c;
     memset(&c, 0, sizeof c);
     double duration = 20.0, dt = 1e-3;
     int timing = 0;
-    const char *what = "all", *format = NULL, *title = NULL;
+    double case_no = NAN;
+    const char *what = "all", *format = NULL, *title = NULL, *at = NULL;
     const char *files[SS_MAX_CASES];
     size_t n_files = 0;
     for (int i = 1; i < argc; i++) {
@@ -76,8 +132,12 @@ int cli_cmd_plot(int argc, char **argv)
         } else if (strcmp(a, "--dt") == 0) {
             st = cli_number_option(argc, argv, &i, &dt);
             timing = 1;
+        } else if (strcmp(a, "--case") == 0) {
+            st = cli_number_option(argc, argv, &i, &case_no);
         } else if (strcmp(a, "--what") == 0)
-            st = text_option(argc, argv, &i, &what, "displacement, torque, friction, velocity, phase or all");
+            st = text_option(argc, argv, &i, &what, WHAT_ALLOWED);
+        else if (strcmp(a, "--at") == 0)
+            st = text_option(argc, argv, &i, &at, "times in s separated by commas");
         else if (strcmp(a, "--format") == 0)
             st = text_option(argc, argv, &i, &format, "svg, png or pdf");
         else if (strcmp(a, "--title") == 0)
@@ -95,10 +155,24 @@ int cli_cmd_plot(int argc, char **argv)
         return cli_print_help(help, cli_config_help);
     if (c.json)
         return cli_fail(CLI_EXIT_INPUT, "plot: --json is not an option of plot (it draws a figure)");
-    plot_figure fig;
-    if (plot_figure_parse(what, &fig))
-        return cli_fail(CLI_EXIT_INPUT,
-                        "--what '%.40s': must be displacement, torque, friction, velocity, phase or all", what);
+    plot_figure fig = PLOT_SUMMARY;
+    int depth = strcmp(what, "profile") == 0 ? DEPTH_PROFILE : strcmp(what, "depth-time") == 0 ? DEPTH_TIME : DEPTH_NONE;
+    if (!depth && plot_figure_parse(what, &fig))
+        return cli_fail(CLI_EXIT_INPUT, "--what '%.40s': must be " WHAT_ALLOWED, what);
+    double times[DEPTH_MAX_PROFILES];
+    size_t n_times = 0;
+    if (at && depth != DEPTH_PROFILE)
+        return cli_fail(CLI_EXIT_INPUT, "--at: the times of --what profile (depth profiles), not of --what %.40s", what);
+    if (depth == DEPTH_PROFILE && !at)
+        return cli_fail(CLI_EXIT_INPUT, "--what profile needs --at T1,T2,... (the profiles' times in s)");
+    if (at && cli_parse_times("--at", at, times, DEPTH_MAX_PROFILES, &n_times))
+        return CLI_EXIT_INPUT;
+    if (!isnan(case_no) && !depth)
+        return cli_fail(CLI_EXIT_INPUT, "--case: picks the friction case of --what profile or depth-time (the time "
+                        "series draw every case)");
+    if (depth && n_files)
+        return cli_fail(CLI_EXIT_INPUT, "--what %s: drawn from the configuration (the distributed string), not from "
+                        "CSV files", what);
     plot_format fmt = PLOT_SVG;
     if (format) {
         if (plot_format_parse(format, &fmt))
@@ -114,12 +188,15 @@ int cli_cmd_plot(int argc, char **argv)
         return cli_fail(CLI_EXIT_INPUT, "--duration %g: must be a finite number > 0 (s)", duration);
     if (!(dt > 0.0) || dt > duration)
         return cli_fail(CLI_EXIT_INPUT, "--dt %g: must be > 0 and at most --duration %g (s)", dt, duration);
+    if (n_times && times[n_times - 1] > duration)
+        return cli_fail(CLI_EXIT_INPUT, "--at %g s is after the end of the run (--duration %g)", times[n_times - 1],
+                        duration);
 
     char output[4200];
     if (c.output)
         snprintf(output, sizeof output, "%s", c.output);
     else
-        snprintf(output, sizeof output, "%s.%s", plot_figure_file(fig), plot_format_name(fmt));
+        snprintf(output, sizeof output, "%s.%s", depth ? what : plot_figure_file(fig), plot_format_name(fmt));
 
     plot_set set;
     plot_set_init(&set, "");
@@ -142,10 +219,14 @@ int cli_cmd_plot(int argc, char **argv)
         st = cli_load_config(&c, &cfg);
         if (!st)
             st = cli_resolve(&c, cfg, &p);
-        if (!st)
-            st = cli_model_supported(&p, "plot");
-        if (!st && p.string_model == SS_STRING_LUMPED) {
-            /* From rest (the chain's only start), titled by the chain. */
+        if (!st && depth) {
+            st = depth_figure(depth, &c, cfg, &p, case_no, duration, dt, times, n_times, title, fmt, output);
+            ss_config_free(&cfg);
+            return st;
+        }
+        if (!st && p.string_model != SS_STRING_PENDULUM) {
+            /* From rest (the chain's only start), titled by the chain or
+             * the distributed string. */
             st = plot_set_simulate_chain(&set, &c, cfg, &p, duration, dt);
         } else if (!st) {
             ss_run_options opts;

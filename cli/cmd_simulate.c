@@ -53,30 +53,6 @@ static int parse_start(const char *text, const ss_params *p, ss_start *start)
     return 0;
 }
 
-/* "T1,T2,...": increasing times >= 0 into t (at most max); their count. */
-static int parse_times(const char *text, double *t, size_t max, size_t *n)
-{
-    *n = 0;
-    const char *p = text;
-    while (*p) {
-        char *end;
-        double v = strtod(p, &end);
-        if (end == p || !isfinite(v) || v < 0.0 || (*end != ',' && *end != '\0'))
-            return cli_fail(CLI_EXIT_INPUT, "--profile '%.40s': must be times in s >= 0 separated by commas", text);
-        if (*n == max)
-            return cli_fail(CLI_EXIT_INPUT, "--profile: at most %zu times", max);
-        if (*n && !(v > t[*n - 1]))
-            return cli_fail(CLI_EXIT_INPUT, "--profile '%.40s': times must increase", text);
-        t[(*n)++] = v;
-        p = *end ? end + 1 : end;
-        if (*end == ',' && !*p)
-            return cli_fail(CLI_EXIT_INPUT, "--profile '%.40s': a time is missing after the last comma", text);
-    }
-    if (*n == 0)
-        return cli_fail(CLI_EXIT_INPUT, "--profile needs at least one time (s)");
-    return 0;
-}
-
 #define MAX_PROFILES 1000
 
 /* The distributed string's history (cli/distributed.c): from rest. */
@@ -97,7 +73,7 @@ static int distributed(const cli_common *c, const ss_config *cfg, double duratio
     size_t n_profiles = 0;
     int st = 0;
     if (profile_text) {
-        if ((st = parse_times(profile_text, times, MAX_PROFILES, &n_profiles)))
+        if ((st = cli_parse_times("--profile", profile_text, times, MAX_PROFILES, &n_profiles)))
             return st;
         if (!profile_path)
             return cli_fail(CLI_EXIT_INPUT, "--profile needs --profile-output FILE for the profiles");

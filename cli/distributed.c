@@ -94,13 +94,18 @@ static int write_profiles(void *user, const ss_dstring_view *v)
     return ferror(ps->fp) ? 1 : 0;
 }
 
+ss_dstring_options cli_distributed_options(const ss_dstring *s, double duration, double dt)
+{
+    long every = (long)llround(dt / s->step);
+    ss_dstring_options o = {duration, every < 1 ? 1 : every};
+    return o;
+}
+
 int cli_distributed_history_write(const char *path, const ss_dstring *s, double duration, double dt,
                                   const double *profile_times, size_t n_profiles, const char *profile_path)
 {
-    long every = (long)llround(dt / s->step);
-    if (every < 1)
-        every = 1;
-    ss_dstring_options o = {duration, every};
+    ss_dstring_options o = cli_distributed_options(s, duration, dt);
+    long every = o.sample_every;
     cli_output out, pout;
     int st = cli_output_open(&out, path);
     if (st)

@@ -6,6 +6,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <ini.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -164,6 +165,29 @@ int cli_number_option(int argc, char **argv, int *i, double *value)
     ss_error err;
     if (ss_number_parse(text, value, &err))
         return cli_fail(CLI_EXIT_INPUT, "option %s = '%.40s': %s", name, text, err.message);
+    return 0;
+}
+
+int cli_parse_times(const char *option, const char *text, double *t, size_t max, size_t *n)
+{
+    *n = 0;
+    const char *p = text;
+    while (*p) {
+        char *end;
+        double v = strtod(p, &end);
+        if (end == p || !isfinite(v) || v < 0.0 || (*end != ',' && *end != '\0'))
+            return cli_fail(CLI_EXIT_INPUT, "%s '%.40s': must be times in s >= 0 separated by commas", option, text);
+        if (*n == max)
+            return cli_fail(CLI_EXIT_INPUT, "%s: at most %zu times", option, max);
+        if (*n && !(v > t[*n - 1]))
+            return cli_fail(CLI_EXIT_INPUT, "%s '%.40s': times must increase", option, text);
+        t[(*n)++] = v;
+        p = *end ? end + 1 : end;
+        if (*end == ',' && !*p)
+            return cli_fail(CLI_EXIT_INPUT, "%s '%.40s': a time is missing after the last comma", option, text);
+    }
+    if (*n == 0)
+        return cli_fail(CLI_EXIT_INPUT, "%s needs at least one time (s)", option);
     return 0;
 }
 
@@ -410,8 +434,8 @@ int cli_model_supported(const ss_params *p, const char *command)
 {
     if (p->string_model == SS_STRING_DISTRIBUTED)
         return cli_fail(CLI_EXIT_INPUT,
-                        "%s: not available on the distributed string yet (string.model = distributed): simulate and "
-                        "params are",
+                        "%s: not available on the distributed string yet (string.model = distributed): simulate, "
+                        "params and plot are",
                         command);
     return 0;
 }

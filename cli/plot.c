@@ -86,6 +86,7 @@ static const unsigned char palette[][3] = {
     {235, 130, 0}, {125, 60, 165}, {0, 150, 155}, {205, 50, 150}, {120, 120, 120},
 };
 #define PALETTE_SIZE (sizeof palette / sizeof palette[0])
+_Static_assert(PALETTE_SIZE == PLOT_PALETTE_SIZE, "plot.h's palette size");
 
 static PLINT curve_colour(size_t i) { return (PLINT)(COL_FIRST_CURVE + i % PALETTE_SIZE); }
 
@@ -205,18 +206,19 @@ typedef struct page {
     int failed;                 /* out of memory while thinning */
 } page;
 
-/* Draws one curve's rows in order, thinned for a plot area of w x h px. */
-static void draw_curve(page *pg, const double *x, const double *y, size_t n, const range *r, double w, double h)
+int plot_polyline(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1, double w,
+                  double h)
 {
     double *u = malloc(n * sizeof *u), *v = malloc(n * sizeof *v);
     unsigned char *keep = malloc(n ? n : 1);
     size_t *stack = malloc(2 * (n ? n : 1) * sizeof *stack);
+    int failed = 0;
     if (!u || !v || !keep || !stack) {
-        pg->failed = 1;
+        failed = -1;
     } else {
         for (size_t i = 0; i < n; i++) {
-            u[i] = (x[i] - r->x0) / (r->x1 - r->x0) * w;
-            v[i] = (y[i] - r->y0) / (r->y1 - r->y0) * h;
+            u[i] = (x[i] - x0) / (x1 - x0) * w;
+            v[i] = (y[i] - y0) / (y1 - y0) * h;
         }
         simplify(u, v, n, 0.1, keep, stack);
         size_t m = 0;
@@ -228,13 +230,21 @@ static void draw_curve(page *pg, const double *x, const double *y, size_t n, con
             }
         if (m == 1)
             plpoin(1, u, v, 1);
-        else
+        else if (m > 1)
             plline((PLINT)m, u, v);
     }
     free(u);
     free(v);
     free(keep);
     free(stack);
+    return failed;
+}
+
+/* Draws one curve's rows in order, thinned for a plot area of w x h px. */
+static void draw_curve(page *pg, const double *x, const double *y, size_t n, const range *r, double w, double h)
+{
+    if (plot_polyline(x, y, n, r->x0, r->x1, r->y0, r->y1, w, h))
+        pg->failed = 1;
 }
 
 /* The distinct stick lines of a set: -phi of each curve that knows phi. */

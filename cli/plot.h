@@ -73,12 +73,23 @@ int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s);
 /* Every friction case of the lumped string of cfg (p its resolution, c the
  * options it came from: named in errors and in the title), each through
  * ss_config_chain and ss_chain_run from rest over duration, sampled every
- * dt, with the solver keys of cfg. The stick line is the drive speed of a
+ * dt, with the solver keys of cfg; or of the distributed string, each
+ * through ss_config_dstring (its step dividing dt) and ss_dstring_run. The stick line is the drive speed of a
  * speed drive (drive.mode = speed), none otherwise. Sets the set's title:
  * the case set, nodes, drive and friction law. Exit status. */
 struct cli_common;
 int plot_set_simulate_chain(plot_set *set, const struct cli_common *c, const ss_config *cfg, const ss_params *p,
                             double duration, double dt);
+
+/* The distributed string (string.model = distributed) runs through
+ * plot_set_simulate_chain as well: its samples are the chain's. The case
+ * set of a distributed string in PLplot text (source, nodes and length,
+ * drive, bit; then `what` after "; " if not empty), and the legend entry of
+ * its case i (the friction case, or "bit off bottom"). */
+struct ss_dstring;
+void plot_dstring_title(const struct cli_common *c, const struct ss_dstring *s, const char *what, char *out,
+                        size_t size);
+void plot_dstring_case_label(const ss_params *p, const struct ss_dstring *s, size_t i, char *out, size_t size);
 
 /* ---- CSV time histories (plot_csv.c) ---- */
 
@@ -120,7 +131,15 @@ typedef struct plot_drawer {
 } plot_drawer;
 int plot_render_drawer(const plot_drawer *d, plot_format fmt, const char *path);
 
-/* Colour-map-0 entries every page has (set by the guards above). */
+/* Colour-map-0 entries every page has (set by the guards above): the
+ * curves' palette is COL_FIRST_CURVE + i, i < PLOT_PALETTE_SIZE. */
 enum plot_colour { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE };
+#define PLOT_PALETTE_SIZE 10
+
+/* Inside a drawer: the polyline (x[i], y[i]) in the current window (x0..x1,
+ * y0..y1 over a plot area of w x h px), thinned to a tenth of a pixel as
+ * the figures' curves are. 0, or -1 when out of memory. */
+int plot_polyline(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1, double w,
+                  double h);
 
 #endif

@@ -3,7 +3,9 @@
  * columns, filled row by row, and filled for every friction case of a
  * configuration by running the exact solution through the library
  * (ss_trajectory_run), or for the lumped string the chain of each case
- * (ss_config_chain, ss_chain_run) - the same rows `simulate` writes as CSV.
+ * (ss_config_chain, ss_chain_run) or for the distributed string its wave
+ * grid (ss_config_dstring, ss_dstring_run) - the same rows `simulate`
+ * writes as CSV.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -194,21 +196,52 @@ void cli_figures_source(const cli_common *c, char *out, size_t size)
     cli_figures_escape(raw, out, size);
 }
 
+/* The top drive in PLplot text: speed, torque or PI and its set point. */
+static void drive_text(const ss_drive *d, char *out, size_t size)
+{
+    if (d->mode == SS_DRIVE_SPEED)
+        snprintf(out, size, "speed drive %.6g rpm", d->speed * 60.0 / (2.0 * PLOT_PI));
+    else if (d->mode == SS_DRIVE_TORQUE)
+        snprintf(out, size, "torque drive %.6g N m", d->torque);
+    else
+        snprintf(out, size, "PI drive, set point %.6g rpm", d->speed * 60.0 / (2.0 * PLOT_PI));
+}
+
 /* The case set of a lumped string in PLplot text: where it comes from, then
  * the chain (nodes, drive, friction law) and what the bit is relative to. */
 static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size_t size)
 {
     char source[200], drive[80];
     cli_figures_source(c, source, sizeof source);
-    if (ch->drive.mode == SS_DRIVE_SPEED)
-        snprintf(drive, sizeof drive, "speed drive %.6g rpm", ch->drive.speed * 60.0 / (2.0 * PLOT_PI));
-    else if (ch->drive.mode == SS_DRIVE_TORQUE)
-        snprintf(drive, sizeof drive, "torque drive %.6g N m", ch->drive.torque);
-    else
-        snprintf(drive, sizeof drive, "PI drive, set point %.6g rpm", ch->drive.speed * 60.0 / (2.0 * PLOT_PI));
+    drive_text(&ch->drive, drive, sizeof drive);
     if (snprintf(out, size, "%s: lumped string, %zu nodes, %s, %s friction; the bit relative to the top drive",
                  source, ch->nodes, drive, ss_friction_law_of(&ch->friction)->name) >= (int)size && size > 4)
         snprintf(out + size - 4, 4, "...");
+}
+
+void plot_dstring_title(const cli_common *c, const ss_dstring *s, const char *what, char *out, size_t size)
+{
+    char source[200], drive[80], bit[64];
+    cli_figures_source(c, source, sizeof source);
+    drive_text(&s->drive, drive, sizeof drive);
+    if (s->bit.static_torque > 0.0 || s->bit.kinetic_torque > 0.0)
+        snprintf(bit, sizeof bit, "bit on bottom, %s friction", ss_friction_law_of(&s->bit)->name);
+    else
+        snprintf(bit, sizeof bit, "bit off bottom");
+    if (snprintf(out, size, "%s: distributed string, %zu nodes (%.4g m), %s, %s%s%s", source, s->nodes,
+                 s->md[s->nodes - 1], drive, bit, what && *what ? "; " : "", what ? what : "") >= (int)size &&
+        size > 4)
+        snprintf(out + size - 4, 4, "...");
+}
+
+void plot_dstring_case_label(const ss_params *p, const ss_dstring *s, size_t i, char *out, size_t size)
+{
+    if (s->bit.static_torque > 0.0 || s->bit.kinetic_torque > 0.0)
+        case_label(p, i, out, size);
+    else if (p->n_cases > 1)
+        snprintf(out, size, "case %zu, bit off bottom", i + 1);
+    else
+        snprintf(out, size, "bit off bottom");
 }
 
 int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config *cfg, const ss_params *p,
@@ -217,28 +250,49 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
     if (floor(duration / dt) + 1.0 > (double)PLOT_MAX_ROWS)
         return cli_fail(CLI_EXIT_INPUT, "--duration %g with --dt %g would draw more than %ld points per curve",
                         duration, dt, PLOT_MAX_ROWS);
+    /* The distributed string's samples are the chain's (ss_chain_sample):
+     * the same rows, curves and captions; only the run differs. */
+    const int distributed = p->string_model == SS_STRING_DISTRIBUTED;
     ss_chain_options o;
     ss_error err;
-    if (ss_config_solver(cfg, duration, dt, &o, &err))
+    if (!distributed && ss_config_solver(cfg, duration, dt, &o, &err))
         return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
     for (size_t i = 0; i < p->n_cases; i++) {
         ss_chain *ch = NULL;
-        if (ss_config_chain(cfg, i, &ch, &err))
-            return cli_config_fail(c, &err);
-        if (i == 0) {
-            chain_title(c, ch, set->title, sizeof set->title);
-            set->lumped = 1;
-        }
+        ss_dstring *ds = NULL;
         char label[64];
-        case_label(p, i, label, sizeof label);
-        plot_curve *cv = plot_set_add(set, label, ch->drive.mode == SS_DRIVE_SPEED ? ch->drive.speed : NAN);
+        if (distributed) {
+            int st = cli_distributed_string(c, cfg, i, dt, &ds);
+            if (st)
+                return st;
+            if (i == 0)
+                plot_dstring_title(c, ds, "the bit relative to the top drive", set->title, sizeof set->title);
+            plot_dstring_case_label(p, ds, i, label, sizeof label);
+        } else {
+            if (ss_config_chain(cfg, i, &ch, &err))
+                return cli_config_fail(c, &err);
+            if (i == 0)
+                chain_title(c, ch, set->title, sizeof set->title);
+            case_label(p, i, label, sizeof label);
+        }
+        set->lumped = 1;
+        const ss_drive *drive = distributed ? &ds->drive : &ch->drive;
+        plot_curve *cv = plot_set_add(set, label, drive->mode == SS_DRIVE_SPEED ? drive->speed : NAN);
         if (!cv) {
             ss_chain_free(&ch);
+            ss_dstring_free(&ds);
             return cli_fail(CLI_EXIT_INPUT, "more than %d curves on one figure", SS_MAX_CASES);
         }
         sink k = {cv, 0};
-        int rs = ss_chain_run(ch, &o, take_chain_sample, &k, NULL, &err);
+        int rs;
+        if (distributed) {
+            ss_dstring_options d = cli_distributed_options(ds, duration, dt);
+            rs = ss_dstring_run(ds, &d, take_chain_sample, &k, NULL, NULL, NULL, &err);
+        } else {
+            rs = ss_chain_run(ch, &o, take_chain_sample, &k, NULL, &err);
+        }
         ss_chain_free(&ch);
+        ss_dstring_free(&ds);
         int st = curve_outcome(&k, i);
         if (st)
             return st;

@@ -1,6 +1,6 @@
 /*
- * The program's side of the plotting module (plot_module.h): plot_render and
- * map_image_render load stickslip-plot.so on their first call and draw
+ * The program's side of the plotting module (plot_module.h): plot_render,
+ * map_image_render and the depth pictures' renderers load stickslip-plot.so on their first call and draw
  * through it. The module is looked for beside the program (the build tree),
  * then at STICKSLIP_PLOT_MODULE_REL from the program's folder (installed),
  * the program's folder found through /proc/self/exe.
@@ -31,8 +31,8 @@ const char *__lsan_default_options(void) { return "print_suppressions=0"; }
 #endif
 
 static const plot_host host = {
-    PLOT_MODULE_ABI,  sizeof(plot_set),  sizeof(map_image), sizeof(cli_output),
-    cli_fail,         cli_output_open,   cli_output_commit, cli_output_abort,
+    PLOT_MODULE_ABI,        sizeof(plot_set),  sizeof(map_image), sizeof(cli_output), sizeof(depth_profiles),
+    sizeof(depth_time),     cli_fail,          cli_output_open,   cli_output_commit,  cli_output_abort,
 };
 
 /* The loaded module's functions, kept to the end of the process (never
@@ -88,4 +88,16 @@ int map_image_render(const map_image *m, plot_format fmt, const char *path)
 {
     int st = cli_plot_module_require();
     return st ? st : loaded->render_map(m, fmt, path);
+}
+
+int depth_profiles_render(const depth_profiles *d, plot_format fmt, const char *path)
+{
+    int st = cli_plot_module_require();
+    return st ? st : loaded->render_profiles(d, fmt, path);
+}
+
+int depth_time_render(const depth_time *d, plot_format fmt, const char *path)
+{
+    int st = cli_plot_module_require();
+    return st ? st : loaded->render_depth_time(d, fmt, path);
 }

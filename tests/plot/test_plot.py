@@ -23,6 +23,12 @@ Checks, on the paper's case (Tang et al. 2015, Sect. 3.1):
     the top drive, the friction as the pendulum's, the stick line only for a
     speed drive), the same curves from `simulate --model lumped` CSVs, and
     malformed lumped CSVs;
+  - the distributed string (a deviated well off bottom with a PI drive,
+    written here): the time series from the config and from its simulate
+    CSV alike; --what profile (torque and speed against md, one colour per
+    time, the stuck runs in the strip equal to simulate --profile's); --what
+    depth-time (md downwards, stuck cells black, colour bar, at most
+    1000 x 500 cells); both byte-reproducible; their bad options rejected;
   - every error path (exit status, one "stickslip: " line on stderr, empty
     stdout, no file or temporary left, an existing target untouched), a
     missing PLplot driver (exit 1), and that nothing ever reads stdin
@@ -721,6 +727,225 @@ def test_lumped():
         os.unlink(path)
 
 
+# A deviated well off bottom with a PI drive (issue 11): stuck below the
+# build-up for the first seconds, then turning; 1254 nodes on a 10 ms grid.
+WELL_INI = """[string]
+model = distributed
+cell_length = 2
+[section.1]
+length = 2270
+od = 0.1397
+id = 0.1214
+[section.2]
+length = 230
+od = 0.2032
+id = 0.0714
+[mud]
+density = 1200
+[contact]
+mu_s = 0.4
+mu_k = 0.25
+[survey.1]
+md = 0
+inc = 0
+[survey.2]
+md = 1500
+inc = 0
+[survey.3]
+md = 2100
+inc = 60
+[survey.4]
+md = 2500
+inc = 60
+[bit]
+on_bottom = false
+[drive]
+mode = pi
+rpm = 30
+inertia = 2900
+"""
+WELL_RUN = ["--duration", "12", "--dt", "0.01"]
+PROFILE_TIMES = [2.0, 5.0, 8.0]
+
+
+def svg_fills(path):
+    """(fill colour, points) of every filled polyline of a PLplot SVG."""
+    out = []
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError):
+        return out
+    for e in root.iter():
+        if e.tag.replace(SVG_NS, "") == "polyline" and e.get("fill", "none") != "none":
+            pts = [tuple(float(v) for v in p.split(",")) for p in e.get("points").split()]
+            out.append((e.get("fill").upper(), pts))
+    return out
+
+
+def stuck_runs(profile_csv):
+    """Per time of a simulate --profile CSV: the runs of consecutive stuck nodes."""
+    runs, last = {}, {}
+    with open(profile_csv) as f:
+        next(f)
+        for line in f:
+            t, _, _, _, stuck = line.rstrip("\n").split(",")
+            t = float(t)
+            if stuck == "1" and last.get(t) != "1":
+                runs[t] = runs.get(t, 0) + 1
+            runs.setdefault(t, 0)
+            last[t] = stuck
+    return runs
+
+
+def test_distributed():
+    d = fresh_dir("distributed")
+    ini = write(os.path.join(d, "well.ini"), WELL_INI)
+    cfg = ["-c", ini]
+    # the time series: from the config and from simulate's CSV, as the lumped string's
+    csv = os.path.join(d, "well.csv")
+    run_ok("simulate a distributed string", ["simulate"] + cfg + WELL_RUN + ["-o", csv])
+    with open(csv) as f:
+        check("simulate --model distributed: the lumped header", f.readline().rstrip("\n") == LUMPED_HEADER)
+    a, b = os.path.join(d, "from-csv.svg"), os.path.join(d, "from-config.svg")
+    for what in WHAT + ["all"]:
+        run_ok("plot -c well.ini --what " + what, ["plot"] + cfg + WELL_RUN + ["--what", what, "-o", b])
+        sb = Svg(b)
+        if not check("distributed --what %s: parses as XML" % what, sb.ok, getattr(sb, "error", "")):
+            continue
+        panels = sb.curves()
+        check("distributed --what %s: %d set(s) of axes, one curve each" % (what, 5 if what == "all" else 1),
+              len(panels) == (5 if what == "all" else 1) and all(len(p) == 1 for p in panels), len(panels))
+        texts = sb.text_list()
+        check("distributed --what %s: the title names the string and the PI drive" % what,
+              any("distributed string, " in t and "nodes (2500 m), PI drive, set point 30 rpm, bit off bottom" in t
+                  and "relative to the top drive" in t for t in texts), repr(texts))
+        check("distributed --what %s: a PI drive has no stick line" % what, not stick_lines(sb))
+        run_ok("plot well.csv --what " + what, ["plot", csv, "--what", what, "--title", "T", "-o", a])
+        run_ok("plot -c well.ini --title T --what " + what,
+               ["plot"] + cfg + WELL_RUN + ["--what", what, "--title", "T", "-o", b])
+        sa, sb = Svg(a), Svg(b)
+        check("distributed --what %s: the CSV's curves equal the simulated ones" % what,
+              sa.ok and sb.ok and sa.curves() == sb.curves())
+    c = curve_data(Svg(os.path.join(d, "from-config.svg")), PAPER_COLOURS[0]) if Svg(b).ok else []
+    run_ok("plot -c well.ini --what velocity", ["plot"] + cfg + WELL_RUN + ["--what", "velocity", "-o", b])
+    c = curve_data(Svg(b), PAPER_COLOURS[0])
+    check("distributed Fig. 5: from rest, bit and drive still at t = 0", c and abs(c[0][0]) < 0.05 and
+          abs(c[0][1]) < 0.05, c[:1])
+
+    # depth profiles, against simulate --profile's stuck runs
+    prof = os.path.join(d, "profile.svg")
+    at = ",".join("%g" % t for t in PROFILE_TIMES)
+    run_ok("plot --what profile --at " + at, ["plot"] + cfg + WELL_RUN + ["--what", "profile", "--at", at, "-o", prof])
+    svg = Svg(prof)
+    if check("profile.svg parses as XML", svg.ok, getattr(svg, "error", "")):
+        check("profile.svg: 1200 x 800", (svg.width, svg.height) == ("1200pt", "800pt"), (svg.width, svg.height))
+        texts = svg.text_list()
+        for t in PROFILE_TIMES:
+            check("profile.svg: legend entry t = %g s" % t, "t = %g s" % t in texts, repr(texts))
+        for label in ("torque in the pipe above the node [N m]", "speed [rad/s]", "measured depth md [m]", "stuck",
+                      "Depth profiles of the distributed string"):
+            check("profile.svg: the text " + repr(label), label in texts, repr(texts))
+        colours = {c for c, _ in svg.polylines}
+        check("profile.svg: one colour per time", all(PALETTE[k] in colours for k in range(len(PROFILE_TIMES))),
+              sorted(colours))
+        # md downwards: the y tick label 0 above 2500 in the torque panel (PLplot's page y runs upwards)
+        left = [(y, v) for x, y, v in svg.numbers() if x < 100]
+        top = [y for y, v in left if v == 0]
+        bottom = [y for y, v in left if v == 2500]
+        check("profile.svg: md increases downwards (0 above 2500)", top and bottom and top[0] > bottom[0], left)
+        pcsv = os.path.join(d, "profile.csv")
+        run_ok("simulate --profile " + at,
+               ["simulate"] + cfg + WELL_RUN + ["--profile", at, "--profile-output", pcsv, "-o", os.devnull])
+        runs = stuck_runs(pcsv)
+        black = [p for colour, p in svg_fills(prof) if colour == "#000000"]
+        want = sum(runs.values())
+        check("profile.svg: one black bar in the strip per stuck run of simulate --profile (%r)" % runs,
+              want > 0 and len(black) == want, (len(black), want))
+    # the time x depth picture
+    dtp = os.path.join(d, "depth-time.svg")
+    run_ok("plot --what depth-time", ["plot"] + cfg + WELL_RUN + ["--what", "depth-time", "-o", dtp])
+    svg = Svg(dtp)
+    if check("depth-time.svg parses as XML", svg.ok, getattr(svg, "error", "")):
+        texts = svg.text_list()
+        for label in ("time t [s]", "measured depth md [m]", "speed [rad/s]",
+                      "Speed of the distributed string over time and depth"):
+            check("depth-time.svg: the text " + repr(label), label in texts, repr(texts))
+        info = [t for t in texts if t.startswith("black: stuck; ")]
+        check("depth-time.svg: says what is black and how it was sampled", len(info) == 1, repr(texts))
+        if info:
+            words = info[0].replace("(", " ").split()
+            rows, nodes, cols = int(words[2]), int(words[4]), int(words[-2])
+            check("depth-time.svg: at most 1000 x 500 cells (%d x %d of %d nodes)" % (cols, rows, nodes),
+                  0 < cols <= 1000 and 0 < rows <= 500 and rows <= nodes)
+        fills = svg_fills(dtp)
+        black = [p for colour, p in fills if colour == "#000000"]
+        check("depth-time.svg: stuck cells in black", len(black) > 10, len(black))
+        levels = {colour for colour, _ in fills} - {"#000000", "#FFFFFF"}
+        check("depth-time.svg: the speed in at most 48 colours, none black", 5 < len(levels) <= 48 + 2, len(levels))
+        # stuck at the bottom at the start, turning everywhere at the end (t = 12 s)
+        xs, ys = tick_axes(svg)
+        fx, fy = fit(xs), fit(ys)
+        early = [p for p in black if fx(min(x for x, _ in p)) < 1.0 and max(fy(y) for _, y in p) > 2000]
+        late = [p for p in black if fx(min(x for x, _ in p)) > 10.0]
+        check("depth-time.svg: stuck near the bit in the first second, nowhere after 10 s", early and not late,
+              (len(early), len(late)))
+        check("depth-time.svg: md increases downwards", fy(100) > fy(500), (fy(100), fy(500)))
+    # reproducible bytes, SVG and PNG
+    for what, extra in (("profile", ["--at", at]), ("depth-time", [])):
+        for ext in ("svg", "png"):
+            outs = [os.path.join(d, "%s-%d.%s" % (what, k, ext)) for k in (1, 2)]
+            for o in outs:
+                run_ok("plot --what %s -o .%s" % (what, ext), ["plot"] + cfg + WELL_RUN + ["--what", what] + extra +
+                       ["-o", o])
+            a1, a2 = read_bytes(outs[0]), read_bytes(outs[1])
+            check("plot --what %s .%s: two runs give the same bytes" % (what, ext), a1 and a1 == a2)
+    png = read_png(os.path.join(d, "depth-time-1.png"))
+    check("depth-time.png: 1100 x 720", png and png[:2] == (1100, 720), png and png[:2])
+    cwd = fresh_dir("distributed-default-name")
+    run_ok("plot --what depth-time (no -o)", ["plot"] + cfg + ["--duration", "2", "--dt", "0.01", "--what",
+                                                              "depth-time"], cwd=cwd)
+    run_ok("plot --what profile (no -o)", ["plot"] + cfg + ["--duration", "2", "--dt", "0.01", "--what", "profile",
+                                                           "--at", "1", "--format", "png"], cwd=cwd)
+    check("the default file names: depth-time.svg, profile.png",
+          sorted(os.listdir(cwd)) == ["depth-time.svg", "profile.png"], os.listdir(cwd))
+
+    # bad options: exit 2, one line, nothing written, an existing target untouched
+    e = fresh_dir("distributed-errors")
+    target = write(os.path.join(e, "existing.svg"), "keep me\n")
+    keep = (target, b"keep me\n")
+    before = sorted(os.listdir(e))
+
+    def err(name, args, status, needles=()):
+        expect_error(name, ["plot"] + args + ["-o", target], status, needles, folder=e, before=before, untouched=keep)
+
+    prof = cfg + WELL_RUN + ["--what", "profile"]
+    err("--what profile without --at", prof, 2, ["--what profile", "--at"])
+    err("--at with --what velocity", cfg + ["--what", "velocity", "--at", "1"], 2, ["--at"])
+    err("--at with the default figure", cfg + ["--at", "1"], 2, ["--at"])
+    for bad, needle in (("2,1", "increase"), ("1,,2", "--at"), ("-1", ">= 0"), ("x", "--at"), ("1,", "missing"),
+                        ("nan", "--at"), ("", "--at")):
+        err("--at %r" % bad, prof + ["--at", bad], 2, [needle])
+    err("--at after the end of the run", prof + ["--at", "13"], 2, ["--at", "--duration"])
+    err("--at with 11 times", prof + ["--at", ",".join(str(k) for k in range(11))], 2, ["at most 10"])
+    err("--at without a value", cfg + ["--what", "profile", "--at"], 2, ["--at"])
+    err("--what profile from a CSV", ["--what", "profile", "--at", "1", csv], 2, ["CSV"])
+    err("--what depth-time from a CSV", ["--what", "depth-time", csv], 2, ["CSV"])
+    err("--what depth-time on the pendulum", ["--what", "depth-time"], 2, ["distributed"])
+    err("--what profile on the lumped string", LUMPED + ["--what", "profile", "--at", "1"], 2, ["distributed"])
+    err("--case 2 of one case", cfg + WELL_RUN + ["--what", "depth-time", "--case", "2"], 2, ["--case", "1 to 1"])
+    err("--case 0.5", cfg + WELL_RUN + ["--what", "depth-time", "--case", "0.5"], 2, ["--case"])
+    err("--case with --what velocity", cfg + ["--what", "velocity", "--case", "1"], 2, ["--case"])
+    err("--what depth-map", cfg + ["--what", "depth-map"], 2, ["--what", "depth-time"])
+    err("a bad distributed key", cfg + ["--what", "depth-time", "-s", "string.cell_length=-1"], 2,
+        ["string.cell_length"])
+    under_file = os.path.join(ini, "x.svg")
+    expect_error("--what depth-time -o under a regular file", ["plot"] + cfg + WELL_RUN +
+                 ["--what", "depth-time", "-o", under_file], 1, [under_file], folder=e, before=before)
+    expect_error("--what profile -o a missing folder", ["plot"] + prof + ["--at", "1", "-o",
+                                                                         os.path.join(e, "no", "p.svg")],
+                 1, ["p.svg"], folder=e, before=before)
+
+
 def test_stdin():
     d = fresh_dir("stdin")
     for mode in ("devnull", "closed", "pipe"):
@@ -745,7 +970,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="stickslip-plot-") as tmp:
         TMP = tmp
         for t in (test_study, test_svg_golden, test_summary, test_reproducible, test_png, test_csv_input,
-                  test_errors, test_lumped, test_stdin):
+                  test_errors, test_lumped, test_distributed, test_stdin):
             if STUDY is None and t is not test_study:
                 check(t.__name__ + ": needs the study's figures", False)
                 continue
