@@ -77,3 +77,7 @@ add_test(NAME test_layout COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layout/check
 # study load PLplot through the plotting module; without the module they fail
 # with one line (Python 3 standard library only; no timing).
 add_test(NAME test_startup COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/startup/test_startup.py $<TARGET_FILE:stickslip>)
+# The distributed string through the CLI (issue 11): closed forms of a straight
+# inclined hole, steady rotation, off-bottom start-up (exact and band laws),
+# convergence of the lumped string on it, depth profiles.
+add_test(NAME test_distributed COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_distributed.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})

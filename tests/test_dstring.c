@@ -225,6 +225,7 @@ static ss_dstring *random_string(rng *r, size_t n, int inertia_ends)
     double T = Z * s->drive.speed * logu(r, 0.1, 5.0);
     s->bit.static_torque = T;
     s->bit.kinetic_torque = T * u01(r);
+    s->bit_damping = u01(r) < 0.5 ? 0.0 : Z * u01(r);
     if (inertia_ends) {
         s->drive.mode = SS_DRIVE_PI;
         s->drive_inertia = logu(r, 100.0, 5000.0);
@@ -398,13 +399,14 @@ static void test_end_steps(void)
 
         /* the bit in slip through a whole step (no switch) */
         double Z = s->impedance[0], J = logu(&r, 0.1, 1000.0), Fk = Z * logu(&r, 0.01, 10.0);
-        ss_bit_node bn = {J, Z, Fk * 1.5, Fk, s->step};
+        double C = u01(&r) < 0.5 ? 0.0 : Z * u01(&r);
+        ss_bit_node bn = {J, Z + C, Fk * 1.5, Fk, s->step};
         double w = logu(&r, 0.5, 20.0), a0 = Z * w + Fk * logu(&r, 0.5, 3.0), a1 = a0 * (1.0 + 0.2 * (u01(&r) - 0.5));
         int sigma = 1;
         ss_bit_step out;
         double wb = w;
         CHECK(ss_dstring_bit_step(&bn, &wb, &sigma, a0, a1, &out) == SS_OK, "bit step");
-        bit_ode bo = {J, Z, Fk, a0, a1, s->step};
+        bit_ode bo = {J, Z + C, Fk, a0, a1, s->step};
         double z[2] = {w, 0.0};
         rk4(bit_rhs, &bo, s->step, 2000, z);
         if (sigma == 1 && z[0] > 0.0) {

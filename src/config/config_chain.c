@@ -92,6 +92,7 @@ static int place_damping(const ss_config *cfg, const ss_params *p, ss_chain *ch,
 {
     size_t b = ch->nodes - 1;
     ch->ground_damping[0] += value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
+    ch->ground_damping[b] += value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
     /* Rayleigh's mass-proportional part (mud drag), below the drive. */
     double alpha = value_or(cfg, SS_SET_STRING_MASS_DAMPING, 0.0);
     for (size_t i = 1; i <= b; i++) {

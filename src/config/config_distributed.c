@@ -251,6 +251,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     s->drive_inertia = value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
     s->drive_damping = value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
     s->bit_inertia = value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
+    s->bit_damping = value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
     s->bit.law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
     s->bit.static_torque = on_bottom ? p.static_torque[i] : 0.0;
     s->bit.kinetic_torque = on_bottom ? p.kinetic_torque : 0.0;

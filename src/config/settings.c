@@ -108,6 +108,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "(Aarsnes & Shor use 1)"},
     [SS_SET_BIT_ON_BOTTOM] = {"bit", "on_bottom", NAME, "", "true", -INFINITY, 0, "true or false",
      "distributed string: false lifts the bit off bottom (no bit friction, no WOB in the string)"},
+    [SS_SET_BIT_DAMPING] = {"bit", "damping", NUM, "N m s/rad", "0", 0.0, 0, ">= 0",
+     "lumped and distributed strings: damper from the bit to the ground"},
     [SS_SET_SURVEY_FILE] = {"survey", "file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
      "well survey: CSV with columns md_m, inc_deg, azi_deg (instead of [survey.N]; vertical when neither)"},
     [SS_SET_SURVEY_MD] = {"survey", "md", NUM, "m", NULL, 0.0, 0, ">= 0", "measured depth of survey station N"},

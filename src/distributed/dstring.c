@@ -88,7 +88,8 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
                             "(their half cells' go to the nodes next to them)");
     if ((st = check_value(s->stick_speed, "contact.stick_speed", 0, err)) ||
         (st = check_value(s->drive_damping, "drive.damping", 0, err)) ||
-        (st = check_value(s->bit_inertia, "bit.inertia", 0, err)))
+        (st = check_value(s->bit_inertia, "bit.inertia", 0, err)) ||
+        (st = check_value(s->bit_damping, "bit.damping", 0, err)))
         return st;
     switch (s->drive.mode) {
     case SS_DRIVE_SPEED:

@@ -6,7 +6,8 @@
  * squaring), so a step costs a few products. The bit's inertia with
  * Coulomb friction is piecewise linear: in slip its speed is
  *   w(u) = w_s e^{-x} + F0 (1 - e^{-x}) + (A1/Z) u g(x),  x = Z u / J,
- * with F0 = (a(s) - sigma Fk)/Z, A1 the slope of the arriving wave and
+ * with F0 = (a(s) - sigma Fk)/Z, A1 the slope of the arriving wave (Z here
+ * the impedance and the bit's damper together) and
  * g(x) = 1 - (1 - e^{-x})/x, written so that nothing cancels when x is
  * small; the end of a slip is the first root of w inside the step, found
  * by Newton's method inside a bracket that the convexity of w gives.
@@ -235,7 +236,7 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
             }
             continue;
         }
-        slip_law L = {ws, (as - sg * b->kinetic) / b->impedance, slope / b->impedance, b->impedance / b->inertia};
+        slip_law L = {ws, (as - sg * b->kinetic) / b->resistance, slope / b->resistance, b->resistance / b->inertia};
         double H = h - s, angle;
         double wH = slip_speed(&L, H, NULL, &angle);
         /* sigma w is convex or concave in u (its second derivative has the

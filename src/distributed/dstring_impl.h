@@ -32,11 +32,12 @@ void ss_dstring_drive_step(const ss_drive_map *m, double x[2], double b0, double
 double ss_dstring_drive_torque(const ss_drive_map *m, const double x[2]);
 
 /* The bit with inertia J > 0 at the lower end of a segment of impedance Z,
- * Coulomb friction (static limit Fs >= kinetic Fk): with a the wave
- * arriving from above, J w' = a - Z w - Fk sign(w) in slip; stuck while
- * |a| <= Fs (the torque that holds it is the string's, a, at w = 0). */
+ * a damper C to the ground and Coulomb friction (static limit Fs >= kinetic
+ * Fk): with a the wave arriving from above, J w' = a - (Z + C) w -
+ * Fk sign(w) in slip; stuck while |a| <= Fs (the torque that holds it is
+ * the string's, a, at w = 0). resistance is Z + C. */
 typedef struct ss_bit_node {
-    double inertia, impedance, static_limit, kinetic, h;
+    double inertia, resistance, static_limit, kinetic, h;
 } ss_bit_node;
 
 typedef struct ss_bit_step {

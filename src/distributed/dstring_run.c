@@ -146,9 +146,10 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
         L->drag = s->drag[k];
     }
     /* a massless bit is a node with nothing below it */
-    node_law bit_law = {2.0 * s->impedance[n - 2], 0.0, 1.0 / s->impedance[n - 2], s->bit.static_torque,
-                        s->bit.kinetic_torque, 0.0};
-    ss_bit_node bit = {s->bit_inertia, s->impedance[n - 2], s->bit.static_torque, s->bit.kinetic_torque, s->step};
+    node_law bit_law = {2.0 * s->impedance[n - 2], 0.0, 1.0 / (s->impedance[n - 2] + s->bit_damping),
+                        s->bit.static_torque, s->bit.kinetic_torque, s->bit_damping};
+    ss_bit_node bit = {s->bit_inertia, s->impedance[n - 2] + s->bit_damping, s->bit.static_torque,
+                       s->bit.kinetic_torque, s->step};
     int bit_massive = s->bit_inertia > 0.0;
     const double h = s->step, Z0 = s->impedance[0], band = s->stick_speed;
     int speed_mode = s->drive.mode == SS_DRIVE_SPEED;
@@ -257,6 +258,7 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
         double a_bit = r.a_prev[n - 2];
         if (bit_massive) {
             ss_bit_step out;
+            double w_before = bit_speed;
             if (ss_dstring_bit_step(&bit, &bit_speed, &bit_sigma, a_bit_last, a_bit, &out)) {
                 st = ss_error_set(err, SS_ERR_NUMERIC, "", "the bit switched more than 16 times in the step at t = %g s",
                                   t);
@@ -264,6 +266,7 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
             }
             bit_angle += out.angle;
             sum.dissipated_bit += out.dissipated;
+            sum.dissipated_drag += 0.5 * s->bit_damping * (w_before * w_before + bit_speed * bit_speed) * h;
             sum.breakaways += out.breakaways;
             bit_friction = bit_sigma != 0 ? bit_sigma * s->bit.kinetic_torque : a_bit;
         } else {
@@ -276,6 +279,7 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
             bit_sigma = state;
             bit_friction = F;
             sum.dissipated_bit += F * bit_speed * h;
+            sum.dissipated_drag += s->bit_damping * bit_speed * bit_speed * h;
         }
         a_bit_last = a_bit;
         r.b[n - 1] = a_bit - 2.0 * s->impedance[n - 2] * bit_speed;

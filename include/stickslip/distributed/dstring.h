@@ -47,6 +47,7 @@ typedef struct ss_dstring {
     double drive_inertia; /* kg m^2, > 0 for TORQUE and PI */
     double drive_damping; /* N m s/rad from the drive to the ground */
     double bit_inertia;   /* kg m^2 at the bit node; 0: a massless end */
+    double bit_damping;   /* N m s/rad from the bit to the ground */
     ss_friction bit;      /* the bit's Coulomb friction (static, kinetic torques; zeros off bottom) */
 } ss_dstring;
 
