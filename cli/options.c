@@ -402,7 +402,7 @@ int cli_load_config(const cli_common *c, ss_config **out)
 
 int cli_config_fail(const cli_common *c, const ss_error *err)
 {
-    return cli_fail(err->status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
+    return cli_fail(err->status == SS_ERR_NOMEM || err->status == SS_ERR_IO ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
                     c->config_path ? c->config_path : "", c->config_path ? ": " : "", err->message);
 }
 
