@@ -80,6 +80,12 @@ set(STICKSLIP_SOURCES
   src/distributed/dstring_modes.c
   src/distributed/dstring_run.c
 )
+# The distributed string's node loop is written without branches; the
+# compiler puts it in vector lanes only when it may take FP comparisons as
+# not trapping (no exception flags are read anywhere; values are the same).
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/distributed/dstring_run.c PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+endif()
 # LAPACK (eigen-decompositions of the lumped string) and SUNDIALS CVODE with
 # its serial vector and dense solver (Debian: liblapack-dev, libsundials-dev,
 # which ships no pkg-config file).

@@ -33,6 +33,7 @@ bench: build
 	./$(BUILD)/bench/bench_chain
 	./$(BUILD)/bench/bench_startup ./$(BUILD)/stickslip
 	./$(BUILD)/bench/bench_map
+	./$(BUILD)/bench/bench_dstring
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan

@@ -27,3 +27,7 @@ add_executable(bench_map bench_map.c)
 target_link_libraries(bench_map PRIVATE stickslip_static)
 target_compile_definitions(bench_map PRIVATE STICKSLIP_CLI="$<TARGET_FILE:stickslip>")
 add_dependencies(bench_map stickslip)
+# bench_dstring: the distributed string's real-time factor at 1 m and 10 m
+# cells and its memory (issue 11).
+add_executable(bench_dstring bench_dstring.c)
+target_link_libraries(bench_dstring PRIVATE stickslip_static)

@@ -23,14 +23,14 @@
 #include "distributed/dstring_impl.h"
 #include "stickslip/pendulum/solver.h"
 
-/* The per-node constants of the inner loop. */
+/* The per-node constants of a massless node (the bit's when it is one). */
 typedef struct node_law {
     double up2, down2; /* 2 Zu, 2 Zd */
     double inv_sum;    /* 1 / (Zu + Zd + C) */
     double fs, fk, drag;
 } node_law;
 
-/* The contact rule at a massless node: its new speed and state from the
+/* The contact rule at one massless node: its new speed and state from the
  * net arriving torque D (see the header comment); *friction gets F. */
 static inline double node_speed(const node_law *L, double D, signed char *state, double w_prev, double band,
                                 double *friction)
@@ -66,34 +66,81 @@ static inline double node_speed(const node_law *L, double D, signed char *state,
     return (D - s * L->fk) * L->inv_sum;
 }
 
+/* The nodes along the string, k = 1 .. n-2, in arrays (one per constant,
+ * so the exact rule runs without branches, in vector lanes). */
+typedef struct node_arrays {
+    double *z2; /* [n-1] 2 Z of each segment: node k has 2 Zu = z2[k-1] and 2 Zd = z2[k] */
+    double *inv_sum, *fs, *fk, *drag;
+    double *state; /* +1, 0, -1 */
+} node_arrays;
+
+/* One step of every node along the string by the exact rule, written
+ * without branches: a node slides forward if it did and D > Fk, or if
+ * D > Fs; backward likewise; else it is stuck (speed 0). The same choices
+ * as node_speed's. Adds F w and C w^2 to *contact and *drag. */
+static void step_nodes_exact(size_t n, const node_arrays *restrict L, const double *restrict a_prev,
+                             const double *restrict b_prev, double *restrict a, double *restrict b,
+                             double *restrict w_out, double *contact, double *drag)
+{
+    double *restrict state = L->state;
+    const double *restrict fk_of = L->fk, *restrict fs_of = L->fs, *restrict inv = L->inv_sum;
+    const double *restrict z2 = L->z2;
+    for (size_t k = 1; k + 1 < n; k++) {
+        double ai = a_prev[k - 1], bi = b_prev[k + 1], D = ai - bi;
+        double fk = fk_of[k], fs = fs_of[k], st = state[k];
+        double keep = (st * D > st * st * fk) ? st : 0.0; /* it slid that way and D still exceeds Fk */
+        double sign = D > fs ? 1.0 : D < -fs ? -1.0 : keep;
+        double w = (D - sign * fk) * inv[k] * fabs(sign); /* 0 when stuck */
+        state[k] = sign;
+        w_out[k] = w;
+        a[k] = bi + z2[k] * w;
+        b[k] = ai - z2[k - 1] * w;
+    }
+    /* the energy, in a pass of its own (two partial sums) */
+    double f0 = 0.0, f1 = 0.0, c0 = 0.0, c1 = 0.0;
+    const double *restrict dr = L->drag;
+    size_t k = 1;
+    for (; k + 2 < n; k += 2) {
+        f0 += state[k] * fk_of[k] * w_out[k];
+        f1 += state[k + 1] * fk_of[k + 1] * w_out[k + 1];
+        c0 += dr[k] * w_out[k] * w_out[k];
+        c1 += dr[k + 1] * w_out[k + 1] * w_out[k + 1];
+    }
+    for (; k + 1 < n; k++) {
+        f0 += state[k] * fk_of[k] * w_out[k];
+        c0 += dr[k] * w_out[k] * w_out[k];
+    }
+    *contact += f0 + f1;
+    *drag += c0 + c1;
+}
+
 typedef struct run_buffers {
-    double *block; /* the one allocation the five arrays share (a and b swap with a_prev and b_prev) */
+    double *block; /* the one allocation the arrays share (a and b swap with a_prev and b_prev) */
     double *a, *b, *a_prev, *b_prev, *w;
-    signed char *state;
-    node_law *law;
+    node_arrays law;
+    signed char *state; /* the view's: 0 stuck, +-1 slipping */
 } run_buffers;
 
 static void free_buffers(run_buffers *r)
 {
     free(r->block);
-    free(r->law);
     free(r->state);
 }
 
 static int alloc_buffers(run_buffers *r, size_t n)
 {
     memset(r, 0, sizeof *r);
-    r->block = r->a = calloc(5 * n, sizeof *r->a);
-    r->law = calloc(n, sizeof *r->law);
+    r->block = calloc(11 * n, sizeof *r->block);
     r->state = calloc(n, sizeof *r->state);
-    if (!r->block || !r->law || !r->state) {
+    if (!r->block || !r->state) {
         free_buffers(r);
         return SS_ERR_NOMEM;
     }
-    r->b = r->a + n;
-    r->a_prev = r->a + 2 * n;
-    r->b_prev = r->a + 3 * n;
-    r->w = r->a + 4 * n;
+    double *p = r->block;
+    double **arrays[11] = {&r->a, &r->b, &r->a_prev, &r->b_prev, &r->w, &r->law.z2,
+                           &r->law.inv_sum, &r->law.fs, &r->law.fk, &r->law.drag, &r->law.state};
+    for (int i = 0; i < 11; i++)
+        *arrays[i] = p + (size_t)i * n;
     return SS_OK;
 }
 
@@ -137,13 +184,12 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
     if (alloc_buffers(&r, n))
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for a string of %zu nodes", n);
     for (size_t k = 1; k + 1 < n; k++) {
-        node_law *L = &r.law[k];
-        L->up2 = 2.0 * s->impedance[k - 1];
-        L->down2 = 2.0 * s->impedance[k];
-        L->inv_sum = 1.0 / (s->impedance[k - 1] + s->impedance[k] + s->drag[k]);
-        L->fs = s->contact_static[k];
-        L->fk = s->contact_kinetic[k];
-        L->drag = s->drag[k];
+        r.law.z2[k - 1] = 2.0 * s->impedance[k - 1];
+        r.law.z2[k] = 2.0 * s->impedance[k];
+        r.law.inv_sum[k] = 1.0 / (s->impedance[k - 1] + s->impedance[k] + s->drag[k]);
+        r.law.fs[k] = s->contact_static[k];
+        r.law.fk[k] = s->contact_kinetic[k];
+        r.law.drag[k] = s->drag[k];
     }
     /* a massless bit is a node with nothing below it */
     node_law bit_law = {2.0 * s->impedance[n - 2], 0.0, 1.0 / (s->impedance[n - 2] + s->bit_damping),
@@ -196,6 +242,8 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
             sum.rows++;
             int stop = fn && fn(user, &smp);
             if (!stop && view_fn) {
+                for (size_t k = 1; k + 1 < n; k++)
+                    r.state[k] = (signed char)r.law.state[k];
                 r.w[0] = w0;
                 r.w[n - 1] = bit_speed;
                 r.state[0] = (signed char)((w0 > 0.0) - (w0 < 0.0));
@@ -241,15 +289,21 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
 
         /* the massless nodes along the string */
         double contact = 0.0, drag = 0.0;
-        for (size_t k = 1; k + 1 < n; k++) {
-            const node_law *L = &r.law[k];
-            double ai = r.a_prev[k - 1], bi = r.b_prev[k + 1], F;
-            double w = node_speed(L, ai - bi, &r.state[k], r.w[k], band, &F);
-            r.w[k] = w;
-            r.a[k] = bi + L->down2 * w;
-            r.b[k] = ai - L->up2 * w;
-            contact += F * w;
-            drag += L->drag * w * w;
+        if (band > 0.0) {
+            for (size_t k = 1; k + 1 < n; k++) {
+                node_law L = {r.law.z2[k - 1], r.law.z2[k], r.law.inv_sum[k], r.law.fs[k], r.law.fk[k], r.law.drag[k]};
+                double ai = r.a_prev[k - 1], bi = r.b_prev[k + 1], F;
+                signed char state = (signed char)r.law.state[k];
+                double w = node_speed(&L, ai - bi, &state, r.w[k], band, &F);
+                r.law.state[k] = state;
+                r.w[k] = w;
+                r.a[k] = bi + L.down2 * w;
+                r.b[k] = ai - L.up2 * w;
+                contact += F * w;
+                drag += L.drag * w * w;
+            }
+        } else {
+            step_nodes_exact(n, &r.law, r.a_prev, r.b_prev, r.a, r.b, r.w, &contact, &drag);
         }
         sum.dissipated_contact += contact * h;
         sum.dissipated_drag += drag * h;
