@@ -22,7 +22,9 @@ int cli_cmd_keys(int argc, char **argv)
     for (size_t i = 0; i < ss_setting_count(); i++) {
         const ss_setting *s = ss_setting_at(i);
         char key[64];
-        snprintf(key, sizeof key, "%s%s.%s", s->section, strcmp(s->section, "section") == 0 ? ".N" : "", s->name);
+        int numbered = strcmp(s->section, "section") == 0 ||
+                       (strcmp(s->section, "survey") == 0 && strcmp(s->name, "file") != 0);
+        snprintf(key, sizeof key, "%s%s.%s", s->section, numbered ? ".N" : "", s->name);
         printf("%-24s %-10s %-22s %-24s %s\n", key, *s->unit ? s->unit : "-",
                s->default_value ? s->default_value : "none", s->allowed, s->doc);
     }
@@ -30,6 +32,9 @@ int cli_cmd_keys(int argc, char **argv)
            "mu_s/mu_k (with bit.radius and bit.wob) or static_torque/kinetic_torque; either\n"
            "damping.ratio or damping.coefficient ([chain] may give its dampers instead). Lists hold\n"
            "whitespace-separated numbers (friction: one case each; chain: one per node or spring, at\n"
-           "most 64). Numbers use '.' as decimal point. The lumped string: docs/lumped.md.\n");
+           "most 64). Numbers use '.' as decimal point. The lumped string: docs/lumped.md. The\n"
+           "distributed string (string.model = distributed) takes [section.N], its well from\n"
+           "[survey.N] stations (md, inc, azi; minimum curvature) or survey.file, and needs no\n"
+           "damping keys: docs/distributed.md.\n");
     return cli_finish_stdout();
 }

@@ -44,8 +44,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_START_THETA_REL] = {"start", "theta_rel", NUM, "rad", NULL, -INFINITY, 0, "finite", "initial theta_B - phi t for --start state"},
     [SS_SET_START_BIT_SPEED] = {"start", "bit_speed", NUM, "rad/s", NULL, -INFINITY, 0, "finite", "initial bit speed for --start state"},
     /* The lumped string, its top drive and bit friction (issue 6, docs/lumped.md). */
-    [SS_SET_STRING_MODEL] = {"string", "model", NAME, "", "pendulum", -INFINITY, 0, "pendulum or lumped",
-     "the seed's one-inertia pendulum, or the lumped string of string.elements elements"},
+    [SS_SET_STRING_MODEL] = {"string", "model", NAME, "", "pendulum", -INFINITY, 0, "pendulum, lumped or distributed",
+     "the seed's one-inertia pendulum, the lumped string of string.elements elements, or the distributed "
+     "string (waves along it, friction along a survey)"},
     [SS_SET_STRING_ELEMENTS] = {"string", "elements", NUM, "", "50", 1.0, 0, "a whole number from 1 to 100000",
      "elements of the lumped string, shared among sections by wave travel time"},
     [SS_SET_STRING_MASS_DAMPING] = {"string", "mass_damping", NUM, "1/s", "0", 0.0, 0, ">= 0",
@@ -95,9 +96,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
     /* The distributed string in its well (issue 11, docs/distributed.md). */
     [SS_SET_STRING_CELL_LENGTH] = {"string", "cell_length", NUM, "m", "2", 0.0, 1, "> 0",
      "distributed string: longest cell; the time step is its travel time in the fastest section"},
-    [SS_SET_STRING_VISCOUS_DRAG] = {"string", "viscous_drag", NUM, "N m s/rad per m", "0", 0.0, 0, ">= 0",
-     "distributed string: viscous drag k_v of the mud on the pipe, per metre"},
-    [SS_SET_MUD_DENSITY] = {"mud", "density", NUM, "kg/m^3", "0", 0.0, 0, ">= 0 and below the pipe's",
+    [SS_SET_STRING_VISCOUS_DRAG] = {"string", "viscous_drag", NUM, "N s/rad", "0", 0.0, 0, ">= 0",
+     "distributed string: viscous drag k_v of the mud on the pipe, per metre (N m s/rad per m)"},
+    [SS_SET_MUD_DENSITY] = {"mud", "density", NUM, "kg/m^3", "0", 0.0, 0, ">= 0, below the pipe's",
      "distributed string: mud density, for the buoyed weight (0: in air)"},
     [SS_SET_CONTACT_MU_S] = {"contact", "mu_s", NUM, "", "0", 0.0, 0, ">= contact.mu_k",
      "distributed string: static friction coefficient of the pipe on the hole wall"},
