@@ -116,7 +116,10 @@ memcheck: build
 	  echo "cli-lumped-cycle 0 $$bin cycle --model lumped --elements 10 --duration 20 --json"; \
 	  echo "cli-lumped-pi 0 $$bin simulate --model lumped --elements 10 -s drive.mode=pi -s drive.inertia=500 --duration 5 -o lumped.csv"; \
 	  echo "cli-lumped-nlc 0 $$bin cycle -c $$src/examples/navarro-lopez-cortes.ini --duration 60 --settle 30"; \
-	  echo "cli-lumped-plot 0 $$bin plot --model lumped --elements 5 --what all -o lumped.svg"; } >>runs && \
+	  echo "cli-lumped-plot 0 $$bin plot --model lumped --elements 5 --what all -o lumped.svg"; \
+	  echo "cli-dist-params 0 $$bin params --json -c $$src/examples/deviated-well.ini"; \
+	  echo "cli-dist-simulate 0 $$bin simulate -c $$src/examples/deviated-well.ini -s string.cell_length=20 --duration 3 --dt 0.01 -o dist.csv --profile 1,2 --profile-output profile.csv"; \
+	  echo "cli-dist-plot 0 $$bin plot -c $$src/examples/deviated-well.ini -s string.cell_length=20 --duration 3 --dt 0.01 --what depth-time -o depth-time.png"; } >>runs && \
 	xargs -P $(MEMCHECK_JOBS) -L 1 sh -c "$$MEMCHECK_RUN" run <runs || exit 1; \
 	echo "memcheck: $$(wc -l <runs) runs in $$(( $$(date +%s) - t0 )) s, $(MEMCHECK_JOBS) at a time; logs in $(MEMCHECK_DIR)"; \
 	if ls *.fail >/dev/null 2>&1; then echo "memcheck: FAILED: $$(ls *.fail | sed 's/\.fail$$//' | tr '\n' ' ')"; exit 1; fi

@@ -1,6 +1,6 @@
 # libFuzzer targets for the readers of untrusted text (README.md here):
 # config (INI file), override (-s), csv (plot's CSV reader), number
-# (ss_number_parse and the CSV number writer). Standalone: compiles the
+# (ss_number_parse and the CSV number writer), survey (a well survey CSV). Standalone: compiles the
 # library and the CLI sources each target needs with clang, instrumented for
 # libFuzzer + AddressSanitizer + UndefinedBehaviorSanitizer, into build/.
 #   make            build every target
@@ -8,16 +8,16 @@
 #   make clean
 CC = clang
 FUZZ_SECONDS ?= 60
-TARGETS = config override csv number
+TARGETS = config override csv number survey
 B = build
 
 SAN = -fsanitize=address,undefined -fno-sanitize-recover=all
 WARN = -Wall -Wextra -Wpedantic -Wshadow -Werror
 CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer $(WARN) $(SAN) -fsanitize=fuzzer-no-link
-CPPFLAGS = -I../include -I../src -I../cli $(shell pkg-config --cflags inih) \
+CPPFLAGS = -I../include -I../src -I../cli $(shell pkg-config --cflags inih libcjson) \
            -DSTICKSLIP_VERSION='"fuzz"' -DSTICKSLIP_REVISION='"fuzz"'
 LDFLAGS = $(SAN) -fsanitize=fuzzer
-LDLIBS = $(shell pkg-config --libs inih) -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
+LDLIBS = $(shell pkg-config --libs inih libcjson) -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
          -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband $(shell pkg-config --libs lapack) -lm
 
 LIB_OBJ = $(patsubst ../src/%.c,$(B)/obj/src/%.o,$(wildcard ../src/*/*.c))
@@ -29,8 +29,9 @@ all: $(TARGETS:%=$(B)/fuzz_%)
 
 $(B)/fuzz_config: $(B)/obj/fuzz/fuzz_config.o $(call cli,options) $(COMMON)
 $(B)/fuzz_override: $(B)/obj/fuzz/fuzz_override.o $(call cli,options) $(COMMON)
-$(B)/fuzz_csv: $(B)/obj/fuzz/fuzz_csv.o $(call cli,plot_csv plot_data history output format options) $(COMMON)
+$(B)/fuzz_csv: $(B)/obj/fuzz/fuzz_csv.o $(call cli,plot_csv plot_data history output format options distributed lumped json_out) $(COMMON)
 $(B)/fuzz_number: $(B)/obj/fuzz/fuzz_number.o $(call cli,format) $(COMMON)
+$(B)/fuzz_survey: $(B)/obj/fuzz/fuzz_survey.o $(COMMON)
 
 $(TARGETS:%=$(B)/fuzz_%):
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
