@@ -692,6 +692,25 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
     p->string_model = strcmp(model, "lumped") == 0        ? SS_STRING_LUMPED
                       : strcmp(model, "distributed") == 0 ? SS_STRING_DISTRIBUTED
                                                           : SS_STRING_PENDULUM;
+    if (p->string_model != SS_STRING_DISTRIBUTED) {
+        /* the well's keys act on the distributed string only: refuse them
+         * elsewhere rather than leave them without effect */
+        static const enum ss_setting_id well_keys[] = {
+            SS_SET_SURVEY_FILE,  SS_SET_MUD_DENSITY,         SS_SET_CONTACT_MU_S,       SS_SET_CONTACT_MU_K,
+            SS_SET_CONTACT_STICK_SPEED, SS_SET_STRING_CELL_LENGTH, SS_SET_STRING_VISCOUS_DRAG, SS_SET_BIT_ON_BOTTOM};
+        for (size_t i = 0; i < sizeof well_keys / sizeof well_keys[0]; i++)
+            if (global(cfg, well_keys[i])->set) {
+                const ss_setting *k = ss_setting_at(well_keys[i]);
+                return ss_error_set(err, SS_ERR_INPUT, "string.model",
+                                    "%s.%s acts on the distributed string only: set string.model = distributed "
+                                    "(--model distributed) or leave it out",
+                                    k->section, k->name);
+            }
+        if (cfg->group[GROUP_STATION].n)
+            return ss_error_set(err, SS_ERR_INPUT, "string.model",
+                                "[survey.N] acts on the distributed string only: set string.model = distributed "
+                                "(--model distributed) or leave it out");
+    }
     if (p->string_model == SS_STRING_DISTRIBUTED) {
         if (p->chain_given || p->n_sections == 0)
             return ss_error_set(err, SS_ERR_INPUT, "string.model",
