@@ -40,9 +40,14 @@ static const char help[] =
     "surface_torque_max_Nm, surface_torque_mean_Nm, ssi_speed, ssi_torque}]}. method is the path\n"
     "that ended the run; exact_until_s, when not null, is when the exact path handed over to cvode\n"
     "(its rounding could not resolve the bit's speed any more).\n"
+    "With string.model = distributed (--model distributed) each case is measured over the window\n"
+    "(no verdict is proven on it yet): the string sticks while any part with friction is stuck (a\n"
+    "cell in contact, the bit on bottom) and breaks away when the last one moves; the same JSON\n"
+    "with model \"distributed\", without nodes, method and exact_until_s.\n"
     "\n"
     "options:\n"
-    "  --duration S          lumped string: measure a fixed window instead of a verdict: length of\n"
+    "  --duration S          lumped and distributed strings: measure a fixed window (lumped: instead\n"
+    "                        of a verdict): length of\n"
     "                        each run (default run.duration, 60 s)\n"
     "  --settle S            lumped string: fixed window: time left out before measuring (default\n"
     "                        run.settle, 30 s, or half of a shorter --duration)\n"
@@ -162,7 +167,9 @@ static int lumped_cycle(const cli_common *c, double duration, double settle)
     int st = cli_load_config(c, &cfg);
     if (!st)
         st = cli_resolve(c, cfg, &p);
-    if (!st && isnan(duration) && isnan(settle) && !ss_config_chain_windowed(cfg)) {
+    /* The distributed string has no verdict yet: always a window. */
+    int distributed = !st && p.string_model == SS_STRING_DISTRIBUTED;
+    if (!st && !distributed && isnan(duration) && isnan(settle) && !ss_config_chain_windowed(cfg)) {
         static ss_chain_verdict verdicts[SS_MAX_CASES];
         st = cli_lumped_verdicts(cfg, &p, verdicts);
         if (!st && c->json)
@@ -216,9 +223,7 @@ int cli_cmd_cycle(int argc, char **argv)
     ss_params p;
     ss_cycle cycles[SS_MAX_CASES];
     int st = cli_load_params(&c, &p);
-    if (!st)
-        st = cli_model_supported(&p, "cycle");
-    if (!st && p.string_model == SS_STRING_LUMPED)
+    if (!st && p.string_model != SS_STRING_PENDULUM)
         return lumped_cycle(&c, duration, settle);
     if (!st && (!isnan(duration) || !isnan(settle)))
         return cli_fail(CLI_EXIT_INPUT, "cycle: %s is for the lumped string (string.model = lumped); the pendulum's "

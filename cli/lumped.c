@@ -81,7 +81,8 @@ int cli_lumped_cycles(ss_config *cfg, const ss_params *p, double duration, doubl
     if (ss_config_set_number(cfg, "run.duration", duration, &err) || ss_config_set_number(cfg, "run.settle", settle, &err))
         return cli_fail(CLI_EXIT_INPUT, "%s", err.message);
     for (size_t i = 0; i < p->n_cases; i++) {
-        int st = ss_config_chain_cycle(cfg, i, &cycles[i], &err);
+        int st = p->string_model == SS_STRING_DISTRIBUTED ? ss_config_dstring_cycle(cfg, i, &cycles[i], &err)
+                                                          : ss_config_chain_cycle(cfg, i, &cycles[i], &err);
         if (st) {
             char label[64];
             cli_case_label(p, i, label, sizeof label);
@@ -94,10 +95,16 @@ int cli_lumped_cycles(ss_config *cfg, const ss_params *p, double duration, doubl
 
 void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
 {
-    printf("Lumped string, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", p->nodes, settle, duration,
-           p->n_cases ? method_name(cy[0].method) : "");
-    printf("  (a fixed window, as run.duration/run.settle or --duration/--settle asked: no verdict is proven;\n"
-           "   leave them out for one)\n");
+    if (p->string_model == SS_STRING_DISTRIBUTED) {
+        printf("Distributed string: stick-slip over %.4g to %.4g s\n", settle, duration);
+        printf("  (a fixed window, run.duration/run.settle or --duration/--settle: no verdict is proven on the\n"
+               "   distributed string yet; the string sticks while any part with friction is stuck)\n");
+    } else {
+        printf("Lumped string, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", p->nodes, settle, duration,
+               p->n_cases ? method_name(cy[0].method) : "");
+        printf("  (a fixed window, as run.duration/run.settle or --duration/--settle asked: no verdict is proven;\n"
+               "   leave them out for one)\n");
+    }
     static const char row[] = "  %-4s %10s  %-10s %10s %8s %15s %9s %9s\n";
     printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "stick-slip", "period [s]", "stick",
            "bit speed", "SSI", "SSI");
@@ -162,8 +169,10 @@ static cJSON *case_json(const ss_params *p, size_t i, int method, double exact_u
 cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
 {
     cJSON *root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "model", "lumped");
-    cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
+    int distributed = p->string_model == SS_STRING_DISTRIBUTED;
+    cJSON_AddStringToObject(root, "model", distributed ? "distributed" : "lumped");
+    if (!distributed)
+        cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
     cli_json_number(root, "duration_s", duration);
     cli_json_number(root, "settle_s", settle);
     cJSON_AddStringToObject(root, "measure", "window");
@@ -171,6 +180,10 @@ cJSON *cli_lumped_cycles_json(const ss_params *p, const ss_chain_cycle *cy, doub
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_cycle *y = &cy[i];
         cJSON *o = case_json(p, i, y->method, y->exact_until);
+        if (distributed) { /* one path, no hand-over */
+            cJSON_DeleteItemFromObject(o, "method");
+            cJSON_DeleteItemFromObject(o, "exact_until_s");
+        }
         cJSON_AddBoolToObject(o, "stick_slip", y->stick_slip);
         cJSON_AddBoolToObject(o, "stuck", y->stuck);
         cJSON_AddNumberToObject(o, "breakaways", (double)y->breakaways);

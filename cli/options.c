@@ -435,7 +435,7 @@ int cli_model_supported(const ss_params *p, const char *command)
     if (p->string_model == SS_STRING_DISTRIBUTED)
         return cli_fail(CLI_EXIT_INPUT,
                         "%s: not available on the distributed string yet (string.model = distributed): simulate, "
-                        "params and plot are",
+                        "params, plot and cycle (a window) are",
                         command);
     return 0;
 }

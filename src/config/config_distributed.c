@@ -344,3 +344,20 @@ int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *f,
     ss_dstring_free(&s);
     return SS_OK;
 }
+
+int ss_config_dstring_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycle, ss_error *err)
+{
+    double duration = value_or(cfg, SS_SET_RUN_DURATION, 60.0), settle = value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
+    if (!(settle < duration))
+        return ss_error_set(err, SS_ERR_INPUT, "run.settle", "run.settle = %g: must be below run.duration = %g (s)",
+                            settle, duration);
+    ss_dstring *s = NULL;
+    int st = ss_config_dstring(cfg, i, 0.0, &s, err);
+    if (st)
+        return st;
+    long every = (long)floor(1e-3 / s->step);
+    ss_dstring_options o = {duration, every > 1 ? every : 1};
+    st = ss_dstring_analyse(s, &o, settle, cycle, err);
+    ss_dstring_free(&s);
+    return st;
+}

@@ -139,6 +139,14 @@ def test_off_bottom_startup():
     late = [tq for t, tq in band if t > 40]
     check(abs((max(late) - min(late)) / swing - 1) < 0.15,
           f"band law: swing {max(late) - min(late)} vs 2 tau_m (1 - mu_k/mu_s) = {swing}")
+    # cycle's window under the example's PI drive: the band keeps sticking after 30 s, the exact law
+    # does not (its cells are all free from about 9 s on, as the profiles show)
+    band_cycle = json.loads(run("cycle", "--json", "-c", ex, "-s", "contact.stick_speed=1"))
+    exact_cycle = json.loads(run("cycle", "--json", "-c", ex))
+    check(band_cycle["cases"][0]["stick_slip"] is True and band_cycle["cases"][0]["breakaways"] > 3,
+          "band law: stick-slip over the window")
+    check(exact_cycle["cases"][0]["stick_slip"] is False and exact_cycle["cases"][0]["stick_fraction"] == 0,
+          "exact law under the PI drive: no stick after 30 s")
     exact = torques([])
     peak = max(tq for t, tq in exact if t < 40)
     check(rotating < peak < tau_m, f"exact law: peak {peak} between the rotating {rotating} and tau_m {tau_m}")
@@ -165,6 +173,14 @@ def test_lumped_convergence():
     rows = history([*base, "--model", "distributed", "-s", "string.cell_length=10",
                     "-s", f"string.viscous_drag={alpha * RHO * jp!r}", "-s", f"bit.damping={alpha * jb!r}"], 150, 1e-9)
     period, stuck = stick_slip_of(rows, 60)
+    # cycle's window on the same string measures the same, to its 1 ms samples
+    w = json.loads(run("cycle", "--json", *base, "--model", "distributed", "-s", "string.cell_length=10",
+                       "-s", f"string.viscous_drag={alpha * RHO * jp!r}", "-s", f"bit.damping={alpha * jb!r}",
+                       "--duration", "150", "--settle", "60"))
+    wc = w["cases"][0]
+    check(w["measure"] == "window" and wc["stick_slip"] is True, f"distributed cycle: {w['measure']}, {wc['stick_slip']}")
+    check(abs(wc["period_s"] - period) < 2e-3, f"distributed cycle period {wc['period_s']} vs simulate {period}")
+    check(abs(wc["stick_fraction"] - stuck) < 2e-3, f"distributed cycle stick fraction {wc['stick_fraction']} vs {stuck}")
     errors = []
     for e in (25, 50, 200):
         c = json.loads(run("cycle", "--json", *base, "--model", "lumped", "--elements", str(e),

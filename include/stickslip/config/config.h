@@ -176,6 +176,11 @@ int ss_config_survey(const ss_config *cfg, double string_length, struct ss_surve
 struct ss_dstring;
 int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, struct ss_dstring **out, ss_error *err);
 
+/* Friction case i of the distributed string, run from rest for
+ * run.duration and measured after run.settle (ss_dstring_analyse), sampled
+ * every millisecond (or every step, when a step is longer). */
+int ss_config_dstring_cycle(const ss_config *cfg, size_t i, struct ss_chain_cycle *cycle, ss_error *err);
+
 /* What the distributed string of friction case i is, on its grid and in
  * closed form (params --model distributed; docs/distributed.md). */
 typedef struct ss_dstring_facts {

@@ -100,6 +100,15 @@ typedef struct ss_dstring_summary {
 int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
                    ss_dstring_view_fn view_fn, void *view_user, ss_dstring_summary *summary, ss_error *err);
 
+/* Runs as ss_dstring_run and measures over [settle, duration]
+ * (src/distributed/dstring_analysis.c): the string sticks while a part that
+ * carries friction (a node with contact, the bit with friction) is stuck,
+ * breaks away when the last such part moves; stick fraction, breakaways,
+ * the mean interval between them (period, to the sampling step), ranges and
+ * means of the bit speed and the surface torque. A window, not a verdict. */
+int ss_dstring_analyse(const ss_dstring *s, const ss_dstring_options *opts, double settle, ss_chain_cycle *cycle,
+                       ss_error *err);
+
 /* The lowest `count` natural frequencies (rad/s, ascending) of the
  * continuous string of sections (top to bottom) with its top held and an
  * inertia bit_inertia (0: free) at the bit: the roots of the sections'
