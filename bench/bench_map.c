@@ -223,31 +223,46 @@ typedef struct child_run {
     long bytes; /* of the output file */
 } child_run;
 
-static child_run run_cli(char *const argv[], const char *out_path)
+static pid_t fork_or_die(void)
 {
-    child_run r = {0, 0, 0, 0, 0};
-    double t0 = now_s();
     pid_t pid = fork();
     if (pid < 0) {
         perror("bench_map: fork");
         exit(1);
     }
+    return pid;
+}
+
+/* Waits for child pid, which must exit 0; its wall time since t0, CPU time
+ * (user + sys) and peak memory into r. */
+static void wait_child(pid_t pid, double t0, const char *what, child_run *r)
+{
+    int status;
+    struct rusage ru;
+    if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        fprintf(stderr, "bench_map: %s failed\n", what);
+        exit(1);
+    }
+    r->wall = now_s() - t0;
+    r->cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+             1e-6 * (double)ru.ru_stime.tv_usec;
+    r->maxrss_kb = ru.ru_maxrss;
+}
+
+static child_run run_cli(char *const argv[], const char *out_path)
+{
+    child_run r = {0, 0, 0, 0, 0};
+    double t0 = now_s();
+    pid_t pid = fork_or_die();
     if (pid == 0) {
         setenv("OMP_NUM_THREADS", "1", 1);
         execv(argv[0], argv);
         fprintf(stderr, "bench_map: cannot run %s\n", argv[0]);
         _exit(127);
     }
-    int status;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        fprintf(stderr, "bench_map: %s %s failed\n", argv[0], argv[1]);
-        exit(1);
-    }
-    r.wall = now_s() - t0;
-    r.cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
-            1e-6 * (double)ru.ru_stime.tv_usec;
-    r.maxrss_kb = ru.ru_maxrss;
+    char what[160];
+    snprintf(what, sizeof what, "%s %s", argv[0], argv[1]);
+    wait_child(pid, t0, what, &r);
     FILE *f = fopen(out_path, "r");
     if (f) {
         char buf[1 << 16];
@@ -272,11 +287,7 @@ static child_run run_write_floor(long bytes, const char *out_path)
 {
     child_run r = {0, 0, 0, 0, bytes};
     double t0 = now_s();
-    pid_t pid = fork();
-    if (pid < 0) {
-        perror("bench_map: fork");
-        exit(1);
-    }
+    pid_t pid = fork_or_die();
     if (pid == 0) {
         static char block[1 << 16];
         memset(block, '7', sizeof block);
@@ -290,16 +301,7 @@ static child_run run_write_floor(long bytes, const char *out_path)
         }
         _exit(fclose(f) == 0 ? 0 : 1);
     }
-    int status;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        fprintf(stderr, "bench_map: writing %s failed\n", out_path);
-        exit(1);
-    }
-    r.wall = now_s() - t0;
-    r.cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
-            1e-6 * (double)ru.ru_stime.tv_usec;
-    r.maxrss_kb = ru.ru_maxrss;
+    wait_child(pid, t0, "writing the floor's file", &r);
     unlink(out_path);
     return r;
 }
