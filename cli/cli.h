@@ -97,11 +97,6 @@ int cli_cmd_plot(int argc, char **argv); /* cmd_plot.c: figures with PLplot */
 extern const char cli_common_help[];
 extern const char cli_config_help[];
 
-/* 0 when `command` runs on the config's string model; else one line on
- * stderr (the commands not yet available on the distributed string say so)
- * and CLI_EXIT_INPUT. */
-struct ss_params;
-int cli_model_supported(const struct ss_params *p, const char *command);
 /* Prints a help text (a printf format taking one %s: the options) on stdout;
  * 0, or CLI_EXIT_IO if stdout cannot be written. */
 int cli_print_help(const char *format, const char *options);

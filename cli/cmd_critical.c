@@ -90,11 +90,10 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
     ss_params p;
     if (!st)
         st = cli_resolve(c, cfg, &p); /* the base configuration must be valid */
-    if (!st)
-        st = cli_model_supported(&p, "critical");
-    /* Each point of the lumped string is a run from rest (a verdict within
-     * run.max_duration): fewer points over a narrower default range. */
-    int lumped = !st && p.string_model == SS_STRING_LUMPED;
+    /* Each point of a string model is a run from rest (the lumped string's
+     * a verdict within run.max_duration, the distributed string's a window):
+     * fewer points over a narrower default range. */
+    int lumped = !st && p.string_model != SS_STRING_PENDULUM;
     if (isnan(points))
         points = lumped ? LUMPED_POINTS : 601;
     double decades = lumped ? LUMPED_FACTOR : 1000.0;
@@ -118,7 +117,7 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
             scan.hi = 1.0;
         }
     }
-    if (!st && p.string_model == SS_STRING_LUMPED && isatty(2)) {
+    if (!st && p.string_model != SS_STRING_PENDULUM && isatty(2)) {
         scan.progress = critical_progress;
         scan.progress_user = NULL;
     }
@@ -163,17 +162,21 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
         free(found);
         return cli_json_print(root);
     }
+    /* what each point is: the damping model's exact criterion or cycle, or the distributed string's window */
+    char model[96];
+    if (p.string_model == SS_STRING_DISTRIBUTED)
+        snprintf(model, sizeof model, "distributed string, each point a window of run.duration after run.settle");
+    else
+        snprintf(model, sizeof model, "damping model %s", p.model->name);
     if (boundaries == 0 && at_lo < 0)
-        printf("%s: no boundary between %.6g and %.6g: no point decided (damping model %s)\n", key, scan.lo, scan.hi,
-               p.model->name);
+        printf("%s: no boundary between %.6g and %.6g: no point decided (%s)\n", key, scan.lo, scan.hi, model);
     else if (boundaries == 0)
-        printf("%s: no boundary between %.6g and %.6g: %s%s (damping model %s)\n", key, scan.lo, scan.hi,
-               at_lo == 1 ? "stick-slip" : "no stick-slip", n ? " at every decided point" : " throughout",
-               p.model->name);
+        printf("%s: no boundary between %.6g and %.6g: %s%s (%s)\n", key, scan.lo, scan.hi,
+               at_lo == 1 ? "stick-slip" : "no stick-slip", n ? " at every decided point" : " throughout", model);
     for (int i = 0; i < n; i++) {
         if (found[i].kind == 0) {
-            printf("%s: stick-slip %s %.12g (damping model %s)\n", key, found[i].stick_slip_above ? "above" : "below",
-                   found[i].value, p.model->name);
+            printf("%s: stick-slip %s %.12g (%s)\n", key, found[i].stick_slip_above ? "above" : "below",
+                   found[i].value, model);
             continue;
         }
         /* a run of consecutive grid points with the same verdict: one line */
@@ -239,8 +242,9 @@ int cli_cmd_critical(int argc, char **argv)
     ss_params p;
     double dt;
     int st = cli_load_params(&c, &p);
-    if (!st)
-        st = cli_model_supported(&p, "critical");
+    if (!st && p.string_model == SS_STRING_DISTRIBUTED)
+        st = cli_fail(CLI_EXIT_INPUT, "critical: the distributed string has no closed-form criterion; give --param KEY "
+                      "(e.g. contact.mu_s or drive.rpm), each point a window of run.duration");
     if (!st && p.string_model == SS_STRING_LUMPED) {
         /* No closed-form criterion: scan the static friction from the
          * kinetic one up, each point a run (run.duration, run.settle). */

@@ -114,7 +114,8 @@ static double axis_value(const axis *a, long i)
 
 /* The map is of the lumped string: its rows have the verdict columns. Set
  * before any cell is computed, read-only after. */
-static int map_lumped;
+static int map_lumped;      /* a string model's cells (lumped or distributed): runs from rest */
+static int map_distributed; /* the distributed string's: each a window (no verdict yet) */
 
 typedef struct cell {
     int valid, stick_slip;
@@ -163,15 +164,17 @@ typedef struct worker {
 } worker;
 
 /* A lumped-string cell: its verdict from rest (ss_config_chain_verdict), or
- * with run.duration/run.settle set a run measured after run.settle. */
+ * with run.duration/run.settle set a run measured after run.settle; a
+ * distributed string's cell: always such a window (ss_config_dstring_cycle). */
 static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
 {
     ss_error err;
     out->verdict = -1;
     out->period = out->stick_fraction = out->peak = out->torque_range = out->ssi = NAN;
-    if (ss_config_chain_windowed(work)) {
+    if (map_distributed || ss_config_chain_windowed(work)) {
         ss_chain_cycle cy;
-        if (ss_config_chain_cycle(work, which, &cy, &err))
+        if (map_distributed ? ss_config_dstring_cycle(work, which, &cy, &err)
+                            : ss_config_chain_cycle(work, which, &cy, &err))
             return;
         out->valid = 1;
         out->stick_slip = cy.stick_slip;
@@ -218,7 +221,7 @@ static void compute_cell(worker *w, const axis *x, double xv, const axis *y, dou
             return;
         p = &general;
     }
-    if (p->string_model == SS_STRING_LUMPED) {
+    if (p->string_model != SS_STRING_PENDULUM) {
         compute_lumped_cell(w->work, which < p->n_cases ? which : 0, out);
         return;
     }
@@ -442,8 +445,6 @@ int cli_cmd_map(int argc, char **argv)
     int st = cli_load_config(&c, &base);
     if (!st)
         st = cli_resolve(&c, base, &p);
-    if (!st)
-        st = cli_model_supported(&p, "map");
     if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
         st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
     if (st) {
@@ -457,7 +458,7 @@ int cli_cmd_map(int argc, char **argv)
     size_t which = (size_t)case_no - 1;
     /* A pendulum cell takes about a microsecond, a lumped one a run of
      * run.duration: a lumped cell is a block of its own. */
-    long block = p.string_model == SS_STRING_LUMPED ? 1 : BLOCK_CELLS;
+    long block = p.string_model != SS_STRING_PENDULUM ? 1 : BLOCK_CELLS;
     long total = x.n * y.n, blocks = (total + block - 1) / block;
     /* The fast path: both keys patch the resolved parameters. */
     int cx = 0, cy = 0;
@@ -503,8 +504,9 @@ int cli_cmd_map(int argc, char **argv)
         return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
     int show = !quiet && isatty(2);
-    map_lumped = p.string_model == SS_STRING_LUMPED;
-    int map_windowed = map_lumped && ss_config_chain_windowed(workers[0].work);
+    map_lumped = p.string_model != SS_STRING_PENDULUM;
+    map_distributed = p.string_model == SS_STRING_DISTRIBUTED;
+    int map_windowed = map_distributed || (map_lumped && ss_config_chain_windowed(workers[0].work));
     fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_rad_s,torque_range_Nm,ssi%s\n", x.key,
             y.key, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
     long invalid = 0, done = 0;
@@ -590,7 +592,10 @@ int cli_cmd_map(int argc, char **argv)
         snprintf(img.xlabel, sizeof img.xlabel, "%s", x.key);
         snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
         snprintf(img.field, sizeof img.field, "%s", field_labels[field]);
-        if (p.string_model == SS_STRING_LUMPED)
+        if (map_distributed)
+            snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of distributed-string windows "
+                     "(bisected)", field_labels[field]);
+        else if (p.string_model == SS_STRING_LUMPED)
             snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of %zu-node %s",
                      field_labels[field], p.nodes, map_windowed ? "runs (bisected)" : "verdicts (bisected)");
         else

@@ -429,13 +429,3 @@ void cli_case_label(const ss_params *p, size_t i, char *out, size_t size)
     else
         snprintf(out, size, "mu_S = %.6g", p->mu_s[i]);
 }
-
-int cli_model_supported(const ss_params *p, const char *command)
-{
-    if (p->string_model == SS_STRING_DISTRIBUTED)
-        return cli_fail(CLI_EXIT_INPUT,
-                        "%s: not available on the distributed string yet (string.model = distributed): simulate, "
-                        "params, plot and cycle (a window) are",
-                        command);
-    return 0;
-}

@@ -23,6 +23,14 @@ int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *
     if (which >= p.n_cases)
         return ss_error_set(err, SS_ERR_INPUT, "case", "case %zu: there are %zu friction cases", which + 1,
                             p.n_cases);
+    if (p.string_model == SS_STRING_DISTRIBUTED) {
+        /* The distributed string: over its window (no verdict yet). */
+        ss_chain_cycle cy;
+        if ((st = ss_config_dstring_cycle(cfg, which, &cy, err)))
+            return st;
+        *sticks = cy.stick_slip;
+        return SS_OK;
+    }
     if (p.string_model == SS_STRING_LUMPED && ss_config_chain_windowed(cfg)) {
         /* The lumped string over a fixed window: a breakaway after the settling time. */
         ss_chain_cycle cy;

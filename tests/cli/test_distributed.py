@@ -23,6 +23,9 @@ Values from elsewhere:
   issue 6 (string.mass_damping alpha) converges on the distributed one
   (viscous drag alpha rho J_p, bit.damping alpha J_bit) as elements are
   added: period and stick fraction;
+- `map` cells are `cycle`'s windows on the same cell, bit for bit, and
+  `critical --param drive.rpm` finds one boundary with windows either side
+  that stick and do not as it says;
 - simulate --profile: one row per node and time, the profile's torque at
   md 0 the history's surface torque at that time.
 Prints failed checks and "N passed, M failed"; exits non-zero on failure.
@@ -194,6 +197,59 @@ def test_lumped_convergence():
     check(errors[2][1] < 2e-3, f"200 elements: stick fraction within 2e-3 ({errors[2][1]})")
 
 
+WINDOWED = f"""[string]
+model = distributed
+cell_length = 20
+[section.1]
+length = 1000
+od = {OD}
+id = {ID}
+[bit]
+radius = 0.1
+wob = 100000
+inertia = 50
+damping = 25
+[friction]
+mu_s = 0.8
+mu_k = 0.5
+[drive]
+rpm = 20
+[run]
+duration = 40
+settle = 20
+"""
+
+
+def test_map_and_critical():
+    """map cells are cycle's windows on the same cell; critical's boundary separates windows that
+    stick from windows that do not."""
+    path = os.path.join(WORK, "windowed.ini")
+    with open(path, "w") as f:
+        f.write(WINDOWED)
+    out = os.path.join(WORK, "map.csv")
+    run("map", "-c", path, "--x", "drive.rpm=10:200:3", "--y", "friction.mu_s=0.55:0.9:2", "-o", out)
+    cells = list(csv.DictReader(open(out)))
+    check(len(cells) == 6 and all(c["measure"] == "window" for c in cells), "map: six window cells")
+    sticks = 0
+    for c in cells:
+        w = json.loads(run("cycle", "--json", "-c", path, "-s", f"drive.rpm={c['drive.rpm']}",
+                           "-s", f"friction.mu_s={c['friction.mu_s']}"))["cases"][0]
+        check(c["stick_slip"] == ("1" if w["stick_slip"] else "0"), f"map cell {c['drive.rpm']}: stick-slip as cycle's")
+        check(float(c["stick_fraction"]) == w["stick_fraction"], f"map cell {c['drive.rpm']}: stick fraction as cycle's")
+        if w["stick_slip"]:
+            sticks += 1
+            check(float(c["period_s"]) == w["period_s"], f"map cell {c['drive.rpm']}: period as cycle's")
+    check(0 < sticks < 6, f"the map holds both kinds of cell ({sticks} stick)")
+    res = json.loads(run("critical", "--json", "-c", path, "--param", "drive.rpm", "--points", "9"))
+    res = res if isinstance(res, list) else [res]
+    check(len(res) == 1 and res[0]["value"] is not None, f"critical: one boundary ({res})")
+    v, above = res[0]["value"], res[0]["stick_slip_above"]
+    # just either side of it (the set is not monotone in rpm: windows far from it may differ)
+    for side, rpm in ((above, v * (1 + 1e-9)), (not above, v * (1 - 1e-9))):
+        w = json.loads(run("cycle", "--json", "-c", path, "-s", f"drive.rpm={rpm!r}"))["cases"][0]
+        check(w["stick_slip"] == side, f"critical: the window at {rpm:.6g} rpm sticks: {w['stick_slip']}, want {side}")
+
+
 def test_profiles():
     ex = os.path.join(SRC, "examples", "deviated-well.ini")
     with tempfile.TemporaryDirectory() as tmp:
@@ -233,6 +289,7 @@ def run_all():
     test_steady_rotation()
     test_off_bottom_startup()
     test_lumped_convergence()
+    test_map_and_critical()
     test_profiles()
 
 
