@@ -55,7 +55,7 @@ void cli_distributed_params(const ss_dstring_facts *f, cJSON *json)
     printf("  rotating torque        %-10.6g N m  (steady rotation: sum of mu_k N r_o)\n", f->kinetic_torque);
     printf("  twist at break-off     %-10.6g rad  (every cell at its static limit)\n", f->breakoff_twist);
     if (isfinite(f->torque_swing))
-        printf("  torque swing           %-10.6g N m  (2 tau_m (1 - mu_k/mu_s), Aarsnes & Shor 2018)\n",
+        printf("  torque swing           %-10.6g N m  (2 (tau_m - tau_k) = 2 tau_m (1 - mu_k/mu_s), Aarsnes & Shor 2018)\n",
                f->torque_swing);
     printf("  fundamental period     %-10.6g s    (transcendental equation, drive held, bit free)\n", f->period);
     if (isfinite(f->period_uniform))

@@ -710,6 +710,14 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
             return ss_error_set(err, SS_ERR_INPUT, "string.model",
                                 "[survey.N] acts on the distributed string only: set string.model = distributed "
                                 "(--model distributed) or leave it out");
+        for (size_t i = 0; i < cfg->group[GROUP_SECTION].n; i++) {
+            const section_slot *k = cfg->group[GROUP_SECTION].v[i].key;
+            if (k[SECTION_KEY(SS_SET_SECTION_MU_S)].set || k[SECTION_KEY(SS_SET_SECTION_MU_K)].set)
+                return ss_error_set(err, SS_ERR_INPUT, "string.model",
+                                    "section.%zu.%s acts on the distributed string only: set string.model = "
+                                    "distributed (--model distributed) or leave it out",
+                                    i + 1, k[SECTION_KEY(SS_SET_SECTION_MU_S)].set ? "mu_s" : "mu_k");
+        }
     }
     if (p->string_model == SS_STRING_DISTRIBUTED) {
         if (p->chain_given || p->n_sections == 0)

@@ -117,6 +117,32 @@ static double polar_moment(const ss_section *s)
     return pi * (d2 - i2) * (d2 + i2) / 32.0;
 }
 
+/* Each section's contact coefficients: section.N.mu_s / mu_k, else the
+ * [contact] ones; *mu malloc'd, [2 ns] (static, kinetic). */
+static int section_coefficients(const ss_config *cfg, size_t ns, double mu_s, double mu_k, double **mu,
+                                ss_error *err)
+{
+    *mu = malloc(2 * ns * sizeof **mu);
+    if (!*mu)
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+    for (size_t k = 0; k < ns; k++) {
+        char key_s[48], key_k[48];
+        snprintf(key_s, sizeof key_s, "section.%zu.mu_s", k + 1);
+        snprintf(key_k, sizeof key_k, "section.%zu.mu_k", k + 1);
+        double ms = mu_s, mk = mu_k;
+        ss_config_number(cfg, key_s, &ms);
+        ss_config_number(cfg, key_k, &mk);
+        if (ms < mk) {
+            free(*mu);
+            *mu = NULL;
+            return ss_error_set(err, SS_ERR_INPUT, key_s, "%s = %g: must be >= the section's mu_k = %g", key_s, ms, mk);
+        }
+        (*mu)[2 * k] = ms;
+        (*mu)[2 * k + 1] = mk;
+    }
+    return SS_OK;
+}
+
 /* Cells per section and the step (see the header comment). */
 static int make_grid(const ss_config *cfg, const ss_section *sec, size_t ns, double sample_dt, size_t *cells,
                      double *step, ss_error *err)
@@ -161,6 +187,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     if (mu_s < mu_k)
         return ss_error_set(err, SS_ERR_INPUT, "contact.mu_s", "contact.mu_s = %g: must be >= contact.mu_k = %g",
                             mu_s, mu_k);
+    double *mu = NULL; /* [2 n_sections]: each section's static and kinetic coefficients */
     ss_section *sec = NULL;
     ss_survey_station *survey = NULL;
     size_t ns = p.n_sections, n_st = 0, *cells = NULL;
@@ -168,6 +195,10 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     ss_dstring *s = NULL;
     if ((st = ss_config_sections(cfg, &sec, err)))
         return st;
+    if ((st = section_coefficients(cfg, ns, mu_s, mu_k, &mu, err))) {
+        free(sec);
+        return st;
+    }
     double length = 0.0, rho_min = INFINITY;
     for (size_t k = 0; k < ns; k++) {
         length += sec[k].length;
@@ -235,14 +266,14 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     double drag = value_or(cfg, SS_SET_STRING_VISCOUS_DRAG, 0.0);
     j = 0;
     for (size_t k = 0; k < ns; k++) {
-        double r = 0.5 * sec[k].od;
+        double r = 0.5 * sec[k].od, ms = mu[2 * k], mk = mu[2 * k + 1];
         for (size_t c = 0; c < cells[k]; c++, j++) {
             for (int half = 0; half < 2; half++) {
                 size_t node = j + (size_t)half;
                 node = node == 0 ? 1 : node == n - 1 ? n - 2 : node;
                 double piece = edges[2 * j + half + 1] - edges[2 * j + half];
-                s->contact_static[node] += mu_s * normal[2 * j + half] * r;
-                s->contact_kinetic[node] += mu_k * normal[2 * j + half] * r;
+                s->contact_static[node] += ms * normal[2 * j + half] * r;
+                s->contact_kinetic[node] += mk * normal[2 * j + half] * r;
                 s->drag[node] += drag * piece;
             }
         }
@@ -262,6 +293,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
         st = ss_dstring_check(s, err);
 done:
     free(sec);
+    free(mu);
     free(survey);
     free(cells);
     free(edges);
@@ -316,7 +348,6 @@ int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *f,
         uniform = uniform && Z == Z0 && c == c0;
         f->length += sec[k].length;
     }
-    double mu_s = value_or(cfg, SS_SET_CONTACT_MU_S, 0.0), mu_k = value_or(cfg, SS_SET_CONTACT_MU_K, 0.0);
     /* the torque each segment carries when every node below it is held at
      * its static limit, and the twist it stores (l / (G J) = h / Z) */
     double below = s->bit.static_torque, twist = 0.0;
@@ -330,7 +361,8 @@ int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *f,
     for (size_t k = 0; k < n; k++)
         kinetic += s->contact_kinetic[k];
     f->kinetic_torque = kinetic;
-    f->torque_swing = mu_s > 0.0 ? 2.0 * (below - s->bit.static_torque) * (1.0 - mu_k / mu_s) : NAN;
+    double contact_static = below - s->bit.static_torque, contact_kinetic = kinetic - s->bit.kinetic_torque;
+    f->torque_swing = contact_static > 0.0 ? 2.0 * (contact_static - contact_kinetic) : NAN;
     double w1 = NAN;
     size_t found = 0;
     f->period = !ss_sections_natural_frequencies(sec, ns, s->bit_inertia, &w1, 1, &found, err) && found

@@ -111,6 +111,22 @@ def test_params_closed_forms():
     check(rel(d["torque_swing_Nm"], 2 * MU_S * n * r * L * (1 - MU_K / MU_S)) < 1e-9, "torque swing")
 
 
+def test_section_coefficients():
+    """section.N.mu_s / mu_k over [contact]: two pipes in the inclined hole, each its own pair."""
+    n, r, _ = closed_forms()
+    text = INCLINED.replace(f"length = {L}\n", f"length = {L / 2}\nmu_s = 0.6\nmu_k = 0.3\n", 1)
+    text = text.replace("[mud]", f"[section.2]\nlength = {L / 2}\nod = {OD}\nid = {ID}\n[mud]", 1)
+    path = os.path.join(WORK, "sections.ini")
+    with open(path, "w") as f:
+        f.write(text)
+    d = json.loads(run("params", "--json", "-c", path))["distributed"]
+    want_s = (0.6 + MU_S) * n * r * L / 2
+    want_k = (0.3 + MU_K) * n * r * L / 2
+    check(rel(d["breakoff_torque_Nm"], want_s) < 1e-9, f"per-section break-off {d['breakoff_torque_Nm']} vs {want_s}")
+    check(rel(d["rotating_torque_Nm"], want_k) < 1e-9, f"per-section rotating {d['rotating_torque_Nm']} vs {want_k}")
+    check(rel(d["torque_swing_Nm"], 2 * (want_s - want_k)) < 1e-9, "per-section swing 2 (tau_m - tau_k)")
+
+
 def history(args, duration, dt):
     out = run("simulate", *args, "--duration", str(duration), "--dt", str(dt))
     return list(csv.DictReader(io.StringIO(out)))
@@ -286,6 +302,7 @@ def main():
 
 def run_all():
     test_params_closed_forms()
+    test_section_coefficients()
     test_steady_rotation()
     test_off_bottom_startup()
     test_lumped_convergence()

@@ -193,7 +193,8 @@ typedef struct ss_dstring_facts {
     double breakoff_torque;  /* tau_m: every static limit along the string (and the bit's on bottom), N m */
     double kinetic_torque;   /* the same with the kinetic torques: the surface torque of steady rotation, N m */
     double breakoff_twist;   /* surface twist when the whole string is held at its static limits, rad */
-    double torque_swing;     /* 2 tau_m (1 - mu_k / mu_s) (Aarsnes & Shor 2018); NAN without contact */
+    double torque_swing;     /* 2 (tau_m - tau_k) of the contact, = 2 tau_m (1 - mu_k / mu_s) for one pair of
+                                coefficients (Aarsnes & Shor 2018); NAN without contact */
     double period;           /* 2 pi / w1 of the continuous string, drive held, bit free (with bit.inertia) */
     double period_uniform;   /* 4 L / c when every section has the same c and Z, else NAN */
     double kp, ki;           /* the PI drive's gains (NAN for other drives) */
