@@ -400,7 +400,7 @@ static void test_end_steps(void)
         /* the bit in slip through a whole step (no switch) */
         double Z = s->impedance[0], J = logu(&r, 0.1, 1000.0), Fk = Z * logu(&r, 0.01, 10.0);
         double C = u01(&r) < 0.5 ? 0.0 : Z * u01(&r);
-        ss_bit_node bn = {J, Z + C, Fk * 1.5, Fk, s->step};
+        ss_bit_node bn = {J, Z + C, Fk * 1.5, Fk, s->step, NULL};
         double w = logu(&r, 0.5, 20.0), a0 = Z * w + Fk * logu(&r, 0.5, 3.0), a1 = a0 * (1.0 + 0.2 * (u01(&r) - 0.5));
         int sigma = 1;
         ss_bit_step out;
@@ -422,11 +422,42 @@ static void test_end_steps(void)
     CHECK(worst_angle < 1e-11, "bit angle over a slip step vs RK4: %.3g", worst_angle);
 }
 
+/* The Runge-Kutta path of a speed-dependent law against the closed form:
+ * the exponential law with T_S = T_K is Coulomb's, so a bit slipping or
+ * stopping inside a step must come out as the closed form says. */
+static void test_law_path(void)
+{
+    rng r = {0x77aa5511};
+    double worst = 0.0, worst_angle = 0.0;
+    int stops = 0;
+    for (int c = 0; c < 300; c++) {
+        double Z = logu(&r, 50.0, 3000.0), J = logu(&r, 0.5, 500.0), F = Z * logu(&r, 0.05, 5.0);
+        double h = (c % 2) ? 10.0 * J / Z : logu(&r, 1e-4, 1e-2); /* odd cases: long enough to stop in */
+        ss_friction law = {&ss_friction_exponential, F, F, logu(&r, 0.1, 10.0)};
+        ss_bit_node closed = {J, Z, F, F, h, NULL}, numeric = {J, Z, F, F, h, &law};
+        double w0 = logu(&r, 0.01, 10.0);
+        double a0 = (c % 2) ? 0.5 * F : F + Z * w0 * (2.0 * u01(&r) - 0.5), a1 = a0 * (1.0 + 0.3 * (u01(&r) - 0.5));
+        double wc = w0, wn = w0;
+        int sc = 1, sn = 1;
+        ss_bit_step oc, on;
+        CHECK(ss_dstring_bit_step(&closed, &wc, &sc, a0, a1, &oc) == SS_OK, "closed step");
+        CHECK(ss_dstring_bit_step(&numeric, &wn, &sn, a0, a1, &on) == SS_OK, "law step");
+        CHECK(sc == sn, "case %d: the law's path ends in state %d, the closed form in %d", c, sn, sc);
+        stops += sc == 0;
+        worst = fmax(worst, fabs(wn - wc) / w0);
+        worst_angle = fmax(worst_angle, fabs(on.angle - oc.angle) / (w0 * h));
+    }
+    CHECK(stops > 100, "only %d steps ended stuck", stops);
+    /* RK4 substeps of 1/128 of the bit's time scale (dstring_ends.c) */
+    CHECK(worst < 1e-9, "law path vs closed form: speed off by %.3g", worst);
+    CHECK(worst_angle < 1e-8, "law path vs closed form: angle off by %.3g of w0 h", worst_angle);
+}
+
 /* A bit slowing to a stop inside a step: stuck at its end (|a1| <= Fs),
  * speed exactly 0, its angle that of the closed form up to the stop. */
 static void test_bit_stop(void)
 {
-    ss_bit_node bn = {20.0, 400.0, 900.0, 600.0, 0.1}; /* it stops after about 0.039 s */
+    ss_bit_node bn = {20.0, 400.0, 900.0, 600.0, 0.1, NULL}; /* it stops after about 0.039 s */
     double w = 0.3, a0 = 500.0, a1 = 480.0; /* a - Fk < 0: it decelerates */
     int sigma = 1;
     ss_bit_step out;
@@ -459,5 +490,6 @@ int main(void)
     test_energy_order();
     test_end_steps();
     test_bit_stop();
+    test_law_path();
     return check_report("test_dstring");
 }

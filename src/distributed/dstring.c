@@ -119,11 +119,15 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
         return ss_error_set(err, SS_ERR_INPUT, "friction.static_torque",
                             "static torque %g N m is below the kinetic torque %g N m: must be >= it",
                             f->static_torque, f->kinetic_torque);
-    if (ss_friction_law_of(f)->speed_dependent)
-        return ss_error_set(err, SS_ERR_INPUT, "friction.law",
-                            "friction.law = %s: the distributed string takes the Coulomb law at the bit "
-                            "(a speed-dependent law is not solved on it yet)",
-                            ss_friction_law_of(f)->name);
+    if (ss_friction_law_of(f)->speed_dependent) {
+        if (!(s->bit_inertia > 0.0))
+            return ss_error_set(err, SS_ERR_INPUT, "bit.inertia",
+                                "friction.law = %s needs bit.inertia > 0 on the distributed string (a massless bit "
+                                "under a speed-weakening law has no unique speed)",
+                                ss_friction_law_of(f)->name);
+        if (!(isfinite(f->stribeck_speed) && f->stribeck_speed > 0.0))
+            return check_value(f->stribeck_speed, "friction.stribeck_speed", 1, err);
+    }
     return SS_OK;
 }
 

@@ -200,6 +200,88 @@ static double slip_end(const slip_law *L, int sigma, double lo, double hi)
     return hi;
 }
 
+/* ---- a speed-dependent law: J w' = a(s) - R w - sigma T(|w|) ---- */
+
+typedef struct law_slip {
+    const ss_bit_node *b;
+    double a0, slope; /* a(s) = a0 + slope s, s from the step's start */
+    int sigma;
+} law_slip;
+
+/* d/ds of (w, angle, friction work) */
+static void law_rhs(const law_slip *L, double s, const double y[3], double dy[3])
+{
+    double speed = L->sigma * y[0]; /* >= 0 while the slip lasts */
+    double T = ss_friction_kinetic(L->b->law, speed > 0.0 ? speed : 0.0);
+    dy[0] = (L->a0 + L->slope * s - L->b->resistance * y[0] - L->sigma * T) / L->b->inertia;
+    dy[1] = y[0];
+    dy[2] = T * (speed > 0.0 ? speed : 0.0);
+}
+
+/* One classical Runge-Kutta step of length d from s. */
+static void law_rk4(const law_slip *L, double s, double d, double y[3])
+{
+    double k1[3], k2[3], k3[3], k4[3], t[3];
+    law_rhs(L, s, y, k1);
+    for (int i = 0; i < 3; i++)
+        t[i] = y[i] + 0.5 * d * k1[i];
+    law_rhs(L, s + 0.5 * d, t, k2);
+    for (int i = 0; i < 3; i++)
+        t[i] = y[i] + 0.5 * d * k2[i];
+    law_rhs(L, s + 0.5 * d, t, k3);
+    for (int i = 0; i < 3; i++)
+        t[i] = y[i] + d * k3[i];
+    law_rhs(L, s + d, t, k4);
+    for (int i = 0; i < 3; i++)
+        y[i] += d / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+}
+
+/* The slip from s0 (speed ws) to the step's end h, or to its end when the
+ * speed reaches 0 first (*ended = 1, *s_end its time): substeps of at most
+ * 1/128 of the bit's fastest time scale (J / (R + |T'(0)|)), at least 8 a
+ * step: a local error of order (1/128)^5 / 120, 2e-13 of the speed, about
+ * 1e-10 over a step that spans many time scales (tests/test_dstring.c). */
+static void law_slip_run(const law_slip *L, double s0, double ws, double h, double *w_out, double *angle,
+                         double *work, int *ended, double *s_end)
+{
+    const ss_bit_node *b = L->b;
+    double rate = b->resistance / b->inertia +
+                  fabs(ss_friction_law_of(b->law)->kinetic_slope(b->law, 0.0)) / b->inertia;
+    double span = h - s0;
+    double m = fmin(fmax(8.0, ceil(span * rate * 128.0)), 1e6);
+    double d = span / m, y[3] = {ws, 0.0, 0.0}, s = s0;
+    *ended = 0;
+    for (long i = 0; i < (long)m; i++) {
+        double before[3] = {y[0], y[1], y[2]};
+        double step = (i + 1 == (long)m) ? h - s : d;
+        law_rk4(L, s, step, y);
+        if (L->sigma * y[0] <= 0.0) {
+            /* the speed reached 0 inside this substep: bisect its length */
+            double lo = 0.0, hi = step;
+            for (int k = 0; k < 200 && hi - lo > 4.0 * DBL_EPSILON * (s + hi); k++) {
+                double mid = 0.5 * (lo + hi), z[3] = {before[0], before[1], before[2]};
+                law_rk4(L, s, mid, z);
+                if (L->sigma * z[0] > 0.0)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            double z[3] = {before[0], before[1], before[2]};
+            law_rk4(L, s, hi, z);
+            *w_out = 0.0;
+            *angle = z[1];
+            *work = z[2];
+            *ended = 1;
+            *s_end = s + hi;
+            return;
+        }
+        s += step;
+    }
+    *w_out = y[0];
+    *angle = y[1];
+    *work = y[2];
+}
+
 #define BIT_MAX_SWITCHES 16
 
 int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, double a1, ss_bit_step *out)
@@ -234,6 +316,29 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
                 done = 1;
                 break;
             }
+            continue;
+        }
+        if (b->law) {
+            /* a speed-dependent law: Runge-Kutta through the slip */
+            law_slip LS = {b, a0, slope, sg};
+            double w_end, angle, work, s_end;
+            int ended;
+            law_slip_run(&LS, s, ws, h, &w_end, &angle, &work, &ended, &s_end);
+            out->angle += angle;
+            out->dissipated += work;
+            if (!ended) {
+                ws = w_end;
+                done = 1;
+                break;
+            }
+            s = s_end;
+            ws = 0.0;
+            double hold = a0 + slope * s;
+            sg = fabs(hold) <= b->static_limit ? 0 : (hold > 0.0 ? 1 : -1);
+            if (sg != 0)
+                out->breakaways++;
+            if (s >= h)
+                done = 1;
             continue;
         }
         slip_law L = {ws, (as - sg * b->kinetic) / b->resistance, slope / b->resistance, b->resistance / b->inertia};

@@ -38,6 +38,7 @@ double ss_dstring_drive_torque(const ss_drive_map *m, const double x[2]);
  * the string's, a, at w = 0). resistance is Z + C. */
 typedef struct ss_bit_node {
     double inertia, resistance, static_limit, kinetic, h;
+    const ss_friction *law; /* a speed-dependent law (T(|w|) in slip, T(0) = Fs), or NULL: Coulomb, Fk */
 } ss_bit_node;
 
 typedef struct ss_bit_step {
@@ -48,10 +49,12 @@ typedef struct ss_bit_step {
 
 /* One step of the bit from t_n (speed *w, state *sigma: 0 stuck, +-1
  * slipping) to t_n + h with the arriving wave linear from a0 to a1: every
- * slip end and breakaway inside the step is found (slip ends as the root of
- * the closed-form speed, breakaways where |a| reaches Fs). SS_OK, or
- * SS_ERR_NUMERIC if the step would need more switches than any physical
- * motion has in one step. */
+ * slip end and breakaway inside the step is found (Coulomb: slip ends as the
+ * root of the closed-form speed; a speed-dependent law: its slip by
+ * Runge-Kutta substeps fine against the step's time scales, a slip end by
+ * bisection inside the substep where the speed changes sign; breakaways
+ * where |a| reaches Fs). SS_OK, or SS_ERR_NUMERIC if the step would need
+ * more switches than any physical motion has in one step. */
 int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, double a1, ss_bit_step *out);
 
 #endif

@@ -195,7 +195,8 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
     node_law bit_law = {2.0 * s->impedance[n - 2], 0.0, 1.0 / (s->impedance[n - 2] + s->bit_damping),
                         s->bit.static_torque, s->bit.kinetic_torque, s->bit_damping};
     ss_bit_node bit = {s->bit_inertia, s->impedance[n - 2] + s->bit_damping, s->bit.static_torque,
-                       s->bit.kinetic_torque, s->step};
+                       s->bit.kinetic_torque, s->step,
+                       ss_friction_law_of(&s->bit)->speed_dependent ? &s->bit : NULL};
     int bit_massive = s->bit_inertia > 0.0;
     const double h = s->step, Z0 = s->impedance[0], band = s->stick_speed;
     int speed_mode = s->drive.mode == SS_DRIVE_SPEED;
@@ -322,7 +323,9 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
             sum.dissipated_bit += out.dissipated;
             sum.dissipated_drag += 0.5 * s->bit_damping * (w_before * w_before + bit_speed * bit_speed) * h;
             sum.breakaways += out.breakaways;
-            bit_friction = bit_sigma != 0 ? bit_sigma * s->bit.kinetic_torque : a_bit;
+            bit_friction = bit_sigma == 0 ? a_bit
+                           : bit.law  ? bit_sigma * ss_friction_kinetic(&s->bit, fabs(bit_speed))
+                                      : bit_sigma * s->bit.kinetic_torque;
         } else {
             bit_angle += bit_speed * h; /* the speed held over the step before */
             signed char state = (signed char)bit_sigma;

@@ -22,7 +22,9 @@ Values from elsewhere:
 - a vertical well with friction only at the bit: the lumped string of
   issue 6 (string.mass_damping alpha) converges on the distributed one
   (viscous drag alpha rho J_p, bit.damping alpha J_bit) as elements are
-  added: period and stick fraction;
+  added: period and stick fraction, under the Coulomb law (exact path)
+  and the exponential law (CVODE against the distributed bit's
+  Runge-Kutta);
 - `map` cells are `cycle`'s windows on the same cell, bit for bit, and
   `critical --param drive.rpm` finds one boundary with windows either side
   that stick and do not as it says;
@@ -211,6 +213,23 @@ def test_lumped_convergence():
     check(errors[0][0] > errors[1][0] > errors[2][0], f"lumped period converges on the distributed: {errors}")
     check(errors[2][0] < 1e-3, f"200 elements: period within 1e-3 of the distributed ({errors[2][0]})")
     check(errors[2][1] < 2e-3, f"200 elements: stick fraction within 2e-3 ({errors[2][1]})")
+
+    # the exponential (Stribeck) law at the bit: the lumped string's CVODE path converges on the
+    # distributed string's Runge-Kutta bit as well
+    law = ["-s", "friction.law=exponential", "-s", "friction.stribeck_speed=2"]
+    rows = history([*base, *law, "--model", "distributed", "-s", "string.cell_length=10",
+                    "-s", f"string.viscous_drag={alpha * RHO * jp!r}", "-s", f"bit.damping={alpha * jb!r}"], 150, 1e-9)
+    period, stuck = stick_slip_of(rows, 60)
+    errors = []
+    for e in (25, 50):
+        c = json.loads(run("cycle", "--json", *base, *law, "--model", "lumped", "--elements", str(e),
+                           "-s", f"string.mass_damping={alpha}"))["cases"][0]
+        check(c["verdict"] == "stick-slip", f"lumped {e}, exponential law: {c['verdict']}")
+        errors.append((rel(c["period_s"], period), abs(c["stick_fraction"] - stuck)))
+    print("exponential law, lumped vs distributed, 25/50 elements: period", ["%.2g" % p for p, _ in errors])
+    check(errors[0][0] > errors[1][0] and errors[1][0] < 2e-3,
+          f"exponential law: the lumped period converges on the distributed ({errors})")
+    check(errors[1][1] < 2e-3, f"exponential law, 50 elements: stick fraction within 2e-3 ({errors[1][1]})")
 
 
 WINDOWED = f"""[string]
