@@ -27,7 +27,7 @@
 #include "stickslip/well/survey.h"
 
 #define GRAVITY 9.80665
-#define DSTRING_MAX_CELLS 20000000
+#define DSTRING_MAX_CELLS 4000000 /* about 400 MB of arrays */
 
 static const double pi = 3.14159265358979323846;
 
