@@ -14,6 +14,7 @@
  */
 #define _DEFAULT_SOURCE /* wait4 */
 #define _POSIX_C_SOURCE 200809L
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/resource.h>
@@ -92,14 +93,15 @@ static result run_once(double cell, double duration)
     long rows = 0;
     long every = (long)(0.01 / s->step + 0.5);
     ss_dstring_options o = {duration, every > 0 ? every : 1};
-    ss_dstring_summary sum;
     double t0 = cpu_s();
-    if (ss_dstring_run(s, &o, count, &rows, NULL, NULL, &sum, &err)) {
+    /* as simulate and cycle run it: no energy summary */
+    if (ss_dstring_run(s, &o, count, &rows, NULL, NULL, NULL, &err)) {
         fprintf(stderr, "bench_dstring: %s\n", err.message);
         exit(1);
     }
-    result r = {cpu_s() - t0, sum.t_end, 0.0, s->nodes};
-    r.per_node_step = r.cpu / ((double)sum.steps * (double)s->nodes);
+    double steps = floor(duration / s->step * (1.0 + 1e-12));
+    result r = {cpu_s() - t0, steps * s->step, 0.0, s->nodes};
+    r.per_node_step = r.cpu / (steps * (double)s->nodes);
     ss_dstring_free(&s);
     ss_config_free(&cfg);
     return r;

@@ -77,7 +77,8 @@ typedef struct node_arrays {
 /* One step of every node along the string by the exact rule, written
  * without branches: a node slides forward if it did and D > Fk, or if
  * D > Fs; backward likewise; else it is stuck (speed 0). The same choices
- * as node_speed's. Adds F w and C w^2 to *contact and *drag. */
+ * as node_speed's. Adds F w and C w^2 to *contact and *drag when they are
+ * not NULL (the energy's pass: only when the caller asks for a summary). */
 static void step_nodes_exact(size_t n, const node_arrays *restrict L, const double *restrict a_prev,
                              const double *restrict b_prev, double *restrict a, double *restrict b,
                              double *restrict w_out, double *contact, double *drag)
@@ -96,6 +97,8 @@ static void step_nodes_exact(size_t n, const node_arrays *restrict L, const doub
         a[k] = bi + z2[k] * w;
         b[k] = ai - z2[k - 1] * w;
     }
+    if (!contact)
+        return;
     /* the energy, in a pass of its own (two partial sums) */
     double f0 = 0.0, f1 = 0.0, c0 = 0.0, c1 = 0.0;
     const double *restrict dr = L->drag;
@@ -304,7 +307,8 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
                 drag += L.drag * w * w;
             }
         } else {
-            step_nodes_exact(n, &r.law, r.a_prev, r.b_prev, r.a, r.b, r.w, &contact, &drag);
+            step_nodes_exact(n, &r.law, r.a_prev, r.b_prev, r.a, r.b, r.w, summary ? &contact : NULL,
+                             summary ? &drag : NULL);
         }
         sum.dissipated_contact += contact * h;
         sum.dissipated_drag += drag * h;

@@ -92,7 +92,9 @@ typedef struct ss_dstring_summary {
     double work_in, dissipated_contact, dissipated_drag, dissipated_bit, dissipated_drive, stored;
 } ss_dstring_summary;
 
-/* Runs from rest (untwisted, every node stuck) to opts->duration: a sample
+/* Runs from rest (untwisted, every node stuck) to opts->duration (the
+ * energy is counted only when summary is not NULL: it costs a pass over the
+ * nodes every step): a sample
  * (ss_chain_sample; phase is the bit's, event always 0) at t = 0 and every
  * opts->sample_every steps through fn, and the whole string at the same
  * instants through view_fn (either may be NULL). SS_OK, SS_STOPPED (a
