@@ -284,6 +284,17 @@ static void law_slip_run(const law_slip *L, double s0, double ws, double h, doub
 
 #define BIT_MAX_SWITCHES 16
 
+/* The stick rule where a slip ends (w = 0): held while the string's torque
+ * `hold` is within the static limit, else slipping the way it pulls (a
+ * breakaway, counted). The new sigma. */
+static int after_stop(const ss_bit_node *b, double hold, ss_bit_step *out)
+{
+    if (fabs(hold) <= b->static_limit)
+        return 0;
+    out->breakaways++;
+    return hold > 0.0 ? 1 : -1;
+}
+
 int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, double a1, ss_bit_step *out)
 {
     out->angle = 0.0;
@@ -333,12 +344,8 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
             }
             s = s_end;
             ws = 0.0;
-            double hold = a0 + slope * s;
-            sg = fabs(hold) <= b->static_limit ? 0 : (hold > 0.0 ? 1 : -1);
-            if (sg != 0)
-                out->breakaways++;
-            if (s >= h)
-                done = 1;
+            sg = after_stop(b, a0 + slope * s, out);
+            done = s >= h;
             continue;
         }
         slip_law L = {ws, (as - sg * b->kinetic) / b->resistance, slope / b->resistance, b->resistance / b->inertia};
@@ -370,12 +377,8 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
         out->dissipated += b->kinetic * sg * angle;
         s += end;
         ws = 0.0;
-        double hold = a0 + slope * s;
-        sg = fabs(hold) <= b->static_limit ? 0 : (hold > 0.0 ? 1 : -1);
-        if (sg != 0)
-            out->breakaways++;
-        if (s >= h)
-            done = 1;
+        sg = after_stop(b, a0 + slope * s, out);
+        done = s >= h;
     }
     if (!done)
         return SS_ERR_NUMERIC;
