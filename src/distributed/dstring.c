@@ -127,6 +127,17 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
                                 ss_friction_law_of(f)->name);
         if (!(isfinite(f->stribeck_speed) && f->stribeck_speed > 0.0))
             return check_value(f->stribeck_speed, "friction.stribeck_speed", 1, err);
+        /* its slip is integrated in substeps of 1/128 of the bit's time scale
+         * (dstring_ends.c): a time scale far below the step would need
+         * thousands of them a step */
+        double rate = (s->impedance[n - 2] + s->bit_damping +
+                       fabs(ss_friction_law_of(f)->kinetic_slope(f, 0.0))) / s->bit_inertia;
+        if (!(rate * s->step <= 32.0))
+            return ss_error_set(err, SS_ERR_INPUT, "bit.inertia",
+                                "bit.inertia = %g kg m^2: under friction.law = %s the bit's time scale %.3g s is below "
+                                "1/32 of the grid's step %.3g s (too many Runge-Kutta substeps): give a larger "
+                                "bit.inertia, a shorter string.cell_length, or the Coulomb law",
+                                s->bit_inertia, ss_friction_law_of(f)->name, 1.0 / rate, s->step);
     }
     return SS_OK;
 }
