@@ -83,7 +83,7 @@ static int distributed(const cli_common *c, const ss_config *cfg, double duratio
     }
     ss_dstring *s = NULL;
     st = cli_distributed_string(c, cfg, (size_t)case_no - 1, dt, &s);
-    double every = !st ? fmax(1.0, round(dt / s->step)) * s->step : dt; /* the sampling step on the grid */
+    double every = !st ? (double)cli_distributed_options(s, duration, dt).sample_every * s->step : dt; /* on the grid */
     if (!st && floor(duration / every) + 1.0 > CLI_MAX_ROWS)
         st = cli_fail(CLI_EXIT_INPUT, "--duration %g with samples every %g s would write %.3g rows (more than %.0e)",
                       duration, every, floor(duration / every) + 1.0, CLI_MAX_ROWS);

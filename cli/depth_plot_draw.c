@@ -22,6 +22,20 @@
 #define STUCK_CAPTION "heavy: stuck (the node held by its contact friction)"
 
 /* The page's text (title, case set) above the axes. */
+/* The next run of stuck nodes from *k on: its first node in *k and its last
+ * in *e; 0 when there is none. */
+static int stuck_run(const unsigned char *stuck, size_t n, size_t *k, size_t *e)
+{
+    while (*k < n && !stuck[*k])
+        ++*k;
+    if (*k >= n)
+        return 0;
+    *e = *k;
+    while (*e + 1 < n && stuck[*e + 1])
+        ++*e;
+    return 1;
+}
+
 static void titles(const char *caption, const char *title, double text, double y1)
 {
     plvpor(0.0, 1.0, y1, 1.0);
@@ -87,17 +101,8 @@ static int profile_panel(const profile_page *pg, const double *q, double vx0, do
         /* the stuck stretches once more, heavy */
         plwidth(5.0);
         const unsigned char *stuck = d->stuck + p * n;
-        for (size_t k = 0; k < n;) {
-            if (!stuck[k]) {
-                k++;
-                continue;
-            }
-            size_t e = k;
-            while (e + 1 < n && stuck[e + 1])
-                e++;
+        for (size_t k = 0, e; stuck_run(stuck, n, &k, &e); k = e + 1)
             failed |= plot_polyline(x + k, d->md + k, e - k + 1, x0, x1, y0, y1, w, h);
-            k = e + 1;
-        }
     }
     plwidth(1.0);
     plcol0(COL_INK);
@@ -117,20 +122,12 @@ static void stuck_strip(const depth_profiles *d, double vx0, double vx1, double 
     for (size_t p = 0; p < d->n; p++) {
         const unsigned char *stuck = d->stuck + p * n;
         double c0 = (double)p + 0.15, c1 = (double)p + 0.85;
-        for (size_t k = 0; k < n;) {
-            if (!stuck[k]) {
-                k++;
-                continue;
-            }
-            size_t e = k;
-            while (e + 1 < n && stuck[e + 1])
-                e++;
+        for (size_t k = 0, e; stuck_run(stuck, n, &k, &e); k = e + 1) {
             /* from halfway to the node above to halfway to the node below */
             double top = k ? 0.5 * (d->md[k - 1] + d->md[k]) : d->md[0];
             double bottom = e + 1 < n ? 0.5 * (d->md[e] + d->md[e + 1]) : d->md[n - 1];
             PLFLT fx[4] = {c0, c1, c1, c0}, fy[4] = {top, top, bottom, bottom};
             plfill(4, fx, fy);
-            k = e + 1;
         }
         /* the profile's colour at the top of its column */
         plcol0(profile_colour(p));
@@ -282,18 +279,7 @@ static int draw_depth_time(const void *ctx, double text, double width_px, double
     titles("Speed of the distributed string over time and depth", d->title, text, vy1 + 0.04);
     plvpor(vx0, vx1, vy0, vy1);
     plwind(0.0, 1.0, 0.0, 1.0);
-    PLFLT cw, ch;
-    PLINT label_opts[1] = {PL_COLORBAR_LABEL_RIGHT};
-    const char *labels[1] = {"speed [rad/s]"};
-    const char *axis_opts[1] = {"bcvtm"};
-    PLFLT ticks[1] = {0.0};
-    PLINT sub_ticks[1] = {0};
-    PLINT n_values[1] = {2};
-    PLFLT range[2] = {lo, hi};
-    const PLFLT *values[1] = {range};
-    plcolorbar(&cw, &ch, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT, 0.03, 0.0,
-               0.04, 1.0, 0, COL_INK, 0, 0.0, 0.0, 0, 0.0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks,
-               n_values, values);
+    plot_colorbar("speed [rad/s]", lo, hi);
     return 0;
 }
 

@@ -102,18 +102,7 @@ static int draw_map(const void *ctx, double text, double width_px, double height
         prev = k;
     }
     plwidth(1.0);
-    PLFLT cw, ch;
-    PLINT label_opts[1] = {PL_COLORBAR_LABEL_RIGHT};
-    const char *labels[1] = {m->field};
-    const char *axis_opts[1] = {"bcvtm"};
-    PLFLT ticks[1] = {0.0};
-    PLINT sub_ticks[1] = {0};
-    PLINT n_values[1] = {2};
-    PLFLT range[2] = {0.0, vmax};
-    const PLFLT *values[1] = {range};
-    plcolorbar(&cw, &ch, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT, 0.03, 0.0,
-               0.04, 1.0, 0, COL_INK, 0, 0.0, 0.0, 0, 0.0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks,
-               n_values, values);
+    plot_colorbar(m->field, 0.0, vmax);
     return 0;
 }
 

@@ -206,6 +206,22 @@ typedef struct page {
     int failed;                 /* out of memory while thinning */
 } page;
 
+void plot_colorbar(const char *label, double lo, double hi)
+{
+    PLFLT cw, ch;
+    PLINT label_opts[1] = {PL_COLORBAR_LABEL_RIGHT};
+    const char *labels[1] = {label};
+    const char *axis_opts[1] = {"bcvtm"};
+    PLFLT ticks[1] = {0.0};
+    PLINT sub_ticks[1] = {0};
+    PLINT n_values[1] = {2};
+    PLFLT span[2] = {lo, hi};
+    const PLFLT *values[1] = {span};
+    plcolorbar(&cw, &ch, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT, 0.03, 0.0,
+               0.04, 1.0, 0, COL_INK, 0, 0.0, 0.0, 0, 0.0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks,
+               n_values, values);
+}
+
 int plot_polyline(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1, double w,
                   double h)
 {

@@ -141,5 +141,8 @@ enum plot_colour { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE
  * the figures' curves are. 0, or -1 when out of memory. */
 int plot_polyline(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1, double w,
                   double h);
+/* Inside a drawer: the colour bar of the current image's palette, right of
+ * the viewport, from lo to hi, labelled. */
+void plot_colorbar(const char *label, double lo, double hi);
 
 #endif

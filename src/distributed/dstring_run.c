@@ -30,6 +30,16 @@ typedef struct node_law {
     double fs, fk, drag;
 } node_law;
 
+/* The exact contact rule: the node slides forward (+1) when D > Fs, or when
+ * it slid forward and D still exceeds Fk; backward (-1) likewise; else it
+ * is stuck (0). st is its state at the step before. Written without
+ * branches, for the vector lanes of step_nodes_exact. */
+static inline double contact_sign(double D, double fs, double fk, double st)
+{
+    double keep = (st * D > st * st * fk) ? st : 0.0; /* it slid that way and D still exceeds Fk */
+    return D > fs ? 1.0 : D < -fs ? -1.0 : keep;
+}
+
 /* The contact rule at one massless node: its new speed and state from the
  * net arriving torque D (see the header comment); *friction gets F. */
 static inline double node_speed(const node_law *L, double D, signed char *state, double w_prev, double band,
@@ -47,23 +57,10 @@ static inline double node_speed(const node_law *L, double D, signed char *state,
         *friction = F;
         return w;
     }
-    int s = *state;
-    if (s != 0) {
-        double w = (D - s * L->fk) * L->inv_sum;
-        if (s * w > 0.0) {
-            *friction = s * L->fk;
-            return w;
-        }
-    }
-    if (fabs(D) <= L->fs) {
-        *state = 0;
-        *friction = D;
-        return 0.0;
-    }
-    s = D > 0.0 ? 1 : -1;
-    *state = (signed char)s;
-    *friction = s * L->fk;
-    return (D - s * L->fk) * L->inv_sum;
+    double sign = contact_sign(D, L->fs, L->fk, (double)*state);
+    *state = (signed char)sign;
+    *friction = sign != 0.0 ? sign * L->fk : D;
+    return (D - sign * L->fk) * L->inv_sum * fabs(sign);
 }
 
 /* The nodes along the string, k = 1 .. n-2, in arrays (one per constant,
@@ -74,11 +71,9 @@ typedef struct node_arrays {
     double *state; /* +1, 0, -1 */
 } node_arrays;
 
-/* One step of every node along the string by the exact rule, written
- * without branches: a node slides forward if it did and D > Fk, or if
- * D > Fs; backward likewise; else it is stuck (speed 0). The same choices
- * as node_speed's. Adds F w and C w^2 to *contact and *drag when they are
- * not NULL (the energy's pass: only when the caller asks for a summary). */
+/* One step of every node along the string by the exact rule (contact_sign),
+ * in arrays. Adds F w and C w^2 to *contact and *drag when they are not
+ * NULL (the energy's pass: only when the caller asks for a summary). */
 static void step_nodes_exact(size_t n, const node_arrays *restrict L, const double *restrict a_prev,
                              const double *restrict b_prev, double *restrict a, double *restrict b,
                              double *restrict w_out, double *contact, double *drag)
@@ -88,9 +83,7 @@ static void step_nodes_exact(size_t n, const node_arrays *restrict L, const doub
     const double *restrict z2 = L->z2;
     for (size_t k = 1; k + 1 < n; k++) {
         double ai = a_prev[k - 1], bi = b_prev[k + 1], D = ai - bi;
-        double fk = fk_of[k], fs = fs_of[k], st = state[k];
-        double keep = (st * D > st * st * fk) ? st : 0.0; /* it slid that way and D still exceeds Fk */
-        double sign = D > fs ? 1.0 : D < -fs ? -1.0 : keep;
+        double fk = fk_of[k], sign = contact_sign(D, fs_of[k], fk, state[k]);
         double w = (D - sign * fk) * inv[k] * fabs(sign); /* 0 when stuck */
         state[k] = sign;
         w_out[k] = w;
