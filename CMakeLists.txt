@@ -76,6 +76,7 @@ set(STICKSLIP_SOURCES
   src/chain/chain_run.c
   src/chain/chain_verdict.c
   src/chain/chain_window.c
+  src/chain/verdict_ring.c
   src/distributed/dstring.c
   src/distributed/dstring_analysis.c
   src/distributed/dstring_ends.c

@@ -20,7 +20,8 @@ int ss_return_map_init(ss_return_map *m, size_t size, const int *group, int k_ma
     m->depth = 3 * k_max + 1;
     m->states = malloc((size_t)m->depth * size * sizeof *m->states);
     m->times = malloc((size_t)m->depth * sizeof *m->times);
-    if (!m->states || !m->times) {
+    m->floors = calloc((size_t)m->depth, sizeof *m->floors);
+    if (!m->states || !m->times || !m->floors) {
         ss_return_map_free(m);
         return -1;
     }
@@ -31,8 +32,10 @@ void ss_return_map_free(ss_return_map *m)
 {
     free(m->states);
     free(m->times);
+    free(m->floors);
     m->states = NULL;
     m->times = NULL;
+    m->floors = NULL;
 }
 
 static const double *state_back(const ss_return_map *m, long back)
@@ -47,7 +50,7 @@ double ss_return_map_time(const ss_return_map *m, long back)
 }
 
 /* max over groups of max |a_i - b_i| / max(|a_i|, |b_i|) in the group. */
-static double distance(const ss_return_map *m, const double *a, const double *b)
+double ss_return_map_distance(const ss_return_map *m, const double *a, const double *b)
 {
     double scale[SS_RETURN_MAP_GROUPS] = {0}, diff[SS_RETURN_MAP_GROUPS] = {0};
     for (size_t i = 0; i < m->size; i++) {
@@ -66,21 +69,44 @@ static double distance(const ss_return_map *m, const double *a, const double *b)
 static void last_distances(const ss_return_map *m, int k, double dl[3])
 {
     for (int j = 0; j < 3; j++)
-        dl[j] = distance(m, state_back(m, (long)j * k), state_back(m, (long)(j + 1) * k));
+        dl[j] = ss_return_map_distance(m, state_back(m, (long)j * k), state_back(m, (long)(j + 1) * k));
+}
+
+double ss_return_map_distance_back(const ss_return_map *m, long back)
+{
+    return ss_return_map_distance(m, state_back(m, 0), state_back(m, back));
+}
+
+/* The largest grid floor of returns n .. n - back. */
+static double floor_over(const ss_return_map *m, long back)
+{
+    double f = 0.0;
+    for (long j = 0; j <= back; j++)
+        f = fmax(f, m->floors[(m->count - 1 - j) % m->depth]);
+    return f;
 }
 
 int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cycle *out)
 {
+    return ss_return_map_push_on_grid(m, t, x, 0.0, out);
+}
+
+int ss_return_map_push_on_grid(ss_return_map *m, double t, const double *x, double grid_floor,
+                               ss_return_cycle *out)
+{
     long slot = m->count % m->depth;
     memcpy(m->states + (size_t)slot * m->size, x, m->size * sizeof *x);
     m->times[slot] = t;
+    m->floors[slot] = grid_floor;
     m->count++;
     for (int k = 1; k <= m->k_max; k++) {
         if (m->count < 3L * k + 1)
             break;
         double dl[3];
         last_distances(m, k, dl);
-        double floor_tol = 1e-3 * m->tol;
+        /* returns of one cycle up to a grid step apart in phase: the grid's resolution */
+        double grid = 2.0 * floor_over(m, 3L * k);
+        double floor_tol = fmax(1e-3 * m->tol, grid), accept = fmax(m->tol, grid);
         double bound, r = NAN;
         if (dl[0] <= floor_tol && dl[1] <= floor_tol && dl[2] <= floor_tol) {
             bound = fmax(dl[0], fmax(dl[1], dl[2]));
@@ -92,14 +118,14 @@ int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cy
                 continue;
             bound = dl[0] + dl[0] * r / (1.0 - r);
         }
-        if (!(bound <= m->tol))
+        if (!(bound <= accept))
             continue;
         /* A k-cycle whose returns d apart (d a proper divisor of k) nearly
          * coincide is a d-cycle still settling (a return map that rotates
          * as it contracts): wait until the d-cycle is settled. */
         int alias = 0;
         for (int d = 1; d < k && !alias; d++)
-            alias = k % d == 0 && distance(m, state_back(m, 0), state_back(m, d)) <= SS_RETURN_MAP_ALIAS;
+            alias = k % d == 0 && ss_return_map_distance(m, state_back(m, 0), state_back(m, d)) <= fmax(SS_RETURN_MAP_ALIAS, grid);
         if (alias)
             return 0;
         out->k = k;

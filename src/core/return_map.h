@@ -15,7 +15,12 @@
  * thousandth of it (the rounding floor, where r is noise). A k-cycle whose
  * returns d apart (d a proper divisor of k) are within SS_RETURN_MAP_ALIAS
  * is taken for a d-cycle still settling, and not accepted. The rate is
- * observed, not proven: the report says so (docs/lumped.md).
+ * observed, not proven: the report says so (docs/lumped.md). A model on a
+ * time grid (the distributed string) pushes each return with its grid
+ * floor: the scaled distance between its state and the state one step
+ * before. Two returns of one cycle are then up to a step apart in phase,
+ * so distances within twice the largest floor of the returns compared are
+ * the grid's resolution, taken as the rounding floor is.
  */
 #ifndef STICKSLIP_RETURN_MAP_H
 #define STICKSLIP_RETURN_MAP_H
@@ -36,6 +41,7 @@ typedef struct ss_return_map {
     long count;         /* returns pushed */
     double *states;     /* [depth * size] ring */
     double *times;      /* [depth] ring */
+    double *floors;     /* [depth] ring: each return's grid floor (0 without a grid) */
 } ss_return_map;
 
 typedef struct ss_return_cycle {
@@ -52,6 +58,15 @@ void ss_return_map_free(ss_return_map *m);
 /* Records the state x at a return at time t; 1 with *out filled when a
  * cycle is found (the smallest k), else 0. */
 int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cycle *out);
+/* As ss_return_map_push, for a return found on a time grid: grid_floor is
+ * the scaled distance (ss_return_map_distance) between x and the state one
+ * step before it. */
+int ss_return_map_push_on_grid(ss_return_map *m, double t, const double *x, double grid_floor,
+                               ss_return_cycle *out);
+/* The map's scaled distance between two states of its size. */
+double ss_return_map_distance(const ss_return_map *m, const double *a, const double *b);
+/* The scaled distance between the last return and return n - back. */
+double ss_return_map_distance_back(const ss_return_map *m, long back);
 /* A cycle still converging, not yet settled within the tolerance: among
  * the k <= k_max whose last three distances k apart shrink
  * (r = max(delta_0/delta_1, delta_1/delta_2) < 1), the one with the
