@@ -62,6 +62,8 @@ set(STICKSLIP_SOURCES
   src/config/config.c
   src/config/config_chain.c
   src/config/config_distributed.c
+  src/config/config_verdict.c
+  src/config/config_string_verdict.c
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c
@@ -82,6 +84,8 @@ set(STICKSLIP_SOURCES
   src/distributed/dstring_ends.c
   src/distributed/dstring_modes.c
   src/distributed/dstring_run.c
+  src/distributed/dstring_verdict.c
+  src/distributed/dstring_certify.c
 )
 # The distributed string's node loop is written without branches; the
 # compiler puts it in vector lanes only when it may take FP comparisons as

@@ -90,8 +90,8 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
     ss_params p;
     if (!st)
         st = cli_resolve(c, cfg, &p); /* the base configuration must be valid */
-    /* Each point of a string model is a run from rest (the lumped string's
-     * a verdict within run.max_duration, the distributed string's a window):
+    /* Each point of a string model is a run from rest (its verdict within
+     * run.max_duration, or a window when run.duration/run.settle are set):
      * fewer points over a narrower default range. */
     int lumped = !st && p.string_model != SS_STRING_PENDULUM;
     if (isnan(points))
@@ -129,6 +129,7 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
         st = cli_fail(CLI_EXIT_IO, "critical: out of memory");
     if (!st && ss_param_boundaries(cfg, key, &scan, found, scan.points, &n, &at_lo, &err))
         st = cli_fail(CLI_EXIT_INPUT, "critical: %s", err.message);
+    int windowed = !st && ss_config_chain_windowed(cfg);
     ss_config_free(&cfg);
     if (st) {
         free(found);
@@ -162,10 +163,11 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
         free(found);
         return cli_json_print(root);
     }
-    /* what each point is: the damping model's exact criterion or cycle, or the distributed string's window */
+    /* what each point is: the damping model's exact criterion or cycle, or the distributed string's run */
     char model[96];
     if (p.string_model == SS_STRING_DISTRIBUTED)
-        snprintf(model, sizeof model, "distributed string, each point a window of run.duration after run.settle");
+        snprintf(model, sizeof model, "distributed string, each point %s",
+                 windowed ? "a window of run.duration after run.settle" : "a verdict from rest");
     else
         snprintf(model, sizeof model, "damping model %s", p.model->name);
     if (boundaries == 0 && at_lo < 0)

@@ -40,16 +40,19 @@ static const char help[] =
     "surface_torque_max_Nm, surface_torque_mean_Nm, ssi_speed, ssi_torque}]}. method is the path\n"
     "that ended the run; exact_until_s, when not null, is when the exact path handed over to cvode\n"
     "(its rounding could not resolve the bit's speed any more).\n"
-    "With string.model = distributed (--model distributed) each case is measured over the window\n"
-    "(no verdict is proven on it yet): the string sticks while any part with friction is stuck (a\n"
-    "cell in contact, the bit on bottom) and breaks away when the last one moves; the same JSON\n"
-    "with model \"distributed\", without nodes, method and exact_until_s.\n"
+    "With string.model = distributed (--model distributed) each case gets its verdict the same way\n"
+    "(docs/distributed.md, Verdicts): the string sticks while any part with friction is stuck (a\n"
+    "cell in contact, the bit on bottom) and breaks away when the last one moves; a cycle repeats\n"
+    "within the tolerance or the grid's resolution (cycle_tolerance says which), sliding by an\n"
+    "energy certificate; never stuck. The same JSON with model \"distributed\", without nodes,\n"
+    "method and exact_until_s; --duration/--settle measure a window as for the lumped string.\n"
     "\n"
     "options:\n"
     "  --duration S          lumped and distributed strings: measure a fixed window (lumped: instead\n"
     "                        of a verdict): length of\n"
     "                        each run (default run.duration, 60 s)\n"
-    "  --settle S            lumped string: fixed window: time left out before measuring (default\n"
+    "  --settle S            lumped and distributed strings: fixed window: time left out before\n"
+    "                        measuring (default\n"
     "                        run.settle, 30 s, or half of a shorter --duration)\n"
     "%s";
 
@@ -167,9 +170,7 @@ static int lumped_cycle(const cli_common *c, double duration, double settle)
     int st = cli_load_config(c, &cfg);
     if (!st)
         st = cli_resolve(c, cfg, &p);
-    /* The distributed string has no verdict yet: always a window. */
-    int distributed = !st && p.string_model == SS_STRING_DISTRIBUTED;
-    if (!st && !distributed && isnan(duration) && isnan(settle) && !ss_config_chain_windowed(cfg)) {
+    if (!st && isnan(duration) && isnan(settle) && !ss_config_chain_windowed(cfg)) {
         static ss_chain_verdict verdicts[SS_MAX_CASES];
         st = cli_lumped_verdicts(cfg, &p, verdicts);
         if (!st && c->json)

@@ -38,8 +38,8 @@ static const char help[] =
     "the peak bit speed is phi and the torque range and ssi are 0 (steady sliding). ssi, the\n"
     "stick-slip severity index, is (max - min) / (2 mean) of the bit speed over the limit cycle.\n"
     "Cells whose parameters are invalid (e.g. mu_s below mu_k) have empty fields.\n"
-    "With string.model = lumped each cell is judged from rest by its verdict (stickslip cycle --model\n"
-    "lumped; docs/lumped.md, Verdicts), and three columns follow ssi: measure (verdict), verdict\n"
+    "With string.model = lumped or distributed each cell is judged from rest by its verdict (stickslip\n"
+    "cycle; docs/lumped.md and docs/distributed.md, Verdicts), and three columns follow ssi: measure (verdict), verdict\n"
     "(stick-slip, sliding, stuck, irregular or undecided) and cycle_breakaways (k: the breakaways in\n"
     "one period of the proven cycle; empty otherwise). stick_slip is 1 for stick-slip and irregular,\n"
     "0 for sliding and stuck, empty for undecided (run.max_duration ran out: raise it); period_s is\n"
@@ -115,7 +115,7 @@ static double axis_value(const axis *a, long i)
 /* The map is of the lumped string: its rows have the verdict columns. Set
  * before any cell is computed, read-only after. */
 static int map_lumped;      /* a string model's cells (lumped or distributed): runs from rest */
-static int map_distributed; /* the distributed string's: each a window (no verdict yet) */
+static int map_distributed; /* the distributed string's */
 
 typedef struct cell {
     int valid, stick_slip;
@@ -163,15 +163,14 @@ typedef struct worker {
     text_cache y, peak;
 } worker;
 
-/* A lumped-string cell: its verdict from rest (ss_config_chain_verdict), or
- * with run.duration/run.settle set a run measured after run.settle; a
- * distributed string's cell: always such a window (ss_config_dstring_cycle). */
+/* A string model's cell: its verdict from rest (ss_config_verdict), or with
+ * run.duration/run.settle set a run measured after run.settle. */
 static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
 {
     ss_error err;
     out->verdict = -1;
     out->period = out->stick_fraction = out->peak = out->torque_range = out->ssi = NAN;
-    if (map_distributed || ss_config_chain_windowed(work)) {
+    if (ss_config_chain_windowed(work)) {
         ss_chain_cycle cy;
         if (map_distributed ? ss_config_dstring_cycle(work, which, &cy, &err)
                             : ss_config_chain_cycle(work, which, &cy, &err))
@@ -186,7 +185,7 @@ static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
         return;
     }
     ss_chain_verdict v;
-    if (ss_config_chain_verdict(work, which, &v, &err))
+    if (ss_config_verdict(work, which, &v, &err))
         return;
     const ss_chain_cycle *cy = &v.stats;
     out->valid = 1;
@@ -506,7 +505,7 @@ int cli_cmd_map(int argc, char **argv)
     int show = !quiet && isatty(2);
     map_lumped = p.string_model != SS_STRING_PENDULUM;
     map_distributed = p.string_model == SS_STRING_DISTRIBUTED;
-    int map_windowed = map_distributed || (map_lumped && ss_config_chain_windowed(workers[0].work));
+    int map_windowed = map_lumped && ss_config_chain_windowed(workers[0].work);
     fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_rad_s,torque_range_Nm,ssi%s\n", x.key,
             y.key, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
     long invalid = 0, done = 0;
@@ -593,8 +592,8 @@ int cli_cmd_map(int argc, char **argv)
         snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
         snprintf(img.field, sizeof img.field, "%s", field_labels[field]);
         if (map_distributed)
-            snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of distributed-string windows "
-                     "(bisected)", field_labels[field]);
+            snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of distributed-string %s",
+                     field_labels[field], map_windowed ? "runs (bisected)" : "verdicts (bisected)");
         else if (p.string_model == SS_STRING_LUMPED)
             snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of %zu-node %s",
                      field_labels[field], p.nodes, map_windowed ? "runs (bisected)" : "verdicts (bisected)");

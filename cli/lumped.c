@@ -199,7 +199,7 @@ int cli_lumped_verdicts(ss_config *cfg, const ss_params *p, ss_chain_verdict *v)
 {
     ss_error err;
     for (size_t i = 0; i < p->n_cases; i++) {
-        int st = ss_config_chain_verdict(cfg, i, &v[i], &err);
+        int st = ss_config_verdict(cfg, i, &v[i], &err);
         if (st) {
             char label[64];
             cli_case_label(p, i, label, sizeof label);
@@ -223,8 +223,11 @@ static ss_chain_verdict_options options_of(const ss_config *cfg)
 
 void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v)
 {
-    printf("Lumped string, %zu nodes: verdict from rest within run.max_duration = %.6g s (%s path)\n", p->nodes,
-           options_of(cfg).max_duration, p->n_cases ? method_name(v[0].method) : "");
+    if (p->string_model == SS_STRING_DISTRIBUTED)
+        printf("Distributed string: verdict from rest within run.max_duration = %.6g s\n", options_of(cfg).max_duration);
+    else
+        printf("Lumped string, %zu nodes: verdict from rest within run.max_duration = %.6g s (%s path)\n", p->nodes,
+               options_of(cfg).max_duration, p->n_cases ? method_name(v[0].method) : "");
     static const char row[] = "  %-4s %10s  %-10s %4s %10s %9s %8s %15s %9s %9s\n";
     printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "verdict", "k", "period [s]", "after [s]",
            "stick", "bit speed", "SSI", "SSI");
@@ -314,8 +317,10 @@ void cli_lumped_verdict_fields(cJSON *o, const ss_chain_verdict *y)
 cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const ss_chain_verdict *v)
 {
     cJSON *root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "model", "lumped");
-    cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
+    int distributed = p->string_model == SS_STRING_DISTRIBUTED;
+    cJSON_AddStringToObject(root, "model", distributed ? "distributed" : "lumped");
+    if (!distributed)
+        cJSON_AddNumberToObject(root, "nodes", (double)p->nodes);
     cJSON_AddStringToObject(root, "measure", "verdict");
     ss_chain_verdict_options vo = options_of(cfg);
     cli_json_number(root, "max_duration_s", vo.max_duration);
@@ -325,6 +330,10 @@ cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const 
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_verdict *y = &v[i];
         cJSON *o = case_json(p, i, y->method, y->exact_until);
+        if (distributed) { /* one path, no hand-over */
+            cJSON_DeleteItemFromObject(o, "method");
+            cJSON_DeleteItemFromObject(o, "exact_until_s");
+        }
         cli_lumped_verdict_fields(o, y);
         cJSON_AddItemToArray(cases, o);
     }

@@ -481,6 +481,90 @@ static void test_bit_stop(void)
     CHECK_REL(out.dissipated, 600.0 * angle, 1e-8, "friction work until the stop");
 }
 
+/* ---- 6. the sliding certificate's premise: passivity ---- */
+
+/* While every node with contact and the bit slide forward, the energy of
+ * the deviation from the steady sliding state (dstring_certify.c) never
+ * grows from one step to the next: checked at every step of runs of random
+ * strings with inertia ends, PI drives and speed drives, against the
+ * deviation energy computed here from the state itself. */
+typedef struct passivity {
+    const ss_dstring *s;
+    ss_dstring_certificate c;
+    double e_prev;
+    int prev_sliding;
+    long pairs;
+    double worst; /* largest (E(m) - E(m-1)) / E(m-1) */
+} passivity;
+
+static int all_sliding(const ss_dstring *s, const ss_dstring_probe *p)
+{
+    for (size_t k = 1; k + 1 < s->nodes; k++)
+        if (s->contact_static[k] > 0.0 && p->state[k] != 1.0)
+            return 0;
+    return !(s->bit.static_torque > 0.0 && p->bit_sigma != 1);
+}
+
+static int energy_step(void *user, const ss_dstring_probe *p)
+{
+    passivity *t = user;
+    const ss_dstring *s = t->s;
+    const ss_dstring_certificate *c = &t->c;
+    size_t n = s->nodes;
+    double W = c->speed, e = 0.0;
+    for (size_t j = 0; j + 1 < n; j++) {
+        double Z = s->impedance[j], da = p->a[j] - (c->tau[j] + Z * W), db = p->b[j + 1] - (c->tau[j] - Z * W);
+        e += s->step * (da * da + db * db) / (4.0 * Z);
+    }
+    if (s->drive.mode != SS_DRIVE_SPEED) {
+        double dw = p->drive[0] - W, di = p->drive[1] - c->integral;
+        e += 0.5 * s->drive_inertia * dw * dw + 0.5 * c->drive_ki * di * di;
+    }
+    if (s->bit_inertia > 0.0)
+        e += 0.5 * s->bit_inertia * (p->bit_speed - W) * (p->bit_speed - W);
+    int sliding = all_sliding(s, p);
+    if (sliding && t->prev_sliding && t->e_prev > 0.0) {
+        t->pairs++;
+        t->worst = fmax(t->worst, (e - t->e_prev) / t->e_prev);
+    }
+    t->prev_sliding = sliding;
+    t->e_prev = e;
+    return 0;
+}
+
+static void test_passivity(void)
+{
+    rng r = {0x5eed0077};
+    int cases = UNDER_VALGRIND() ? 6 : 60;
+    long pairs = 0;
+    double worst = -INFINITY;
+    for (int c = 0; c < cases; c++) {
+        ss_dstring *s = random_string(&r, 20 + (size_t)(u01(&r) * 60.0), c % 2);
+        /* fast enough that the string slides most of the time */
+        s->drive.speed *= 4.0;
+        passivity t;
+        memset(&t, 0, sizeof t);
+        t.s = s;
+        t.worst = -INFINITY;
+        if (ss_dstring_certificate_init(s, &t.c) || !t.c.ready) {
+            ss_dstring_certificate_free(&t.c);
+            ss_dstring_free(&s);
+            continue;
+        }
+        ss_dstring_options o = {4000.0 * s->step, 1000000};
+        ss_error err;
+        CHECK(ss_dstring_run_probed(s, &o, NULL, NULL, NULL, NULL, energy_step, &t, NULL, &err) == SS_OK,
+              "passivity run %d", c);
+        pairs += t.pairs;
+        worst = fmax(worst, t.worst);
+        ss_dstring_certificate_free(&t.c);
+        ss_dstring_free(&s);
+    }
+    printf("passivity: %ld steps while sliding, worst relative growth of the deviation energy %.3g\n", pairs, worst);
+    CHECK(pairs > 10000, "enough sliding steps (%ld)", pairs);
+    CHECK(worst <= 1e-12, "the deviation energy never grows while sliding (worst %.3g)", worst);
+}
+
 int main(void)
 {
     test_quarter_wave();
@@ -491,5 +575,6 @@ int main(void)
     test_end_steps();
     test_bit_stop();
     test_law_path();
+    test_passivity();
     return check_report("test_dstring");
 }

@@ -533,6 +533,13 @@ const double *ss_config_list(const ss_config *cfg, size_t id, size_t *n)
     return s->set ? s->v : NULL;
 }
 
+double ss_config_value_or(const ss_config *cfg, size_t id, double fallback)
+{
+    size_t n;
+    const double *v = ss_config_list(cfg, id, &n);
+    return v ? v[0] : fallback;
+}
+
 size_t ss_config_station_count(const ss_config *cfg)
 {
     return cfg->group[GROUP_STATION].n;

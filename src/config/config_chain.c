@@ -26,17 +26,10 @@
 #include "config/settings.h"
 #include "stickslip/chain/chain.h"
 
-static double value_or(const ss_config *cfg, size_t id, double fallback)
-{
-    size_t n;
-    const double *v = ss_config_list(cfg, id, &n);
-    return v ? v[0] : fallback;
-}
-
 /* Nodes and springs; *impedance gets Z of the top element. */
 static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **out, double *impedance, ss_error *err)
 {
-    double drive_inertia = value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
+    double drive_inertia = ss_config_value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
     if (p->chain_given) {
         size_t n, nc, ng;
         size_t nk;
@@ -67,7 +60,7 @@ static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **o
         if (!ch)
             return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
         ch->inertia[0] = drive_inertia;
-        ch->inertia[1] = p->inertia + value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
+        ch->inertia[1] = p->inertia + ss_config_value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
         ch->stiffness[0] = p->stiffness;
         *impedance = sqrt(p->stiffness * p->inertia);
         *out = ch;
@@ -77,7 +70,7 @@ static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **o
     int st = ss_config_sections(cfg, &sec, err);
     if (st)
         return st;
-    st = ss_chain_from_sections(sec, p->n_sections, p->nodes - 1, drive_inertia, value_or(cfg, SS_SET_BIT_INERTIA, 0.0),
+    st = ss_chain_from_sections(sec, p->n_sections, p->nodes - 1, drive_inertia, ss_config_value_or(cfg, SS_SET_BIT_INERTIA, 0.0),
                                 out, err);
     if (!st) {
         const double pi = 3.14159265358979323846;
@@ -91,10 +84,10 @@ static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **o
 static int place_damping(const ss_config *cfg, const ss_params *p, ss_chain *ch, ss_error *err)
 {
     size_t b = ch->nodes - 1;
-    ch->ground_damping[0] += value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
-    ch->ground_damping[b] += value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
+    ch->ground_damping[0] += ss_config_value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
+    ch->ground_damping[b] += ss_config_value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
     /* Rayleigh's mass-proportional part (mud drag), below the drive. */
-    double alpha = value_or(cfg, SS_SET_STRING_MASS_DAMPING, 0.0);
+    double alpha = ss_config_value_or(cfg, SS_SET_STRING_MASS_DAMPING, 0.0);
     for (size_t i = 1; i <= b; i++) {
         ch->ground_damping[i] += alpha * ch->inertia[i];
         if (!isfinite(ch->ground_damping[i]))
@@ -149,7 +142,7 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
         if (!ss_config_is_set(cfg, "drive.torque"))
             return ss_error_set(err, SS_ERR_INPUT, "drive.torque",
                                 "drive.torque is missing: drive.mode = torque needs the motor torque (N m)");
-        d->torque = value_or(cfg, SS_SET_DRIVE_TORQUE, 0.0);
+        d->torque = ss_config_value_or(cfg, SS_SET_DRIVE_TORQUE, 0.0);
         return SS_OK;
     }
     d->mode = SS_DRIVE_PI;
@@ -161,8 +154,8 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
             return st;
     }
     int stiff = strcmp(ss_config_name(cfg, SS_SET_DRIVE_TUNING), "stiff") == 0;
-    d->kp = kp_set ? value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : 1.0) * impedance;
-    d->ki = ki_set ? value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w1 : drive_inertia * w1 * w1;
+    d->kp = kp_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : 1.0) * impedance;
+    d->ki = ki_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w1 : drive_inertia * w1 * w1;
     return SS_OK;
 }
 
@@ -172,7 +165,7 @@ static int set_friction(const ss_config *cfg, const ss_params *p, size_t i, ss_c
     f->law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
     f->static_torque = p->static_torque[i];
     f->kinetic_torque = p->kinetic_torque;
-    f->stribeck_speed = value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
+    f->stribeck_speed = ss_config_value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
     if (f->law && f->law->speed_dependent && isnan(f->stribeck_speed))
         return ss_error_set(err, SS_ERR_INPUT, "friction.stribeck_speed",
                             "friction.stribeck_speed is missing: friction.law = %s needs omega_s (rad/s)", f->law->name);
@@ -214,8 +207,8 @@ int ss_config_solver(const ss_config *cfg, double duration, double dt, ss_chain_
     o->dt = dt;
     const char *method = ss_config_name(cfg, SS_SET_SOLVER_METHOD);
     o->method = strcmp(method, "exact") == 0 ? SS_METHOD_EXACT : strcmp(method, "cvode") == 0 ? SS_METHOD_CVODE : SS_METHOD_AUTO;
-    o->rtol = value_or(cfg, SS_SET_SOLVER_RTOL, 1e-10);
-    o->atol = value_or(cfg, SS_SET_SOLVER_ATOL, 1e-10);
+    o->rtol = ss_config_value_or(cfg, SS_SET_SOLVER_RTOL, 1e-10);
+    o->atol = ss_config_value_or(cfg, SS_SET_SOLVER_ATOL, 1e-10);
     if (!(o->rtol < 1.0))
         return ss_error_set(err, SS_ERR_INPUT, "solver.rtol", "solver.rtol = %g: must be > 0 and < 1", o->rtol);
     return SS_OK;
@@ -224,12 +217,12 @@ int ss_config_solver(const ss_config *cfg, double duration, double dt, ss_chain_
 int ss_config_chain_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycle, ss_error *err)
 {
     ss_chain_options o;
-    double duration = value_or(cfg, SS_SET_RUN_DURATION, 60.0);
+    double duration = ss_config_value_or(cfg, SS_SET_RUN_DURATION, 60.0);
     /* Ranges come from samples; a thousand per run at least, 1 ms at most. */
     int st = ss_config_solver(cfg, duration, fmin(1e-3, duration / 1000.0), &o, err);
     if (st)
         return st;
-    double settle = value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
+    double settle = ss_config_value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
     if (!(settle < o.duration))
         return ss_error_set(err, SS_ERR_INPUT, "run.settle", "run.settle = %g: must be below run.duration = %g (s)",
                             settle, o.duration);
@@ -245,18 +238,6 @@ int ss_config_chain_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycle,
 int ss_config_chain_windowed(const ss_config *cfg)
 {
     return ss_config_is_set(cfg, "run.duration") || ss_config_is_set(cfg, "run.settle");
-}
-
-int ss_config_verdict_options(const ss_config *cfg, ss_chain_verdict_options *vo, ss_error *err)
-{
-    vo->max_duration = value_or(cfg, SS_SET_RUN_MAX_DURATION, SS_VERDICT_MAX_DURATION);
-    vo->tolerance = value_or(cfg, SS_SET_VERDICT_TOLERANCE, SS_VERDICT_TOLERANCE);
-    double k = value_or(cfg, SS_SET_VERDICT_K_MAX, SS_VERDICT_K_MAX);
-    if (!(k >= 1.0 && k <= SS_VERDICT_K_LIMIT && k == floor(k)))
-        return ss_error_set(err, SS_ERR_INPUT, "verdict.k_max", "verdict.k_max = %g: must be a whole number from 1 to %d",
-                            k, SS_VERDICT_K_LIMIT);
-    vo->k_max = (int)k;
-    return SS_OK;
 }
 
 int ss_config_chain_verdict(const ss_config *cfg, size_t i, ss_chain_verdict *v, ss_error *err)

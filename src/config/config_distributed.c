@@ -31,13 +31,6 @@
 
 static const double pi = 3.14159265358979323846;
 
-static double value_or(const ss_config *cfg, size_t id, double fallback)
-{
-    size_t n;
-    const double *v = ss_config_list(cfg, id, &n);
-    return v ? v[0] : fallback;
-}
-
 int ss_config_survey(const ss_config *cfg, double string_length, ss_survey_station **out, size_t *n, ss_error *err)
 {
     *out = NULL;
@@ -147,7 +140,7 @@ static int section_coefficients(const ss_config *cfg, size_t ns, double mu_s, do
 static int make_grid(const ss_config *cfg, const ss_section *sec, size_t ns, double sample_dt, size_t *cells,
                      double *step, ss_error *err)
 {
-    double cell = value_or(cfg, SS_SET_STRING_CELL_LENGTH, 2.0), c_max = 0.0;
+    double cell = ss_config_value_or(cfg, SS_SET_STRING_CELL_LENGTH, 2.0), c_max = 0.0;
     for (size_t i = 0; i < ns; i++)
         c_max = fmax(c_max, sqrt(sec[i].shear_modulus / sec[i].density));
     double h = cell / c_max, total = 0.0;
@@ -183,7 +176,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
         return ss_error_set(err, SS_ERR_INPUT, "string.model", "the config's string is not distributed");
     if (i >= p.n_cases)
         return ss_error_set(err, SS_ERR_INPUT, "friction.mu_s", "friction case %zu: there are %zu", i + 1, p.n_cases);
-    double mu_s = value_or(cfg, SS_SET_CONTACT_MU_S, 0.0), mu_k = value_or(cfg, SS_SET_CONTACT_MU_K, 0.0);
+    double mu_s = ss_config_value_or(cfg, SS_SET_CONTACT_MU_S, 0.0), mu_k = ss_config_value_or(cfg, SS_SET_CONTACT_MU_K, 0.0);
     if (mu_s < mu_k)
         return ss_error_set(err, SS_ERR_INPUT, "contact.mu_s", "contact.mu_s = %g: must be >= contact.mu_k = %g",
                             mu_s, mu_k);
@@ -204,7 +197,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
         length += sec[k].length;
         rho_min = fmin(rho_min, sec[k].density);
     }
-    double mud = value_or(cfg, SS_SET_MUD_DENSITY, 0.0), step = 0.0;
+    double mud = ss_config_value_or(cfg, SS_SET_MUD_DENSITY, 0.0), step = 0.0;
     if (!(mud < rho_min)) {
         st = ss_error_set(err, SS_ERR_INPUT, "mud.density",
                           "mud.density = %g: must be below the pipe's density (%g kg/m^3), or the string floats", mud,
@@ -226,7 +219,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     if (segments < 2) {
         st = ss_error_set(err, SS_ERR_INPUT, "string.cell_length",
                           "string.cell_length = %g m leaves one cell: the string needs at least two",
-                          value_or(cfg, SS_SET_STRING_CELL_LENGTH, 2.0));
+                          ss_config_value_or(cfg, SS_SET_STRING_CELL_LENGTH, 2.0));
         goto done;
     }
     size_t n = segments + 1;
@@ -263,7 +256,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
         goto done;
     /* contact and drag: piece 2j belongs to node j, piece 2j+1 to node
      * j+1; the end nodes' pieces to their neighbours */
-    double drag = value_or(cfg, SS_SET_STRING_VISCOUS_DRAG, 0.0);
+    double drag = ss_config_value_or(cfg, SS_SET_STRING_VISCOUS_DRAG, 0.0);
     j = 0;
     for (size_t k = 0; k < ns; k++) {
         double r = 0.5 * sec[k].od, ms = mu[2 * k], mk = mu[2 * k + 1];
@@ -278,15 +271,15 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
             }
         }
     }
-    s->stick_speed = value_or(cfg, SS_SET_CONTACT_STICK_SPEED, 0.0);
-    s->drive_inertia = value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
-    s->drive_damping = value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
-    s->bit_inertia = value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
-    s->bit_damping = value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
+    s->stick_speed = ss_config_value_or(cfg, SS_SET_CONTACT_STICK_SPEED, 0.0);
+    s->drive_inertia = ss_config_value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
+    s->drive_damping = ss_config_value_or(cfg, SS_SET_DRIVE_DAMPING, 0.0);
+    s->bit_inertia = ss_config_value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
+    s->bit_damping = ss_config_value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
     s->bit.law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
     s->bit.static_torque = on_bottom ? p.static_torque[i] : 0.0;
     s->bit.kinetic_torque = on_bottom ? p.kinetic_torque : 0.0;
-    s->bit.stribeck_speed = value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
+    s->bit.stribeck_speed = ss_config_value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
     string_modes modes = {sec, ns, s->bit_inertia};
     st = ss_config_drive(cfg, &p, s->impedance[0], s->drive_inertia, dstring_first_mode, &modes, &s->drive, err);
     if (!st)
@@ -379,7 +372,7 @@ int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *f,
 
 int ss_config_dstring_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycle, ss_error *err)
 {
-    double duration = value_or(cfg, SS_SET_RUN_DURATION, 60.0), settle = value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
+    double duration = ss_config_value_or(cfg, SS_SET_RUN_DURATION, 60.0), settle = ss_config_value_or(cfg, SS_SET_RUN_SETTLE, 30.0);
     if (!(settle < duration))
         return ss_error_set(err, SS_ERR_INPUT, "run.settle", "run.settle = %g: must be below run.duration = %g (s)",
                             settle, duration);
@@ -390,6 +383,20 @@ int ss_config_dstring_cycle(const ss_config *cfg, size_t i, ss_chain_cycle *cycl
     long every = (long)floor(1e-3 / s->step);
     ss_dstring_options o = {duration, every > 1 ? every : 1};
     st = ss_dstring_analyse(s, &o, settle, cycle, err);
+    ss_dstring_free(&s);
+    return st;
+}
+
+int ss_config_dstring_verdict(const ss_config *cfg, size_t i, ss_chain_verdict *v, ss_error *err)
+{
+    ss_chain_verdict_options vo;
+    int st = ss_config_verdict_options(cfg, &vo, err);
+    if (st)
+        return st;
+    ss_dstring *s = NULL;
+    if ((st = ss_config_dstring(cfg, i, 0.0, &s, err)))
+        return st;
+    st = ss_dstring_decide(s, &vo, v, err);
     ss_dstring_free(&s);
     return st;
 }

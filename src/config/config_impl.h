@@ -9,6 +9,8 @@
 #include "stickslip/model/string_model.h"
 
 /* The sections with material defaults applied; *out malloc'd (free it). */
+/* The first value of key id, or fallback when it is not set. */
+double ss_config_value_or(const ss_config *cfg, size_t id, double fallback);
 int ss_config_sections(const ss_config *cfg, ss_section **out, ss_error *err);
 /* The values of list or number key `id` (enum ss_setting_id), NULL if unset. */
 const double *ss_config_list(const ss_config *cfg, size_t id, size_t *n);

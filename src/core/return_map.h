@@ -16,11 +16,13 @@
  * returns d apart (d a proper divisor of k) are within SS_RETURN_MAP_ALIAS
  * is taken for a d-cycle still settling, and not accepted. The rate is
  * observed, not proven: the report says so (docs/lumped.md). A model on a
- * time grid (the distributed string) pushes each return with its grid
- * floor: the scaled distance between its state and the state one step
- * before. Two returns of one cycle are then up to a step apart in phase,
- * so distances within twice the largest floor of the returns compared are
- * the grid's resolution, taken as the rounding floor is.
+ * time grid (the distributed string) pushes each return with the state one
+ * step before it: per group, their scaled distance is the return's grid
+ * floor. Two returns of one cycle are up to a step apart in phase, so when
+ * all three distances are, in every group, within twice the largest floor
+ * of the returns compared, the cycle repeats to the grid's resolution and
+ * is accepted as at the rounding floor (on_grid, bound: the largest of
+ * those distances).
  */
 #ifndef STICKSLIP_RETURN_MAP_H
 #define STICKSLIP_RETURN_MAP_H
@@ -41,7 +43,7 @@ typedef struct ss_return_map {
     long count;         /* returns pushed */
     double *states;     /* [depth * size] ring */
     double *times;      /* [depth] ring */
-    double *floors;     /* [depth] ring: each return's grid floor (0 without a grid) */
+    double *floors;     /* [depth][SS_RETURN_MAP_GROUPS] ring: each return's grid floor per group (0: no grid) */
 } ss_return_map;
 
 typedef struct ss_return_cycle {
@@ -50,6 +52,7 @@ typedef struct ss_return_cycle {
     double distance;    /* delta_0, scaled */
     double contraction; /* r, NAN when at the rounding floor */
     double bound;       /* delta_0 + delta_0 r/(1 - r), or max delta at the floor */
+    int on_grid;        /* 1: accepted at the grid's resolution */
 } ss_return_cycle;
 
 /* 0, or -1 when out of memory. group is borrowed for the map's life. */
@@ -58,10 +61,9 @@ void ss_return_map_free(ss_return_map *m);
 /* Records the state x at a return at time t; 1 with *out filled when a
  * cycle is found (the smallest k), else 0. */
 int ss_return_map_push(ss_return_map *m, double t, const double *x, ss_return_cycle *out);
-/* As ss_return_map_push, for a return found on a time grid: grid_floor is
- * the scaled distance (ss_return_map_distance) between x and the state one
- * step before it. */
-int ss_return_map_push_on_grid(ss_return_map *m, double t, const double *x, double grid_floor,
+/* As ss_return_map_push, for a return found on a time grid: x_step_before
+ * is the state one step before x (NULL: no grid). */
+int ss_return_map_push_on_grid(ss_return_map *m, double t, const double *x, const double *x_step_before,
                                ss_return_cycle *out);
 /* The map's scaled distance between two states of its size. */
 double ss_return_map_distance(const ss_return_map *m, const double *a, const double *b);

@@ -109,6 +109,15 @@ void ss_dstring_drive_step(const ss_drive_map *m, double x[2], double b0, double
     x[1] = y[1];
 }
 
+double ss_dstring_drive_step_held(const ss_drive_map *m, double x[2], double b)
+{
+    /* the mean of the state over the step: (1/h) int_0^h x = P1 x(0) + h P2 f0 (f1 = 0) */
+    double f0[2] = {(m->u - b) / m->inertia, m->phi_i};
+    double mean = m->P1[0][0] * x[0] + m->P1[0][1] * x[1] + m->h * (m->P2[0][0] * f0[0] + m->P2[0][1] * f0[1]);
+    ss_dstring_drive_step(m, x, b, b);
+    return mean;
+}
+
 double ss_dstring_drive_torque(const ss_drive_map *m, const double x[2])
 {
     return m->kp * (m->set_point - x[0]) + m->ki * x[1] + m->u_torque;

@@ -28,6 +28,9 @@ void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m);
 /* One step: x (w0, I) from t_n to t_n + h, b0 and b1 the waves arriving at
  * t_n and t_n + h. */
 void ss_dstring_drive_step(const ss_drive_map *m, double x[2], double b0, double b1);
+/* One step with the arriving wave held at b over it (b0 = b1 = b); returns
+ * the drive's mean speed over the step. */
+double ss_dstring_drive_step_held(const ss_drive_map *m, double x[2], double b);
 /* The motor torque at state x. */
 double ss_dstring_drive_torque(const ss_drive_map *m, const double x[2]);
 
@@ -56,5 +59,50 @@ typedef struct ss_bit_step {
  * where |a| reaches Fs). SS_OK, or SS_ERR_NUMERIC if the step would need
  * more switches than any physical motion has in one step. */
 int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, double a1, ss_bit_step *out);
+
+/* What the verdict (src/distributed/dstring_verdict.c) sees of a run at
+ * every step, t = 0 included: the sample of the step, whether the string
+ * is stuck (a part with friction is: a node with contact or the bit with
+ * friction), and the whole state with the memory the ends keep (the waves
+ * that reached them the step before). a, b are the invariants each node
+ * sent at this step, a_prev, b_prev those of the step before; drive_prev
+ * and bit_speed_prev the ends' state the step before. */
+typedef struct ss_dstring_probe {
+    long step;
+    const ss_chain_sample *sample;
+    int stuck;
+    const double *a, *b, *a_prev, *b_prev;
+    const double *state; /* [n] +1, 0, -1 of the nodes along the string (1 .. n-2) */
+    double drive[2], drive_prev[2]; /* speed and PI integral (SPEED: the speed and 0) */
+    double bit_speed, bit_speed_prev;
+    int bit_sigma;
+} ss_dstring_probe;
+
+/* Non-zero stops the run (SS_STOPPED). */
+typedef int (*ss_dstring_probe_fn)(void *user, const ss_dstring_probe *p);
+
+/* The sliding certificate (src/distributed/dstring_certify.c): the steady
+ * sliding state and the energy level below which nothing sticks again. */
+typedef struct ss_dstring_certificate {
+    int ready;           /* 0: this string gets no certificate (see the file) */
+    size_t nodes;
+    double speed;        /* the steady speed W of every node, rad/s */
+    double *tau;         /* [n-1] steady torque of each segment, N m */
+    int speed_drive;
+    double integral;     /* the drive's steady PI integral */
+    double drive_ki;
+    double level;        /* J: below it nothing sticks */
+} ss_dstring_certificate;
+
+/* 0 (ready or not), or -1 out of memory. */
+int ss_dstring_certificate_init(const ss_dstring *s, ss_dstring_certificate *c);
+void ss_dstring_certificate_free(ss_dstring_certificate *c);
+/* 1 when the state at probe p is proven to slide for ever. */
+int ss_dstring_certified(const ss_dstring *s, const ss_dstring_certificate *c, const ss_dstring_probe *p);
+
+/* ss_dstring_run with a probe at every step (NULL: none). */
+int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
+                          ss_dstring_view_fn view_fn, void *view_user, ss_dstring_probe_fn probe, void *probe_user,
+                          ss_dstring_summary *summary, ss_error *err);
 
 #endif

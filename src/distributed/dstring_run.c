@@ -72,26 +72,29 @@ typedef struct node_arrays {
 } node_arrays;
 
 /* One step of every node along the string by the exact rule (contact_sign),
- * in arrays. Adds F w and C w^2 to *contact and *drag when they are not
- * NULL (the energy's pass: only when the caller asks for a summary). */
-static void step_nodes_exact(size_t n, const node_arrays *restrict L, const double *restrict a_prev,
+ * in arrays; returns how many nodes with contact are stuck. Adds F w and
+ * C w^2 to *contact and *drag when they are not NULL (the energy's pass:
+ * only when the caller asks for a summary). */
+static size_t step_nodes_exact(size_t n, const node_arrays *restrict L, const double *restrict a_prev,
                              const double *restrict b_prev, double *restrict a, double *restrict b,
                              double *restrict w_out, double *contact, double *drag)
 {
     double *restrict state = L->state;
     const double *restrict fk_of = L->fk, *restrict fs_of = L->fs, *restrict inv = L->inv_sum;
     const double *restrict z2 = L->z2;
+    size_t stuck = 0;
     for (size_t k = 1; k + 1 < n; k++) {
         double ai = a_prev[k - 1], bi = b_prev[k + 1], D = ai - bi;
-        double fk = fk_of[k], sign = contact_sign(D, fs_of[k], fk, state[k]);
+        double fs = fs_of[k], fk = fk_of[k], sign = contact_sign(D, fs, fk, state[k]);
         double w = (D - sign * fk) * inv[k] * fabs(sign); /* 0 when stuck */
         state[k] = sign;
         w_out[k] = w;
         a[k] = bi + z2[k] * w;
         b[k] = ai - z2[k - 1] * w;
+        stuck += (size_t)((sign == 0.0) & (fs > 0.0));
     }
     if (!contact)
-        return;
+        return stuck;
     /* the energy, in a pass of its own (two partial sums) */
     double f0 = 0.0, f1 = 0.0, c0 = 0.0, c1 = 0.0;
     const double *restrict dr = L->drag;
@@ -108,6 +111,7 @@ static void step_nodes_exact(size_t n, const node_arrays *restrict L, const doub
     }
     *contact += f0 + f1;
     *drag += c0 + c1;
+    return stuck;
 }
 
 typedef struct run_buffers {
@@ -167,6 +171,13 @@ static double line_energy(const ss_dstring *s, const double *a, const double *b)
 int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
                    ss_dstring_view_fn view_fn, void *view_user, ss_dstring_summary *summary, ss_error *err)
 {
+    return ss_dstring_run_probed(s, opts, fn, user, view_fn, view_user, NULL, NULL, summary, err);
+}
+
+int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
+                          ss_dstring_view_fn view_fn, void *view_user, ss_dstring_probe_fn probe, void *probe_user,
+                          ss_dstring_summary *summary, ss_error *err)
+{
     ss_dstring_summary sum;
     memset(&sum, 0, sizeof sum);
     if (summary)
@@ -201,10 +212,15 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
         ss_dstring_drive_map(s, &dm);
     double x[2] = {0.0, 0.0}; /* the drive's speed and PI integral */
     double top_angle = 0.0, bit_angle = 0.0, bit_friction = 0.0;
-    double b_top_last = 0.0, a_bit_last = 0.0; /* the waves that reached the ends one step ago */
     double motor_last = 0.0;
     int bit_sigma = 0;
     double bit_speed = 0.0;
+    /* the probe's: the ends the step before, stuck nodes with contact */
+    double x_prev[2] = {0.0, 0.0}, bit_speed_prev = 0.0;
+    size_t stuck_nodes = 0;
+    for (size_t k = 1; k + 1 < n; k++)
+        stuck_nodes += s->contact_static[k] > 0.0;
+    const int bit_has_friction = s->bit.static_torque > 0.0;
 
     /* t = 0: at rest, the drive turns (SPEED) or its motor starts */
     double w0 = speed_mode ? s->drive.speed : 0.0;
@@ -222,7 +238,8 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
             sum.work_in += (tau_top + s->drive_damping * w0) * w0 * h;
             sum.dissipated_drive += s->drive_damping * w0 * w0 * h;
         }
-        if (step % opts->sample_every == 0) {
+        int due = step % opts->sample_every == 0;
+        if (due || probe) {
             double tau_top = 0.5 * (r.a[0] + r.b_prev[1]);
             ss_chain_sample smp;
             smp.t = t;
@@ -236,9 +253,23 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
             smp.twist = top_angle - bit_angle;
             smp.phase = bit_sigma == 0 ? SS_PHASE_STICK : bit_sigma > 0 ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
             smp.event = 0;
-            sum.rows++;
-            int stop = fn && fn(user, &smp);
-            if (!stop && view_fn) {
+            int stop = 0;
+            if (probe) {
+                double xs[2] = {speed_mode ? w0 : x[0], speed_mode ? 0.0 : x[1]};
+                ss_dstring_probe pr = {step, &smp, stuck_nodes > 0 || (bit_has_friction && bit_sigma == 0),
+                                       r.a, r.b, r.a_prev, r.b_prev, r.law.state,
+                                       {xs[0], xs[1]}, {x_prev[0], x_prev[1]},
+                                       bit_speed, bit_speed_prev, bit_sigma};
+                stop = probe(probe_user, &pr);
+                x_prev[0] = xs[0];
+                x_prev[1] = xs[1];
+                bit_speed_prev = bit_speed;
+            }
+            if (due && !stop) {
+                sum.rows++;
+                stop = fn && fn(user, &smp);
+            }
+            if (due && !stop && view_fn) {
                 for (size_t k = 1; k + 1 < n; k++)
                     r.state[k] = (signed char)r.law.state[k];
                 r.w[0] = w0;
@@ -265,27 +296,27 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
         r.b = tmp;
 
         /* the top drive */
-        double b_top = r.b_prev[1];
+        double b_top = r.b_prev[1], w_mean;
         if (speed_mode) {
-            w0 = s->drive.speed;
+            w0 = w_mean = s->drive.speed;
             top_angle = w0 * (double)step * h;
         } else {
             double w_before = x[0];
-            ss_dstring_drive_step(&dm, x, b_top_last, b_top);
+            w_mean = ss_dstring_drive_step_held(&dm, x, b_top);
             w0 = x[0];
             motor = ss_dstring_drive_torque(&dm, x);
-            top_angle += 0.5 * (w_before + w0) * h;
+            top_angle += w_mean * h;
             sum.work_in += 0.5 * (motor_last * w_before + motor * w0) * h;
             sum.dissipated_drive += 0.5 * s->drive_damping * (w_before * w_before + w0 * w0) * h;
             motor_last = motor;
         }
-        b_top_last = b_top;
-        r.a[0] = b_top + 2.0 * Z0 * w0;
+        r.a[0] = b_top + 2.0 * Z0 * w_mean;
         if (speed_mode)
             motor = (b_top + Z0 * w0) + s->drive_damping * w0;
 
         /* the massless nodes along the string */
         double contact = 0.0, drag = 0.0;
+        stuck_nodes = 0;
         if (band > 0.0) {
             for (size_t k = 1; k + 1 < n; k++) {
                 node_law L = {r.law.z2[k - 1], r.law.z2[k], r.law.inv_sum[k], r.law.fs[k], r.law.fk[k], r.law.drag[k]};
@@ -293,6 +324,7 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
                 signed char state = (signed char)r.law.state[k];
                 double w = node_speed(&L, ai - bi, &state, r.w[k], band, &F);
                 r.law.state[k] = state;
+                stuck_nodes += state == 0 && r.law.fs[k] > 0.0;
                 r.w[k] = w;
                 r.a[k] = bi + L.down2 * w;
                 r.b[k] = ai - L.up2 * w;
@@ -300,23 +332,24 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
                 drag += L.drag * w * w;
             }
         } else {
-            step_nodes_exact(n, &r.law, r.a_prev, r.b_prev, r.a, r.b, r.w, summary ? &contact : NULL,
+            stuck_nodes = step_nodes_exact(n, &r.law, r.a_prev, r.b_prev, r.a, r.b, r.w, summary ? &contact : NULL,
                              summary ? &drag : NULL);
         }
         sum.dissipated_contact += contact * h;
         sum.dissipated_drag += drag * h;
 
         /* the bit */
-        double a_bit = r.a_prev[n - 2];
+        double a_bit = r.a_prev[n - 2], bit_mean = 0.0;
         if (bit_massive) {
             ss_bit_step out;
             double w_before = bit_speed;
-            if (ss_dstring_bit_step(&bit, &bit_speed, &bit_sigma, a_bit_last, a_bit, &out)) {
+            if (ss_dstring_bit_step(&bit, &bit_speed, &bit_sigma, a_bit, a_bit, &out)) {
                 st = ss_error_set(err, SS_ERR_NUMERIC, "", "the bit switched more than 16 times in the step at t = %g s",
                                   t);
                 break;
             }
             bit_angle += out.angle;
+            bit_mean = out.angle / h;
             sum.dissipated_bit += out.dissipated;
             sum.dissipated_drag += 0.5 * s->bit_damping * (w_before * w_before + bit_speed * bit_speed) * h;
             sum.breakaways += out.breakaways;
@@ -335,8 +368,8 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
             sum.dissipated_bit += F * bit_speed * h;
             sum.dissipated_drag += s->bit_damping * bit_speed * bit_speed * h;
         }
-        a_bit_last = a_bit;
-        r.b[n - 1] = a_bit - 2.0 * s->impedance[n - 2] * bit_speed;
+        /* a massless bit sends back its speed's reflection; one with inertia its mean speed's */
+        r.b[n - 1] = a_bit - 2.0 * s->impedance[n - 2] * (bit_massive ? bit_mean : bit_speed);
     }
     sum.steps = step;
     sum.t_end = (double)step * h;

@@ -23,26 +23,21 @@ int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *
     if (which >= p.n_cases)
         return ss_error_set(err, SS_ERR_INPUT, "case", "case %zu: there are %zu friction cases", which + 1,
                             p.n_cases);
-    if (p.string_model == SS_STRING_DISTRIBUTED) {
-        /* The distributed string: over its window (no verdict yet). */
+    int strings = p.string_model == SS_STRING_LUMPED || p.string_model == SS_STRING_DISTRIBUTED;
+    if (strings && ss_config_chain_windowed(cfg)) {
+        /* A string over a fixed window: a breakaway after the settling time. */
         ss_chain_cycle cy;
-        if ((st = ss_config_dstring_cycle(cfg, which, &cy, err)))
+        st = p.string_model == SS_STRING_DISTRIBUTED ? ss_config_dstring_cycle(cfg, which, &cy, err)
+                                                     : ss_config_chain_cycle(cfg, which, &cy, err);
+        if (st)
             return st;
         *sticks = cy.stick_slip;
         return SS_OK;
     }
-    if (p.string_model == SS_STRING_LUMPED && ss_config_chain_windowed(cfg)) {
-        /* The lumped string over a fixed window: a breakaway after the settling time. */
-        ss_chain_cycle cy;
-        if ((st = ss_config_chain_cycle(cfg, which, &cy, err)))
-            return st;
-        *sticks = cy.stick_slip;
-        return SS_OK;
-    }
-    if (p.string_model == SS_STRING_LUMPED) {
+    if (strings) {
         /* Its verdict: neither yes nor no when undecided or irregular. */
         ss_chain_verdict v;
-        if ((st = ss_config_chain_verdict(cfg, which, &v, err)))
+        if ((st = ss_config_verdict(cfg, which, &v, err)))
             return st;
         *sticks = v.verdict == SS_VERDICT_STICK_SLIP ? 1
                   : v.verdict == SS_VERDICT_UNDECIDED ? SS_STICKS_UNDECIDED

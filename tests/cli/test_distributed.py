@@ -285,6 +285,57 @@ def test_map_and_critical():
         check(w["stick_slip"] == side, f"critical: the window at {rpm:.6g} rpm sticks: {w['stick_slip']}, want {side}")
 
 
+def test_verdicts():
+    """cycle, map and critical judge the distributed string by its verdict (docs/distributed.md,
+    Verdicts): on the vertical string of test_lumped_convergence the stick-slip cycle's period and
+    stick fraction agree with the lumped string's verdict at 200 elements and with a long simulate
+    run; a sliding verdict is borne out by a run well past it; map cells are cycle's verdicts."""
+    alpha, jb = 0.5, 50.0
+    jp = math.pi * (OD ** 4 - ID ** 4) / 32
+    path = os.path.join(WORK, "vertical.ini")
+    dist = ["-c", path, "--model", "distributed", "-s", "string.cell_length=10",
+            "-s", f"string.viscous_drag={alpha * RHO * jp!r}", "-s", f"bit.damping={alpha * jb!r}"]
+    lumped = ["-c", path, "--model", "lumped", "--elements", "200", "-s", f"string.mass_damping={alpha}"]
+    d = json.loads(run("cycle", "--json", *dist))
+    check(d["measure"] == "verdict" and d["model"] == "distributed", f"distributed cycle: {d['measure']}")
+    dc = d["cases"][0]
+    lc = json.loads(run("cycle", "--json", *lumped))["cases"][0]
+    check(dc["verdict"] == "stick-slip" and dc["cycle_breakaways"] == 1, f"20 rpm: {dc['verdict']} k {dc['cycle_breakaways']}")
+    check(rel(dc["period_s"], lc["period_s"]) < 1e-3, f"verdict period {dc['period_s']} vs lumped {lc['period_s']}")
+    check(abs(dc["stick_fraction"] - lc["stick_fraction"]) < 2e-3,
+          f"verdict stick fraction {dc['stick_fraction']} vs lumped {lc['stick_fraction']}")
+    rows = history(dist[:], 150, 1e-9)
+    period, stuck = stick_slip_of(rows, 60)
+    h = 10.0 / math.sqrt(G / RHO)  # the grid's step, s
+    check(abs(dc["period_s"] - period) <= 2 * h, f"verdict period {dc['period_s']} vs simulate's mean {period} (2 steps)")
+    check(dc["verdict_time_s"] < 150, f"the cycle proven after {dc['verdict_time_s']} s")
+    # sliding at 40 rpm, in both models, and no stick in a run well past the proof
+    fast = ["-s", "drive.rpm=40"]
+    dc = json.loads(run("cycle", "--json", *dist, *fast))["cases"][0]
+    lc = json.loads(run("cycle", "--json", *lumped, *fast))["cases"][0]
+    check(dc["verdict"] == "sliding" and lc["verdict"] == "sliding", f"40 rpm: {dc['verdict']}, lumped {lc['verdict']}")
+    t0 = dc["verdict_time_s"]
+    rows = history([*dist, *fast], t0 + 100, 1e-3)
+    late = [x for x in rows if float(x["t_s"]) > t0]
+    check(late and all(x["phase"] != "stick" and float(x["bit_speed_rad_s"]) > 0 for x in late),
+          f"sliding proven at {t0:.4g} s: the bit never sticks in the 100 s after it")
+    # map cells are cycle's verdicts
+    out = os.path.join(WORK, "map_verdicts.csv")
+    run("map", *dist, "--x", "drive.rpm=20:40:2", "--y", "friction.mu_s=0.8:0.9:2", "-o", out)
+    cells = list(csv.DictReader(open(out)))
+    check(len(cells) == 4 and all(c["measure"] == "verdict" for c in cells), "map: four verdict cells")
+    for c in cells:
+        w = json.loads(run("cycle", "--json", *dist, "-s", f"drive.rpm={c['drive.rpm']}",
+                           "-s", f"friction.mu_s={c['friction.mu_s']}"))["cases"][0]
+        check(c["verdict"] == w["verdict"], f"map cell {c['drive.rpm']}, {c['friction.mu_s']}: {c['verdict']} vs {w['verdict']}")
+        if w["verdict"] == "stick-slip":
+            check(float(c["period_s"]) == w["period_s"], f"map cell {c['drive.rpm']}: period as cycle's")
+    # the off-bottom example: the start-up's stick-slip ends; sliding proven
+    ex = os.path.join(SRC, "examples", "deviated-well.ini")
+    e = json.loads(run("cycle", "--json", "-c", ex))["cases"][0]
+    check(e["verdict"] == "sliding" and e["breakaways"] >= 1, f"deviated-well example: {e['verdict']}, {e['breakaways']}")
+
+
 def test_profiles():
     ex = os.path.join(SRC, "examples", "deviated-well.ini")
     with tempfile.TemporaryDirectory() as tmp:
@@ -326,6 +377,7 @@ def run_all():
     test_off_bottom_startup()
     test_lumped_convergence()
     test_map_and_critical()
+    test_verdicts()
     test_profiles()
 
 

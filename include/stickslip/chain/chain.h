@@ -182,6 +182,8 @@ typedef struct ss_chain_verdict {
     double tolerance;     /* stick-slip: bound on the scaled distance of the last breakaway state from the
                              cycle (see src/core/return_map.h); else NAN */
     double contraction;   /* stick-slip: observed contraction of the k-th return map; NAN at the rounding floor */
+    int at_grid_resolution; /* stick-slip on a time grid (the distributed string): 1 when the cycle repeats to
+                               the grid's resolution (returns up to a step apart in phase), not the tolerance */
     double window_start;  /* start of the statistics' span (the cycle's first breakaway; irregular: the
                              window of the last 3 k_max intervals); NAN when there are none */
     double window_end;    /* its end: the last breakaway of the cycle or window; NAN when there are none */

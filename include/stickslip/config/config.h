@@ -180,6 +180,12 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, struct s
  * run.duration and measured after run.settle (ss_dstring_analyse), sampled
  * every millisecond (or every step, when a step is longer). */
 int ss_config_dstring_cycle(const ss_config *cfg, size_t i, struct ss_chain_cycle *cycle, ss_error *err);
+/* The verdict of case i's distributed string from rest (ss_dstring_decide)
+ * within run.max_duration, with verdict.tolerance and verdict.k_max. */
+int ss_config_dstring_verdict(const ss_config *cfg, size_t i, struct ss_chain_verdict *v, ss_error *err);
+/* The verdict of case i of the config's string model, lumped
+ * (ss_config_chain_verdict) or distributed (ss_config_dstring_verdict). */
+int ss_config_verdict(const ss_config *cfg, size_t i, struct ss_chain_verdict *v, ss_error *err);
 
 /* What the distributed string of friction case i is, on its grid and in
  * closed form (params --model distributed; docs/distributed.md). */

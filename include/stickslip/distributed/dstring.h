@@ -111,6 +111,16 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
 int ss_dstring_analyse(const ss_dstring *s, const ss_dstring_options *opts, double settle, ss_chain_cycle *cycle,
                        ss_error *err);
 
+/* The verdict of a run from rest (src/distributed/dstring_verdict.c,
+ * docs/distributed.md "Verdicts"), as the lumped string's ss_chain_decide:
+ * stick-slip when the state at breakaways repeats as a k-cycle within the
+ * tolerance or the grid's resolution (a step's shift of the state: *out's
+ * tolerance says which was reached), sliding by an energy certificate,
+ * irregular or undecided when the budget vo->max_duration runs out; never
+ * stuck (see the file). SS_OK with *out filled, or an error of the run. */
+int ss_dstring_decide(const ss_dstring *s, const ss_chain_verdict_options *vo, ss_chain_verdict *out,
+                      ss_error *err);
+
 /* The lowest `count` natural frequencies (rad/s, ascending) of the
  * continuous string of sections (top to bottom) with its top held and an
  * inertia bit_inertia (0: free) at the bit: the roots of the sections'
