@@ -86,17 +86,19 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_SOLVER_RTOL] = {"solver", "rtol", NUM, "", "1e-10", 0.0, 1, "> 0 and < 1", "CVODE relative tolerance"},
     [SS_SET_SOLVER_ATOL] = {"solver", "atol", NUM, "rad/s", "1e-10", 0.0, 1, "> 0", "CVODE absolute tolerance"},
     [SS_SET_RUN_DURATION] = {"run", "duration", NUM, "s", "60", 0.0, 1, "> 0",
-     "lumped string: length of each analysed run from rest (cycle, map, critical)"},
+     "lumped and distributed strings: length of each analysed run from rest (cycle, map, critical)"},
     [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
-     "lumped string: time left out before measuring the cycle"},
+     "lumped and distributed strings: time left out before measuring the cycle"},
     [SS_SET_RUN_MAX_DURATION] = {"run", "max_duration", NUM, "s", NUMBER_TEXT(SS_VERDICT_MAX_DURATION), 0.0, 1, "> 0",
-     "lumped string: budget of simulated time for a verdict (stick-slip, sliding, stuck, irregular; "
-     "undecided when it runs out); run.duration or run.settle instead measure a fixed window"},
+     "lumped and distributed strings: budget of simulated time for a verdict (stick-slip, sliding, stuck, "
+     "irregular; undecided when it runs out); run.duration or run.settle instead measure a fixed window"},
     [SS_SET_VERDICT_TOLERANCE] = {"verdict", "tolerance", NUM, "", NUMBER_TEXT(SS_VERDICT_TOLERANCE), 0.0, 1,
-     "> 0 and < 1", "lumped string: scaled distance within which the state at breakaways must repeat"},
+     "> 0 and < 1",
+     "lumped and distributed strings: scaled distance within which the state at breakaways must repeat "
+     "(distributed: or to the grid's resolution)"},
     [SS_SET_VERDICT_K_MAX] = {"verdict", "k_max", NUM, "", NUMBER_TEXT(SS_VERDICT_K_MAX), 1.0, 0,
      "a whole number from 1 to " NUMBER_TEXT(SS_VERDICT_K_LIMIT),
-     "lumped string: longest stick-slip cycle looked for, in breakaways"},
+     "lumped and distributed strings: longest stick-slip cycle looked for, in breakaways"},
     /* The distributed string in its well (issue 11, docs/distributed.md). */
     [SS_SET_STRING_CELL_LENGTH] = {"string", "cell_length", NUM, "m", "2", 0.0, 1, "> 0",
      "distributed string: longest cell; the time step is its travel time in the fastest section"},

@@ -2,7 +2,8 @@
  * Internal: the two ends of the distributed string, as the stepping loop
  * (src/distributed/dstring_run.c) calls them (src/distributed/dstring_ends.c).
  * An end with inertia is a first-order system driven by the wave arriving
- * at it, taken linear in time over a step; both are solved in closed form.
+ * at it; its step functions take that wave linear in time over the step
+ * (the run holds it constant: see below); both are solved in closed form.
  */
 #ifndef STICKSLIP_DSTRING_IMPL_H
 #define STICKSLIP_DSTRING_IMPL_H

@@ -12,7 +12,8 @@
  * an inertia under a motor torque or a PI controller) and the bit (an
  * inertia or a massless end, with the bit's Coulomb friction on bottom)
  * close the two ends; an end with inertia is integrated in closed form
- * over each step against the incoming wave taken linear in time.
+ * over each step under the packet that arrives, and sends back the step's
+ * mean of the wave it emits (exactly passive).
  */
 #ifndef STICKSLIP_DSTRING_H
 #define STICKSLIP_DSTRING_H
