@@ -60,6 +60,8 @@ set(STICKSLIP_SOURCES
   src/pendulum/system.c
   src/pendulum/trajectory.c
   src/config/config.c
+  src/units/units.c
+  src/units/oilfield.c
   src/config/config_chain.c
   src/config/config_distributed.c
   src/config/config_verdict.c
@@ -103,9 +105,15 @@ foreach(component cvode nvecserial sunmatrixdense sunlinsoldense sunmatrixband s
   list(APPEND STICKSLIP_SUNDIALS_LIBS ${SUNDIALS_${component}_LIBRARY})
 endforeach()
 find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+# UDUNITS-2 (values with units, issue 12; Debian: libudunits2-dev, no
+# pkg-config file) and the expat it reads its XML database with.
+find_library(UDUNITS2_LIBRARY NAMES udunits2 REQUIRED)
+find_path(UDUNITS2_INCLUDE_DIR udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
+find_library(EXPAT_LIBRARY NAMES expat REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
-target_include_directories(stickslip_objects PRIVATE ${SUNDIALS_INCLUDE_DIR})
+target_include_directories(stickslip_objects PRIVATE ${SUNDIALS_INCLUDE_DIR} ${UDUNITS2_INCLUDE_DIR})
 set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stickslip_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -120,7 +128,8 @@ foreach(lib stickslip_static stickslip_shared)
   target_include_directories(${lib} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${lib} PUBLIC ${STICKSLIP_SUNDIALS_LIBS} PkgConfig::LAPACK m)
+  target_link_libraries(${lib} PUBLIC ${STICKSLIP_SUNDIALS_LIBS} PkgConfig::LAPACK ${UDUNITS2_LIBRARY} ${EXPAT_LIBRARY}
+                        Threads::Threads m)
 endforeach()
 set_target_properties(stickslip_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
@@ -163,6 +172,10 @@ stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS lapack PkgConfig::LAPACK)
 stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS blas PkgConfig::LAPACK)
 stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS gfortran gfortran)
 stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS quadmath quadmath)
+# UDUNITS-2 and expat linked in too: a run whose values carry no unit loads
+# neither (and never reads the unit database).
+stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS udunits2 ${UDUNITS2_LIBRARY})
+stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS expat ${EXPAT_LIBRARY})
 list(REMOVE_DUPLICATES STICKSLIP_CLI_NUMERICS)
 
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)

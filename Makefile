@@ -26,7 +26,7 @@ test: build
 asan: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSTICKSLIP_SANITIZE=ON -DSTICKSLIP_WERROR=ON >/dev/null
 	cmake --build build-asan -j 2
-	ctest --test-dir build-asan --output-on-failure -j 2
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --test-dir build-asan --output-on-failure -j 2
 
 bench: build
 	./$(BUILD)/bench/bench_core

@@ -18,7 +18,8 @@ CPPFLAGS = -I../include -I../src -I../cli $(shell pkg-config --cflags inih libcj
            -DSTICKSLIP_VERSION='"fuzz"' -DSTICKSLIP_REVISION='"fuzz"'
 LDFLAGS = $(SAN) -fsanitize=fuzzer
 LDLIBS = $(shell pkg-config --libs inih libcjson) -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
-         -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband $(shell pkg-config --libs lapack) -lm
+         -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband $(shell pkg-config --libs lapack) \
+         -ludunits2 -lexpat -lpthread -lm
 
 LIB_OBJ = $(patsubst ../src/%.c,$(B)/obj/src/%.o,$(wildcard ../src/*/*.c))
 cli = $(patsubst %,$(B)/obj/cli/%.o,$(1))

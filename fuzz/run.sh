@@ -13,6 +13,9 @@ build=${FUZZ_BUILD:-build}
 work=$(mktemp -d "${TMPDIR:-/tmp}/stickslip-fuzz.XXXXXX") || exit 1
 trap 'rm -rf "$work"' EXIT INT TERM
 mkdir -p "$build/logs"
+# third-party leaks only, each explained there
+LSAN_OPTIONS="suppressions=$(cd .. && pwd)/tests/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export LSAN_OPTIONS
 failed=""
 for t in "$@"; do
     case $t in

@@ -68,6 +68,8 @@ stickslip_test(test_dstring)
 # The well's geometry (issue 11): minimum curvature against hand formulas and a
 # textbook example, the soft-string normal force against closed forms, bad surveys.
 stickslip_test(test_well)
+# Values with units through UDUNITS-2 against the units' exact definitions (issue 12).
+stickslip_test(test_units)
 # The layout of src/ (issue 10): no include circle and no call circle between
 # the library's files (includes from the sources, calls from the objects).
 add_test(NAME test_layout COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layout/check_layout.py
@@ -81,3 +83,5 @@ add_test(NAME test_startup COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/startup/tes
 # inclined hole, steady rotation, off-bottom start-up (exact and band laws),
 # convergence of the lumped string on it, depth profiles.
 add_test(NAME test_distributed COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_distributed.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# A config in field units against its SI twin, command by command (issue 12).
+add_test(NAME test_units_cli COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_units.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "stickslip/config/config.h"
 #include "config/settings.h"
+#include "units/units.h"
 #include "stickslip/model/string_model.h"
 #include "stickslip/laws/friction.h"
 #include "config/config_impl.h"
@@ -211,11 +212,40 @@ static int in_range(const ss_setting *s, double v)
     return s->min_exclusive ? v > s->min : v >= s->min;
 }
 
-/* One number: parse and range-check. */
+/* value written in `unit` (trailing blanks dropped) to the key's unit. */
+static int convert_unit(const char *key, const char *text, double value, const char *unit,
+                        const ss_setting *s, double *v, ss_error *err)
+{
+    char from[128], shown[64];
+    size_t len = strlen(unit);
+    while (len && isspace((unsigned char)unit[len - 1]))
+        len--;
+    printable(shown, sizeof shown, text);
+    if (len >= sizeof from)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s = %s: a unit of %zu characters; at most %zu", key, shown, len,
+                            sizeof from - 1);
+    memcpy(from, unit, len);
+    from[len] = '\0';
+    const ss_units *units;
+    int st = ss_units_get(&units, err);
+    if (st)
+        return st;
+    return ss_units_convert(units, key, shown, value, from, s->unit, v, err);
+}
+
+/* One number, with a unit or in the key's: parse, convert and range-check. */
 static int parse_number(const char *key, const char *text, const ss_setting *s, double *v, ss_error *err)
 {
     ss_error perr;
-    if (ss_number_parse(text, v, &perr)) {
+    const char *unit = NULL;
+    double raw;
+    int bad = ss_number_parse(text, v, &perr);
+    if (bad && ss_number_parse_prefix(text, &raw, &unit, &perr) == SS_OK && *unit) {
+        int st = convert_unit(key, text, raw, unit, s, v, err);
+        if (st)
+            return st;
+    } else if (bad) {
+        ss_number_parse(text, v, &perr); /* the whole text's reason */
         char shown[64];
         printable(shown, sizeof shown, text);
         return ss_error_set(err, SS_ERR_INPUT, key, "%s = '%s': %s; must be a%s number%s%s%s%s%s", key, shown,
@@ -227,17 +257,43 @@ static int parse_number(const char *key, const char *text, const ss_setting *s, 
     return SS_OK;
 }
 
+/* 1 when the last blank-separated word of text holds no number: a unit
+ * for every value of the list before it ("15 16 kft.lbf"); *at gets where
+ * it starts. */
+static int shared_unit(const char *text, const char **at)
+{
+    size_t len = strlen(text);
+    while (len && isspace((unsigned char)text[len - 1]))
+        len--;
+    size_t b = len;
+    while (b && !isspace((unsigned char)text[b - 1]))
+        b--;
+    if (b == len)
+        return 0;
+    double v;
+    const char *rest;
+    ss_error e;
+    if (ss_number_parse_prefix(text + b, &v, &rest, &e) == SS_OK)
+        return 0;
+    *at = text + b;
+    return 1;
+}
+
 static int parse_list(const char *key, const char *text, const ss_setting *s, slot *out, ss_error *err)
 {
     char item[1024];
-    const char *p = text;
+    const char *p = text, *unit = NULL, *end = text + strlen(text);
+    if (shared_unit(text, &unit))
+        end = unit;
     size_t n = 0;
     for (;;) {
-        while (isspace((unsigned char)*p))
+        while (p < end && isspace((unsigned char)*p))
             p++;
-        if (!*p)
+        if (p >= end)
             break;
         size_t len = strcspn(p, " \t\r\n\v\f");
+        if (p + len > end)
+            len = (size_t)(end - p);
         if (n == SS_MAX_CASES)
             return ss_error_set(err, SS_ERR_INPUT, key, "%s: more than %d values; at most %d", key,
                                 SS_MAX_CASES, SS_MAX_CASES);
@@ -249,6 +305,8 @@ static int parse_list(const char *key, const char *text, const ss_setting *s, sl
         if (strchr(item, ','))
             return ss_error_set(err, SS_ERR_INPUT, key,
                                 "%s = '%s': separate the values by spaces (the decimal mark is '.')", key, item);
+        if (unit && len + 1 + strlen(unit) < sizeof item)
+            snprintf(item + len, sizeof item - len, " %s", unit); /* the list's unit */
         int st = parse_number(key, item, s, &out->v[n], err);
         if (st)
             return st;

@@ -50,6 +50,26 @@ static size_t decimal_length(const char *s)
     return (size_t)(p - s);
 }
 
+int ss_number_parse_prefix(const char *text, double *value, const char **rest, ss_error *err)
+{
+    while (text && isspace((unsigned char)*text))
+        text++;
+    size_t n = text ? decimal_length(text) : 0;
+    if (n == 0 || n >= 512)
+        return ss_error_set(err, SS_ERR_INPUT, "", "not a decimal number");
+    char head[512];
+    memcpy(head, text, n);
+    head[n] = '\0';
+    int st = ss_number_parse(head, value, err);
+    if (st)
+        return st;
+    const char *r = text + n;
+    while (isspace((unsigned char)*r))
+        r++;
+    *rest = r;
+    return SS_OK;
+}
+
 int ss_number_parse(const char *text, double *value, ss_error *err)
 {
     if (!text)

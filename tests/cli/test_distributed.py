@@ -162,8 +162,9 @@ def test_off_bottom_startup():
           f"band law: swing {max(late) - min(late)} vs 2 tau_m (1 - mu_k/mu_s) = {swing}")
     # cycle's window under the example's PI drive: the band keeps sticking after 30 s, the exact law
     # does not (its cells are all free from about 9 s on, as the profiles show)
-    band_cycle = json.loads(run("cycle", "--json", "-c", ex, "-s", "contact.stick_speed=1"))
-    exact_cycle = json.loads(run("cycle", "--json", "-c", ex))
+    band_cycle = json.loads(run("cycle", "--json", "-c", ex, "-s", "contact.stick_speed=1", "--duration", "60",
+                                "--settle", "30"))
+    exact_cycle = json.loads(run("cycle", "--json", "-c", ex, "--duration", "60", "--settle", "30"))
     check(band_cycle["cases"][0]["stick_slip"] is True and band_cycle["cases"][0]["breakaways"] > 3,
           "band law: stick-slip over the window")
     check(exact_cycle["cases"][0]["stick_slip"] is False and exact_cycle["cases"][0]["stick_fraction"] == 0,

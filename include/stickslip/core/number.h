@@ -16,6 +16,9 @@ extern "C" {
  * constant, whatever the locale; finite; surrounding blanks allowed.
  * 0 on success, SS_ERR_INPUT if not (err->message says why, without key). */
 int ss_number_parse(const char *text, double *value, ss_error *err);
+/* The decimal number that text starts with (leading spaces skipped), and in
+ * *rest what follows it, spaces skipped ("9850 ft": 9850 and "ft"). */
+int ss_number_parse_prefix(const char *text, double *value, const char **rest, ss_error *err);
 
 #ifdef __cplusplus
 }

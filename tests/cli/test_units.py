@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""Field units on input (issue 12): a config written in field units gives the same results as its
+SI twin, whose values are the field values times the units' exact factors (NIST SP 811), for
+params, cycle (the pendulum's exact cycles, the lumped string's verdicts) and simulate on the
+distributed string in the deviated well. The results agree to rounding of the unit factors
+(1e-12 relative); plain numbers still mean SI.
+
+usage: test_units.py STICKSLIP SOURCE_DIR
+"""
+import csv
+import io
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+FT, IN, LB, GN = 0.3048, 0.0254, 0.45359237, 9.80665
+LBF = LB * GN
+GAL = 231 * IN ** 3
+failures = 0
+
+
+def check(ok, what):
+    global failures
+    if not ok:
+        failures += 1
+        print("FAIL:", what)
+
+
+def run(*args):
+    r = subprocess.run([PROG, *args], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"{' '.join(args)}: exit {r.returncode}: {r.stderr}")
+    return r.stdout
+
+
+# (section, key, field text, SI value): the SI twin is the field value times the exact factor
+PAPER = [
+    ("material", "density", "0.28359 lbm/in^3", 0.28359 * LB / IN ** 3),
+    ("material", "shear_modulus", "11.6e6 psi", 11.6e6 * LBF / IN ** 2),
+    ("section.1", "length", "9186 ft", 9186 * FT),
+    ("section.1", "od", "5 in", 5 * IN),
+    ("section.1", "id", "4.276 in", 4.276 * IN),
+    ("section.2", "length", "656 ft", 656 * FT),
+    ("section.2", "od", "6.5 in", 6.5 * IN),
+    ("section.2", "id", "2.25 in", 2.25 * IN),
+    ("bit", "radius", "4.25 in", 4.25 * IN),
+    ("bit", "wob", "36 klbf", 36e3 * LBF),
+    ("drive", "rpm", "10.472 rad/s", 10.472 * 60 / (2 * math.pi)),
+]
+
+
+def ini(entries, field, extra=""):
+    out, last = [], None
+    for sec, key, text, si in entries:
+        if sec != last:
+            out.append(f"[{sec}]")
+            last = sec
+        out.append(f"{key} = {text if field else repr(si)}")
+    return "\n".join(out) + "\n" + extra
+
+
+def numbers(obj, path=""):
+    """Every number of a JSON value, by its path."""
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from numbers(v, f"{path}.{k}")
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            yield from numbers(v, f"{path}[{i}]")
+    elif isinstance(obj, (int, float)) and not isinstance(obj, bool):
+        yield path, float(obj)
+
+
+def same_json(a, b, what, rel=1e-12):
+    na, nb = dict(numbers(a)), dict(numbers(b))
+    check(na.keys() == nb.keys(), f"{what}: the same fields")
+    # the verdict's own diagnostics (the distance left at acceptance, the observed contraction) are
+    # differences of nearly equal states: they carry the inputs' rounding magnified, not results
+    diag = ("cycle_tolerance", "contraction")
+    errs = {k: abs(na[k] - nb[k]) / max(abs(nb[k]), 1e-300) for k in na
+            if k in nb and nb[k] != 0 and not k.endswith(diag)}
+    worst = max(errs.values(), default=0.0)
+    where = max(errs, key=errs.get) if errs else ""
+    check(worst <= rel, f"{what}: field and SI results differ by {worst:.3g} (relative, at {where})")
+    return worst
+
+
+def main():
+    extra = "[friction]\nmu_s = 85 80 75 %\nmu_k = 0.5\n[damping]\nratio = 0.1\nmodel = paper\n"
+    with tempfile.TemporaryDirectory() as tmp:
+        field, si = os.path.join(tmp, "field.ini"), os.path.join(tmp, "si.ini")
+        with open(field, "w") as f:
+            f.write(ini(PAPER, True, extra))
+        with open(si, "w") as f:
+            f.write(ini(PAPER, False, extra.replace("85 80 75 %", "0.85 0.80 0.75")))
+        worst = []
+        for args in (["params", "--json"], ["cycle", "--json"],
+                     ["params", "--json", "--model", "lumped", "-s", "damping.model=kelvin-voigt"],
+                     ["cycle", "--json", "--model", "lumped", "--elements", "10", "-s", "damping.model=kelvin-voigt",
+                      "-s", "run.max_duration=200"]):
+            a = json.loads(run(*args, "-c", field))
+            b = json.loads(run(*args, "-c", si))
+            worst.append(same_json(a, b, " ".join(args)))
+        # the deviated well in field units: survey in feet, mud in ppg, pipe in inches
+        well = [
+            ("string", "model", "distributed", "distributed"),
+            ("section.1", "length", "7447 ft", 7447 * FT),
+            ("section.1", "od", "5.5 in", 5.5 * IN),
+            ("section.1", "id", "4.78 in", 4.78 * IN),
+            ("section.2", "length", "755 ft", 755 * FT),
+            ("section.2", "od", "8 in", 8 * IN),
+            ("section.2", "id", "2.8125 in", 2.8125 * IN),
+            ("mud", "density", "10 ppg", 10 * LB / GAL),
+            ("contact", "mu_s", "0.4", 0.4),
+            ("contact", "mu_k", "0.25", 0.25),
+            ("survey.1", "md", "0 ft", 0.0),
+            ("survey.1", "inc", "0 deg", 0.0),
+            ("survey.2", "md", "4921 ft", 4921 * FT),
+            ("survey.2", "inc", "0 deg", 0.0),
+            ("survey.3", "md", "6890 ft", 6890 * FT),
+            ("survey.3", "inc", "1.0472 rad", 1.0472 * 180 / math.pi),
+            ("survey.4", "md", "8300 ft", 8300 * FT),
+            ("survey.4", "inc", "1.0472 rad", 1.0472 * 180 / math.pi),
+            ("bit", "on_bottom", "false", "false"),
+            ("drive", "mode", "pi", "pi"),
+            ("drive", "rpm", "30 rpm", 30.0),
+            ("drive", "inertia", "68800 lbm ft^2", 68800 * LB * FT ** 2),
+        ]
+        fw, sw = os.path.join(tmp, "wf.ini"), os.path.join(tmp, "ws.ini")
+        with open(fw, "w") as f:
+            f.write(ini(well, True).replace("model = 'distributed'", "model = distributed"))
+        with open(sw, "w") as f:
+            f.write(ini(well, False).replace("'distributed'", "distributed").replace("'false'", "false")
+                    .replace("'pi'", "pi"))
+        worst.append(same_json(json.loads(run("params", "--json", "-c", fw)), json.loads(run("params", "--json", "-c", sw)),
+                               "params --json, distributed"))
+        a = list(csv.reader(io.StringIO(run("simulate", "-c", fw, "--duration", "3", "--dt", "0.01"))))
+        b = list(csv.reader(io.StringIO(run("simulate", "-c", sw, "--duration", "3", "--dt", "0.01"))))
+        check(len(a) == len(b) and a[0] == b[0], "simulate: the same rows and columns")
+        diff = 0.0
+        for ra, rb in zip(a[1:], b[1:]):
+            for x, y in zip(ra, rb):
+                try:
+                    fx, fy = float(x), float(y)
+                except ValueError:
+                    check(x == y, f"simulate: {x} vs {y}")
+                    continue
+                diff = max(diff, abs(fx - fy) / max(abs(fy), 1.0))
+        check(diff <= 1e-9, f"simulate, distributed: field and SI rows differ by {diff:.3g}")
+        print("field vs SI twins, worst relative difference:", ", ".join("%.2g" % w for w in worst),
+              "; simulate %.2g" % diff)
+    print(f"test_units: {'ok' if failures == 0 else f'{failures} failed'}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        raise SystemExit(__doc__)
+    PROG, SRC = sys.argv[1], sys.argv[2]
+    sys.exit(main())
