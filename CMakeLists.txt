@@ -65,6 +65,7 @@ set(STICKSLIP_SOURCES
   src/config/config_chain.c
   src/config/config_distributed.c
   src/config/config_verdict.c
+  src/config/config_warnings.c
   src/config/config_string_verdict.c
   src/config/paper_case.c
   src/config/settings.c

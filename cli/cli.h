@@ -21,6 +21,7 @@ typedef struct cli_common {
     const char *overrides[CLI_MAX_OVERRIDES];  /* -s SECTION.KEY=VALUE, in order */
     size_t n_overrides;
     int json;                                  /* --json */
+    int strict;                                /* --strict: plausibility warnings are errors */
     const char *output;                        /* -o PATH, or NULL */
     int help;                                  /* --help */
     char model_override[80];                   /* --model NAME as "string.model=NAME" */
@@ -33,6 +34,11 @@ int cli_fail(int status, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+/* The config's plausibility warnings kept by cli_load_config, printed on
+ * stderr (one line each) when the command succeeded (status 0): an error's
+ * one line stays alone. Returns status. */
+int cli_flush_warnings(int status);
 
 /* Tries argv[*i] as a common option (consuming its value); 1 if it was one,
  * 0 if not, -1 on a usage error (already reported). */

@@ -63,7 +63,7 @@ int main(int argc, char **argv)
     if (argc < 2 || argv[1][0] == '-') {
         if (will_draw("study", argc, argv) && cli_plot_module_require())
             return CLI_EXIT_IO;
-        return cli_cmd_study(argc, argv);
+        return cli_flush_warnings(cli_cmd_study(argc, argv));
     }
     static const struct {
         const char *name;
@@ -77,7 +77,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[1], commands[i].name) == 0) {
             if (will_draw(argv[1], argc - 1, argv + 1) && cli_plot_module_require())
                 return CLI_EXIT_IO;
-            return commands[i].run(argc - 1, argv + 1);
+            return cli_flush_warnings(commands[i].run(argc - 1, argv + 1));
         }
     return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys, "
                                     "plot, map (see stickslip --help)",

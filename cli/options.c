@@ -21,7 +21,8 @@
     "  -c FILE               read the configuration from an INI file (default: the paper's case)\n" \
     "  -s SECTION.KEY=VALUE  set one key on top of it (repeatable), e.g. -s bit.wob=150e3\n" \
     "  --model NAME          pendulum (the seed's, default), lumped or distributed: -s string.model=NAME\n" \
-    "  --elements N          elements of the lumped string: -s string.elements=N\n"
+    "  --elements N          elements of the lumped string: -s string.elements=N\n" \
+    "  --strict              values far outside what the field uses are errors, not warnings\n"
 #define HELP_HELP "  -h, --help            this help\n"
 
 const char cli_common_help[] = CONFIG_HELP "  --json                machine-readable output on stdout\n" HELP_HELP;
@@ -89,6 +90,10 @@ int cli_common_option(cli_common *c, int argc, char **argv, int *i)
     }
     if (strcmp(a, "--json") == 0) {
         c->json = 1;
+        return 1;
+    }
+    if (strcmp(a, "--strict") == 0) {
+        c->strict = 1;
         return 1;
     }
     if (strcmp(a, "--model") == 0 || strcmp(a, "--elements") == 0) {
@@ -381,6 +386,42 @@ static int apply_override(ss_config *cfg, const char *text)
     return 0;
 }
 
+/* The warnings of the first config a command loads (a command may load it
+ * again: map, critical), for cli_flush_warnings. */
+#define CLI_MAX_WARNINGS 8
+static ss_config_warning pending[CLI_MAX_WARNINGS];
+static size_t pending_count;
+static int pending_taken;
+
+/* The config's plausibility warnings (ss_config_warnings): kept for the
+ * end of the command, or with --strict the first is the error. */
+static int warn_implausible(const cli_common *c, const ss_config *cfg)
+{
+    ss_config_warning w[CLI_MAX_WARNINGS];
+    size_t n = ss_config_warnings(cfg, w, CLI_MAX_WARNINGS);
+    if (n && c->strict)
+        return cli_fail(CLI_EXIT_INPUT, "%s%s%s (--strict)", c->config_path ? c->config_path : "",
+                        c->config_path ? ": " : "", w[0].message);
+    if (!pending_taken) {
+        pending_taken = 1;
+        pending_count = n;
+        memcpy(pending, w, (n < CLI_MAX_WARNINGS ? n : CLI_MAX_WARNINGS) * sizeof *w);
+    }
+    return 0;
+}
+
+int cli_flush_warnings(int status)
+{
+    if (status != 0)
+        return status;
+    for (size_t i = 0; i < pending_count && i < CLI_MAX_WARNINGS; i++)
+        fprintf(stderr, "stickslip: warning: %s\n", pending[i].message);
+    if (pending_count > CLI_MAX_WARNINGS)
+        fprintf(stderr, "stickslip: warning: and %zu more values far outside what the field uses\n",
+                pending_count - CLI_MAX_WARNINGS);
+    return status;
+}
+
 int cli_load_config(const cli_common *c, ss_config **out)
 {
     ss_config *cfg = ss_config_create();
@@ -394,6 +435,8 @@ int cli_load_config(const cli_common *c, ss_config **out)
         st = cli_fail(CLI_EXIT_INPUT, "embedded default: %s", err.message);
     for (size_t i = 0; !st && i < c->n_overrides; i++)
         st = apply_override(cfg, c->overrides[i]);
+    if (!st)
+        st = warn_implausible(c, cfg);
     if (st)
         ss_config_free(&cfg);
     *out = cfg;

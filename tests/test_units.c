@@ -8,7 +8,8 @@
  * unit each or one shared, a unit glued to the number; errors for an
  * unknown unit and for one of another dimension, naming key, unit and
  * dimension; a copy of a config that opened a unit system; a plain number
- * still means the key's SI unit.
+ * still means the key's SI unit; the plausibility warnings on the issue's
+ * mistakes (a plain number meant in mm, kN, ppg, sg or %).
  */
 #include <math.h>
 #include <stdio.h>
@@ -104,5 +105,31 @@ int main(void)
     expect_error("section.1.length", "3 blorg", "unknown unit 'blorg'");
     expect_error("section.1.od", "-5.5 in", "must be > 0");
     expect_error("mud.density", "10.5 gal", "is not a density"); /* UDUNITS-2's gal: the galileo */
+    /* plausibility warnings (issue 12): the mistakes of the issue, each with the unit meant */
+    struct {
+        const char *key, *text, *hint;
+    } mistakes[] = {
+        {"section.1.od", "127", "did you mean mm?"},     /* millimetres by mistake */
+        {"bit.wob", "160", "did you mean kN?"},          /* kN by mistake */
+        {"mud.density", "10.5", "did you mean ppg?"},    /* ppg by mistake */
+        {"mud.density", "1.2", "did you mean sg?"},      /* specific gravity */
+        {"friction.mu_s", "85", "did you mean %?"},      /* percent */
+        {"section.1.od", "127 in", NULL},               /* a unit given: out of range, no guess */
+    };
+    for (size_t i = 0; i < sizeof mistakes / sizeof mistakes[0]; i++) {
+        cfg = ss_config_create();
+        ss_config_load_paper(cfg, &err);
+        CHECK(ss_config_warnings(cfg, NULL, 0) == 0, "the paper's case warns of nothing");
+        CHECK(ss_config_set(cfg, mistakes[i].key, mistakes[i].text, &err) == SS_OK, "%s", err.message);
+        ss_config_warning w[4];
+        size_t n = ss_config_warnings(cfg, w, 4);
+        CHECK(n == 1, "%s = %s: %zu warnings", mistakes[i].key, mistakes[i].text, n);
+        if (n == 1) {
+            CHECK(strcmp(w[0].key, mistakes[i].key) == 0 && strstr(w[0].message, "far outside"), "%s", w[0].message);
+            CHECK(mistakes[i].hint ? strstr(w[0].message, mistakes[i].hint) != NULL : strstr(w[0].message, "mean") == NULL,
+                  "%s", w[0].message);
+        }
+        ss_config_free(&cfg);
+    }
     return check_report("test_units");
 }

@@ -21,6 +21,7 @@
 
 typedef struct slot {
     int set;
+    int unit_given; /* a value of it was written with a unit */
     size_t n;
     double v[SS_MAX_CASES];
     char text[SS_MAX_TEXT];
@@ -28,6 +29,7 @@ typedef struct slot {
 
 typedef struct section_slot {
     int set;
+    int unit_given;
     double v;
     char text[SS_MAX_TEXT];
 } section_slot;
@@ -234,7 +236,8 @@ static int convert_unit(const char *key, const char *text, double value, const c
 }
 
 /* One number, with a unit or in the key's: parse, convert and range-check. */
-static int parse_number(const char *key, const char *text, const ss_setting *s, double *v, ss_error *err)
+static int parse_number(const char *key, const char *text, const ss_setting *s, double *v, int *unit_given,
+                        ss_error *err)
 {
     ss_error perr;
     const char *unit = NULL;
@@ -244,6 +247,7 @@ static int parse_number(const char *key, const char *text, const ss_setting *s, 
         int st = convert_unit(key, text, raw, unit, s, v, err);
         if (st)
             return st;
+        *unit_given = 1;
     } else if (bad) {
         ss_number_parse(text, v, &perr); /* the whole text's reason */
         char shown[64];
@@ -307,7 +311,7 @@ static int parse_list(const char *key, const char *text, const ss_setting *s, sl
                                 "%s = '%s': separate the values by spaces (the decimal mark is '.')", key, item);
         if (unit && len + 1 + strlen(unit) < sizeof item)
             snprintf(item + len, sizeof item - len, " %s", unit); /* the list's unit */
-        int st = parse_number(key, item, s, &out->v[n], err);
+        int st = parse_number(key, item, s, &out->v[n], &out->unit_given, err);
         if (st)
             return st;
         n++;
@@ -393,12 +397,12 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
         value = "";
     const ss_setting *s = ss_setting_at(ref.setting);
     if (ref.numbered) {
-        section_slot tmp = {0, 0.0, ""};
+        section_slot tmp = {0, 0, 0.0, ""};
         if (s->kind == SS_VALUE_TEXT) {
             if ((st = parse_text(key, value, err)))
                 return st;
             snprintf(tmp.text, sizeof tmp.text, "%s", value);
-        } else if ((st = parse_number(key, value, s, &tmp.v, err))) {
+        } else if ((st = parse_number(key, value, s, &tmp.v, &tmp.unit_given, err))) {
             return st;
         }
         return store_section_key(cfg, &ref, &tmp, err);
@@ -407,7 +411,7 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
     memset(&tmp, 0, sizeof tmp);
     switch (s->kind) {
     case SS_VALUE_NUMBER:
-        st = parse_number(key, value, s, &tmp.v[0], err);
+        st = parse_number(key, value, s, &tmp.v[0], &tmp.unit_given, err);
         tmp.n = 1;
         break;
     case SS_VALUE_LIST:
@@ -453,7 +457,7 @@ int ss_config_set_number(ss_config *cfg, const char *key, double value, ss_error
         return range_error(key, text, s, err);
     }
     if (ref.numbered) {
-        section_slot tmp = {0, value, ""};
+        section_slot tmp = {0, 0, value, ""};
         return store_section_key(cfg, &ref, &tmp, err);
     }
     slot *g = &cfg->global[ref.setting];
@@ -596,6 +600,32 @@ double ss_config_value_or(const ss_config *cfg, size_t id, double fallback)
     size_t n;
     const double *v = ss_config_list(cfg, id, &n);
     return v ? v[0] : fallback;
+}
+
+void ss_config_each_number(const ss_config *cfg, ss_config_number_fn fn, void *user)
+{
+    char key[96];
+    for (size_t id = 0; id < SS_SET_COUNT; id++) {
+        const ss_setting *s = ss_setting_at(id);
+        const slot *g = &cfg->global[id];
+        int numeric = s->kind == SS_VALUE_NUMBER || s->kind == SS_VALUE_LIST;
+        if (numeric && g->set) {
+            snprintf(key, sizeof key, "%s.%s", s->section, s->name);
+            fn(user, key, id, g->v, g->n, g->unit_given);
+        }
+    }
+    for (int gi = GROUP_SECTION; gi <= GROUP_STATION; gi++) {
+        const numbered_group *grp = &groups[gi];
+        for (size_t i = 0; i < cfg->group[gi].n; i++)
+            for (size_t j = 0; j < grp->key_count; j++) {
+                const section_slot *k = &cfg->group[gi].v[i].key[j];
+                const ss_setting *s = ss_setting_at(grp->first_key + j);
+                if (!k->set || s->kind == SS_VALUE_TEXT)
+                    continue;
+                snprintf(key, sizeof key, "%s.%zu.%s", grp->name, i + 1, s->name);
+                fn(user, key, grp->first_key + j, &k->v, 1, k->unit_given);
+            }
+    }
 }
 
 size_t ss_config_station_count(const ss_config *cfg)

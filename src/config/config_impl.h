@@ -19,6 +19,11 @@ const char *ss_config_name(const ss_config *cfg, size_t id);
 
 /* How many survey stations survey.N are numbered (the highest N). */
 size_t ss_config_station_count(const ss_config *cfg);
+/* Every numeric value set, global keys then numbered ones ("section.2.od"),
+ * with its setting id and whether it was written with a unit. */
+typedef void (*ss_config_number_fn)(void *user, const char *key, size_t id, const double *v, size_t n,
+                                    int unit_given);
+void ss_config_each_number(const ss_config *cfg, ss_config_number_fn fn, void *user);
 /* The text of TEXT key `id`, or NULL when not set. */
 const char *ss_config_text(const ss_config *cfg, size_t id);
 

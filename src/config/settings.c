@@ -133,3 +133,31 @@ const ss_setting *ss_setting_at(size_t i)
 {
     return i < ss_setting_count() ? &settings[i] : NULL;
 }
+
+/* The ranges the field uses, beside the key table (ss_setting_plausible):
+ * wide on purpose, so that a warning means a likely mistake of unit or
+ * digits, never an unusual well. */
+static const ss_plausible plausible[SS_SET_COUNT] = {
+    [SS_SET_MATERIAL_DENSITY] = {1000.0, 20000.0, "g/cm^3 lbm/in^3", "pipe steels and alloys"},
+    [SS_SET_MATERIAL_SHEAR_MODULUS] = {1e9, 3e11, "GPa psi", "pipe steels and alloys"},
+    [SS_SET_SECTION_LENGTH] = {0.3, 15000.0, "ft", "drill-string sections"},
+    [SS_SET_SECTION_OD] = {0.02, 1.0, "mm in", "drill pipe, collars and BHA tools"},
+    [SS_SET_SECTION_ID] = {0.0, 1.0, "mm in", "drill pipe, collars and BHA tools"},
+    [SS_SET_SECTION_DENSITY] = {1000.0, 20000.0, "g/cm^3 lbm/in^3", "pipe steels and alloys"},
+    [SS_SET_SECTION_SHEAR_MODULUS] = {1e9, 3e11, "GPa psi", "pipe steels and alloys"},
+    [SS_SET_BIT_RADIUS] = {0.02, 0.5, "mm in", "drill bits"},
+    [SS_SET_BIT_WOB] = {1e3, 1e6, "kN klbf", "weights on bit"},
+    [SS_SET_DRIVE_RPM] = {1.0, 500.0, "rad/s", "rotary speeds"},
+    [SS_SET_FRICTION_MU_S] = {0.01, 3.0, "%", "bit-rock friction coefficients"},
+    [SS_SET_FRICTION_MU_K] = {0.01, 3.0, "%", "bit-rock friction coefficients"},
+    [SS_SET_DRIVE_INERTIA] = {1.0, 1e5, "lbm ft^2", "top drives and rotary tables"},
+    [SS_SET_MUD_DENSITY] = {500.0, 3000.0, "ppg sg g/cm^3", "drilling fluids"},
+    [SS_SET_CONTACT_MU_S] = {0.01, 1.5, "%", "pipe-on-wall friction coefficients"},
+    [SS_SET_CONTACT_MU_K] = {0.01, 1.5, "%", "pipe-on-wall friction coefficients"},
+    [SS_SET_STRING_CELL_LENGTH] = {0.05, 100.0, "ft", "cells of a distributed string"},
+};
+
+const ss_plausible *ss_setting_plausible(size_t id)
+{
+    return id < SS_SET_COUNT && plausible[id].hi > plausible[id].lo ? &plausible[id] : NULL;
+}

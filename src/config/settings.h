@@ -79,4 +79,15 @@ enum ss_setting_id {
 #define SS_SET_FIRST_STATION_KEY SS_SET_SURVEY_MD
 #define SS_STATION_KEY_COUNT (SS_SET_SURVEY_AZI - SS_SET_SURVEY_MD + 1)
 
+/* What the field uses for a key (issue 12's plausibility warnings): values
+ * outside [lo, hi] (in the key's unit) are likely mistakes; `try` lists
+ * units, by name, that a plain number may have been meant in ("mm in"),
+ * and `what` names what the range is of. lo = hi = 0: no range. */
+typedef struct ss_plausible {
+    double lo, hi;
+    const char *try;
+    const char *what;
+} ss_plausible;
+const ss_plausible *ss_setting_plausible(size_t id);
+
 #endif

@@ -3,7 +3,8 @@
 SI twin, whose values are the field values times the units' exact factors (NIST SP 811), for
 params, cycle (the pendulum's exact cycles, the lumped string's verdicts) and simulate on the
 distributed string in the deviated well. The results agree to rounding of the unit factors
-(1e-12 relative); plain numbers still mean SI.
+(1e-12 relative); plain numbers still mean SI. Plausibility warnings: none on any example of
+the repository, one line on stderr for a mistake (exit 0), the error line with --strict.
 
 usage: test_units.py STICKSLIP SOURCE_DIR
 """
@@ -152,6 +153,18 @@ def main():
         check(diff <= 1e-9, f"simulate, distributed: field and SI rows differ by {diff:.3g}")
         print("field vs SI twins, worst relative difference:", ", ".join("%.2g" % w for w in worst),
               "; simulate %.2g" % diff)
+    # plausibility: no example of the repository (nor the embedded default) warns; a mistake
+    # warns on stderr and still runs (exit 0); --strict makes it the one error line (exit 2)
+    examples = sorted(f for f in os.listdir(os.path.join(SRC, "examples")) if f.endswith(".ini"))
+    for args in [[]] + [["-c", os.path.join(SRC, "examples", f)] for f in examples]:
+        r = subprocess.run([PROG, "params", *args], capture_output=True, text=True)
+        check(r.returncode == 0 and r.stderr == "", f"params {' '.join(args)}: no warning ({r.stderr.strip()})")
+    r = subprocess.run([PROG, "params", "-s", "section.1.od=127"], capture_output=True, text=True)
+    check(r.returncode == 0 and r.stdout and r.stderr.count("\n") == 1 and "did you mean mm?" in r.stderr,
+          f"od = 127: a warning and the run ({r.returncode}, {r.stderr!r})")
+    r = subprocess.run([PROG, "params", "--strict", "-s", "bit.wob=160"], capture_output=True, text=True)
+    check(r.returncode == 2 and not r.stdout and r.stderr.count("\n") == 1 and "did you mean kN?" in r.stderr,
+          f"--strict: the warning is the error ({r.returncode}, {r.stderr!r})")
     print(f"test_units: {'ok' if failures == 0 else f'{failures} failed'}")
     return 1 if failures else 0
 

@@ -73,6 +73,19 @@ int ss_config_is_set(const ss_config *cfg, const char *key);
 /* Sets the paper's case (Sect. 3.1), the embedded default. */
 int ss_config_load_paper(ss_config *cfg, ss_error *err);
 
+/* A value far outside what the field uses (issue 12): likely a unit or a
+ * digit wrong. The message names key and value and, for a plain number
+ * that would be in range in another unit, that unit ("section.1.od = 127 m
+ * is far outside ...: did you mean mm?"). Never an error by itself. */
+typedef struct ss_config_warning {
+    char key[96];
+    double value; /* in the key's unit */
+    char message[320];
+} ss_config_warning;
+/* The warnings of cfg, in key order: fills out[0 .. max-1] and returns how
+ * many there are in all (out may be NULL with max 0). */
+size_t ss_config_warnings(const ss_config *cfg, ss_config_warning *out, size_t max);
+
 /* The resolved inputs: lumped parameters and one static torque per case. */
 typedef struct ss_params {
     size_t n_sections;        /* 0 when given as [lumped] */
