@@ -444,6 +444,37 @@ static void test_csv_good(void)
     free(st);
 }
 
+/* Headers with units as rig exports write them (issue 12): any order, other
+ * columns ignored, azi optional; values converted by the units' exact
+ * factors (1 ft = 0.3048 m). */
+static void test_csv_units(void)
+{
+    char path[64];
+    const char *text = "TVD[ft], MD [ft] ,Inc (deg),azi_rad,DLS[deg/100ft]\n0,0,0,0,0\n1000,1000,2.5,0.5,0.25\n"
+                       "3000,3280.84,30,1,3\n";
+    write_temp(text, strlen(text), path);
+    ss_survey_station *st = NULL;
+    size_t n = 0;
+    ss_error err;
+    int rc = ss_survey_read_csv(path, &st, &n, &err);
+    remove(path);
+    CHECK(rc == 0 && n == 3, "CSV with units: rc %d, %zu stations: %s", rc, n, rc ? err.message : "");
+    if (rc == 0 && n == 3) {
+        CHECK_CLOSE(st[1].md, 1000 * 0.3048, 1e-12, "md in ft");
+        CHECK_CLOSE(st[2].md, 3280.84 * 0.3048, 1e-12, "md in ft");
+        CHECK_CLOSE(st[1].inc, 2.5 * pi / 180.0, 1e-15, "inc in deg");
+        CHECK_CLOSE(st[1].azi, 0.5, 1e-15, "azi in rad");
+        CHECK_CLOSE(st[2].azi, 1.0, 1e-15, "azi in rad");
+    }
+    free(st);
+    const char *plane = "md,inc\n0,0\n500,10\n";
+    write_temp(plane, strlen(plane), path);
+    rc = ss_survey_read_csv(path, &st, &n, &err);
+    remove(path);
+    CHECK(rc == 0 && n == 2 && st[1].md == 500.0 && st[1].azi == 0.0, "no azi: a well in one plane (rc %d)", rc);
+    free(st);
+}
+
 /* A bad CSV: the status, *out NULL, one line naming the file and containing want. */
 static void expect_bad_csv_n(const char *text, size_t len, int status, const char *want)
 {
@@ -471,9 +502,11 @@ static void test_csv_bad(void)
     char text[256];
     expect_bad_csv("", SS_ERR_INPUT, "empty");
     expect_bad_csv("\n# only a comment\n  \n", SS_ERR_INPUT, "empty");
-    expect_bad_csv("md,inc,azi\n0,0,0\n", SS_ERR_INPUT, ":1: header 'md,inc,azi'");
-    expect_bad_csv("md_m,inc_deg\n0,0\n", SS_ERR_INPUT, ":1: header");
-    expect_bad_csv("md_m,inc_deg,azi_deg,tvd_m\n", SS_ERR_INPUT, ":1: header");
+    expect_bad_csv("depth,inc,azi\n0,0,0\n", SS_ERR_INPUT, ":1: header 'depth,inc,azi': needs md and inc");
+    expect_bad_csv("md_m,azi_deg\n0,0\n", SS_ERR_INPUT, ":1: header");
+    expect_bad_csv("md_m,md[ft],inc_deg\n", SS_ERR_INPUT, ":1: header 'md_m,md[ft],inc_deg': two md columns");
+    expect_bad_csv("md[kg],inc,azi\n0,0,0\n", SS_ERR_INPUT, ":1: column md[kg]: 'kg' is not a length (in m)");
+    expect_bad_csv("md,inc[blorg],azi\n0,0,0\n", SS_ERR_INPUT, "unknown unit 'blorg'");
     expect_bad_csv(h, SS_ERR_INPUT, "no stations");
     snprintf(text, sizeof text, "%s0,0,0\n100,abc,0\n", h);
     expect_bad_csv(text, SS_ERR_INPUT, ":3: inc_deg = 'abc'");
@@ -486,11 +519,11 @@ static void test_csv_bad(void)
     snprintf(text, sizeof text, "%s0,0,0\n100,1,\n", h);
     expect_bad_csv(text, SS_ERR_INPUT, ":3: azi_deg = '': empty");
     snprintf(text, sizeof text, "%s0,0,0\n100,2,0\n100,3,0\n", h);
-    expect_bad_csv(text, SS_ERR_INPUT, ":4: md_m = 100: must be greater than 100 on line 3");
+    expect_bad_csv(text, SS_ERR_INPUT, ":4: md = 100 m: must be greater than 100 on line 3");
     snprintf(text, sizeof text, "%s0,0,0\n100,190,0\n", h);
-    expect_bad_csv(text, SS_ERR_INPUT, ":3: inc_deg = 190");
+    expect_bad_csv(text, SS_ERR_INPUT, ":3: inc = 190 deg");
     snprintf(text, sizeof text, "%s-5,0,0\n", h);
-    expect_bad_csv(text, SS_ERR_INPUT, ":2: md_m = -5");
+    expect_bad_csv(text, SS_ERR_INPUT, ":2: md = -5 m");
     snprintf(text, sizeof text, "%s0,0,0\n100,1e999,0\n", h);
     expect_bad_csv(text, SS_ERR_INPUT, ":3: inc_deg = '1e999'");
     snprintf(text, sizeof text, "%s# tie\n100,0,0\n200,180,0\n", h);
@@ -527,5 +560,6 @@ int main(void)
     test_bad_soft_string_inputs();
     test_csv_good();
     test_csv_bad();
+    test_csv_units();
     return check_report("test_well");
 }

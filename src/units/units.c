@@ -116,8 +116,12 @@ int ss_units_convert(const ss_units *u, const char *key, const char *text, doubl
                      double *out, ss_error *err)
 {
     const char *target = *to ? to : "1";
+    /* "key = text: ..." for a config value, "text: ..." for a column */
+    char what[192];
+    snprintf(what, sizeof what, "%s%s%s", key ? key : "", key ? " = " : "", text);
+    const char *k = key ? key : "";
     if (!unit_text_ok(from))
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s = %s: '%s' is no unit", key, text, from);
+        return ss_error_set(err, SS_ERR_INPUT, k, "%s: '%s' is no unit", what, from);
     pthread_mutex_lock(&units_lock);
     ut_unit *a = ut_parse(u->system, from, UT_UTF8), *b = ut_parse(u->system, target, UT_UTF8);
     int status = !b ? 3 : !a ? 1 : !ut_are_convertible(a, b) ? 2 : 0;
@@ -134,18 +138,55 @@ int ss_units_convert(const ss_units *u, const char *key, const char *text, doubl
     ut_free(b);
     pthread_mutex_unlock(&units_lock);
     if (status == 1)
-        return ss_error_set(err, SS_ERR_INPUT, key,
-                            "%s = %s: unknown unit '%s' (UDUNITS-2's names, e.g. ft, in, klbf, kft.lbf, rpm, psi; "
+        return ss_error_set(err, SS_ERR_INPUT, k,
+                            "%s: unknown unit '%s' (UDUNITS-2's names, e.g. ft, in, klbf, kft.lbf, rpm, psi; "
                             "and ppg, lbm, galUS, sg, deg, rev, kNm)",
-                            key, text, from);
+                            what, from);
     if (status == 2) {
         const char *dim = dimension_of(to);
         if (dim)
-            return ss_error_set(err, SS_ERR_INPUT, key, "%s = %s: '%s' is not %s (%s is in %s)", key, text, from, dim,
-                                key, *to ? to : "no unit");
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s = %s: '%s' does not convert to %s", key, text, from, to);
+            return ss_error_set(err, SS_ERR_INPUT, k, "%s: '%s' is not %s (%s%sin %s)", what, from, dim, k,
+                                key ? " is " : "", *to ? to : "no unit");
+        return ss_error_set(err, SS_ERR_INPUT, k, "%s: '%s' does not convert to %s", what, from, to);
     }
     if (status == 3)
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s: its unit '%s' is unknown to UDUNITS-2", key, to);
+        return ss_error_set(err, SS_ERR_INPUT, k, "%s: its unit '%s' is unknown to UDUNITS-2", what, to);
     return SS_OK;
+}
+
+void ss_units_split_heading(const char *heading, char *name, size_t name_size, char *unit, size_t unit_size)
+{
+    while (isspace((unsigned char)*heading))
+        heading++;
+    size_t n = strcspn(heading, "_[( ");
+    snprintf(name, name_size, "%.*s", (int)n, heading);
+    const char *rest = heading + n;
+    while (isspace((unsigned char)*rest))
+        rest++;
+    char close = *rest == '[' ? ']' : *rest == '(' ? ')' : '\0';
+    if (*rest == '_' || close)
+        rest++;
+    size_t len = strlen(rest);
+    if (close && len && rest[len - 1] == close)
+        len--;
+    while (len && isspace((unsigned char)rest[len - 1]))
+        len--;
+    while (len && isspace((unsigned char)*rest)) {
+        rest++;
+        len--;
+    }
+    snprintf(unit, unit_size, "%.*s", (int)len, rest);
+}
+
+int ss_units_factor(const ss_units *u, const char *key, const char *text, const char *from, const char *to,
+                    double *factor, ss_error *err)
+{
+    double zero = 0.0;
+    int st = ss_units_convert(u, key, text, 1.0, from, to, factor, err);
+    if (!st)
+        st = ss_units_convert(u, key, text, 0.0, from, to, &zero, err);
+    if (!st && zero != 0.0)
+        return ss_error_set(err, SS_ERR_INPUT, key ? key : "", "%s: '%s' has an offset from %s (a temperature scale?)",
+                            text, from, to);
+    return st;
 }

@@ -13,15 +13,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "core/error.h"
 #include "stickslip/core/number.h"
+#include "units/units.h"
 #include "well/survey_impl.h"
 
 #define LINE_MAX_CHARS 512
+#define MAX_FIELDS 64
 
 static const double pi = 3.14159265358979323846;
-static const char *const field_names[3] = {"md_m", "inc_deg", "azi_deg"};
+static const char *const field_names[3] = {"md", "inc", "azi"};
+static const char *const field_units[3] = {"m", "deg", "deg"};
 
 typedef struct reader {
     const char *path;
@@ -30,6 +34,10 @@ typedef struct reader {
     ss_survey_station *st;
     size_t *lines; /* file line of each station */
     size_t n, cap;
+    int column[3];     /* the field of md, inc, azi (-1: azi left out) */
+    double factor[3];  /* to m, deg, deg */
+    char heading[3][48];
+    size_t fields;     /* in the header */
 } reader;
 
 /* Reads the next line into buf (NUL-terminated, without '\n'): 1, 0 at end
@@ -69,8 +77,8 @@ static char *trim(char *s)
     return s;
 }
 
-/* Splits line at commas into at most 3 trimmed fields; the number of fields. */
-static size_t split(char *line, char *field[3])
+/* Splits line at commas into at most MAX_FIELDS trimmed fields; the number of fields. */
+static size_t split(char *line, char *field[MAX_FIELDS])
 {
     size_t n = 0;
     char *p = line;
@@ -78,7 +86,7 @@ static size_t split(char *line, char *field[3])
         char *comma = strchr(p, ',');
         if (comma)
             *comma = '\0';
-        if (n < 3)
+        if (n < MAX_FIELDS)
             field[n] = trim(p);
         n++;
         if (!comma)
@@ -87,46 +95,96 @@ static size_t split(char *line, char *field[3])
     }
 }
 
+/* Which of md, inc, azi a column name is (-1: none of them). */
+static int column_of(const char *name)
+{
+    static const char *const names[][3] = {{"md", "", ""}, {"inc", "incl", "inclination"}, {"azi", "azim", "azimuth"}};
+    for (int c = 0; c < 3; c++)
+        for (int k = 0; k < 3; k++)
+            if (*names[c][k] && strcasecmp(name, names[c][k]) == 0)
+                return c;
+    return -1;
+}
+
 static int check_header(reader *r, char *line, ss_error *err)
 {
     char copy[LINE_MAX_CHARS];
     snprintf(copy, sizeof copy, "%s", line);
-    char *field[3];
+    char *field[MAX_FIELDS];
     size_t n = split(line, field);
-    int ok = n == 3;
-    for (size_t i = 0; ok && i < 3; i++)
-        ok = strcmp(field[i], field_names[i]) == 0;
-    if (!ok)
-        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: header '%.60s': expected md_m,inc_deg,azi_deg",
+    if (n > MAX_FIELDS)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu columns; at most %d", r->path, r->line, n,
+                            MAX_FIELDS);
+    r->fields = n;
+    r->column[0] = r->column[1] = r->column[2] = -1;
+    char unit[3][48];
+    for (size_t i = 0; i < n; i++) {
+        char name[48], u[48];
+        ss_units_split_heading(field[i], name, sizeof name, u, sizeof u);
+        int c = column_of(name);
+        if (c < 0)
+            continue; /* tvd, dls, ...: not needed */
+        if (r->column[c] >= 0)
+            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: header '%.60s': two %s columns", r->path, r->line,
+                                copy, field_names[c]);
+        r->column[c] = (int)i;
+        snprintf(r->heading[c], sizeof r->heading[c], "%.47s", field[i]);
+        snprintf(unit[c], sizeof unit[c], "%s", u);
+    }
+    if (r->column[0] < 0 || r->column[1] < 0)
+        return ss_error_set(err, SS_ERR_INPUT, "survey",
+                            "%s:%zu: header '%.60s': needs md and inc columns (and azi), e.g. md_m,inc_deg,azi_deg or "
+                            "md[ft],inc[deg],azi[deg]",
                             r->path, r->line, copy);
+    const ss_units *units = NULL;
+    for (int c = 0; c < 3; c++) {
+        r->factor[c] = 1.0;
+        if (r->column[c] < 0 || !*unit[c] || strcmp(unit[c], field_units[c]) == 0)
+            continue;
+        ss_error uerr;
+        int st = units ? SS_OK : ss_units_get(&units, err);
+        if (st)
+            return st;
+        char text[96];
+        snprintf(text, sizeof text, "%s:%zu: column %s", r->path, r->line, r->heading[c]);
+        if (ss_units_factor(units, NULL, text, unit[c], field_units[c], &r->factor[c], &uerr))
+            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s", uerr.message);
+    }
     return SS_OK;
 }
 
 static int add_station(reader *r, char *line, ss_error *err)
 {
-    char *field[3];
+    char *field[MAX_FIELDS];
     size_t n = split(line, field);
-    if (n != 3)
-        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu field%s, expected 3 (md_m,inc_deg,azi_deg)",
-                            r->path, r->line, n, n == 1 ? "" : "s");
-    double v[3];
+    if (n != r->fields)
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu field%s, expected %zu as in the header", r->path,
+                            r->line, n, n == 1 ? "" : "s", r->fields);
+    double v[3] = {0.0, 0.0, 0.0};
     for (size_t i = 0; i < 3; i++) {
+        if (r->column[i] < 0)
+            continue;
         ss_error perr;
-        if (ss_number_parse(field[i], &v[i], &perr))
+        const char *f = field[r->column[i]];
+        if (ss_number_parse(f, &v[i], &perr))
             return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %s = '%.40s': %s", r->path, r->line,
-                                field_names[i], field[i], field[i][0] ? "not a finite decimal number" : "empty");
+                                r->heading[i], f, f[0] ? "not a finite decimal number" : "empty");
+        v[i] *= r->factor[i];
+        if (!isfinite(v[i]))
+            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %s = '%.40s': out of range in %s", r->path,
+                                r->line, r->heading[i], f, field_units[i]);
     }
     char key[64];
     snprintf(key, sizeof key, "survey.%zu.md", r->n + 1);
     if (v[0] < 0.0)
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: md_m = %g: must be >= 0 (m)", r->path, r->line, v[0]);
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: md = %g m: must be >= 0", r->path, r->line, v[0]);
     if (r->n > 0 && !(v[0] > r->st[r->n - 1].md))
         return ss_error_set(err, SS_ERR_INPUT, key,
-                            "%s:%zu: md_m = %g: must be greater than %g on line %zu (measured depth strictly increasing)",
+                            "%s:%zu: md = %g m: must be greater than %g on line %zu (measured depth strictly increasing)",
                             r->path, r->line, v[0], r->st[r->n - 1].md, r->lines[r->n - 1]);
     if (!(v[1] >= 0.0 && v[1] <= 180.0)) {
         snprintf(key, sizeof key, "survey.%zu.inc", r->n + 1);
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: inc_deg = %g: must be within 0..180 (deg)", r->path,
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: inc = %g deg: must be within 0..180", r->path,
                             r->line, v[1]);
     }
     if (r->n == SS_SURVEY_MAX_STATIONS)
@@ -170,7 +228,7 @@ static int read_all(reader *r, ss_error *err)
     if (rc)
         return rc;
     if (!header)
-        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s: empty: no header md_m,inc_deg,azi_deg", r->path);
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s: empty: no header (md_m,inc_deg,azi_deg)", r->path);
     if (r->n == 0)
         return ss_error_set(err, SS_ERR_INPUT, "survey", "%s: no stations after the header (%zu lines)", r->path,
                             r->line);
@@ -190,7 +248,10 @@ int ss_survey_read_csv(const char *path, ss_survey_station **out, size_t *n, ss_
     *n = 0;
     if (!path)
         return ss_error_set(err, SS_ERR_INPUT, "survey", "no survey file name");
-    reader r = {path, fopen(path, "rb"), 0, NULL, NULL, 0, 0};
+    reader r;
+    memset(&r, 0, sizeof r);
+    r.path = path;
+    r.fp = fopen(path, "rb");
     if (!r.fp)
         return ss_error_set(err, SS_ERR_IO, "survey", "%s: cannot open: %s", path, strerror(errno));
     int rc = read_all(&r, err);
