@@ -39,6 +39,7 @@ endif()
 set(STICKSLIP_SOURCES
   src/core/error.c
   src/core/number.c
+  src/core/csv.c
   src/core/status.c
   src/core/return_map.c
   src/laws/damping_kelvin_voigt.c

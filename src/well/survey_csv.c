@@ -1,26 +1,27 @@
 /*
- * Reading a well survey from a CSV file (survey.h): the header
- * `md_m,inc_deg,azi_deg`, then one station per line, numbers parsed by
- * ss_number_parse (decimal, whatever the locale). Blank lines, blanks
- * around lines and fields, CR line ends and '#' comment lines are allowed;
- * anything else is one SS_ERR_INPUT line "PATH:LINE: what is wrong", the
- * first error only. Stations are then checked as ss_survey_check does,
- * its message prefixed by the station's file and line.
+ * Reading a well survey from a CSV file (survey.h): a header naming the
+ * columns md, inc and azi (also incl/inclination, azim/azimuth; any case,
+ * any order, other columns ignored; azi may be left out: a well in one
+ * plane), each with its unit as rig exports write it ("md_m", "md[ft]",
+ * "inc (deg)"; none: m and deg), converted by UDUNITS-2 (issue 12); then one
+ * station per line, numbers parsed by ss_number_parse (decimal, whatever
+ * the locale). Lines as src/core/csv.h reads them; anything else is one
+ * SS_ERR_INPUT line "PATH:LINE: what is wrong", the first error only.
+ * Stations are then checked as ss_survey_check does, its message prefixed
+ * by the station's file and line.
  */
-#include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "stickslip/core/number.h"
 #include "units/units.h"
 #include "well/survey_impl.h"
 
-#define LINE_MAX_CHARS 512
 #define MAX_FIELDS 64
 
 static const double pi = 3.14159265358979323846;
@@ -29,7 +30,7 @@ static const char *const field_units[3] = {"m", "deg", "deg"};
 
 typedef struct reader {
     const char *path;
-    FILE *fp;
+    ss_csv csv;
     size_t line;
     ss_survey_station *st;
     size_t *lines; /* file line of each station */
@@ -39,61 +40,6 @@ typedef struct reader {
     char heading[3][48];
     size_t fields;     /* in the header */
 } reader;
-
-/* Reads the next line into buf (NUL-terminated, without '\n'): 1, 0 at end
- * of file, or an error (too long, a NUL byte, a read error). */
-static int read_line(reader *r, char *buf, ss_error *err)
-{
-    size_t len = 0;
-    int c, any = 0;
-    while ((c = getc(r->fp)) != EOF) {
-        any = 1;
-        if (c == '\n')
-            break;
-        if (c == '\0')
-            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: a NUL byte: not a text file", r->path,
-                                r->line + 1);
-        if (len + 1 >= LINE_MAX_CHARS)
-            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: line longer than %d characters", r->path,
-                                r->line + 1, LINE_MAX_CHARS - 1);
-        buf[len++] = (char)c;
-    }
-    if (ferror(r->fp))
-        return ss_error_set(err, SS_ERR_IO, "survey", "%s:%zu: read error: %s", r->path, r->line + 1, strerror(errno));
-    buf[len] = '\0';
-    if (!any)
-        return 0;
-    r->line++;
-    return 1;
-}
-
-static char *trim(char *s)
-{
-    while (isspace((unsigned char)*s))
-        s++;
-    size_t len = strlen(s);
-    while (len > 0 && isspace((unsigned char)s[len - 1]))
-        s[--len] = '\0';
-    return s;
-}
-
-/* Splits line at commas into at most MAX_FIELDS trimmed fields; the number of fields. */
-static size_t split(char *line, char *field[MAX_FIELDS])
-{
-    size_t n = 0;
-    char *p = line;
-    for (;;) {
-        char *comma = strchr(p, ',');
-        if (comma)
-            *comma = '\0';
-        if (n < MAX_FIELDS)
-            field[n] = trim(p);
-        n++;
-        if (!comma)
-            return n;
-        p = comma + 1;
-    }
-}
 
 /* Which of md, inc, azi a column name is (-1: none of them). */
 static int column_of(const char *name)
@@ -108,10 +54,10 @@ static int column_of(const char *name)
 
 static int check_header(reader *r, char *line, ss_error *err)
 {
-    char copy[LINE_MAX_CHARS];
+    char copy[SS_CSV_LINE];
     snprintf(copy, sizeof copy, "%s", line);
     char *field[MAX_FIELDS];
-    size_t n = split(line, field);
+    size_t n = ss_csv_split(line, field, MAX_FIELDS);
     if (n > MAX_FIELDS)
         return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu columns; at most %d", r->path, r->line, n,
                             MAX_FIELDS);
@@ -156,7 +102,7 @@ static int check_header(reader *r, char *line, ss_error *err)
 static int add_station(reader *r, char *line, ss_error *err)
 {
     char *field[MAX_FIELDS];
-    size_t n = split(line, field);
+    size_t n = ss_csv_split(line, field, MAX_FIELDS);
     if (n != r->fields)
         return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu field%s, expected %zu as in the header", r->path,
                             r->line, n, n == 1 ? "" : "s", r->fields);
@@ -214,12 +160,10 @@ static int add_station(reader *r, char *line, ss_error *err)
 
 static int read_all(reader *r, ss_error *err)
 {
-    char buf[LINE_MAX_CHARS];
     int header = 0, rc;
-    while ((rc = read_line(r, buf, err)) == 1) {
-        char *line = trim(buf);
-        if (line[0] == '\0' || line[0] == '#')
-            continue;
+    char *line;
+    while ((rc = ss_csv_next(&r->csv, &line, err)) == 1) {
+        r->line = r->csv.line;
         rc = header ? add_station(r, line, err) : check_header(r, line, err);
         if (rc)
             return rc;
@@ -231,7 +175,7 @@ static int read_all(reader *r, ss_error *err)
         return ss_error_set(err, SS_ERR_INPUT, "survey", "%s: empty: no header (md_m,inc_deg,azi_deg)", r->path);
     if (r->n == 0)
         return ss_error_set(err, SS_ERR_INPUT, "survey", "%s: no stations after the header (%zu lines)", r->path,
-                            r->line);
+                            r->csv.line);
     size_t bad;
     ss_error cerr;
     if (ss_survey_check_at(r->st, r->n, 0.0, &bad, &cerr)) {
@@ -251,11 +195,11 @@ int ss_survey_read_csv(const char *path, ss_survey_station **out, size_t *n, ss_
     reader r;
     memset(&r, 0, sizeof r);
     r.path = path;
-    r.fp = fopen(path, "rb");
-    if (!r.fp)
-        return ss_error_set(err, SS_ERR_IO, "survey", "%s: cannot open: %s", path, strerror(errno));
-    int rc = read_all(&r, err);
-    fclose(r.fp);
+    int rc = ss_csv_open(&r.csv, path, "survey", err);
+    if (rc)
+        return rc;
+    rc = read_all(&r, err);
+    ss_csv_close(&r.csv);
     free(r.lines);
     if (rc) {
         free(r.st);
