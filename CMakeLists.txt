@@ -50,6 +50,7 @@ set(STICKSLIP_SOURCES
   src/laws/friction_exponential.c
   src/laws/friction_registry.c
   src/model/string_model.c
+  src/model/string_table.c
   src/well/soft_string.c
   src/well/survey.c
   src/well/survey_csv.c

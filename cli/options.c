@@ -205,6 +205,7 @@ int cli_is_paper_default(const cli_common *c)
 
 typedef struct ini_context {
     ss_config *cfg;
+    const char *path; /* the config file's, for the files it names */
     const char *next; /* the reader's position in the text */
     int line;         /* the line the reader gave last */
     ss_error err;
@@ -241,6 +242,16 @@ static int ini_handler_fn(void *user, const char *section, const char *name, con
         snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.60s' is outside any [section]", name);
     } else {
         snprintf(key, sizeof key, "%s.%s", section, name);
+        char beside[4096];
+        const ss_setting *s = ss_setting_find(key);
+        if (s && strcmp(s->name, "file") == 0 && value[0] && value[0] != '/') {
+            /* a file the config names (string.file, survey.file): beside the config, when relative */
+            const char *slash = strrchr(ctx->path, '/');
+            if (slash && (size_t)(slash - ctx->path) + strlen(value) + 2 < sizeof beside) {
+                snprintf(beside, sizeof beside, "%.*s/%s", (int)(slash - ctx->path), ctx->path, value);
+                value = beside;
+            }
+        }
         if (ss_config_is_set(ctx->cfg, key))
             snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.80s' is given twice", key);
         else
@@ -353,13 +364,15 @@ static int load_file(const char *path, ss_config *cfg)
     ini_context ctx;
     memset(&ctx, 0, sizeof ctx);
     ctx.cfg = cfg;
+    ctx.path = path;
     ctx.next = text;
     int line = ini_parse_stream(ini_reader_fn, &ctx, ini_handler_fn, &ctx);
     free(text);
     if (line == 0)
         return 0;
-    if (ctx.failed_line && ctx.failed_line <= line)
-        return cli_fail(CLI_EXIT_INPUT, "%s:%d: %s", path, ctx.failed_line, ctx.err.message);
+    if (ctx.failed_line && ctx.failed_line <= line) /* a file it names may be what could not be read */
+        return cli_fail(ctx.err.status == SS_ERR_IO || ctx.err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT,
+                        "%s:%d: %s", path, ctx.failed_line, ctx.err.message);
     return cli_fail(CLI_EXIT_INPUT, "%s:%d: not an INI line: expected [section], key = value or a ; comment", path,
                     line);
 }
@@ -382,7 +395,8 @@ static int apply_override(ss_config *cfg, const char *text)
         value++;
     ss_error err;
     if (ss_config_set(cfg, key, value, &err))
-        return cli_fail(CLI_EXIT_INPUT, "-s: %s", err.message);
+        return cli_fail(err.status == SS_ERR_IO || err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "-s: %s",
+                        err.message);
     return 0;
 }
 

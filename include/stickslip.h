@@ -13,6 +13,7 @@
 #include "stickslip/pendulum/solver.h"
 #include "stickslip/pendulum/analysis.h"
 #include "stickslip/model/string_model.h"
+#include "stickslip/model/string_table.h"
 #include "stickslip/config/config.h"
 #include "stickslip/pendulum/trajectory.h"
 #include "stickslip/pendulum/boundary.h"

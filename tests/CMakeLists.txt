@@ -70,6 +70,8 @@ stickslip_test(test_dstring)
 stickslip_test(test_well)
 # Values with units through UDUNITS-2 against the units' exact definitions (issue 12).
 stickslip_test(test_units)
+# A drill string from a table with units (issue 12).
+stickslip_test(test_string_table)
 # The layout of src/ (issue 10): no include circle and no call circle between
 # the library's files (includes from the sources, calls from the objects).
 add_test(NAME test_layout COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layout/check_layout.py

@@ -15,6 +15,7 @@
 #include "stickslip/config/config.h"
 #include "config/settings.h"
 #include "units/units.h"
+#include "stickslip/model/string_table.h"
 #include "stickslip/model/string_model.h"
 #include "stickslip/laws/friction.h"
 #include "config/config_impl.h"
@@ -62,6 +63,7 @@ typedef struct numbered_values {
 struct ss_config {
     slot global[SS_SET_COUNT];
     numbered_values group[3]; /* [GROUP_SECTION], [GROUP_STATION] */
+    int sections_from_file;   /* the sections came from string.file */
 };
 
 ss_config *ss_config_create(void)
@@ -387,6 +389,54 @@ static int store_section_key(ss_config *cfg, const key_ref *ref, section_slot *v
     return SS_OK;
 }
 
+/* string.file: the table's rows become section.1 .. section.n (a file set
+ * again replaces them). */
+static int load_string_table(ss_config *cfg, const char *path, ss_error *err)
+{
+    numbered_values *g = &cfg->group[GROUP_SECTION];
+    if (g->n && !cfg->sections_from_file)
+        return ss_error_set(err, SS_ERR_INPUT, "string.file",
+                            "string.file = %s: [section.N] gives the sections already: give one of them", path);
+    ss_string_row *rows = NULL;
+    size_t n = 0;
+    int st = ss_string_table_read(path, &rows, &n, err);
+    if (st)
+        return st;
+    if (n > SS_MAX_SECTIONS) {
+        free(rows);
+        return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s: %zu components; at most %d sections", path, n,
+                            SS_MAX_SECTIONS);
+    }
+    free(g->v);
+    g->v = NULL;
+    g->n = 0;
+    cfg->sections_from_file = 0;
+    for (size_t i = 0; i < n && !st; i++) {
+        const ss_string_row *r = &rows[i];
+        const struct {
+            size_t id;
+            double v;
+        } values[] = {{SS_SET_SECTION_LENGTH, r->length}, {SS_SET_SECTION_OD, r->od}, {SS_SET_SECTION_ID, r->id},
+                      {SS_SET_SECTION_DENSITY, r->density}, {SS_SET_SECTION_SHEAR_MODULUS, r->shear_modulus}};
+        for (size_t k = 0; k < sizeof values / sizeof values[0] && !st; k++) {
+            if (isnan(values[k].v))
+                continue;
+            key_ref ref = {values[k].id, i, GROUP_SECTION};
+            section_slot v = {0, 1, values[k].v, ""};
+            st = store_section_key(cfg, &ref, &v, err);
+        }
+        if (!st && r->name[0]) {
+            key_ref ref = {SS_SET_SECTION_NAME, i, GROUP_SECTION};
+            section_slot v = {0, 0, 0.0, ""};
+            snprintf(v.text, sizeof v.text, "%s", r->name);
+            st = store_section_key(cfg, &ref, &v, err);
+        }
+    }
+    free(rows);
+    cfg->sections_from_file = !st;
+    return st;
+}
+
 int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *err)
 {
     key_ref ref;
@@ -396,6 +446,13 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
     if (!value)
         value = "";
     const ss_setting *s = ss_setting_at(ref.setting);
+    if (ref.numbered == GROUP_SECTION && cfg->sections_from_file)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s: string.file gives the sections already: give [section.N] or "
+                            "string.file, not both", key);
+    if (ref.setting == SS_SET_STRING_FILE) {
+        if ((st = parse_text(key, value, err)) || (st = load_string_table(cfg, value, err)))
+            return st;
+    }
     if (ref.numbered) {
         section_slot tmp = {0, 0, 0.0, ""};
         if (s->kind == SS_VALUE_TEXT) {

@@ -118,7 +118,11 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_BIT_DAMPING] = {"bit", "damping", NUM, "N m s/rad", "0", 0.0, 0, ">= 0",
      "lumped and distributed strings: damper from the bit to the ground"},
     [SS_SET_SURVEY_FILE] = {"survey", "file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
-     "well survey: CSV with columns md_m, inc_deg, azi_deg (instead of [survey.N]; vertical when neither)"},
+     "well survey: CSV with columns md, inc, azi and their units, e.g. md[ft],inc[deg],azi[deg] (instead of "
+     "[survey.N]; vertical when neither)"},
+    [SS_SET_STRING_FILE] = {"string", "file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
+     "the sections from a table, top to bottom: columns length, od, id with units, optional component, weight "
+     "(mass per length), density, shear_modulus (instead of [section.N])"},
     [SS_SET_SURVEY_MD] = {"survey", "md", NUM, "m", NULL, 0.0, 0, ">= 0", "measured depth of survey station N"},
     [SS_SET_SURVEY_INC] = {"survey", "inc", NUM, "deg", NULL, 0.0, 0, "0 to 180", "inclination of station N"},
     [SS_SET_SURVEY_AZI] = {"survey", "azi", NUM, "deg", "0", -INFINITY, 0, "finite", "azimuth of station N"},

@@ -89,6 +89,23 @@ def same_json(a, b, what, rel=1e-12):
     return worst
 
 
+def csv_difference(a_text, b_text, what):
+    """The largest relative difference between two simulate outputs (numbers; the rest equal)."""
+    a = list(csv.reader(io.StringIO(a_text)))
+    b = list(csv.reader(io.StringIO(b_text)))
+    check(len(a) == len(b) and a[0] == b[0], f"{what}: the same rows and columns")
+    diff = 0.0
+    for ra, rb in zip(a[1:], b[1:]):
+        for x, y in zip(ra, rb):
+            try:
+                fx, fy = float(x), float(y)
+            except ValueError:
+                check(x == y, f"{what}: {x} vs {y}")
+                continue
+            diff = max(diff, abs(fx - fy) / max(abs(fy), 1.0))
+    return diff
+
+
 def main():
     extra = "[friction]\nmu_s = 85 80 75 %\nmu_k = 0.5\n[damping]\nratio = 0.1\nmodel = paper\n"
     with tempfile.TemporaryDirectory() as tmp:
@@ -138,21 +155,41 @@ def main():
                     .replace("'pi'", "pi"))
         worst.append(same_json(json.loads(run("params", "--json", "-c", fw)), json.loads(run("params", "--json", "-c", sw)),
                                "params --json, distributed"))
-        a = list(csv.reader(io.StringIO(run("simulate", "-c", fw, "--duration", "3", "--dt", "0.01"))))
-        b = list(csv.reader(io.StringIO(run("simulate", "-c", sw, "--duration", "3", "--dt", "0.01"))))
-        check(len(a) == len(b) and a[0] == b[0], "simulate: the same rows and columns")
-        diff = 0.0
-        for ra, rb in zip(a[1:], b[1:]):
-            for x, y in zip(ra, rb):
-                try:
-                    fx, fy = float(x), float(y)
-                except ValueError:
-                    check(x == y, f"simulate: {x} vs {y}")
-                    continue
-                diff = max(diff, abs(fx - fy) / max(abs(fy), 1.0))
+        diff = csv_difference(run("simulate", "-c", fw, "--duration", "3", "--dt", "0.01"),
+                              run("simulate", "-c", sw, "--duration", "3", "--dt", "0.01"), "simulate")
         check(diff <= 1e-9, f"simulate, distributed: field and SI rows differ by {diff:.3g}")
         print("field vs SI twins, worst relative difference:", ", ".join("%.2g" % w for w in worst),
               "; simulate %.2g" % diff)
+    # the rig's tables: examples/rig-tables.ini (string and survey from CSVs in field units) against
+    # its SI twin written out here from the same tables with the units' exact factors
+    ex = os.path.join(SRC, "examples")
+    twin = ["[string]", "model = distributed", "cell_length = 2"]
+    with open(os.path.join(ex, "rig-bha.csv")) as f:
+        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))][1:]
+    for i, (name, length, od, id_, w) in enumerate(rows, 1):
+        od_m, id_m = float(od) * IN, float(id_) * IN
+        rho = float(w) * LB / FT / (0.25 * math.pi * (od_m * od_m - id_m * id_m))
+        twin += [f"[section.{i}]", f"name = {name.strip()}", f"length = {float(length) * FT!r}", f"od = {od_m!r}",
+                 f"id = {id_m!r}", f"density = {rho!r}"]
+    with open(os.path.join(ex, "rig-survey.csv")) as f:
+        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))][1:]
+    for i, (md, inc, azi, _tvd, _dls) in enumerate(rows, 1):
+        twin += [f"[survey.{i}]", f"md = {float(md) * FT!r}", f"inc = {float(inc)!r}", f"azi = {float(azi)!r}"]
+    twin += ["[mud]", f"density = {10 * LB / GAL!r}", "[contact]", "mu_s = 0.4", "mu_k = 0.25", "[bit]",
+             "on_bottom = false", "[drive]", "mode = pi", "rpm = 30", f"inertia = {68800 * LB * FT * FT!r}"]
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "twin.ini")
+        with open(path, "w") as f:
+            f.write("\n".join(twin) + "\n")
+        rig = os.path.join(ex, "rig-tables.ini")
+        # (the travel-time rounding is a difference of nearly equal times: 1e-10 of it is an ulp of theirs)
+        w = same_json(json.loads(run("params", "--json", "-c", rig)), json.loads(run("params", "--json", "-c", path)),
+                      "params --json, the rig's tables", rel=1e-10)
+        d = csv_difference(run("simulate", "-c", rig, "--duration", "2", "--dt", "0.01"),
+                           run("simulate", "-c", path, "--duration", "2", "--dt", "0.01"), "simulate, the rig's tables")
+        check(d <= 1e-9, f"simulate, the rig's tables: {d:.3g} from their SI twin")
+        print(f"the rig's tables vs their SI twin: params {w:.2g}, simulate {d:.2g}")
+
     # plausibility: no example of the repository (nor the embedded default) warns; a mistake
     # warns on stderr and still runs (exit 0); --strict makes it the one error line (exit 2)
     examples = sorted(f for f in os.listdir(os.path.join(SRC, "examples")) if f.endswith(".ini"))
