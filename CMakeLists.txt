@@ -51,6 +51,8 @@ set(STICKSLIP_SOURCES
   src/laws/friction_registry.c
   src/model/string_model.c
   src/model/string_table.c
+  src/formats/xml_library.c
+  src/formats/witsml.c
   src/well/soft_string.c
   src/well/survey.c
   src/well/survey_csv.c
@@ -114,9 +116,13 @@ find_library(UDUNITS2_LIBRARY NAMES udunits2 REQUIRED)
 find_path(UDUNITS2_INCLUDE_DIR udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
 find_library(EXPAT_LIBRARY NAMES expat REQUIRED)
 find_package(Threads REQUIRED)
+# libxml2 (WITSML, issue 12): its headers at build time; the library itself
+# is loaded with dlopen when a WITSML file is read (src/formats/xml_library.c).
+pkg_check_modules(LIBXML2 REQUIRED libxml-2.0)
 
 add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
-target_include_directories(stickslip_objects PRIVATE ${SUNDIALS_INCLUDE_DIR} ${UDUNITS2_INCLUDE_DIR})
+target_include_directories(stickslip_objects PRIVATE ${SUNDIALS_INCLUDE_DIR} ${UDUNITS2_INCLUDE_DIR}
+                           ${LIBXML2_INCLUDE_DIRS})
 set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stickslip_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -132,7 +138,7 @@ foreach(lib stickslip_static stickslip_shared)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${lib} PUBLIC ${STICKSLIP_SUNDIALS_LIBS} PkgConfig::LAPACK ${UDUNITS2_LIBRARY} ${EXPAT_LIBRARY}
-                        Threads::Threads m)
+                        Threads::Threads ${CMAKE_DL_LIBS} m)
 endforeach()
 set_target_properties(stickslip_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 

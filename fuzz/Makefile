@@ -14,12 +14,12 @@ B = build
 SAN = -fsanitize=address,undefined -fno-sanitize-recover=all
 WARN = -Wall -Wextra -Wpedantic -Wshadow -Werror
 CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer $(WARN) $(SAN) -fsanitize=fuzzer-no-link
-CPPFLAGS = -I../include -I../src -I../cli $(shell pkg-config --cflags inih libcjson) \
+CPPFLAGS = -I../include -I../src -I../cli $(shell pkg-config --cflags inih libcjson libxml-2.0) \
            -DSTICKSLIP_VERSION='"fuzz"' -DSTICKSLIP_REVISION='"fuzz"'
 LDFLAGS = $(SAN) -fsanitize=fuzzer
 LDLIBS = $(shell pkg-config --libs inih libcjson) -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
          -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband $(shell pkg-config --libs lapack) \
-         -ludunits2 -lexpat -lpthread -lm
+         -ludunits2 -lexpat -lpthread -ldl -lm
 
 LIB_OBJ = $(patsubst ../src/%.c,$(B)/obj/src/%.o,$(wildcard ../src/*/*.c))
 cli = $(patsubst %,$(B)/obj/cli/%.o,$(1))

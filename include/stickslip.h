@@ -23,6 +23,7 @@
 #include "stickslip/well/survey.h"
 #include "stickslip/well/soft_string.h"
 #include "stickslip/model/drive.h"
+#include "stickslip/formats/witsml.h"
 #include "stickslip/distributed/dstring.h"
 
 #endif

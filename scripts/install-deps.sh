@@ -5,7 +5,7 @@
 # GSL); nothing else needs them. SUNDIALS (CVODE) and LAPACK are needed by the
 # library for the lumped string (issue 6).
 set -eu
-packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3 clang libclang-rt-dev valgrind libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev"
+packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3 clang libclang-rt-dev valgrind libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev"
 if [ "${1:-}" = "--bench" ]; then
     packages="$packages python3-numpy python3-scipy libgsl-dev"
 fi

@@ -72,6 +72,9 @@ stickslip_test(test_well)
 stickslip_test(test_units)
 # A drill string from a table with units (issue 12).
 stickslip_test(test_string_table)
+# WITSML 1.4.1.1 tubular and trajectory objects (issue 12), libxml2 loaded on use.
+stickslip_test(test_witsml)
+target_compile_definitions(test_witsml PRIVATE EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples")
 # The layout of src/ (issue 10): no include circle and no call circle between
 # the library's files (includes from the sources, calls from the objects).
 add_test(NAME test_layout COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layout/check_layout.py

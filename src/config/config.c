@@ -16,6 +16,7 @@
 #include "config/settings.h"
 #include "units/units.h"
 #include "stickslip/model/string_table.h"
+#include "stickslip/formats/witsml.h"
 #include "stickslip/model/string_model.h"
 #include "stickslip/laws/friction.h"
 #include "config/config_impl.h"
@@ -389,22 +390,25 @@ static int store_section_key(ss_config *cfg, const key_ref *ref, section_slot *v
     return SS_OK;
 }
 
-/* string.file: the table's rows become section.1 .. section.n (a file set
- * again replaces them). */
-static int load_string_table(ss_config *cfg, const char *path, ss_error *err)
+/* string.file or string.witsml: the table's or tubular's rows become
+ * section.1 .. section.n (a file set again replaces them). */
+static int load_string_table(ss_config *cfg, const char *key, const char *path, int witsml, ss_error *err)
 {
     numbered_values *g = &cfg->group[GROUP_SECTION];
     if (g->n && !cfg->sections_from_file)
-        return ss_error_set(err, SS_ERR_INPUT, "string.file",
-                            "string.file = %s: [section.N] gives the sections already: give one of them", path);
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s = %s: [section.N] gives the sections already: give one of them",
+                            key, path);
+    if (cfg->sections_from_file && cfg->global[witsml ? SS_SET_STRING_FILE : SS_SET_STRING_WITSML].set)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s = %s: string.file and string.witsml both give the sections", key,
+                            path);
     ss_string_row *rows = NULL;
     size_t n = 0;
-    int st = ss_string_table_read(path, &rows, &n, err);
+    int st = witsml ? ss_witsml_read_tubular(path, &rows, &n, err) : ss_string_table_read(path, &rows, &n, err);
     if (st)
         return st;
     if (n > SS_MAX_SECTIONS) {
         free(rows);
-        return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s: %zu components; at most %d sections", path, n,
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s: %zu components; at most %d sections", path, n,
                             SS_MAX_SECTIONS);
     }
     free(g->v);
@@ -447,10 +451,11 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
         value = "";
     const ss_setting *s = ss_setting_at(ref.setting);
     if (ref.numbered == GROUP_SECTION && cfg->sections_from_file)
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s: string.file gives the sections already: give [section.N] or "
-                            "string.file, not both", key);
-    if (ref.setting == SS_SET_STRING_FILE) {
-        if ((st = parse_text(key, value, err)) || (st = load_string_table(cfg, value, err)))
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s: string.file or string.witsml gives the sections already: give "
+                            "[section.N] or the file, not both", key);
+    if (ref.setting == SS_SET_STRING_FILE || ref.setting == SS_SET_STRING_WITSML) {
+        if ((st = parse_text(key, value, err)) ||
+            (st = load_string_table(cfg, key, value, ref.setting == SS_SET_STRING_WITSML, err)))
             return st;
     }
     if (ref.numbered) {
@@ -848,8 +853,9 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
         /* the well's keys act on the distributed string only: refuse them
          * elsewhere rather than leave them without effect */
         static const enum ss_setting_id well_keys[] = {
-            SS_SET_SURVEY_FILE,  SS_SET_MUD_DENSITY,         SS_SET_CONTACT_MU_S,       SS_SET_CONTACT_MU_K,
-            SS_SET_CONTACT_STICK_SPEED, SS_SET_STRING_CELL_LENGTH, SS_SET_STRING_VISCOUS_DRAG, SS_SET_BIT_ON_BOTTOM};
+            SS_SET_SURVEY_FILE,  SS_SET_SURVEY_WITSML,        SS_SET_MUD_DENSITY,         SS_SET_CONTACT_MU_S,
+            SS_SET_CONTACT_MU_K, SS_SET_CONTACT_STICK_SPEED,  SS_SET_STRING_CELL_LENGTH,  SS_SET_STRING_VISCOUS_DRAG,
+            SS_SET_BIT_ON_BOTTOM};
         for (size_t i = 0; i < sizeof well_keys / sizeof well_keys[0]; i++)
             if (global(cfg, well_keys[i])->set) {
                 const ss_setting *k = ss_setting_at(well_keys[i]);

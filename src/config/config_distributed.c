@@ -23,6 +23,7 @@
 #include "config/settings.h"
 #include "core/error.h"
 #include "stickslip/distributed/dstring.h"
+#include "stickslip/formats/witsml.h"
 #include "stickslip/well/soft_string.h"
 #include "stickslip/well/survey.h"
 
@@ -37,12 +38,18 @@ int ss_config_survey(const ss_config *cfg, double string_length, ss_survey_stati
     *n = 0;
     size_t given = ss_config_station_count(cfg);
     const char *file = ss_config_text(cfg, SS_SET_SURVEY_FILE);
-    if (file && given)
-        return ss_error_set(err, SS_ERR_INPUT, "survey.file",
-                            "survey.file and [survey.N] stations are both given: give one of them");
+    const char *witsml = ss_config_text(cfg, SS_SET_SURVEY_WITSML);
+    if ((file != NULL) + (witsml != NULL) + (given > 0) > 1)
+        return ss_error_set(err, SS_ERR_INPUT, file ? "survey.file" : "survey.witsml",
+                            "%s%s%s are both given: give one survey", file ? "survey.file" : "",
+                            file && witsml ? " and survey.witsml" : witsml ? "survey.witsml" : "",
+                            given ? " and [survey.N] stations" : "");
     int st;
     if (file) {
         if ((st = ss_survey_read_csv(file, out, n, err)))
+            return st;
+    } else if (witsml) {
+        if ((st = ss_witsml_read_trajectory(witsml, out, n, err)))
             return st;
     } else if (given) {
         ss_survey_station *s = malloc(given * sizeof *s);

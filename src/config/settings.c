@@ -123,6 +123,11 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_STRING_FILE] = {"string", "file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
      "the sections from a table, top to bottom: columns length, od, id with units, optional component, weight "
      "(mass per length), density, shear_modulus (instead of [section.N])"},
+    [SS_SET_STRING_WITSML] = {"string", "witsml", TEXT, "", NULL, -INFINITY, 0, "a WITSML 1.4.1.1 path",
+     "the sections from a WITSML tubular (its tubularComponents, sequence 1 at the bit; the bit left out; "
+     "instead of [section.N])"},
+    [SS_SET_SURVEY_WITSML] = {"survey", "witsml", TEXT, "", NULL, -INFINITY, 0, "a WITSML 1.4.1.1 path",
+     "well survey from a WITSML trajectory (its trajectoryStations: md, incl, azi with uom)"},
     [SS_SET_SURVEY_MD] = {"survey", "md", NUM, "m", NULL, 0.0, 0, ">= 0", "measured depth of survey station N"},
     [SS_SET_SURVEY_INC] = {"survey", "inc", NUM, "deg", NULL, 0.0, 0, "0 to 180", "inclination of station N"},
     [SS_SET_SURVEY_AZI] = {"survey", "azi", NUM, "deg", "0", -INFINITY, 0, "finite", "azimuth of station N"},

@@ -15,6 +15,7 @@ const ss_unit_name ss_oilfield_units[] = {
     {"ppg", "lbm/galUS", "mud density, pounds per US gallon"},
     {"sg", "1000 kg/m^3", "specific gravity as a density (water = 1000 kg/m^3)"},
     {"deg", "degree", "degree of arc"},
+    {"dega", "degree", "degree of arc, as WITSML writes it"},
     {"rev", "revolution", "revolution (2 pi rad)"},
     {"kNm", "kN m", "kilonewton metre"},
     {NULL, NULL, NULL},

@@ -190,6 +190,12 @@ def main():
         check(d <= 1e-9, f"simulate, the rig's tables: {d:.3g} from their SI twin")
         print(f"the rig's tables vs their SI twin: params {w:.2g}, simulate {d:.2g}")
 
+    # WITSML: examples/rig-witsml.ini reads the same string and survey from a tubular and a
+    # trajectory object, and gives the same numbers as the CSV tables, to the last digit
+    a = run("params", "--json", "-c", os.path.join(ex, "rig-witsml.ini"))
+    b = run("params", "--json", "-c", os.path.join(ex, "rig-tables.ini"))
+    check(a == b, "params --json: the WITSML objects and the CSV tables agree exactly")
+
     # plausibility: no example of the repository (nor the embedded default) warns; a mistake
     # warns on stderr and still runs (exit 0); --strict makes it the one error line (exit 2)
     examples = sorted(f for f in os.listdir(os.path.join(SRC, "examples")) if f.endswith(".ini"))

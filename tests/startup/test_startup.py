@@ -6,7 +6,9 @@ usage: test_startup.py STICKSLIP_BINARY
 Checks, through the dynamic loader's own report (LD_DEBUG=libs):
   - the commands that draw nothing (--version, params, cycle, critical,
     simulate, keys, map without --image, and the lumped string's cycle)
-    load none of PLplot, SUNDIALS, LAPACK, BLAS or the Fortran run-time;
+    load none of PLplot, SUNDIALS, LAPACK, BLAS, the Fortran run-time,
+    UDUNITS-2, expat or libxml2 (issue 12: values with units work without
+    loading them; WITSML loads libxml2 when it reads a file, and then does);
   - plot, map --image and the study load PLplot through the plotting module
     (stickslip-plot.so) and still write their figures;
   - a copy of the program without the module still runs every other
@@ -24,7 +26,8 @@ import subprocess
 import sys
 import tempfile
 
-HEAVY = re.compile(r"lib(plplot|sundials_|lapack|blas|gfortran|quadmath|cairo|freetype)[^/\s]*\.so")
+HEAVY = re.compile(r"lib(plplot|sundials_|lapack|blas|gfortran|quadmath|cairo|freetype|udunits2|expat|xml2|icu)"
+                   r"[^/\s]*\.so")
 passed = failed = 0
 
 
@@ -68,6 +71,17 @@ def main():
             check(libs != [], "%s: LD_DEBUG=libs reported nothing" % " ".join(args))
             check(heavy == [], "%s loads %s" % (" ".join(args), ", ".join(heavy)))
             check(not any("stickslip-plot" in lib for lib in libs), "%s loads the plotting module" % " ".join(args))
+
+        # values with units need no library loaded; a WITSML config loads libxml2, and only it
+        src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        r = run([prog, "params", "-s", "section.1.length=9186 ft", "-s", "drive.rpm=10 rad/s"], tmp)
+        libs = loaded(r.stderr)
+        check(r.returncode == 0 and not [lib for lib in libs if HEAVY.search(lib)],
+              "params with units: exit %d, loads %s" % (r.returncode, [lib for lib in libs if HEAVY.search(lib)]))
+        r = run([prog, "params", "-c", os.path.join(src, "examples", "rig-witsml.ini")], tmp)
+        libs = loaded(r.stderr)
+        check(r.returncode == 0 and any("libxml2" in lib for lib in libs),
+              "params of a WITSML config: exit %d, libxml2 loaded: %s" % (r.returncode, any("libxml2" in l for l in libs)))
 
         drawing = [
             (["plot", "--what", "phase", "-o", "phase.svg"], "phase.svg"),
