@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "temp_file.h"
 #include "stickslip.h"
 
 static const double pi = 3.14159265358979323846;
@@ -22,13 +23,7 @@ static const double ft = 0.3048, in = 0.0254, lb = 0.45359237;
 
 static void write_temp(const char *text, char path[64])
 {
-    snprintf(path, 64, "/tmp/test_table_XXXXXX");
-    int fd = mkstemp(path);
-    FILE *fp = fd >= 0 ? fdopen(fd, "wb") : NULL;
-    if (!fp || fputs(text, fp) < 0 || fclose(fp) != 0) {
-        fprintf(stderr, "cannot write %s\n", path);
-        exit(1);
-    }
+    write_temp_file("test_table", text, strlen(text), path);
 }
 
 static void test_field_table(void)

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "temp_file.h"
 #include "stickslip.h"
 
 static const double pi = 3.14159265358979323846;
@@ -414,13 +415,7 @@ static void test_bad_soft_string_inputs(void)
 /* Writes text to a fresh temporary file; its path in path. */
 static void write_temp(const char *text, size_t len, char path[64])
 {
-    snprintf(path, 64, "/tmp/test_well_XXXXXX");
-    int fd = mkstemp(path);
-    FILE *fp = fd >= 0 ? fdopen(fd, "wb") : NULL;
-    if (!fp || fwrite(text, 1, len, fp) != len || fclose(fp) != 0) {
-        fprintf(stderr, "cannot write %s\n", path);
-        exit(1);
-    }
+    write_temp_file("test_well", text, len, path);
 }
 
 static void test_csv_good(void)

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "temp_file.h"
 #include "stickslip.h"
 
 #ifndef EXAMPLES_DIR
@@ -26,13 +27,7 @@ static const double ft = 0.3048, in = 0.0254;
 
 static void write_temp(const char *text, char path[64])
 {
-    snprintf(path, 64, "/tmp/test_witsml_XXXXXX");
-    int fd = mkstemp(path);
-    FILE *fp = fd >= 0 ? fdopen(fd, "wb") : NULL;
-    if (!fp || fputs(text, fp) < 0 || fclose(fp) != 0) {
-        fprintf(stderr, "cannot write %s\n", path);
-        exit(1);
-    }
+    write_temp_file("test_witsml", text, strlen(text), path);
 }
 
 static void test_examples(void)

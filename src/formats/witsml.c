@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "core/grow.h"
 #include "formats/xml_library.h"
 #include "stickslip/core/number.h"
 #include "units/units.h"
@@ -224,15 +225,12 @@ int ss_witsml_read_tubular(const char *path, ss_string_row **rows, size_t *n, ss
                               WITSML_MAX_ITEMS);
             break;
         }
-        if (count == cap) {
-            cap = cap ? 2 * cap : 16;
-            component *more = realloc(all, cap * sizeof *more);
-            if (!more) {
-                st = ss_error_set(err, SS_ERR_NOMEM, r.key, "%s: out of memory", path);
-                break;
-            }
-            all = more;
+        void *grown = ss_grow(all, &cap, count, sizeof *all, 16, WITSML_MAX_ITEMS);
+        if (!grown) {
+            st = ss_error_set(err, SS_ERR_NOMEM, r.key, "%s: out of memory", path);
+            break;
         }
+        all = grown;
         int skip = 0;
         st = read_component(&r, c, &all[count], &skip, err);
         for (size_t i = 0; !st && i < count; i++)
@@ -288,15 +286,12 @@ int ss_witsml_read_trajectory(const char *path, ss_survey_station **stations, si
                               SS_SURVEY_MAX_STATIONS);
             break;
         }
-        if (count == cap) {
-            cap = cap ? 2 * cap : 64;
-            ss_survey_station *more = realloc(all, cap * sizeof *more);
-            if (!more) {
-                st = ss_error_set(err, SS_ERR_NOMEM, r.key, "%s: out of memory", path);
-                break;
-            }
-            all = more;
+        void *grown = ss_grow(all, &cap, count, sizeof *all, 64, SS_SURVEY_MAX_STATIONS);
+        if (!grown) {
+            st = ss_error_set(err, SS_ERR_NOMEM, r.key, "%s: out of memory", path);
+            break;
         }
+        all = grown;
         ss_survey_station *s = &all[count];
         double inc = 0.0, azi = 0.0;
         st = measure(&r, c, "trajectoryStation", "md", "m", 1, &s->md, NULL, err);

@@ -16,6 +16,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/grow.h"
 #include "stickslip/core/number.h"
 #include "units/units.h"
 
@@ -209,15 +210,12 @@ int ss_string_table_read(const char *path, ss_string_row **rows, size_t *n, ss_e
                               MAX_ROWS);
             break;
         }
-        if (count == cap) {
-            cap = cap ? 2 * cap : 16;
-            ss_string_row *more = realloc(out, cap * sizeof *more);
-            if (!more) {
-                rc = ss_error_set(err, SS_ERR_NOMEM, "string.file", "%s: out of memory", path);
-                break;
-            }
-            out = more;
+        void *grown = ss_grow(out, &cap, count, sizeof *out, 16, MAX_ROWS);
+        if (!grown) {
+            rc = ss_error_set(err, SS_ERR_NOMEM, "string.file", "%s: out of memory", path);
+            break;
         }
+        out = grown;
         if ((rc = read_row(&t, line, &out[count], err)))
             break;
         count++;
