@@ -12,7 +12,8 @@ static const char help[] =
     "natural frequency, damping ratio, effective friction radius, table speed and friction torques.\n"
     "JSON keys: inertia_kg_m2, stiffness_Nm_per_rad, damping_Nms_per_rad, natural_frequency_rad_s,\n"
     "damping_ratio, effective_radius_m, table_speed_rad_s, kinetic_torque_Nm, static_torque_Nm (list),\n"
-    "damping_model, sections; with string.model = lumped also lumped: {nodes, drive_mode,\n"
+    "damping_model, sections, section_list: [{name, length_m, od_m, id_m, density_kg_m3,\n"
+    "shear_modulus_Pa}] (top first); with string.model = lumped also lumped: {nodes, drive_mode,\n"
     "drive_inertia_kg_m2, drive_kp_Nms_per_rad, drive_ki_Nm_per_rad, drive_torque_Nm, bit_inertia_kg_m2,\n"
     "friction_law, natural_frequencies_rad_s}.\n"
     "\n"
@@ -64,6 +65,47 @@ cJSON *cli_params_json(const ss_params *p)
     return o;
 }
 
+/* The config's sections and their names, for params (before the config is freed). */
+typedef struct section_list {
+    size_t n;
+    ss_section sec[SS_MAX_SECTIONS];
+    char name[SS_MAX_SECTIONS][SS_MAX_TEXT];
+} section_list;
+
+static void sections_of(const ss_config *cfg, const ss_params *p, section_list *l)
+{
+    ss_error err;
+    l->n = 0;
+    for (size_t i = 0; i < p->n_sections && i < SS_MAX_SECTIONS; i++)
+        if (ss_config_section_at(cfg, i, &l->sec[i], l->name[i], sizeof l->name[i], &err) == SS_OK)
+            l->n = i + 1;
+}
+
+static void sections_print(const section_list *l)
+{
+    for (size_t i = 0; i < l->n; i++) {
+        const ss_section *s = &l->sec[i];
+        printf("  %-22s L %.6g m, od %.5g m, id %.5g m, rho %.5g kg/m^3, G %.4g Pa\n", l->name[i], s->length, s->od,
+               s->id, s->density, s->shear_modulus);
+    }
+}
+
+static void sections_json(const section_list *l, cJSON *root)
+{
+    cJSON *a = cJSON_AddArrayToObject(root, "section_list");
+    for (size_t i = 0; i < l->n; i++) {
+        const ss_section *s = &l->sec[i];
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "name", l->name[i]);
+        cli_json_number(o, "length_m", s->length);
+        cli_json_number(o, "od_m", s->od);
+        cli_json_number(o, "id_m", s->id);
+        cli_json_number(o, "density_kg_m3", s->density);
+        cli_json_number(o, "shear_modulus_Pa", s->shear_modulus);
+        cJSON_AddItemToArray(a, o);
+    }
+}
+
 int cli_cmd_params(int argc, char **argv)
 {
     cli_common c;
@@ -88,11 +130,14 @@ int cli_cmd_params(int argc, char **argv)
         st = cli_lumped_chain(&c, cfg, 0, &ch);
     else if (distributed)
         st = cli_distributed_facts(&c, cfg, 0, &facts);
+    static section_list sections;
+    sections_of(cfg, &p, &sections);
     ss_config_free(&cfg);
     if (st)
         return st;
     if (c.json) {
         cJSON *root = cli_params_json(&p);
+        sections_json(&sections, root);
         if (ch)
             cli_lumped_params(ch, root);
         if (distributed)
@@ -101,6 +146,7 @@ int cli_cmd_params(int argc, char **argv)
         return cli_json_print(root);
     }
     cli_params_print(&p, cli_is_paper_default(&c));
+    sections_print(&sections);
     if (ch)
         cli_lumped_params(ch, NULL);
     if (distributed)

@@ -179,6 +179,14 @@ int cli_cmd_plot(int argc, char **argv)
             return cli_fail(CLI_EXIT_INPUT, "--format '%.40s': must be svg, png or pdf", format);
     } else if (format_of(c.output) >= 0) {
         fmt = (plot_format)format_of(c.output);
+    } else if (c.output) {
+        /* an extension that names no format we draw is a mistake, not an SVG by another name */
+        const char *base = strrchr(c.output, '/') ? strrchr(c.output, '/') + 1 : c.output;
+        const char *dot = strrchr(base, '.');
+        if (dot && dot != base)
+            return cli_fail(CLI_EXIT_INPUT, "-o '%.60s': %.10s is not a format plot draws: .svg, .png or .pdf (or "
+                                            "--format F)",
+                            c.output, dot);
     }
     if (n_files && (c.config_path || c.n_overrides))
         return cli_fail(CLI_EXIT_INPUT, "plot: give CSV files or a configuration (-c, -s), not both");

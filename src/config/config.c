@@ -657,6 +657,26 @@ const double *ss_config_list(const ss_config *cfg, size_t id, size_t *n)
     return s->set ? s->v : NULL;
 }
 
+int ss_config_section_at(const ss_config *cfg, size_t i, ss_section *out, char *name, size_t name_size,
+                         ss_error *err)
+{
+    if (i >= cfg->group[GROUP_SECTION].n)
+        return ss_error_set(err, SS_ERR_INPUT, "section", "section %zu: the config has %zu sections", i + 1,
+                            cfg->group[GROUP_SECTION].n);
+    ss_section *all = NULL;
+    int st = ss_config_sections(cfg, &all, err);
+    if (st)
+        return st;
+    *out = all[i];
+    free(all);
+    const section_slot *k = &cfg->group[GROUP_SECTION].v[i].key[SECTION_KEY(SS_SET_SECTION_NAME)];
+    if (k->set)
+        snprintf(name, name_size, "%s", k->text);
+    else
+        snprintf(name, name_size, "section %zu", i + 1);
+    return SS_OK;
+}
+
 double ss_config_value_or(const ss_config *cfg, size_t id, double fallback)
 {
     size_t n;

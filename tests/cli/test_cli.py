@@ -447,7 +447,10 @@ def test_golden_and_model():
     want = {"inertia_kg_m2": p["J"], "stiffness_Nm_per_rad": p["K"], "damping_Nms_per_rad": p["c"],
             "natural_frequency_rad_s": p["wn"], "damping_ratio": 0.1, "effective_radius_m": p["Rbar"],
             "table_speed_rad_s": p["phi"], "kinetic_torque_Nm": TK, "static_torque_Nm": TS,
-            "damping_model": "paper", "sections": 2}
+            "damping_model": "paper", "sections": 2,
+            "section_list": [{"name": n, "length_m": L, "od_m": D, "id_m": d, "density_kg_m3": 7850.0,
+                              "shear_modulus_Pa": 80e9}
+                             for n, (L, D, d) in zip(("drill pipe", "drill collar"), PAPER_SECTIONS)]}
     check_json("golden/params.json equals the Python Eqs. 1-7, 15-16", gp, want)
     check("J = 124.7 kg m^2 (paper)", abs(gp["inertia_kg_m2"] - 124.7) < 0.05, repr(gp["inertia_kg_m2"]))
     check("K_D = 335.6 N m/rad (paper)", abs(gp["stiffness_Nm_per_rad"] - 335.6) < 0.05,
@@ -548,7 +551,7 @@ def test_golden_and_model():
             "inertia_kg_m2": 124.7, "stiffness_Nm_per_rad": 335.6, "damping_Nms_per_rad": 40.91,
             "natural_frequency_rad_s": pl["wn"], "damping_ratio": pl["xi"], "effective_radius_m": None,
             "table_speed_rad_s": pl["phi"], "kinetic_torque_Nm": 5760, "static_torque_Nm": TSl,
-            "damping_model": "paper", "sections": 0})
+            "damping_model": "paper", "sections": 0, "section_list": []})
     lc = run_json("critical --json -c lumped.ini", ["critical", "--json", "-c", LUMPED_INI])
     if lc:
         dT = critical_model(pl, "paper")
@@ -814,7 +817,9 @@ def test_study():
     if js:
         check("study --json: keys params, cases, critical, files",
               set(js) == {"params", "cases", "critical", "files"}, repr(sorted(js)))
-        check_json("study --json params equals golden/params.json", js.get("params"), load_golden("params.json"))
+        study_params = {k: v for k, v in load_golden("params.json").items() if k != "section_list"}
+        check_json("study --json params equals golden/params.json (its section list is params' own)",
+                   js.get("params"), study_params)
         check_json("study --json cases equal golden/cycle.json", js.get("cases"), load_golden("cycle.json")["cases"])
         crit = js.get("critical", {})
         check("study --json critical: paper, viscous-bit, kelvin-voigt", set(crit) == set(MODELS), repr(crit))

@@ -15,6 +15,7 @@
 #include "stickslip/core/status.h"
 #include "stickslip/core/number.h"
 #include "stickslip/pendulum/system.h"
+#include "stickslip/model/string_model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -72,6 +73,12 @@ ss_config *ss_config_copy(const ss_config *cfg);
 int ss_config_is_set(const ss_config *cfg, const char *key);
 /* Sets the paper's case (Sect. 3.1), the embedded default. */
 int ss_config_load_paper(ss_config *cfg, ss_error *err);
+
+/* Section i (0: the top) of the config's string as resolved (densities and
+ * moduli filled in from [material]) and its name (section.N.name, or
+ * "section N"); SS_ERR_INPUT if there is no such section. */
+int ss_config_section_at(const ss_config *cfg, size_t i, ss_section *out, char *name, size_t name_size,
+                         ss_error *err);
 
 /* A value far outside what the field uses (issue 12): likely a unit or a
  * digit wrong. The message names key and value and, for a plain number
