@@ -68,6 +68,7 @@ set(STICKSLIP_SOURCES
   src/units/oilfield.c
   src/config/config_chain.c
   src/config/config_distributed.c
+  src/config/config_ini.c
   src/config/config_verdict.c
   src/config/config_warnings.c
   src/config/config_string_verdict.c
@@ -119,10 +120,12 @@ find_package(Threads REQUIRED)
 # libxml2 (WITSML, issue 12): its headers at build time; the library itself
 # is loaded with dlopen when a WITSML file is read (src/formats/xml_library.c).
 pkg_check_modules(LIBXML2 REQUIRED libxml-2.0)
+# inih reads INI configs (ss_config_load_file, src/config/config_ini.c).
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
 add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
 target_include_directories(stickslip_objects PRIVATE ${SUNDIALS_INCLUDE_DIR} ${UDUNITS2_INCLUDE_DIR}
-                           ${LIBXML2_INCLUDE_DIRS})
+                           ${LIBXML2_INCLUDE_DIRS} ${INIH_INCLUDE_DIRS})
 set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stickslip_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -137,7 +140,8 @@ foreach(lib stickslip_static stickslip_shared)
   target_include_directories(${lib} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${lib} PUBLIC ${STICKSLIP_SUNDIALS_LIBS} PkgConfig::LAPACK ${UDUNITS2_LIBRARY} ${EXPAT_LIBRARY}
+  target_link_libraries(${lib} PUBLIC ${STICKSLIP_SUNDIALS_LIBS} PkgConfig::LAPACK PkgConfig::INIH ${UDUNITS2_LIBRARY}
+                        ${EXPAT_LIBRARY}
                         Threads::Threads ${CMAKE_DL_LIBS} m)
 endforeach()
 set_target_properties(stickslip_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -187,7 +191,6 @@ stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS udunits2 ${UDUNITS2_LIBRARY})
 stickslip_static_or_shared(STICKSLIP_CLI_NUMERICS expat ${EXPAT_LIBRARY})
 list(REMOVE_DUPLICATES STICKSLIP_CLI_NUMERICS)
 
-pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 # inih is small and ships libinih.a: linked in, one library fewer to load.
 set(STICKSLIP_CLI_INIH "")
 stickslip_static_or_shared(STICKSLIP_CLI_INIH inih PkgConfig::INIH)

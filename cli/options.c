@@ -7,15 +7,12 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
-#include <ini.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 
-#define CLI_MAX_CONFIG_BYTES (1 << 20)
-#define CLI_MAX_LINE 199 /* inih's INI_MAX_LINE is 200 with the newline */
 
 #define CONFIG_HELP                                                                               \
     "  -c FILE               read the configuration from an INI file (default: the paper's case)\n" \
@@ -201,180 +198,15 @@ int cli_is_paper_default(const cli_common *c)
     return !c->config_path && c->n_overrides == 0;
 }
 
-/* ---- the INI file ---- */
-
-typedef struct ini_context {
-    ss_config *cfg;
-    const char *path; /* the config file's, for the files it names */
-    const char *next; /* the reader's position in the text */
-    int line;         /* the line the reader gave last */
-    ss_error err;
-    int failed_line;  /* line of the first handler error, 0 if none */
-} ini_context;
-
-/* inih's line reader over the text in memory, counting lines so that the
- * handler knows where it is (this inih build passes no line numbers). */
-static char *ini_reader_fn(char *str, int num, void *stream)
-{
-    ini_context *ctx = stream;
-    if (!*ctx->next)
-        return NULL;
-    /* One whole line per call, newline included: the pre-scan keeps lines
-     * short enough, so nothing is cut, and a line of exactly num - 1
-     * characters does not leave its newline for a phantom next line. */
-    size_t len = strcspn(ctx->next, "\n"), eol = ctx->next[len] == '\n';
-    size_t n = len + eol < (size_t)num - 1 ? len + eol : (size_t)num - 1;
-    memcpy(str, ctx->next, n);
-    str[n] = '\0';
-    ctx->next += len + eol;
-    ctx->line++;
-    return str;
-}
-
-static int ini_handler_fn(void *user, const char *section, const char *name, const char *value)
-{
-    ini_context *ctx = user;
-    if (ctx->failed_line)
-        return 1; /* report the first error only */
-    int failed = 1;
-    char key[256];
-    if (!section[0]) {
-        snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.60s' is outside any [section]", name);
-    } else {
-        snprintf(key, sizeof key, "%s.%s", section, name);
-        char beside[4096];
-        const ss_setting *s = ss_setting_find(key);
-        if (s && (strcmp(s->name, "file") == 0 || strcmp(s->name, "witsml") == 0) && value[0] && value[0] != '/') {
-            /* a file the config names (string.file, survey.file): beside the config, when relative */
-            const char *slash = strrchr(ctx->path, '/');
-            if (slash && (size_t)(slash - ctx->path) + strlen(value) + 2 < sizeof beside) {
-                snprintf(beside, sizeof beside, "%.*s/%s", (int)(slash - ctx->path), ctx->path, value);
-                value = beside;
-            }
-        }
-        if (ss_config_is_set(ctx->cfg, key))
-            snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.80s' is given twice", key);
-        else
-            failed = ss_config_set(ctx->cfg, key, value, &ctx->err) != 0;
-    }
-    if (!failed)
-        return 1;
-    ctx->failed_line = ctx->line;
-    return 0;
-}
-
-static int read_file(const char *path, char **text)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return cli_fail(CLI_EXIT_IO, "cannot read config %s: %s", path, strerror(errno));
-    char *buf = malloc(CLI_MAX_CONFIG_BYTES + 1);
-    if (!buf) {
-        fclose(fp);
-        return cli_fail(CLI_EXIT_IO, "out of memory reading %s", path);
-    }
-    size_t n = fread(buf, 1, CLI_MAX_CONFIG_BYTES + 1, fp);
-    int e = errno, bad = ferror(fp);
-    fclose(fp);
-    if (bad) {
-        free(buf);
-        return cli_fail(CLI_EXIT_IO, "cannot read config %s: %s", path, strerror(e));
-    }
-    if (n > CLI_MAX_CONFIG_BYTES) {
-        free(buf);
-        return cli_fail(CLI_EXIT_INPUT, "config %s: larger than %d bytes", path, CLI_MAX_CONFIG_BYTES);
-    }
-    buf[n] = '\0';
-    if (memchr(buf, '\0', n)) {
-        free(buf);
-        return cli_fail(CLI_EXIT_INPUT, "config %s: holds binary data (a NUL byte); expected an INI text file",
-                        path);
-    }
-    *text = buf;
-    return 0;
-}
-
-typedef struct section_line {
-    char name[64];
-    int line;
-} section_line;
-
-static int by_name_then_line(const void *a, const void *b)
-{
-    const section_line *x = a, *y = b;
-    int c = strcmp(x->name, y->name);
-    return c ? c : (x->line > y->line) - (x->line < y->line);
-}
-
-/* What inih would accept silently: over-long lines, repeated sections. */
-static int prescan(const char *path, const char *text)
-{
-    size_t cap = 1;
-    for (const char *p = text; *p; p++)
-        cap += *p == '[';
-    section_line *sections = malloc(cap * sizeof *sections);
-    if (!sections)
-        return cli_fail(CLI_EXIT_IO, "out of memory reading %s", path);
-    size_t n = 0;
-    int line = 1, st = 0;
-    for (const char *p = text; *p && !st; line++) {
-        const char *end = strchr(p, '\n');
-        size_t len = end ? (size_t)(end - p) : strlen(p);
-        if (len > CLI_MAX_LINE)
-            st = cli_fail(CLI_EXIT_INPUT, "%s:%d: line longer than %d characters", path, line, CLI_MAX_LINE);
-        const char *q = p;
-        while (q < p + len && (*q == ' ' || *q == '\t'))
-            q++;
-        const char *close = (q < p + len && *q == '[') ? memchr(q, ']', (size_t)(p + len - q)) : NULL;
-        if (close && n < cap) {
-            size_t nlen = (size_t)(close - q - 1);
-            snprintf(sections[n].name, sizeof sections[n].name, "%.*s", (int)(nlen < 63 ? nlen : 63), q + 1);
-            sections[n++].line = line;
-        }
-        p += len;
-        if (*p == '\n')
-            p++;
-    }
-    if (!st && n > 1) {
-        qsort(sections, n, sizeof *sections, by_name_then_line);
-        /* Report the repeat that comes first in the file. */
-        size_t worst = n;
-        for (size_t k = 1; k < n; k++)
-            if (strcmp(sections[k].name, sections[k - 1].name) == 0 &&
-                (worst == n || sections[k].line < sections[worst].line))
-                worst = k;
-        if (worst < n)
-            st = cli_fail(CLI_EXIT_INPUT, "%s:%d: section [%s] appears twice (also at line %d)", path,
-                          sections[worst].line, sections[worst].name, sections[worst - 1].line);
-    }
-    free(sections);
-    return st;
-}
+/* ---- the INI file (ss_config_load_file) ---- */
 
 static int load_file(const char *path, ss_config *cfg)
 {
-    char *text = NULL;
-    int st = read_file(path, &text);
-    if (st)
-        return st;
-    if ((st = prescan(path, text))) {
-        free(text);
-        return st;
-    }
-    ini_context ctx;
-    memset(&ctx, 0, sizeof ctx);
-    ctx.cfg = cfg;
-    ctx.path = path;
-    ctx.next = text;
-    int line = ini_parse_stream(ini_reader_fn, &ctx, ini_handler_fn, &ctx);
-    free(text);
-    if (line == 0)
-        return 0;
-    if (ctx.failed_line && ctx.failed_line <= line) /* a file it names may be what could not be read */
-        return cli_fail(ctx.err.status == SS_ERR_IO || ctx.err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT,
-                        "%s:%d: %s", path, ctx.failed_line, ctx.err.message);
-    return cli_fail(CLI_EXIT_INPUT, "%s:%d: not an INI line: expected [section], key = value or a ; comment", path,
-                    line);
+    ss_error err;
+    if (ss_config_load_file(cfg, path, &err))
+        return cli_fail(err.status == SS_ERR_IO || err.status == SS_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s",
+                        err.message);
+    return 0;
 }
 
 static int apply_override(ss_config *cfg, const char *text)

@@ -74,6 +74,9 @@ stickslip_test(test_units)
 stickslip_test(test_string_table)
 # WITSML 1.4.1.1 tubular and trajectory objects (issue 12), libxml2 loaded on use.
 stickslip_test(test_witsml)
+# INI configs read by the library (ss_config_load_file / _string, issue 12).
+stickslip_test(test_config_ini)
+target_compile_definitions(test_config_ini PRIVATE EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples")
 target_compile_definitions(test_witsml PRIVATE EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples")
 # The layout of src/ (issue 10): no include circle and no call circle between
 # the library's files (includes from the sources, calls from the objects).

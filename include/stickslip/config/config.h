@@ -71,6 +71,16 @@ const ss_setting *ss_setting_find(const char *key);
 ss_config *ss_config_copy(const ss_config *cfg);
 /* 1 if key holds a value, 0 if not (or if it is no valid key). */
 int ss_config_is_set(const ss_config *cfg, const char *key);
+/* Reads an INI config file into cfg (on top of what it holds; a key given
+ * twice in the file is an error): [section] headers, key = value lines, ;
+ * comments, at most 1 MiB and lines of 199 characters. A file it names by a
+ * relative path (string.file, survey.file, string.witsml, survey.witsml) is
+ * beside it. SS_OK, SS_ERR_INPUT with "PATH:LINE: what is wrong", or
+ * SS_ERR_IO when it (or a file it names) cannot be read. */
+int ss_config_load_file(ss_config *cfg, const char *path, ss_error *err);
+/* The same from INI text in memory; name stands for the file in messages
+ * (NULL: "(text)") and relative paths are beside it. */
+int ss_config_load_string(ss_config *cfg, const char *text, const char *name, ss_error *err);
 /* Sets the paper's case (Sect. 3.1), the embedded default. */
 int ss_config_load_paper(ss_config *cfg, ss_error *err);
 
