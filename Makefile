@@ -5,25 +5,33 @@ BUILD ?= build
 CMAKE_FLAGS ?=
 ARGS ?=
 
-.PHONY: all deps build run test asan bench clean
+.PHONY: all deps deps-test build compile run test asan bench clean
 
 all: build
 
+# What running needs (make run); the tests need a few more (make test).
 deps:
 	@sh scripts/install-deps.sh
 
-build: deps
+deps-test:
+	@sh scripts/install-deps.sh --test
+
+compile:
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
 	cmake --build $(BUILD) -j 2
+
+build: deps
+	@$(MAKE) --no-print-directory compile
 
 run: build
 	./$(BUILD)/stickslip $(ARGS)
 
-test: build
+test: deps-test
+	@$(MAKE) --no-print-directory compile
 	ctest --test-dir $(BUILD) --output-on-failure -j 2
 
 # The suite built with AddressSanitizer and UndefinedBehaviorSanitizer.
-asan: deps
+asan: deps-test
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSTICKSLIP_SANITIZE=ON -DSTICKSLIP_WERROR=ON >/dev/null
 	cmake --build build-asan -j 2
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --test-dir build-asan --output-on-failure -j 2
@@ -56,7 +64,7 @@ bench-peers: build
 # each runs FUZZ_SECONDS on a copy of its seed corpus; fails on any finding.
 FUZZ_SECONDS ?= 60
 .PHONY: fuzz
-fuzz: deps
+fuzz: deps-test
 	$(MAKE) -C fuzz run FUZZ_SECONDS=$(FUZZ_SECONDS)
 
 # Valgrind memcheck (issue 5): every C unit test in $(BUILD)/tests (test_*,
@@ -90,7 +98,7 @@ fi
 endef
 export MEMCHECK_RUN
 .PHONY: memcheck
-memcheck: build
+memcheck: deps-test build
 	@command -v valgrind >/dev/null || { echo "memcheck: valgrind is not installed (scripts/install-deps.sh)"; exit 1; }
 	@rm -rf $(MEMCHECK_DIR) && mkdir -p $(MEMCHECK_DIR)
 	@cd $(MEMCHECK_DIR) && bin=$(abspath $(BUILD))/stickslip src=$(CURDIR) && t0=$$(date +%s) && \
@@ -133,7 +141,7 @@ memcheck: build
 # copy, set, resolve, ss_cycle_analyse) are raced for real by test_threads.
 TSAN_RUN = TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
 .PHONY: tsan
-tsan: deps
+tsan: deps-test
 	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTICKSLIP_WERROR=ON \
 	    -DCMAKE_C_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" \
 	    -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread >/dev/null

@@ -1,14 +1,20 @@
 #!/bin/sh
-# Installs the Debian packages stickslip needs to build and test, only those
-# that are missing. Run as root, or with sudo available.
-# --bench also installs the benchmark-only packages of bench/peers/ (SciPy,
+# Installs the Debian packages stickslip needs, only those that are missing.
+# Run as root, or with sudo available. Without options: what building and
+# running need (make run). --test adds what the tests need (make test, CI:
+# Python for the CLI tests, clang and its sanitizer run-time for the fuzzers,
+# valgrind). --bench adds the benchmark-only packages of bench/peers/ (SciPy,
 # GSL); nothing else needs them. SUNDIALS (CVODE) and LAPACK are needed by the
 # library for the lumped string (issue 6).
 set -eu
-packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo python3 clang libclang-rt-dev valgrind libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev"
-if [ "${1:-}" = "--bench" ]; then
-    packages="$packages python3-numpy python3-scipy libgsl-dev"
-fi
+packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev"
+test_packages="python3 clang libclang-rt-dev valgrind"
+case "${1:-}" in
+    --test) packages="$packages $test_packages" ;;
+    --bench) packages="$packages $test_packages python3-numpy python3-scipy libgsl-dev" ;;
+    "") ;;
+    *) echo "install-deps: unknown option $1 (--test, --bench)" >&2; exit 2 ;;
+esac
 missing=""
 for p in $packages; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
