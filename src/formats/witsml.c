@@ -155,6 +155,7 @@ static int open_object(doc_reader *r, const ss_xml_library *x, const char *objec
 typedef struct component {
     ss_string_row row;
     long sequence;
+    int bit; /* the bit: kept for the sequence check, then left out */
 } component;
 
 static int by_sequence_down(const void *a, const void *b)
@@ -233,25 +234,35 @@ int ss_witsml_read_tubular(const char *path, ss_string_row **rows, size_t *n, ss
         all = grown;
         int skip = 0;
         st = read_component(&r, c, &all[count], &skip, err);
-        for (size_t i = 0; !st && i < count; i++)
-            if (all[i].sequence == all[count].sequence)
-                st = ss_error_set(err, SS_ERR_INPUT, r.key, "%s:%d: <sequence> %ld given twice (also line %zu)", path,
-                                  c->line, all[count].sequence, all[i].row.line);
-        if (!st && !skip)
+        if (!st) {
+            all[count].bit = skip;
             count++;
+        }
     }
     x->free_doc(doc);
-    if (!st && count == 0)
+    /* the highest sequence is at the top; a sequence given twice is a mistake */
+    if (!st)
+        qsort(all, count, sizeof *all, by_sequence_down);
+    for (size_t i = 1; !st && i < count; i++)
+        if (all[i].sequence == all[i - 1].sequence)
+            st = ss_error_set(err, SS_ERR_INPUT, r.key, "%s:%zu: <sequence> %ld given twice (also line %zu)", path,
+                              all[i].row.line > all[i - 1].row.line ? all[i].row.line : all[i - 1].row.line,
+                              all[i].sequence,
+                              all[i].row.line > all[i - 1].row.line ? all[i - 1].row.line : all[i].row.line);
+    size_t kept = 0;
+    for (size_t i = 0; !st && i < count; i++)
+        if (!all[i].bit)
+            all[kept++] = all[i];
+    if (!st && kept == 0)
         st = ss_error_set(err, SS_ERR_INPUT, r.key, "%s: the tubular has no components but its bit", path);
-    ss_string_row *out = st ? NULL : malloc(count * sizeof *out);
+    ss_string_row *out = st ? NULL : malloc(kept * sizeof *out);
     if (!st && !out)
         st = ss_error_set(err, SS_ERR_NOMEM, r.key, "%s: out of memory", path);
     if (!st) {
-        qsort(all, count, sizeof *all, by_sequence_down); /* the highest sequence is at the top */
-        for (size_t i = 0; i < count; i++)
+        for (size_t i = 0; i < kept; i++)
             out[i] = all[i].row;
         *rows = out;
-        *n = count;
+        *n = kept;
     }
     free(all);
     return st;
