@@ -217,6 +217,7 @@ add_executable(stickslip
   cli/map_image.c
   cli/format.c
   cli/history.c
+  cli/units_out.c
   cli/plot_names.c
   cli/plot_loader.c
   cli/plot_data.c
@@ -264,7 +265,7 @@ if(BUILD_TESTING)
 endif()
 add_subdirectory(bench)
 # bench_plot: drawing time of the study's figures (README, "Figures"); not in ctest.
-add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_names.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/format.c
+add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_names.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/units_out.c cli/format.c
                cli/distributed.c cli/lumped.c cli/json_out.c)
 target_include_directories(bench_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(bench_plot PRIVATE stickslip_static PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT)

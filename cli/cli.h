@@ -28,6 +28,17 @@ typedef struct cli_common {
     char elements_override[80];                /* --elements N as "string.elements=N" */
 } cli_common;
 
+/* The unit system of the CSV output (cli/units_out.c, --units): each
+ * quantity's factor from SI and its column suffix. */
+typedef struct cli_units {
+    int field;
+    double speed, torque, length; /* multiply a value in rad/s, N m, m by these */
+    const char *speed_suffix, *torque_suffix, *length_suffix; /* "rad_s" / "rpm", ... */
+} cli_units;
+/* Selects "si" (the default) or "field"; -1 for another name. */
+int cli_units_select(const char *name);
+const cli_units *cli_units_in_use(void);
+
 /* Prints "stickslip: <message>" on stderr and returns status. */
 int cli_fail(int status, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -164,7 +175,9 @@ typedef struct cli_chain_sink {
     long rows;
     int too_many;
 } cli_chain_sink;
-extern const char cli_chain_history_header[];
+/* The header line of a lumped or distributed string's history in the
+ * units in use. */
+void cli_chain_history_header(FILE *fp);
 int cli_chain_history_row(void *user, const ss_chain_sample *s);
 
 /* The distributed string (cli/distributed.c): friction case i's string on

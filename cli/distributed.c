@@ -71,7 +71,6 @@ typedef struct profile_sink {
     double half_dt;
 } profile_sink;
 
-static const char profile_header[] = "t_s,md_m,torque_Nm,speed_rad_s,stuck\n";
 
 /* At each sample: the profiles asked for at times within half a sample. */
 static int write_profiles(void *user, const ss_dstring_view *v)
@@ -81,12 +80,13 @@ static int write_profiles(void *user, const ss_dstring_view *v)
         ps->next++; /* before the first sample: never (times are checked >= 0) */
     while (ps->next < ps->n && ps->times[ps->next] < v->t + ps->half_dt) {
         const ss_dstring *s = v->string;
+        const cli_units *u = cli_units_in_use();
         char f[4][32];
         for (size_t k = 0; k < s->nodes; k++) {
             cli_format_double(f[0], sizeof f[0], v->t);
-            cli_format_double(f[1], sizeof f[1], s->md[k]);
-            cli_format_double(f[2], sizeof f[2], ss_dstring_view_torque(v, k));
-            cli_format_double(f[3], sizeof f[3], v->speed[k]);
+            cli_format_double(f[1], sizeof f[1], s->md[k] * u->length);
+            cli_format_double(f[2], sizeof f[2], ss_dstring_view_torque(v, k) * u->torque);
+            cli_format_double(f[3], sizeof f[3], v->speed[k] * u->speed);
             fprintf(ps->fp, "%s,%s,%s,%s,%d\n", f[0], f[1], f[2], f[3], v->state[k] == 0);
         }
         ps->next++;
@@ -117,10 +117,12 @@ int cli_distributed_history_write(const char *path, const ss_dstring *s, double 
             return st;
         }
         ps.fp = pout.fp;
-        fputs(profile_header, pout.fp);
+        const cli_units *u = cli_units_in_use();
+        fprintf(pout.fp, "t_s,md_%s,torque_%s,speed_%s,stuck\n", u->length_suffix, u->torque_suffix,
+                u->speed_suffix);
     }
     cli_chain_sink sink = {out.fp, 0, 0};
-    fputs(cli_chain_history_header, out.fp);
+    cli_chain_history_header(out.fp);
     ss_error err;
     int rs = ss_dstring_run(s, &o, cli_chain_history_row, &sink, n_profiles ? write_profiles : NULL, &ps, NULL, &err);
     if (n_profiles) {

@@ -11,8 +11,6 @@
 #include "cli.h"
 #include "output.h"
 
-static const char header[] =
-    "t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase\n";
 
 #define SINK_BUFFER (1 << 16)
 #define ROW_MAX 256 /* 6 numbers of at most 25 characters, the phase, commas */
@@ -54,7 +52,9 @@ static int write_row(void *user, const ss_sample *s)
         if (sink->failed || ferror(sink->fp))
             return 1;
     }
-    const double v[6] = {s->t, s->theta_rel, s->omega_rel, s->bit_speed, s->drive_torque, s->friction_torque};
+    const cli_units *u = cli_units_in_use();
+    const double v[6] = {s->t, s->theta_rel, s->omega_rel * u->speed, s->bit_speed * u->speed,
+                         s->drive_torque * u->torque, s->friction_torque * u->torque};
     /* A value that repeats its column's last one (bit for bit, so -0 and 0
      * keep their own texts) has its text copied from the row before; the
      * others are formatted, all six conversions at once. */
@@ -102,7 +102,9 @@ int cli_history_write(const char *path, const ss_system *sys, const ss_run_optio
     }
     memset(sink, 0, sizeof *sink);
     sink->fp = out.fp;
-    fputs(header, out.fp);
+    const cli_units *u = cli_units_in_use();
+    fprintf(out.fp, "t_s,theta_rel_rad,omega_rel_%s,bit_speed_%s,drive_torque_%s,friction_torque_%s,phase\n",
+            u->speed_suffix, u->speed_suffix, u->torque_suffix, u->torque_suffix);
     ss_error err;
     ss_run_summary sum;
     int rs = ss_trajectory_run(sys, opts, write_row, sink, &sum, &err);

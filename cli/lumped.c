@@ -342,8 +342,14 @@ cJSON *cli_lumped_verdicts_json(const ss_config *cfg, const ss_params *p, const 
 
 /* ---- CSV time history ---- */
 
-const char cli_chain_history_header[] = "t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,"
-                                       "drive_speed_rad_s,drive_torque_Nm,surface_torque_Nm,twist_rad,phase\n";
+void cli_chain_history_header(FILE *fp)
+{
+    const cli_units *u = cli_units_in_use();
+    fprintf(fp,
+            "t_s,bit_angle_rad,bit_speed_%s,bit_torque_%s,friction_torque_%s,drive_speed_%s,drive_torque_%s,"
+            "surface_torque_%s,twist_rad,phase\n",
+            u->speed_suffix, u->torque_suffix, u->torque_suffix, u->speed_suffix, u->torque_suffix, u->torque_suffix);
+}
 
 int cli_chain_history_row(void *user, const ss_chain_sample *s)
 {
@@ -352,8 +358,10 @@ int cli_chain_history_row(void *user, const ss_chain_sample *s)
         sink->too_many = 1;
         return 1;
     }
-    const double v[9] = {s->t, s->bit_angle, s->bit_speed, s->bit_torque, s->friction_torque,
-                         s->drive_speed, s->drive_torque, s->surface_torque, s->twist};
+    const cli_units *u = cli_units_in_use();
+    const double v[9] = {s->t, s->bit_angle, s->bit_speed * u->speed, s->bit_torque * u->torque,
+                         s->friction_torque * u->torque, s->drive_speed * u->speed, s->drive_torque * u->torque,
+                         s->surface_torque * u->torque, s->twist};
     char f[32];
     for (size_t i = 0; i < 9; i++) {
         cli_format_double(f, sizeof f, v[i]);
@@ -375,7 +383,7 @@ int cli_lumped_history_write(const char *path, const ss_chain *ch, const ss_chai
     if (st)
         return st;
     cli_chain_sink sink = {out.fp, 0, 0};
-    fputs(cli_chain_history_header, out.fp);
+    cli_chain_history_header(out.fp);
     int rs = ss_chain_run(ch, o, cli_chain_history_row, &sink, NULL, &err);
     return cli_history_finish(&out, path, sink.too_many, rs, &err);
 }

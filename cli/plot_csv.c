@@ -42,6 +42,15 @@ static const csv_layout layouts[2] = {
 #define PENDULUM (&layouts[0])
 #define LUMPED (&layouts[1])
 
+/* The same columns in field units (simulate --units field): rpm and kft.lbf,
+ * turned back into SI as they are read. */
+static const char *const field_headers[2] = {
+    "t_s,theta_rel_rad,omega_rel_rpm,bit_speed_rpm,drive_torque_kft_lbf,friction_torque_kft_lbf,phase",
+    "t_s,bit_angle_rad,bit_speed_rpm,bit_torque_kft_lbf,friction_torque_kft_lbf,drive_speed_rpm,drive_torque_kft_lbf,"
+    "surface_torque_kft_lbf,twist_rad,phase"};
+/* per column: 0 as is, 1 a speed, 2 a torque */
+static const int field_kind[2][MAX_NUMBERS] = {{0, 0, 1, 1, 2, 2}, {0, 0, 1, 2, 2, 1, 2, 2, 0}};
+
 /* The legend entry: the file's name without folder and ".csv", with PLplot's
  * escape character doubled so that it shows literally. */
 static void file_label(const char *path, char *out, size_t size)
@@ -156,6 +165,8 @@ int plot_set_read_csv(plot_set *set, const char *path)
     int st = 0;
     double t_prev = -INFINITY;
     const csv_layout *lay = NULL;
+    const int *field = NULL; /* the columns' kinds when the file is in field units */
+    const double kft_lbf = 1000.0 * 0.3048 * 0.45359237 * 9.80665; /* N m */
     int constant_drive = 1; /* lumped: every row's drive speed the first's */
     for (;;) {
         /* One line, at most CSV_MAX_LINE characters, NUL bytes kept. */
@@ -191,6 +202,11 @@ int plot_set_read_csv(plot_set *set, const char *path)
             line[--len] = '\0';
         if (line_no == 1) {
             lay = strcmp(line, PENDULUM->header) == 0 ? PENDULUM : strcmp(line, LUMPED->header) == 0 ? LUMPED : NULL;
+            for (int k = 0; !lay && k < 2; k++)
+                if (strcmp(line, field_headers[k]) == 0) {
+                    lay = &layouts[k];
+                    field = field_kind[k];
+                }
             if (!lay) {
                 st = cli_fail(CLI_EXIT_INPUT, "%s:1: header '%.60s%s' is not the simulate columns %s (pendulum) or %s "
                               "(lumped)", path, line, strlen(line) > 60 ? "..." : "", PENDULUM->header,
@@ -204,6 +220,8 @@ int plot_set_read_csv(plot_set *set, const char *path)
         double v[MAX_NUMBERS];
         int phase = 0;
         const char *why = parse_row(line, lay, v, &phase);
+        for (size_t k = 0; !why && field && k < lay->numbers; k++)
+            v[k] *= field[k] == 1 ? 2.0 * 3.14159265358979323846 / 60.0 : field[k] == 2 ? kft_lbf : 1.0;
         if (!why && v[0] < t_prev)
             why = "time goes backwards (rows must be in order)";
         if (why) {

@@ -31,7 +31,7 @@ all: $(TARGETS:%=$(B)/fuzz_%)
 
 $(B)/fuzz_config: $(B)/obj/fuzz/fuzz_config.o $(call cli,options) $(COMMON)
 $(B)/fuzz_override: $(B)/obj/fuzz/fuzz_override.o $(call cli,options) $(COMMON)
-$(B)/fuzz_csv: $(B)/obj/fuzz/fuzz_csv.o $(call cli,plot_csv plot_data history output format options distributed lumped json_out) $(COMMON)
+$(B)/fuzz_csv: $(B)/obj/fuzz/fuzz_csv.o $(call cli,plot_csv plot_data history output format options distributed lumped json_out units_out) $(COMMON)
 $(B)/fuzz_number: $(B)/obj/fuzz/fuzz_number.o $(call cli,format) $(COMMON)
 $(B)/fuzz_survey: $(B)/obj/fuzz/fuzz_survey.o $(COMMON)
 $(B)/fuzz_tables: $(B)/obj/fuzz/fuzz_tables.o $(COMMON)

@@ -196,6 +196,62 @@ def main():
     b = run("params", "--json", "-c", os.path.join(ex, "rig-tables.ini"))
     check(a == b, "params --json: the WITSML objects and the CSV tables agree exactly")
 
+    # --units field: simulate's columns in rpm, kft.lbf and ft, each SI value times its exact factor
+    rpm, kftlbf, per_ft = 60 / (2 * math.pi), 1 / (1000 * FT * LBF), 1 / FT
+    factor = {"rad_s": 1.0, "rpm": rpm, "Nm": 1.0, "kft_lbf": kftlbf, "m": 1.0, "ft": per_ft}
+    cases = [["simulate", "--duration", "5", "--dt", "0.01"],
+             ["simulate", "--model", "lumped", "--elements", "10", "--duration", "5", "--dt", "0.01"],
+             ["simulate", "-c", os.path.join(ex, "deviated-well.ini"), "-s", "string.cell_length=20", "--duration",
+              "2", "--dt", "0.01"]]
+    with tempfile.TemporaryDirectory() as tmp:
+        for args in cases:
+            extra = []
+            if "deviated-well.ini" in " ".join(args):
+                extra = ["--profile", "1", "--profile-output"]
+            outs = []
+            for units in ("si", "field"):
+                prof = os.path.join(tmp, f"p-{units}.csv")
+                text = run(*args, "--units", units, *(extra + [prof] if extra else []))
+                outs.append((list(csv.reader(io.StringIO(text))),
+                             list(csv.reader(open(prof))) if extra else None))
+            for k, (si_rows, field_rows) in enumerate(((outs[0][0], outs[1][0]), (outs[0][1], outs[1][1]))):
+                if si_rows is None:
+                    continue
+                check(len(si_rows) == len(field_rows), f"{args[0:3]}: the same rows in both units")
+                worst = 0.0
+                def split(h):
+                    for u in ("rad_s", "rpm", "kft_lbf", "Nm", "ft", "m"):
+                        if h.endswith("_" + u) and not h.endswith("_rad") and not (u == "m" and h == "t_s"):
+                            return h[: -len(u) - 1], u
+                    return h, ""
+
+                for j, (hs, hf) in enumerate(zip(si_rows[0], field_rows[0])):
+                    (base_s, us), (base_f, uf) = split(hs), split(hf)
+                    check(base_s == base_f, f"column {j}: {hs} vs {hf}")
+                    if us in factor and uf in factor:
+                        f = factor[uf] / factor[us]
+                        check((us != uf) == ("speed" in hs or "torque" in hs or hs.startswith("md") or
+                                             hs.startswith("omega")), f"{hs} -> {hf}")
+                        for rs, rf in zip(si_rows[1:], field_rows[1:]):
+                            a, b = float(rs[j]), float(rf[j])
+                            worst = max(worst, abs(a * f - b) / max(abs(b), 1e-300) if b else abs(a))
+                    else:
+                        check(all(rs[j] == rf[j] for rs, rf in zip(si_rows[1:], field_rows[1:])), f"{hs} unchanged")
+                check(worst <= 4e-16 * 4, f"{' '.join(args[:3])}: field columns are SI times the factor ({worst:.3g})")
+    # plot reads a history in field units back into SI: the same curves as the SI file's
+    with tempfile.TemporaryDirectory() as tmp:
+        svgs = []
+        for units in ("si", "field"):
+            path = os.path.join(tmp, "h.csv")
+            run("simulate", "--duration", "5", "--units", units, "-o", path)
+            svg = os.path.join(tmp, f"{units}.svg")
+            run("plot", path, "--what", "velocity", "-o", svg)
+            svgs.append(open(svg).read())
+        check(svgs[0] == svgs[1], "plot: a field-unit history draws the SI history's figure")
+    # the field column names the issue asks for
+    head = run("simulate", "--model", "lumped", "--elements", "5", "--duration", "0.1", "--units", "field").split("\n")[0]
+    check("bit_speed_rpm" in head and "surface_torque_kft_lbf" in head, f"field header: {head}")
+
     # plausibility: no example of the repository (nor the embedded default) warns; a mistake
     # warns on stderr and still runs (exit 0); --strict makes it the one error line (exit 2)
     examples = sorted(f for f in os.listdir(os.path.join(SRC, "examples")) if f.endswith(".ini"))
