@@ -96,6 +96,7 @@ static void test_bad(void)
     char body[2048];
     expect_bad(1, "<tubulars><tubular><tubularComponent>", SS_ERR_INPUT, ":1: malformed XML");
     expect_bad(1, "not xml at all", SS_ERR_INPUT, "malformed XML");
+    expect_bad(1, "<tubulars><tubular uid=\"t\"></tubular></tubulars>", SS_ERR_INPUT, "no components but its bit");
     expect_bad(1, "<?xml version=\"1.0\"?><trajectorys><trajectory/></trajectorys>", SS_ERR_INPUT,
                "no <tubular> element");
     snprintf(body, sizeof body,

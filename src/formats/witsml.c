@@ -241,7 +241,7 @@ int ss_witsml_read_tubular(const char *path, ss_string_row **rows, size_t *n, ss
     }
     x->free_doc(doc);
     /* the highest sequence is at the top; a sequence given twice is a mistake */
-    if (!st)
+    if (!st && count > 1) /* (qsort wants an array, and a tubular may have no component at all) */
         qsort(all, count, sizeof *all, by_sequence_down);
     for (size_t i = 1; !st && i < count; i++)
         if (all[i].sequence == all[i - 1].sequence)
