@@ -66,6 +66,7 @@ set(STICKSLIP_SOURCES
   src/config/config.c
   src/units/units.c
   src/units/oilfield.c
+  src/units/unit_columns.c
   src/config/config_chain.c
   src/config/config_distributed.c
   src/config/config_ini.c

@@ -242,17 +242,16 @@ static int convert_unit(const char *key, const char *text, double value, const c
 static int parse_number(const char *key, const char *text, const ss_setting *s, double *v, int *unit_given,
                         ss_error *err)
 {
-    ss_error perr;
+    ss_error perr, prefix_err;
     const char *unit = NULL;
     double raw;
     int bad = ss_number_parse(text, v, &perr);
-    if (bad && ss_number_parse_prefix(text, &raw, &unit, &perr) == SS_OK && *unit) {
+    if (bad && ss_number_parse_prefix(text, &raw, &unit, &prefix_err) == SS_OK && *unit) {
         int st = convert_unit(key, text, raw, unit, s, v, err);
         if (st)
             return st;
         *unit_given = 1;
     } else if (bad) {
-        ss_number_parse(text, v, &perr); /* the whole text's reason */
         char shown[64];
         printable(shown, sizeof shown, text);
         return ss_error_set(err, SS_ERR_INPUT, key, "%s = '%s': %s; must be a%s number%s%s%s%s%s", key, shown,

@@ -12,25 +12,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/grow.h"
-#include "stickslip/core/number.h"
-#include "units/units.h"
+#include "units/unit_columns.h"
 
-#define MAX_FIELDS 64
 #define MAX_ROWS 10000
 
 static const double pi = 3.14159265358979323846;
 
 enum { COL_NAME, COL_LENGTH, COL_OD, COL_ID, COL_WEIGHT, COL_DENSITY, COL_SHEAR, COL_COUNT };
 
-static const struct {
-    const char *names[3]; /* what the column may be called */
-    const char *unit;     /* the library's unit ("" for the label) */
-} columns[COL_COUNT] = {
+static const ss_unit_column columns[COL_COUNT] = {
     {{"component", "name", "description"}, ""},
     {{"length", "len", NULL}, "m"},
     {{"od", NULL, NULL}, "m"},
@@ -42,112 +36,52 @@ static const struct {
 
 typedef struct table {
     ss_csv csv;
-    int col[COL_COUNT];
-    double factor[COL_COUNT];
-    char heading[COL_COUNT][48];
-    size_t fields;
+    ss_unit_header head;
 } table;
-
-static int column_of(const char *name)
-{
-    for (int c = 0; c < COL_COUNT; c++)
-        for (int k = 0; k < 3 && columns[c].names[k]; k++)
-            if (strcasecmp(name, columns[c].names[k]) == 0)
-                return c;
-    return -1;
-}
 
 static int read_header(table *t, char *line, ss_error *err)
 {
     char copy[SS_CSV_LINE];
     snprintf(copy, sizeof copy, "%s", line);
-    char *field[MAX_FIELDS], unit[COL_COUNT][48];
-    size_t n = ss_csv_split(line, field, MAX_FIELDS);
-    if (n > MAX_FIELDS)
-        return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %zu columns; at most %d", t->csv.path,
-                            t->csv.line, n, MAX_FIELDS);
-    t->fields = n;
-    for (int c = 0; c < COL_COUNT; c++)
-        t->col[c] = -1;
-    for (size_t i = 0; i < n; i++) {
-        char name[48], u[48];
-        int c;
-        if (strncasecmp(field[i], "shear_modulus", 13) == 0) {
-            /* a name with a '_' of its own: its unit from what follows it */
-            char rest[SS_CSV_LINE];
-            snprintf(rest, sizeof rest, "g%s", field[i] + 13);
-            ss_units_split_heading(rest, name, sizeof name, u, sizeof u);
-            c = COL_SHEAR;
-        } else {
-            ss_units_split_heading(field[i], name, sizeof name, u, sizeof u);
-            if ((c = column_of(name)) < 0)
-                continue;
-        }
-        if (t->col[c] >= 0)
-            return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: header '%.60s': two %s columns",
-                                t->csv.path, t->csv.line, copy, columns[c].names[0]);
-        t->col[c] = (int)i;
-        snprintf(t->heading[c], sizeof t->heading[c], "%.47s", field[i]);
-        snprintf(unit[c], sizeof unit[c], "%s", u);
-    }
-    if (t->col[COL_LENGTH] < 0 || t->col[COL_OD] < 0 || t->col[COL_ID] < 0)
+    int st = ss_unit_header_read(&t->head, columns, COL_COUNT, line, "string.file", t->csv.path, t->csv.line, err);
+    if (st)
+        return st;
+    const int *col = t->head.col;
+    if (col[COL_LENGTH] < 0 || col[COL_OD] < 0 || col[COL_ID] < 0)
         return ss_error_set(err, SS_ERR_INPUT, "string.file",
                             "%s:%zu: header '%.60s': needs length, od and id columns, e.g. "
                             "component,length[ft],od[in],id[in],weight[lbm/ft]",
                             t->csv.path, t->csv.line, copy);
-    if (t->col[COL_WEIGHT] >= 0 && t->col[COL_DENSITY] >= 0)
+    if (col[COL_WEIGHT] >= 0 && col[COL_DENSITY] >= 0)
         return ss_error_set(err, SS_ERR_INPUT, "string.file",
                             "%s:%zu: header '%.60s': weight and density both given: one sets the other", t->csv.path,
                             t->csv.line, copy);
-    const ss_units *units = NULL;
-    for (int c = COL_LENGTH; c < COL_COUNT; c++) {
-        t->factor[c] = 1.0;
-        if (t->col[c] < 0 || !*unit[c] || strcmp(unit[c], columns[c].unit) == 0)
-            continue;
-        int st = units ? SS_OK : ss_units_get(&units, err);
-        if (st)
-            return st;
-        char text[96];
-        ss_error uerr;
-        snprintf(text, sizeof text, "%s:%zu: column %s", t->csv.path, t->csv.line, t->heading[c]);
-        if (ss_units_factor(units, NULL, text, unit[c], columns[c].unit, &t->factor[c], &uerr))
-            return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s", uerr.message);
-    }
     return SS_OK;
 }
 
 /* Column c of the row as a number in the library's unit; SS_OK or an error. */
 static int value_at(const table *t, char **field, int c, double *v, ss_error *err)
 {
-    ss_error perr;
-    const char *f = field[t->col[c]];
-    if (ss_number_parse(f, v, &perr))
-        return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %s = '%.40s': %s", t->csv.path, t->csv.line,
-                            t->heading[c], f, f[0] ? "not a finite decimal number" : "empty");
-    *v *= t->factor[c];
-    if (!isfinite(*v))
-        return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %s = '%.40s': out of range", t->csv.path,
-                            t->csv.line, t->heading[c], f);
-    return SS_OK;
+    return ss_unit_header_value(&t->head, c, field, t->csv.line, v, err);
 }
 
 static int bad_value(const table *t, int c, double v, const char *rule, ss_error *err)
 {
     return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %s = %g %s: must be %s", t->csv.path, t->csv.line,
-                        t->heading[c], v, columns[c].unit, rule);
+                        t->head.heading[c], v, columns[c].unit, rule);
 }
 
 static int read_row(table *t, char *line, ss_string_row *row, ss_error *err)
 {
-    char *field[MAX_FIELDS];
-    size_t n = ss_csv_split(line, field, MAX_FIELDS);
-    if (n != t->fields)
+    char *field[SS_UNIT_FIELDS_MAX];
+    size_t n = ss_csv_split(line, field, SS_UNIT_FIELDS_MAX);
+    if (n != t->head.fields)
         return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %zu field%s, expected %zu as in the header",
-                            t->csv.path, t->csv.line, n, n == 1 ? "" : "s", t->fields);
+                            t->csv.path, t->csv.line, n, n == 1 ? "" : "s", t->head.fields);
     memset(row, 0, sizeof *row);
     row->line = t->csv.line;
-    if (t->col[COL_NAME] >= 0)
-        snprintf(row->name, sizeof row->name, "%.63s", field[t->col[COL_NAME]]);
+    if (t->head.col[COL_NAME] >= 0)
+        snprintf(row->name, sizeof row->name, "%.63s", field[t->head.col[COL_NAME]]);
     int st = value_at(t, field, COL_LENGTH, &row->length, err);
     if (!st)
         st = value_at(t, field, COL_OD, &row->od, err);
@@ -162,7 +96,7 @@ static int read_row(table *t, char *line, ss_string_row *row, ss_error *err)
     if (!(row->id >= 0.0 && row->id < row->od))
         return bad_value(t, COL_ID, row->id, ">= 0 and below od", err);
     row->density = row->shear_modulus = NAN;
-    if (t->col[COL_WEIGHT] >= 0) {
+    if (t->head.col[COL_WEIGHT] >= 0) {
         double w;
         if ((st = value_at(t, field, COL_WEIGHT, &w, err)))
             return st;
@@ -170,13 +104,13 @@ static int read_row(table *t, char *line, ss_string_row *row, ss_error *err)
             return bad_value(t, COL_WEIGHT, w, "> 0", err);
         row->density = w / (0.25 * pi * (row->od * row->od - row->id * row->id));
     }
-    if (t->col[COL_DENSITY] >= 0) {
+    if (t->head.col[COL_DENSITY] >= 0) {
         if ((st = value_at(t, field, COL_DENSITY, &row->density, err)))
             return st;
         if (!(row->density > 0.0))
             return bad_value(t, COL_DENSITY, row->density, "> 0", err);
     }
-    if (t->col[COL_SHEAR] >= 0) {
+    if (t->head.col[COL_SHEAR] >= 0) {
         if ((st = value_at(t, field, COL_SHEAR, &row->shear_modulus, err)))
             return st;
         if (!(row->shear_modulus > 0.0))

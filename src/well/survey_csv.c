@@ -10,131 +10,76 @@
  * Stations are then checked as ss_survey_check does, its message prefixed
  * by the station's file and line.
  */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "core/csv.h"
 #include "core/error.h"
-#include "stickslip/core/number.h"
-#include "units/units.h"
+#include "units/unit_columns.h"
 #include "well/survey_impl.h"
 
-#define MAX_FIELDS 64
 
 static const double pi = 3.14159265358979323846;
-static const char *const field_names[3] = {"md", "inc", "azi"};
-static const char *const field_units[3] = {"m", "deg", "deg"};
+
+static const ss_unit_column columns[3] = {
+    {{"md", NULL, NULL}, "m"},
+    {{"inc", "incl", "inclination"}, "deg"},
+    {{"azi", "azim", "azimuth"}, "deg"},
+};
 
 typedef struct reader {
     const char *path;
     ss_csv csv;
-    size_t line;
     ss_survey_station *st;
     size_t *lines; /* file line of each station */
     size_t n, cap;
-    int column[3];     /* the field of md, inc, azi (-1: azi left out) */
-    double factor[3];  /* to m, deg, deg */
-    char heading[3][48];
-    size_t fields;     /* in the header */
+    ss_unit_header head; /* md, inc, azi (azi may be absent) */
 } reader;
-
-/* Which of md, inc, azi a column name is (-1: none of them). */
-static int column_of(const char *name)
-{
-    static const char *const names[][3] = {{"md", "", ""}, {"inc", "incl", "inclination"}, {"azi", "azim", "azimuth"}};
-    for (int c = 0; c < 3; c++)
-        for (int k = 0; k < 3; k++)
-            if (*names[c][k] && strcasecmp(name, names[c][k]) == 0)
-                return c;
-    return -1;
-}
 
 static int check_header(reader *r, char *line, ss_error *err)
 {
     char copy[SS_CSV_LINE];
     snprintf(copy, sizeof copy, "%s", line);
-    char *field[MAX_FIELDS];
-    size_t n = ss_csv_split(line, field, MAX_FIELDS);
-    if (n > MAX_FIELDS)
-        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu columns; at most %d", r->path, r->line, n,
-                            MAX_FIELDS);
-    r->fields = n;
-    r->column[0] = r->column[1] = r->column[2] = -1;
-    char unit[3][48];
-    for (size_t i = 0; i < n; i++) {
-        char name[48], u[48];
-        ss_units_split_heading(field[i], name, sizeof name, u, sizeof u);
-        int c = column_of(name);
-        if (c < 0)
-            continue; /* tvd, dls, ...: not needed */
-        if (r->column[c] >= 0)
-            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: header '%.60s': two %s columns", r->path, r->line,
-                                copy, field_names[c]);
-        r->column[c] = (int)i;
-        snprintf(r->heading[c], sizeof r->heading[c], "%.47s", field[i]);
-        snprintf(unit[c], sizeof unit[c], "%s", u);
-    }
-    if (r->column[0] < 0 || r->column[1] < 0)
+    int st = ss_unit_header_read(&r->head, columns, 3, line, "survey", r->path, r->csv.line, err);
+    if (st)
+        return st;
+    if (r->head.col[0] < 0 || r->head.col[1] < 0)
         return ss_error_set(err, SS_ERR_INPUT, "survey",
                             "%s:%zu: header '%.60s': needs md and inc columns (and azi), e.g. md_m,inc_deg,azi_deg or "
                             "md[ft],inc[deg],azi[deg]",
-                            r->path, r->line, copy);
-    const ss_units *units = NULL;
-    for (int c = 0; c < 3; c++) {
-        r->factor[c] = 1.0;
-        if (r->column[c] < 0 || !*unit[c] || strcmp(unit[c], field_units[c]) == 0)
-            continue;
-        ss_error uerr;
-        int st = units ? SS_OK : ss_units_get(&units, err);
-        if (st)
-            return st;
-        char text[96];
-        snprintf(text, sizeof text, "%s:%zu: column %s", r->path, r->line, r->heading[c]);
-        if (ss_units_factor(units, NULL, text, unit[c], field_units[c], &r->factor[c], &uerr))
-            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s", uerr.message);
-    }
+                            r->path, r->csv.line, copy);
     return SS_OK;
 }
 
 static int add_station(reader *r, char *line, ss_error *err)
 {
-    char *field[MAX_FIELDS];
-    size_t n = ss_csv_split(line, field, MAX_FIELDS);
-    if (n != r->fields)
+    char *field[SS_UNIT_FIELDS_MAX];
+    size_t n = ss_csv_split(line, field, SS_UNIT_FIELDS_MAX);
+    if (n != r->head.fields)
         return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %zu field%s, expected %zu as in the header", r->path,
-                            r->line, n, n == 1 ? "" : "s", r->fields);
+                            r->csv.line, n, n == 1 ? "" : "s", r->head.fields);
     double v[3] = {0.0, 0.0, 0.0};
-    for (size_t i = 0; i < 3; i++) {
-        if (r->column[i] < 0)
-            continue;
-        ss_error perr;
-        const char *f = field[r->column[i]];
-        if (ss_number_parse(f, &v[i], &perr))
-            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %s = '%.40s': %s", r->path, r->line,
-                                r->heading[i], f, f[0] ? "not a finite decimal number" : "empty");
-        v[i] *= r->factor[i];
-        if (!isfinite(v[i]))
-            return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: %s = '%.40s': out of range in %s", r->path,
-                                r->line, r->heading[i], f, field_units[i]);
+    for (int i = 0; i < 3; i++) {
+        int st = r->head.col[i] < 0 ? SS_OK : ss_unit_header_value(&r->head, i, field, r->csv.line, &v[i], err);
+        if (st)
+            return st;
     }
     char key[64];
     snprintf(key, sizeof key, "survey.%zu.md", r->n + 1);
     if (v[0] < 0.0)
-        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: md = %g m: must be >= 0", r->path, r->line, v[0]);
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: md = %g m: must be >= 0", r->path, r->csv.line, v[0]);
     if (r->n > 0 && !(v[0] > r->st[r->n - 1].md))
         return ss_error_set(err, SS_ERR_INPUT, key,
                             "%s:%zu: md = %g m: must be greater than %g on line %zu (measured depth strictly increasing)",
-                            r->path, r->line, v[0], r->st[r->n - 1].md, r->lines[r->n - 1]);
+                            r->path, r->csv.line, v[0], r->st[r->n - 1].md, r->lines[r->n - 1]);
     if (!(v[1] >= 0.0 && v[1] <= 180.0)) {
         snprintf(key, sizeof key, "survey.%zu.inc", r->n + 1);
         return ss_error_set(err, SS_ERR_INPUT, key, "%s:%zu: inc = %g deg: must be within 0..180", r->path,
-                            r->line, v[1]);
+                            r->csv.line, v[1]);
     }
     if (r->n == SS_SURVEY_MAX_STATIONS)
-        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: more than %d stations", r->path, r->line,
+        return ss_error_set(err, SS_ERR_INPUT, "survey", "%s:%zu: more than %d stations", r->path, r->csv.line,
                             SS_SURVEY_MAX_STATIONS);
     if (r->n == r->cap) {
         size_t cap = r->cap ? 2 * r->cap : 64;
@@ -146,14 +91,14 @@ static int add_station(reader *r, char *line, ss_error *err)
         size_t *lines = st ? realloc(r->lines, cap * sizeof *lines) : NULL;
         if (!lines)
             return ss_error_set(err, SS_ERR_NOMEM, "survey", "%s:%zu: out of memory for %zu stations", r->path,
-                                r->line, cap);
+                                r->csv.line, cap);
         r->lines = lines;
         r->cap = cap;
     }
     /* deg / 180 * pi: 180 deg is pi exactly. */
     ss_survey_station s = {v[0], v[1] / 180.0 * pi, v[2] / 180.0 * pi};
     r->st[r->n] = s;
-    r->lines[r->n] = r->line;
+    r->lines[r->n] = r->csv.line;
     r->n++;
     return SS_OK;
 }
@@ -163,7 +108,6 @@ static int read_all(reader *r, ss_error *err)
     int header = 0, rc;
     char *line;
     while ((rc = ss_csv_next(&r->csv, &line, err)) == 1) {
-        r->line = r->csv.line;
         rc = header ? add_station(r, line, err) : check_header(r, line, err);
         if (rc)
             return rc;
