@@ -26,18 +26,38 @@ typedef struct cli_common {
     int help;                                  /* --help */
     char model_override[80];                   /* --model NAME as "string.model=NAME" */
     char elements_override[80];                /* --elements N as "string.elements=N" */
+    const char *units;                         /* --units si|field, or NULL: output.units */
 } cli_common;
 
-/* The unit system of the CSV output (cli/units_out.c, --units): each
- * quantity's factor from SI and its column suffix. */
+/* The unit system of the output (cli/units_out.c: --units, output.units):
+ * each quantity's factor from SI, its CSV/JSON suffix and its text label. */
 typedef struct cli_units {
     int field;
     double speed, torque, length; /* multiply a value in rad/s, N m, m by these */
     const char *speed_suffix, *torque_suffix, *length_suffix; /* "rad_s" / "rpm", ... */
+    const char *speed_label, *torque_label, *length_label;    /* "rad/s" / "rpm", "N m" / "kft.lbf", ... */
 } cli_units;
-/* Selects "si" (the default) or "field"; -1 for another name. */
-int cli_units_select(const char *name);
+typedef enum cli_quantity { CLI_Q_SPEED, CLI_Q_TORQUE, CLI_Q_LENGTH } cli_quantity;
+/* 1 for "si" and "field", the systems there are. */
+int cli_units_known(const char *name);
+/* Selects "si" (the default) or "field" for text and CSV; JSON follows
+ * only an explicit choice (--units on the command line), else stays SI.
+ * -1 for another name. */
+int cli_units_select(const char *name, int explicit_choice);
+/* The system of text and CSV, and that of JSON. */
 const cli_units *cli_units_in_use(void);
+const cli_units *cli_units_json(void);
+/* v (in SI) in system u; q's suffix ("rpm") and label ("kft.lbf") in u. */
+double cli_units_value(const cli_units *u, cli_quantity q, double v);
+const char *cli_units_suffix(const cli_units *u, cli_quantity q);
+const char *cli_units_label(const cli_units *u, cli_quantity q);
+/* JSON in the JSON system: the number v (SI) under key base_SUFFIX
+ * ("peak_bit_speed" -> peak_bit_speed_rad_s or _rpm); an array item; an
+ * array under base_SUFFIX. */
+struct cJSON;
+void cli_json_quantity(struct cJSON *obj, const char *base, cli_quantity q, double v);
+struct cJSON *cli_json_quantity_item(cli_quantity q, double v);
+struct cJSON *cli_json_quantity_array(struct cJSON *obj, const char *base, cli_quantity q);
 
 /* Prints "stickslip: <message>" on stderr and returns status. */
 int cli_fail(int status, const char *fmt, ...)

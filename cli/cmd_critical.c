@@ -16,7 +16,8 @@ static const char help[] =
     "trough of the bit speed after a breakaway touches zero. friction.mu_s is not used.\n"
     "JSON: {delta_mu, mu_s, delta_torque_Nm, static_torque_Nm, stick_slip_possible, damping_model};\n"
     "delta_mu and mu_s are null when the friction is given as torques, and every value is null when\n"
-    "stick-slip cannot occur (damping ratio >= 1).\n"
+    "stick-slip cannot occur (damping ratio >= 1). With --units field on the command line the torques\n"
+    "are delta_torque_kft_lbf and static_torque_kft_lbf; the text follows --units or output.units.\n"
     "With string.model = lumped there is no closed form: the static friction is scanned from the\n"
     "kinetic one to three times it (41 points), each point judged by its verdict from rest\n"
     "(stickslip cycle; with run.duration/run.settle set, a run measured over that window), and the\n"
@@ -29,7 +30,8 @@ static const char help[] =
     "(true/false throughout the range) when there is none. On the lumped string no boundary is\n"
     "placed across a grid point whose verdict is undecided or irregular: JSON lists each as {param,\n"
     "value, verdict}, the text one line per run of consecutive such points (\"undecided from A to B\n"
-    "(N points)\").\n"
+    "(N points)\"). The values of KEY are the key's own, in its SI unit (stickslip keys), in\n"
+    "every unit system.\n"
     "\n"
     "options:\n"
     "  --param KEY           find the boundary in KEY instead of mu_S - mu_K\n"
@@ -269,8 +271,8 @@ int cli_cmd_critical(int argc, char **argv)
         cJSON *o = cJSON_CreateObject();
         cli_json_number(o, "delta_mu", dmu);
         cli_json_number(o, "mu_s", p.mu_k + dmu);
-        cli_json_number(o, "delta_torque_Nm", dt);
-        cli_json_number(o, "static_torque_Nm", p.kinetic_torque + dt);
+        cli_json_quantity(o, "delta_torque", CLI_Q_TORQUE, dt);
+        cli_json_quantity(o, "static_torque", CLI_Q_TORQUE, p.kinetic_torque + dt);
         cJSON_AddBoolToObject(o, "stick_slip_possible", possible);
         cJSON_AddStringToObject(o, "damping_model", p.model->name);
         return cli_json_print(o);
@@ -283,9 +285,11 @@ int cli_cmd_critical(int argc, char **argv)
                "that the boundary lies beyond the range of doubles (model %s).\n",
                p.damping_ratio, p.model->name);
     else if (p.friction_from_torques)
-        printf("Critical T_S - T_K = %.6g N m (T_S = %.6g N m), damping model %s:\n"
+        printf("Critical T_S - T_K = %.6g %s (T_S = %.6g %s), damping model %s:\n"
                "stick-slip for larger differences.\n",
-               dt, p.kinetic_torque + dt, p.model->name);
+               cli_units_value(cli_units_in_use(), CLI_Q_TORQUE, dt), cli_units_label(cli_units_in_use(), CLI_Q_TORQUE),
+               cli_units_value(cli_units_in_use(), CLI_Q_TORQUE, p.kinetic_torque + dt),
+               cli_units_label(cli_units_in_use(), CLI_Q_TORQUE), p.model->name);
     else
         printf("Critical mu_S - mu_K = %.6g (mu_S = %.6g at mu_K = %.4g), damping model %s:\n"
                "stick-slip for larger differences.\n",

@@ -40,6 +40,9 @@ static const char help[] =
     "surface_torque_max_Nm, surface_torque_mean_Nm, ssi_speed, ssi_torque}]}. method is the path\n"
     "that ended the run; exact_until_s, when not null, is when the exact path handed over to cvode\n"
     "(its rounding could not resolve the bit's speed any more).\n"
+    "With --units field on the command line the keys in rad_s and Nm change suffix to rpm and kft_lbf\n"
+    "(peak_bit_speed_rpm, drive_torque_min_kft_lbf, surface_torque_max_kft_lbf) and their values are\n"
+    "converted; the text follows --units or output.units (SI: speeds in rad/s with rpm beside).\n"
     "With string.model = distributed (--model distributed) each case gets its verdict the same way\n"
     "(docs/distributed.md, Verdicts): the string sticks while any part with friction is stuck (a\n"
     "cell in contact, the bit on bottom) and breaks away when the last one moves; a cycle repeats\n"
@@ -86,26 +89,40 @@ static void cell(double v, int width, int decimals)
 
 void cli_cycles_print(const ss_params *p, const ss_cycle *cy, int paper)
 {
+    const cli_units *u = cli_units_in_use();
+    double to_rpm = 60.0 / (2.0 * 3.14159265358979323846);
+    char torque[40];
+    snprintf(torque, sizeof torque, "range [%s]", cli_units_label(u, CLI_Q_TORQUE));
+    /* T_S's header: "T_S [N m]", or on two lines "T_S" over "[kft.lbf]" */
+    const char *ts = !p->friction_from_torques ? "mu_S" : u->field ? "T_S" : "T_S [N m]";
+    const char *ts_unit = p->friction_from_torques && u->field ? "[kft.lbf]" : "";
     printf("Stick-slip cycle per friction case (Table 1), damping model %s\n", p->model->name);
+    /* the peak bit speed: in SI in rad/s with rpm beside, in field units in rpm */
     static const char row[] = "  %-4s %10s  %-10s %8s %9s %10s  %14s  %s\n";
-    printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "stick-slip", "slip [s]", "stick [s]",
-           "period [s]", "peak bit speed", "drive torque");
-    printf(row, "", "", "", "", "", "", "[rad/s]", "range [N m]");
+    printf(row, "case", ts, "stick-slip", "slip [s]", "stick [s]", "period [s]",
+           "peak bit speed", "drive torque");
+    printf(row, "", ts_unit, "", "", "", "", u->field ? "[rpm]" : "[rad/s]  [rpm]", torque);
     for (size_t i = 0; i < p->n_cases; i++) {
         char label[32];
         if (p->friction_from_torques)
-            snprintf(label, sizeof label, "%.6g", p->static_torque[i]);
+            snprintf(label, sizeof label, "%.6g", cli_units_value(u, CLI_Q_TORQUE, p->static_torque[i]));
         else
             snprintf(label, sizeof label, "%.4g", p->mu_s[i]);
         printf("  %-4zu %10s  %-10s", i + 1, label, cy[i].stick_slip ? "yes" : "no");
         cell(cy[i].slip_time, 8, 3);
         cell(cy[i].stick_time, 9, 3);
         cell(cy[i].period, 10, 3);
-        printf("  %14.4g  %.5g .. %.5g", cy[i].peak_bit_speed, cy[i].torque_min, cy[i].torque_max);
+        if (u->field)
+            printf("  %14.4g", cy[i].peak_bit_speed * to_rpm);
+        else
+            printf("  %7.4g %6.4g", cy[i].peak_bit_speed, cy[i].peak_bit_speed * to_rpm);
+        printf("  %.5g .. %.5g", cli_units_value(u, CLI_Q_TORQUE, cy[i].torque_min),
+               cli_units_value(u, CLI_Q_TORQUE, cy[i].torque_max));
         if (!cy[i].stick_slip)
             printf(", steady twist %.4g rad", cy[i].steady_twist + 0.0); /* no "-0" */
         printf("\n");
         if (paper) {
+            /* Table 1's times: seconds in every unit system */
             printf("       %10s  %-10s", "Table 1", i < 3 ? "yes" : "no");
             cell(i < 3 ? table1[i][0] : NAN, 8, 2);
             cell(i < 3 ? table1[i][1] : NAN, 9, 2);
@@ -123,17 +140,17 @@ cJSON *cli_cycles_json(const ss_params *p, const ss_cycle *cy)
         cJSON *o = cJSON_CreateObject();
         cli_json_number(o, "mu_s", p->mu_s[i]);
         cli_json_number(o, "mu_k", p->mu_k);
-        cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
-        cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
+        cli_json_quantity(o, "static_torque", CLI_Q_TORQUE, p->static_torque[i]);
+        cli_json_quantity(o, "kinetic_torque", CLI_Q_TORQUE, p->kinetic_torque);
         cJSON_AddBoolToObject(o, "stick_slip", cy[i].stick_slip);
         cli_json_number(o, "slip_time_s", cy[i].slip_time);
         cli_json_number(o, "stick_time_s", cy[i].stick_time);
         cli_json_number(o, "period_s", cy[i].period);
-        cli_json_number(o, "peak_bit_speed_rad_s", cy[i].peak_bit_speed);
+        cli_json_quantity(o, "peak_bit_speed", CLI_Q_SPEED, cy[i].peak_bit_speed);
         cli_json_number(o, "theta_rel_min_rad", cy[i].theta_min);
         cli_json_number(o, "theta_rel_max_rad", cy[i].theta_max);
-        cli_json_number(o, "drive_torque_min_Nm", cy[i].torque_min);
-        cli_json_number(o, "drive_torque_max_Nm", cy[i].torque_max);
+        cli_json_quantity(o, "drive_torque_min", CLI_Q_TORQUE, cy[i].torque_min);
+        cli_json_quantity(o, "drive_torque_max", CLI_Q_TORQUE, cy[i].torque_max);
         cli_json_number(o, "steady_twist_rad", cy[i].steady_twist);
         cJSON_AddItemToArray(cases, o);
     }

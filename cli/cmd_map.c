@@ -38,6 +38,8 @@ static const char help[] =
     "the peak bit speed is phi and the torque range and ssi are 0 (steady sliding). ssi, the\n"
     "stick-slip severity index, is (max - min) / (2 mean) of the bit speed over the limit cycle.\n"
     "Cells whose parameters are invalid (e.g. mu_s below mu_k) have empty fields.\n"
+    "With --units field (or output.units = field) the peak is peak_bit_speed_rpm and the torque range\n"
+    "torque_range_kft_lbf; the two keys' values are theirs as given, in their SI units, always.\n"
     "With string.model = lumped or distributed each cell is judged from rest by its verdict (stickslip\n"
     "cycle; docs/lumped.md and docs/distributed.md, Verdicts), and three columns follow ssi: measure (verdict), verdict\n"
     "(stick-slip, sliding, stuck, irregular or undecided) and cycle_breakaways (k: the breakaways in\n"
@@ -207,7 +209,7 @@ static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
     }
 }
 
-static void compute_cell(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
+static void compute_cell_si(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
 {
     ss_error err;
     ss_params general;
@@ -243,6 +245,16 @@ static void compute_cell(worker *w, const axis *x, double xv, const axis *y, dou
         out->period = NAN;
         out->peak = sys.table_speed;
     }
+}
+
+/* The cell in the units in use (--units, output.units): its peak bit speed
+ * and torque range (in SI the factors are 1, the values unchanged). */
+static void compute_cell(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
+{
+    const cli_units *u = cli_units_in_use();
+    compute_cell_si(w, x, xv, y, yv, which, out);
+    out->peak *= u->speed;
+    out->torque_range *= u->torque;
 }
 
 /* A lumped cell's row: the pendulum's columns, then measure, verdict and
@@ -317,6 +329,8 @@ static char *format_cell(worker *w, double xv, const char *x_text, size_t x_len,
 static const char *const field_names[] = {"ssi", "period", "stick_fraction", "peak", "torque_range"};
 static const char *const field_labels[] = {"stick-slip severity index", "period [s]", "stick fraction",
                                            "peak bit speed [rad/s]", "drive torque range [N m]"};
+static const char *const field_labels_field[] = {"stick-slip severity index", "period [s]", "stick fraction",
+                                                 "peak bit speed [rpm]", "drive torque range [kft.lbf]"};
 
 static double field_value(const cell *c, int field)
 {
@@ -506,8 +520,9 @@ int cli_cmd_map(int argc, char **argv)
     map_lumped = p.string_model != SS_STRING_PENDULUM;
     map_distributed = p.string_model == SS_STRING_DISTRIBUTED;
     int map_windowed = map_lumped && ss_config_chain_windowed(workers[0].work);
-    fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_rad_s,torque_range_Nm,ssi%s\n", x.key,
-            y.key, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
+    const cli_units *u = cli_units_in_use();
+    fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_%s,torque_range_%s,ssi%s\n", x.key,
+            y.key, u->speed_suffix, u->torque_suffix, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
     long invalid = 0, done = 0;
     int stop = 0; /* 1: a write failed or the image ran out of memory */
     int write_errno = 0;
@@ -588,18 +603,19 @@ int cli_cmd_map(int argc, char **argv)
     }
     if (image) {
         /* The picture first: if it cannot be drawn, the CSV is not kept either. */
+        const char *const *labels = cli_units_in_use()->field ? field_labels_field : field_labels;
         snprintf(img.xlabel, sizeof img.xlabel, "%s", x.key);
         snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
-        snprintf(img.field, sizeof img.field, "%s", field_labels[field]);
+        snprintf(img.field, sizeof img.field, "%s", labels[field]);
         if (map_distributed)
             snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of distributed-string %s",
-                     field_labels[field], map_windowed ? "runs (bisected)" : "verdicts (bisected)");
+                     labels[field], map_windowed ? "runs (bisected)" : "verdicts (bisected)");
         else if (p.string_model == SS_STRING_LUMPED)
             snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of %zu-node %s",
-                     field_labels[field], p.nodes, map_windowed ? "runs (bisected)" : "verdicts (bisected)");
+                     labels[field], p.nodes, map_windowed ? "runs (bisected)" : "verdicts (bisected)");
         else
             snprintf(img.title, sizeof img.title, "%s; black: exact stick-slip boundary (damping model %s)",
-                     field_labels[field], p.model->name);
+                     labels[field], p.model->name);
         st = map_image_render(&img, image_format, image);
     }
     if (st) {

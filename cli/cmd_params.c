@@ -15,12 +15,33 @@ static const char help[] =
     "damping_model, sections, section_list: [{name, length_m, od_m, id_m, density_kg_m3,\n"
     "shear_modulus_Pa}] (top first); with string.model = lumped also lumped: {nodes, drive_mode,\n"
     "drive_inertia_kg_m2, drive_kp_Nms_per_rad, drive_ki_Nm_per_rad, drive_torque_Nm, bit_inertia_kg_m2,\n"
-    "friction_law, natural_frequencies_rad_s}.\n"
+    "friction_law, natural_frequencies_rad_s}; with string.model = distributed also distributed: {nodes,\n"
+    "step_s, cell_min_m, cell_max_m, length_m, breakoff_torque_Nm, rotating_torque_Nm, torque_swing_Nm, ...}.\n"
+    "With --units field on the command line the keys in rad_s, Nm and m change suffix to rpm, kft_lbf\n"
+    "and ft (table_speed_rpm, kinetic_torque_kft_lbf, length_ft) and their values are converted; the\n"
+    "text shows each section's name, speeds in rad/s with rpm beside (field units: rpm, kft.lbf, ft).\n"
     "\n"
     "options:\n%s";
 
+/* A speed's text in the units in use: "1.6405 rad/s (15.666 rpm)" in SI
+ * (with the rpm as note), "15.666 rpm" in field units. */
+static void speed_line(const char *label, double v, const char *paper_text, int paper, const char *note)
+{
+    const cli_units *u = cli_units_in_use();
+    printf("  %-22s %-10.5g %-11s", label, cli_units_value(u, CLI_Q_SPEED, v), cli_units_label(u, CLI_Q_SPEED));
+    int after = (note && *note) || (!note && !u->field);
+    if (paper && *paper_text)
+        printf(after ? " %-10s" : " %s", paper_text);
+    if (note && *note)
+        printf(" %s", note);
+    else if (!note && !u->field)
+        printf(" (%.5g rpm)", v * 60.0 / (2.0 * 3.14159265358979323846));
+    printf("\n");
+}
+
 void cli_params_print(const ss_params *p, int paper)
 {
+    const cli_units *u = cli_units_in_use();
     printf("Equivalent parameters (Eqs. 1-7, 15-16)%s\n", paper ? "                    paper" : "");
     if (p->n_sections)
         printf("  string                 %zu section%s\n", p->n_sections, p->n_sections == 1 ? "" : "s");
@@ -30,16 +51,22 @@ void cli_params_print(const ss_params *p, int paper)
         printf("  string                 lumped ([lumped])\n");
     printf("  inertia J              %-10.5g kg m^2      %s\n", p->inertia, paper ? "124.7" : "");
     printf("  stiffness K_D          %-10.5g N m/rad     %s\n", p->stiffness, paper ? "335.6" : "");
-    printf("  natural frequency      %-10.5g rad/s       %s\n", p->natural_frequency, paper ? "1.64" : "");
+    /* the paper's values are SI: in field units they say so */
+    speed_line("natural frequency", p->natural_frequency, u->field ? "1.64 rad/s" : "1.64", paper, NULL);
     printf("  damping ratio xi       %-10.5g\n", p->damping_ratio);
     printf("  damping c              %-10.5g N m s/rad\n", p->damping);
     if (isfinite(p->effective_radius))
-        printf("  friction radius Rbar   %-10.5g m           (2/3 R_B, Eq. 7)\n", p->effective_radius);
-    if (isnan(p->rpm))
+        printf("  friction radius Rbar   %-10.5g %-11s (2/3 R_B, Eq. 7)\n", cli_units_value(u, CLI_Q_LENGTH, p->effective_radius),
+               cli_units_label(u, CLI_Q_LENGTH));
+    if (isnan(p->rpm)) {
         printf("  table speed phi        -          (constant motor torque)\n");
-    else
-        printf("  table speed phi        %-10.5g rad/s       (%.6g rpm)\n", p->table_speed, p->rpm);
-    printf("  kinetic torque T_K     %-10.5g N m\n", p->kinetic_torque);
+    } else {
+        char rpm[40];
+        snprintf(rpm, sizeof rpm, "(%.6g rpm)", p->rpm);
+        speed_line("table speed phi", p->table_speed, "", paper, u->field ? "" : rpm);
+    }
+    printf("  kinetic torque T_K     %-10.5g %s\n", cli_units_value(u, CLI_Q_TORQUE, p->kinetic_torque),
+           cli_units_label(u, CLI_Q_TORQUE));
     if (p->chain_given && p->damping == 0.0)
         printf("  damping model          [chain] dampers\n");
     else
@@ -52,14 +79,14 @@ cJSON *cli_params_json(const ss_params *p)
     cli_json_number(o, "inertia_kg_m2", p->inertia);
     cli_json_number(o, "stiffness_Nm_per_rad", p->stiffness);
     cli_json_number(o, "damping_Nms_per_rad", p->damping);
-    cli_json_number(o, "natural_frequency_rad_s", p->natural_frequency);
+    cli_json_quantity(o, "natural_frequency", CLI_Q_SPEED, p->natural_frequency);
     cli_json_number(o, "damping_ratio", p->damping_ratio);
-    cli_json_number(o, "effective_radius_m", p->effective_radius);
-    cli_json_number(o, "table_speed_rad_s", p->table_speed);
-    cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
-    cJSON *ts = cJSON_AddArrayToObject(o, "static_torque_Nm");
+    cli_json_quantity(o, "effective_radius", CLI_Q_LENGTH, p->effective_radius);
+    cli_json_quantity(o, "table_speed", CLI_Q_SPEED, p->table_speed);
+    cli_json_quantity(o, "kinetic_torque", CLI_Q_TORQUE, p->kinetic_torque);
+    cJSON *ts = cli_json_quantity_array(o, "static_torque", CLI_Q_TORQUE);
     for (size_t i = 0; i < p->n_cases; i++)
-        cJSON_AddItemToArray(ts, cli_json_number_item(p->static_torque[i]));
+        cJSON_AddItemToArray(ts, cli_json_quantity_item(CLI_Q_TORQUE, p->static_torque[i]));
     cJSON_AddStringToObject(o, "damping_model", p->model->name);
     cJSON_AddNumberToObject(o, "sections", (double)p->n_sections);
     return o;
@@ -85,8 +112,10 @@ static void sections_print(const section_list *l)
 {
     for (size_t i = 0; i < l->n; i++) {
         const ss_section *s = &l->sec[i];
-        printf("  %-22s L %.6g m, od %.5g m, id %.5g m, rho %.5g kg/m^3, G %.4g Pa\n", l->name[i], s->length, s->od,
-               s->id, s->density, s->shear_modulus);
+        double f = cli_units_in_use()->length;
+        const char *m = cli_units_label(cli_units_in_use(), CLI_Q_LENGTH);
+        printf("  %-22s L %.6g %s, od %.5g %s, id %.5g %s, rho %.5g kg/m^3, G %.4g Pa\n", l->name[i], s->length * f, m,
+               s->od * f, m, s->id * f, m, s->density, s->shear_modulus);
     }
 }
 
@@ -97,9 +126,9 @@ static void sections_json(const section_list *l, cJSON *root)
         const ss_section *s = &l->sec[i];
         cJSON *o = cJSON_CreateObject();
         cJSON_AddStringToObject(o, "name", l->name[i]);
-        cli_json_number(o, "length_m", s->length);
-        cli_json_number(o, "od_m", s->od);
-        cli_json_number(o, "id_m", s->id);
+        cli_json_quantity(o, "length", CLI_Q_LENGTH, s->length);
+        cli_json_quantity(o, "od", CLI_Q_LENGTH, s->od);
+        cli_json_quantity(o, "id", CLI_Q_LENGTH, s->id);
         cli_json_number(o, "density_kg_m3", s->density);
         cli_json_number(o, "shear_modulus_Pa", s->shear_modulus);
         cJSON_AddItemToArray(a, o);

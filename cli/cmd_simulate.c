@@ -19,6 +19,8 @@ static const char help[] =
     "from rest, on the wave grid (its step shortened to divide --dt; a --dt below the step of\n"
     "string.cell_length samples every step; surface_torque_Nm is the pipe's just below the\n"
     "drive), and --profile writes depth profiles.\n"
+    "With --units field (or output.units = field) speeds are in rpm, torques in kft.lbf and depths\n"
+    "in ft, the suffixes saying so (bit_speed_rpm, surface_torque_kft_lbf, md_ft).\n"
     "\n"
     "options:\n"
     "  --duration S          length of the run in seconds (default 20; with --cycles: until they end)\n"
@@ -28,9 +30,6 @@ static const char help[] =
     "                        untwisted, bit at rest; state: start.theta_rel and start.bit_speed\n"
     "  --case N              which friction.mu_s value to run (1 = first, default)\n"
     "  -o FILE               output file (default -: standard output)\n"
-    "  --units si|field      columns in SI (default) or in field units: speeds in rpm, torques in\n"
-    "                        kft.lbf, depths in ft, the suffixes saying so (bit_speed_rpm,\n"
-    "                        surface_torque_kft_lbf, md_ft)\n"
     "  --profile T1,T2,...   distributed string: depth profiles at these times (s), to\n"
     "                        --profile-output FILE: t_s, md_m, torque_Nm (just above the node),\n"
     "                        speed_rad_s, stuck (1 or 0), one row per node\n"
@@ -148,10 +147,6 @@ int cli_cmd_simulate(int argc, char **argv)
             if (i + 1 >= argc)
                 return cli_fail(CLI_EXIT_INPUT, "option --start needs a value: paper, rest or state");
             start_text = argv[++i];
-        } else if (strcmp(a, "--units") == 0) {
-            if (i + 1 >= argc || cli_units_select(argv[i + 1]))
-                return cli_fail(CLI_EXIT_INPUT, "--units %.40s: must be si or field", i + 1 < argc ? argv[i + 1] : "");
-            i++;
         } else if (strcmp(a, "--profile") == 0 || strcmp(a, "--profile-output") == 0) {
             if (i + 1 >= argc)
                 return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);

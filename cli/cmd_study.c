@@ -20,6 +20,9 @@ static const char help[] =
     "The paper's study: equivalent parameters, each friction case beside Table 1, the critical\n"
     "friction difference under each damping model, and a CSV time history per case (see\n"
     "'stickslip simulate --help' for its columns), starting at the stick->slip threshold.\n"
+    "JSON: {params, cases, critical: {MODEL: {delta_mu, mu_s, delta_torque_Nm}}, files} with the\n"
+    "keys of params and cycle; with --units field on the command line the keys in rad_s, Nm and m\n"
+    "change suffix (rpm, kft_lbf, ft). Text and CSV histories follow --units or output.units.\n"
     "\n"
     "options:\n"
     "  -o DIR                output folder (default stickslip-out; created if missing)\n"
@@ -138,7 +141,7 @@ int cli_cmd_study(int argc, char **argv)
             cJSON *o = cJSON_AddObjectToObject(crit, ss_damping_model_at(m)->name);
             cli_json_number(o, "delta_mu", critical[m] / arm);
             cli_json_number(o, "mu_s", p.mu_k + critical[m] / arm);
-            cli_json_number(o, "delta_torque_Nm", critical[m]);
+            cli_json_quantity(o, "delta_torque", CLI_Q_TORQUE, critical[m]);
         }
         cJSON *fl = cJSON_AddArrayToObject(root, "files");
         for (size_t i = 0; i < p.n_cases; i++)
@@ -160,7 +163,8 @@ int cli_cmd_study(int argc, char **argv)
         if (!isfinite(critical[m]))
             printf("none: no stick-slip at any difference (damping ratio >= 1)");
         else if (p.friction_from_torques)
-            printf("T_S - T_K = %.6g N m", critical[m]);
+            printf("T_S - T_K = %.6g %s", cli_units_value(cli_units_in_use(), CLI_Q_TORQUE, critical[m]),
+                   cli_units_label(cli_units_in_use(), CLI_Q_TORQUE));
         else
             printf("mu_S - mu_K = %.5g", critical[m] / arm);
         if (paper && strcmp(model->name, "paper") == 0)

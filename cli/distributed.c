@@ -30,36 +30,40 @@ void cli_distributed_params(const ss_dstring_facts *f, cJSON *json)
         cJSON *o = cJSON_AddObjectToObject(json, "distributed");
         cJSON_AddNumberToObject(o, "nodes", (double)f->nodes);
         cli_json_number(o, "step_s", f->step);
-        cli_json_number(o, "cell_min_m", f->cell_min);
-        cli_json_number(o, "cell_max_m", f->cell_max);
+        cli_json_quantity(o, "cell_min", CLI_Q_LENGTH, f->cell_min);
+        cli_json_quantity(o, "cell_max", CLI_Q_LENGTH, f->cell_max);
         cli_json_number(o, "travel_time_rounding", f->travel_rounding);
         cJSON_AddNumberToObject(o, "travel_time_rounding_section", (double)f->travel_rounding_section);
-        cli_json_number(o, "length_m", f->length);
-        cli_json_number(o, "breakoff_torque_Nm", f->breakoff_torque);
-        cli_json_number(o, "rotating_torque_Nm", f->kinetic_torque);
+        cli_json_quantity(o, "length", CLI_Q_LENGTH, f->length);
+        cli_json_quantity(o, "breakoff_torque", CLI_Q_TORQUE, f->breakoff_torque);
+        cli_json_quantity(o, "rotating_torque", CLI_Q_TORQUE, f->kinetic_torque);
         cli_json_number(o, "breakoff_twist_rad", f->breakoff_twist);
-        cli_json_number(o, "torque_swing_Nm", f->torque_swing);
+        cli_json_quantity(o, "torque_swing", CLI_Q_TORQUE, f->torque_swing);
         cli_json_number(o, "period_s", f->period);
         cli_json_number(o, "period_uniform_s", f->period_uniform);
         cli_json_number(o, "drive_kp_Nms_per_rad", f->kp);
         cli_json_number(o, "drive_ki_Nm_per_rad", f->ki);
         return;
     }
+    const cli_units *u = cli_units_in_use();
+    const char *nm = cli_units_label(u, CLI_Q_TORQUE);
     printf("Distributed string (docs/distributed.md)\n");
-    printf("  grid                   %zu nodes, step %.4g s, cells %.4g to %.4g m\n", f->nodes, f->step, f->cell_min,
-           f->cell_max);
+    printf("  grid                   %zu nodes, step %.4g s, cells %.4g to %.4g %s\n", f->nodes, f->step,
+           cli_units_value(u, CLI_Q_LENGTH, f->cell_min), cli_units_value(u, CLI_Q_LENGTH, f->cell_max),
+           cli_units_label(u, CLI_Q_LENGTH));
     printf("  travel time on the grid off by at most %.2g %% (section %zu)\n", 100.0 * f->travel_rounding,
            f->travel_rounding_section);
-    printf("  break-off torque       %-10.6g N m  (tau_m = sum of mu_s N r_o, soft string, Johancsik et al. 1984)\n",
-           f->breakoff_torque);
-    printf("  rotating torque        %-10.6g N m  (steady rotation: sum of mu_k N r_o)\n", f->kinetic_torque);
-    printf("  twist at break-off     %-10.6g rad  (every cell at its static limit)\n", f->breakoff_twist);
+    printf("  break-off torque       %-10.6g %-7s (tau_m = sum of mu_s N r_o, soft string, Johancsik et al. 1984)\n",
+           cli_units_value(u, CLI_Q_TORQUE, f->breakoff_torque), nm);
+    printf("  rotating torque        %-10.6g %-7s (steady rotation: sum of mu_k N r_o)\n",
+           cli_units_value(u, CLI_Q_TORQUE, f->kinetic_torque), nm);
+    printf("  twist at break-off     %-10.6g %-7s (every cell at its static limit)\n", f->breakoff_twist, "rad");
     if (isfinite(f->torque_swing))
-        printf("  torque swing           %-10.6g N m  (2 (tau_m - tau_k) = 2 tau_m (1 - mu_k/mu_s), Aarsnes & Shor 2018)\n",
-               f->torque_swing);
-    printf("  fundamental period     %-10.6g s    (transcendental equation, drive held, bit free)\n", f->period);
+        printf("  torque swing           %-10.6g %-7s (2 (tau_m - tau_k) = 2 tau_m (1 - mu_k/mu_s), Aarsnes & Shor 2018)\n",
+               cli_units_value(u, CLI_Q_TORQUE, f->torque_swing), nm);
+    printf("  fundamental period     %-10.6g %-7s (transcendental equation, drive held, bit free)\n", f->period, "s");
     if (isfinite(f->period_uniform))
-        printf("                         %-10.6g s    (4 L / c, uniform pipe)\n", f->period_uniform);
+        printf("                         %-10.6g %-7s (4 L / c, uniform pipe)\n", f->period_uniform, "s");
     if (isfinite(f->kp))
         printf("  PI drive               kp %.5g N m s/rad, ki %.5g N m/rad\n", f->kp, f->ki);
 }

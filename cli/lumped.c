@@ -49,29 +49,36 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         cli_json_number(o, "drive_inertia_kg_m2", ch->drive.mode == SS_DRIVE_SPEED ? NAN : ch->inertia[0]);
         cli_json_number(o, "drive_kp_Nms_per_rad", ch->drive.mode == SS_DRIVE_PI ? ch->drive.kp : NAN);
         cli_json_number(o, "drive_ki_Nm_per_rad", ch->drive.mode == SS_DRIVE_PI ? ch->drive.ki : NAN);
-        cli_json_number(o, "drive_torque_Nm", ch->drive.mode == SS_DRIVE_TORQUE ? ch->drive.torque : NAN);
+        cli_json_quantity(o, "drive_torque", CLI_Q_TORQUE, ch->drive.mode == SS_DRIVE_TORQUE ? ch->drive.torque : NAN);
         cli_json_number(o, "bit_inertia_kg_m2", ch->inertia[ch->nodes - 1]);
         cJSON_AddStringToObject(o, "friction_law", law);
-        cJSON *f = cJSON_AddArrayToObject(o, "natural_frequencies_rad_s");
+        cJSON *f = cli_json_quantity_array(o, "natural_frequencies", CLI_Q_SPEED);
         for (size_t i = 0; i < nw; i++)
-            cJSON_AddItemToArray(f, cli_json_number_item(w[i]));
+            cJSON_AddItemToArray(f, cli_json_quantity_item(CLI_Q_SPEED, w[i]));
     } else {
+        const cli_units *u = cli_units_in_use();
         printf("Lumped string (docs/lumped.md)\n");
         printf("  nodes                  %-10zu (%zu elements; node 0 the top drive)\n", ch->nodes, ch->nodes - 1);
         printf("  bit node inertia       %-10.5g kg m^2\n", ch->inertia[ch->nodes - 1]);
         printf("  top drive              %s", drive_name(ch->drive.mode));
         if (ch->drive.mode == SS_DRIVE_TORQUE)
-            printf(", torque %.6g N m, inertia %.5g kg m^2", ch->drive.torque, ch->inertia[0]);
+            printf(", torque %.6g %s, inertia %.5g kg m^2", cli_units_value(u, CLI_Q_TORQUE, ch->drive.torque),
+                   cli_units_label(u, CLI_Q_TORQUE), ch->inertia[0]);
         else if (ch->drive.mode == SS_DRIVE_PI)
             printf(", kp %.5g N m s/rad, ki %.5g N m/rad, inertia %.5g kg m^2", ch->drive.kp, ch->drive.ki,
                    ch->inertia[0]);
         printf("\n  friction law           %s", law);
         if (ss_friction_law_of(&ch->friction)->speed_dependent)
-            printf(", stribeck speed %.5g rad/s", ch->friction.stribeck_speed);
+            printf(", stribeck speed %.5g %s", cli_units_value(u, CLI_Q_SPEED, ch->friction.stribeck_speed),
+                   cli_units_label(u, CLI_Q_SPEED));
         printf("\n  natural frequencies    ");
         for (size_t i = 0; i < nw; i++)
-            printf("%s%.5g", i ? ", " : "", w[i]);
-        printf(" rad/s (drive held, bit free)\n");
+            printf("%s%.5g", i ? ", " : "", cli_units_value(u, CLI_Q_SPEED, w[i]));
+        printf(" %s", cli_units_label(u, CLI_Q_SPEED));
+        if (!u->field) /* in SI the rpm beside */
+            for (size_t i = 0; i < nw; i++)
+                printf("%s%.5g%s", i ? ", " : " (", w[i] * 60.0 / (2.0 * 3.14159265358979323846), i + 1 < nw ? "" : " rpm)");
+        printf(" (drive held, bit free)\n");
     }
 }
 
@@ -93,6 +100,55 @@ int cli_lumped_cycles(ss_config *cfg, const ss_params *p, double duration, doubl
     return 0;
 }
 
+/* The columns of the lumped tables in the units in use: the case's label
+ * (mu_S, or T_S with its unit) and the bit speed's range, in SI in rad/s
+ * with a second range in rpm beside it, in field units in rpm. */
+typedef struct speed_columns {
+    int field;
+    const char *ts, *ts_unit;             /* the label column's two header lines */
+    char range_head[24];                  /* "range [rad/s]" or "range [rpm]" */
+    const char *extra_head, *extra_unit;  /* SI: the rpm column's header lines, else "" */
+} speed_columns;
+
+static void speed_columns_init(speed_columns *c, const ss_params *p)
+{
+    const cli_units *u = cli_units_in_use();
+    c->field = u->field;
+    c->ts = !p->friction_from_torques ? "mu_S" : u->field ? "T_S" : "T_S [N m]";
+    c->ts_unit = p->friction_from_torques && u->field ? "[kft.lbf]" : "";
+    snprintf(c->range_head, sizeof c->range_head, "range [%s]", cli_units_label(u, CLI_Q_SPEED));
+    c->extra_head = u->field ? "" : "       bit speed";
+    c->extra_unit = u->field ? "" : "     range [rpm]";
+}
+
+static void case_label(const ss_params *p, size_t i, char *out, size_t size)
+{
+    if (p->friction_from_torques)
+        snprintf(out, size, "%.6g", cli_units_value(cli_units_in_use(), CLI_Q_TORQUE, p->static_torque[i]));
+    else
+        snprintf(out, size, "%.4g", p->mu_s[i]);
+}
+
+/* The range "min .. max" (rad/s or rpm) into range, and in SI the rpm
+ * column (" %15s", with its leading space) into extra; "-" when there is none. */
+static void speed_range(const speed_columns *c, double lo, double hi, char *range, char *extra, size_t size)
+{
+    double to_rpm = 60.0 / (2.0 * 3.14159265358979323846);
+    double f = c->field ? to_rpm : 1.0;
+    char rpm[32];
+    if (!isfinite(lo)) {
+        snprintf(range, size, "-");
+        snprintf(rpm, sizeof rpm, "-");
+    } else {
+        snprintf(range, size, "%.4g .. %.4g", lo * f + 0.0, hi * f + 0.0);
+        snprintf(rpm, sizeof rpm, "%.4g .. %.4g", lo * to_rpm + 0.0, hi * to_rpm + 0.0);
+    }
+    if (c->field)
+        extra[0] = '\0';
+    else
+        snprintf(extra, size, " %15s", rpm);
+}
+
 void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
 {
     if (p->string_model == SS_STRING_DISTRIBUTED) {
@@ -105,29 +161,27 @@ void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, doubl
         printf("  (a fixed window, as run.duration/run.settle or --duration/--settle asked: no verdict is proven;\n"
                "   leave them out for one)\n");
     }
-    static const char row[] = "  %-4s %10s  %-10s %10s %8s %15s %9s %9s\n";
-    printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "stick-slip", "period [s]", "stick",
-           "bit speed", "SSI", "SSI");
-    printf(row, "", "", "", "", "fraction", "range [rad/s]", "speed", "torque");
+    static const char row[] = "  %-4s %10s  %-10s %10s %8s %15s%s %9s %9s\n";
+    speed_columns cols;
+    speed_columns_init(&cols, p);
+    printf(row, "case", cols.ts, "stick-slip", "period [s]", "stick", "bit speed", cols.extra_head, "SSI", "SSI");
+    printf(row, "", cols.ts_unit, "", "", "fraction", cols.range_head, cols.extra_unit, "speed", "torque");
     for (size_t i = 0; i < p->n_cases; i++) {
-        char label[32], period[32], range[48];
-        if (p->friction_from_torques)
-            snprintf(label, sizeof label, "%.6g", p->static_torque[i]);
-        else
-            snprintf(label, sizeof label, "%.4g", p->mu_s[i]);
+        char label[32], period[32], range[48], extra[48];
+        case_label(p, i, label, sizeof label);
         if (isfinite(cy[i].period))
             snprintf(period, sizeof period, "%.4g", cy[i].period);
         else
             snprintf(period, sizeof period, "-");
-        snprintf(range, sizeof range, "%.4g .. %.4g", cy[i].bit_speed_min + 0.0, cy[i].bit_speed_max + 0.0);
+        speed_range(&cols, cy[i].bit_speed_min, cy[i].bit_speed_max, range, extra, sizeof range);
         char ssi_speed[32] = "-", ssi_torque[32] = "-"; /* none when the mean is 0 */
         if (isfinite(cy[i].ssi_speed))
             snprintf(ssi_speed, sizeof ssi_speed, "%.3g", cy[i].ssi_speed);
         if (isfinite(cy[i].ssi_torque))
             snprintf(ssi_torque, sizeof ssi_torque, "%.3g", cy[i].ssi_torque);
-        printf("  %-4zu %10s  %-10s %10s %8.3f %15s %9s %9s\n", i + 1, label,
+        printf("  %-4zu %10s  %-10s %10s %8.3f %15s%s %9s %9s\n", i + 1, label,
                cy[i].stick_slip ? "yes" : cy[i].stuck ? "stuck" : "no", period, cy[i].stick_fraction, range,
-               ssi_speed, ssi_torque);
+               extra, ssi_speed, ssi_torque);
     }
     for (size_t i = 0; i < p->n_cases; i++)
         if (cy[i].exact_until > 0.0)
@@ -142,12 +196,12 @@ static void cycle_stats_json(cJSON *o, const ss_chain_cycle *cy)
     cli_json_number(o, "period_s", cy->period);
     cli_json_number(o, "period_spread_s", cy->period_spread);
     cli_json_number(o, "stick_fraction", cy->stick_fraction);
-    cli_json_number(o, "bit_speed_min_rad_s", cy->bit_speed_min);
-    cli_json_number(o, "bit_speed_max_rad_s", cy->bit_speed_max);
-    cli_json_number(o, "bit_speed_mean_rad_s", cy->bit_speed_mean);
-    cli_json_number(o, "surface_torque_min_Nm", cy->surface_torque_min);
-    cli_json_number(o, "surface_torque_max_Nm", cy->surface_torque_max);
-    cli_json_number(o, "surface_torque_mean_Nm", cy->surface_torque_mean);
+    cli_json_quantity(o, "bit_speed_min", CLI_Q_SPEED, cy->bit_speed_min);
+    cli_json_quantity(o, "bit_speed_max", CLI_Q_SPEED, cy->bit_speed_max);
+    cli_json_quantity(o, "bit_speed_mean", CLI_Q_SPEED, cy->bit_speed_mean);
+    cli_json_quantity(o, "surface_torque_min", CLI_Q_TORQUE, cy->surface_torque_min);
+    cli_json_quantity(o, "surface_torque_max", CLI_Q_TORQUE, cy->surface_torque_max);
+    cli_json_quantity(o, "surface_torque_mean", CLI_Q_TORQUE, cy->surface_torque_mean);
     cli_json_number(o, "ssi_speed", cy->ssi_speed);
     cli_json_number(o, "ssi_torque", cy->ssi_torque);
 }
@@ -159,8 +213,8 @@ static cJSON *case_json(const ss_params *p, size_t i, int method, double exact_u
     cJSON *o = cJSON_CreateObject();
     cli_json_number(o, "mu_s", p->mu_s[i]);
     cli_json_number(o, "mu_k", p->mu_k);
-    cli_json_number(o, "static_torque_Nm", p->static_torque[i]);
-    cli_json_number(o, "kinetic_torque_Nm", p->kinetic_torque);
+    cli_json_quantity(o, "static_torque", CLI_Q_TORQUE, p->static_torque[i]);
+    cli_json_quantity(o, "kinetic_torque", CLI_Q_TORQUE, p->kinetic_torque);
     cJSON_AddStringToObject(o, "method", method_name(method));
     cli_json_number(o, "exact_until_s", exact_until > 0.0 ? exact_until : NAN);
     return o;
@@ -228,33 +282,31 @@ void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const s
     else
         printf("Lumped string, %zu nodes: verdict from rest within run.max_duration = %.6g s (%s path)\n", p->nodes,
                options_of(cfg).max_duration, p->n_cases ? method_name(v[0].method) : "");
-    static const char row[] = "  %-4s %10s  %-10s %4s %10s %9s %8s %15s %9s %9s\n";
-    printf(row, "case", p->friction_from_torques ? "T_S [N m]" : "mu_S", "verdict", "k", "period [s]", "after [s]",
-           "stick", "bit speed", "SSI", "SSI");
-    printf(row, "", "", "", "", "", "", "fraction", "range [rad/s]", "speed", "torque");
+    static const char row[] = "  %-4s %10s  %-10s %4s %10s %9s %8s %15s%s %9s %9s\n";
+    speed_columns cols;
+    speed_columns_init(&cols, p);
+    printf(row, "case", cols.ts, "verdict", "k", "period [s]", "after [s]", "stick", "bit speed", cols.extra_head,
+           "SSI", "SSI");
+    printf(row, "", cols.ts_unit, "", "", "", "", "fraction", cols.range_head, cols.extra_unit, "speed", "torque");
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_verdict *y = &v[i];
         const ss_chain_cycle *cy = &y->stats;
-        char label[32], k[16] = "-", period[32] = "-", range[48] = "-", frac[16] = "-";
+        char label[32], k[16] = "-", period[32] = "-", range[48] = "-", extra[48] = "", frac[16] = "-";
         char ssi_speed[32] = "-", ssi_torque[32] = "-";
-        if (p->friction_from_torques)
-            snprintf(label, sizeof label, "%.6g", p->static_torque[i]);
-        else
-            snprintf(label, sizeof label, "%.4g", p->mu_s[i]);
+        case_label(p, i, label, sizeof label);
         if (y->cycle_breakaways > 0)
             snprintf(k, sizeof k, "%d", y->cycle_breakaways);
         if (isfinite(cy->period))
             snprintf(period, sizeof period, "%.6g", cy->period);
         if (isfinite(cy->stick_fraction))
             snprintf(frac, sizeof frac, "%.3f", cy->stick_fraction);
-        if (isfinite(cy->bit_speed_min))
-            snprintf(range, sizeof range, "%.4g .. %.4g", cy->bit_speed_min + 0.0, cy->bit_speed_max + 0.0);
+        speed_range(&cols, cy->bit_speed_min, cy->bit_speed_max, range, extra, sizeof range);
         if (isfinite(cy->ssi_speed))
             snprintf(ssi_speed, sizeof ssi_speed, "%.3g", cy->ssi_speed);
         if (isfinite(cy->ssi_torque))
             snprintf(ssi_torque, sizeof ssi_torque, "%.3g", cy->ssi_torque);
-        printf("  %-4zu %10s  %-10s %4s %10s %9.5g %8s %15s %9s %9s\n", i + 1, label, ss_verdict_name(y->verdict), k,
-               period, y->time, frac, range, ssi_speed, ssi_torque);
+        printf("  %-4zu %10s  %-10s %4s %10s %9.5g %8s %15s%s %9s %9s\n", i + 1, label, ss_verdict_name(y->verdict),
+               k, period, y->time, frac, range, extra, ssi_speed, ssi_torque);
     }
     for (size_t i = 0; i < p->n_cases; i++) {
         const ss_chain_verdict *y = &v[i];

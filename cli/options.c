@@ -19,7 +19,9 @@
     "  -s SECTION.KEY=VALUE  set one key on top of it (repeatable), e.g. -s bit.wob=150e3\n" \
     "  --model NAME          pendulum (the seed's, default), lumped or distributed: -s string.model=NAME\n" \
     "  --elements N          elements of the lumped string: -s string.elements=N\n" \
-    "  --strict              values far outside what the field uses are errors, not warnings\n"
+    "  --strict              values far outside what the field uses are errors, not warnings\n" \
+    "  --units si|field      output in SI (default: output.units, si) or field units: speeds in rpm,\n" \
+    "                        torques in kft.lbf, lengths in ft; JSON stays SI unless given here\n"
 #define HELP_HELP "  -h, --help            this help\n"
 
 const char cli_common_help[] = CONFIG_HELP "  --json                machine-readable output on stdout\n" HELP_HELP;
@@ -91,6 +93,14 @@ int cli_common_option(cli_common *c, int argc, char **argv, int *i)
     }
     if (strcmp(a, "--strict") == 0) {
         c->strict = 1;
+        return 1;
+    }
+    if (strcmp(a, "--units") == 0) {
+        if (*i + 1 >= argc || !cli_units_known(argv[*i + 1])) {
+            cli_fail(CLI_EXIT_INPUT, "option --units %.40s: must be si or field", *i + 1 < argc ? argv[*i + 1] : "");
+            return -1;
+        }
+        c->units = argv[++*i];
         return 1;
     }
     if (strcmp(a, "--model") == 0 || strcmp(a, "--elements") == 0) {
@@ -283,6 +293,11 @@ int cli_load_config(const cli_common *c, ss_config **out)
         st = apply_override(cfg, c->overrides[i]);
     if (!st)
         st = warn_implausible(c, cfg);
+    if (!st) {
+        /* the output's unit system: --units, else output.units (validated when set) */
+        const char *units = c->units ? c->units : ss_config_name_value(cfg, "output.units");
+        cli_units_select(units ? units : "si", c->units != NULL);
+    }
     if (st)
         ss_config_free(&cfg);
     *out = cfg;

@@ -346,6 +346,7 @@ static int name_allowed(size_t id, const char *name)
     static const char *const drive_modes[] = {"speed", "torque", "pi", NULL};
     static const char *const tunings[] = {"soft", "stiff", NULL};
     static const char *const methods[] = {"auto", "exact", "cvode", NULL};
+    static const char *const unit_systems[] = {"si", "field", NULL};
     const char *const *names = NULL;
     switch (id) {
     case SS_SET_DAMPING_MODEL:
@@ -366,6 +367,9 @@ static int name_allowed(size_t id, const char *name)
         break;
     case SS_SET_SOLVER_METHOD:
         names = methods;
+        break;
+    case SS_SET_OUTPUT_UNITS:
+        names = unit_systems;
         break;
     default:
         return 0;
@@ -552,6 +556,17 @@ int ss_config_number(const ss_config *cfg, const char *key, double *value)
     if (g->set)
         *value = g->v[0];
     return g->set;
+}
+
+const char *ss_config_name_value(const ss_config *cfg, const char *key)
+{
+    key_ref ref;
+    if (!cfg || parse_key(key, &ref, NULL) || ref.numbered)
+        return NULL;
+    int kind = ss_setting_at(ref.setting)->kind;
+    if (kind != SS_VALUE_NAME && kind != SS_VALUE_TEXT)
+        return NULL;
+    return ss_config_name(cfg, ref.setting);
 }
 
 ss_config *ss_config_copy(const ss_config *cfg)

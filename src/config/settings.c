@@ -131,6 +131,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_SURVEY_MD] = {"survey", "md", NUM, "m", NULL, 0.0, 0, ">= 0", "measured depth of survey station N"},
     [SS_SET_SURVEY_INC] = {"survey", "inc", NUM, "deg", NULL, 0.0, 0, "0 to 180", "inclination of station N"},
     [SS_SET_SURVEY_AZI] = {"survey", "azi", NUM, "deg", "0", -INFINITY, 0, "finite", "azimuth of station N"},
+    /* The program's output (issue 12). */
+    [SS_SET_OUTPUT_UNITS] = {"output", "units", NAME, "", "si", -INFINITY, 0, "si or field",
+     "units of the program's text and CSV: si, or field (rpm, kft.lbf, ft); --units wins"},
 };
 
 size_t ss_setting_count(void)

@@ -72,6 +72,7 @@ enum ss_setting_id {
     SS_SET_SURVEY_MD,
     SS_SET_SURVEY_INC,
     SS_SET_SURVEY_AZI,
+    SS_SET_OUTPUT_UNITS,
     SS_SET_COUNT
 };
 

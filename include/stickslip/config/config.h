@@ -64,6 +64,10 @@ int ss_config_set(ss_config *cfg, const char *key, const char *value, ss_error *
 int ss_config_set_number(ss_config *cfg, const char *key, double value, ss_error *err);
 /* 1 and *value if the numeric key holds a value (a list: its first), else 0. */
 int ss_config_number(const ss_config *cfg, const char *key, double *value);
+/* The value of a name or text key of no numbered section ("output.units",
+ * "damping.model"): as set, else its default (NULL when it has none, or when
+ * key is no such key). The text belongs to cfg. */
+const char *ss_config_name_value(const ss_config *cfg, const char *key);
 /* The description of a key ("section.2.length" finds section.N.length), or
  * NULL if there is no such key. */
 const ss_setting *ss_setting_find(const char *key);
