@@ -8,10 +8,9 @@
  * and CSV follow the system selected (--units, else output.units); JSON,
  * which programs read, stays SI unless --units field was given on the
  * command line, and then its unit-suffixed keys change suffix too
- * (cli_json_quantity). Program state, set once the config is loaded, before
+ * (cli_json_quantity in cli/json_out.c). Program state, set once the config is loaded, before
  * any output.
  */
-#include <cjson/cJSON.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -69,28 +68,4 @@ const char *cli_units_suffix(const cli_units *u, cli_quantity q)
 const char *cli_units_label(const cli_units *u, cli_quantity q)
 {
     return q == CLI_Q_SPEED ? u->speed_label : q == CLI_Q_TORQUE ? u->torque_label : u->length_label;
-}
-
-/* base + "_" + the JSON system's suffix of q. */
-static const char *json_key(char *buf, size_t size, const char *base, cli_quantity q)
-{
-    snprintf(buf, size, "%s_%s", base, cli_units_suffix(json_current, q));
-    return buf;
-}
-
-void cli_json_quantity(cJSON *obj, const char *base, cli_quantity q, double v)
-{
-    char key[96];
-    cli_json_number(obj, json_key(key, sizeof key, base, q), cli_units_value(json_current, q, v));
-}
-
-cJSON *cli_json_quantity_item(cli_quantity q, double v)
-{
-    return cli_json_number_item(cli_units_value(json_current, q, v));
-}
-
-cJSON *cli_json_quantity_array(cJSON *obj, const char *base, cli_quantity q)
-{
-    char key[96];
-    return cJSON_AddArrayToObject(obj, json_key(key, sizeof key, base, q));
 }

@@ -29,8 +29,8 @@ COMMON = $(B)/obj/fuzz/fuzz_common.o $(B)/libstickslip-fuzz.a
 .PHONY: all run clean
 all: $(TARGETS:%=$(B)/fuzz_%)
 
-$(B)/fuzz_config: $(B)/obj/fuzz/fuzz_config.o $(call cli,options) $(COMMON)
-$(B)/fuzz_override: $(B)/obj/fuzz/fuzz_override.o $(call cli,options) $(COMMON)
+$(B)/fuzz_config: $(B)/obj/fuzz/fuzz_config.o $(call cli,options units_out) $(COMMON)
+$(B)/fuzz_override: $(B)/obj/fuzz/fuzz_override.o $(call cli,options units_out) $(COMMON)
 $(B)/fuzz_csv: $(B)/obj/fuzz/fuzz_csv.o $(call cli,plot_csv plot_data history output format options distributed lumped json_out units_out) $(COMMON)
 $(B)/fuzz_number: $(B)/obj/fuzz/fuzz_number.o $(call cli,format) $(COMMON)
 $(B)/fuzz_survey: $(B)/obj/fuzz/fuzz_survey.o $(COMMON)
