@@ -5,6 +5,10 @@ params, cycle (the pendulum's exact cycles, the lumped string's verdicts) and si
 distributed string in the deviated well. The results agree to rounding of the unit factors
 (1e-12 relative); plain numbers still mean SI. Plausibility warnings: none on any example of
 the repository, one line on stderr for a mistake (exit 0), the error line with --strict.
+Output units: --units field --json on params, cycle (pendulum, lumped verdicts and windows), critical
+and study renames each key in rad_s, Nm or m to rpm, kft_lbf or ft with its value the SI one times the
+exact factor, every other key unchanged; output.units = field leaves JSON SI but puts the text and the
+map's CSV in rpm and kft.lbf; SI text shows rpm beside rad/s; params shows the sections' names.
 
 usage: test_units.py STICKSLIP SOURCE_DIR
 """
@@ -104,6 +108,178 @@ def csv_difference(a_text, b_text, what):
                 continue
             diff = max(diff, abs(fx - fy) / max(abs(fy), 1.0))
     return diff
+
+
+# --units field on the output (issue 12): the SI unit of a key's suffix, its field counterpart and the
+# exact factor from one to the other (1 rev = 2 pi rad, 1 ft = 0.3048 m, 1 lbf = 0.45359237 kg x g_n)
+FIELD_SUFFIX = {"rad_s": ("rpm", 60 / (2 * math.pi)), "Nm": ("kft_lbf", 1 / (1000 * FT * LBF)), "m": ("ft", 1 / FT)}
+
+
+def field_key(key):
+    """The key's name under --units field and the factor of its value (1 and the same name: unchanged)."""
+    for si, (fld, factor) in FIELD_SUFFIX.items():
+        if key.endswith("_" + si):
+            return key[: -len(si)] + fld, factor
+    return key, 1.0
+
+
+def compare_field(si, fld, what, path="", rel=1e-12):
+    """fld must be si with each unit-suffixed key renamed and its value times the exact factor, every
+    other key and value unchanged. Returns the number of converted numbers."""
+    converted = 0
+    if isinstance(si, dict):
+        check(isinstance(fld, dict), f"{what}: {path} is an object")
+        if not isinstance(fld, dict):
+            return 0
+        want = {}
+        for k, v in si.items():
+            nk, factor = field_key(k)
+            want[nk] = (k, factor)
+        check(set(want) == set(fld), f"{what}: keys at {path or '/'}: {sorted(set(want) ^ set(fld))}")
+        for nk, (k, factor) in want.items():
+            if nk not in fld:
+                continue
+            if factor == 1.0:
+                converted += compare_field(si[k], fld[nk], what, f"{path}.{k}", rel)
+            else:
+                converted += compare_values(si[k], fld[nk], factor, what, f"{path}.{nk}", rel)
+    elif isinstance(si, list):
+        check(isinstance(fld, list) and len(fld) == len(si), f"{what}: {path} has the same items")
+        for i, (a, b) in enumerate(zip(si, fld or [])):
+            converted += compare_field(a, b, what, f"{path}[{i}]", rel)
+    else:
+        check(si == fld, f"{what}: {path} unchanged ({si!r} vs {fld!r})")
+    return converted
+
+
+def compare_values(si, fld, factor, what, path, rel):
+    """A converted value (or list of them): fld = si * factor to rel; null stays null."""
+    if isinstance(si, list):
+        check(isinstance(fld, list) and len(fld) == len(si), f"{what}: {path} has the same items")
+        return sum(compare_values(a, b, factor, what, f"{path}[{i}]", rel) for i, (a, b) in enumerate(zip(si, fld)))
+    if si is None:
+        check(fld is None, f"{what}: {path} null in both")
+        return 0
+    expected = si * factor
+    ok = abs(fld - expected) <= rel * abs(expected) if expected else fld == 0
+    check(ok, f"{what}: {path} = {fld!r}, expected {si!r} x {factor!r} = {expected!r}")
+    return 1
+
+
+def output_units(ex):
+    """--units si|field on every command, and output.units: JSON, text and map CSV."""
+    rpm, kft = FIELD_SUFFIX["rad_s"][1], FIELD_SUFFIX["Nm"][1]
+    lumped = ["--model", "lumped", "--elements", "10", "-s", "damping.model=kelvin-voigt", "-s", "run.max_duration=200",
+              "-s", "friction.mu_s=0.85 0.6"]
+    with tempfile.TemporaryDirectory() as tmp:
+        torques = os.path.join(tmp, "torques.ini")
+        with open(os.path.join(ex, "paper.ini")) as f:
+            text = f.read()
+        # the paper's case with its friction given as torques (T_S, T_K in N m)
+        text = text[: text.index("[friction]")] + "[friction]\nstatic_torque = 9000 8000\nkinetic_torque = 5000\n" + \
+            text[text.index("[damping]"):]
+        with open(torques, "w") as f:
+            f.write(text)
+        well = ["-c", os.path.join(ex, "deviated-well.ini"), "-s", "string.cell_length=20"]
+        commands = [["params"], ["params", "-c", torques],
+                    ["params", "--model", "lumped", "--elements", "5", "-s", "drive.mode=torque", "-s",
+                     "drive.torque=9000", "-s", "drive.inertia=500", "-s", "damping.model=kelvin-voigt"],
+                    ["params", *well], ["cycle"], ["cycle", "-c", torques], ["cycle", *lumped],
+                    ["cycle", *lumped, "--duration", "20"], ["critical"], ["critical", "-c", torques]]
+        total = 0
+        for args in commands:
+            what = " ".join(args)
+            si_text = run(*args, "--json")
+            fld = json.loads(run(*args, "--json", "--units", "field"))
+            total += compare_field(json.loads(si_text), fld, what + " --units field --json")
+            check(json.loads(run(*args, "--json", "--units", "si")) == json.loads(si_text), f"{what}: --units si")
+            # output.units is for people: JSON stays SI
+            check(run(*args, "--json", "-s", "output.units=field") == si_text,
+                  f"{what} --json -s output.units=field: the SI JSON")
+        # study: its params, cases and critical torques (the files are in each run's own folder)
+        studies = []
+        for units in ("si", "field"):
+            out = os.path.join(tmp, "study-" + units)
+            doc = json.loads(run("study", "--json", "--units", units, "-o", out, "--duration", "2", "--dt", "0.01"))
+            check(all(f.startswith(out) for f in doc.pop("files")), f"study {units}: files in {out}")
+            studies.append(doc)
+        total += compare_field(studies[0], studies[1], "study --units field --json")
+        check(total > 100, f"--units field --json: {total} values converted")
+        print(f"--units field --json: {total} values, each the SI value times the exact factor")
+
+        # SI text: speeds in rad/s with the rpm beside them
+        p = json.loads(run("params", "--json"))
+        t = run("params")
+        line = next(l for l in t.splitlines() if "natural frequency" in l)
+        check(f"{p['natural_frequency_rad_s']:.5g}" in line and "rad/s" in line and
+              f"({p['natural_frequency_rad_s'] * rpm:.5g} rpm)" in line, f"params, SI: rpm beside rad/s: {line}")
+        cy = json.loads(run("cycle", "--json"))["cases"]
+        t = run("cycle").splitlines()
+        check("[rad/s]  [rpm]" in t[2], f"cycle, SI: rad/s and rpm columns: {t[2]}")
+        for c in cy:
+            row = next(l for l in t if l.split()[1:2] == [f"{c['mu_s']:.4g}"])
+            check(f" {c['peak_bit_speed_rad_s']:.4g} " in row and f" {c['peak_bit_speed_rad_s'] * rpm:.4g} " in row,
+                  f"cycle, SI: peak bit speed in rad/s and rpm: {row}")
+        v = json.loads(run("cycle", *lumped, "--json"))["cases"][0]
+        t = run("cycle", *lumped)
+        check("range [rad/s]" in t and "range [rpm]" in t and
+              f"0 .. {v['bit_speed_max_rad_s']:.4g}" in t and f"0 .. {v['bit_speed_max_rad_s'] * rpm:.4g}" in t,
+              f"cycle --model lumped, SI: the bit speed's range in rad/s and rpm\n{t}")
+
+        # output.units = field: the text in rpm and kft.lbf (the numbers: the SI JSON's times the factors)
+        for how in (["-s", "output.units=field"], ["--units", "field"]):
+            t = run("cycle", *how).splitlines()
+            check("[rpm]" in t[2] and "[rad/s]" not in t[2] and "range [kft.lbf]" in t[2], f"cycle {how}: {t[2]}")
+            for c in cy:
+                row = next(l for l in t if l.split()[1:2] == [f"{c['mu_s']:.4g}"])
+                want = (f" {c['peak_bit_speed_rad_s'] * rpm:.4g} ", f" {c['drive_torque_min_Nm'] * kft:.5g} .. "
+                        f"{c['drive_torque_max_Nm'] * kft:.5g}")
+                check(all(w in row for w in want) and f"{c['peak_bit_speed_rad_s']:.4g} " not in row,
+                      f"cycle {how}: {row} (want {want})")
+            t = run("params", *how)
+            line = next(l for l in t.splitlines() if "natural frequency" in l)
+            check(f"{p['natural_frequency_rad_s'] * rpm:.5g}     rpm" in line, f"params {how}: {line}")
+            line = next(l for l in t.splitlines() if "kinetic torque" in l)
+            check(f"{p['kinetic_torque_Nm'] * kft:.5g}" in line and "kft.lbf" in line, f"params {how}: {line}")
+            line = next(l for l in t.splitlines() if "drill pipe" in l)
+            check(f"L {p['section_list'][0]['length_m'] / FT:.6g} ft" in line, f"params {how}: {line}")
+            cr = json.loads(run("critical", "-c", torques, "--json"))
+            t = run("critical", "-c", torques, *how)
+            check(f"T_S - T_K = {cr['delta_torque_Nm'] * kft:.6g} kft.lbf" in t, f"critical {how}: {t}")
+            t = run("cycle", *lumped, *how)
+            check("range [rpm]" in t and "range [rad/s]" not in t and f"0 .. {v['bit_speed_max_rad_s'] * rpm:.4g}" in t,
+                  f"cycle --model lumped {how}\n{t}")
+
+        # map: the CSV's peak and torque range in rpm and kft.lbf (values times the factors), the
+        # swept keys' values as given; output.units = field writes the same CSV as --units field
+        grid = ["map", "--x", "friction.mu_s=0.6:0.9:4", "--y", "drive.rpm=60:120:3"]
+        maps = {u: list(csv.reader(io.StringIO(run(*grid, *a))))
+                for u, a in (("si", []), ("field", ["--units", "field"]), ("key", ["-s", "output.units=field"]))}
+        si_rows, field_rows = maps["si"], maps["field"]
+        check(maps["key"] == field_rows, "map -s output.units=field: the CSV of --units field")
+        check(si_rows[0][5:7] == ["peak_bit_speed_rad_s", "torque_range_Nm"] and
+              field_rows[0][5:7] == ["peak_bit_speed_rpm", "torque_range_kft_lbf"] and
+              [h for k, h in enumerate(si_rows[0]) if k not in (5, 6)] ==
+              [h for k, h in enumerate(field_rows[0]) if k not in (5, 6)], f"map header: {field_rows[0]}")
+        check(len(si_rows) == len(field_rows) == 13, "map: 12 cells in both")
+        for a, b in zip(si_rows[1:], field_rows[1:]):
+            for k, (x, y) in enumerate(zip(a, b)):
+                factor = {5: rpm, 6: kft}.get(k)
+                if factor and x:
+                    check(abs(float(y) - float(x) * factor) <= 1e-12 * abs(float(x) * factor),
+                          f"map: {field_rows[0][k]} {y} vs {x} x {factor}")
+                else:
+                    check(x == y, f"map: {si_rows[0][k]} unchanged ({x} vs {y})")
+
+    # params shows each section's name, in the text and as "name" in section_list
+    names = ["upper pipe", "heavy collars 8 in"]
+    args = ["params", "-s", f"section.1.name={names[0]}", "-s", f"section.2.name={names[1]}"]
+    t = run(*args)
+    doc = json.loads(run(*args, "--json"))
+    check([s["name"] for s in doc["section_list"]] == names, f"params --json: section names {doc['section_list']}")
+    for name, sec in zip(names, doc["section_list"]):
+        line = next((l for l in t.splitlines() if l.strip().startswith(name)), "")
+        check(f"L {sec['length_m']:.6g} m" in line, f"params: section {name!r} shown with its length: {line!r}")
 
 
 def main():
@@ -264,6 +440,7 @@ def main():
     r = subprocess.run([PROG, "params", "--strict", "-s", "bit.wob=160"], capture_output=True, text=True)
     check(r.returncode == 2 and not r.stdout and r.stderr.count("\n") == 1 and "did you mean kN?" in r.stderr,
           f"--strict: the warning is the error ({r.returncode}, {r.stderr!r})")
+    output_units(ex)
     print(f"test_units: {'ok' if failures == 0 else f'{failures} failed'}")
     return 1 if failures else 0
 
