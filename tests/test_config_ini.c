@@ -65,5 +65,22 @@ int main(void)
               strstr(err.message, "cannot read config"),
           "no file: %s", err.message);
     ss_config_free(&r);
+    /* output.units (issue 12): si by default, field when set, another name an error naming the key,
+     * the value and what is allowed; ss_config_name_value reads name keys only */
+    r = ss_config_create();
+    const char *u = ss_config_name_value(r, "output.units");
+    CHECK(u && strcmp(u, "si") == 0, "output.units defaults to si: %s", u ? u : "(null)");
+    CHECK(ss_config_set(r, "output.units", "field", &err) == SS_OK, "output.units = field: %s", err.message);
+    u = ss_config_name_value(r, "output.units");
+    CHECK(u && strcmp(u, "field") == 0, "output.units = field read back: %s", u ? u : "(null)");
+    CHECK(ss_config_set(r, "output.units", "imperial", &err) == SS_ERR_INPUT && strstr(err.message, "output.units") &&
+              strstr(err.message, "imperial") && strstr(err.message, "si or field"),
+          "output.units = imperial: %s", err.message);
+    u = ss_config_name_value(r, "output.units");
+    CHECK(u && strcmp(u, "field") == 0, "a refused value leaves the key as it was: %s", u ? u : "(null)");
+    CHECK(ss_config_name_value(r, "bit.wob") == NULL && ss_config_name_value(r, "section.1.name") == NULL &&
+              ss_config_name_value(r, "no.such") == NULL,
+          "no name value for a number, a numbered section's key or an unknown key");
+    ss_config_free(&r);
     return check_report("test_config_ini");
 }
