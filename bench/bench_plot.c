@@ -39,7 +39,7 @@ int main(void)
     opts.duration = 20.0;
     opts.dt = 1e-3;
 
-    double sim[REPS], fig[PLOT_N_FIGURES][PLOT_N_FORMATS][REPS], total[REPS];
+    double sim[REPS], fig[PLOT_N_STUDY_FIGURES][PLOT_N_FORMATS][REPS], total[REPS];
     plot_set set;
     size_t points = 0;
     for (int r = 0; r < REPS; r++) {
@@ -52,7 +52,7 @@ int main(void)
         for (size_t k = 0; k < set.n; k++)
             points += set.curves[k].n;
         total[r] = 0.0;
-        for (int f = 0; f < PLOT_N_FIGURES; f++)
+        for (int f = 0; f < PLOT_N_STUDY_FIGURES; f++)
             for (int fmt = 0; fmt < PLOT_N_FORMATS; fmt++) {
                 if (fmt == PLOT_PDF)
                     continue;
@@ -73,7 +73,7 @@ int main(void)
 
     printf("bench_plot: the paper's 5 cases, 20 s every 1 ms (%zu points), median of %d runs\n", points, REPS);
     printf("  simulation of the 5 cases            %8.1f ms\n", 1e3 * median(sim, REPS));
-    for (int f = 0; f < PLOT_N_FIGURES; f++) {
+    for (int f = 0; f < PLOT_N_STUDY_FIGURES; f++) {
         printf("  %-18s", plot_figure_file((plot_figure)f));
         for (int fmt = 0; fmt < PLOT_N_FORMATS; fmt++)
             if (fmt != PLOT_PDF)

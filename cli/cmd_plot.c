@@ -25,6 +25,8 @@ static const char help[] =
     "With string.model = lumped (--model lumped, or such a CSV) the bit is measured relative to\n"
     "the top drive instead of the table, each case runs from rest, and the stick line is drawn\n"
     "at minus the drive speed when the drive turns at a constant one (drive.mode = speed).\n"
+    "Axes are in the units of --units (or output.units): speeds in rad/s or rpm, torques in N m\n"
+    "or kft.lbf. Only the paper's own case carries its figure numbers and its name.\n"
     "The distributed string (--model distributed, or its simulate CSV) draws the same figures as\n"
     "the lumped one, and from the configuration two more of one friction case (--case):\n"
     "  --what profile --at T1,T2,...  torque and speed against measured depth (md downwards) at\n"
@@ -35,7 +37,9 @@ static const char help[] =
     "\n"
     "options:\n"
     "  --what W              displacement, torque, friction, velocity, phase, all (the summary\n"
-    "                        sheet; the default), profile or depth-time (distributed string)\n"
+    "                        sheet; the default); the rig's quantities surface-torque,\n"
+    "                        drive-speed (top drive or table), bit-speed (both in rpm) and rig\n"
+    "                        (the three on one sheet); profile or depth-time (distributed string)\n"
     "  --at T1,T2,...        --what profile: the profiles' times in s, increasing, <= --duration\n"
     "  --case N              --what profile, depth-time: the friction case (1 = first, default)\n"
     "  --format F            svg, png or pdf (default: from -o's extension, else svg)\n"
@@ -66,7 +70,9 @@ static int format_of(const char *path)
     return -1;
 }
 
-#define WHAT_ALLOWED "displacement, torque, friction, velocity, phase, all, profile or depth-time"
+#define WHAT_ALLOWED                                                                                       \
+    "displacement, torque, friction, velocity, phase, all, surface-torque, drive-speed, bit-speed, rig, "    \
+    "profile or depth-time"
 
 /* The figures beyond plot_figure: the distributed string's along the depth. */
 enum { DEPTH_NONE, DEPTH_PROFILE, DEPTH_TIME };
@@ -210,6 +216,8 @@ int cli_cmd_plot(int argc, char **argv)
     plot_set_init(&set, "");
     int st = 0;
     if (n_files) {
+        /* no configuration to name output.units: --units alone */
+        cli_units_select(c.units ? c.units : "si", c.units != NULL);
         for (size_t i = 0; !st && i < n_files; i++)
             st = plot_set_read_csv(&set, files[i]);
         if (!st && !title) {
@@ -243,6 +251,7 @@ int cli_cmd_plot(int argc, char **argv)
             opts.duration = duration;
             opts.dt = dt;
             st = plot_set_simulate(&set, &p, &opts);
+            set.paper = cli_is_paper_default(&c);
             if (!st && !title)
                 cli_figures_title(&c, &p, set.title, sizeof set.title);
         }
@@ -250,6 +259,7 @@ int cli_cmd_plot(int argc, char **argv)
     }
     if (!st && title)
         cli_figures_escape(title, set.title, sizeof set.title);
+    set.field = cli_units_in_use()->field; /* chosen by then: --units, else the config's output.units */
     if (!st)
         st = plot_render(&set, fig, fmt, output);
     plot_set_free(&set);

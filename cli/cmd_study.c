@@ -126,7 +126,7 @@ int cli_cmd_study(int argc, char **argv)
     char title[256];
     cli_figures figs;
     cli_figures_title(&c, &p, title, sizeof title);
-    if ((st = cli_figures_write(&figs, dir, &p, &opts, title, figure_formats)))
+    if ((st = cli_figures_write(&figs, dir, &p, &opts, title, cli_is_paper_default(&c), figure_formats)))
         return st;
 
     double arm = p.friction_from_torques ? NAN : p.wob * p.effective_radius;

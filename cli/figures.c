@@ -31,7 +31,7 @@ static void figure_path(const cli_figures *figs, int f, int fmt, char *out, size
 }
 
 int cli_figures_write(cli_figures *figs, const char *dir, const ss_params *p, const ss_run_options *opts,
-                      const char *title, unsigned formats)
+                      const char *title, int paper, unsigned formats)
 {
     memset(figs, 0, sizeof *figs);
     snprintf(figs->dir, sizeof figs->dir, "%s", dir);
@@ -42,8 +42,10 @@ int cli_figures_write(cli_figures *figs, const char *dir, const ss_params *p, co
         run.dt = run.duration / FIGURE_MAX_POINTS;
     plot_set set;
     plot_set_init(&set, title);
+    set.paper = paper;
+    set.field = cli_units_in_use()->field;
     int st = plot_set_simulate(&set, p, &run);
-    for (int f = 0; !st && f < PLOT_N_FIGURES; f++)
+    for (int f = 0; !st && f < PLOT_N_STUDY_FIGURES; f++)
         for (int fmt = 0; !st && fmt < PLOT_N_FORMATS; fmt++) {
             if (!(formats & 1u << fmt))
                 continue;
@@ -69,7 +71,7 @@ void cli_figures_print(const cli_figures *figs)
             first = 0;
         }
     printf("):\n");
-    for (int f = 0; f < PLOT_N_FIGURES; f++) {
+    for (int f = 0; f < PLOT_N_STUDY_FIGURES; f++) {
         printf(" ");
         for (int fmt = 0; fmt < PLOT_N_FORMATS; fmt++)
             if (figs->formats & 1u << fmt) {

@@ -32,9 +32,10 @@ void cli_figures_escape(const char *text, char *out, size_t size);
 
 /* Simulates every case of p over opts (thinned to at most 200000 grid points
  * per curve) and draws all figures into dir in the formats of the mask
- * (default svg and png). Exit status. */
+ * (default svg and png); paper: the seed paper's own case, whose figures
+ * carry its figure numbers. Exit status. */
 int cli_figures_write(cli_figures *figs, const char *dir, const ss_params *p, const ss_run_options *opts,
-                      const char *title, unsigned formats);
+                      const char *title, int paper, unsigned formats);
 
 /* Where they are: the study's text lines. */
 void cli_figures_print(const cli_figures *figs);

@@ -30,48 +30,132 @@
 
 /* ---- captions and labels (the names are in plot_names.c) ---- */
 
+/* The unit an axis is drawn in: rig speeds are in rpm in either system. */
+typedef enum unit_kind { U_TIME, U_ANGLE, U_SPEED, U_TORQUE, U_RPM } unit_kind;
+
+typedef struct axis_text {
+    const char *quantity; /* on a page of its own: "quantity symbol [unit]" */
+    const char *symbol;   /* on a panel of a sheet: "symbol [unit]" */
+    unit_kind unit;
+} axis_text;
+
 typedef struct figure_info {
-    const char *caption; /* the paper's caption: the page's title */
-    const char *panel;   /* the panel's title on the summary sheet */
-    const char *xlabel, *ylabel;             /* on a page of its own */
-    const char *xlabel_short, *ylabel_short; /* on the summary sheet */
+    const char *caption; /* the page's title */
+    const char *panel;   /* the panel's title on a sheet */
+    axis_text x, y;
 } figure_info;
 
 #define THETA_BR "#gh#dBr#u"
 #define OMEGA_BR "#gh#[0x0307]#dBr#u"
-#define TIME "time t [s]"
-#define STICK_LABEL "stick: " OMEGA_BR " = #[0x2212]#gf"
+#define MINUS " #[0x2212] "
+#define THETA_REL "#gh#dbit#u" MINUS "#gh#dtop#u"
+#define OMEGA_REL "#gw#dbit#u" MINUS "#gw#dtop#u"
+#define TIME_AXIS {"time", "t", U_TIME}
+#define NO_AXIS {"", "", U_TIME}
 
-static const figure_info figures[PLOT_N_FIGURES] = {
-    {"Angular displacement of the bit relative to the rotary table",
-     "Fig. 2  relative angular displacement", TIME, "relative angular displacement " THETA_BR " [rad]", "t [s]",
-     THETA_BR " [rad]"},
-    {"Driving torque from the drill string to the bit", "Fig. 3  driving torque", TIME,
-     "driving torque K(#gft #[0x2212] #gh#dB#u) [N m]", "t [s]", "K(#gft #[0x2212] #gh#dB#u) [N m]"},
-    {"Frictional torque on the bit", "Fig. 4  frictional torque on the bit", TIME,
-     "frictional torque T#df#u [N m]", "t [s]", "T#df#u [N m]"},
-    {"Relative angular velocity of the bit", "Fig. 5  relative angular velocity", TIME,
-     "relative angular velocity " OMEGA_BR " [rad/s]", "t [s]", OMEGA_BR " [rad/s]"},
-    {"Phase trajectory of the relative motion of the bit", "Fig. 6  phase trajectory",
-     "relative angular displacement " THETA_BR " [rad]", "relative angular velocity " OMEGA_BR " [rad/s]",
-     THETA_BR " [rad]", OMEGA_BR " [rad/s]"},
-    {"Torsional stick-slip of the bit: the quantities of Figs. 2-6 (Tang et al. 2015)", "", "", "",
-     "", ""},
+/* The pendulum (the seed's model): the bit relative to the rotary table,
+ * in the paper's symbols. The summary's caption names the paper only on
+ * the paper's own case (see caption()). */
+static const figure_info pendulum_figures[PLOT_N_FIGURES] = {
+    {"Angular displacement of the bit relative to the rotary table", "relative angular displacement", TIME_AXIS,
+     {"relative angular displacement", THETA_BR, U_ANGLE}},
+    {"Driving torque from the drill string to the bit", "driving torque", TIME_AXIS,
+     {"driving torque", "K(#gft" MINUS "#gh#dB#u)", U_TORQUE}},
+    {"Frictional torque on the bit", "frictional torque on the bit", TIME_AXIS,
+     {"frictional torque", "T#df#u", U_TORQUE}},
+    {"Relative angular velocity of the bit", "relative angular velocity", TIME_AXIS,
+     {"relative angular velocity", OMEGA_BR, U_SPEED}},
+    {"Phase trajectory of the relative motion of the bit", "phase trajectory",
+     {"relative angular displacement", THETA_BR, U_ANGLE}, {"relative angular velocity", OMEGA_BR, U_SPEED}},
+    {"Torsional stick-slip of the bit relative to the rotary table", "", NO_AXIS, NO_AXIS},
+    {"Torque in the string at the rotary table", "surface torque", TIME_AXIS,
+     {"surface torque", "K(#gft" MINUS "#gh#dB#u)", U_TORQUE}},
+    {"Speed of the rotary table", "rotary table speed", TIME_AXIS, {"rotary table speed", "#gf", U_RPM}},
+    {"Speed of the bit", "bit speed", TIME_AXIS, {"bit speed", "#gh#[0x0307]#dB#u", U_RPM}},
+    {"What the rig sees: surface torque, rotary table speed and bit speed", "", NO_AXIS, NO_AXIS},
 };
 
-/* The captions and labels that differ for the lumped string: the bit is
- * relative to the top drive, and the torque on it is the last element's. */
-static const figure_info lumped_figures[2] = {
-    {"Angular displacement of the bit relative to the top drive",
-     "Fig. 2  relative angular displacement", TIME, "relative angular displacement " THETA_BR " [rad]", "t [s]",
-     THETA_BR " [rad]"},
-    {"Torque from the drill string to the bit", "Fig. 3  torque on the bit", TIME,
-     "torque of the last element on the bit [N m]", "t [s]", "torque on the bit [N m]"},
+/* The lumped and distributed strings: the bit relative to the top drive
+ * (theta_bit - theta_top = minus the twist), the torque on the bit the last
+ * element's (or the pipe's just above it). */
+static const figure_info string_figures[PLOT_N_FIGURES] = {
+    {"Angle of the bit relative to the top drive", "bit angle relative to the top drive", TIME_AXIS,
+     {"bit angle relative to the top drive", THETA_REL, U_ANGLE}},
+    {"Torque from the drill string to the bit", "torque on the bit", TIME_AXIS,
+     {"torque of the string on the bit", "T#dbit#u", U_TORQUE}},
+    {"Frictional torque on the bit", "frictional torque on the bit", TIME_AXIS,
+     {"frictional torque", "T#df#u", U_TORQUE}},
+    {"Speed of the bit relative to the top drive", "bit speed relative to the top drive", TIME_AXIS,
+     {"bit speed relative to the top drive", OMEGA_REL, U_SPEED}},
+    {"Phase trajectory of the bit relative to the top drive", "phase trajectory",
+     {"bit angle relative to the top drive", THETA_REL, U_ANGLE},
+     {"bit speed relative to the top drive", OMEGA_REL, U_SPEED}},
+    {"Torsional stick-slip of the bit relative to the top drive", "", NO_AXIS, NO_AXIS},
+    {"Torque at the top of the string", "surface torque", TIME_AXIS, {"surface torque", "T#dsurf#u", U_TORQUE}},
+    {"Speed of the top drive", "top-drive speed", TIME_AXIS, {"top-drive speed", "#gw#dtop#u", U_RPM}},
+    {"Speed of the bit", "bit speed", TIME_AXIS, {"bit speed", "#gw#dbit#u", U_RPM}},
+    {"What the rig sees: surface torque, top-drive speed and bit speed", "", NO_AXIS, NO_AXIS},
 };
 
 static const figure_info *figure_of(const plot_set *set, plot_figure f)
 {
-    return set->lumped && f <= PLOT_TORQUE ? &lumped_figures[f] : &figures[f];
+    return set->lumped ? &string_figures[f] : &pendulum_figures[f];
+}
+
+/* The page's title: on the paper's own case the summary names the paper. */
+static const char *caption(const plot_set *set, plot_figure f)
+{
+    if (set->paper && f == PLOT_SUMMARY)
+        return "Torsional stick-slip of the bit: the quantities of Figs. 2-6 (Tang et al. 2015)";
+    return figure_of(set, f)->caption;
+}
+
+/* A panel's title: the paper's figure number first on its own case. */
+static void panel_title(const plot_set *set, plot_figure f, char *out, size_t size)
+{
+    if (set->paper && f <= PLOT_PHASE)
+        snprintf(out, size, "Fig. %d  %s", (int)f + 2, figure_of(set, f)->panel);
+    else
+        snprintf(out, size, "%s", figure_of(set, f)->panel);
+}
+
+static const double pi = 3.14159265358979323846;
+#define KFT_LBF 1355.8179483314004 /* N m: 1000 x 0.3048 m x 0.45359237 kg x 9.80665 m/s^2 */
+
+/* The unit's name (PLplot text) and the factor from the curve's SI value. */
+static const char *unit_name(const plot_set *set, unit_kind u)
+{
+    switch (u) {
+    case U_TIME: return "s";
+    case U_ANGLE: return "rad";
+    case U_SPEED: return set->field ? "rpm" : "rad/s";
+    case U_TORQUE: return set->field ? "kft#[0x00b7]lbf" : "N m";
+    default: return "rpm";
+    }
+}
+
+static double unit_scale(const plot_set *set, unit_kind u)
+{
+    if (u == U_RPM || (u == U_SPEED && set->field))
+        return 60.0 / (2.0 * pi);
+    if (u == U_TORQUE && set->field)
+        return 1.0 / KFT_LBF;
+    return 1.0;
+}
+
+/* An axis label: "quantity symbol [unit]" on a page, "symbol [unit]" on a panel. */
+static void axis_label(const plot_set *set, const axis_text *a, int panel, char *out, size_t size)
+{
+    if (panel)
+        snprintf(out, size, "%s [%s]", a->symbol, unit_name(set, a->unit));
+    else
+        snprintf(out, size, "%s %s [%s]", a->quantity, a->symbol, unit_name(set, a->unit));
+}
+
+/* The stick line's name in Fig. 6: the paper's, or the bit at rest. */
+static const char *stick_label(const plot_set *set)
+{
+    return set->lumped ? "stick: #gw#dbit#u = 0" : "stick: " OMEGA_BR " = #[0x2212]#gf";
 }
 
 static const char *const format_devices[PLOT_N_FORMATS] = {"svg", "pngcairo", "pdfcairo"};
@@ -103,15 +187,23 @@ static void set_colours(void)
 
 /* ---- data ---- */
 
-static void columns(const plot_curve *c, plot_figure f, const double **x, const double **y)
+/* The x and y columns of figure f, and the factors into their units. */
+static void columns(const plot_set *set, const plot_curve *c, plot_figure f, const double **x, const double **y,
+                    double *xs, double *ys)
 {
+    const figure_info *fi = figure_of(set, f);
     *x = f == PLOT_PHASE ? c->theta : c->t;
     switch (f) {
     case PLOT_DISPLACEMENT: *y = c->theta; break;
     case PLOT_TORQUE: *y = c->drive; break;
     case PLOT_FRICTION: *y = c->friction; break;
+    case PLOT_SURFACE_TORQUE: *y = c->surface; break;
+    case PLOT_DRIVE_SPEED: *y = c->drive_speed; break;
+    case PLOT_BIT_SPEED: *y = c->bit_speed; break;
     default: *y = c->omega; break;
     }
+    *xs = unit_scale(set, fi->x.unit);
+    *ys = unit_scale(set, fi->y.unit);
 }
 
 typedef struct range {
@@ -120,7 +212,10 @@ typedef struct range {
 
 static void widen(double *lo, double *hi, double margin)
 {
-    if (!(*hi > *lo)) {
+    /* a flat curve (a constant table speed up to rounding) gets a range of
+     * its own: PLplot would otherwise tick a span of 1e-13 */
+    if (!(*hi - *lo > 1e-9 * fmax(fabs(*lo), fabs(*hi)))) {
+        *lo = *hi = 0.5 * (*lo + *hi);
         double d = fabs(*lo) > 0.0 ? 0.05 * fabs(*lo) : 1.0;
         *lo -= d;
         *hi += d;
@@ -138,16 +233,17 @@ static range data_range(const plot_set *set, plot_figure f)
     double stick = INFINITY; /* the lowest stick line, Fig. 6 */
     for (size_t k = 0; k < set->n; k++) {
         const double *x, *y;
-        columns(&set->curves[k], f, &x, &y);
+        double xs, ys;
+        columns(set, &set->curves[k], f, &x, &y, &xs, &ys);
         for (size_t i = 0; i < set->curves[k].n; i++) {
-            r.x0 = fmin(r.x0, x[i]);
-            r.x1 = fmax(r.x1, x[i]);
-            r.y0 = fmin(r.y0, y[i]);
-            r.y1 = fmax(r.y1, y[i]);
+            r.x0 = fmin(r.x0, xs * x[i]);
+            r.x1 = fmax(r.x1, xs * x[i]);
+            r.y0 = fmin(r.y0, ys * y[i]);
+            r.y1 = fmax(r.y1, ys * y[i]);
         }
         if (f == PLOT_PHASE && isfinite(set->curves[k].table_speed)) {
-            stick = fmin(stick, -set->curves[k].table_speed);
-            r.y1 = fmax(r.y1, -set->curves[k].table_speed);
+            stick = fmin(stick, -ys * set->curves[k].table_speed);
+            r.y1 = fmax(r.y1, -ys * set->curves[k].table_speed);
         }
     }
     if (!isfinite(r.x0)) {
@@ -256,11 +352,32 @@ int plot_polyline(const double *x, const double *y, size_t n, double x0, double 
     return failed;
 }
 
-/* Draws one curve's rows in order, thinned for a plot area of w x h px. */
-static void draw_curve(page *pg, const double *x, const double *y, size_t n, const range *r, double w, double h)
+/* Draws one curve's rows in order, each coordinate times its factor into
+ * the axes' units, thinned for a plot area of w x h px. */
+static void draw_curve(page *pg, const double *x, const double *y, size_t n, double xs, double ys, const range *r,
+                       double w, double h)
 {
+    double *sx = NULL, *sy = NULL;
+    if (xs != 1.0 || ys != 1.0) {
+        sx = malloc((n ? n : 1) * sizeof *sx);
+        sy = malloc((n ? n : 1) * sizeof *sy);
+        if (!sx || !sy) {
+            free(sx);
+            free(sy);
+            pg->failed = 1;
+            return;
+        }
+        for (size_t i = 0; i < n; i++) {
+            sx[i] = xs * x[i];
+            sy[i] = ys * y[i];
+        }
+        x = sx;
+        y = sy;
+    }
     if (plot_polyline(x, y, n, r->x0, r->x1, r->y0, r->y1, w, h))
         pg->failed = 1;
+    free(sx);
+    free(sy);
 }
 
 /* The distinct stick lines of a set: -phi of each curve that knows phi. */
@@ -304,11 +421,12 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
     plbox("g", 0.0, 0, "g", 0.0, 0);
     double w = (vx1 - vx0) * pg->width_px, h = (vy1 - vy0) * pg->height_px;
     plwidth(2.0);
+    double xs = 1.0, ys = 1.0;
     for (size_t k = 0; k < set->n; k++) {
         const double *x, *y;
-        columns(&set->curves[k], f, &x, &y);
+        columns(set, &set->curves[k], f, &x, &y, &xs, &ys);
         plcol0(curve_colour(k));
-        draw_curve(pg, x, y, set->curves[k].n, &r, w, h);
+        draw_curve(pg, x, y, set->curves[k].n, xs, ys, &r, w, h);
     }
     if (f == PLOT_PHASE) {
         /* On top of the curves, dashed: stuck states lie on it. Named in the
@@ -319,14 +437,14 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
         plwidth(1.2);
         pllsty(2);
         for (size_t j = 0; j < n; j++) {
-            PLFLT xs[2] = {r.x0, r.x1}, ys[2] = {-phi[j], -phi[j]};
-            plline(2, xs, ys);
-            top = fmax(top, phi[j]);
+            PLFLT lx[2] = {r.x0, r.x1}, ly[2] = {-ys * phi[j], -ys * phi[j]};
+            plline(2, lx, ly);
+            top = fmax(top, ys * phi[j]);
         }
         pllsty(1);
         if (n) {
             plschr(0.0, 0.9 * pg->text);
-            plptex(r.x0 + 0.04 * (r.x1 - r.x0), -top + 0.33 * (r.y0 + top), 1.0, 0.0, 0.0, STICK_LABEL);
+            plptex(r.x0 + 0.04 * (r.x1 - r.x0), -top + 0.33 * (r.y0 + top), 1.0, 0.0, 0.0, stick_label(set));
             plschr(0.0, pg->text);
         }
     }
@@ -334,8 +452,11 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
     plcol0(COL_INK);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     const figure_info *fi = figure_of(set, f);
-    plmtex("b", 3.0, 0.5, 0.5, panel ? fi->xlabel_short : fi->xlabel);
-    plmtex("l", label_offset(&r), 0.5, 0.5, panel ? fi->ylabel_short : fi->ylabel);
+    char label[200];
+    axis_label(set, &fi->x, panel, label, sizeof label);
+    plmtex("b", 3.0, 0.5, 0.5, label);
+    axis_label(set, &fi->y, panel, label, sizeof label);
+    plmtex("l", label_offset(&r), 0.5, 0.5, label);
 }
 
 /* The legend, one entry per curve, placed at (x, y) relative to the
@@ -374,7 +495,7 @@ static void draw_single(page *pg, const plot_set *set, plot_figure f)
     plvpor(0.0, 1.0, y1, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);
     plschr(0.0, 1.15 * pg->text);
-    plmtex("t", -1.7, 0.5, 0.5, figure_of(set, f)->caption);
+    plmtex("t", -1.7, 0.5, 0.5, caption(set, f));
     plschr(0.0, 0.9 * pg->text);
     plmtex("t", -3.6, 0.5, 0.5, set->title);
     plvpor(x1 + 0.015, 0.995, y0, y1);
@@ -393,17 +514,46 @@ static void draw_summary(page *pg, const plot_set *set)
         double x0 = col_x[i % 3], y0 = row_y[i / 3];
         draw_axes(pg, set, (plot_figure)i, x0, x0 + width, y0, y0 + height, 1);
         plschr(0.0, pg->text);
-        plmtex("t", 1.2, 0.5, 0.5, figure_of(set, (plot_figure)i)->panel);
+        char title[120];
+        panel_title(set, (plot_figure)i, title, sizeof title);
+        plmtex("t", 1.2, 0.5, 0.5, title);
     }
     plvpor(0.0, 1.0, row_y[0] + height, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);
     plschr(0.0, 1.25 * pg->text);
-    plmtex("t", -1.8, 0.5, 0.5, figures[PLOT_SUMMARY].caption);
+    plmtex("t", -1.8, 0.5, 0.5, caption(set, PLOT_SUMMARY));
     plschr(0.0, 0.95 * pg->text);
     plmtex("t", -3.8, 0.5, 0.5, set->title);
     plvpor(col_x[2], col_x[2] + width, row_y[1], row_y[1] + height);
     plwind(0.0, 1.0, 0.0, 1.0);
     draw_legend(set, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.08, 0.0, 0.15, pg->text);
+}
+
+/* The rig's sheet: surface torque, top-drive speed and bit speed one above
+ * the other over the same time, the legend right of the top panel. */
+static void draw_rig(page *pg, const plot_set *set)
+{
+    pladv(0);
+    const double x0 = 0.09, x1 = 0.79, height = 0.215, gap = 0.08, bottom = 0.07;
+    static const plot_figure panels[3] = {PLOT_SURFACE_TORQUE, PLOT_DRIVE_SPEED, PLOT_BIT_SPEED};
+    for (int i = 0; i < 3; i++) {
+        double y0 = bottom + (2 - i) * (height + gap);
+        draw_axes(pg, set, panels[i], x0, x1, y0, y0 + height, 1);
+        plschr(0.0, pg->text);
+        char title[120];
+        panel_title(set, panels[i], title, sizeof title);
+        plmtex("t", 1.0, 0.5, 0.5, title);
+    }
+    double top = bottom + 2 * (height + gap) + height;
+    plvpor(0.0, 1.0, top, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plschr(0.0, 1.15 * pg->text);
+    plmtex("t", -1.6, 0.5, 0.5, caption(set, PLOT_RIG));
+    plschr(0.0, 0.9 * pg->text);
+    plmtex("t", -3.4, 0.5, 0.5, set->title);
+    plvpor(x1 + 0.015, 0.995, top - height, top);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    draw_legend(set, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.0, 0.0, 0.2, 0.95 * pg->text);
 }
 
 /* ---- PLplot, kept from exiting or prompting ---- */
@@ -509,6 +659,8 @@ static int draw_figure(const void *ctx, double text_scale, double width_px, doub
     pg.failed = 0;
     if (job->f == PLOT_SUMMARY)
         draw_summary(&pg, job->set);
+    else if (job->f == PLOT_RIG)
+        draw_rig(&pg, job->set);
     else
         draw_single(&pg, job->set, job->f);
     return pg.failed ? -1 : 0;
@@ -660,6 +812,7 @@ int plot_render_drawer(const plot_drawer *d, plot_format fmt, const char *path)
 int plot_render(const plot_set *set, plot_figure f, plot_format fmt, const char *path)
 {
     figure_job job = {set, f};
-    plot_drawer d = {f == PLOT_SUMMARY ? 1500.0 : 1000.0, f == PLOT_SUMMARY ? 960.0 : 700.0, draw_figure, &job};
+    plot_drawer d = {f == PLOT_SUMMARY ? 1500.0 : 1000.0,
+                     f == PLOT_SUMMARY ? 960.0 : f == PLOT_RIG ? 960.0 : 700.0, draw_figure, &job};
     return plot_render_drawer(&d, fmt, path);
 }

@@ -23,8 +23,15 @@ typedef enum plot_figure {
     PLOT_VELOCITY,     /* Fig. 5: relative speed theta_Br'(t), rad/s */
     PLOT_PHASE,        /* Fig. 6: theta_Br' against theta_Br, stick line -phi */
     PLOT_SUMMARY,      /* the five above on one page */
+    /* the rig's quantities (not in the paper) */
+    PLOT_SURFACE_TORQUE, /* the torque at the top of the string, N m (kft.lbf in field units) */
+    PLOT_DRIVE_SPEED,    /* the top drive's (or rotary table's) speed, rpm */
+    PLOT_BIT_SPEED,      /* the bit's speed, rpm */
+    PLOT_RIG,            /* the three above on one page, one above the other */
     PLOT_N_FIGURES
 } plot_figure;
+/* The figures the study writes: the paper's five and their summary. */
+#define PLOT_N_STUDY_FIGURES (PLOT_SUMMARY + 1)
 
 typedef enum plot_format { PLOT_SVG, PLOT_PNG, PLOT_PDF, PLOT_N_FORMATS } plot_format;
 
@@ -38,6 +45,10 @@ typedef struct plot_curve {
     char label[160];    /* legend entry, PLplot text (escapes such as #gm allowed) */
     size_t n, cap;
     double *t, *theta, *omega, *drive, *friction;
+    /* the rig's quantities, rad/s and N m: the bit's speed, the top drive's
+     * (the pendulum's table: phi) and the torque at the string's top (the
+     * pendulum's massless spring carries the driving torque up) */
+    double *bit_speed, *drive_speed, *surface;
     double table_speed; /* phi, rad/s: Fig. 6's stick line at -phi; NAN: none
                          * (the lumped string's drive speed when it is constant) */
 } plot_curve;
@@ -48,6 +59,8 @@ typedef struct plot_set {
     size_t n;
     char title[256]; /* the case set, PLplot text (see cli_figures_escape) */
     int lumped;      /* a lumped string is drawn: captions say "top drive", not "rotary table" */
+    int paper;       /* the seed paper's own study: captions name its figures (Fig. 2 ...) */
+    int field;       /* field units: speeds in rpm, torques in kft.lbf (else rad/s, N m) */
 } plot_set;
 
 /* Rows a curve may hold: memory stays below ~50 MB per curve. */

@@ -30,6 +30,9 @@ void plot_set_free(plot_set *set)
         free(c->omega);
         free(c->drive);
         free(c->friction);
+        free(c->bit_speed);
+        free(c->drive_speed);
+        free(c->surface);
         memset(c, 0, sizeof *c);
     }
     set->n = 0;
@@ -55,7 +58,12 @@ static int grow(double **a, size_t cap)
     return 0;
 }
 
-static int push_row(plot_curve *c, double t, double theta, double omega, double drive, double friction)
+/* One row: the figures' columns (see plot_curve), then the rig's. */
+typedef struct row {
+    double t, theta, omega, drive, friction, bit_speed, drive_speed, surface;
+} row;
+
+static int push_row(plot_curve *c, const row *r)
 {
     if (c->n == c->cap) {
         if (c->n >= (size_t)PLOT_MAX_ROWS)
@@ -64,22 +72,30 @@ static int push_row(plot_curve *c, double t, double theta, double omega, double 
         if (cap > (size_t)PLOT_MAX_ROWS)
             cap = (size_t)PLOT_MAX_ROWS;
         if (grow(&c->t, cap) || grow(&c->theta, cap) || grow(&c->omega, cap) || grow(&c->drive, cap) ||
-            grow(&c->friction, cap))
+            grow(&c->friction, cap) || grow(&c->bit_speed, cap) || grow(&c->drive_speed, cap) ||
+            grow(&c->surface, cap))
             return -1;
         c->cap = cap;
     }
-    c->t[c->n] = t;
-    c->theta[c->n] = theta;
-    c->omega[c->n] = omega;
-    c->drive[c->n] = drive;
-    c->friction[c->n] = friction;
+    c->t[c->n] = r->t;
+    c->theta[c->n] = r->theta;
+    c->omega[c->n] = r->omega;
+    c->drive[c->n] = r->drive;
+    c->friction[c->n] = r->friction;
+    c->bit_speed[c->n] = r->bit_speed;
+    c->drive_speed[c->n] = r->drive_speed;
+    c->surface[c->n] = r->surface;
     c->n++;
     return 0;
 }
 
 int plot_curve_push(plot_curve *c, const ss_sample *s)
 {
-    return push_row(c, s->t, s->theta_rel, s->omega_rel, s->drive_torque, s->friction_torque);
+    /* The table turns at phi = theta_B' - theta_Br'; the massless spring
+     * carries the same torque at both ends (Eq. 12: J is at the bit). */
+    row r = {s->t, s->theta_rel, s->omega_rel, s->drive_torque, s->friction_torque, s->bit_speed,
+             s->bit_speed - s->omega_rel, s->drive_torque};
+    return push_row(c, &r);
 }
 
 int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s)
@@ -88,7 +104,9 @@ int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s)
      * theta_top and its rate; the friction torque as the chain reports it,
      * T_f with the pendulum's sign (the holding torque while stuck, +T_K
      * sliding forwards). */
-    return push_row(c, s->t, -s->twist, s->bit_speed - s->drive_speed, s->bit_torque, s->friction_torque);
+    row r = {s->t, -s->twist, s->bit_speed - s->drive_speed, s->bit_torque, s->friction_torque, s->bit_speed,
+             s->drive_speed, s->surface_torque};
+    return push_row(c, &r);
 }
 
 typedef struct sink {
@@ -214,7 +232,7 @@ static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size
     char source[200], drive[80];
     cli_figures_source(c, source, sizeof source);
     drive_text(&ch->drive, drive, sizeof drive);
-    if (snprintf(out, size, "%s: lumped string, %zu nodes, %s, %s friction; the bit relative to the top drive",
+    if (snprintf(out, size, "%s: lumped string, %zu nodes, %s, %s friction",
                  source, ch->nodes, drive, ss_friction_law_of(&ch->friction)->name) >= (int)size && size > 4)
         snprintf(out + size - 4, 4, "...");
 }
@@ -266,7 +284,7 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
             if (st)
                 return st;
             if (i == 0)
-                plot_dstring_title(c, ds, "the bit relative to the top drive", set->title, sizeof set->title);
+                plot_dstring_title(c, ds, "", set->title, sizeof set->title);
             plot_dstring_case_label(p, ds, i, label, sizeof label);
         } else {
             if (ss_config_chain(cfg, i, &ch, &err))

@@ -14,6 +14,8 @@ static const struct {
 } figure_names[PLOT_N_FIGURES] = {
     {"displacement", "fig2-displacement"}, {"torque", "fig3-torque"}, {"friction", "fig4-friction"},
     {"velocity", "fig5-velocity"},         {"phase", "fig6-phase"},   {"all", "summary"},
+    {"surface-torque", "surface-torque"},  {"drive-speed", "drive-speed"}, {"bit-speed", "bit-speed"},
+    {"rig", "rig"},
 };
 
 static const char *const format_names[PLOT_N_FORMATS] = {"svg", "png", "pdf"};

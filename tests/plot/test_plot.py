@@ -38,6 +38,7 @@ Prints one line per failed check and a last line "N passed, M failed"; exits
 non-zero if any check failed. Every output goes to a temporary directory.
 """
 import glob
+import json
 import os
 import shutil
 import struct
@@ -60,6 +61,7 @@ PAPER_RGB = [(31, 90, 200), (140, 81, 25), (30, 140, 50), (0, 0, 0), (215, 30, 3
 STICK_COLOUR = "#5A5A5A"
 GRID_COLOUR = "#E1E1E1"
 STICK_TEXT = "stick: \u03b8\u0307Br = \u2212\u03d5"
+STRING_STICK_TEXT = "stick: \u03c9bit = 0"  # the lumped and distributed strings: the bit at rest
 # The whole palette: the paper's five, then the colours that follow.
 PALETTE = PAPER_COLOURS + ["#EB8200", "#7D3CA5", "#00969B", "#CD3296", "#787878"]
 PAPER_LABELS = ["\u03bcS = 0.85", "\u03bcS = 0.8", "\u03bcS = 0.75", "\u03bcS = 0.7", "\u03bcS = 0.65"]
@@ -648,11 +650,16 @@ def test_lumped():
             continue
         expect_curves("lumped " + f + ".svg", svg, 5 if what == "all" else 1)
         texts = svg.text_list()
-        check("lumped %s.svg: the title names the chain, relative to the top drive" % f,
-              any("lumped string, 11 nodes, speed drive 100 rpm" in t and "relative to the top drive" in t
-                  for t in texts), repr(texts))
+        check("lumped %s.svg: the title names the chain" % f,
+              any("lumped string, 11 nodes, speed drive 100 rpm" in t for t in texts), repr(texts))
+        check("lumped %s.svg: the captions name neither the paper's figures nor its symbols" % f,
+              not any("Tang" in t or t.startswith("Fig. ") or "Br" in t for t in texts), repr(texts))
+        if what in ("displacement", "velocity", "phase", "all"):
+            check("lumped %s.svg: the bit relative to the top drive" % f,
+                  any("relative to the top drive" in t for t in texts), repr(texts))
         if what in ("phase", "all"):
-            check("lumped %s.svg: a speed drive has the stick line" % f, STICK_TEXT in texts and stick_lines(svg))
+            check("lumped %s.svg: a speed drive has the stick line" % f,
+                  STRING_STICK_TEXT in texts and stick_lines(svg))
     if all(svgs[f].ok for f in FIGURES):
         # from rest: no twist, the bit still while the drive turns at phi
         c = curve_data(svgs["fig2-displacement"], PAPER_COLOURS[0])
@@ -697,7 +704,8 @@ def test_lumped():
         check("navarro-lopez-cortes: one curve, equal from the config and from CSV",
               [c for c, _, _ in sb.curves()[0]] == PAPER_COLOURS[:1] and sa.curves() == sb.curves())
         check("navarro-lopez-cortes: a torque drive has no stick line",
-              not stick_lines(sa) and not stick_lines(sb) and STICK_TEXT not in sa.text_list() + sb.text_list())
+              not stick_lines(sa) and not stick_lines(sb) and
+              not {STICK_TEXT, STRING_STICK_TEXT} & set(sa.text_list() + sb.text_list()))
     # overlaid with a pendulum CSV
     pend = simulate(d, 1)
     run_ok("plot a pendulum and a lumped CSV", ["plot", pend, files[0], "--what", "velocity", "-o", a])
@@ -818,7 +826,8 @@ def test_distributed():
         texts = sb.text_list()
         check("distributed --what %s: the title names the string and the PI drive" % what,
               any("distributed string, " in t and "nodes (2500 m), PI drive, set point 30 rpm, bit off bottom" in t
-                  and "relative to the top drive" in t for t in texts), repr(texts))
+                  for t in texts) and (what in ("torque", "friction") or
+                                       any("relative to the top drive" in t for t in texts)), repr(texts))
         check("distributed --what %s: a PI drive has no stick line" % what, not stick_lines(sb))
         run_ok("plot well.csv --what " + what, ["plot", csv, "--what", what, "--title", "T", "-o", a])
         run_ok("plot -c well.ini --title T --what " + what,
@@ -946,6 +955,79 @@ def test_distributed():
                  1, ["p.svg"], folder=e, before=before)
 
 
+
+KFT_LBF = 1000 * 0.3048 * 0.45359237 * 9.80665  # N m, exact (NIST SP 811)
+RPM = 60 / (2 * 3.141592653589793)  # rpm per rad/s
+
+
+def test_rig_and_units():
+    """The rig's quantities (--what surface-torque, drive-speed, bit-speed,
+    rig) and the figures in field units (--units field), read back through
+    the tick labels against the exact cycle of `cycle --json` (an independent
+    path: the closed-form cycle, not the plotted samples); and the captions
+    of a user's case, which name neither the paper nor its figure numbers."""
+    d = fresh_dir("rig")
+    r = run_ok("cycle --json", ["cycle", "--json"])
+    cases = json.loads(r.out)["cases"]
+    peak, tmax = cases[0]["peak_bit_speed_rad_s"], cases[0]["drive_torque_max_Nm"]
+    out = {}
+    for what in ("surface-torque", "drive-speed", "bit-speed", "torque", "velocity"):
+        for units in ("si", "field"):
+            path = os.path.join(d, "%s-%s.svg" % (what, units))
+            run_ok("plot --what %s --units %s" % (what, units),
+                   ["plot", "--what", what, "--units", units, "--duration", "10", "-o", path])
+            out[what, units] = Svg(path)
+    def extremes(what, units):
+        c = curve_data(out[what, units], PAPER_COLOURS[0])
+        return min(y for _, y in c), max(y for _, y in c)
+    lo, hi = extremes("bit-speed", "si")
+    check("bit-speed: mu_S = 0.85 from 0 (stuck) to the exact peak in rpm (SI too: a rig quantity)",
+          abs(lo) < 0.5 and abs(hi - peak * RPM) < 0.003 * peak * RPM, (lo, hi, peak * RPM))
+    lo, hi = extremes("drive-speed", "si")
+    check("drive-speed: the table at 100 rpm throughout", abs(lo - 100) < 0.05 and abs(hi - 100) < 0.05, (lo, hi))
+    lo, hi = extremes("surface-torque", "si")
+    check("surface-torque: the spring's torque, up to the exact maximum in N m",
+          abs(hi - tmax) < 0.003 * tmax, (hi, tmax))
+    lo, hi = extremes("surface-torque", "field")
+    check("surface-torque --units field: the same maximum in kft.lbf", abs(hi - tmax / KFT_LBF) < 0.003 * tmax /
+          KFT_LBF, (hi, tmax / KFT_LBF))
+    lo, hi = extremes("torque", "field")
+    check("torque --units field: Fig. 3 in kft.lbf", abs(hi - tmax / KFT_LBF) < 0.003 * tmax / KFT_LBF, hi)
+    lo, hi = extremes("velocity", "field")
+    check("velocity --units field: Fig. 5 from -phi to the peak - phi in rpm",
+          abs(lo + 100) < 0.5 and abs(hi - (peak * RPM - 100)) < 0.003 * peak * RPM, (lo, hi))
+    for what, unit in (("torque", "kft\u00b7lbf]"), ("velocity", "[rpm]"), ("surface-torque", "kft\u00b7lbf]")):
+        texts = out[what, "field"].text_list()
+        check("%s --units field: the axis label says %s" % (what, unit), any(t.endswith(unit) for t in texts),
+              repr(texts))
+    for what, unit in (("torque", "[N m]"), ("velocity", "[rad/s]"), ("bit-speed", "[rpm]")):
+        texts = out[what, "si"].text_list()
+        check("%s: the axis label says %s" % (what, unit), any(t.endswith(unit) for t in texts), repr(texts))
+    # the rig's sheet: three panels of every case, its caption
+    path = os.path.join(d, "rig.svg")
+    run_ok("plot --what rig", ["plot", "--what", "rig", "--duration", "5", "-o", path])
+    svg = Svg(path)
+    panels = svg.curves() if svg.ok else []
+    check("rig.svg: three panels of five curves each", len(panels) == 3 and all(len(p) == 5 for p in panels),
+          [len(p) for p in panels])
+    check("rig.svg: its caption", any(t.startswith("What the rig sees") for t in svg.text_list()),
+          repr(svg.text_list()))
+    # the captions of a user's case and of the paper's own
+    path = os.path.join(d, "user.svg")
+    run_ok("plot -s drive.rpm=90", ["plot", "-s", "drive.rpm=90", "--duration", "5", "-o", path])
+    texts = Svg(path).text_list()
+    check("a user's case: no paper figure numbers nor the paper in the captions",
+          not any(t.startswith("Fig. ") or "Tang et al. 2015)" in t for t in texts) and
+          "Torsional stick-slip of the bit relative to the rotary table" in texts, repr(texts))
+    path = os.path.join(d, "lumped-rig.svg")
+    run_ok("plot --model lumped --what drive-speed", ["plot", "--model", "lumped", "-s", "string.elements=10",
+           "--what", "drive-speed", "--duration", "3", "-o", path])
+    svg = Svg(path)
+    lo, hi = (min(y for _, y in c), max(y for _, y in c)) if (c := curve_data(svg, PAPER_COLOURS[0])) else (0, 0)
+    check("lumped drive-speed: the speed drive at 100 rpm, labelled the top drive's",
+          abs(lo - 100) < 0.05 and abs(hi - 100) < 0.05 and "top-drive speed #gw" not in svg.text_list() and
+          any(t.startswith("top-drive speed") for t in svg.text_list()), (lo, hi, svg.text_list()))
+
 def test_stdin():
     d = fresh_dir("stdin")
     for mode in ("devnull", "closed", "pipe"):
@@ -970,7 +1052,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="stickslip-plot-") as tmp:
         TMP = tmp
         for t in (test_study, test_svg_golden, test_summary, test_reproducible, test_png, test_csv_input,
-                  test_errors, test_lumped, test_distributed, test_stdin):
+                  test_errors, test_lumped, test_distributed, test_rig_and_units, test_stdin):
             if STUDY is None and t is not test_study:
                 check(t.__name__ + ": needs the study's figures", False)
                 continue
