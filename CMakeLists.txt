@@ -223,6 +223,8 @@ add_executable(stickslip
   cli/plot_loader.c
   cli/plot_data.c
   cli/plot_csv.c
+  cli/page.c
+  cli/data_plot_read.c
   cli/depth_plot_data.c
   cli/figures.c
   cli/cmd_plot.c
@@ -251,7 +253,7 @@ file(RELATIVE_PATH STICKSLIP_PLOT_MODULE_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "
 set_source_files_properties(cli/plot_loader.c PROPERTIES
   COMPILE_DEFINITIONS "STICKSLIP_PLOT_MODULE_REL=\"${STICKSLIP_PLOT_MODULE_REL}\"")
 add_library(stickslip_plot MODULE cli/plot_module.c cli/plot.c cli/plot_names.c cli/map_image_draw.c
-            cli/depth_plot_draw.c)
+            cli/depth_plot_draw.c cli/data_plot_draw.c)
 set_target_properties(stickslip_plot PROPERTIES OUTPUT_NAME stickslip-plot PREFIX "" SUFFIX ".so"
                       C_VISIBILITY_PRESET hidden)
 target_include_directories(stickslip_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -266,7 +268,7 @@ if(BUILD_TESTING)
 endif()
 add_subdirectory(bench)
 # bench_plot: drawing time of the study's figures (README, "Figures"); not in ctest.
-add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_names.c cli/plot_data.c cli/output.c cli/options.c cli/history.c cli/units_out.c cli/format.c
+add_executable(bench_plot bench/bench_plot.c cli/plot.c cli/plot_names.c cli/plot_data.c cli/page.c cli/output.c cli/options.c cli/history.c cli/units_out.c cli/format.c
                cli/distributed.c cli/lumped.c cli/json_out.c)
 target_include_directories(bench_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(bench_plot PRIVATE stickslip_static PkgConfig::INIH PkgConfig::CJSON PkgConfig::PLPLOT)

@@ -10,12 +10,14 @@
 #include <string.h>
 
 #include "cli.h"
+#include "data_plot.h"
 #include "depth_plot.h"
 #include "figures.h"
 #include "plot.h"
 
 static const char help[] =
     "usage: stickslip plot [OPTIONS] [FILE.csv ...]\n"
+    "       stickslip plot --data FILE.csv --x COL --y COL[,COL...] [-o FILE] [--size WxH] [--dpi N]\n"
     "\n"
     "Draws one figure with PLplot: the paper's Figs. 2-6 (relative angular displacement, driving\n"
     "torque, frictional torque, relative angular velocity, phase trajectory with the stick line)\n"
@@ -47,6 +49,15 @@ static const char help[] =
     "                        summary.svg, profile.svg or depth-time.svg in the current folder,\n"
     "                        with the format's extension)\n"
     "  --title TEXT          the line naming the case set under the figure's title\n"
+    "  --size WxH            the page in px at 96 dpi (default: the figure's own, 1000x700 or\n"
+    "                        1500x960), the figure scaled to fit it; SVG and PDF in pt\n"
+    "  --dpi N               PNG resolution (default 96): WxH x N/96 pixels, text and lines alike\n"
+    "  --data FILE.csv       draw a CSV of your own (a rig log): --x COL against --y COL[,COL...]\n"
+    "                        (at most 10), each a header name with or without its unit\n"
+    "                        ('bit speed [rpm]', 'torque (kft.lbf)', bit_speed_rpm) or a column\n"
+    "                        number; separator ',', ';' or tab; blank, NaN, NA and -999.25 cells\n"
+    "                        are gaps; an ISO 8601 time column (2026-12-19T10:00:00Z) becomes\n"
+    "                        seconds since its first row; '#' lines are comments\n"
     "  --duration S          simulated time in seconds (default 20; not with CSV files)\n"
     "  --dt S                sampling step in seconds (default 0.001; not with CSV files)\n"
     "%s";
@@ -68,6 +79,69 @@ static int format_of(const char *path)
     if (dot && !strchr(dot, '/') && plot_format_parse(dot + 1, &fmt) == 0)
         return (int)fmt;
     return -1;
+}
+
+/* The format: --format, else -o's extension, else SVG; an extension that
+ * names no format we draw is a mistake, not an SVG by another name. 0, or
+ * an exit status (reported). */
+static int output_format(const char *format, const char *output, const char *dpi, plot_format *fmt)
+{
+    *fmt = PLOT_SVG;
+    if (format) {
+        if (plot_format_parse(format, fmt))
+            return cli_fail(CLI_EXIT_INPUT, "--format '%.40s': must be svg, png or pdf", format);
+    } else if (format_of(output) >= 0) {
+        *fmt = (plot_format)format_of(output);
+    } else if (output) {
+        const char *base = strrchr(output, '/') ? strrchr(output, '/') + 1 : output;
+        const char *dot = strrchr(base, '.');
+        if (dot && dot != base)
+            return cli_fail(CLI_EXIT_INPUT, "-o '%.60s': %.10s is not a format plot draws: .svg, .png or .pdf (or "
+                                            "--format F)",
+                            output, dot);
+    }
+    if (dpi && *fmt != PLOT_PNG)
+        return cli_fail(CLI_EXIT_INPUT, "--dpi %.20s: the resolution of a PNG; %s is drawn to scale (--size sets "
+                        "its page)", dpi, plot_format_name(*fmt));
+    return 0;
+}
+
+/* plot --data FILE --x COL --y COL[,COL]: a user's CSV as curves. The
+ * options of the other figures do not apply. Exit status. */
+static int data_figure(const cli_common *c, const char *data, const char *x_col, const char *y_cols, size_t n_files,
+                       int figure_options, const char *format, const char *dpi, const char *title)
+{
+    if (!x_col || !y_cols)
+        return cli_fail(CLI_EXIT_INPUT, "--data %.60s needs --x COL and --y COL[,COL...] (columns of its header)",
+                        data);
+    if (n_files || c->config_path || c->n_overrides || c->model_override[0] || c->elements_override[0])
+        return cli_fail(CLI_EXIT_INPUT, "--data: draws the file's own columns; give no configuration (-c, -s, "
+                        "--model) and no simulate CSV with it");
+    if (figure_options)
+        return cli_fail(CLI_EXIT_INPUT, "--data: --what, --at, --case, --duration and --dt are options of the "
+                        "simulated figures, not of --data");
+    plot_format fmt;
+    if (output_format(format, c->output, dpi, &fmt))
+        return CLI_EXIT_INPUT;
+    data_plot d;
+    int st = data_plot_read(&d, data, x_col, y_cols);
+    if (st)
+        return st;
+    const char *base = strrchr(data, '/') ? strrchr(data, '/') + 1 : data;
+    char name[200];
+    cli_figures_escape(base, name, sizeof name);
+    snprintf(d.caption, sizeof d.caption, "%s", name);
+    if (title)
+        cli_figures_escape(title, d.title, sizeof d.title);
+    else
+        snprintf(d.title, sizeof d.title, "%zu rows", d.n);
+    char output[4200];
+    snprintf(output, sizeof output, "%s", c->output ? c->output : "");
+    if (!c->output)
+        snprintf(output, sizeof output, "data.%s", plot_format_name(fmt));
+    st = data_plot_render(&d, fmt, output);
+    data_plot_free(&d);
+    return st;
 }
 
 #define WHAT_ALLOWED                                                                                       \
@@ -121,7 +195,8 @@ int cli_cmd_plot(int argc, char **argv)
     double duration = 20.0, dt = 1e-3;
     int timing = 0;
     double case_no = NAN;
-    const char *what = "all", *format = NULL, *title = NULL, *at = NULL;
+    const char *what = NULL, *format = NULL, *title = NULL, *at = NULL;
+    const char *data = NULL, *x_col = NULL, *y_cols = NULL, *size = NULL, *dpi = NULL;
     const char *files[SS_MAX_CASES];
     size_t n_files = 0;
     for (int i = 1; i < argc; i++) {
@@ -148,6 +223,16 @@ int cli_cmd_plot(int argc, char **argv)
             st = text_option(argc, argv, &i, &format, "svg, png or pdf");
         else if (strcmp(a, "--title") == 0)
             st = text_option(argc, argv, &i, &title, NULL);
+        else if (strcmp(a, "--data") == 0)
+            st = text_option(argc, argv, &i, &data, "a CSV file with a header");
+        else if (strcmp(a, "--x") == 0)
+            st = text_option(argc, argv, &i, &x_col, "a column of --data's header (name or number)");
+        else if (strcmp(a, "--y") == 0)
+            st = text_option(argc, argv, &i, &y_cols, "columns of --data's header, separated by commas");
+        else if (strcmp(a, "--size") == 0)
+            st = text_option(argc, argv, &i, &size, "WxH in pixels");
+        else if (strcmp(a, "--dpi") == 0)
+            st = text_option(argc, argv, &i, &dpi, "a whole number, e.g. 300");
         else if (a[0] == '-' && a[1] != '\0')
             return cli_fail(CLI_EXIT_INPUT, "plot: unknown option '%.40s' (see stickslip plot --help)", a);
         else if (n_files == SS_MAX_CASES)
@@ -161,6 +246,17 @@ int cli_cmd_plot(int argc, char **argv)
         return cli_print_help(help, cli_config_help);
     if (c.json)
         return cli_fail(CLI_EXIT_INPUT, "plot: --json is not an option of plot (it draws a figure)");
+    if (size && cli_page_size_parse(size, cli_page_options()))
+        return CLI_EXIT_INPUT;
+    if (dpi && cli_page_dpi_parse(dpi, cli_page_options()))
+        return CLI_EXIT_INPUT;
+    if ((x_col || y_cols) && !data)
+        return cli_fail(CLI_EXIT_INPUT, "--%s: the column of --data FILE (a CSV of your own)", x_col ? "x" : "y");
+    if (data)
+        return data_figure(&c, data, x_col, y_cols, n_files, what || at || !isnan(case_no) || timing, format, dpi,
+                           title);
+    if (!what)
+        what = "all";
     plot_figure fig = PLOT_SUMMARY;
     int depth = strcmp(what, "profile") == 0 ? DEPTH_PROFILE : strcmp(what, "depth-time") == 0 ? DEPTH_TIME : DEPTH_NONE;
     if (!depth && plot_figure_parse(what, &fig))
@@ -179,21 +275,9 @@ int cli_cmd_plot(int argc, char **argv)
     if (depth && n_files)
         return cli_fail(CLI_EXIT_INPUT, "--what %s: drawn from the configuration (the distributed string), not from "
                         "CSV files", what);
-    plot_format fmt = PLOT_SVG;
-    if (format) {
-        if (plot_format_parse(format, &fmt))
-            return cli_fail(CLI_EXIT_INPUT, "--format '%.40s': must be svg, png or pdf", format);
-    } else if (format_of(c.output) >= 0) {
-        fmt = (plot_format)format_of(c.output);
-    } else if (c.output) {
-        /* an extension that names no format we draw is a mistake, not an SVG by another name */
-        const char *base = strrchr(c.output, '/') ? strrchr(c.output, '/') + 1 : c.output;
-        const char *dot = strrchr(base, '.');
-        if (dot && dot != base)
-            return cli_fail(CLI_EXIT_INPUT, "-o '%.60s': %.10s is not a format plot draws: .svg, .png or .pdf (or "
-                                            "--format F)",
-                            c.output, dot);
-    }
+    plot_format fmt;
+    if (output_format(format, c.output, dpi, &fmt))
+        return CLI_EXIT_INPUT;
     if (n_files && (c.config_path || c.n_overrides))
         return cli_fail(CLI_EXIT_INPUT, "plot: give CSV files or a configuration (-c, -s), not both");
     if (n_files && timing)

@@ -89,22 +89,22 @@ static int profile_panel(const profile_page *pg, const double *q, double vx0, do
     plwind(x0, x1, y0, y1);
     plschr(0.0, text);
     plcol0(COL_GRID);
-    plwidth(1.0);
+    plot_line_width(1.0);
     plbox("g", 0.0, 0, "g", 0.0, 0);
     double w = (vx1 - vx0) * pg->width_px, h = (vy1 - vy0) * pg->height_px;
     int failed = 0;
     for (size_t p = 0; p < d->n; p++) {
         const double *x = q + p * n;
         plcol0(profile_colour(p));
-        plwidth(1.5);
+        plot_line_width(1.5);
         failed |= plot_polyline(x, d->md, n, x0, x1, y0, y1, w, h);
         /* the stuck stretches once more, heavy */
-        plwidth(5.0);
+        plot_line_width(5.0);
         const unsigned char *stuck = d->stuck + p * n;
         for (size_t k = 0, e; stuck_run(stuck, n, &k, &e); k = e + 1)
             failed |= plot_polyline(x + k, d->md + k, e - k + 1, x0, x1, y0, y1, w, h);
     }
-    plwidth(1.0);
+    plot_line_width(1.0);
     plcol0(COL_INK);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     plmtex("b", 3.0, 0.5, 0.5, xlabel);
@@ -131,11 +131,11 @@ static void stuck_strip(const depth_profiles *d, double vx0, double vx1, double 
         }
         /* the profile's colour at the top of its column */
         plcol0(profile_colour(p));
-        plwidth(6.0);
+        plot_line_width(6.0);
         double top = d->md[0] + 0.006 * (d->md[n - 1] - d->md[0]);
         PLFLT lx[2] = {c0, c1}, ly[2] = {top, top};
         plline(2, lx, ly);
-        plwidth(1.0);
+        plot_line_width(1.0);
         plcol0(COL_INK);
     }
     plbox("bc", 0.0, 0, "bc", 0.0, 0);
@@ -266,7 +266,7 @@ static int draw_depth_time(const void *ctx, double text, double width_px, double
     free(xc);
     free(yc);
     plcol0(COL_INK);
-    plwidth(1.0);
+    plot_line_width(1.0);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     plmtex("b", 3.0, 0.5, 0.5, "time t [s]");
     plmtex("l", 5.0, 0.5, 0.5, MD_LABEL);

@@ -210,7 +210,7 @@ typedef struct range {
     double x0, x1, y0, y1;
 } range;
 
-static void widen(double *lo, double *hi, double margin)
+void plot_widen(double *lo, double *hi, double margin)
 {
     /* a flat curve (a constant table speed up to rounding) gets a range of
      * its own: PLplot would otherwise tick a span of 1e-13 */
@@ -250,9 +250,9 @@ static range data_range(const plot_set *set, plot_figure f)
         r.x0 = r.y0 = 0.0;
         r.x1 = r.y1 = 1.0;
     }
-    widen(&r.x0, &r.x1, f == PLOT_PHASE ? 0.04 : 0.0);
+    plot_widen(&r.x0, &r.x1, f == PLOT_PHASE ? 0.04 : 0.0);
     r.y0 = fmin(r.y0, stick);
-    widen(&r.y0, &r.y1, 0.06);
+    plot_widen(&r.y0, &r.y1, 0.06);
     if (isfinite(stick)) /* room under the stick line for its name */
         r.y0 = fmin(r.y0, stick - 0.15 * (r.y1 - r.y0));
     return r;
@@ -415,12 +415,12 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
     plvpor(vx0, vx1, vy0, vy1);
     plwind(r.x0, r.x1, r.y0, r.y1);
     plschr(0.0, pg->text);
-    plwidth(1.0);
+    plot_line_width(1.0);
     pllsty(1);
     plcol0(COL_GRID);
     plbox("g", 0.0, 0, "g", 0.0, 0);
     double w = (vx1 - vx0) * pg->width_px, h = (vy1 - vy0) * pg->height_px;
-    plwidth(2.0);
+    plot_line_width(2.0);
     double xs = 1.0, ys = 1.0;
     for (size_t k = 0; k < set->n; k++) {
         const double *x, *y;
@@ -434,7 +434,7 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
         double phi[SS_MAX_CASES], top = -INFINITY;
         size_t n = stick_speeds(set, phi);
         plcol0(COL_STICK);
-        plwidth(1.2);
+        plot_line_width(1.2);
         pllsty(2);
         for (size_t j = 0; j < n; j++) {
             PLFLT lx[2] = {r.x0, r.x1}, ly[2] = {-ys * phi[j], -ys * phi[j]};
@@ -448,7 +448,7 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
             plschr(0.0, pg->text);
         }
     }
-    plwidth(1.0);
+    plot_line_width(1.0);
     plcol0(COL_INK);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     const figure_info *fi = figure_of(set, f);
@@ -459,22 +459,20 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
     plmtex("l", label_offset(&r), 0.5, 0.5, label);
 }
 
-/* The legend, one entry per curve, placed at (x, y) relative to the
- * current viewport by position. */
-static void draw_legend(const plot_set *set, PLINT position, double x, double y, double line_length,
-                        double text_scale)
+void plot_legend(const char *const *labels, size_t count, int position, double x, double y, double line_length,
+                 double text_scale)
 {
     PLINT opt[SS_MAX_CASES], text_col[SS_MAX_CASES], line_col[SS_MAX_CASES], line_sty[SS_MAX_CASES];
     PLFLT line_w[SS_MAX_CASES];
     const char *text[SS_MAX_CASES];
     PLINT n = 0;
-    for (size_t k = 0; k < set->n; k++, n++) {
+    for (size_t k = 0; k < count && k < SS_MAX_CASES; k++, n++) {
         opt[n] = PL_LEGEND_LINE;
         text_col[n] = COL_INK;
         line_col[n] = curve_colour(k);
         line_sty[n] = 1;
         line_w[n] = 2.0;
-        text[n] = set->curves[k].label;
+        text[n] = labels[k];
     }
     if (n == 0)
         return;
@@ -483,6 +481,16 @@ static void draw_legend(const plot_set *set, PLINT position, double x, double y,
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, x, y, line_length, COL_BACKGROUND,
              COL_INK, 1, rows, cols, n, opt, 1.0, text_scale, 2.4, 0.0, text_col, text, NULL, NULL, NULL, NULL,
              line_col, line_sty, line_w, NULL, NULL, NULL, NULL);
+}
+
+/* The set's legend, one entry per curve. */
+static void draw_legend(const plot_set *set, PLINT position, double x, double y, double line_length,
+                        double text_scale)
+{
+    const char *labels[SS_MAX_CASES];
+    for (size_t k = 0; k < set->n; k++)
+        labels[k] = set->curves[k].label;
+    plot_legend(labels, set->n, position, x, y, line_length, text_scale);
 }
 
 /* A figure on a page of its own: titles above, legend right of the axes
@@ -666,11 +674,30 @@ static int draw_figure(const void *ctx, double text_scale, double width_px, doub
     return pg.failed ? -1 : 0;
 }
 
+/* The raster's scale of the page being drawn (--dpi / 96; 1 for SVG and
+ * PDF): line widths grow with it as the text does. */
+static double line_scale = 1.0;
+
+void plot_line_width(double width) { plwidth(width * line_scale); }
+
 /* Runs PLplot from plinit to plend on device dev into file target. 0, or -1
  * with plplot_message set. */
-static int draw_page(const char *dev, const char *target, const plot_drawer *d)
+static int draw_page(const char *dev, const char *target, const plot_drawer *d, plot_format fmt)
 {
-    double text = 0.8 * 700.0 / d->height_px; /* PLplot's default height grows with the page */
+    /* The layout's size (the figure's own, or --size) and the raster's
+     * scale (--dpi): a PNG at 192 dpi has twice the pixels and the same
+     * look, its text and lines twice as large. */
+    const plot_page *asked = plot_page_in_use();
+    double width = asked && asked->width_px > 0.0 ? asked->width_px : d->width_px;
+    double height = asked && asked->height_px > 0.0 ? asked->height_px : d->height_px;
+    double scale = fmt == PLOT_PNG && asked && asked->dpi > 0.0 ? asked->dpi / 96.0 : 1.0;
+    /* PLplot's default height grows with the page: the layout's text stays
+     * ~16 px on the figure's own page and scales with the raster; on a page
+     * of another size (--size) with the figure, so that it fits the bands
+     * its layout keeps for it (in fractions of the page) */
+    double fit = fmin(width / d->width_px, height / d->height_px);
+    double text = 0.8 * 700.0 / height * fit;
+    line_scale = fmax(scale * fit, 0.25);
     int failed = 0;
     plplot_guard();
     if (setjmp(plplot_jump)) {
@@ -681,14 +708,14 @@ static int draw_page(const char *dev, const char *target, const plot_drawer *d)
     plsdev(dev);
     plsfnam(target);
     char geometry[32];
-    snprintf(geometry, sizeof geometry, "%.0fx%.0f", d->width_px, d->height_px);
+    snprintf(geometry, sizeof geometry, "%.0fx%.0f", round(width * scale), round(height * scale));
     plsetopt("geometry", geometry);
     plspause(0);
     set_colours();
     plinit();
     plsyax(6, 0);
     plsxax(6, 0);
-    failed = d->draw(d->ctx, text, d->width_px, d->height_px);
+    failed = d->draw(d->ctx, text, width * scale, height * scale);
     plend();
     plplot_active = 0;
     if (failed) {
@@ -790,7 +817,7 @@ int plot_render_drawer(const plot_drawer *d, plot_format fmt, const char *path)
         close(fd);
     }
     const char *target = scratch[0] ? scratch : out.tmp_path;
-    if (draw_page(dev, target, d))
+    if (draw_page(dev, target, d, fmt))
         st = cli_fail(CLI_EXIT_IO, "cannot draw %s: PLplot: %s", path, plplot_message);
     else if (!file_complete(target, fmt))
         st = cli_fail(CLI_EXIT_IO, "cannot write %s: the file came out incomplete (disk full?)", path);

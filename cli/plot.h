@@ -144,6 +144,26 @@ typedef struct plot_drawer {
 } plot_drawer;
 int plot_render_drawer(const plot_drawer *d, plot_format fmt, const char *path);
 
+/* The page of every figure the program draws (--size, --dpi): its size in
+ * px at 96 dpi (0: each figure's own, 1000 x 700 and so on; the figure's
+ * layout is scaled to fit it, text and lines with the smaller of the two
+ * ratios) and the raster's resolution (0: 96). A PNG has size x dpi/96
+ * pixels and looks the same at any dpi (text and lines scale with it); SVG
+ * and PDF take the size (in pt) only. Program state, set once from the command line
+ * (cli_page_options) and read by the module at each page. */
+typedef struct plot_page {
+    double width_px, height_px;
+    double dpi;
+} plot_page;
+plot_page *cli_page_options(void);
+/* The page in use, as the drawing code reads it (the program's, through the
+ * module's host). */
+const plot_page *plot_page_in_use(void);
+/* Parses --size WxH (whole px, 100 to 20000 each) and --dpi N (24 to 2400)
+ * into the page; exit status, errors name the option (cmd_plot.c). */
+int cli_page_size_parse(const char *text, plot_page *page);
+int cli_page_dpi_parse(const char *text, plot_page *page);
+
 /* Colour-map-0 entries every page has (set by the guards above): the
  * curves' palette is COL_FIRST_CURVE + i, i < PLOT_PALETTE_SIZE. */
 enum plot_colour { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE };
@@ -154,6 +174,16 @@ enum plot_colour { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE
  * the figures' curves are. 0, or -1 when out of memory. */
 int plot_polyline(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1, double w,
                   double h);
+/* Inside a drawer: PLplot's line width, scaled with the page's raster
+ * resolution (plwidth's, which stays in device pixels otherwise). */
+void plot_line_width(double width);
+/* A range lo..hi widened by margin (a fraction of it) on each side; a
+ * flat one (lo == hi up to rounding) by 5% of its value. */
+void plot_widen(double *lo, double *hi, double margin);
+/* Inside a drawer: the legend of count curves in the palette's colours,
+ * placed at (x, y) relative to the viewport by position (PL_POSITION_*). */
+void plot_legend(const char *const *labels, size_t count, int position, double x, double y, double line_length,
+                 double text_scale);
 /* Inside a drawer: the colour bar of the current image's palette, right of
  * the viewport, from lo to hi, labelled. */
 void plot_colorbar(const char *label, double lo, double hi);

@@ -30,9 +30,10 @@ const char *__lsan_default_options(void);
 const char *__lsan_default_options(void) { return "print_suppressions=0"; }
 #endif
 
-static const plot_host host = {
+static plot_host host = {
     PLOT_MODULE_ABI,        sizeof(plot_set),  sizeof(map_image), sizeof(cli_output), sizeof(depth_profiles),
-    sizeof(depth_time),     cli_fail,          cli_output_open,   cli_output_commit,  cli_output_abort,
+    sizeof(depth_time),     sizeof(data_plot), cli_fail,          cli_output_open,    cli_output_commit,
+    cli_output_abort,       NULL, /* the page: set at loading */
 };
 
 /* The loaded module's functions, kept to the end of the process (never
@@ -66,6 +67,7 @@ int cli_plot_module_require(void)
         return cli_fail(CLI_EXIT_IO, "cannot draw: cannot load the plotting module %s: %s", path,
                         why ? why : "unknown error");
     }
+    host.page = cli_page_options();
     plot_module_entry *entry;
     void *sym = dlsym(handle, PLOT_MODULE_ENTRY);
     memcpy(&entry, &sym, sizeof entry); /* ISO C: no cast between object and function pointers */
@@ -94,6 +96,12 @@ int depth_profiles_render(const depth_profiles *d, plot_format fmt, const char *
 {
     int st = cli_plot_module_require();
     return st ? st : loaded->render_profiles(d, fmt, path);
+}
+
+int data_plot_render(const data_plot *d, plot_format fmt, const char *path)
+{
+    int st = cli_plot_module_require();
+    return st ? st : loaded->render_data(d, fmt, path);
 }
 
 int depth_time_render(const depth_time *d, plot_format fmt, const char *path)

@@ -1,7 +1,7 @@
 # libFuzzer targets for the readers of untrusted text (README.md here):
 # config (INI file), override (-s), csv (plot's CSV reader), number
 # (ss_number_parse and the CSV number writer), survey (a well survey CSV), tables (a string
-# table CSV and the WITSML tubular and trajectory readers). Standalone: compiles the
+# table CSV and the WITSML tubular and trajectory readers), data (plot --data's reader of any CSV). Standalone: compiles the
 # library and the CLI sources each target needs with clang, instrumented for
 # libFuzzer + AddressSanitizer + UndefinedBehaviorSanitizer, into build/.
 #   make            build every target
@@ -9,7 +9,7 @@
 #   make clean
 CC = clang
 FUZZ_SECONDS ?= 60
-TARGETS = config override csv number survey tables
+TARGETS = config override csv number survey tables data
 B = build
 
 SAN = -fsanitize=address,undefined -fno-sanitize-recover=all
@@ -35,6 +35,7 @@ $(B)/fuzz_csv: $(B)/obj/fuzz/fuzz_csv.o $(call cli,plot_csv plot_data history ou
 $(B)/fuzz_number: $(B)/obj/fuzz/fuzz_number.o $(call cli,format) $(COMMON)
 $(B)/fuzz_survey: $(B)/obj/fuzz/fuzz_survey.o $(COMMON)
 $(B)/fuzz_tables: $(B)/obj/fuzz/fuzz_tables.o $(COMMON)
+$(B)/fuzz_data: $(B)/obj/fuzz/fuzz_data.o $(call cli,data_plot_read plot_data history output format options distributed lumped json_out units_out) $(COMMON)
 
 $(TARGETS:%=$(B)/fuzz_%):
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)

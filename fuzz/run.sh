@@ -1,5 +1,5 @@
 #!/bin/sh
-# Runs libFuzzer targets (default: all six) for FUZZ_SECONDS each on a copy
+# Runs libFuzzer targets (default: all seven) for FUZZ_SECONDS each on a copy
 # of their seed corpora, so that runs never modify fuzz/corpus/. Prints one
 # summary line per target (coverage, executions, speed); exits 1 if any
 # target found a crash, leak, timeout or out-of-memory, with the saved input
@@ -9,7 +9,7 @@ set -u
 cd "$(dirname "$0")"
 seconds=${FUZZ_SECONDS:-60}
 build=${FUZZ_BUILD:-build}
-[ $# -gt 0 ] || set -- config override csv number survey tables
+[ $# -gt 0 ] || set -- config override csv number survey tables data
 work=$(mktemp -d "${TMPDIR:-/tmp}/stickslip-fuzz.XXXXXX") || exit 1
 trap 'rm -rf "$work"' EXIT INT TERM
 mkdir -p "$build/logs"
@@ -20,7 +20,7 @@ failed=""
 for t in "$@"; do
     case $t in
         config | override) max_len=4096 ;;
-        csv | survey | tables) max_len=16384 ;;
+        csv | survey | tables | data) max_len=16384 ;;
         number) max_len=512 ;;
         *) echo "fuzz: unknown target $t" >&2; exit 2 ;;
     esac

@@ -1003,6 +1003,12 @@ def test_rig_and_units():
     for what, unit in (("torque", "[N m]"), ("velocity", "[rad/s]"), ("bit-speed", "[rpm]")):
         texts = out[what, "si"].text_list()
         check("%s: the axis label says %s" % (what, unit), any(t.endswith(unit) for t in texts), repr(texts))
+    # a table speed that rounding leaves not quite constant (bit speed - relative speed) draws at once
+    path = os.path.join(d, "rpm80.svg")
+    run_ok("plot -s drive.rpm=80 --what drive-speed (a flat curve)",
+           ["plot", "-s", "drive.rpm=80", "--what", "drive-speed", "--duration", "20", "-o", path], timeout=20)
+    lo, hi = (min(y for _, y in c), max(y for _, y in c)) if (c := curve_data(Svg(path), PAPER_COLOURS[0])) else (0, 0)
+    check("drive-speed at 80 rpm: flat at 80", abs(lo - 80) < 0.05 and abs(hi - 80) < 0.05, (lo, hi))
     # the rig's sheet: three panels of every case, its caption
     path = os.path.join(d, "rig.svg")
     run_ok("plot --what rig", ["plot", "--what", "rig", "--duration", "5", "-o", path])
@@ -1028,6 +1034,120 @@ def test_rig_and_units():
           abs(lo - 100) < 0.05 and abs(hi - 100) < 0.05 and "top-drive speed #gw" not in svg.text_list() and
           any(t.startswith("top-drive speed") for t in svg.text_list()), (lo, hi, svg.text_list()))
 
+
+def test_data():
+    """plot --data FILE --x COL --y COL[,COL]: a user's CSV (a rig log),
+    its curves read back through the tick labels against the values the
+    test wrote, the labels from the header's names and units, gaps left
+    open, ISO 8601 times as seconds since the first row, ';' files; --size
+    and --dpi; every malformed file and misuse one error line."""
+    import math
+    d = fresh_dir("data")
+    log = os.path.join(d, "rig-log.csv")
+    rows = [(i * 0.5, 100 + 80 * math.sin(i * 0.05), 12 + 3 * math.cos(i * 0.05)) for i in range(400)]
+    with open(log, "w") as f:
+        f.write("# exported from the rig\ntime [s],bit speed [rpm],Torque (kft.lbf),surface speed_rpm,note\n")
+        for k, (t, b, q) in enumerate(rows):
+            gap = 150 <= k < 160
+            f.write("%r,%s,%r,120,%s\n" % (t, "" if gap else repr(b), q, "ok" if k % 2 else '"drilling, on bottom"'))
+    out = os.path.join(d, "speed.svg")
+    run_ok("plot --data --y 'bit speed'", ["plot", "--data", log, "--x", "time", "--y", "bit speed", "-o", out])
+    svg = Svg(out)
+    c = curve_data(svg, PAPER_COLOURS[0]) if svg.ok else []
+    want = [b for k, (_, b, _) in enumerate(rows) if not 150 <= k < 160]
+    check("--data: the curve spans the column's values", c and abs(min(y for _, y in c) - min(want)) < 0.3 and
+          abs(max(y for _, y in c) - max(want)) < 0.3 and abs(max(x for x, _ in c) - rows[-1][0]) < 0.3,
+          (c[:1], c[-1:]))
+    panel = svg.curves()[0] if svg.ok else []
+    check("--data: a blank cell leaves a gap (the curve is not continuous)", panel and not panel[0][2], panel[:1])
+    texts = svg.text_list() if svg.ok else []
+    check("--data: axes labelled from the header", "time [s]" in texts and "bit speed [rpm]" in texts, repr(texts))
+    # two columns of one unit: the axis says the unit, the legend the names
+    out = os.path.join(d, "two.svg")
+    run_ok("plot --data --y two rpm columns",
+           ["plot", "--data", log, "--x", "1", "--y", "bit speed,surface_speed", "-o", out])
+    svg = Svg(out)
+    texts = svg.text_list() if svg.ok else []
+    check("--data: two rpm columns share the axis [rpm], the legend names them",
+          "[rpm]" in texts and "bit speed" in texts and "surface speed" in texts and len(svg.curves()[0]) == 2,
+          repr(texts))
+    # a simulate CSV: the suffixes are units
+    sim = os.path.join(d, "sim.csv")
+    run_ok("simulate", ["simulate", "--duration", "5", "-o", sim])
+    out = os.path.join(d, "sim.svg")
+    run_ok("plot --data sim.csv", ["plot", "--data", sim, "--x", "t_s", "--y", "bit_speed_rad_s", "-o", out])
+    svg = Svg(out)
+    c = curve_data(svg, PAPER_COLOURS[0]) if svg.ok else []
+    peak = json.loads(run_ok("cycle --json", ["cycle", "--json"]).out)["cases"][0]["peak_bit_speed_rad_s"]
+    check("--data sim.csv: labelled 'bit speed [rad/s]', peaking at the exact cycle's peak",
+          "bit speed [rad/s]" in svg.text_list() and c and abs(max(y for _, y in c) - peak) < 0.1,
+          (svg.text_list(), max(y for _, y in c) if c else None, peak))
+    # ISO 8601 times, ';' as the separator
+    iso = os.path.join(d, "iso.csv")
+    with open(iso, "w") as f:
+        f.write("Time;Hook load [klbf]\n")
+        for k in range(120):
+            f.write("2026-12-19T10:%02d:%02d.5Z;%r\n" % (k // 60, k % 60, 250 + k * 0.1))
+    out = os.path.join(d, "iso.svg")
+    run_ok("plot --data iso.csv", ["plot", "--data", iso, "--x", "Time", "--y", "hook load", "-o", out])
+    svg = Svg(out)
+    c = curve_data(svg, PAPER_COLOURS[0]) if svg.ok else []
+    check("--data: ISO times are seconds since the first row (0 to 119 s), the start in the label",
+          c and abs(c[0][0]) < 0.2 and abs(c[-1][0] - 119) < 0.3 and
+          "time since 2026-12-19 10:00:00 UTC [s]" in svg.text_list() and abs(c[-1][1] - 261.9) < 0.1,
+          (c[:1], c[-1:], svg.text_list()))
+    # the page: --size (SVG in pt), --dpi (PNG pixels)
+    out = os.path.join(d, "big.svg")
+    run_ok("--size 1600x900", ["plot", "--what", "torque", "--duration", "2", "--size", "1600x900", "-o", out])
+    svg = Svg(out)
+    check("--size 1600x900: the SVG page", svg.ok and (svg.width, svg.height) == ("1600pt", "900pt"),
+          (getattr(svg, "width", None), getattr(svg, "height", None)))
+    out = os.path.join(d, "dpi.png")
+    run_ok("--dpi 192", ["plot", "--what", "torque", "--duration", "2", "--dpi", "192", "-o", out])
+    png = read_png(out)
+    check("--dpi 192: a 1000 x 700 figure is 2000 x 1400 pixels", png and png[:2] == (2000, 1400), png and png[:2])
+    out = os.path.join(d, "both.png")
+    run_ok("--size --dpi", ["plot", "--data", log, "--x", "1", "--y", "2", "--size", "800x400", "--dpi", "144",
+                            "-o", out])
+    png = read_png(out)
+    check("--size 800x400 --dpi 144: 1200 x 600 pixels", png and png[:2] == (1200, 600), png and png[:2])
+    # errors
+    bad = os.path.join(d, "bad.csv")
+    write(bad, "t [s],v [rpm]\n0,1\n1,abc\n")
+    expect_error("--data: a cell that is no number", ["plot", "--data", bad, "--x", "t", "--y", "v", "-o",
+                 os.path.join(d, "x.svg")], 2, [bad + ":3", "'v [rpm]'", "abc"])
+    write(bad, "t [s],v [rpm]\n0,1,2\n")
+    expect_error("--data: more fields than the header", ["plot", "--data", bad, "--x", "t", "--y", "v"], 2,
+                 [bad + ":2", "more fields"])
+    write(bad, "t [s],v [rpm]\n")
+    expect_error("--data: no rows", ["plot", "--data", bad, "--x", "t", "--y", "v"], 2, ["no data rows"])
+    write(bad, "t [s],t [s]\n0,1\n")
+    expect_error("--data: an ambiguous name", ["plot", "--data", bad, "--x", "1", "--y", "t"], 2, ["t", "two"])
+    write(bad, "t,v\n2026-12-19T10:00:00,1\n5,2\n")
+    expect_error("--data: numbers after ISO times", ["plot", "--data", bad, "--x", "t", "--y", "v"], 2,
+                 [bad + ":3", "ISO 8601"])
+    write(bad, "t,v\n0,1\x00\n")
+    expect_error("--data: binary data", ["plot", "--data", bad, "--x", "t", "--y", "v"], 2, ["NUL"])
+    expect_error("--data: no such column", ["plot", "--data", log, "--x", "time", "--y", "wob"], 2,
+                 ["--y 'wob'", "no such column", "bit speed [rpm]"])
+    expect_error("--data: a missing file", ["plot", "--data", os.path.join(d, "none.csv"), "--x", "a", "--y", "b"],
+                 1, ["none.csv"])
+    expect_error("--data without --y", ["plot", "--data", log, "--x", "time"], 2, ["--y"])
+    expect_error("--x without --data", ["plot", "--x", "time", "--y", "v"], 2, ["--data"])
+    expect_error("--data with a configuration", ["plot", "--data", log, "--x", "1", "--y", "2", "-s",
+                 "drive.rpm=90"], 2, ["--data"])
+    expect_error("--data with --what", ["plot", "--data", log, "--x", "1", "--y", "2", "--what", "torque"], 2,
+                 ["--what"])
+    expect_error("--data with --y of 11 columns", ["plot", "--data", log, "--x", "1", "--y", ",".join(["2"] * 11)],
+                 2, ["more than 10"])
+    for size in ("1600", "1600x", "x900", "50x900", "1600x900x2", "16e2x900", "-1600x900", "99999x900"):
+        expect_error("--size " + size, ["plot", "--size", size, "-o", os.path.join(d, "s.svg")], 2,
+                     ["--size '%s'" % size, "WxH"])
+    for dpi in ("0", "10", "3000", "96.5", "abc", ""):
+        expect_error("--dpi " + repr(dpi), ["plot", "--dpi", dpi, "-o", os.path.join(d, "s.png")], 2,
+                     ["--dpi '%s'" % dpi])
+    expect_error("--dpi with SVG", ["plot", "--dpi", "300", "-o", os.path.join(d, "s.svg")], 2, ["--dpi", "PNG"])
+
 def test_stdin():
     d = fresh_dir("stdin")
     for mode in ("devnull", "closed", "pipe"):
@@ -1052,7 +1172,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="stickslip-plot-") as tmp:
         TMP = tmp
         for t in (test_study, test_svg_golden, test_summary, test_reproducible, test_png, test_csv_input,
-                  test_errors, test_lumped, test_distributed, test_rig_and_units, test_stdin):
+                  test_errors, test_lumped, test_distributed, test_rig_and_units, test_data, test_stdin):
             if STUDY is None and t is not test_study:
                 check(t.__name__ + ": needs the study's figures", False)
                 continue

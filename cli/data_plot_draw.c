@@ -1,0 +1,116 @@
+/*
+ * Drawing a user's CSV (data_plot.h) with PLplot through the plotting
+ * module's guarded page (plot_render_drawer): one set of axes, each y
+ * column a curve in the palette's colours, broken at its gaps (a blank or
+ * null cell leaves a hole, not a straight line across it), the legend right
+ * of the axes, the axes labelled from the header. Part of the plotting
+ * module (stickslip-plot.so, plot_module.h).
+ */
+#include "data_plot.h"
+
+#include <math.h>
+#include <plplot/plplot.h>
+#include <stdlib.h>
+
+/* The finite extent of the x column and of every y column. */
+static void extent(const data_plot *d, double *x0, double *x1, double *y0, double *y1)
+{
+    *x0 = *y0 = INFINITY;
+    *x1 = *y1 = -INFINITY;
+    for (size_t i = 0; i < d->n; i++) {
+        if (!isfinite(d->x[i]))
+            continue;
+        for (size_t k = 0; k < d->n_series; k++) {
+            double y = d->series[k].y[i];
+            if (!isfinite(y))
+                continue;
+            *x0 = fmin(*x0, d->x[i]);
+            *x1 = fmax(*x1, d->x[i]);
+            *y0 = fmin(*y0, y);
+            *y1 = fmax(*y1, y);
+        }
+    }
+    if (!isfinite(*x0)) { /* nothing to draw: an empty frame */
+        *x0 = *y0 = 0.0;
+        *x1 = *y1 = 1.0;
+    }
+}
+
+/* Series k's runs of finite points, each a polyline. 0, or -1 when out of memory. */
+static int draw_series(const data_plot *d, size_t k, double x0, double x1, double y0, double y1, double w, double h,
+                       double *bx, double *by)
+{
+    size_t m = 0;
+    for (size_t i = 0; i <= d->n; i++) {
+        int ok = i < d->n && isfinite(d->x[i]) && isfinite(d->series[k].y[i]);
+        if (ok) {
+            bx[m] = d->x[i];
+            by[m] = d->series[k].y[i];
+            m++;
+        } else if (m) {
+            if (plot_polyline(bx, by, m, x0, x1, y0, y1, w, h))
+                return -1;
+            m = 0;
+        }
+    }
+    return 0;
+}
+
+static int draw_data(const void *ctx, double text, double width_px, double height_px)
+{
+    const data_plot *d = ctx;
+    double *bx = malloc((d->n ? d->n : 1) * sizeof *bx), *by = malloc((d->n ? d->n : 1) * sizeof *by);
+    if (!bx || !by) {
+        free(bx);
+        free(by);
+        return -1;
+    }
+    double x0, x1, y0, y1;
+    extent(d, &x0, &x1, &y0, &y1);
+    plot_widen(&x0, &x1, 0.0);
+    plot_widen(&y0, &y1, 0.06);
+    /* one curve: its name is the axis's, no legend beside it */
+    const double vx0 = 0.1, vx1 = d->n_series > 1 ? 0.775 : 0.96, vy0 = 0.12, vy1 = 0.875;
+    pladv(0);
+    plvpor(vx0, vx1, vy0, vy1);
+    plwind(x0, x1, y0, y1);
+    plschr(0.0, text);
+    plot_line_width(1.0);
+    plcol0(COL_GRID);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plot_line_width(2.0);
+    int failed = 0;
+    for (size_t k = 0; !failed && k < d->n_series; k++) {
+        plcol0((PLINT)(COL_FIRST_CURVE + k % PLOT_PALETTE_SIZE));
+        failed = draw_series(d, k, x0, x1, y0, y1, (vx1 - vx0) * width_px, (vy1 - vy0) * height_px, bx, by);
+    }
+    free(bx);
+    free(by);
+    plot_line_width(1.0);
+    plcol0(COL_INK);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    plmtex("b", 3.0, 0.5, 0.5, d->xlabel);
+    double big = fmax(fmax(fabs(y0), fabs(y1)), 1.0);
+    plmtex("l", 3.0 + 0.65 * (floor(log10(big)) + (y0 < 0.0 ? 1.0 : 0.0)), 0.5, 0.5, d->ylabel);
+    plvpor(0.0, 1.0, vy1, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plschr(0.0, 1.15 * text);
+    plmtex("t", -1.7, 0.5, 0.5, d->caption);
+    plschr(0.0, 0.9 * text);
+    plmtex("t", -3.6, 0.5, 0.5, d->title);
+    plvpor(vx1 + 0.015, 0.995, vy0, vy1);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    const char *labels[DATA_PLOT_MAX_SERIES];
+    for (size_t k = 0; k < d->n_series; k++)
+        labels[k] = d->series[k].label;
+    if (d->n_series > 1)
+        plot_legend(labels, d->n_series, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.0, 0.0, 0.2,
+                    0.95 * text);
+    return failed;
+}
+
+int data_plot_render(const data_plot *d, plot_format fmt, const char *path)
+{
+    plot_drawer drawer = {1000.0, 700.0, draw_data, d};
+    return plot_render_drawer(&drawer, fmt, path);
+}
