@@ -216,6 +216,7 @@ add_executable(stickslip
   cli/cmd_keys.c
   cli/cmd_map.c
   cli/map_image.c
+  cli/map_labels.c
   cli/format.c
   cli/history.c
   cli/units_out.c

@@ -26,6 +26,7 @@
 
 #include "cli.h"
 #include "map_image.h"
+#include "map_labels.h"
 #include "output.h"
 
 static const char help[] =
@@ -41,13 +42,14 @@ static const char help[] =
     "With --units field (or output.units = field) the peak is peak_bit_speed_rpm and the torque range\n"
     "torque_range_kft_lbf; the two keys' values are theirs as given, in their SI units, always.\n"
     "With string.model = lumped or distributed each cell is judged from rest by its verdict (stickslip\n"
-    "cycle; docs/lumped.md and docs/distributed.md, Verdicts), and three columns follow ssi: measure (verdict), verdict\n"
-    "(stick-slip, sliding, stuck, irregular or undecided) and cycle_breakaways (k: the breakaways in\n"
-    "one period of the proven cycle; empty otherwise). stick_slip is 1 for stick-slip and irregular,\n"
-    "0 for sliding and stuck, empty for undecided (run.max_duration ran out: raise it); period_s is\n"
-    "the proven cycle's (its k breakaway intervals), and stick_fraction, peak, torque range (of the\n"
-    "surface torque) and ssi are over exactly that cycle (irregular: over its last intervals, no\n"
-    "period). Sliding has torque range and ssi 0 (the limit is steady), stuck stick_fraction 1.\n"
+    "cycle; docs/lumped.md and docs/distributed.md, Verdicts), and three columns follow ssi:\n"
+    "measure (verdict), verdict (stick-slip, sliding, stuck, irregular or undecided) and\n"
+    "cycle_breakaways (k: the breakaways in one period of the proven cycle; empty otherwise).\n"
+    "stick_slip is 1 for stick-slip and irregular, 0 for sliding and stuck, empty for undecided\n"
+    "(run.max_duration ran out: raise it); period_s is the proven cycle's (its k breakaway\n"
+    "intervals), and stick_fraction, peak, torque range (of the surface torque) and ssi are over\n"
+    "exactly that cycle (irregular: over its last intervals, no period). Sliding has torque range\n"
+    "and ssi 0 (the limit is steady), stuck stick_fraction 1.\n"
     "With run.duration or run.settle given (-s or the config), each cell is instead a run of\n"
     "run.duration seconds measured after run.settle, as before: measure is window, verdict and\n"
     "cycle_breakaways are empty, and stick_slip is a breakaway after settling. The boundary is\n"
@@ -61,9 +63,14 @@ static const char help[] =
     "  --y KEY=LO:HI:N       second swept key and its grid\n"
     "  --case N              friction case when neither key is a friction list (default 1)\n"
     "  -o FILE               output CSV (default -: standard output)\n"
-    "  --image FILE          also draw the map as a heat map with the exact boundary (.svg, .png, .pdf)\n"
+    "  --image FILE          also draw the map as a heat map with the exact boundary (.svg, .png, .pdf):\n"
+    "                        axes named by quantity, symbol and unit (the keys' values, SI), the\n"
+    "                        fixed parameters of the case in a caption under the title\n"
     "  --field NAME          what the heat map shows: ssi (default), period, stick_fraction, peak,\n"
     "                        torque_range; lumped undecided cells are grey, irregular ones blue\n"
+    "  --zrange LO:HI        the heat map's colour scale fixed to LO..HI (finite, LO < HI; values\n"
+    "                        outside take the colour of the nearer end), so that maps compare;\n"
+    "                        default 0 to the field's largest value. Only with --image\n"
     "  --quiet               no progress bar on stderr\n"
     "%s";
 
@@ -102,6 +109,25 @@ static int parse_axis(const char *opt, const char *text, axis *a)
     if (!(a->lo <= a->hi) || (n > 1 && a->lo == a->hi))
         return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': LO must be below HI (equal only with N = 1)", opt, text);
     a->n = (long)n;
+    return 0;
+}
+
+/* --zrange LO:HI: two finite numbers, LO below HI. */
+static int parse_zrange(const char *text, double *lo, double *hi)
+{
+    const char *colon = strchr(text, ':');
+    char part[2][64];
+    ss_error err;
+    if (!colon || (size_t)(colon - text) >= sizeof part[0] || strlen(colon + 1) >= sizeof part[1])
+        return cli_fail(CLI_EXIT_INPUT, "--zrange '%.60s': expected LO:HI, two finite numbers with LO below HI",
+                        text);
+    snprintf(part[0], sizeof part[0], "%.*s", (int)(colon - text), text);
+    snprintf(part[1], sizeof part[1], "%s", colon + 1);
+    if (ss_number_parse(part[0], lo, &err) || ss_number_parse(part[1], hi, &err))
+        return cli_fail(CLI_EXIT_INPUT, "--zrange '%.60s': %s; expected LO:HI, two finite numbers with LO below HI",
+                        text, err.message);
+    if (!(*lo < *hi))
+        return cli_fail(CLI_EXIT_INPUT, "--zrange '%.60s': LO must be below HI (LO:HI, two finite numbers)", text);
     return 0;
 }
 
@@ -396,7 +422,8 @@ int cli_cmd_map(int argc, char **argv)
     memset(&c, 0, sizeof c);
     axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
     double case_no = 1;
-    int quiet = 0, have_x = 0, have_y = 0, field = 0;
+    int quiet = 0, have_x = 0, have_y = 0, field = 0, zfixed = 0;
+    double zlo = 0.0, zhi = 0.0;
     const char *image = NULL;
     plot_format image_format = PLOT_PNG;
     for (int i = 1; i < argc; i++) {
@@ -419,6 +446,11 @@ int cli_cmd_map(int argc, char **argv)
             st = cli_number_option(argc, argv, &i, &case_no);
         } else if (strcmp(a, "--quiet") == 0) {
             quiet = 1;
+        } else if (strcmp(a, "--zrange") == 0) {
+            if (i + 1 >= argc)
+                return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);
+            st = parse_zrange(argv[++i], &zlo, &zhi);
+            zfixed = 1;
         } else if (strcmp(a, "--image") == 0 || strcmp(a, "--field") == 0) {
             if (i + 1 >= argc)
                 return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);
@@ -451,6 +483,9 @@ int cli_cmd_map(int argc, char **argv)
         return cli_fail(CLI_EXIT_INPUT, "map: give both --x KEY=LO:HI:N and --y KEY=LO:HI:N");
     if (strcmp(x.key, y.key) == 0)
         return cli_fail(CLI_EXIT_INPUT, "map: --x and --y sweep the same key %s", x.key);
+    if (zfixed && !image)
+        return cli_fail(CLI_EXIT_INPUT, "map: --zrange %g:%g needs --image FILE (it fixes the heat map's colour scale)",
+                        zlo, zhi);
     if ((double)x.n * (double)y.n > 1e9)
         return cli_fail(CLI_EXIT_INPUT, "map: %ld x %ld cells: at most 1e9", x.n, y.n);
     ss_config *base = NULL;
@@ -506,6 +541,14 @@ int cli_cmd_map(int argc, char **argv)
     for (long i = 0; !oom && x_text && i < x.n; i++) {
         x_value[i] = axis_value(&x, i);
         x_len[i] = cli_format_double(x_text + (size_t)i * NUMBER_ROOM, NUMBER_ROOM, x_value[i]);
+    }
+    /* the picture's words, from the config before it goes */
+    char xlabel[sizeof img.xlabel] = "", ylabel[sizeof img.ylabel] = "", caption[sizeof img.caption] = "";
+    if (!oom && image) {
+        const char *swept[2] = {x.key, y.key};
+        cli_map_axis_label(base, x.key, xlabel, sizeof xlabel);
+        cli_map_axis_label(base, y.key, ylabel, sizeof ylabel);
+        cli_map_caption(&c, base, &p, which, swept, caption, sizeof caption);
     }
     ss_config_free(&base);
     cli_output out;
@@ -604,9 +647,13 @@ int cli_cmd_map(int argc, char **argv)
     if (image) {
         /* The picture first: if it cannot be drawn, the CSV is not kept either. */
         const char *const *labels = cli_units_in_use()->field ? field_labels_field : field_labels;
-        snprintf(img.xlabel, sizeof img.xlabel, "%s", x.key);
-        snprintf(img.ylabel, sizeof img.ylabel, "%s", y.key);
+        snprintf(img.xlabel, sizeof img.xlabel, "%s", xlabel);
+        snprintf(img.ylabel, sizeof img.ylabel, "%s", ylabel);
+        snprintf(img.caption, sizeof img.caption, "%s", caption);
         snprintf(img.field, sizeof img.field, "%s", labels[field]);
+        img.zfixed = zfixed;
+        img.zlo = zlo;
+        img.zhi = zhi;
         if (map_distributed)
             snprintf(img.title, sizeof img.title, "%s; black: stick-slip boundary of distributed-string %s",
                      labels[field], map_windowed ? "runs (bisected)" : "verdicts (bisected)");

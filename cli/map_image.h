@@ -1,9 +1,12 @@
 /*
  * The stability map as a heat map (stickslip map --image): one field of the
  * map (the stick-slip severity index by default) over the two swept keys,
- * with the exact stick-slip boundary drawn over it. The grid kept for the
- * picture is at most 1000 x 1000 (larger maps are sampled), so memory stays
- * bounded however many cells the CSV has.
+ * with the exact stick-slip boundary drawn over it, its axes labelled with
+ * the swept quantities and a caption of the fixed parameters under the
+ * title. The colour scale runs from 0 to the field's largest value, or over
+ * a fixed range (--zrange) that clips the values outside it to its ends. The
+ * grid kept for the picture is at most 1000 x 1000 (larger maps are
+ * sampled), so memory stays bounded however many cells the CSV has.
  */
 #ifndef STICKSLIP_CLI_MAP_IMAGE_H
 #define STICKSLIP_CLI_MAP_IMAGE_H
@@ -19,7 +22,10 @@ typedef struct map_image {
     int gx, gy;         /* the picture's grid (<= MAP_IMAGE_MAX each) */
     double *value;      /* gx * gy, value[i * gy + j]; NAN where invalid */
     double x0, x1, y0, y1;
-    char xlabel[160], ylabel[160], title[256], field[64];
+    char xlabel[256], ylabel[256], title[256], field[64];
+    char caption[640];  /* the fixed parameters, PLplot text ("" for none) */
+    int zfixed;         /* 1: the colour scale is [zlo, zhi] (--zrange) */
+    double zlo, zhi;
     double *bx, *by;    /* boundary points, in map coordinates */
     long *brow;         /* the row (or -1 - column) each was found on */
     size_t nb, cap;

@@ -60,6 +60,8 @@ stickslip_test(test_chain_exact)
 add_test(NAME test_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 # map on the lumped string by verdicts, against cycle and long simulate runs.
 add_test(NAME test_map_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_map_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# map --image (issue 12): labelled axes, the caption of the fixed parameters, --zrange.
+add_test(NAME test_map_image COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_map_image.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_properties)
 stickslip_test(test_chain_verdict)
 # The distributed string (issue 11): quarter wave, frequency equations,
