@@ -71,6 +71,7 @@ static const char help[] =
     "  --zrange LO:HI        the heat map's colour scale fixed to LO..HI (finite, LO < HI; values\n"
     "                        outside take the colour of the nearer end), so that maps compare;\n"
     "                        default 0 to the field's largest value. Only with --image\n"
+    "  --size WxH, --dpi N   the image's page in px at 96 dpi and a PNG's resolution (plot --help)\n"
     "  --quiet               no progress bar on stderr\n"
     "%s";
 
@@ -422,7 +423,7 @@ int cli_cmd_map(int argc, char **argv)
     memset(&c, 0, sizeof c);
     axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
     double case_no = 1;
-    int quiet = 0, have_x = 0, have_y = 0, field = 0, zfixed = 0;
+    int quiet = 0, have_x = 0, have_y = 0, field = 0, zfixed = 0, page_given = 0, dpi_given = 0;
     double zlo = 0.0, zhi = 0.0;
     const char *image = NULL;
     plot_format image_format = PLOT_PNG;
@@ -446,6 +447,11 @@ int cli_cmd_map(int argc, char **argv)
             st = cli_number_option(argc, argv, &i, &case_no);
         } else if (strcmp(a, "--quiet") == 0) {
             quiet = 1;
+        } else if (strcmp(a, "--size") == 0 || strcmp(a, "--dpi") == 0) {
+            page_given = 1;
+            dpi_given |= a[2] == 'd';
+            if (cli_page_option(argc, argv, &i) < 0)
+                return CLI_EXIT_INPUT;
         } else if (strcmp(a, "--zrange") == 0) {
             if (i + 1 >= argc)
                 return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);
@@ -477,6 +483,11 @@ int cli_cmd_map(int argc, char **argv)
     }
     if (c.help)
         return cli_print_help(help, cli_config_help);
+    if (page_given && !image)
+        return cli_fail(CLI_EXIT_INPUT, "map: --size and --dpi are the page of --image FILE");
+    if (dpi_given && image_format != PLOT_PNG)
+        return cli_fail(CLI_EXIT_INPUT, "--dpi: the resolution of a PNG; %s is drawn to scale (--size sets its page)",
+                        plot_format_name(image_format));
     if (c.json)
         return cli_fail(CLI_EXIT_INPUT, "map: --json is not an option of map (it writes CSV)");
     if (!have_x || !have_y)

@@ -196,7 +196,7 @@ int cli_cmd_plot(int argc, char **argv)
     int timing = 0;
     double case_no = NAN;
     const char *what = NULL, *format = NULL, *title = NULL, *at = NULL;
-    const char *data = NULL, *x_col = NULL, *y_cols = NULL, *size = NULL, *dpi = NULL;
+    const char *data = NULL, *x_col = NULL, *y_cols = NULL, *dpi = NULL;
     const char *files[SS_MAX_CASES];
     size_t n_files = 0;
     for (int i = 1; i < argc; i++) {
@@ -229,10 +229,12 @@ int cli_cmd_plot(int argc, char **argv)
             st = text_option(argc, argv, &i, &x_col, "a column of --data's header (name or number)");
         else if (strcmp(a, "--y") == 0)
             st = text_option(argc, argv, &i, &y_cols, "columns of --data's header, separated by commas");
-        else if (strcmp(a, "--size") == 0)
-            st = text_option(argc, argv, &i, &size, "WxH in pixels");
-        else if (strcmp(a, "--dpi") == 0)
-            st = text_option(argc, argv, &i, &dpi, "a whole number, e.g. 300");
+        else if (strcmp(a, "--size") == 0 || strcmp(a, "--dpi") == 0) {
+            if (strcmp(a, "--dpi") == 0 && i + 1 < argc)
+                dpi = argv[i + 1];
+            if (cli_page_option(argc, argv, &i) < 0)
+                return CLI_EXIT_INPUT;
+        }
         else if (a[0] == '-' && a[1] != '\0')
             return cli_fail(CLI_EXIT_INPUT, "plot: unknown option '%.40s' (see stickslip plot --help)", a);
         else if (n_files == SS_MAX_CASES)
@@ -246,10 +248,6 @@ int cli_cmd_plot(int argc, char **argv)
         return cli_print_help(help, cli_config_help);
     if (c.json)
         return cli_fail(CLI_EXIT_INPUT, "plot: --json is not an option of plot (it draws a figure)");
-    if (size && cli_page_size_parse(size, cli_page_options()))
-        return CLI_EXIT_INPUT;
-    if (dpi && cli_page_dpi_parse(dpi, cli_page_options()))
-        return CLI_EXIT_INPUT;
     if ((x_col || y_cols) && !data)
         return cli_fail(CLI_EXIT_INPUT, "--%s: the column of --data FILE (a CSV of your own)", x_col ? "x" : "y");
     if (data)

@@ -29,6 +29,7 @@ static const char help[] =
     "  --duration S          length of each time history in seconds (default 20)\n"
     "  --dt S                sampling step in seconds (default 0.001)\n"
     "  --format pdf          the figures (Figs. 2-6 and a summary sheet, SVG and PNG) also as PDF\n"
+    "  --size WxH, --dpi N   the figures' page in px at 96 dpi and the PNGs' resolution\n"
     "%s";
 
 static int make_dir(const char *dir)
@@ -60,6 +61,11 @@ int cli_cmd_study(int argc, char **argv)
         if (r < 0)
             return CLI_EXIT_INPUT;
         if (r == 1)
+            continue;
+        int pg = cli_page_option(argc, argv, &i);
+        if (pg < 0)
+            return CLI_EXIT_INPUT;
+        if (pg == 1)
             continue;
         int st;
         if (strcmp(argv[i], "--duration") == 0)

@@ -19,6 +19,16 @@
 #define DEPTH_TIME_MAX_COLUMNS 1000
 #define DEPTH_TIME_MAX_ROWS 500
 
+/* The string's sections along the depth (their names from [section.N]
+ * name), drawn as boundaries in both pictures; at most DEPTH_MAX_SECTIONS
+ * (the first ones: a longer table is drawn without its lower boundaries). */
+#define DEPTH_MAX_SECTIONS 64
+typedef struct depth_sections {
+    size_t n;
+    double top[DEPTH_MAX_SECTIONS], bottom[DEPTH_MAX_SECTIONS]; /* md, in the pictures' length unit */
+    char name[DEPTH_MAX_SECTIONS][2 * SS_MAX_TEXT];             /* PLplot text (its '#' doubled) */
+} depth_sections;
+
 /* Profiles at the sample nearest each asked time (within half a sample). */
 typedef struct depth_profiles {
     size_t nodes;                    /* of the string */
@@ -28,6 +38,8 @@ typedef struct depth_profiles {
     double *torque, *speed;          /* [n * nodes]: profile p at [p * nodes + k]; N m, rad/s */
     unsigned char *stuck;            /* [n * nodes]: 1 where node k is stuck */
     char title[256];                 /* PLplot text */
+    int field;                       /* md in ft, torque in kft.lbf, speed in rpm (converted so) */
+    depth_sections sections;
 } depth_profiles;
 
 /* The speed over time (columns) and depth (rows). */
@@ -41,9 +53,12 @@ typedef struct depth_time {
     double *speed;         /* [gx * gy]: column i, row j at [i * gy + j]; rad/s */
     unsigned char *stuck;  /* [gx * gy], as speed: 1 stuck */
     char title[256];       /* PLplot text */
+    int field;             /* md in ft, speed in rpm (converted so) */
+    depth_sections sections;
 } depth_time;
 
-/* ---- filling them (depth_plot_data.c, the program) ---- */
+/* ---- filling them (depth_plot_data.c, the program; in the units of
+ * --units, SI unless field) ---- */
 
 struct cli_common;
 /* Friction case `case_index` of the distributed string of cfg (p its

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "figures.h"
 
 /* The string of case i on a grid dividing dt, and the title: the string,
  * then the case when the bit's friction or several cases make it matter.
@@ -26,6 +27,40 @@ static int build(const cli_common *c, const ss_config *cfg, const ss_params *p, 
         plot_dstring_case_label(p, *s, i, label, sizeof label);
     plot_dstring_title(c, *s, label, title, size);
     return 0;
+}
+
+/* The sections of cfg along the depth, in m. */
+static void sections_of(const ss_config *cfg, depth_sections *out)
+{
+    memset(out, 0, sizeof *out);
+    double md = 0.0;
+    for (size_t i = 0; i < DEPTH_MAX_SECTIONS; i++) {
+        ss_section sec;
+        ss_error err;
+        char name[SS_MAX_TEXT];
+        if (ss_config_section_at(cfg, i, &sec, name, sizeof name, &err) != SS_OK)
+            break;
+        cli_figures_escape(name, out->name[i], sizeof out->name[i]);
+        out->top[i] = md;
+        md += sec.length;
+        out->bottom[i] = md;
+        out->n = i + 1;
+    }
+}
+
+#define KFT_LBF 1355.8179483314004 /* N m: 1000 x 0.3048 m x 0.45359237 kg x 9.80665 m/s^2 */
+
+/* Multiplies v[0..n-1] by f. */
+static void scale(double *v, size_t n, double f)
+{
+    for (size_t i = 0; i < n; i++)
+        v[i] *= f;
+}
+
+static void sections_scale(depth_sections *s, double f)
+{
+    scale(s->top, s->n, f);
+    scale(s->bottom, s->n, f);
 }
 
 static int run_failed(const ss_params *p, size_t i, int rs, const ss_error *err)
@@ -90,6 +125,13 @@ int depth_profiles_simulate(depth_profiles *d, const cli_common *c, const ss_con
     if (d->n < n_times)
         return cli_fail(CLI_EXIT_INPUT, "--at %g: no sample of the run within half a --dt of it (the run ends at %g s)",
                         times[d->n], d->n ? d->t[d->n - 1] : 0.0);
+    sections_of(cfg, &d->sections);
+    if ((d->field = cli_units_in_use()->field)) {
+        scale(d->md, d->nodes, 1.0 / 0.3048);
+        scale(d->torque, cells, 1.0 / KFT_LBF);
+        scale(d->speed, cells, 60.0 / (2.0 * 3.14159265358979323846));
+        sections_scale(&d->sections, 1.0 / 0.3048);
+    }
     return 0;
 }
 
@@ -167,6 +209,12 @@ int depth_time_simulate(depth_time *d, const cli_common *c, const ss_config *cfg
     ss_dstring_free(&s);
     if (rs < 0)
         return run_failed(p, case_index, rs, &err);
+    sections_of(cfg, &d->sections);
+    if ((d->field = cli_units_in_use()->field)) {
+        scale(d->md, (size_t)d->gy, 1.0 / 0.3048);
+        scale(d->speed, cells, 60.0 / (2.0 * 3.14159265358979323846));
+        sections_scale(&d->sections, 1.0 / 0.3048);
+    }
     return 0;
 }
 

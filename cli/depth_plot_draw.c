@@ -18,7 +18,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#define MD_LABEL "measured depth md [m]"
 #define STUCK_CAPTION "heavy: stuck (the node held by its contact friction)"
 
 /* The page's text (title, case set) above the axes. */
@@ -56,15 +55,40 @@ static void extent(const double *v, size_t n, double *lo, double *hi)
         *lo = fmin(*lo, v[i]);
         *hi = fmax(*hi, v[i]);
     }
-    if (!(*hi > *lo)) {
-        double d = isfinite(*lo) && *lo != 0.0 ? 0.05 * fabs(*lo) : 1.0;
-        *lo = (isfinite(*lo) ? *lo : 0.0) - d;
-        *hi = (isfinite(*hi) ? *hi : 0.0) + d;
-        return;
+    if (!isfinite(*lo))
+        *lo = *hi = 0.0;
+    plot_widen(lo, hi, 0.05);
+}
+
+/* The axis labels in the pictures' units. */
+static const char *md_label(int field) { return field ? "measured depth md [ft]" : "measured depth md [m]"; }
+static const char *speed_label(int field) { return field ? "speed [rpm]" : "speed [rad/s]"; }
+
+/* The sections' boundaries across the current window (x0 .. x1, md y0 at
+ * the bottom .. y1 at the top), dashed, each section's name just below its
+ * top at the left when named is set and the section is long enough to hold
+ * it (3 % of the depth). */
+static void section_marks(const depth_sections *sec, double x0, double x1, double y0, double y1, int named,
+                          double text)
+{
+    plcol0(COL_STICK);
+    plot_line_width(1.0);
+    pllsty(2);
+    for (size_t i = 0; i + 1 < sec->n; i++) {
+        PLFLT lx[2] = {x0, x1}, ly[2] = {sec->bottom[i], sec->bottom[i]};
+        plline(2, lx, ly);
     }
-    double d = 0.05 * (*hi - *lo);
-    *lo -= d;
-    *hi += d;
+    pllsty(1);
+    if (named) {
+        plschr(0.0, 0.8 * text);
+        for (size_t i = 0; i < sec->n; i++) {
+            if (!(sec->bottom[i] - sec->top[i] > 0.03 * fabs(y0 - y1)))
+                continue;
+            plptex(x0 + 0.02 * (x1 - x0), sec->top[i] + 0.025 * (y0 - y1), 1.0, 0.0, 0.0, sec->name[i]);
+        }
+        plschr(0.0, text);
+    }
+    plcol0(COL_INK);
 }
 
 /* ---- profiles ---- */
@@ -76,9 +100,10 @@ typedef struct profile_page {
 
 static PLINT profile_colour(size_t p) { return (PLINT)(COL_FIRST_CURVE + p % PLOT_PALETTE_SIZE); }
 
-/* One panel: quantity q[p * nodes + k] of every profile against md. */
+/* One panel: quantity q[p * nodes + k] of every profile against md, the
+ * sections marked (named in the first). */
 static int profile_panel(const profile_page *pg, const double *q, double vx0, double vx1, double vy0, double vy1,
-                         const char *xlabel, double text)
+                         const char *xlabel, int named, double text)
 {
     const depth_profiles *d = pg->d;
     const size_t n = d->nodes;
@@ -92,6 +117,7 @@ static int profile_panel(const profile_page *pg, const double *q, double vx0, do
     plot_line_width(1.0);
     plbox("g", 0.0, 0, "g", 0.0, 0);
     double w = (vx1 - vx0) * pg->width_px, h = (vy1 - vy0) * pg->height_px;
+    section_marks(&d->sections, x0, x1, y0, y1, named, text);
     int failed = 0;
     for (size_t p = 0; p < d->n; p++) {
         const double *x = q + p * n;
@@ -108,7 +134,7 @@ static int profile_panel(const profile_page *pg, const double *q, double vx0, do
     plcol0(COL_INK);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     plmtex("b", 3.0, 0.5, 0.5, xlabel);
-    plmtex("l", 5.0, 0.5, 0.5, MD_LABEL);
+    plmtex("l", 5.0, 0.5, 0.5, md_label(d->field));
     return failed;
 }
 
@@ -151,8 +177,11 @@ static int draw_profiles(const void *ctx, double text, double width_px, double h
     profile_page pg = {d, width_px, height_px};
     pladv(0);
     const double y0 = 0.11, y1 = 0.86;
-    int failed = profile_panel(&pg, d->torque, 0.085, 0.39, y0, y1, "torque in the pipe above the node [N m]", text);
-    failed |= profile_panel(&pg, d->speed, 0.47, 0.775, y0, y1, "speed [rad/s]", text);
+    int failed = profile_panel(&pg, d->torque, 0.085, 0.39, y0, y1,
+                               d->field ? "torque in the pipe above the node [kft#[0x00b7]lbf]"
+                                        : "torque in the pipe above the node [N m]",
+                               1, text);
+    failed |= profile_panel(&pg, d->speed, 0.47, 0.775, y0, y1, speed_label(d->field), 0, text);
     stuck_strip(d, 0.79, 0.79 + 0.012 * (double)(d->n + 1), y0, y1, text);
     titles("Depth profiles of the distributed string", d->title, text, y1);
     /* legend: the times, then what heavy means */
@@ -263,13 +292,15 @@ static int draw_depth_time(const void *ctx, double text, double width_px, double
             j = e + 1;
         }
     }
-    free(xc);
+    const double md_bottom = yc[gy], md_top = yc[0];
     free(yc);
+    section_marks(&d->sections, xc[0], t1, md_bottom, md_top, 1, text);
+    free(xc);
     plcol0(COL_INK);
     plot_line_width(1.0);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     plmtex("b", 3.0, 0.5, 0.5, "time t [s]");
-    plmtex("l", 5.0, 0.5, 0.5, MD_LABEL);
+    plmtex("l", 5.0, 0.5, 0.5, md_label(d->field));
     char sampled[200];
     snprintf(sampled, sizeof sampled, "black: stuck; %d of %zu nodes, every %ld%s sample (%d columns)", gy, d->nodes,
              d->sample_every, d->sample_every == 1 ? "" : d->sample_every == 2 ? "nd" : d->sample_every == 3 ? "rd" : "th",
@@ -279,7 +310,7 @@ static int draw_depth_time(const void *ctx, double text, double width_px, double
     titles("Speed of the distributed string over time and depth", d->title, text, vy1 + 0.04);
     plvpor(vx0, vx1, vy0, vy1);
     plwind(0.0, 1.0, 0.0, 1.0);
-    plot_colorbar("speed [rad/s]", lo, hi);
+    plot_colorbar(speed_label(d->field), lo, hi);
     return 0;
 }
 

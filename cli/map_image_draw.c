@@ -161,7 +161,7 @@ static int draw_map(const void *ctx, double text, double width_px, double height
             }
     }
     plcol0(COL_INK);
-    plwidth(1.0);
+    plot_line_width(1.0);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     pllab(m->xlabel, m->ylabel, "");
     /* upwards from the plot: the marks' key, the caption, the title */
@@ -176,7 +176,7 @@ static int draw_map(const void *ctx, double text, double width_px, double height
     }
     plmtex("t", line + 0.2, 0.5, 0.5, m->title);
     /* the boundary: dots, joined along runs of rows that cross it once */
-    plwidth(2.0);
+    plot_line_width(2.0);
     size_t prev = (size_t)-1, prev2 = (size_t)-1; /* the two row points before k */
     for (size_t k = 0; k < m->nb; k++) {
         PLFLT x = m->bx[k], y = m->by[k];
@@ -195,7 +195,7 @@ static int draw_map(const void *ctx, double text, double width_px, double height
         prev2 = prev;
         prev = k;
     }
-    plwidth(1.0);
+    plot_line_width(1.0);
     plot_colorbar(m->field, vmin, vmax);
     return 0;
 }

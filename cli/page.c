@@ -65,3 +65,17 @@ int cli_page_dpi_parse(const char *text, plot_page *pg)
     pg->dpi = (double)d;
     return 0;
 }
+
+int cli_page_option(int argc, char **argv, int *i)
+{
+    const char *a = argv[*i];
+    int size = strcmp(a, "--size") == 0;
+    if (!size && strcmp(a, "--dpi") != 0)
+        return 0;
+    if (*i + 1 >= argc) {
+        cli_fail(CLI_EXIT_INPUT, "option %s needs a value: %s", a, size ? "WxH in pixels" : "a whole number, e.g. 300");
+        return -1;
+    }
+    const char *v = argv[++*i];
+    return (size ? cli_page_size_parse(v, &page) : cli_page_dpi_parse(v, &page)) ? -1 : 1;
+}

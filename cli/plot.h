@@ -163,6 +163,9 @@ const plot_page *plot_page_in_use(void);
  * into the page; exit status, errors name the option (cmd_plot.c). */
 int cli_page_size_parse(const char *text, plot_page *page);
 int cli_page_dpi_parse(const char *text, plot_page *page);
+/* Tries argv[*i] as --size or --dpi (consuming its value) into the page in
+ * use: 1 if it was one, 0 if not, -1 on an error (reported). */
+int cli_page_option(int argc, char **argv, int *i);
 
 /* Colour-map-0 entries every page has (set by the guards above): the
  * curves' palette is COL_FIRST_CURVE + i, i < PLOT_PALETTE_SIZE. */

@@ -219,6 +219,8 @@ static void drive_text(const ss_drive *d, char *out, size_t size)
 {
     if (d->mode == SS_DRIVE_SPEED)
         snprintf(out, size, "speed drive %.6g rpm", d->speed * 60.0 / (2.0 * PLOT_PI));
+    else if (d->mode == SS_DRIVE_TORQUE && cli_units_in_use()->field)
+        snprintf(out, size, "torque drive %.6g kft#[0x00b7]lbf", d->torque * cli_units_in_use()->torque);
     else if (d->mode == SS_DRIVE_TORQUE)
         snprintf(out, size, "torque drive %.6g N m", d->torque);
     else
@@ -246,8 +248,10 @@ void plot_dstring_title(const cli_common *c, const ss_dstring *s, const char *wh
         snprintf(bit, sizeof bit, "bit on bottom, %s friction", ss_friction_law_of(&s->bit)->name);
     else
         snprintf(bit, sizeof bit, "bit off bottom");
-    if (snprintf(out, size, "%s: distributed string, %zu nodes (%.4g m), %s, %s%s%s", source, s->nodes,
-                 s->md[s->nodes - 1], drive, bit, what && *what ? "; " : "", what ? what : "") >= (int)size &&
+    const cli_units *u = cli_units_in_use();
+    if (snprintf(out, size, "%s: distributed string, %zu nodes (%.5g %s), %s, %s%s%s", source, s->nodes,
+                 s->md[s->nodes - 1] * u->length, u->field ? "ft" : "m", drive, bit, what && *what ? "; " : "",
+                 what ? what : "") >= (int)size &&
         size > 4)
         snprintf(out + size - 4, 4, "...");
 }

@@ -1111,6 +1111,20 @@ def test_data():
                             "-o", out])
     png = read_png(out)
     check("--size 800x400 --dpi 144: 1200 x 600 pixels", png and png[:2] == (1200, 600), png and png[:2])
+    # the same page options on map --image and the study: the PNG grows by dpi/96 from its own size
+    sizes = []
+    for extra in ([], ["--dpi", "144"]):
+        out = os.path.join(d, "map%d.png" % len(extra))
+        run_ok("map --image " + " ".join(extra), ["map", "--x", "friction.mu_s=0.6:1:4", "--y", "drive.rpm=40:120:3",
+               "--quiet", "--image", out, "-o", os.path.join(d, "map.csv")] + extra)
+        sizes.append((read_png(out) or (0, 0))[:2])
+    check("map --image --dpi 144: 1.5 times the pixels of the default", sizes[1] == (round(sizes[0][0] * 1.5),
+          round(sizes[0][1] * 1.5)) and sizes[0][0] > 0, sizes)
+    run_ok("study --dpi 48", ["-o", os.path.join(d, "study48"), "--duration", "2", "--dpi", "48"])
+    png = read_png(os.path.join(d, "study48", "summary.png"))
+    check("study --dpi 48: the summary sheet at half its 1500 x 960", png and png[:2] == (750, 480), png and png[:2])
+    expect_error("map --dpi without --image", ["map", "--x", "friction.mu_s=0.6:1:2", "--y", "drive.rpm=40:120:2",
+                 "--dpi", "144"], 2, ["--image"])
     # errors
     bad = os.path.join(d, "bad.csv")
     write(bad, "t [s],v [rpm]\n0,1\n1,abc\n")
@@ -1148,6 +1162,39 @@ def test_data():
                      ["--dpi '%s'" % dpi])
     expect_error("--dpi with SVG", ["plot", "--dpi", "300", "-o", os.path.join(d, "s.svg")], 2, ["--dpi", "PNG"])
 
+
+def test_depth_units_sections():
+    """The distributed string's depth pictures in field units and with the
+    string's sections: examples/rig-tables.ini reads its string from
+    examples/rig-bha.csv, whose two components are named there and meet at
+    7447.5 ft; the profile and depth-time pictures name both, draw the
+    boundary at that depth (read back through the md tick labels), and say
+    ft, rpm and kft.lbf under --units field."""
+    d = fresh_dir("depth-units")
+    cfg = os.path.join(os.path.dirname(NLC), "rig-tables.ini")
+    prof, dt = os.path.join(d, "profile.svg"), os.path.join(d, "depth-time.svg")
+    run_ok("plot --what profile --units field", ["plot", "-c", cfg, "--duration", "3", "--dt", "0.01", "--what",
+           "profile", "--at", "1,3", "--units", "field", "-o", prof])
+    run_ok("plot --what depth-time --units field", ["plot", "-c", cfg, "--duration", "3", "--dt", "0.01", "--what",
+           "depth-time", "--units", "field", "-o", dt])
+    for name, path in (("profile", prof), ("depth-time", dt)):
+        svg = Svg(path)
+        texts = svg.text_list() if svg.ok else []
+        check("%s: the sections named from the string's table" % name,
+              "drill pipe 5 1/2 in" in texts and "drill collars 8 in" in texts, repr(texts))
+        check("%s: md in ft, speed in rpm" % name, "measured depth md [ft]" in texts and "speed [rpm]" in texts,
+              repr(texts))
+        # the boundary: a dashed line in the stick colour at 7447.5 ft
+        ys = tick_axes(svg, lambda x, y: x < 0.4 * float(svg.width.rstrip("pt")))[1]
+        fy = fit(ys)
+        levels = {round(fy(p[0][1]), 0) for c, p in svg.polylines if c == STICK_COLOUR and p[0][1] == p[-1][1]}
+        check("%s: the boundary between the sections at 7447.5 ft" % name,
+              any(abs(v - 7447.5) < 15 for v in levels), (levels, ys[:2]))
+    texts = Svg(prof).text_list()
+    check("profile --units field: torque in kft.lbf", any("[kft\u00b7lbf]" in t for t in texts), repr(texts))
+    check("profile --units field: the string's length in ft in the title",
+          any("nodes (8202.1 ft)" in t for t in texts), repr(texts))
+
 def test_stdin():
     d = fresh_dir("stdin")
     for mode in ("devnull", "closed", "pipe"):
@@ -1172,7 +1219,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="stickslip-plot-") as tmp:
         TMP = tmp
         for t in (test_study, test_svg_golden, test_summary, test_reproducible, test_png, test_csv_input,
-                  test_errors, test_lumped, test_distributed, test_rig_and_units, test_data, test_stdin):
+                  test_errors, test_lumped, test_distributed, test_rig_and_units, test_data, test_depth_units_sections, test_stdin):
             if STUDY is None and t is not test_study:
                 check(t.__name__ + ": needs the study's figures", False)
                 continue
