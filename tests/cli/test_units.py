@@ -298,6 +298,24 @@ def main():
             a = json.loads(run(*args, "-c", field))
             b = json.loads(run(*args, "-c", si))
             worst.append(same_json(a, b, " ".join(args)))
+        # the other commands on the same twins: critical, the study, a map, a figure
+        for args in (["critical", "--json"], ["critical", "--json", "--param", "drive.rpm"]):
+            worst.append(same_json(json.loads(run(*args, "-c", field)), json.loads(run(*args, "-c", si)),
+                                   " ".join(args)))
+        study = [json.loads(run("study", "--json", "-c", cfg, "-o", os.path.join(tmp, "study-" + name),
+                                "--duration", "2", "--dt", "0.01")) for name, cfg in (("f", field), ("s", si))]
+        worst.append(same_json(study[0], study[1], "study --json"))
+        grid = ["map", "--x", "friction.mu_s=0.6:0.9:4", "--y", "bit.wob=100e3:200e3:3"]
+        diff = csv_difference(run(*grid, "-c", field), run(*grid, "-c", si), "map")
+        check(diff <= 1e-9, f"map: field and SI cells differ by {diff:.3g}")
+        worst.append(diff)
+        svgs = []
+        for cfg in (field, si):
+            path = os.path.join(tmp, "fig-%d.svg" % len(svgs))
+            run("plot", "-c", cfg, "--what", "velocity", "--title", "T", "--duration", "5", "-o", path)
+            with open(path) as f:
+                svgs.append(f.read())
+        check(svgs[0] == svgs[1], "plot: the field config's figure is the SI twin's, byte for byte")
         # the deviated well in field units: survey in feet, mud in ppg, pipe in inches
         well = [
             ("string", "model", "distributed", "distributed"),
