@@ -23,6 +23,11 @@ echo "$out"
 # Table 1 (Tang et al. 2015): period 4.51 s for mu_S = 0.85; Sect. 4: 0.236.
 echo "$out" | grep -q "period 4.51" || { echo "unexpected period"; exit 1; }
 echo "$out" | grep -q "critical mu_S - mu_K = 0.236" || { echo "unexpected critical difference"; exit 1; }
+# The README's line for the shared library, with the rpath it gives for a
+# prefix that is not a system directory: runs without LD_LIBRARY_PATH.
+cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/library.c" $(pkg-config --cflags stickslip) \
+    $(pkg-config --libs stickslip) -Wl,-rpath,"$(pkg-config --variable=libdir stickslip)" -o "$prefix/library-shared"
+env -u LD_LIBRARY_PATH "$prefix/library-shared" | grep -q "period 4.51" || { echo "the shared-library example failed"; exit 1; }
 # The lumped string needs LAPACK and CVODE: pkg-config --static lists them.
 cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/chain.c" $(pkg-config --cflags stickslip) \
     "$(pkg-config --variable=libdir stickslip)/libstickslip.a" $(pkg-config --static --libs-only-other --libs-only-l stickslip | sed 's/-lstickslip//') \
@@ -34,6 +39,7 @@ echo "$out" | grep -q "stick-slip yes, period 8.31" || { echo "unexpected lumped
 "$prefix/bin/stickslip" --version
 # The installed program finds its plotting module (LIBDIR/stickslip/) and draws.
 [ -n "$(find "$prefix" -path '*/stickslip/stickslip-plot.so')" ] || { echo "no plotting module installed"; exit 1; }
-"$prefix/bin/stickslip" plot --what phase -o "$prefix/phase.svg" </dev/null
+# Without LD_LIBRARY_PATH: the program needs no library of the prefix.
+env -u LD_LIBRARY_PATH "$prefix/bin/stickslip" plot --what phase -o "$prefix/phase.svg" </dev/null
 grep -q "</svg>" "$prefix/phase.svg" || { echo "the installed program drew no figure"; exit 1; }
 echo "1 passed, 0 failed"
