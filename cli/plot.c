@@ -493,22 +493,33 @@ static void draw_legend(const plot_set *set, PLINT position, double x, double y,
     plot_legend(labels, set->n, position, x, y, line_length, text_scale);
 }
 
-/* A figure on a page of its own: titles above, legend right of the axes
- * (never over a curve). */
-static void draw_single(page *pg, const plot_set *set, plot_figure f)
+/* The page's title and, under it, the case set, in the band above y1. */
+static void page_titles(const page *pg, const plot_set *set, plot_figure f, double y1)
 {
-    pladv(0);
-    const double x0 = 0.095, x1 = 0.775, y0 = 0.105, y1 = 0.875;
-    draw_axes(pg, set, f, x0, x1, y0, y1, 0);
     plvpor(0.0, 1.0, y1, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);
     plschr(0.0, 1.15 * pg->text);
     plmtex("t", -1.7, 0.5, 0.5, caption(set, f));
     plschr(0.0, 0.9 * pg->text);
     plmtex("t", -3.6, 0.5, 0.5, set->title);
+}
+
+/* The legend right of axes ending at x1, from y1 down (never over a curve). */
+static void legend_beside(const page *pg, const plot_set *set, double x1, double y0, double y1)
+{
     plvpor(x1 + 0.015, 0.995, y0, y1);
     plwind(0.0, 1.0, 0.0, 1.0);
     draw_legend(set, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.0, 0.0, 0.2, 0.95 * pg->text);
+}
+
+/* A figure on a page of its own: titles above, legend right of the axes. */
+static void draw_single(page *pg, const plot_set *set, plot_figure f)
+{
+    pladv(0);
+    const double x0 = 0.095, x1 = 0.775, y0 = 0.105, y1 = 0.875;
+    draw_axes(pg, set, f, x0, x1, y0, y1, 0);
+    page_titles(pg, set, f, y1);
+    legend_beside(pg, set, x1, y0, y1);
 }
 
 /* The summary sheet: the five figures as panels in two rows of three, the
@@ -553,15 +564,8 @@ static void draw_rig(page *pg, const plot_set *set)
         plmtex("t", 1.0, 0.5, 0.5, title);
     }
     double top = bottom + 2 * (height + gap) + height;
-    plvpor(0.0, 1.0, top, 1.0);
-    plwind(0.0, 1.0, 0.0, 1.0);
-    plschr(0.0, 1.15 * pg->text);
-    plmtex("t", -1.6, 0.5, 0.5, caption(set, PLOT_RIG));
-    plschr(0.0, 0.9 * pg->text);
-    plmtex("t", -3.4, 0.5, 0.5, set->title);
-    plvpor(x1 + 0.015, 0.995, top - height, top);
-    plwind(0.0, 1.0, 0.0, 1.0);
-    draw_legend(set, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.0, 0.0, 0.2, 0.95 * pg->text);
+    page_titles(pg, set, PLOT_RIG, top);
+    legend_beside(pg, set, x1, top - height, top);
 }
 
 /* ---- PLplot, kept from exiting or prompting ---- */

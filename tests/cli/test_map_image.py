@@ -27,11 +27,13 @@ import os
 import subprocess
 import sys
 import tempfile
-import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from clitest import BIN, SRC, check, finish, run  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plot"))
+from svg_page import SvgPage  # noqa: E402
 
 PAPER_INI = os.path.join(SRC, "tests", "cli", "configs", "paper.ini")
 MU_S_GRID = "friction.mu_s=0.55:1.0:10"
@@ -62,34 +64,8 @@ def key_unit(key):
     return None
 
 
-class Svg:
-    """Texts (x, y, content) and filled polylines (fill, bounding box) of a
-    PLplot svg page, in the page frame (y up, as PLplot draws)."""
-
-    def __init__(self, path):
-        self.texts, self.fills = [], []
-        root = ET.parse(path).getroot()
-        for e in root.iter():
-            tag = e.tag.split("}")[-1]
-            if tag == "text":
-                m = [float(v) for v in e.get("transform").replace("matrix(", "").rstrip(")").split()]
-                self.texts.append((m[4], m[5], "".join(e.itertext())))
-            elif tag == "polyline" and e.get("fill", "none") != "none":
-                pts = [tuple(float(v) for v in p.split(",")) for p in e.get("points").split()]
-                xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-                self.fills.append((e.get("fill").upper(), min(xs), max(xs), min(ys), max(ys)))
-
-    def text_list(self):
-        return [t for _, _, t in self.texts]
-
-    def numbers(self):
-        out = []
-        for x, y, t in self.texts:
-            try:
-                out.append((x, y, float(t)))
-            except ValueError:
-                pass
-        return out
+class Svg(SvgPage):
+    """A map's page (tests/plot/svg_page.py): its colour bar and its cells."""
 
     def colorbar_ticks(self):
         """The tick labels of the colour bar: the column of numbers furthest right."""

@@ -48,6 +48,9 @@ import tempfile
 import xml.etree.ElementTree as ET
 import zlib
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from svg_page import SvgPage  # noqa: E402
+
 if len(sys.argv) != 2:
     sys.stderr.write("usage: test_plot.py STICKSLIP_BINARY\n")
     sys.exit(2)
@@ -185,28 +188,8 @@ def fresh_dir(name):
 
 # ---------------------------------------------------------------- SVG reading
 
-class Svg:
-    """The pieces of a PLplot svg page: polylines (colour, points) in drawing
-    order and texts (anchor position, content), all in the page frame."""
-
-    def __init__(self, path):
-        self.ok = False
-        self.polylines, self.texts = [], []
-        try:
-            root = ET.parse(path).getroot()
-        except (OSError, ET.ParseError) as exc:
-            self.error = str(exc)
-            return
-        self.width, self.height = root.get("width"), root.get("height")
-        for e in root.iter():
-            tag = e.tag.replace(SVG_NS, "")
-            if tag == "polyline":
-                pts = [tuple(float(v) for v in p.split(",")) for p in e.get("points").split()]
-                self.polylines.append((e.get("stroke").upper(), pts))
-            elif tag == "text":
-                m = [float(v) for v in e.get("transform").replace("matrix(", "").rstrip(")").split()]
-                self.texts.append((m[4], m[5], "".join(e.itertext())))
-        self.ok = True
+class Svg(SvgPage):
+    """A figure's page (svg_page.py) and the curves of its axes."""
 
     def curves(self):
         """The curves of each set of axes, as cli/plot.c draws them: after the
@@ -235,18 +218,6 @@ class Svg:
                 self.after_curves = i
             panels.append(panel)
         return panels
-
-    def text_list(self):
-        return [t for _, _, t in self.texts]
-
-    def numbers(self):
-        out = []
-        for x, y, t in self.texts:
-            try:
-                out.append((x, y, float(t)))
-            except ValueError:
-                pass
-        return out
 
 
 def tick_axes(svg, region=None):
