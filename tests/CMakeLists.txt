@@ -55,6 +55,9 @@ stickslip_test(test_chain_cvode)
 # The lumped string through the CLI (issue 6): lumping, frequencies, gains,
 # CSV history, cycle paths, map, critical, the Navarro-Lopez & Cortes case.
 add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lumped.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# The top drive's controllers (issue 13): SoftSpeed's gains in closed form, its cure of stick-slip
+# that the stiff drive shows.
+add_test(NAME test_control COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_control.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_exact)
 # Verdicts of the lumped string through the CLI (issue 10 §1).
 add_test(NAME test_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})

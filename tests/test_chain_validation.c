@@ -278,6 +278,77 @@ static void test_lumping_and_tuning(void)
     ss_config_free(&cfg);
 }
 
+/* The lumped string of the paper's case under a PI drive of 500 kg m^2
+ * with the pairs given on top: ss_config_chain's status, the chain in *out
+ * (or NULL), the error's key in key. */
+static int pi_chain(const char *const (*pairs)[2], size_t n, ss_chain **out, char *key, size_t key_size)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    ss_config_load_paper(cfg, &err);
+    const char *const kv[][2] = {{"string.model", "lumped"}, {"string.elements", "37"}, {"drive.mode", "pi"},
+                                 {"drive.inertia", "500"},   {"bit.inertia", "25"}};
+    for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
+        CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
+    for (size_t i = 0; i < n; i++)
+        CHECK(ss_config_set(cfg, pairs[i][0], pairs[i][1], &err) == SS_OK, "%s", err.message);
+    *out = NULL;
+    int st = ss_config_chain(cfg, 0, out, &err);
+    snprintf(key, key_size, "%s", st ? err.key : "");
+    ss_config_free(&cfg);
+    return st;
+}
+
+/* SoftSpeed with its target explicit (docs/control.md): kp = a Z, ki =
+ * J_td w_t^2 with w_t = 2 pi f, so that the drive's impedance kp + i (w J -
+ * ki / w) is the real a Z at w_t; and the soft keys refused where nothing
+ * soft is tuned. */
+static void test_softspeed_tuning(void)
+{
+    const double z = pi * (pow(0.127, 4) - pow(0.1086, 4)) / 32.0 * sqrt(80e9 * 7850.0), wt = 2.0 * pi * 0.2;
+    char key[64];
+    ss_chain *ch;
+    const char *const soft[][2] = {{"drive.tuning", "softspeed"}, {"drive.tune_frequency", "0.2 Hz"},
+                                   {"drive.impedance_fraction", "0.5"}};
+    CHECK(pi_chain(soft, 3, &ch, key, sizeof key) == SS_OK, "softspeed: %s", key);
+    if (ch) {
+        CHECK_REL(ch->drive.kp, 0.5 * z, 1e-13, "softspeed kp = a Z");
+        CHECK_REL(ch->drive.ki, ch->inertia[0] * wt * wt, 1e-13, "softspeed ki = J_td w_t^2 (the drive node's inertia)");
+        CHECK(fabs(wt * ch->inertia[0] - ch->drive.ki / wt) <= 1e-12 * ch->drive.ki / wt,
+              "the drive's reactance vanishes at w_t");
+    }
+    ss_chain_free(&ch);
+    const char *const mhz[][2] = {{"drive.tune_frequency", "200 mHz"}};
+    CHECK(pi_chain(mhz, 1, &ch, key, sizeof key) == SS_OK, "soft, 200 mHz: %s", key);
+    if (ch) {
+        CHECK_REL(ch->drive.kp, z, 1e-13, "soft kp = Z (a = 1)");
+        CHECK_REL(ch->drive.ki, ch->inertia[0] * wt * wt, 1e-13, "soft ki at 200 mHz = 0.2 Hz");
+    }
+    ss_chain_free(&ch);
+    const char *const kp_given[][2] = {{"drive.kp", "1000"}, {"drive.tune_frequency", "0.2"}};
+    CHECK(pi_chain(kp_given, 2, &ch, key, sizeof key) == SS_OK, "kp given, ki tuned: %s", key);
+    if (ch) {
+        CHECK(ch->drive.kp == 1000.0, "kp as given");
+        CHECK_REL(ch->drive.ki, ch->inertia[0] * wt * wt, 1e-13, "ki = J_td w_t^2 beside a given kp");
+    }
+    ss_chain_free(&ch);
+    const struct {
+        const char *const pairs[2][2];
+        size_t n;
+        const char *key;
+    } refused[] = {
+        {{{"drive.tuning", "stiff"}, {"drive.tune_frequency", "0.2"}}, 2, "drive.tune_frequency"},
+        {{{"drive.kp", "1000"}, {"drive.impedance_fraction", "0.5"}}, 2, "drive.impedance_fraction"},
+        {{{"drive.ki", "1000"}, {"drive.tune_frequency", "0.2"}}, 2, "drive.tune_frequency"},
+    };
+    for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++) {
+        int st = pi_chain(refused[i].pairs, refused[i].n, &ch, key, sizeof key);
+        CHECK(st == SS_ERR_INPUT && strcmp(key, refused[i].key) == 0, "refused case %zu: status %d key %s", i, st,
+              key);
+        ss_chain_free(&ch);
+    }
+}
+
 /* A uniform chain of n nodes turned at 1 rad/s against a Coulomb bit. */
 static ss_chain *uniform_chain(size_t n)
 {
@@ -378,6 +449,7 @@ int main(void)
     test_path_choice();
     test_handover();
     test_lumping_and_tuning();
+    test_softspeed_tuning();
     test_one_element_is_the_pendulum("kelvin-voigt", "0.85");
     test_one_element_is_the_pendulum("kelvin-voigt", "0.65");
     test_one_element_is_the_pendulum("viscous-bit", "0.8");

@@ -72,6 +72,8 @@ int main(void)
         {"section.1.shear_modulus", "11.5e6 psi", 11.5e6 * lbf / (in * in)},
         {"friction.mu_s", "85 %", 0.85},
         {"section.1.length", "3000", 3000.0}, /* no unit: the key's SI unit */
+        {"drive.tune_frequency", "200 mHz", 0.2},
+        {"drive.tune_frequency", "0.2 1/s", 0.2},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         double got = value_of(cases[i].key, cases[i].text);
@@ -100,6 +102,11 @@ int main(void)
     expect_error("section.1.od", "5 kg", "'kg' is not a length (section.1.od is in m)");
     expect_error("bit.wob", "35 klbf.ft", "is not a force");
     expect_error("drive.rpm", "120 ft", "is not an angular speed");
+    /* UDUNITS-2 counts the radian as 1: a cycle (Hz) and a radian would mix up by 2 pi */
+    expect_error("drive.rpm", "2 Hz", "2 pi");
+    expect_error("drive.tune_frequency", "1.26 rad/s", "2 pi");
+    expect_error("drive.tune_frequency", "12 rpm", "2 pi");
+    expect_error("friction.stribeck_speed", "0.5 1/s", "2 pi");
     expect_error("drive.torque", "15 klbf", "is not a torque");
     expect_error("friction.mu_k", "0.5 m", "is not a plain number");
     expect_error("section.1.length", "3 blorg", "unknown unit 'blorg'");

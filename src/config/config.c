@@ -344,7 +344,7 @@ static int name_allowed(size_t id, const char *name)
     static const char *const string_models[] = {"pendulum", "lumped", "distributed", NULL};
     static const char *const booleans[] = {"true", "false", NULL};
     static const char *const drive_modes[] = {"speed", "torque", "pi", NULL};
-    static const char *const tunings[] = {"soft", "stiff", NULL};
+    static const char *const tunings[] = {"soft", "softspeed", "stiff", NULL};
     static const char *const methods[] = {"auto", "exact", "cvode", NULL};
     static const char *const unit_systems[] = {"si", "field", NULL};
     const char *const *names = NULL;

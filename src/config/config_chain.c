@@ -10,12 +10,14 @@
  *  - string.mass_damping alpha adds alpha J_i from every node below the
  *    drive to the ground: with kelvin-voigt this is Rayleigh damping
  *    alpha M + beta K, beta = c/K.
- *  - the PI drive's soft tuning is the impedance match of the
- *    "soft torque" idea: kp = Z = J_p sqrt(G rho) of the top section, and
- *    ki = J_td w1^2, which cancels the drive inertia's reactance at w1, the
- *    string's first natural frequency with the drive held and the bit free;
- *    stiff is kp = 100 Z (the drive reflects 98 % of a torsional wave) and
- *    ki = kp w1.
+ *  - the PI drive's soft (= softspeed) tuning is the impedance match of the
+ *    "soft torque" idea (docs/control.md): kp = a Z, Z = J_p sqrt(G rho) of
+ *    the top section, a = drive.impedance_fraction (1), and ki = J_td w_t^2,
+ *    which cancels the drive inertia's reactance at w_t = 2 pi
+ *    drive.tune_frequency, by default w1, the string's first natural
+ *    frequency with the drive held and the bit free; there the drive is a
+ *    damper a Z and reflects (1 - a)/(1 + a) of a wave. stiff is kp = 100 Z
+ *    (the drive reflects 98 % of a torsional wave) and ki = kp w1.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -147,15 +149,34 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     }
     d->mode = SS_DRIVE_PI;
     int kp_set = ss_config_is_set(cfg, "drive.kp"), ki_set = ss_config_is_set(cfg, "drive.ki");
-    double w1 = 0.0;
-    if (!kp_set || !ki_set) {
-        int st = first_mode(ctx, &w1, err);
+    const char *tuning = ss_config_name(cfg, SS_SET_DRIVE_TUNING);
+    int stiff = strcmp(tuning, "stiff") == 0;
+    int f_set = ss_config_is_set(cfg, "drive.tune_frequency"), a_set = ss_config_is_set(cfg, "drive.impedance_fraction");
+    /* the soft keys tune what the gains given leave to tune, and only soft ones */
+    if ((f_set || a_set) && (stiff || (kp_set && ki_set)))
+        return ss_error_set(err, SS_ERR_INPUT, f_set ? "drive.tune_frequency" : "drive.impedance_fraction",
+                            "drive.%s tunes a soft PI (drive.tuning = soft or softspeed%s); %s",
+                            f_set ? "tune_frequency" : "impedance_fraction", stiff ? "" : ", without both gains",
+                            stiff ? "drive.tuning = stiff has its own rule" : "drive.kp and drive.ki are both given");
+    if (a_set && kp_set)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.impedance_fraction",
+                            "drive.impedance_fraction sets kp = a Z; drive.kp is given too: give one of them");
+    if (f_set && ki_set)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.tune_frequency",
+                            "drive.tune_frequency sets ki = J_td (2 pi f)^2; drive.ki is given too: give one of them");
+    /* the frequency the drive is tuned to: the given one, else the
+     * string's first mode (drive held, bit free: the stick-slip mode) */
+    double w = 0.0;
+    if ((!kp_set || !ki_set) && f_set) {
+        w = 2.0 * 3.14159265358979323846 * ss_config_value_or(cfg, SS_SET_DRIVE_TUNE_FREQUENCY, 0.0);
+    } else if (!kp_set || !ki_set) {
+        int st = first_mode(ctx, &w, err);
         if (st)
             return st;
     }
-    int stiff = strcmp(ss_config_name(cfg, SS_SET_DRIVE_TUNING), "stiff") == 0;
-    d->kp = kp_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : 1.0) * impedance;
-    d->ki = ki_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w1 : drive_inertia * w1 * w1;
+    double a = ss_config_value_or(cfg, SS_SET_DRIVE_IMPEDANCE_FRACTION, 1.0);
+    d->kp = kp_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : a) * impedance;
+    d->ki = ki_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w : drive_inertia * w * w;
     return SS_OK;
 }
 

@@ -112,6 +112,19 @@ static int unit_text_ok(const char *t)
     return 1;
 }
 
+/* Whether a unit's text names an angle (rad, rev, rpm, deg, a degree sign):
+ * UDUNITS-2 counts the radian as the number 1, so "1 Hz" would convert to
+ * "1 rad/s" and "1 rad/s" to "1 Hz" - a cycle and a radian mixed up by 2 pi.
+ * An angular unit converts only to another angular one. */
+static int names_angle(const char *unit)
+{
+    static const char *const angles[] = {"rad", "rev", "rpm", "deg", "\xc2\xb0", "arcmin", "arcsec"};
+    for (size_t i = 0; i < sizeof angles / sizeof angles[0]; i++)
+        if (strstr(unit, angles[i]))
+            return 1;
+    return 0;
+}
+
 int ss_units_convert(const ss_units *u, const char *key, const char *text, double value, const char *from, const char *to,
                      double *out, ss_error *err)
 {
@@ -151,6 +164,16 @@ int ss_units_convert(const ss_units *u, const char *key, const char *text, doubl
     }
     if (status == 3)
         return ss_error_set(err, SS_ERR_INPUT, k, "%s: its unit '%s' is unknown to UDUNITS-2", what, to);
+    /* convertible for UDUNITS-2, but one of them holds an angle */
+    if (names_angle(from) && !names_angle(target))
+        return ss_error_set(err, SS_ERR_INPUT, k,
+                            "%s: '%s' holds an angle, %s does not (a cycle and a radian differ by 2 pi): give it in %s",
+                            what, from, *to ? to : "a pure number", *to ? to : "no unit");
+    if (!names_angle(from) && names_angle(target))
+        return ss_error_set(err, SS_ERR_INPUT, k,
+                            "%s: %s holds an angle, '%s' does not (a cycle and a radian differ by 2 pi): give it in %s "
+                            "(or rad, rev, rpm, deg)",
+                            what, to, from, to);
     return SS_OK;
 }
 

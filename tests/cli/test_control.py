@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""The top drive's controllers (issue 13, docs/control.md), end to end.
+
+usage: test_control.py STICKSLIP SOURCE_DIR
+
+SoftSpeed, the soft PI with its target explicit: its gains are the closed
+form kp = a Z, ki = J_td (2 pi f)^2 computed here from params' own Z and
+drive inertia, so that the drive is the pure damper a Z at f (its reactance
+w J_td - ki/w vanishes there) and reflects (1 - a)/(1 + a) of a torsional
+wave; and it cures stick-slip that the stiff drive shows: the paper's string
+lumped in 20 elements under a PI drive of 500 kg m^2 at 60 rpm, mu_S 0.72 to
+0.81, is proven stick-slip under drive.tuning = stiff (SSI above 1) and
+proven sliding under drive.tuning = softspeed (the verdicts of docs/lumped.md:
+a proven cycle, a sliding certificate).
+"""
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from clitest import check, finish, run  # noqa: E402
+
+CASE = ["--model", "lumped", "--elements", "20", "-s", "drive.mode=pi", "-s", "drive.inertia=500",
+        "-s", "drive.rpm=60"]
+
+
+def main():
+    # the gains: soft at the string's first mode, softspeed at 0.25 Hz with a = 0.5
+    doc = json.loads(run("params", "--json", *CASE))
+    soft, top = doc["lumped"], doc["section_list"][0]
+    # Z = J_p sqrt(G rho) of the top section, J_p = pi (D^4 - d^4) / 32
+    z = math.pi * (top["od_m"] ** 4 - top["id_m"] ** 4) / 32 * math.sqrt(top["shear_modulus_Pa"] * top["density_kg_m3"])
+    w1 = soft["natural_frequencies_rad_s"][0]
+    j = soft["drive_inertia_kg_m2"]
+    check(abs(soft["drive_kp_Nms_per_rad"] - z) <= 1e-12 * z, f"soft: kp = Z ({soft['drive_kp_Nms_per_rad']} vs {z})")
+    check(abs(soft["drive_ki_Nm_per_rad"] - j * w1 ** 2) <= 1e-12 * j * w1 ** 2,
+          f"soft: ki = J_td w1^2 ({soft['drive_ki_Nm_per_rad']} vs {j * w1 ** 2})")
+    tuned = json.loads(run("params", "--json", *CASE, "-s", "drive.tuning=softspeed",
+                           "-s", "drive.tune_frequency=0.25 Hz", "-s", "drive.impedance_fraction=0.5"))["lumped"]
+    wt = 2 * math.pi * 0.25
+    kp, ki = tuned["drive_kp_Nms_per_rad"], tuned["drive_ki_Nm_per_rad"]
+    check(abs(kp - 0.5 * z) <= 1e-12 * z, f"softspeed: kp = a Z ({kp} vs {0.5 * z})")
+    check(abs(ki - j * wt ** 2) <= 1e-12 * j * wt ** 2, f"softspeed: ki = J_td w_t^2 ({ki} vs {j * wt ** 2})")
+    reactance = wt * j - ki / wt
+    check(abs(reactance) <= 1e-12 * wt * j, f"softspeed: the drive is a pure damper at 0.25 Hz ({reactance})")
+    r = (z - kp) / (z + kp)
+    check(abs(r - 1 / 3) < 1e-12, f"softspeed a = 0.5 reflects 1/3 of a wave at 0.25 Hz ({r})")
+    # the cure: stiff shows stick-slip, softspeed slides
+    mus = "0.72 0.75 0.78 0.81"
+    verdicts = {}
+    for tuning in ("stiff", "softspeed"):
+        doc = json.loads(run("cycle", "--json", *CASE, "-s", "drive.tuning=" + tuning, "-s", "friction.mu_s=" + mus))
+        verdicts[tuning] = [(c["mu_s"], c["verdict"], c["ssi_speed"]) for c in doc["cases"]]
+    for (mu, v_stiff, ssi_stiff), (_, v_soft, ssi_soft) in zip(verdicts["stiff"], verdicts["softspeed"]):
+        check(v_stiff == "stick-slip" and ssi_stiff > 1.0,
+              f"mu_S = {mu}: the stiff drive shows stick-slip (verdict {v_stiff}, SSI {ssi_stiff})")
+        check(v_soft == "sliding", f"mu_S = {mu}: softspeed slides (verdict {v_soft}, SSI {ssi_soft})")
+    finish()
+
+
+if __name__ == "__main__":
+    main()
