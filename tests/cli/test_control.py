@@ -20,7 +20,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from clitest import check, finish, run  # noqa: E402
+from clitest import SRC, check, finish, run  # noqa: E402
 
 CASE = ["--model", "lumped", "--elements", "20", "-s", "drive.mode=pi", "-s", "drive.inertia=500",
         "-s", "drive.rpm=60"]
@@ -47,6 +47,20 @@ def main():
     check(abs(reactance) <= 1e-12 * wt * j, f"softspeed: the drive is a pure damper at 0.25 Hz ({reactance})")
     r = (z - kp) / (z + kp)
     check(abs(r - 1 / 3) < 1e-12, f"softspeed a = 0.5 reflects 1/3 of a wave at 0.25 Hz ({r})")
+    # the distributed string takes the same rule: examples/deviated-well.ini's drive inertia and top pipe
+    import configparser
+    well = os.path.join(SRC, "examples", "deviated-well.ini")
+    ini = configparser.ConfigParser(inline_comment_prefixes=(";", "#"))
+    ini.read(well)
+    jd = float(ini["drive"]["inertia"])
+    d = json.loads(run("params", "--json", "-c", well, "-s", "drive.tuning=softspeed", "-s",
+                       "drive.tune_frequency=0.3"))
+    top = d["section_list"][0]
+    zd = math.pi * (top["od_m"] ** 4 - top["id_m"] ** 4) / 32 * math.sqrt(top["shear_modulus_Pa"] * top["density_kg_m3"])
+    kp_d, ki_d = d["distributed"]["drive_kp_Nms_per_rad"], d["distributed"]["drive_ki_Nm_per_rad"]
+    check(abs(kp_d - zd) <= 1e-12 * zd, f"distributed softspeed: kp = Z of the top pipe ({kp_d} vs {zd})")
+    want = jd * (2 * math.pi * 0.3) ** 2
+    check(abs(ki_d - want) <= 1e-12 * want, f"distributed softspeed: ki = J_td (2 pi 0.3 Hz)^2 ({ki_d} vs {want})")
     # the cure: stiff shows stick-slip, softspeed slides
     mus = "0.72 0.75 0.78 0.81"
     verdicts = {}
