@@ -51,6 +51,7 @@ set(STICKSLIP_SOURCES
   src/laws/friction_registry.c
   src/model/string_model.c
   src/model/string_table.c
+  src/control/drive_impedance.c
   src/formats/xml_library.c
   src/formats/witsml.c
   src/well/soft_string.c
@@ -69,6 +70,7 @@ set(STICKSLIP_SOURCES
   src/units/unit_columns.c
   src/config/config_chain.c
   src/config/config_distributed.c
+  src/config/config_drive_facts.c
   src/config/config_ini.c
   src/config/config_verdict.c
   src/config/config_warnings.c
@@ -229,6 +231,7 @@ add_executable(stickslip
   cli/depth_plot_data.c
   cli/figures.c
   cli/cmd_plot.c
+  cli/cmd_drive.c
   cli/lumped.c
   cli/distributed.c
 )
@@ -254,7 +257,7 @@ file(RELATIVE_PATH STICKSLIP_PLOT_MODULE_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "
 set_source_files_properties(cli/plot_loader.c PROPERTIES
   COMPILE_DEFINITIONS "STICKSLIP_PLOT_MODULE_REL=\"${STICKSLIP_PLOT_MODULE_REL}\"")
 add_library(stickslip_plot MODULE cli/plot_module.c cli/plot.c cli/plot_names.c cli/map_image_draw.c
-            cli/depth_plot_draw.c cli/data_plot_draw.c)
+            cli/depth_plot_draw.c cli/data_plot_draw.c cli/drive_plot_draw.c)
 set_target_properties(stickslip_plot PROPERTIES OUTPUT_NAME stickslip-plot PREFIX "" SUFFIX ".so"
                       C_VISIBILITY_PRESET hidden)
 target_include_directories(stickslip_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR}/include)

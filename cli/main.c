@@ -26,6 +26,7 @@ static const char program_help[] =
     "  map        2-D stability map over two keys, as CSV\n"
     "  keys       the configuration keys, their units, defaults and ranges\n"
     "  plot       the paper's Figs. 2-6 or a summary sheet, as SVG, PNG or PDF\n"
+    "  drive      the top drive's impedance and reflection coefficient over frequency\n"
     "\n"
     "study, params, cycle, critical and simulate take (simulate writes CSV, not --json):\n"
     "%s"
@@ -35,8 +36,8 @@ static const char program_help[] =
     "2 usage or input error.\n";
 
 /* Whether command cmd (argv[0]) will draw figures: plot and study always,
- * map with --image; none with --help. Those load the plotting module first
- * (plot_module.h), so that a missing module is reported before their work;
+ * map and drive with --image; none with --help. Those load the plotting
+ * module first (plot_module.h), so that a missing module is reported before their work;
  * every other command never loads it, nor PLplot. */
 static int will_draw(const char *cmd, int argc, char **argv)
 {
@@ -47,7 +48,8 @@ static int will_draw(const char *cmd, int argc, char **argv)
         if (strcmp(argv[i], "--image") == 0)
             image = 1;
     }
-    return strcmp(cmd, "plot") == 0 || strcmp(cmd, "study") == 0 || (strcmp(cmd, "map") == 0 && image);
+    return strcmp(cmd, "plot") == 0 || strcmp(cmd, "study") == 0 ||
+           ((strcmp(cmd, "map") == 0 || strcmp(cmd, "drive") == 0) && image);
 }
 
 int main(int argc, char **argv)
@@ -71,7 +73,7 @@ int main(int argc, char **argv)
     } commands[] = {
         {"study", cli_cmd_study},       {"params", cli_cmd_params},     {"cycle", cli_cmd_cycle},
         {"critical", cli_cmd_critical}, {"simulate", cli_cmd_simulate}, {"keys", cli_cmd_keys},       {"map", cli_cmd_map},
-        {"plot", cli_cmd_plot},
+        {"plot", cli_cmd_plot},         {"drive", cli_cmd_drive},
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) {
@@ -80,6 +82,6 @@ int main(int argc, char **argv)
             return cli_flush_warnings(commands[i].run(argc - 1, argv + 1));
         }
     return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys, "
-                                    "plot, map (see stickslip --help)",
+                                    "plot, map, drive (see stickslip --help)",
                     argv[1]);
 }

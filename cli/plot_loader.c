@@ -32,8 +32,8 @@ const char *__lsan_default_options(void) { return "print_suppressions=0"; }
 
 static plot_host host = {
     PLOT_MODULE_ABI,        sizeof(plot_set),  sizeof(map_image), sizeof(cli_output), sizeof(depth_profiles),
-    sizeof(depth_time),     sizeof(data_plot), cli_fail,          cli_output_open,    cli_output_commit,
-    cli_output_abort,       NULL, /* the page: set at loading */
+    sizeof(depth_time),     sizeof(data_plot), sizeof(drive_plot), cli_fail,         cli_output_open,
+    cli_output_commit,      cli_output_abort,  NULL, /* the page: set at loading */
 };
 
 /* The loaded module's functions, kept to the end of the process (never
@@ -108,4 +108,10 @@ int depth_time_render(const depth_time *d, plot_format fmt, const char *path)
 {
     int st = cli_plot_module_require();
     return st ? st : loaded->render_depth_time(d, fmt, path);
+}
+
+int drive_plot_render(const drive_plot *d, plot_format fmt, const char *path)
+{
+    int st = cli_plot_module_require();
+    return st ? st : loaded->render_drive(d, fmt, path);
 }

@@ -20,11 +20,12 @@
 
 #include "data_plot.h"
 #include "depth_plot.h"
+#include "drive_plot.h"
 #include "map_image.h"
 #include "output.h"
 #include "plot.h"
 
-#define PLOT_MODULE_ABI 3
+#define PLOT_MODULE_ABI 4
 #define PLOT_MODULE_FILE "stickslip-plot.so"
 #define PLOT_MODULE_ENTRY "stickslip_plot_module"
 
@@ -34,6 +35,7 @@ typedef struct plot_host {
     size_t set_size, map_size, output_size;          /* sizeof plot_set, map_image, cli_output */
     size_t profiles_size, depth_time_size;           /* sizeof depth_profiles, depth_time */
     size_t data_size;                                /* sizeof data_plot */
+    size_t drive_size;                               /* sizeof drive_plot */
     int (*fail)(int status, const char *fmt, ...);   /* cli_fail */
     int (*output_open)(cli_output *out, const char *path);
     int (*output_commit)(cli_output *out);
@@ -42,13 +44,14 @@ typedef struct plot_host {
 } plot_host;
 
 /* What the module gives back: plot_render, map_image_render,
- * depth_profiles_render, depth_time_render and data_plot_render. */
+ * depth_profiles_render, depth_time_render, data_plot_render and drive_plot_render. */
 typedef struct plot_module {
     int (*render)(const plot_set *set, plot_figure f, plot_format fmt, const char *path);
     int (*render_map)(const map_image *m, plot_format fmt, const char *path);
     int (*render_profiles)(const depth_profiles *d, plot_format fmt, const char *path);
     int (*render_depth_time)(const depth_time *d, plot_format fmt, const char *path);
     int (*render_data)(const data_plot *d, plot_format fmt, const char *path);
+    int (*render_drive)(const drive_plot *d, plot_format fmt, const char *path);
 } plot_module;
 
 /* The module's one exported function (PLOT_MODULE_ENTRY): its drawing

@@ -14,6 +14,8 @@ if(STICKSLIP_SANITIZE)
 endif()
 stickslip_test(test_vs_ode)
 stickslip_test(test_closed_forms)
+# The top drive's impedance and reflection against their closed forms (issue 13).
+stickslip_test(test_drive_impedance)
 # ss_cycle_analyse against the public solver calls, bit for bit.
 stickslip_test(test_cycle_paths)
 
