@@ -64,6 +64,8 @@ add_test(NAME test_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_ve
 add_test(NAME test_map_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_map_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 # map --image (issue 12): labelled axes, the caption of the fixed parameters, --zrange.
 add_test(NAME test_map_image COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_map_image.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# stickslip drive: Z and r against their closed forms, the modes against params, the figure (issue 13).
+add_test(NAME test_drive COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_drive.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_properties)
 stickslip_test(test_chain_verdict)
 # The distributed string (issue 11): quarter wave, frequency equations,
