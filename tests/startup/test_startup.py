@@ -5,11 +5,12 @@ usage: test_startup.py STICKSLIP_BINARY
 
 Checks, through the dynamic loader's own report (LD_DEBUG=libs):
   - the commands that draw nothing (--version, params, cycle, critical,
-    simulate, keys, map without --image, and the lumped string's cycle)
+    simulate, keys, map and drive without --image, and the lumped string's
+    cycle)
     load none of PLplot, SUNDIALS, LAPACK, BLAS, the Fortran run-time,
     UDUNITS-2, expat or libxml2 (issue 12: values with units work without
     loading them; WITSML loads libxml2 when it reads a file, and then does);
-  - plot, map --image and the study load PLplot through the plotting module
+  - plot, map --image, drive --image and the study load PLplot through the plotting module
     (stickslip-plot.so) and still write their figures;
   - a copy of the program without the module still runs every other
     command, and those that draw fail with exit status 1 and one
@@ -61,7 +62,7 @@ def main():
             ["simulate", "--duration", "1", "-o", "sim.csv"], ["keys"],
             ["map", "--x", "friction.mu_s=0.5:1:4", "--y", "drive.rpm=20:200:3", "--quiet", "-o", "map.csv"],
             ["cycle", "--model", "lumped", "--elements", "2", "--duration", "1"],
-            ["plot", "--help"],
+            ["plot", "--help"], ["drive"],
         ]
         for args in plain:
             r = run([prog] + args, tmp)
@@ -88,6 +89,7 @@ def main():
             (["map", "--x", "friction.mu_s=0.5:1:4", "--y", "drive.rpm=20:200:3", "--quiet", "-o", "map2.csv",
               "--image", "map.png"], "map.png"),
             (["study", "--duration", "2", "-o", "study"], "study/summary.svg"),
+            (["drive", "--image", "drive.svg"], "drive.svg"),
         ]
         for args, out in drawing:
             r = run([prog] + args, tmp)
