@@ -36,35 +36,9 @@ static void extent(const data_plot *d, double *x0, double *x1, double *y0, doubl
     }
 }
 
-/* Series k's runs of finite points, each a polyline. 0, or -1 when out of memory. */
-static int draw_series(const data_plot *d, size_t k, double x0, double x1, double y0, double y1, double w, double h,
-                       double *bx, double *by)
-{
-    size_t m = 0;
-    for (size_t i = 0; i <= d->n; i++) {
-        int ok = i < d->n && isfinite(d->x[i]) && isfinite(d->series[k].y[i]);
-        if (ok) {
-            bx[m] = d->x[i];
-            by[m] = d->series[k].y[i];
-            m++;
-        } else if (m) {
-            if (plot_polyline(bx, by, m, x0, x1, y0, y1, w, h))
-                return -1;
-            m = 0;
-        }
-    }
-    return 0;
-}
-
 static int draw_data(const void *ctx, double text, double width_px, double height_px)
 {
     const data_plot *d = ctx;
-    double *bx = malloc((d->n ? d->n : 1) * sizeof *bx), *by = malloc((d->n ? d->n : 1) * sizeof *by);
-    if (!bx || !by) {
-        free(bx);
-        free(by);
-        return -1;
-    }
     double x0, x1, y0, y1;
     extent(d, &x0, &x1, &y0, &y1);
     plot_widen(&x0, &x1, 0.0);
@@ -82,10 +56,9 @@ static int draw_data(const void *ctx, double text, double width_px, double heigh
     int failed = 0;
     for (size_t k = 0; !failed && k < d->n_series; k++) {
         plcol0((PLINT)(COL_FIRST_CURVE + k % PLOT_PALETTE_SIZE));
-        failed = draw_series(d, k, x0, x1, y0, y1, (vx1 - vx0) * width_px, (vy1 - vy0) * height_px, bx, by);
+        failed = plot_polyline_gaps(d->x, d->series[k].y, d->n, x0, x1, y0, y1, (vx1 - vx0) * width_px,
+                                    (vy1 - vy0) * height_px);
     }
-    free(bx);
-    free(by);
     plot_line_width(1.0);
     plcol0(COL_INK);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);

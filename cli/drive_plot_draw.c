@@ -49,35 +49,14 @@ static void draw_modes(const drive_plot *d, double x0, double x1, double y0, dou
     plschr(0.0, text);
 }
 
-/* The curve y[i] (already in window units) where finite. */
-static int draw_curve(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1,
-                      double w, double h, double *bx, double *by)
-{
-    size_t m = 0;
-    for (size_t i = 0; i <= n; i++) {
-        if (i < n && isfinite(y[i])) {
-            bx[m] = x[i];
-            by[m++] = y[i];
-        } else if (m) {
-            if (plot_polyline(bx, by, m, x0, x1, y0, y1, w, h))
-                return -1;
-            m = 0;
-        }
-    }
-    return 0;
-}
-
 static int draw_drive(const void *ctx, double text, double width_px, double height_px)
 {
     const drive_plot *d = ctx;
     size_t n = d->n ? d->n : 1;
-    double *lx = malloc(n * sizeof *lx), *ly = malloc(n * sizeof *ly), *bx = malloc(n * sizeof *bx),
-           *by = malloc(n * sizeof *by);
-    if (!lx || !ly || !bx || !by) {
+    double *lx = malloc(n * sizeof *lx), *ly = malloc(n * sizeof *ly);
+    if (!lx || !ly) {
         free(lx);
         free(ly);
-        free(bx);
-        free(by);
         return -1;
     }
     double x0, x1;
@@ -107,7 +86,7 @@ static int draw_drive(const void *ctx, double text, double width_px, double heig
     draw_modes(d, x0, x1, ry0, ry1, 1, text);
     plot_line_width(2.0);
     plcol0(COL_FIRST_CURVE);
-    failed = draw_curve(lx, d->reflection, d->n, x0, x1, ry0, ry1, w, (ty1 - ty0) * height_px, bx, by);
+    failed = plot_polyline_gaps(lx, d->reflection, d->n, x0, x1, ry0, ry1, w, (ty1 - ty0) * height_px);
     plot_line_width(1.0);
     plcol0(COL_INK);
     plbox("bclst", 0.0, 0, "bcnstv", 0.0, 0);
@@ -139,7 +118,7 @@ static int draw_drive(const void *ctx, double text, double width_px, double heig
     if (!failed && finite) {
         plot_line_width(2.0);
         plcol0(COL_FIRST_CURVE + 1);
-        failed = draw_curve(lx, ly, d->n, x0, x1, zy0, zy1, w, (by1 - by0) * height_px, bx, by);
+        failed = plot_polyline_gaps(lx, ly, d->n, x0, x1, zy0, zy1, w, (by1 - by0) * height_px);
     } else if (!finite) {
         plptex(0.5 * (x0 + x1), 0.5 * (zy0 + zy1), 1.0, 0.0, 0.5, "|Z| infinite: the drive holds its speed");
     }
@@ -157,8 +136,6 @@ static int draw_drive(const void *ctx, double text, double width_px, double heig
     plmtex("t", -4.2, 0.5, 0.5, d->caption);
     free(lx);
     free(ly);
-    free(bx);
-    free(by);
     return failed;
 }
 

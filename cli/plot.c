@@ -352,6 +352,26 @@ int plot_polyline(const double *x, const double *y, size_t n, double x0, double 
     return failed;
 }
 
+int plot_polyline_gaps(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1,
+                       double w, double h)
+{
+    double *bx = malloc((n ? n : 1) * sizeof *bx), *by = malloc((n ? n : 1) * sizeof *by);
+    int failed = !bx || !by ? -1 : 0;
+    size_t m = 0;
+    for (size_t i = 0; !failed && i <= n; i++) {
+        if (i < n && isfinite(x[i]) && isfinite(y[i])) {
+            bx[m] = x[i];
+            by[m++] = y[i];
+        } else if (m) {
+            failed = plot_polyline(bx, by, m, x0, x1, y0, y1, w, h);
+            m = 0;
+        }
+    }
+    free(bx);
+    free(by);
+    return failed;
+}
+
 /* Draws one curve's rows in order, each coordinate times its factor into
  * the axes' units, thinned for a plot area of w x h px. */
 static void draw_curve(page *pg, const double *x, const double *y, size_t n, double xs, double ys, const range *r,

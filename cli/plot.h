@@ -177,6 +177,10 @@ enum plot_colour { COL_BACKGROUND, COL_INK, COL_GRID, COL_STICK, COL_FIRST_CURVE
  * the figures' curves are. 0, or -1 when out of memory. */
 int plot_polyline(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1, double w,
                   double h);
+/* The same, broken where x or y is not finite: each run of finite points
+ * its own polyline (a gap in the data stays a gap). */
+int plot_polyline_gaps(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1,
+                       double w, double h);
 /* Inside a drawer: PLplot's line width, scaled with the page's raster
  * resolution (plwidth's, which stays in device pixels otherwise). */
 void plot_line_width(double width);

@@ -28,8 +28,27 @@
 #include "config/settings.h"
 #include "stickslip/chain/chain.h"
 
-/* Nodes and springs; *impedance gets Z of the top element. */
-static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **out, double *impedance, ss_error *err)
+int ss_config_top_impedance(const ss_config *cfg, const ss_params *p, const ss_chain *ch, double *impedance,
+                            ss_error *err)
+{
+    if (p->chain_given) {
+        *impedance = sqrt(ch->stiffness[0] * ch->inertia[1]);
+        return SS_OK;
+    }
+    if (p->n_sections == 0) {
+        *impedance = sqrt(p->stiffness * p->inertia);
+        return SS_OK;
+    }
+    ss_section *sec;
+    int st = ss_config_sections(cfg, &sec, err);
+    if (!st)
+        *impedance = ss_section_impedance(&sec[0]);
+    free(sec);
+    return st;
+}
+
+/* Nodes and springs. */
+static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **out, ss_error *err)
 {
     double drive_inertia = ss_config_value_or(cfg, SS_SET_DRIVE_INERTIA, 0.0);
     if (p->chain_given) {
@@ -53,7 +72,6 @@ static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **o
                 ch->damping[i] = c ? c[i] : 0.0;
             }
         }
-        *impedance = sqrt(ch->stiffness[0] * ch->inertia[1]);
         *out = ch;
         return SS_OK;
     }
@@ -64,7 +82,6 @@ static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **o
         ch->inertia[0] = drive_inertia;
         ch->inertia[1] = p->inertia + ss_config_value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
         ch->stiffness[0] = p->stiffness;
-        *impedance = sqrt(p->stiffness * p->inertia);
         *out = ch;
         return SS_OK;
     }
@@ -74,11 +91,6 @@ static int build_topology(const ss_config *cfg, const ss_params *p, ss_chain **o
         return st;
     st = ss_chain_from_sections(sec, p->n_sections, p->nodes - 1, drive_inertia, ss_config_value_or(cfg, SS_SET_BIT_INERTIA, 0.0),
                                 out, err);
-    if (!st) {
-        const double pi = 3.14159265358979323846;
-        double d2 = sec[0].od * sec[0].od, i2 = sec[0].id * sec[0].id;
-        *impedance = pi * (d2 * d2 - i2 * i2) / 32.0 * sqrt(sec[0].shear_modulus * sec[0].density);
-    }
     free(sec);
     return st;
 }
@@ -204,7 +216,9 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
         return ss_error_set(err, SS_ERR_INPUT, "friction.mu_s", "friction case %zu: there are %zu", i + 1, p.n_cases);
     ss_chain *ch = NULL;
     double impedance = 0.0;
-    st = build_topology(cfg, &p, &ch, &impedance, err);
+    st = build_topology(cfg, &p, &ch, err);
+    if (!st)
+        st = ss_config_top_impedance(cfg, &p, ch, &impedance, err);
     if (!st)
         st = place_damping(cfg, &p, ch, err);
     if (!st)

@@ -111,12 +111,6 @@ static int dstring_first_mode(void *ctx, double *w1, ss_error *err)
     return st;
 }
 
-static double polar_moment(const ss_section *s)
-{
-    double d2 = s->od * s->od, i2 = s->id * s->id;
-    return pi * (d2 - i2) * (d2 + i2) / 32.0;
-}
-
 /* Each section's contact coefficients: section.N.mu_s / mu_k, else the
  * [contact] ones; *mu malloc'd, [2 ns] (static, kinetic). */
 static int section_coefficients(const ss_config *cfg, size_t ns, double mu_s, double mu_k, double **mu,
@@ -242,7 +236,7 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     size_t j = 0;
     double top = 0.0;
     for (size_t k = 0; k < ns; k++) {
-        double Z = polar_moment(&sec[k]) * sqrt(sec[k].shear_modulus * sec[k].density);
+        double Z = ss_section_impedance(&sec[k]);
         double l = sec[k].length / (double)cells[k];
         for (size_t c = 0; c < cells[k]; c++, j++) {
             s->impedance[j] = Z;
@@ -332,11 +326,11 @@ int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *f,
     f->step = s->step;
     f->cell_min = INFINITY;
     int uniform = 1;
-    double Z0 = polar_moment(&sec[0]) * sqrt(sec[0].shear_modulus * sec[0].density);
+    double Z0 = ss_section_impedance(&sec[0]);
     double c0 = sqrt(sec[0].shear_modulus / sec[0].density);
     for (size_t k = 0; k < ns; k++) {
         double c = sqrt(sec[k].shear_modulus / sec[k].density), travel = sec[k].length / c;
-        double Z = polar_moment(&sec[k]) * sqrt(sec[k].shear_modulus * sec[k].density);
+        double Z = ss_section_impedance(&sec[k]);
         double l = sec[k].length / (double)cells[k];
         f->cell_min = fmin(f->cell_min, l);
         f->cell_max = fmax(f->cell_max, l);

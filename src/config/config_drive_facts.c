@@ -3,11 +3,9 @@
  * (include/stickslip/config/drive_facts.h): the lumped string's chain
  * (ss_config_chain) or the distributed string (ss_config_dstring) is built
  * as a run would build it, so the drive and its tuned gains are those in
- * force; zeta is the string's impedance at the top by the rule
- * ss_config_drive's soft tuning uses (src/config/config_chain.c's
- * build_topology, docs/lumped.md section 3), repeated here for the lumped
- * string because the chain does not keep it (tests/test_drive_impedance.c
- * checks that the soft tuning's kp equals it). The pendulum's rotary
+ * force; zeta is the string's impedance at the top as the tunings take it
+ * (ss_config_top_impedance for the lumped string, the distributed
+ * string's own). The pendulum's rotary
  * table is an imposed speed: a speed drive, with zeta = sqrt(K J) of its
  * equivalents and omega_n as its one mode.
  */
@@ -22,15 +20,6 @@
 #include "core/error.h"
 #include "stickslip/chain/chain.h"
 #include "stickslip/distributed/dstring.h"
-
-static const double pi = 3.14159265358979323846;
-
-/* J_p sqrt(G rho) of a section: its characteristic torsional impedance. */
-static double section_impedance(const ss_section *s)
-{
-    double d2 = s->od * s->od, i2 = s->id * s->id;
-    return pi * (d2 * d2 - i2 * i2) / 32.0 * sqrt(s->shear_modulus * s->density);
-}
 
 static void clear_modes(ss_drive_facts *f)
 {
@@ -47,17 +36,7 @@ static int lumped_facts(const ss_config *cfg, const ss_params *p, size_t i, ss_d
         return st;
     f->drive = ch->drive;
     f->drive_inertia = ch->inertia[0];
-    if (p->chain_given) {
-        f->impedance = sqrt(ch->stiffness[0] * ch->inertia[1]);
-    } else if (p->n_sections == 0) {
-        f->impedance = sqrt(p->stiffness * p->inertia);
-    } else {
-        ss_section *sec = NULL;
-        st = ss_config_sections(cfg, &sec, err);
-        if (!st)
-            f->impedance = section_impedance(&sec[0]);
-        free(sec);
-    }
+    st = ss_config_top_impedance(cfg, p, ch, &f->impedance, err);
     if (!st)
         st = ss_chain_natural_frequencies(ch, SS_END_FIXED, SS_END_FREE, f->modes, SS_DRIVE_FACTS_MODES, &f->n_modes,
                                           err);

@@ -32,6 +32,12 @@ const char *ss_config_text(const ss_config *cfg, size_t id);
  * section, drive_inertia the drive's, and first_mode gives the string's
  * first natural frequency (drive held, bit free) when a tuning needs it. */
 struct ss_drive;
+/* Z at the top of the lumped string, the tunings' impedance (docs/control.md):
+ * J_p sqrt(G rho) of the top section, sqrt(k_0 J_1) of a [chain]'s first
+ * element, sqrt(K J) of [lumped]. */
+struct ss_chain;
+int ss_config_top_impedance(const ss_config *cfg, const ss_params *p, const struct ss_chain *ch, double *impedance,
+                            ss_error *err);
 int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
                     int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, struct ss_drive *d,
                     ss_error *err);

@@ -14,19 +14,12 @@
 #include "core/error.h"
 #include "stickslip/distributed/dstring.h"
 
-static double wave_impedance(const ss_section *s)
-{
-    const double pi = 3.14159265358979323846;
-    double d2 = s->od * s->od, i2 = s->id * s->id;
-    return pi * (d2 - i2) * (d2 + i2) / 32.0 * sqrt(s->shear_modulus * s->density);
-}
-
 /* The bit's condition at frequency w (its sign changes at a mode). */
 static double end_condition(const ss_section *sec, size_t n, double bit_inertia, double w)
 {
     double theta = 0.0, torque = 1.0;
     for (size_t i = 0; i < n; i++) {
-        double c = sqrt(sec[i].shear_modulus / sec[i].density), Zw = wave_impedance(&sec[i]) * w;
+        double c = sqrt(sec[i].shear_modulus / sec[i].density), Zw = ss_section_impedance(&sec[i]) * w;
         double kl = w / c * sec[i].length, cs = cos(kl), sn = sin(kl);
         double th = cs * theta - sn / Zw * torque;
         torque = Zw * sn * theta + cs * torque;

@@ -1,4 +1,5 @@
-/* Equivalent inertia and stiffness of a sectioned drill string, Eqs. 1-7. */
+/* Equivalent inertia and stiffness of a sectioned drill string, Eqs. 1-7, and a
+ * section's polar moment and characteristic impedance. */
 #include "stickslip/model/string_model.h"
 
 #include <math.h>
@@ -22,6 +23,17 @@ double ss_section_inertia(const ss_section *s)
 double ss_section_stiffness(const ss_section *s)
 {
     return pi * s->shear_modulus * polar_factor(s) / (32.0 * s->length);
+}
+
+double ss_section_polar_moment(const ss_section *s)
+{
+    double d2 = s->od * s->od, i2 = s->id * s->id;
+    return pi * (d2 - i2) * (d2 + i2) / 32.0;
+}
+
+double ss_section_impedance(const ss_section *s)
+{
+    return ss_section_polar_moment(s) * sqrt(s->shear_modulus * s->density);
 }
 
 static int check_positive(double v, size_t i, const char *name, const char *unit, ss_error *err)

@@ -26,6 +26,11 @@ typedef struct ss_section {
 double ss_section_inertia(const ss_section *s);
 /* K_i = pi G (D^4 - d^4) / (32 L) (Eqs. 5-6). */
 double ss_section_stiffness(const ss_section *s);
+/* J_p = pi (D^4 - d^4) / 32, the polar second moment of the cross-section, m^4. */
+double ss_section_polar_moment(const ss_section *s);
+/* zeta = J_p sqrt(G rho), the section's characteristic torsional impedance
+ * (N m s/rad): torque over speed of a wave travelling along it. */
+double ss_section_impedance(const ss_section *s);
 
 /* J = sum J_i (Eq. 1), 1/K = sum 1/K_i (Eq. 4), for n >= 1 sections listed
  * top to bottom. Checks every field; on error names "section.N.key". */
