@@ -126,7 +126,7 @@ static int draw_drive(const void *ctx, double text, double width_px, double heig
     plcol0(COL_INK);
     plbox("bclnst", 0.0, 0, "bclnstv", 0.0, 0);
     plmtex("l", 4.6, 0.5, 0.5, "impedance |Z| / #gz");
-    plmtex("b", 3.0, 0.5, 0.5, "frequency f (Hz)");
+    plmtex("b", 3.0, 0.5, 0.5, "frequency f [Hz]");
 
     plvpor(0.0, 1.0, ty1, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);

@@ -155,7 +155,7 @@ def test_image():
             texts = svg.text_list()
             check("reflection |r|" in texts, f"|r| panel labelled: {texts}")
             check(any(t.startswith("impedance |Z| / ") for t in texts), "|Z|/zeta panel labelled")
-            check("frequency f (Hz)" in texts, "frequency axis labelled")
+            check("frequency f [Hz]" in texts, "frequency axis labelled")
             check(any(t.startswith("mode 1, ") for t in texts) and any(t.startswith("mode 3, ") for t in texts),
                   "the first modes labelled")
             check(any("PI controller" in t for t in texts), "title names the controller")
