@@ -78,6 +78,7 @@ set(STICKSLIP_SOURCES
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c
+  src/sim/sim.c
   src/chain/chain.c
   src/chain/chain_analysis.c
   src/chain/chain_build.c

@@ -27,5 +27,6 @@
 #include "stickslip/config/drive_facts.h"
 #include "stickslip/formats/witsml.h"
 #include "stickslip/distributed/dstring.h"
+#include "stickslip/sim/sim.h"
 
 #endif

@@ -271,7 +271,7 @@ static void spot_check_chain(const ss_chain *c)
     size_t ns = 2 * c->nodes + 1;
     double *y = malloc(ns * sizeof *y);
     ss_chain_options o = {SS_METHOD_CVODE, 1500.0, 0.01, 0, 0, 0};
-    ss_chain_hooks hooks = {NULL, NULL, 1, y};
+    ss_chain_hooks hooks = {NULL, NULL, 1, y, NULL, NULL};
     ss_chain_summary sum;
     ss_error err;
     int st = ss_chain_run_hooked(c, &o, NULL, NULL, &hooks, &sum, &err);

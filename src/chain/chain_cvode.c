@@ -511,6 +511,11 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     }
 
 done:
+    if (hooks && hooks->end_state && yv && (st == SS_OK || st == SS_STOPPED)) {
+        memcpy(hooks->end_state, cv_shared(&run, N_VGetArrayPointer(yv)), n * sizeof *hooks->end_state);
+        if (hooks->end_phase)
+            *hooks->end_phase = run.phase;
+    }
     ss_chain_cert_free(cert);
     CVodeFree(&mem);
     if (ls)

@@ -29,12 +29,17 @@ typedef struct ss_chain_resume {
  * (chain_exact.c, certified_after), CVODE by a Lyapunov function
  * (chain_certify.c). certified_state, if not NULL (CVODE path only, for
  * tests), gets the full state at a CVODE certificate (ss_chain_state_size
- * entries). NULL hooks: none of these. */
+ * entries). end_state and end_phase, if not NULL (CVODE path only, for the
+ * step API of src/sim/sim.c), get the state and the phase where the run
+ * ended (SS_OK: at opts->duration; SS_STOPPED: at the last sample). NULL
+ * hooks: none of these. */
 typedef struct ss_chain_hooks {
     int (*on_switch)(void *user, double t, const double *y, int from_phase, int to_phase);
     void *user;
     int certify;
     double *certified_state;
+    double *end_state;
+    int *end_phase;
 } ss_chain_hooks;
 
 /* ss_chain_run_exact's status when it hands the run over (see below). */

@@ -36,6 +36,16 @@ out=$("$prefix/chain")
 echo "$out"
 # Navarro-Lopez & Cortes (2007) report stick-slip at this operating point.
 echo "$out" | grep -q "stick-slip yes, period 8.31" || { echo "unexpected lumped result"; exit 1; }
+# A controller of the user's own in the loop through the step API (examples/controller.c):
+# SoftSpeed's gains with a 9 kN m motor limit cure the stick-slip of mu_S = 0.75 at 60 rpm
+# (docs/control.md: the stiff drive sticks there), and the limit holds.
+cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/controller.c" $(pkg-config --cflags stickslip) \
+    "$(pkg-config --variable=libdir stickslip)/libstickslip.a" $(pkg-config --static --libs-only-other --libs-only-l stickslip | sed 's/-lstickslip//') \
+    -o "$prefix/controller"
+out=$("$prefix/controller")
+echo "$out"
+echo "$out" | grep -q "stick-slip no" || { echo "the controller example did not cure the stick-slip"; exit 1; }
+echo "$out" | grep -q "limit 9000: held" || { echo "the controller example's torque limit did not hold"; exit 1; }
 "$prefix/bin/stickslip" --version
 # The installed program finds its plotting module (LIBDIR/stickslip/) and draws.
 [ -n "$(find "$prefix" -path '*/stickslip/stickslip-plot.so')" ] || { echo "no plotting module installed"; exit 1; }
