@@ -51,6 +51,7 @@ set(STICKSLIP_SOURCES
   src/laws/friction_registry.c
   src/model/string_model.c
   src/model/string_table.c
+  src/model/speed_profile.c
   src/control/drive_impedance.c
   src/formats/xml_library.c
   src/formats/witsml.c

@@ -217,7 +217,9 @@ void cli_figures_source(const cli_common *c, char *out, size_t size)
 /* The top drive in PLplot text: speed, torque or PI and its set point. */
 static void drive_text(const ss_drive *d, char *out, size_t size)
 {
-    if (d->mode == SS_DRIVE_SPEED)
+    if (d->mode == SS_DRIVE_SPEED && d->profile)
+        snprintf(out, size, "measured drive speed (%zu points)", d->profile->n);
+    else if (d->mode == SS_DRIVE_SPEED)
         snprintf(out, size, "speed drive %.6g rpm", d->speed * 60.0 / (2.0 * PLOT_PI));
     else if (d->mode == SS_DRIVE_TORQUE && cli_units_in_use()->field)
         snprintf(out, size, "torque drive %.6g kft#[0x00b7]lbf", d->torque * cli_units_in_use()->torque);
@@ -299,7 +301,8 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
         }
         set->lumped = 1;
         const ss_drive *drive = distributed ? &ds->drive : &ch->drive;
-        plot_curve *cv = plot_set_add(set, label, drive->mode == SS_DRIVE_SPEED ? drive->speed : NAN);
+        /* the stick line at minus a constant drive speed (none for a measured one) */
+        plot_curve *cv = plot_set_add(set, label, drive->mode == SS_DRIVE_SPEED && !drive->profile ? drive->speed : NAN);
         if (!cv) {
             ss_chain_free(&ch);
             ss_dstring_free(&ds);

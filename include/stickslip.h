@@ -23,6 +23,7 @@
 #include "stickslip/well/survey.h"
 #include "stickslip/well/soft_string.h"
 #include "stickslip/model/drive.h"
+#include "stickslip/model/speed_profile.h"
 #include "stickslip/control/impedance.h"
 #include "stickslip/config/drive_facts.h"
 #include "stickslip/formats/witsml.h"

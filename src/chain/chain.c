@@ -35,6 +35,7 @@ void ss_chain_free(ss_chain **chain)
     if (!chain || !*chain)
         return;
     free((*chain)->inertia);
+    ss_speed_profile_free(&(*chain)->speed_profile);
     free(*chain);
     *chain = NULL;
 }
@@ -79,7 +80,11 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
         return st;
     switch (c->drive.mode) {
     case SS_DRIVE_SPEED:
-        st = check_number(c->drive.speed, "drive.speed", 1, err);
+        st = c->drive.profile ? ss_speed_profile_check(c->drive.profile, "drive.speed_file", err)
+                              : check_number(c->drive.speed, "drive.speed", 1, err);
+        if (!st && c->drive.profile && c->drive.speed != c->drive.profile->speed[0])
+            st = ss_error_set(err, SS_ERR_INPUT, "drive.speed", "drive.speed %g rad/s: a measured drive starts at its "
+                              "first speed, %g rad/s", c->drive.speed, c->drive.profile->speed[0]);
         break;
     case SS_DRIVE_TORQUE:
         st = check_number(c->drive.torque, "drive.torque", 0, err);

@@ -104,6 +104,7 @@
 typedef struct cv_run {
     const ss_chain *c;
     int phase;       /* enum ss_phase of the integration in progress */
+    double slope;    /* a measured drive speed: its slope on the piece in progress, rad/s^2 (else 0) */
     size_t bit;      /* index of w_bit in CVODE's vector */
     double rtol, atol;
     double peak;     /* slip: largest |w_bit| at the maxima so far in this phase */
@@ -162,6 +163,7 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
     double *dy = N_VGetArrayPointer(dyv);
     size_t n = ss_chain_state_size(r->c);
     ss_chain_derivative(r->c, r->phase, cv_friction(r, y), cv_shared(r, y), r->dys);
+    r->dys[SS_CHAIN_SPEED(r->c, 0)] += r->slope; /* 0 but under a measured speed */
     for (size_t p = 0; p < n; p++)
         dy[p] = r->dys[r->perm[p]];
     return 0;
@@ -317,7 +319,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
     const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const double duration = o->duration, dt = o->dt;
-    cv_run run = {c, SS_PHASE_STICK, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
+    cv_run run = {c, SS_PHASE_STICK, 0.0, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
     SUNContext ctx = NULL;
     N_Vector yv = NULL;
     SUNMatrix mat = NULL;
@@ -370,6 +372,21 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         goto done;
     }
 
+    /* A measured drive speed: the piece t is on (its slope drives w_0), and
+     * a stop at its end, where CVODE restarts on the next piece. */
+    const ss_speed_profile *profile = c->drive.mode == SS_DRIVE_SPEED ? c->drive.profile : NULL;
+    /* after the last point, a stop beyond the run's end (SUNDIALS 6.4 has
+     * no CVodeClearStopTime, and keeps a stop time it has returned at) */
+    const double no_stop = 2.0 * duration + 1.0;
+    double knot = INFINITY;
+    if (profile) {
+        ss_speed_profile_at(profile, t, &run.slope);
+        knot = ss_speed_profile_next(profile, t);
+        if (CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: cannot stop at t = %.9g s", knot);
+            goto done;
+        }
+    }
     int peaked = 0;         /* slip: |w_bit| has had a maximum in this phase */
     double t_restart = t;   /* time of the last restart */
     const double t_begin = t;
@@ -429,6 +446,22 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         if (run.phase == SS_PHASE_STICK)
             y[run.bit] = 0.0;
         t = tret;
+        if (profile && t >= knot) {
+            /* the end of a piece of the measured speed: w_0 on its point
+             * exactly, the next piece's slope, a restart */
+            y[CV_SPEED(0)] = ss_speed_profile_at(profile, knot, &run.slope);
+            t = knot;
+            knot = ss_speed_profile_next(profile, knot);
+            steps_before += steps_now;
+            if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, run.phase) != CV_SUCCESS ||
+                CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS) {
+                st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
+                                  run.msg[0] ? run.msg : "(no message)");
+                goto done;
+            }
+            if (flag != CV_ROOT_RETURN)
+                continue; /* a grid sample at the point is written at the top */
+        }
         if (flag != CV_ROOT_RETURN) {
             if (!grid_left)
                 break;
@@ -503,7 +536,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         peaked = 0;
         run.peak = 0.0;
         steps_before += steps_now;
-        if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, next) != CV_SUCCESS) {
+        if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, next) != CV_SUCCESS ||
+            (profile && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
                               run.msg[0] ? run.msg : "(no message)");
             goto done;

@@ -343,7 +343,7 @@ static int name_allowed(size_t id, const char *name)
 {
     static const char *const string_models[] = {"pendulum", "lumped", "distributed", NULL};
     static const char *const booleans[] = {"true", "false", NULL};
-    static const char *const drive_modes[] = {"speed", "torque", "pi", NULL};
+    static const char *const drive_modes[] = {"speed", "torque", "pi", "measured", NULL};
     static const char *const tunings[] = {"soft", "softspeed", "stiff", NULL};
     static const char *const methods[] = {"auto", "exact", "cvode", NULL};
     static const char *const unit_systems[] = {"si", "field", NULL};
@@ -883,6 +883,11 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
     p->string_model = strcmp(model, "lumped") == 0        ? SS_STRING_LUMPED
                       : strcmp(model, "distributed") == 0 ? SS_STRING_DISTRIBUTED
                                                           : SS_STRING_PENDULUM;
+    if (p->string_model != SS_STRING_LUMPED &&
+        (strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") == 0 || global(cfg, SS_SET_DRIVE_SPEED_FILE)->set))
+        return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
+                            "drive.mode = measured (drive.speed_file) drives the lumped string for now (string.model = "
+                            "lumped, --model lumped); this config's string model is %s", model);
     if (p->string_model != SS_STRING_DISTRIBUTED) {
         /* the well's keys act on the distributed string only: refuse them
          * elsewhere rather than leave them without effect */
@@ -962,7 +967,8 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     /* A lumped string driven by a constant torque needs no speed. */
     const char *model_name = ss_config_name(cfg, SS_SET_STRING_MODEL);
     int distributed = strcmp(model_name, "distributed") == 0;
-    int torque_drive = strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "torque") == 0 &&
+    const char *drive_mode = ss_config_name(cfg, SS_SET_DRIVE_MODE);
+    int torque_drive = (strcmp(drive_mode, "torque") == 0 || strcmp(drive_mode, "measured") == 0) &&
                        (strcmp(model_name, "lumped") == 0 || distributed);
     if (!rpm->set && !torque_drive)
         return missing("drive.rpm", "give the rotary table speed (rev/min)", err);

@@ -144,8 +144,18 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
 {
     const char *mode = ss_config_name(cfg, SS_SET_DRIVE_MODE);
     d->speed = p->table_speed;
+    d->profile = NULL;
     if (strcmp(mode, "speed") == 0) {
         d->mode = SS_DRIVE_SPEED;
+        return SS_OK;
+    }
+    if (strcmp(mode, "measured") == 0) {
+        /* a speed drive whose speed the caller attaches (ss_config_chain) */
+        d->mode = SS_DRIVE_SPEED;
+        if (!ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
+                                "drive.speed_file is missing: drive.mode = measured needs the recorded speed (a CSV "
+                                "with columns t and speed, e.g. time[s],speed[rpm])");
         return SS_OK;
     }
     if (!p->chain_given && !ss_config_is_set(cfg, "drive.inertia"))
@@ -225,6 +235,15 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
         st = set_friction(cfg, &p, i, ch, err);
     if (!st)
         st = ss_config_drive(cfg, &p, impedance, ch->inertia[0], chain_first_mode, ch, &ch->drive, err);
+    if (!st && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") == 0) {
+        /* the recorded speed, kept by the chain */
+        st = ss_speed_profile_read_csv(ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE), "drive.speed_file",
+                                       &ch->speed_profile, err);
+        if (!st) {
+            ch->drive.profile = ch->speed_profile;
+            ch->drive.speed = ch->speed_profile->speed[0];
+        }
+    }
     if (!st)
         st = ss_chain_check(ch, err);
     if (st) {

@@ -61,8 +61,11 @@ static int ini_handler_fn(void *user, const char *section, const char *name, con
         snprintf(key, sizeof key, "%s.%s", section, name);
         char beside[4096];
         const ss_setting *s = ss_setting_find(key);
-        if (s && (strcmp(s->name, "file") == 0 || strcmp(s->name, "witsml") == 0) && value[0] && value[0] != '/') {
-            /* a file the config names (string.file, survey.file): beside the config, when relative */
+        size_t name_len = s ? strlen(s->name) : 0;
+        int names_file = s && ((name_len >= 4 && strcmp(s->name + name_len - 4, "file") == 0) ||
+                               strcmp(s->name, "witsml") == 0);
+        if (names_file && value[0] && value[0] != '/') {
+            /* a file the config names (string.file, survey.file, drive.speed_file): beside the config, when relative */
             const char *slash = strrchr(ctx->path, '/');
             if (slash && (size_t)(slash - ctx->path) + strlen(value) + 2 < sizeof beside) {
                 snprintf(beside, sizeof beside, "%.*s/%s", (int)(slash - ctx->path), ctx->path, value);

@@ -57,8 +57,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "lumped string: Rayleigh alpha, a damper alpha J_i from every node below the drive to the ground"},
     [SS_SET_BIT_INERTIA] = {"bit", "inertia", NUM, "kg m^2", "0", 0.0, 0, ">= 0",
      "lumped string: inertia added at the bit node (bit and BHA not given as sections)"},
-    [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque or pi",
-     "lumped string: top drive at drive.rpm, at constant drive.torque, or PI-controlled to drive.rpm"},
+    [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque, pi or measured",
+     "lumped string: top drive at drive.rpm, at constant drive.torque, PI-controlled to drive.rpm, or at the "
+     "speed of drive.speed_file"},
     [SS_SET_DRIVE_TORQUE] = {"drive", "torque", NUM, "N m", NULL, 0.0, 0, ">= 0", "motor torque of drive.mode = torque"},
     [SS_SET_DRIVE_INERTIA] = {"drive", "inertia", NUM, "kg m^2", NULL, 0.0, 1, "> 0",
      "top drive inertia (drive.mode = torque or pi)"},
@@ -72,6 +73,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "soft/softspeed: w_t/2pi, where the drive is a pure damper (default: drive held, bit free)"},
     [SS_SET_DRIVE_IMPEDANCE_FRACTION] = {"drive", "impedance_fraction", NUM, "", "1", 0.0, 1, "> 0",
      "soft/softspeed: a, kp = a Z; a wave at w_t reflects (1 - a)/(1 + a)"},
+    [SS_SET_DRIVE_SPEED_FILE] = {"drive", "speed_file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
+     "drive.mode = measured: the top drive's speed over time, columns t and speed with units, e.g. "
+     "time[s],speed[rpm] (linear between rows, the first row at t = 0, the last held)"},
     [SS_SET_FRICTION_LAW] = {"friction", "law", NAME, "", "coulomb", -INFINITY, 0, "coulomb or exponential",
      "lumped string: bit friction law (exponential: T_K + (T_S - T_K) exp(-|w|/stribeck_speed))"},
     [SS_SET_FRICTION_STRIBECK_SPEED] = {"friction", "stribeck_speed", NUM, "rad/s", NULL, 0.0, 1, "> 0",

@@ -124,6 +124,7 @@ static int command_drive(const ss_sim *s, const ss_sim_input *in, ss_drive *d, s
             return ss_error_set(err, SS_ERR_INPUT, "input", "drive speed %g rad/s: must be finite", in->value);
         d->mode = SS_DRIVE_SPEED;
         d->speed = in->value;
+        d->profile = NULL; /* the command's speed, not a recorded one */
         return SS_OK;
     default:
         return ss_error_set(err, SS_ERR_INPUT, "input",
@@ -145,7 +146,7 @@ int ss_sim_advance(ss_sim *sim, double t_next, const ss_sim_input *in, ss_chain_
     ss_chain *c = sim->chain;
     size_t n = ss_chain_state_size(c);
     memcpy(sim->scratch, sim->y, n * sizeof *sim->y);
-    if (d.mode == SS_DRIVE_SPEED)
+    if (in->command == SS_SIM_DRIVE_SPEED)
         sim->scratch[SS_CHAIN_SPEED(c, 0)] = d.speed; /* imposed from the interval's start */
     ss_chain_options o = sim->opts;
     o.method = SS_METHOD_CVODE;

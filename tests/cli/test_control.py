@@ -11,7 +11,10 @@ wave; and it cures stick-slip that the stiff drive shows: the paper's string
 lumped in 20 elements under a PI drive of 500 kg m^2 at 60 rpm, mu_S 0.72 to
 0.81, is proven stick-slip under drive.tuning = stiff (SSI above 1) and
 proven sliding under drive.tuning = softspeed (the verdicts of docs/lumped.md:
-a proven cycle, a sliding certificate).
+a proven cycle, a sliding certificate). A measured drive speed
+(examples/measured-drive.ini): the simulated drive speed is the recorded one
+of examples/startup-speed.csv, interpolated here; it has no verdict, a window
+measures it.
 """
 import json
 import math
@@ -61,6 +64,32 @@ def main():
     check(abs(kp_d - zd) <= 1e-12 * zd, f"distributed softspeed: kp = Z of the top pipe ({kp_d} vs {zd})")
     want = jd * (2 * math.pi * 0.3) ** 2
     check(abs(ki_d - want) <= 1e-12 * want, f"distributed softspeed: ki = J_td (2 pi 0.3 Hz)^2 ({ki_d} vs {want})")
+    # a measured drive speed (examples/measured-drive.ini reads examples/startup-speed.csv, in rpm):
+    # the simulated drive speed is the record, linear between its rows, the last held
+    import csv
+    import io
+    import subprocess
+    rec = []
+    with open(os.path.join(SRC, "examples", "startup-speed.csv")) as f:
+        for row in csv.reader(line for line in f if not line.startswith("#")):
+            if row and row[0] != "time[s]":
+                rec.append((float(row[0]), float(row[1]) * 2 * math.pi / 60))
+
+    def recorded(t):
+        for (t0, w0), (t1, w1) in zip(rec, rec[1:]):
+            if t0 <= t <= t1:
+                return w0 + (w1 - w0) * (t - t0) / (t1 - t0)
+        return rec[-1][1]
+    ini = os.path.join(SRC, "examples", "measured-drive.ini")
+    out = run("simulate", "-c", ini, "--duration", "90", "--dt", "0.25")
+    rows = list(csv.DictReader(io.StringIO(out)))
+    off = max(abs(float(r["drive_speed_rad_s"]) - recorded(float(r["t_s"]))) for r in rows)
+    check(len(rows) > 360 and off <= 1e-12 * 4 * math.pi, f"measured: the drive speed is the record ({off} rad/s off)")
+    check(any(r["phase"] != "stick" for r in rows), "measured: the bit breaks away on the ramp")
+    p = subprocess.run([sys.argv[1], "cycle", "-c", ini], capture_output=True, text=True)
+    check(p.returncode == 2 and "no limit cycle to prove" in p.stderr, f"measured: no verdict ({p.stderr.strip()})")
+    window = run("cycle", "-c", ini, "-s", "run.duration=80", "-s", "run.settle=50")
+    check("fixed window" in window, "measured: a window measures it")
     # the cure: stiff shows stick-slip, softspeed slides
     mus = "0.72 0.75 0.78 0.81"
     verdicts = {}

@@ -17,6 +17,7 @@
 #include "stickslip/laws/friction.h"
 #include "stickslip/core/status.h"
 #include "stickslip/model/drive.h"
+#include "stickslip/model/speed_profile.h"
 #include "stickslip/model/string_model.h"
 
 #ifdef __cplusplus
@@ -32,6 +33,8 @@ typedef struct ss_chain {
     double *ground_damping; /* [n] N m s/rad, damper from node i to the ground */
     ss_drive drive;
     ss_friction friction;
+    ss_speed_profile *speed_profile; /* owned (freed by ss_chain_free), or NULL: what drive.profile
+                                      * points to when the chain keeps its measured speed itself */
 } ss_chain;
 
 /* A chain of `nodes` nodes with every array zeroed; NULL if nodes < 2 or

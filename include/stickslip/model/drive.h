@@ -9,6 +9,8 @@
 #ifndef STICKSLIP_DRIVE_H
 #define STICKSLIP_DRIVE_H
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -19,12 +21,22 @@ enum ss_drive_mode {
     SS_DRIVE_PI = 2      /* motor torque kp (speed - w0) + ki * integral of (speed - w0) */
 };
 
+/* A drive speed measured over time (drive.mode = measured, a SPEED drive
+ * whose speed follows it): n >= 2 points, times strictly increasing from
+ * t[0] = 0, linear between them, held at the last speed after the last. */
+typedef struct ss_speed_profile {
+    size_t n;
+    double *t;     /* [n] s */
+    double *speed; /* [n] rad/s */
+} ss_speed_profile;
+
 typedef struct ss_drive {
     int mode;      /* enum ss_drive_mode */
-    double speed;  /* SPEED: imposed speed; PI: set point; rad/s */
+    double speed;  /* SPEED: imposed speed (with a profile: its first); PI: set point; rad/s */
     double torque; /* TORQUE: motor torque, N m */
     double kp;     /* PI: proportional gain, N m s/rad */
     double ki;     /* PI: integral gain, N m/rad */
+    const ss_speed_profile *profile; /* SPEED: the speed over time (NULL: the constant `speed`); not owned */
 } ss_drive;
 
 #ifdef __cplusplus

@@ -1,0 +1,41 @@
+/*
+ * A drive speed measured over time (drive.mode = measured, issue 13): read
+ * from a CSV of the rig's recorded top-drive speed, and evaluated as the
+ * drive model takes it, linear between the points and held after the last.
+ * The type is ss_speed_profile (include/stickslip/model/drive.h).
+ */
+#ifndef STICKSLIP_SPEED_PROFILE_H
+#define STICKSLIP_SPEED_PROFILE_H
+
+#include <stddef.h>
+
+#include "stickslip/core/status.h"
+#include "stickslip/model/drive.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Reads a CSV with a time column (t or time, s unless its heading gives a
+ * unit: "time[min]", "t_s") and a speed column (speed, rpm or drive_speed;
+ * rad/s unless given: "speed[rpm]"), any order, other columns ignored;
+ * times strictly increasing, at least two rows, speeds finite. The times
+ * are taken from the first row's (the run's t = 0 is the first row).
+ * SS_OK, or SS_ERR_INPUT "PATH:LINE: ..." with key `key`; free *out with
+ * ss_speed_profile_free. */
+int ss_speed_profile_read_csv(const char *path, const char *key, ss_speed_profile **out, ss_error *err);
+void ss_speed_profile_free(ss_speed_profile **p);
+
+/* The speed at time t (rad/s) and the slope of the piece t lies on (rad/s^2;
+ * at a point, the piece after it; 0 after the last point). */
+double ss_speed_profile_at(const ss_speed_profile *p, double t, double *slope);
+/* The first point's time strictly after t, or INFINITY after the last. */
+double ss_speed_profile_next(const ss_speed_profile *p, double t);
+/* SS_OK when n >= 2, t[0] = 0, times strictly increasing and finite,
+ * speeds finite; else SS_ERR_INPUT naming key. */
+int ss_speed_profile_check(const ss_speed_profile *p, const char *key, ss_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

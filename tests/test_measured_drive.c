@@ -1,0 +1,212 @@
+/*
+ * A measured top-drive speed (drive.mode = measured, issue 13): the CSV
+ * read with its units (minutes and rpm here, converted by UDUNITS-2
+ * against the exact factors), the first row taken as t = 0, linear
+ * interpolation and the piece's slope against the hand formulas, and the
+ * lumped string driven by it:
+ *  - a constant recorded speed is the speed drive (CVODE both: switch
+ *    times within 1e-8 s, bit speeds within 3e-7 rad/s; the recorded one
+ *    restarts CVODE at its points);
+ *  - under a ramp, every sample's drive speed is the interpolated record to
+ *    1e-12 relative (w_0 integrates the piece's slope, restarted on each
+ *    point exactly);
+ *  - the exact path and the verdict refuse it, naming why; the step API's
+ *    built-in drive follows it across intervals;
+ *  - every malformed file is one error naming the file and the line.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip.h"
+#include "temp_file.h"
+
+static const double rpm = 2.0 * 3.14159265358979323846 / 60.0;
+
+static void temp_file_write(char path[64], const char *text)
+{
+    write_temp_file("test_measured_drive", text, strlen(text), path);
+}
+
+static void test_read_and_interpolate(void)
+{
+    char path[64];
+    temp_file_write(path, "# the rig's EDR export\nspeed[rpm],time[min]\n0,10\n120,10.5\n120,11\n60,12\n");
+    ss_speed_profile *p = NULL;
+    ss_error err;
+    CHECK(ss_speed_profile_read_csv(path, "drive.speed_file", &p, &err) == SS_OK, "%s", err.message);
+    if (p) {
+        CHECK(p->n == 4, "4 points, %zu", p->n);
+        const double t[] = {0.0, 30.0, 60.0, 120.0}, w[] = {0.0, 120 * rpm, 120 * rpm, 60 * rpm};
+        for (size_t i = 0; i < 4 && i < p->n; i++) {
+            CHECK_REL(p->t[i] + 1.0, t[i] + 1.0, 1e-14, "time from the first row, min -> s");
+            CHECK_REL(p->speed[i] + 1.0, w[i] + 1.0, 1e-14, "rpm -> rad/s");
+        }
+        double slope;
+        CHECK_REL(ss_speed_profile_at(p, 15.0, &slope), 60 * rpm, 1e-14, "halfway up the ramp");
+        CHECK_REL(slope, 120 * rpm / 30.0, 1e-14, "the ramp's slope");
+        CHECK_REL(ss_speed_profile_at(p, 90.0, &slope), 90 * rpm, 1e-14, "halfway down");
+        CHECK_REL(slope, -60 * rpm / 60.0, 1e-14, "the fall's slope");
+        CHECK(ss_speed_profile_at(p, 500.0, &slope) == 60 * rpm && slope == 0.0, "held after the last point");
+        CHECK(ss_speed_profile_at(p, 30.0, &slope) == 120 * rpm && slope == 0.0, "at a point: the piece after it");
+        CHECK(ss_speed_profile_next(p, 30.0) == 60.0 && ss_speed_profile_next(p, 29.0) == 30.0, "next points");
+        CHECK(isinf(ss_speed_profile_next(p, 120.0)), "no point after the last");
+    }
+    ss_speed_profile_free(&p);
+    remove(path);
+    const struct {
+        const char *text, *words;
+    } bad[] = {
+        {"t[s],speed[rpm]\n0,100\n", "needs two"},
+        {"t[s],speed[rpm]\n0,100\n5,100\n5,90\n", ":4: t = 5"},
+        {"t[s],speed[rpm]\n0,100\n5,abc\n", ":3:"},
+        {"t[s],speed[m]\n0,100\n5,100\n", "speed[m]"},
+        {"t[s],torque[N m]\n0,100\n5,100\n", "needs a time and a speed"},
+        {"t[s],speed[rpm]\n0,100\n5\n", ":3: 1 field"},
+        {"t[s],speed[Hz]\n0,1\n5,1\n", "2 pi"},
+        {"", "empty"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        temp_file_write(path, bad[i].text);
+        int st = ss_speed_profile_read_csv(path, "drive.speed_file", &p, &err);
+        CHECK(st == SS_ERR_INPUT && strstr(err.message, bad[i].words) && strstr(err.message, path) &&
+                  strcmp(err.key, "drive.speed_file") == 0,
+              "bad file %zu: status %d, '%s' (key %s) lacks '%s'", i, st, err.message, err.key, bad[i].words);
+        CHECK(p == NULL, "bad file %zu: nothing returned", i);
+        remove(path);
+    }
+}
+
+static ss_config *measured_config(const char *path)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    ss_config_load_paper(cfg, &err);
+    const char *const kv[][2] = {{"string.model", "lumped"}, {"string.elements", "10"}, {"friction.mu_s", "0.85"}};
+    for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
+        CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
+    if (path) {
+        CHECK(ss_config_set(cfg, "drive.mode", "measured", &err) == SS_OK, "%s", err.message);
+        CHECK(ss_config_set(cfg, "drive.speed_file", path, &err) == SS_OK, "%s", err.message);
+    }
+    return cfg;
+}
+
+typedef struct rows {
+    ss_chain_sample s[4096];
+    size_t n;
+} rows;
+
+static int keep(void *user, const ss_chain_sample *s)
+{
+    rows *r = user;
+    if (r->n < sizeof r->s / sizeof r->s[0])
+        r->s[r->n++] = *s;
+    return 0;
+}
+
+static void run_config(const ss_config *cfg, double duration, double dt, rows *r)
+{
+    ss_chain *ch = NULL;
+    ss_error err;
+    r->n = 0;
+    CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_OK, "%s", err.message);
+    if (!ch)
+        return;
+    ss_chain_options o;
+    CHECK(ss_config_solver(cfg, duration, dt, &o, &err) == SS_OK, "%s", err.message);
+    o.method = SS_METHOD_CVODE;
+    CHECK(ss_chain_run(ch, &o, keep, r, NULL, &err) == SS_OK, "%s", err.message);
+    ss_chain_free(&ch);
+}
+
+static void test_runs(void)
+{
+    char path[64];
+    ss_error err;
+    /* a constant record is the speed drive at drive.rpm = 100 */
+    temp_file_write(path, "t[s],speed[rpm]\n0,100\n7,100\n13.5,100\n");
+    ss_config *a = measured_config(path), *b = measured_config(NULL);
+    static rows ra, rb;
+    run_config(a, 20.0, 0.5, &ra);
+    run_config(b, 20.0, 0.5, &rb);
+    CHECK(ra.n == rb.n && ra.n > 40, "the same rows: %zu and %zu", ra.n, rb.n);
+    double worst = 0.0;
+    for (size_t i = 0; i < ra.n && i < rb.n; i++) {
+        CHECK(fabs(ra.s[i].t - rb.s[i].t) < 1e-8 && ra.s[i].phase == rb.s[i].phase, "row %zu: t %.17g / %.17g", i,
+              ra.s[i].t, rb.s[i].t);
+        worst = fmax(worst, fabs(ra.s[i].bit_speed - rb.s[i].bit_speed));
+    }
+    CHECK(worst < 3e-7, "a constant record is the speed drive: bit speeds within %g rad/s", worst);
+    ss_config_free(&a);
+    ss_config_free(&b);
+    remove(path);
+    /* a ramp up, a hold, a ramp down: the drive speed is the record */
+    temp_file_write(path, "t[s],speed[rpm]\n0,0\n4,90\n11,90\n15.5,40\n");
+    a = measured_config(path);
+    static rows rr;
+    run_config(a, 20.0, 0.25, &rr);
+    ss_speed_profile *p = NULL;
+    CHECK(ss_speed_profile_read_csv(path, "drive.speed_file", &p, &err) == SS_OK, "%s", err.message);
+    double off = 0.0;
+    for (size_t i = 0; p && i < rr.n; i++) {
+        double want = ss_speed_profile_at(p, rr.s[i].t, NULL);
+        off = fmax(off, fabs(rr.s[i].drive_speed - want) / (90 * rpm));
+    }
+    CHECK(rr.n > 80 && off < 1e-12, "under a ramp the drive speed is the record: %g of 90 rpm off (%zu rows)", off,
+          rr.n);
+    int broke = 0;
+    for (size_t i = 0; i < rr.n; i++)
+        broke |= rr.s[i].phase != SS_PHASE_STICK;
+    CHECK(broke, "the bit breaks away on the ramp");
+    /* the exact path and the verdict refuse it */
+    ss_chain *ch = NULL;
+    CHECK(ss_config_chain(a, 0, &ch, &err) == SS_OK, "%s", err.message);
+    if (ch) {
+        ss_chain_options o = {SS_METHOD_EXACT, 5.0, 0.1, 0.0, 0.0, 0};
+        CHECK(ss_chain_run(ch, &o, NULL, NULL, NULL, &err) == SS_ERR_INPUT && strstr(err.message, "cvode"),
+              "exact refused: %s", err.message);
+        ss_chain_verdict v;
+        ss_chain_verdict_options vo = {50.0, 0.0, 0};
+        o.method = SS_METHOD_AUTO;
+        CHECK(ss_chain_decide(ch, &o, &vo, &v, &err) == SS_ERR_INPUT && strstr(err.message, "no limit cycle"),
+              "no verdict: %s", err.message);
+        ss_chain_free(&ch);
+    }
+    /* the step API's built-in drive follows the record across intervals */
+    ss_sim *sim = NULL;
+    CHECK(ss_sim_create(a, 0, &sim, &err) == SS_OK, "%s", err.message);
+    for (int k = 1; sim && k <= 12; k++) {
+        ss_sim_input in = {SS_SIM_BUILT_IN, 0.0};
+        CHECK(ss_sim_advance(sim, 1.5 * k, &in, NULL, NULL, &err) == SS_OK, "%s", err.message);
+        ss_chain_sample s;
+        ss_sim_sample(sim, &s);
+        double want = p ? ss_speed_profile_at(p, 1.5 * k, NULL) : NAN;
+        CHECK(fabs(s.drive_speed - want) <= 1e-12 * 90 * rpm, "step API at %g s: drive speed %.17g vs %.17g", s.t,
+              s.drive_speed, want);
+    }
+    ss_sim_free(&sim);
+    ss_speed_profile_free(&p);
+    ss_config_free(&a);
+    remove(path);
+    /* the config's own errors */
+    ss_config *cfg = measured_config(NULL);
+    CHECK(ss_config_set(cfg, "drive.mode", "measured", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.speed_file") == 0,
+          "no file: %s", err.message);
+    CHECK(ss_config_set(cfg, "string.model", "pendulum", &err) == SS_OK, "%s", err.message);
+    ss_params par;
+    CHECK(ss_config_resolve(cfg, &par, &err) == SS_ERR_INPUT && strstr(err.message, "lumped"), "the pendulum: %s",
+          err.message);
+    ss_config_free(&cfg);
+}
+
+int main(void)
+{
+    test_read_and_interpolate();
+    test_runs();
+    return check_report("test_measured_drive");
+}
