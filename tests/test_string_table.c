@@ -89,6 +89,15 @@ static void test_bad_tables(void)
     expect_bad("length[ft],od,id\n-5,0.1,0.05\n", ":2: length[ft] = -1.524 m: must be > 0");
     expect_bad("length,od,id,weight\n10,0.1,0.05,0\n", ":2: weight = 0 kg/m: must be > 0");
     expect_bad("length,od,id\n10,0.1,1e999\n", ":2: id = '1e999'");
+    /* a header line as long as a line may be, its last heading shorter than
+     * a column's name (d, density): the matcher reads no further than the
+     * heading's end (fuzz/crashers/tables-heading-shorter-than-name.bin) */
+    char text[600] = "length,od,id,";
+    size_t k = strlen(text);
+    while (k < 511 - 2)
+        text[k++] = 'x';
+    memcpy(text + k, ",d\n", 4);
+    expect_bad(text, "no components after the header");
 }
 
 static void test_config(void)

@@ -10,8 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/csv.h"
 #include "core/error.h"
+#include "core/grow.h"
 #include "units/unit_columns.h"
 
 #define PROFILE_MAX_POINTS 10000000 /* 10^7: a day at 100 Hz */
@@ -91,82 +91,50 @@ double ss_speed_profile_next(const ss_speed_profile *p, double t)
 
 typedef struct reader {
     const char *path, *key;
-    ss_csv csv;
-    ss_unit_header head;
     ss_speed_profile *p;
     size_t cap;
 } reader;
 
-static int add_point(reader *r, char *line, ss_error *err)
+static int check_header(void *user, const ss_unit_header *h, const char *text, ss_error *err)
 {
-    char *field[SS_UNIT_FIELDS_MAX];
-    size_t n = ss_csv_split(line, field, SS_UNIT_FIELDS_MAX);
-    if (n != r->head.fields)
-        return ss_error_set(err, SS_ERR_INPUT, r->key, "%s:%zu: %zu field%s, expected %zu as in the header", r->path,
-                            r->csv.line, n, n == 1 ? "" : "s", r->head.fields);
-    double t, w;
-    int st = ss_unit_header_value(&r->head, 0, field, r->csv.line, &t, err);
-    if (!st)
-        st = ss_unit_header_value(&r->head, 1, field, r->csv.line, &w, err);
-    if (st)
-        return st;
-    ss_speed_profile *p = r->p;
-    if (p->n == PROFILE_MAX_POINTS)
-        return ss_error_set(err, SS_ERR_INPUT, r->key, "%s:%zu: more than %d points", r->path, r->csv.line,
-                            PROFILE_MAX_POINTS);
-    if (p->n == r->cap) {
-        size_t cap = r->cap ? 2 * r->cap : 256;
-        double *a = realloc(p->t, cap * sizeof *a);
-        if (a)
-            p->t = a;
-        double *b = a ? realloc(p->speed, cap * sizeof *b) : NULL;
-        if (!b)
-            return ss_error_set(err, SS_ERR_NOMEM, r->key, "%s:%zu: out of memory for %zu points", r->path, r->csv.line,
-                                cap);
-        p->speed = b;
-        r->cap = cap;
-    }
-    p->t[p->n] = t;
-    p->speed[p->n] = w;
-    if (p->n && !(t > p->t[p->n - 1]))
-        return ss_error_set(err, SS_ERR_INPUT, r->key, "%s:%zu: t = %.17g s is not after the line before's %.17g s "
-                            "(times strictly increasing)", r->path, r->csv.line, t, p->t[p->n - 1]);
-    p->n++;
+    const reader *r = user;
+    if (h->col[0] < 0 || h->col[1] < 0)
+        return ss_error_set(err, SS_ERR_INPUT, r->key,
+                            "%s:%zu: header '%.60s': needs a time and a speed column, e.g. t[s],speed[rpm]", r->path,
+                            h->line, text);
     return SS_OK;
 }
 
-static int read_all(reader *r, ss_error *err)
+static int add_point(void *user, const ss_unit_header *h, char **field, size_t line, ss_error *err)
 {
-    int header = 0, rc;
-    char *line;
-    while ((rc = ss_csv_next(&r->csv, &line, err)) == 1) {
-        if (header) {
-            rc = add_point(r, line, err);
-        } else {
-            char copy[SS_CSV_LINE];
-            snprintf(copy, sizeof copy, "%s", line);
-            rc = ss_unit_header_read(&r->head, columns, 2, line, r->key, r->path, r->csv.line, err);
-            if (!rc && (r->head.col[0] < 0 || r->head.col[1] < 0))
-                rc = ss_error_set(err, SS_ERR_INPUT, r->key,
-                                  "%s:%zu: header '%.60s': needs a time and a speed column, e.g. t[s],speed[rpm]",
-                                  r->path, r->csv.line, copy);
-        }
-        if (rc)
-            return rc;
-        header = 1;
-    }
-    if (rc)
-        return rc;
-    if (!header)
-        return ss_error_set(err, SS_ERR_INPUT, r->key, "%s: empty: no header (t[s],speed[rpm])", r->path);
-    if (r->p->n < 2)
-        return ss_error_set(err, SS_ERR_INPUT, r->key, "%s: %zu point%s after the header: a measured speed needs two",
-                            r->path, r->p->n, r->p->n == 1 ? "" : "s");
-    /* the run's t = 0 is the first row */
-    double t0 = r->p->t[0];
-    for (size_t i = 0; i < r->p->n; i++)
-        r->p->t[i] -= t0;
-    return ss_speed_profile_check(r->p, r->key, err);
+    reader *r = user;
+    double t, w;
+    int st = ss_unit_header_value(h, 0, field, line, &t, err);
+    if (!st)
+        st = ss_unit_header_value(h, 1, field, line, &w, err);
+    if (st)
+        return st;
+    ss_speed_profile *p = r->p;
+    if (p->n && !(t > p->t[p->n - 1]))
+        return ss_error_set(err, SS_ERR_INPUT, r->key, "%s:%zu: t = %.17g s is not after the line before's %.17g s "
+                            "(times strictly increasing)", r->path, line, t, p->t[p->n - 1]);
+    size_t cap = r->cap;
+    double *a = ss_grow(p->t, &cap, p->n, sizeof *a, 256, PROFILE_MAX_POINTS);
+    if (a)
+        p->t = a;
+    size_t cap2 = r->cap;
+    double *b = a ? ss_grow(p->speed, &cap2, p->n, sizeof *b, 256, PROFILE_MAX_POINTS) : NULL;
+    if (!b)
+        return p->n >= PROFILE_MAX_POINTS
+                   ? ss_error_set(err, SS_ERR_INPUT, r->key, "%s:%zu: more than %d points", r->path, line,
+                                  PROFILE_MAX_POINTS)
+                   : ss_error_set(err, SS_ERR_NOMEM, r->key, "%s:%zu: out of memory", r->path, line);
+    p->speed = b;
+    r->cap = cap;
+    p->t[p->n] = t;
+    p->speed[p->n] = w;
+    p->n++;
+    return SS_OK;
 }
 
 int ss_speed_profile_read_csv(const char *path, const char *key, ss_speed_profile **out, ss_error *err)
@@ -174,17 +142,21 @@ int ss_speed_profile_read_csv(const char *path, const char *key, ss_speed_profil
     *out = NULL;
     if (!path)
         return ss_error_set(err, SS_ERR_INPUT, key, "no speed file name");
-    reader r;
-    memset(&r, 0, sizeof r);
-    r.path = path;
-    r.key = key;
-    r.p = calloc(1, sizeof *r.p);
+    reader r = {path, key, calloc(1, sizeof *r.p), 0};
     if (!r.p)
         return ss_error_set(err, SS_ERR_NOMEM, key, "out of memory");
-    int rc = ss_csv_open(&r.csv, path, key, err);
+    ss_unit_csv spec = {path, key, columns, 2, "t[s],speed[rpm]", check_header, add_point, &r};
+    size_t rows, lines;
+    int rc = ss_unit_csv_read(&spec, &rows, &lines, err);
+    if (!rc && r.p->n < 2)
+        rc = ss_error_set(err, SS_ERR_INPUT, key, "%s: %zu point%s after the header: a measured speed needs two", path,
+                          r.p->n, r.p->n == 1 ? "" : "s");
     if (!rc) {
-        rc = read_all(&r, err);
-        ss_csv_close(&r.csv);
+        /* the run's t = 0 is the first row */
+        double t0 = r.p->t[0];
+        for (size_t i = 0; i < r.p->n; i++)
+            r.p->t[i] -= t0;
+        rc = ss_speed_profile_check(r.p, key, err);
     }
     if (rc) {
         ss_speed_profile_free(&r.p);

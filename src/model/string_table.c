@@ -13,7 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/csv.h"
 #include "core/error.h"
 #include "core/grow.h"
 #include "units/unit_columns.h"
@@ -35,135 +34,111 @@ static const ss_unit_column columns[COL_COUNT] = {
 };
 
 typedef struct table {
-    ss_csv csv;
-    ss_unit_header head;
+    const char *path;
+    ss_string_row *rows;
+    size_t n, cap;
 } table;
 
-static int read_header(table *t, char *line, ss_error *err)
+static int check_header(void *user, const ss_unit_header *h, const char *text, ss_error *err)
 {
-    char copy[SS_CSV_LINE];
-    snprintf(copy, sizeof copy, "%s", line);
-    int st = ss_unit_header_read(&t->head, columns, COL_COUNT, line, "string.file", t->csv.path, t->csv.line, err);
-    if (st)
-        return st;
-    const int *col = t->head.col;
+    const table *t = user;
+    const int *col = h->col;
     if (col[COL_LENGTH] < 0 || col[COL_OD] < 0 || col[COL_ID] < 0)
         return ss_error_set(err, SS_ERR_INPUT, "string.file",
                             "%s:%zu: header '%.60s': needs length, od and id columns, e.g. "
                             "component,length[ft],od[in],id[in],weight[lbm/ft]",
-                            t->csv.path, t->csv.line, copy);
+                            t->path, h->line, text);
     if (col[COL_WEIGHT] >= 0 && col[COL_DENSITY] >= 0)
         return ss_error_set(err, SS_ERR_INPUT, "string.file",
-                            "%s:%zu: header '%.60s': weight and density both given: one sets the other", t->csv.path,
-                            t->csv.line, copy);
+                            "%s:%zu: header '%.60s': weight and density both given: one sets the other", t->path,
+                            h->line, text);
     return SS_OK;
 }
 
-/* Column c of the row as a number in the library's unit; SS_OK or an error. */
-static int value_at(const table *t, char **field, int c, double *v, ss_error *err)
+static int bad_value(const table *t, const ss_unit_header *h, size_t line, int c, double v, const char *rule,
+                     ss_error *err)
 {
-    return ss_unit_header_value(&t->head, c, field, t->csv.line, v, err);
+    return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %s = %g %s: must be %s", t->path, line,
+                        h->heading[c], v, columns[c].unit, rule);
 }
 
-static int bad_value(const table *t, int c, double v, const char *rule, ss_error *err)
+/* One component: its sizes, then whichever of weight, density and shear
+ * modulus the table gives, each checked. */
+static int read_row(const table *t, const ss_unit_header *h, char **field, size_t line, ss_string_row *row,
+                    ss_error *err)
 {
-    return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %s = %g %s: must be %s", t->csv.path, t->csv.line,
-                        t->head.heading[c], v, columns[c].unit, rule);
-}
-
-static int read_row(table *t, char *line, ss_string_row *row, ss_error *err)
-{
-    char *field[SS_UNIT_FIELDS_MAX];
-    size_t n = ss_csv_split(line, field, SS_UNIT_FIELDS_MAX);
-    if (n != t->head.fields)
-        return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: %zu field%s, expected %zu as in the header",
-                            t->csv.path, t->csv.line, n, n == 1 ? "" : "s", t->head.fields);
     memset(row, 0, sizeof *row);
-    row->line = t->csv.line;
-    if (t->head.col[COL_NAME] >= 0)
-        snprintf(row->name, sizeof row->name, "%.63s", field[t->head.col[COL_NAME]]);
-    int st = value_at(t, field, COL_LENGTH, &row->length, err);
+    row->line = line;
+    if (h->col[COL_NAME] >= 0)
+        snprintf(row->name, sizeof row->name, "%.63s", field[h->col[COL_NAME]]);
+    int st = ss_unit_header_value(h, COL_LENGTH, field, line, &row->length, err);
     if (!st)
-        st = value_at(t, field, COL_OD, &row->od, err);
+        st = ss_unit_header_value(h, COL_OD, field, line, &row->od, err);
     if (!st)
-        st = value_at(t, field, COL_ID, &row->id, err);
+        st = ss_unit_header_value(h, COL_ID, field, line, &row->id, err);
     if (st)
         return st;
     if (!(row->length > 0.0))
-        return bad_value(t, COL_LENGTH, row->length, "> 0", err);
+        return bad_value(t, h, line, COL_LENGTH, row->length, "> 0", err);
     if (!(row->od > 0.0))
-        return bad_value(t, COL_OD, row->od, "> 0", err);
+        return bad_value(t, h, line, COL_OD, row->od, "> 0", err);
     if (!(row->id >= 0.0 && row->id < row->od))
-        return bad_value(t, COL_ID, row->id, ">= 0 and below od", err);
+        return bad_value(t, h, line, COL_ID, row->id, ">= 0 and below od", err);
     row->density = row->shear_modulus = NAN;
-    if (t->head.col[COL_WEIGHT] >= 0) {
+    if (h->col[COL_WEIGHT] >= 0) {
         double w;
-        if ((st = value_at(t, field, COL_WEIGHT, &w, err)))
+        if ((st = ss_unit_header_value(h, COL_WEIGHT, field, line, &w, err)))
             return st;
         if (!(w > 0.0))
-            return bad_value(t, COL_WEIGHT, w, "> 0", err);
+            return bad_value(t, h, line, COL_WEIGHT, w, "> 0", err);
         row->density = w / (0.25 * pi * (row->od * row->od - row->id * row->id));
     }
-    if (t->head.col[COL_DENSITY] >= 0) {
-        if ((st = value_at(t, field, COL_DENSITY, &row->density, err)))
+    if (h->col[COL_DENSITY] >= 0) {
+        if ((st = ss_unit_header_value(h, COL_DENSITY, field, line, &row->density, err)))
             return st;
         if (!(row->density > 0.0))
-            return bad_value(t, COL_DENSITY, row->density, "> 0", err);
+            return bad_value(t, h, line, COL_DENSITY, row->density, "> 0", err);
     }
-    if (t->head.col[COL_SHEAR] >= 0) {
-        if ((st = value_at(t, field, COL_SHEAR, &row->shear_modulus, err)))
+    if (h->col[COL_SHEAR] >= 0) {
+        if ((st = ss_unit_header_value(h, COL_SHEAR, field, line, &row->shear_modulus, err)))
             return st;
         if (!(row->shear_modulus > 0.0))
-            return bad_value(t, COL_SHEAR, row->shear_modulus, "> 0", err);
+            return bad_value(t, h, line, COL_SHEAR, row->shear_modulus, "> 0", err);
     }
     return SS_OK;
+}
+
+static int add_row(void *user, const ss_unit_header *h, char **field, size_t line, ss_error *err)
+{
+    table *t = user;
+    if (t->n == MAX_ROWS)
+        return ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: more than %d components", t->path, line,
+                            MAX_ROWS);
+    void *grown = ss_grow(t->rows, &t->cap, t->n, sizeof *t->rows, 16, MAX_ROWS);
+    if (!grown)
+        return ss_error_set(err, SS_ERR_NOMEM, "string.file", "%s: out of memory", t->path);
+    t->rows = grown;
+    int st = read_row(t, h, field, line, &t->rows[t->n], err);
+    if (!st)
+        t->n++;
+    return st;
 }
 
 int ss_string_table_read(const char *path, ss_string_row **rows, size_t *n, ss_error *err)
 {
     *rows = NULL;
     *n = 0;
-    table t;
-    memset(&t, 0, sizeof t);
-    int st = ss_csv_open(&t.csv, path, "string.file", err);
-    if (st)
-        return st;
-    ss_string_row *out = NULL;
-    size_t count = 0, cap = 0;
-    int header = 0, rc;
-    char *line;
-    while ((rc = ss_csv_next(&t.csv, &line, err)) == 1) {
-        if (!header) {
-            if ((rc = read_header(&t, line, err)))
-                break;
-            header = 1;
-            continue;
-        }
-        if (count == MAX_ROWS) {
-            rc = ss_error_set(err, SS_ERR_INPUT, "string.file", "%s:%zu: more than %d components", path, t.csv.line,
-                              MAX_ROWS);
-            break;
-        }
-        void *grown = ss_grow(out, &cap, count, sizeof *out, 16, MAX_ROWS);
-        if (!grown) {
-            rc = ss_error_set(err, SS_ERR_NOMEM, "string.file", "%s: out of memory", path);
-            break;
-        }
-        out = grown;
-        if ((rc = read_row(&t, line, &out[count], err)))
-            break;
-        count++;
-    }
-    ss_csv_close(&t.csv);
-    if (!rc && !header)
-        rc = ss_error_set(err, SS_ERR_INPUT, "string.file", "%s: empty: no header (length, od, id)", path);
-    if (!rc && count == 0)
+    table t = {path, NULL, 0, 0};
+    ss_unit_csv spec = {path, "string.file", columns, COL_COUNT, "length, od, id", check_header, add_row, &t};
+    size_t count, lines;
+    int rc = ss_unit_csv_read(&spec, &count, &lines, err);
+    if (!rc && t.n == 0)
         rc = ss_error_set(err, SS_ERR_INPUT, "string.file", "%s: no components after the header", path);
     if (rc) {
-        free(out);
+        free(t.rows);
         return rc;
     }
-    *rows = out;
-    *n = count;
+    *rows = t.rows;
+    *n = t.n;
     return SS_OK;
 }

@@ -26,9 +26,10 @@ static int column_of(const ss_unit_column *wanted, int n, const char *h, const c
     for (int c = 0; c < n; c++)
         for (int k = 0; k < 3 && wanted[c].names[k]; k++) {
             size_t len = strlen(wanted[c].names[k]);
-            char next = h[len];
-            if (len > best_len && strncasecmp(h, wanted[c].names[k], len) == 0 &&
-                (next == '\0' || next == '_' || next == '[' || next == '(' || isspace((unsigned char)next))) {
+            if (len <= best_len || strncasecmp(h, wanted[c].names[k], len) != 0)
+                continue;
+            char next = h[len]; /* h holds the name whole: at most its NUL */
+            if (next == '\0' || next == '_' || next == '[' || next == '(' || isspace((unsigned char)next)) {
                 best = c;
                 best_len = len;
             }
@@ -97,4 +98,44 @@ int ss_unit_header_value(const ss_unit_header *h, int c, char **fields, size_t l
         return ss_error_set(err, SS_ERR_INPUT, h->key, "%s:%zu: %s = '%.40s': out of range", h->path, line_no,
                             h->heading[c], f);
     return SS_OK;
+}
+
+int ss_unit_csv_read(const ss_unit_csv *spec, size_t *rows, size_t *lines, ss_error *err)
+{
+    *rows = *lines = 0;
+    ss_csv csv;
+    int rc = ss_csv_open(&csv, spec->path, spec->key, err);
+    if (rc)
+        return rc;
+    ss_unit_header head;
+    int have_header = 0;
+    char *line;
+    while ((rc = ss_csv_next(&csv, &line, err)) == 1) {
+        if (!have_header) {
+            char copy[SS_CSV_LINE];
+            snprintf(copy, sizeof copy, "%s", line);
+            rc = ss_unit_header_read(&head, spec->wanted, spec->n_wanted, line, spec->key, spec->path, csv.line, err);
+            if (!rc)
+                rc = spec->header(spec->user, &head, copy, err);
+            if (rc)
+                break;
+            have_header = 1;
+            continue;
+        }
+        char *field[SS_UNIT_FIELDS_MAX];
+        size_t n = ss_csv_split(line, field, SS_UNIT_FIELDS_MAX);
+        if (n != head.fields) {
+            rc = ss_error_set(err, SS_ERR_INPUT, spec->key, "%s:%zu: %zu field%s, expected %zu as in the header",
+                              spec->path, csv.line, n, n == 1 ? "" : "s", head.fields);
+            break;
+        }
+        if ((rc = spec->row(spec->user, &head, field, csv.line, err)))
+            break;
+        ++*rows;
+    }
+    *lines = csv.line;
+    ss_csv_close(&csv);
+    if (!rc && !have_header)
+        rc = ss_error_set(err, SS_ERR_INPUT, spec->key, "%s: empty: no header (%s)", spec->path, spec->example);
+    return rc;
 }

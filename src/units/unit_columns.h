@@ -44,4 +44,21 @@ int ss_unit_header_read(ss_unit_header *h, const ss_unit_column *wanted, int n, 
  * heading for a field that is no finite number. */
 int ss_unit_header_value(const ss_unit_header *h, int c, char **fields, size_t line_no, double *v, ss_error *err);
 
+/* A whole file of that kind: its header read for the wanted columns and
+ * handed to `header` (which checks the columns it needs), then each row
+ * split into the header's count of fields (else "PATH:LINE: N fields,
+ * expected M as in the header") and handed to `row` with its line. */
+typedef struct ss_unit_csv {
+    const char *path, *key;           /* the file, and err->key of every error */
+    const ss_unit_column *wanted;
+    int n_wanted;
+    const char *example;              /* a header, for the empty file's error */
+    int (*header)(void *user, const ss_unit_header *h, const char *text, ss_error *err);
+    int (*row)(void *user, const ss_unit_header *h, char **fields, size_t line, ss_error *err);
+    void *user;
+} ss_unit_csv;
+/* SS_OK (rows read into *rows, the file's lines into *lines), or the first
+ * error: the file's, "PATH: empty: no header (EXAMPLE)", or the callbacks'. */
+int ss_unit_csv_read(const ss_unit_csv *spec, size_t *rows, size_t *lines, ss_error *err);
+
 #endif
