@@ -446,6 +446,12 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         if (run.phase == SS_PHASE_STICK)
             y[run.bit] = 0.0;
         t = tret;
+        /* the roots found, read before any restart (which clears them) */
+        int found[2] = {0, 0};
+        if (flag == CV_ROOT_RETURN && CVodeGetRootInfo(mem, found) != CV_SUCCESS) {
+            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: no root information at t = %.9g s", t);
+            goto done;
+        }
         if (profile && t >= knot) {
             /* the end of a piece of the measured speed: w_0 on its point
              * exactly, the next piece's slope, a restart */
@@ -453,6 +459,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             t = knot;
             knot = ss_speed_profile_next(profile, knot);
             steps_before += steps_now;
+            steps_now = 0;
             if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, run.phase) != CV_SUCCESS ||
                 CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS) {
                 st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
@@ -474,11 +481,6 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 goto done;
             }
             kgrid += 1.0;
-        }
-        int found[2] = {0, 0};
-        if (CVodeGetRootInfo(mem, found) != CV_SUCCESS) {
-            st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: no root information at t = %.9g s", t);
-            goto done;
         }
         int next;
         if (run.phase == SS_PHASE_STICK) {
