@@ -25,7 +25,7 @@ static const char program_help[] =
     "  simulate   time history as CSV\n"
     "  map        2-D stability map over two keys, as CSV\n"
     "  keys       the configuration keys, their units, defaults and ranges\n"
-    "  plot       the paper's Figs. 2-6 or a summary sheet, as SVG, PNG or PDF\n"
+    "  plot       figures: Figs. 2-6, the rig's quantities, depth pictures or a CSV of yours\n"
     "  drive      the top drive's impedance and reflection coefficient over frequency\n"
     "\n"
     "study, params, cycle, critical and simulate take (simulate writes CSV, not --json):\n"
