@@ -45,8 +45,9 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
     if (json) {
         cJSON *o = cJSON_AddObjectToObject(json, "lumped");
         cJSON_AddNumberToObject(o, "nodes", (double)ch->nodes);
-        cJSON_AddStringToObject(o, "drive_mode", ch->drive.profile ? "measured" : drive_name(ch->drive.mode));
-        if (ch->drive.profile) {
+        int measured = ch->drive.mode == SS_DRIVE_SPEED && ch->drive.profile;
+        cJSON_AddStringToObject(o, "drive_mode", measured ? "measured" : drive_name(ch->drive.mode));
+        if (ch->drive.profile && ch->drive.mode != SS_DRIVE_TORQUE) {
             cJSON_AddNumberToObject(o, "drive_speed_points", (double)ch->drive.profile->n);
             cli_json_number(o, "drive_speed_duration_s", ch->drive.profile->t[ch->drive.profile->n - 1]);
         }
@@ -64,11 +65,13 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         printf("Lumped string (docs/lumped.md)\n");
         printf("  nodes                  %-10zu (%zu elements; node 0 the top drive)\n", ch->nodes, ch->nodes - 1);
         printf("  bit node inertia       %-10.5g kg m^2\n", ch->inertia[ch->nodes - 1]);
-        printf("  top drive              %s", ch->drive.profile ? "measured" : drive_name(ch->drive.mode));
-        if (ch->drive.profile)
-            printf(", %zu points over %.6g s (linear between them, the last held)", ch->drive.profile->n,
+        int measured = ch->drive.mode == SS_DRIVE_SPEED && ch->drive.profile;
+        printf("  top drive              %s", measured ? "measured" : drive_name(ch->drive.mode));
+        if (ch->drive.profile && ch->drive.mode != SS_DRIVE_TORQUE)
+            printf(", %s over %zu points, %.6g s (linear between them, the last held)",
+                   measured ? "the speed" : "the set point", ch->drive.profile->n,
                    ch->drive.profile->t[ch->drive.profile->n - 1]);
-        else if (ch->drive.mode == SS_DRIVE_TORQUE)
+        if (ch->drive.mode == SS_DRIVE_TORQUE)
             printf(", torque %.6g %s, inertia %.5g kg m^2", cli_units_value(u, CLI_Q_TORQUE, ch->drive.torque),
                    cli_units_label(u, CLI_Q_TORQUE), ch->inertia[0]);
         else if (ch->drive.mode == SS_DRIVE_PI)

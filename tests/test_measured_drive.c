@@ -12,7 +12,9 @@
  *    point exactly);
  *  - the exact path and the verdict refuse it, naming why; the step API's
  *    built-in drive follows it across intervals;
- *  - every malformed file is one error naming the file and the line.
+ *  - every malformed file is one error naming the file and the line;
+ *  - a PI's scheduled set point: with the bit held the string is linear, so
+ *    the response to a set-point ramp is the integral of the step's.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -204,9 +206,53 @@ static void test_runs(void)
     ss_config_free(&cfg);
 }
 
+/* A PI's set point over time (drive.speed_file with drive.mode = pi). With
+ * the bit held (T_S far above the torques reached) the string is linear and
+ * time-invariant from rest, so its response to the set-point ramp a t is
+ * the time integral of its response to the step a (superposition): the
+ * drive speed under the scheduled ramp against the trapezoidal integral of
+ * the step run's drive speed, sampled every millisecond. */
+static void test_pi_schedule(void)
+{
+    char path[64];
+    ss_error err;
+    const double a = 0.4; /* rad/s per s: 2 rad/s (19.1 rpm) after 5 s */
+    char text[128];
+    snprintf(text, sizeof text, "t[s],speed[rad/s]\n0,0\n5,%.17g\n", 5.0 * a);
+    temp_file_write(path, text);
+    const char *const common[][2] = {{"drive.mode", "pi"}, {"drive.inertia", "500"}, {"friction.mu_s", "2.5"}};
+    ss_config *ramp = measured_config(NULL), *step = measured_config(NULL);
+    for (size_t i = 0; i < 3; i++) {
+        CHECK(ss_config_set(ramp, common[i][0], common[i][1], &err) == SS_OK, "%s", err.message);
+        CHECK(ss_config_set(step, common[i][0], common[i][1], &err) == SS_OK, "%s", err.message);
+    }
+    CHECK(ss_config_set(ramp, "drive.speed_file", path, &err) == SS_OK, "%s", err.message);
+    char rpm_text[64];
+    snprintf(rpm_text, sizeof rpm_text, "%.17g rad/s", a);
+    CHECK(ss_config_set(step, "drive.rpm", rpm_text, &err) == SS_OK, "%s", err.message);
+    static rows rr, rs;
+    run_config(ramp, 4.0, 0.001, &rr);
+    run_config(step, 4.0, 0.001, &rs);
+    CHECK(rr.n == rs.n && rr.n == 4001, "rows %zu and %zu (4001: the bit held, no switch)", rr.n, rs.n);
+    double integral = 0.0, worst = 0.0, scale = 0.0;
+    for (size_t i = 1; i < rr.n && i < rs.n; i++) {
+        integral += 0.5 * (rs.s[i - 1].drive_speed + rs.s[i].drive_speed) * (rs.s[i].t - rs.s[i - 1].t);
+        worst = fmax(worst, fabs(rr.s[i].drive_speed - integral));
+        scale = fmax(scale, fabs(integral));
+    }
+    printf("PI set-point ramp against the integral of the step response: %.3g rad/s off of %.3g\n", worst, scale);
+    CHECK(scale > 0.5 && worst < 1e-5 * scale, "ramp = integral of the step: %g off of %g rad/s", worst, scale);
+    for (size_t i = 0; i < rr.n; i++)
+        CHECK(rr.s[i].phase == SS_PHASE_STICK, "the bit held at %g s", rr.s[i].t);
+    ss_config_free(&ramp);
+    ss_config_free(&step);
+    remove(path);
+}
+
 int main(void)
 {
     test_read_and_interpolate();
     test_runs();
+    test_pi_schedule();
     return check_report("test_measured_drive");
 }

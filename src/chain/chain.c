@@ -90,7 +90,8 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
         st = check_number(c->drive.torque, "drive.torque", 0, err);
         break;
     case SS_DRIVE_PI:
-        st = check_number(c->drive.speed, "drive.speed", 1, err);
+        st = c->drive.profile ? ss_speed_profile_check(c->drive.profile, "drive.speed_file", err)
+                              : check_number(c->drive.speed, "drive.speed", 1, err);
         if (!st)
             st = check_number(c->drive.kp, "drive.kp", 0, err);
         if (!st)

@@ -102,7 +102,8 @@
 #define CV_CERT_FIRST 1.0
 
 typedef struct cv_run {
-    const ss_chain *c;
+    const ss_chain *c; /* the run's chain: `view` */
+    ss_chain view;     /* the caller's, its PI set point following a schedule (drive.profile) */
     int phase;       /* enum ss_phase of the integration in progress */
     double slope;    /* a measured drive speed: its slope on the piece in progress, rad/s^2 (else 0) */
     size_t bit;      /* index of w_bit in CVODE's vector */
@@ -159,8 +160,9 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
 {
     cv_run *r = user;
     const double *y = N_VGetArrayPointer(yv);
-    (void)t;
     double *dy = N_VGetArrayPointer(dyv);
+    if (r->view.drive.mode == SS_DRIVE_PI && r->view.drive.profile) /* the set point's schedule */
+        r->view.drive.speed = ss_speed_profile_at(r->view.drive.profile, t, NULL);
     size_t n = ss_chain_state_size(r->c);
     ss_chain_derivative(r->c, r->phase, cv_friction(r, y), cv_shared(r, y), r->dys);
     r->dys[SS_CHAIN_SPEED(r->c, 0)] += r->slope; /* 0 but under a measured speed */
@@ -305,7 +307,10 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
 {
     ss_chain_sample s;
     const double *ys = cv_shared(r, y);
-    ss_chain_sample_fill(r->c, t, ys, phase, cv_sample_friction(r->c, phase, ys), event, &s);
+    ss_chain view = *r->c; /* the motor torque at the set point of time t */
+    if (view.drive.mode == SS_DRIVE_PI && view.drive.profile)
+        view.drive.speed = ss_speed_profile_at(view.drive.profile, t, NULL);
+    ss_chain_sample_fill(&view, t, ys, phase, cv_sample_friction(&view, phase, ys), event, &s);
     sum->rows++;
     sum->t_end = t;
     return fn ? fn(user, &s) : 0;
@@ -319,7 +324,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
     const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const double duration = o->duration, dt = o->dt;
-    cv_run run = {c, SS_PHASE_STICK, 0.0, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
+    cv_run run = {NULL, *c, SS_PHASE_STICK, 0.0, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
+    run.c = &run.view;
     SUNContext ctx = NULL;
     N_Vector yv = NULL;
     SUNMatrix mat = NULL;
@@ -373,14 +379,18 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     }
 
     /* A measured drive speed: the piece t is on (its slope drives w_0), and
-     * a stop at its end, where CVODE restarts on the next piece. */
-    const ss_speed_profile *profile = c->drive.mode == SS_DRIVE_SPEED ? c->drive.profile : NULL;
+     * a stop at its end, where CVODE restarts on the next piece; a PI's
+     * scheduled set point: the same stops (its slope changes there). */
+    const ss_speed_profile *profile = c->drive.mode == SS_DRIVE_TORQUE ? NULL : c->drive.profile;
+    const int measured = profile && c->drive.mode == SS_DRIVE_SPEED;
     /* after the last point, a stop beyond the run's end (SUNDIALS 6.4 has
      * no CVodeClearStopTime, and keeps a stop time it has returned at) */
     const double no_stop = 2.0 * duration + 1.0;
     double knot = INFINITY;
     if (profile) {
         ss_speed_profile_at(profile, t, &run.slope);
+        if (!measured)
+            run.slope = 0.0;
         knot = ss_speed_profile_next(profile, t);
         if (CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: cannot stop at t = %.9g s", knot);
@@ -455,7 +465,11 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         if (profile && t >= knot) {
             /* the end of a piece of the measured speed: w_0 on its point
              * exactly, the next piece's slope, a restart */
-            y[CV_SPEED(0)] = ss_speed_profile_at(profile, knot, &run.slope);
+            double w = ss_speed_profile_at(profile, knot, &run.slope);
+            if (measured)
+                y[CV_SPEED(0)] = w;
+            else
+                run.slope = 0.0;
             t = knot;
             knot = ss_speed_profile_next(profile, knot);
             steps_before += steps_now;

@@ -1070,7 +1070,7 @@ static int emit(ss_chain_sample_fn fn, void *user, ss_chain_summary *sum, const 
 int ss_chain_exact_applies(const ss_chain *c)
 {
     /* a measured drive speed changes the forcing at every point: CVODE's */
-    return ss_friction_law_of(&c->friction)->speed_dependent == 0 && !c->drive.profile;
+    return ss_friction_law_of(&c->friction)->speed_dependent == 0 && (c->drive.mode == SS_DRIVE_TORQUE || !c->drive.profile);
 }
 
 static void run_free(xrun *r)

@@ -25,9 +25,9 @@ int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_erro
         return ss_error_set(err, SS_ERR_INPUT, "solver.rtol",
                             "tolerances rtol %g, atol %g: need 0 <= rtol < 1 and 0 <= atol (0: default)", o->rtol,
                             o->atol);
-    if (o->method == SS_METHOD_EXACT && c->drive.profile)
+    if (o->method == SS_METHOD_EXACT && c->drive.mode != SS_DRIVE_TORQUE && c->drive.profile)
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
-                            "solver.method = exact: a measured drive speed runs on cvode (or auto)");
+                            "solver.method = exact: a speed over time (drive.speed_file) runs on cvode (or auto)");
     if (o->method == SS_METHOD_EXACT && !ss_chain_exact_applies(c))
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
                             "solver.method = exact needs friction.law = coulomb (law here: %s); use cvode or auto",

@@ -99,9 +99,9 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
     int st = ss_chain_verdict_options_check(vo, err);
     if (st)
         return st;
-    if (c->drive.mode == SS_DRIVE_SPEED && c->drive.profile)
-        return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
-                            "drive.mode = measured: a recorded speed has no limit cycle to prove; measure a window "
+    if (c->drive.mode != SS_DRIVE_TORQUE && c->drive.profile)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
+                            "drive.speed_file: a speed over time has no limit cycle to prove; measure a window "
                             "instead (run.duration, run.settle) or simulate");
     ss_chain_options o = *opts;
     o.duration = vo->max_duration;

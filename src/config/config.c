@@ -968,7 +968,8 @@ int ss_config_resolve(const ss_config *cfg, ss_params *p, ss_error *err)
     const char *model_name = ss_config_name(cfg, SS_SET_STRING_MODEL);
     int distributed = strcmp(model_name, "distributed") == 0;
     const char *drive_mode = ss_config_name(cfg, SS_SET_DRIVE_MODE);
-    int torque_drive = (strcmp(drive_mode, "torque") == 0 || strcmp(drive_mode, "measured") == 0) &&
+    int torque_drive = (strcmp(drive_mode, "torque") == 0 || strcmp(drive_mode, "measured") == 0 ||
+                        global(cfg, SS_SET_DRIVE_SPEED_FILE)->set) &&
                        (strcmp(model_name, "lumped") == 0 || distributed);
     if (!rpm->set && !torque_drive)
         return missing("drive.rpm", "give the rotary table speed (rev/min)", err);

@@ -235,8 +235,16 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
         st = set_friction(cfg, &p, i, ch, err);
     if (!st)
         st = ss_config_drive(cfg, &p, impedance, ch->inertia[0], chain_first_mode, ch, &ch->drive, err);
-    if (!st && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") == 0) {
-        /* the recorded speed, kept by the chain */
+    if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE) && ch->drive.mode == SS_DRIVE_TORQUE)
+        st = ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
+                          "drive.speed_file gives a speed over time: the drive's (drive.mode = measured) or a PI's set "
+                          "point (drive.mode = pi); a torque drive has none");
+    if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE) && ch->drive.mode == SS_DRIVE_SPEED &&
+        strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") != 0)
+        st = ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
+                          "drive.speed_file with drive.mode = speed: write drive.mode = measured for a recorded speed");
+    if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE)) {
+        /* the recorded speed, or the PI's scheduled set point, kept by the chain */
         st = ss_speed_profile_read_csv(ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE), "drive.speed_file",
                                        &ch->speed_profile, err);
         if (!st) {

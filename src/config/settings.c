@@ -74,8 +74,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_DRIVE_IMPEDANCE_FRACTION] = {"drive", "impedance_fraction", NUM, "", "1", 0.0, 1, "> 0",
      "soft/softspeed: a, kp = a Z; a wave at w_t reflects (1 - a)/(1 + a)"},
     [SS_SET_DRIVE_SPEED_FILE] = {"drive", "speed_file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
-     "drive.mode = measured: the top drive's speed over time, columns t and speed with units, e.g. "
-     "time[s],speed[rpm] (linear between rows, the first row at t = 0, the last held)"},
+     "the speed over time of drive.mode = measured, or a PI's set point over time: columns t and speed with "
+     "units, e.g. time[s],speed[rpm] (linear between rows, the first row at t = 0, the last held)"},
     [SS_SET_FRICTION_LAW] = {"friction", "law", NAME, "", "coulomb", -INFINITY, 0, "coulomb or exponential",
      "lumped string: bit friction law (exponential: T_K + (T_S - T_K) exp(-|w|/stribeck_speed))"},
     [SS_SET_FRICTION_STRIBECK_SPEED] = {"friction", "stribeck_speed", NUM, "rad/s", NULL, 0.0, 1, "> 0",

@@ -36,7 +36,8 @@ typedef struct ss_drive {
     double torque; /* TORQUE: motor torque, N m */
     double kp;     /* PI: proportional gain, N m s/rad */
     double ki;     /* PI: integral gain, N m/rad */
-    const ss_speed_profile *profile; /* SPEED: the speed over time (NULL: the constant `speed`); not owned */
+    const ss_speed_profile *profile; /* SPEED: the speed over time, PI: the set point over time (NULL: the
+                                      * constant `speed`); not owned */
 } ss_drive;
 
 #ifdef __cplusplus
