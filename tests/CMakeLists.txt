@@ -56,6 +56,7 @@ stickslip_test(test_chain_validation)
 stickslip_test(test_chain_cvode)
 stickslip_test(test_sim)
 stickslip_test(test_measured_drive)
+stickslip_test(test_torque_limit)
 # The lumped string through the CLI (issue 6): lumping, frequencies, gains,
 # CSV history, cycle paths, map, critical, the Navarro-Lopez & Cortes case.
 add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lumped.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})

@@ -96,6 +96,8 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
             st = check_number(c->drive.kp, "drive.kp", 0, err);
         if (!st)
             st = check_number(c->drive.ki, "drive.ki", 0, err);
+        if (!st)
+            st = check_number(c->drive.torque_limit, "drive.torque_limit", 0, err);
         break;
     default:
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque or pi",

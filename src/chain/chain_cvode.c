@@ -106,6 +106,8 @@ typedef struct cv_run {
     ss_chain view;     /* the caller's, its PI set point following a schedule (drive.profile) */
     int phase;       /* enum ss_phase of the integration in progress */
     double slope;    /* a measured drive speed: its slope on the piece in progress, rad/s^2 (else 0) */
+    int sat;         /* a PI at its torque limit: +1 or -1 (view.drive is then a torque drive), else 0 */
+    int n_roots;     /* 2, or 4 with a torque limit (the PI's output reaching +-limit) */
     size_t bit;      /* index of w_bit in CVODE's vector */
     double rtol, atol;
     double peak;     /* slip: largest |w_bit| at the maxima so far in this phase */
@@ -156,6 +158,42 @@ static double cv_friction(const cv_run *r, const double *y)
     return r->phase == SS_PHASE_STICK ? 0.0 : ss_chain_slip_friction(r->c, r->phase, y[r->bit]);
 }
 
+/* A PI's set point at time t (scheduled or constant) and its slope. */
+static double cv_set_point(const cv_run *r, double t)
+{
+    const ss_drive *d = &r->view.drive;
+    return d->profile ? ss_speed_profile_at(d->profile, t, NULL) : d->speed;
+}
+
+static double cv_set_point_slope(const cv_run *r, double t)
+{
+    double slope = 0.0;
+    if (r->view.drive.profile)
+        ss_speed_profile_at(r->view.drive.profile, t, &slope);
+    return slope;
+}
+
+/* The PI's own output kp (set point - w_0) + ki z at time t, whether the
+ * motor is at its limit or not. */
+static double cv_pi_output(const cv_run *r, double t, const double *ys)
+{
+    const ss_drive *d = &r->view.drive;
+    return d->kp * (cv_set_point(r, t) - ys[SS_CHAIN_SPEED(r->c, 0)]) + d->ki * ys[SS_CHAIN_INTEGRAL(r->c)];
+}
+
+/* At the limit, which way the PI's own dynamics would move its output:
+ * d/dt (kp e + ki z) with z free, ki e - kp (w_0' - set point'), w_0' that
+ * of the motor at the limit. Negative at +limit (positive at -limit): the
+ * output comes back inside. */
+static double cv_pi_drift(const cv_run *r, double t, const double *ys)
+{
+    const ss_chain *c = r->c;
+    double w0 = ys[SS_CHAIN_SPEED(c, 0)];
+    double dw0 = (r->sat * c->drive.torque_limit - ss_chain_surface_torque(c, ys) - c->ground_damping[0] * w0) /
+                 c->inertia[0];
+    return c->drive.ki * (cv_set_point(r, t) - w0) - c->drive.kp * (dw0 - cv_set_point_slope(r, t));
+}
+
 static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
 {
     cv_run *r = user;
@@ -166,6 +204,9 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
     size_t n = ss_chain_state_size(r->c);
     ss_chain_derivative(r->c, r->phase, cv_friction(r, y), cv_shared(r, y), r->dys);
     r->dys[SS_CHAIN_SPEED(r->c, 0)] += r->slope; /* 0 but under a measured speed */
+    if (r->sat && r->view.drive.ki > 0.0) /* at the limit the integral keeps the PI's output there */
+        r->dys[SS_CHAIN_INTEGRAL(r->c)] =
+            r->view.drive.kp / r->view.drive.ki * (r->dys[SS_CHAIN_SPEED(r->c, 0)] - cv_set_point_slope(r, t));
     for (size_t p = 0; p < n; p++)
         dy[p] = r->dys[r->perm[p]];
     return 0;
@@ -229,6 +270,13 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
     }
     if (c->drive.mode == SS_DRIVE_PI)
         cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0), -1.0);
+    if (r->sat && c->drive.ki > 0.0) {
+        /* z' = kp/ki w_0': its w_0 and u_0 terms (the w_1 term lies outside
+         * the band; Newton's iteration needs no more) */
+        double f = c->drive.kp / c->drive.ki / c->inertia[0];
+        cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0), -f * (c->damping[0] + c->ground_damping[0]));
+        cv_band_set(jac, CV_INTEGRAL, CV_TWIST(0), -f * c->stiffness[0]);
+    }
     cv_band_set(jac, CV_BIT_ANGLE(c), CV_SPEED(b), 1.0);
     return 0;
 }
@@ -252,11 +300,23 @@ static double cv_band(const ss_chain *c, const double *y)
     return CV_BAND_TIES * ss_chain_hold_tie(c, y);
 }
 
+
 static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
 {
     cv_run *r = user;
     const double *y = N_VGetArrayPointer(yv), *ys = cv_shared(r, y);
-    (void)t;
+    if (r->n_roots == 4 && (r->sat == 0 || r->view.drive.ki == 0.0)) {
+        /* the PI's output reaching +-limit (a P drive: also leaving it) */
+        double u = cv_pi_output(r, t, ys), lim = r->view.drive.torque_limit;
+        g[2] = u - lim;
+        g[3] = u + lim;
+    } else if (r->n_roots == 4) {
+        /* at the limit, held there by the integral: leave when the PI's own
+         * dynamics would take the output back inside (no chattering) */
+        double h = cv_pi_drift(r, t, ys);
+        g[2] = r->sat > 0 ? h : 1.0;
+        g[3] = r->sat < 0 ? h : 1.0;
+    }
     if (r->phase == SS_PHASE_STICK) {
         double h = ss_chain_hold_torque(r->c, ys), lim = r->c->friction.static_torque + cv_band(r->c, ys);
         g[0] = h - lim;
@@ -280,9 +340,13 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
     return 0;
 }
 
-static int cv_set_directions(void *mem, int phase)
+/* Directions of the roots: the stick limits crossed outwards, the bit's
+ * speed reaching zero and its extrema; with a torque limit, the PI's
+ * output reaching +limit from below or -limit from above, and at a limit
+ * coming back inside. */
+static int cv_set_directions(void *mem, const cv_run *r, int phase)
 {
-    int dir[2];
+    int dir[4];
     if (phase == SS_PHASE_STICK) {
         dir[0] = 1;
         dir[1] = -1;
@@ -290,7 +354,18 @@ static int cv_set_directions(void *mem, int phase)
         dir[0] = -1;
         dir[1] = 0;
     }
+    dir[2] = r->sat > 0 ? -1 : r->sat < 0 ? 0 : 1;
+    dir[3] = r->sat < 0 ? 1 : r->sat > 0 ? 0 : -1;
     return CVodeSetRootDirection(mem, dir);
+}
+
+/* The drive of the run's view for saturation state sat: the PI itself, or
+ * a torque drive at +-limit (its integral then stands still). */
+static void cv_saturate(cv_run *r, const ss_chain *c, int sat)
+{
+    r->sat = sat;
+    r->view.drive.mode = sat ? SS_DRIVE_TORQUE : c->drive.mode;
+    r->view.drive.torque = sat ? sat * c->drive.torque_limit : c->drive.torque;
 }
 
 /* The rock's torque on the bit in `phase` at state y. */
@@ -324,7 +399,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
     const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const double duration = o->duration, dt = o->dt;
-    cv_run run = {NULL, *c, SS_PHASE_STICK, 0.0, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
+    cv_run run = {NULL, *c, SS_PHASE_STICK, 0.0, 0, 2, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
     run.c = &run.view;
     SUNContext ctx = NULL;
     N_Vector yv = NULL;
@@ -368,11 +443,18 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     }
     for (size_t p = 0; p < n; p++)
         y[p] = run.ys[run.perm[p]];
+    /* A PI with a torque limit: two more roots, and the motor at its limit
+     * already if the output starts beyond it. */
+    if (c->drive.mode == SS_DRIVE_PI && c->drive.torque_limit > 0.0) {
+        run.n_roots = 4;
+        double u = cv_pi_output(&run, t, run.ys), lim = c->drive.torque_limit;
+        cv_saturate(&run, c, u > lim ? 1 : u < -lim ? -1 : 0);
+    }
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
         CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
         CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
-        CVodeSetMaxNumSteps(mem, CV_MAX_STEPS) != CV_SUCCESS || CVodeRootInit(mem, 2, cv_roots) != CV_SUCCESS ||
-        CVodeSetNoInactiveRootWarn(mem) != CV_SUCCESS || cv_set_directions(mem, run.phase) != CV_SUCCESS) {
+        CVodeSetMaxNumSteps(mem, CV_MAX_STEPS) != CV_SUCCESS || CVodeRootInit(mem, run.n_roots, cv_roots) != CV_SUCCESS ||
+        CVodeSetNoInactiveRootWarn(mem) != CV_SUCCESS || cv_set_directions(mem, &run, run.phase) != CV_SUCCESS) {
         st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: setup failed: %s",
                           run.msg[0] ? run.msg : "(no message)");
         goto done;
@@ -457,10 +539,34 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             y[run.bit] = 0.0;
         t = tret;
         /* the roots found, read before any restart (which clears them) */
-        int found[2] = {0, 0};
+        int found[4] = {0, 0, 0, 0};
         if (flag == CV_ROOT_RETURN && CVodeGetRootInfo(mem, found) != CV_SUCCESS) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: no root information at t = %.9g s", t);
             goto done;
+        }
+        /* The motor reaching its torque limit, or leaving it: the drive
+         * becomes a torque drive at the limit (its integral stands still) or
+         * the PI again, from this time on. */
+        int sat = run.sat;
+        if (run.sat == 0 && found[2] > 0)
+            sat = 1;
+        else if (run.sat == 0 && found[3] < 0)
+            sat = -1;
+        else if ((run.sat > 0 && found[2] < 0) || (run.sat < 0 && found[3] > 0))
+            sat = 0;
+        if (sat != run.sat) {
+            cv_saturate(&run, c, sat);
+            if (!found[0] && !found[1]) {
+                steps_before += steps_now;
+                steps_now = 0;
+                if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, run.phase) != CV_SUCCESS ||
+                    (profile && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {
+                    st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
+                                      run.msg[0] ? run.msg : "(no message)");
+                    goto done;
+                }
+                continue;
+            }
         }
         if (profile && t >= knot) {
             /* the end of a piece of the measured speed: w_0 on its point
@@ -474,7 +580,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             knot = ss_speed_profile_next(profile, knot);
             steps_before += steps_now;
             steps_now = 0;
-            if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, run.phase) != CV_SUCCESS ||
+            if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, run.phase) != CV_SUCCESS ||
                 CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS) {
                 st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
                                   run.msg[0] ? run.msg : "(no message)");
@@ -552,7 +658,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         peaked = 0;
         run.peak = 0.0;
         steps_before += steps_now;
-        if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, next) != CV_SUCCESS ||
+        if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, next) != CV_SUCCESS ||
             (profile && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
                               run.msg[0] ? run.msg : "(no message)");

@@ -1070,7 +1070,10 @@ static int emit(ss_chain_sample_fn fn, void *user, ss_chain_summary *sum, const 
 int ss_chain_exact_applies(const ss_chain *c)
 {
     /* a measured drive speed changes the forcing at every point: CVODE's */
-    return ss_friction_law_of(&c->friction)->speed_dependent == 0 && (c->drive.mode == SS_DRIVE_TORQUE || !c->drive.profile);
+    /* and a PI at its torque limit is a phase of another kind: CVODE's too */
+    return ss_friction_law_of(&c->friction)->speed_dependent == 0 &&
+           (c->drive.mode == SS_DRIVE_TORQUE || !c->drive.profile) &&
+           !(c->drive.mode == SS_DRIVE_PI && c->drive.torque_limit > 0.0);
 }
 
 static void run_free(xrun *r)

@@ -123,7 +123,11 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
     }
     for (size_t i = 0; i < m; i++)
         v.group[i] = i < n - 1 ? 0 : i < 2 * n - 1 ? 1 : 2;
-    ss_chain_hooks hooks = {on_switch, &v, 1, NULL, NULL, NULL};
+    /* the Lyapunov certificates are of the linear PI: none with a torque
+     * limit (a cycle is still proven by its return; sliding or stuck then
+     * stay undecided) */
+    int certify = !(c->drive.mode == SS_DRIVE_PI && c->drive.torque_limit > 0.0);
+    ss_chain_hooks hooks = {on_switch, &v, certify, NULL, NULL, NULL};
     ss_chain_summary sum;
     st = ss_chain_run_hooked(c, &o, accumulate, &v, &hooks, &sum, err);
     out->method = sum.method;

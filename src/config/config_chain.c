@@ -145,6 +145,11 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     const char *mode = ss_config_name(cfg, SS_SET_DRIVE_MODE);
     d->speed = p->table_speed;
     d->profile = NULL;
+    d->torque_limit = 0.0;
+    if (strcmp(mode, "pi") != 0 && ss_config_is_set(cfg, "drive.torque_limit"))
+        return ss_error_set(err, SS_ERR_INPUT, "drive.torque_limit",
+                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi); drive.mode = %s has none",
+                            mode);
     if (strcmp(mode, "speed") == 0) {
         d->mode = SS_DRIVE_SPEED;
         return SS_OK;
@@ -196,6 +201,7 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
         if (st)
             return st;
     }
+    d->torque_limit = ss_config_value_or(cfg, SS_SET_DRIVE_TORQUE_LIMIT, 0.0);
     double a = ss_config_value_or(cfg, SS_SET_DRIVE_IMPEDANCE_FRACTION, 1.0);
     d->kp = kp_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : a) * impedance;
     d->ki = ki_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w : drive_inertia * w * w;

@@ -38,6 +38,8 @@ typedef struct ss_drive {
     double ki;     /* PI: integral gain, N m/rad */
     const ss_speed_profile *profile; /* SPEED: the speed over time, PI: the set point over time (NULL: the
                                       * constant `speed`); not owned */
+    double torque_limit; /* PI: the motor's torque limit, N m (0: none); at it the motor gives +-limit and
+                          * the integral stops (anti-windup) */
 } ss_drive;
 
 #ifdef __cplusplus

@@ -1,0 +1,159 @@
+/*
+ * A PI drive's motor torque limit (drive.torque_limit, issue 13) on the
+ * lumped string's CVODE path:
+ *  - a limit below the bit's static torque stalls the drive with the bit
+ *    held: the string winds up until it carries the limit, so its total
+ *    twist tends to T_lim / K_D (the series stiffness, Eq. 4) and the drive
+ *    stops, the motor at the limit;
+ *  - no sample's motor torque is beyond the limit, and a stick-slip run
+ *    spends time at it;
+ *  - a limit above every torque reached leaves the run as it was (the same
+ *    CVODE steps: its roots never fire);
+ *  - the exact path, another drive mode and the distributed string refuse it.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip.h"
+
+static ss_config *pi_config(const char *mu_s, const char *limit)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    ss_config_load_paper(cfg, &err);
+    const char *const kv[][2] = {{"string.model", "lumped"}, {"string.elements", "10"}, {"drive.mode", "pi"},
+                                 {"drive.inertia", "500"},   {"friction.mu_s", mu_s}};
+    for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
+        CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
+    if (limit)
+        CHECK(ss_config_set(cfg, "drive.torque_limit", limit, &err) == SS_OK, "%s", err.message);
+    return cfg;
+}
+
+typedef struct watch {
+    double limit, worst, last_twist, last_speed, last_torque;
+    long rows, at_limit;
+    ss_chain_sample s[2048];
+    size_t n;
+} watch;
+
+static int observe(void *user, const ss_chain_sample *s)
+{
+    watch *w = user;
+    w->worst = fmax(w->worst, fabs(s->drive_torque));
+    w->at_limit += w->limit > 0.0 && fabs(fabs(s->drive_torque) - w->limit) <= 1e-9 * w->limit;
+    w->rows++;
+    w->last_twist = s->twist;
+    w->last_speed = s->drive_speed;
+    w->last_torque = s->drive_torque;
+    if (w->n < sizeof w->s / sizeof w->s[0])
+        w->s[w->n++] = *s;
+    return 0;
+}
+
+static int run(const ss_config *cfg, double duration, double dt, watch *w, ss_error *err)
+{
+    ss_chain *ch = NULL;
+    int st = ss_config_chain(cfg, 0, &ch, err);
+    if (st)
+        return st;
+    w->limit = ch->drive.torque_limit;
+    ss_chain_options o;
+    ss_config_solver(cfg, duration, dt, &o, err);
+    o.method = SS_METHOD_CVODE;
+    st = ss_chain_run(ch, &o, observe, w, NULL, err);
+    ss_chain_free(&ch);
+    return st;
+}
+
+static void test_stall(void)
+{
+    /* T_S = 2.5 x 160 kN x 72 mm = 28.8 kN m, far above the 5 kN m limit */
+    ss_config *cfg = pi_config("2.5", "5000");
+    ss_params p;
+    ss_error err;
+    CHECK(ss_config_resolve(cfg, &p, &err) == SS_OK, "%s", err.message);
+    static watch w;
+    memset(&w, 0, sizeof w);
+    CHECK(run(cfg, 400.0, 1.0, &w, &err) == SS_OK, "%s", err.message);
+    double want = 5000.0 / p.stiffness;
+    CHECK_REL(w.last_twist, want, 1e-4, "the stalled string's twist T_lim / K_D");
+    CHECK(fabs(w.last_speed) < 1e-3, "the drive stopped: %g rad/s", w.last_speed);
+    CHECK(w.last_torque == 5000.0, "the motor at its limit: %.17g N m", w.last_torque);
+    CHECK(w.worst <= 5000.0 * (1.0 + 1e-12), "never beyond the limit: %.17g N m", w.worst);
+    int held = 1;
+    for (size_t i = 0; i < w.n; i++)
+        held &= w.s[i].phase == SS_PHASE_STICK;
+    CHECK(held, "the bit held throughout");
+    ss_config_free(&cfg);
+}
+
+static void test_limit_in_stick_slip(void)
+{
+    ss_config *cfg = pi_config("0.85", "9000");
+    static watch w;
+    memset(&w, 0, sizeof w);
+    ss_error err;
+    CHECK(run(cfg, 60.0, 0.01, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(w.worst <= 9000.0 * (1.0 + 1e-12), "never beyond 9 kN m: %.17g", w.worst);
+    CHECK(w.at_limit > 100, "the motor at its limit part of the time: %ld of %ld samples", w.at_limit, w.rows);
+    int slipped = 0;
+    for (size_t i = 0; i < w.n; i++)
+        slipped |= w.s[i].phase != SS_PHASE_STICK;
+    CHECK(slipped, "the bit breaks away");
+    ss_config_free(&cfg);
+}
+
+static void test_high_limit_changes_nothing(void)
+{
+    ss_config *free_cfg = pi_config("0.85", NULL), *high = pi_config("0.85", "1e9");
+    static watch a, b;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    ss_error err;
+    CHECK(run(free_cfg, 20.0, 0.05, &a, &err) == SS_OK, "%s", err.message);
+    CHECK(run(high, 20.0, 0.05, &b, &err) == SS_OK, "%s", err.message);
+    CHECK(a.n == b.n, "rows %zu and %zu", a.n, b.n);
+    double worst = 0.0;
+    for (size_t i = 0; i < a.n && i < b.n; i++)
+        worst = fmax(worst, fabs(a.s[i].bit_speed - b.s[i].bit_speed) + fabs(a.s[i].t - b.s[i].t));
+    CHECK(worst < 1e-9, "a limit never reached changes nothing: %g", worst);
+    ss_config_free(&free_cfg);
+    ss_config_free(&high);
+}
+
+static void test_refused(void)
+{
+    ss_error err;
+    ss_config *cfg = pi_config("0.85", "9000");
+    ss_chain *ch = NULL;
+    CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_OK, "%s", err.message);
+    if (ch) {
+        ss_chain_options o = {SS_METHOD_EXACT, 5.0, 0.1, 0.0, 0.0, 0};
+        CHECK(ss_chain_run(ch, &o, NULL, NULL, NULL, &err) == SS_ERR_INPUT && strstr(err.message, "cvode"),
+              "exact refused: %s", err.message);
+        ss_chain_free(&ch);
+    }
+    CHECK(ss_config_set(cfg, "drive.mode", "speed", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.torque_limit") == 0,
+          "a speed drive: %s", err.message);
+    ss_config_free(&cfg);
+    cfg = pi_config("0.85", "9000");
+    CHECK(ss_config_set(cfg, "string.model", "distributed", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_set(cfg, "string.cell_length", "20", &err) == SS_OK, "%s", err.message);
+    ss_dstring *ds = NULL;
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.torque_limit") == 0,
+          "the distributed string: %s", err.message);
+    ss_dstring_free(&ds);
+    ss_config_free(&cfg);
+}
+
+int main(void)
+{
+    test_stall();
+    test_limit_in_stick_slip();
+    test_high_limit_changes_nothing();
+    test_refused();
+    return check_report("test_torque_limit");
+}
