@@ -70,47 +70,33 @@ static int near_sample(const ss_chain_sample *a, const ss_chain_sample *b)
            fabs(a->twist - b->twist) < 3e-7 && fabs(a->bit_angle - b->bit_angle) < 3e-7 && a->phase == b->phase;
 }
 
-static void test_built_in_is_the_run(const char *mode)
+/* One interval of the step API under `in` against ss_chain_run's CVODE run
+ * of the config's own drive (which the command matches). */
+static void check_one_interval(const char *mode, ss_sim_input in, double t_end, double dt, const char *what)
 {
     ss_config *cfg = lumped_config(mode);
     ss_sim *sim = NULL;
     ss_error err;
     CHECK(ss_sim_create(cfg, 0, &sim, &err) == SS_OK, "%s", err.message);
-    if (!sim) {
-        ss_config_free(&cfg);
-        return;
+    if (sim) {
+        ss_chain_sample got;
+        CHECK(ss_sim_advance(sim, t_end, &in, NULL, NULL, &err) == SS_OK, "%s", err.message);
+        ss_sim_sample(sim, &got);
+        ss_chain_sample want = reference_at(cfg, t_end, dt);
+        CHECK(near_sample(&got, &want), "%s: bit speed %.17g vs the run's %.17g, motor torque %.17g vs %.17g", what,
+              got.bit_speed, want.bit_speed, got.drive_torque, want.drive_torque);
     }
-    ss_sim_input in = {SS_SIM_BUILT_IN, 0.0};
-    ss_chain_sample got;
-    CHECK(ss_sim_advance(sim, 12.0, &in, NULL, NULL, &err) == SS_OK, "%s", err.message);
-    ss_sim_sample(sim, &got);
-    ss_chain_sample want = reference_at(cfg, 12.0, 0.5);
-    CHECK(near_sample(&got, &want), "%s drive, one interval to 12 s: bit speed %.17g vs the run's %.17g, motor torque "
-          "%.17g vs %.17g", mode, got.bit_speed, want.bit_speed, got.drive_torque, want.drive_torque);
     ss_sim_free(&sim);
     ss_config_free(&cfg);
 }
 
-static void test_speed_command_is_the_speed_drive(void)
+static void test_one_interval_is_the_run(void)
 {
-    ss_config *cfg = lumped_config("speed");
-    ss_sim *sim = NULL;
-    ss_error err;
-    CHECK(ss_sim_create(cfg, 0, &sim, &err) == SS_OK, "%s", err.message);
-    if (!sim) {
-        ss_config_free(&cfg);
-        return;
-    }
-    const double phi = 100.0 * 2.0 * 3.14159265358979323846 / 60.0;
-    ss_sim_input in = {SS_SIM_DRIVE_SPEED, phi};
-    ss_chain_sample got;
-    CHECK(ss_sim_advance(sim, 9.0, &in, NULL, NULL, &err) == SS_OK, "%s", err.message);
-    ss_sim_sample(sim, &got);
-    ss_chain_sample want = reference_at(cfg, 9.0, 3.0);
-    CHECK(near_sample(&got, &want), "speed command = the speed drive: bit speed %.17g vs %.17g", got.bit_speed,
-          want.bit_speed);
-    ss_sim_free(&sim);
-    ss_config_free(&cfg);
+    const ss_sim_input built_in = {SS_SIM_BUILT_IN, 0.0};
+    check_one_interval("speed", built_in, 12.0, 0.5, "the built-in speed drive, one interval to 12 s");
+    check_one_interval("pi", built_in, 12.0, 0.5, "the built-in PI drive, one interval to 12 s");
+    const ss_sim_input speed = {SS_SIM_DRIVE_SPEED, 100.0 * 2.0 * 3.14159265358979323846 / 60.0};
+    check_one_interval("speed", speed, 9.0, 3.0, "a speed command from rest = the speed drive");
 }
 
 static void test_save_restore(void)
@@ -254,9 +240,7 @@ static void test_bad_calls(void)
 
 int main(void)
 {
-    test_built_in_is_the_run("speed");
-    test_built_in_is_the_run("pi");
-    test_speed_command_is_the_speed_drive();
+    test_one_interval_is_the_run();
     test_save_restore();
     test_sampled_pi_converges();
     test_bad_calls();
