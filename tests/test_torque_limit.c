@@ -149,11 +149,36 @@ static void test_refused(void)
     ss_config_free(&cfg);
 }
 
+/* The step API's built-in PI resumed interval by interval, the motor at its
+ * limit across the intervals' ends: it stays at the limit, never beyond. */
+static void test_resumed_at_the_limit(void)
+{
+    ss_config *cfg = pi_config("2.5", "5000");
+    ss_sim *sim = NULL;
+    ss_error err;
+    CHECK(ss_sim_create(cfg, 0, &sim, &err) == SS_OK, "%s", err.message);
+    double worst = 0.0;
+    long at_limit = 0;
+    for (int k = 1; sim && k <= 400; k++) {
+        ss_sim_input in = {SS_SIM_BUILT_IN, 0.0};
+        CHECK(ss_sim_advance(sim, 0.05 * k, &in, NULL, NULL, &err) == SS_OK, "%s", err.message);
+        ss_chain_sample s;
+        ss_sim_sample(sim, &s);
+        worst = fmax(worst, fabs(s.drive_torque));
+        at_limit += fabs(s.drive_torque - 5000.0) <= 1e-9 * 5000.0;
+    }
+    CHECK(worst <= 5000.0 * (1.0 + 1e-9), "resumed: never beyond the limit (%.17g N m)", worst);
+    CHECK(at_limit > 300, "resumed: at the limit across the intervals (%ld of 400)", at_limit);
+    ss_sim_free(&sim);
+    ss_config_free(&cfg);
+}
+
 int main(void)
 {
     test_stall();
     test_limit_in_stick_slip();
     test_high_limit_changes_nothing();
+    test_resumed_at_the_limit();
     test_refused();
     return check_report("test_torque_limit");
 }

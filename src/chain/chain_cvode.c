@@ -447,8 +447,20 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
      * already if the output starts beyond it. */
     if (c->drive.mode == SS_DRIVE_PI && c->drive.torque_limit > 0.0) {
         run.n_roots = 4;
-        double u = cv_pi_output(&run, t, run.ys), lim = c->drive.torque_limit;
-        cv_saturate(&run, c, u > lim ? 1 : u < -lim ? -1 : 0);
+        /* beyond the limit, or on it (a run resumed at the limit, the step
+         * API's) with the PI's own dynamics pushing outwards: at it */
+        double u = cv_pi_output(&run, t, run.ys), lim = c->drive.torque_limit, tie = 1e-12 * lim;
+        int sat = 0;
+        for (int side = 1; side >= -1 && !sat; side -= 2) {
+            if (side * u > lim + tie) {
+                sat = side;
+            } else if (side * u >= lim - tie) {
+                run.sat = side;
+                sat = side * cv_pi_drift(&run, t, run.ys) > 0.0 ? side : 0;
+                run.sat = 0;
+            }
+        }
+        cv_saturate(&run, c, sat);
     }
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
         CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
