@@ -249,9 +249,41 @@ static void test_pi_schedule(void)
     remove(path);
 }
 
+/* The slew-rate limiter against the hand-worked answer: a step from 0 to
+ * 100 rad/s over 10 ms at t = 1 s and back at t = 10 s, at 20 rad/s^2:
+ * up from t = 1 to 100 at t = 6, held, down from t = 10 to 0 at t = 15. A
+ * constant from rest: up at the rate, then held. */
+static void test_slew(void)
+{
+    double t[] = {0.0, 1.0, 1.01, 10.0, 10.01, 20.0}, w[] = {0.0, 0.0, 100.0, 100.0, 0.0, 0.0};
+    ss_speed_profile in = {6, t, w};
+    ss_speed_profile *q = ss_speed_profile_slew(&in, 0.0, 0.0, 20.0);
+    ss_error err;
+    CHECK(q && ss_speed_profile_check(q, "x", &err) == SS_OK, "a valid profile: %s", q ? err.message : "none");
+    const double at[][2] = {{0.5, 0.0}, {1.0, 0.0}, {3.5, 50.0}, {6.0, 100.0}, {8.0, 100.0},
+                            {12.5, 50.0}, {15.0, 0.0}, {17.0, 0.0}, {99.0, 0.0}};
+    for (size_t i = 0; q && i < sizeof at / sizeof at[0]; i++)
+        CHECK(fabs(ss_speed_profile_at(q, at[i][0], NULL) - at[i][1]) <= 1e-12 * 100.0, "slewed at %g s: %.17g, want %g",
+              at[i][0], ss_speed_profile_at(q, at[i][0], NULL), at[i][1]);
+    ss_speed_profile_free(&q);
+    q = ss_speed_profile_slew(NULL, 10.0, 0.0, 4.0);
+    CHECK(q && fabs(ss_speed_profile_at(q, 1.25, NULL) - 5.0) < 1e-12 && ss_speed_profile_at(q, 2.5, NULL) == 10.0 &&
+              ss_speed_profile_at(q, 50.0, NULL) == 10.0,
+          "a constant from rest: up at 4 rad/s^2 to 10 rad/s at 2.5 s, then held");
+    ss_speed_profile_free(&q);
+    /* a profile already slower than the rate is its own */
+    double t2[] = {0.0, 10.0}, w2[] = {0.0, 5.0};
+    ss_speed_profile slow = {2, t2, w2};
+    q = ss_speed_profile_slew(&slow, 0.0, 0.0, 4.0);
+    for (double x = 0.0; q && x <= 12.0; x += 0.5)
+        CHECK(ss_speed_profile_at(q, x, NULL) == ss_speed_profile_at(&slow, x, NULL), "a slow ramp unchanged at %g", x);
+    ss_speed_profile_free(&q);
+}
+
 int main(void)
 {
     test_read_and_interpolate();
+    test_slew();
     test_runs();
     test_pi_schedule();
     return check_report("test_measured_drive");

@@ -9,7 +9,9 @@
  *    spends time at it;
  *  - a limit above every torque reached leaves the run as it was (the same
  *    CVODE steps: its roots never fire);
- *  - the exact path, another drive mode and the distributed string refuse it.
+ *  - the exact path, another drive mode and the distributed string refuse it;
+ *  - drive.acceleration_limit: a speed drive from rest ramps at the rate to
+ *    its speed, to rounding.
  */
 #include <math.h>
 #include <string.h>
@@ -173,12 +175,43 @@ static void test_resumed_at_the_limit(void)
     ss_config_free(&cfg);
 }
 
+/* drive.acceleration_limit: a speed drive from rest turns at min(phi, a t)
+ * (to rounding); a torque drive refuses it. */
+static void test_acceleration_limit(void)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    ss_config_load_paper(cfg, &err);
+    const char *const kv[][2] = {{"string.model", "lumped"}, {"string.elements", "10"}, {"friction.mu_s", "0.85"},
+                                 {"drive.acceleration_limit", "20 rpm/s"}};
+    for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
+        CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
+    static watch w;
+    memset(&w, 0, sizeof w);
+    CHECK(run(cfg, 12.0, 0.05, &w, &err) == SS_OK, "%s", err.message);
+    const double rpm = 2.0 * 3.14159265358979323846 / 60.0, phi = 100.0 * rpm, a = 20.0 * rpm;
+    double off = 0.0;
+    for (size_t i = 0; i < w.n; i++)
+        off = fmax(off, fabs(w.s[i].drive_speed - fmin(phi, a * w.s[i].t)));
+    CHECK(w.n > 200 && off <= 1e-12 * phi, "the speed drive ramps at 20 rpm/s to 100 rpm: %g rad/s off", off);
+    /* a torque drive has no speed to limit */
+    const char *const torque[][2] = {{"drive.mode", "torque"}, {"drive.torque", "9000"}, {"drive.inertia", "500"}};
+    for (size_t i = 0; i < 3; i++)
+        CHECK(ss_config_set(cfg, torque[i][0], torque[i][1], &err) == SS_OK, "%s", err.message);
+    ss_chain *ch = NULL;
+    CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.acceleration_limit") == 0,
+          "a torque drive: %s", err.message);
+    ss_chain_free(&ch);
+    ss_config_free(&cfg);
+}
+
 int main(void)
 {
     test_stall();
     test_limit_in_stick_slip();
     test_high_limit_changes_nothing();
     test_resumed_at_the_limit();
+    test_acceleration_limit();
     test_refused();
     return check_report("test_torque_limit");
 }

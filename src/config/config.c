@@ -883,6 +883,15 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
     p->string_model = strcmp(model, "lumped") == 0        ? SS_STRING_LUMPED
                       : strcmp(model, "distributed") == 0 ? SS_STRING_DISTRIBUTED
                                                           : SS_STRING_PENDULUM;
+    if (p->string_model == SS_STRING_PENDULUM &&
+        (global(cfg, SS_SET_DRIVE_TORQUE_LIMIT)->set || global(cfg, SS_SET_DRIVE_ACCELERATION_LIMIT)->set))
+    {
+        const char *key = global(cfg, SS_SET_DRIVE_TORQUE_LIMIT)->set ? "drive.torque_limit" : "drive.acceleration_limit";
+        return ss_error_set(err, SS_ERR_INPUT, key,
+                            "%s: the drive's limits act on the lumped string (string.model = lumped, --model lumped); "
+                            "the pendulum's table turns at drive.rpm from t = 0",
+                            key);
+    }
     if (p->string_model != SS_STRING_LUMPED &&
         (strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") == 0 || global(cfg, SS_SET_DRIVE_SPEED_FILE)->set))
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",

@@ -221,6 +221,25 @@ static int set_friction(const ss_config *cfg, const ss_params *p, size_t i, ss_c
     return SS_OK;
 }
 
+/* drive.acceleration_limit: the set point (PI) or the imposed speed (speed,
+ * measured) through a slew-rate limiter from rest at t = 0, which makes it a
+ * speed over time (docs/control.md). */
+static int slew_limit(const ss_config *cfg, ss_chain *ch, ss_error *err)
+{
+    if (ch->drive.mode == SS_DRIVE_TORQUE)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.acceleration_limit",
+                            "drive.acceleration_limit limits a set point or an imposed speed; a torque drive has none");
+    double rate = ss_config_value_or(cfg, SS_SET_DRIVE_ACCELERATION_LIMIT, 0.0);
+    ss_speed_profile *q = ss_speed_profile_slew(ch->speed_profile, ch->drive.speed, 0.0, rate);
+    if (!q)
+        return ss_error_set(err, SS_ERR_NOMEM, "drive.acceleration_limit", "out of memory");
+    ss_speed_profile_free(&ch->speed_profile);
+    ch->speed_profile = q;
+    ch->drive.profile = q;
+    ch->drive.speed = q->speed[0];
+    return SS_OK;
+}
+
 int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *err)
 {
     *out = NULL;
@@ -258,6 +277,8 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
             ch->drive.speed = ch->speed_profile->speed[0];
         }
     }
+    if (!st && ss_config_is_set(cfg, "drive.acceleration_limit"))
+        st = slew_limit(cfg, ch, err);
     if (!st)
         st = ss_chain_check(ch, err);
     if (st) {

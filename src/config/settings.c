@@ -75,6 +75,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "soft/softspeed: a, kp = a Z; a wave at w_t reflects (1 - a)/(1 + a)"},
     [SS_SET_DRIVE_TORQUE_LIMIT] = {"drive", "torque_limit", NUM, "N m", "none", 0.0, 1, "> 0",
      "PI drive: the motor's torque limit; at it the motor gives +-limit and the integral stops (anti-windup)"},
+    [SS_SET_DRIVE_ACCELERATION_LIMIT] = {"drive", "acceleration_limit", NUM, "rad/s^2", "none", 0.0, 1, "> 0",
+     "speed, measured or PI drive: the set point (or imposed speed) changes at most this fast, from rest at "
+     "t = 0 (e.g. 10 rpm/s)"},
     [SS_SET_DRIVE_SPEED_FILE] = {"drive", "speed_file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
      "the speed over time of drive.mode = measured, or a PI's set point over time: columns t and speed with "
      "units, e.g. time[s],speed[rpm] (linear between rows, the first row at t = 0, the last held)"},

@@ -89,6 +89,72 @@ double ss_speed_profile_next(const ss_speed_profile *p, double t)
     return k + 1 < p->n ? p->t[k + 1] : INFINITY;
 }
 
+/* Appends (t, w) to q unless it is at q's last time (then it replaces it). */
+static void append(ss_speed_profile *q, double t, double w)
+{
+    if (q->n && t <= q->t[q->n - 1]) {
+        q->speed[q->n - 1] = w;
+        return;
+    }
+    q->t[q->n] = t;
+    q->speed[q->n] = w;
+    q->n++;
+}
+
+ss_speed_profile *ss_speed_profile_slew(const ss_speed_profile *p, double constant, double y0, double rate)
+{
+    /* the input: p, or the constant as a held pair of points */
+    double ct[2] = {0.0, 1.0}, cw[2] = {constant, constant};
+    ss_speed_profile in = p ? *p : (ss_speed_profile){2, ct, cw};
+    ss_speed_profile *q = calloc(1, sizeof *q);
+    size_t room = 2 * in.n + 4;
+    if (q) {
+        q->t = calloc(room, sizeof *q->t);
+        q->speed = calloc(room, sizeof *q->speed);
+    }
+    if (!q || !q->t || !q->speed) {
+        ss_speed_profile_free(&q);
+        return NULL;
+    }
+    double t = 0.0, y = y0;
+    append(q, t, y);
+    /* each piece of the input, then its last value held (a piece to infinity) */
+    for (size_t i = 0; i < in.n; i++) {
+        double t1 = i + 1 < in.n ? in.t[i + 1] : INFINITY;
+        double s = i + 1 < in.n ? (in.speed[i + 1] - in.speed[i]) / (in.t[i + 1] - in.t[i]) : 0.0;
+        while (t < t1) {
+            double target = in.speed[i] + s * (t - in.t[i]);
+            double gap = target - y;
+            if (gap == 0.0 && fabs(s) <= rate) { /* following it */
+                if (!isfinite(t1))
+                    break;
+                t = t1;
+                y = in.speed[i + 1];
+                append(q, t, y);
+                continue;
+            }
+            /* behind it (or it runs away faster than rate): towards it at rate */
+            double d = gap > 0.0 || (gap == 0.0 && s > 0.0) ? 1.0 : -1.0;
+            double closing = d * rate - s; /* the gap (target - y) shrinks as gap - closing x time */
+            double catch_up = gap != 0.0 && d * closing > 0.0 ? gap / closing : INFINITY;
+            if (catch_up < t1 - t) {
+                t += catch_up;
+                y = in.speed[i] + s * (t - in.t[i]); /* on it again */
+                append(q, t, y);
+                continue;
+            }
+            if (!isfinite(t1))
+                break; /* never caught up: cannot be, rate > 0 on a held value */
+            y += d * rate * (t1 - t);
+            t = t1;
+            append(q, t, y);
+        }
+    }
+    if (q->n < 2) /* already on a held value: hold it */
+        append(q, 1.0, y);
+    return q;
+}
+
 typedef struct reader {
     const char *path, *key;
     ss_speed_profile *p;

@@ -31,6 +31,12 @@ void ss_speed_profile_free(ss_speed_profile **p);
 double ss_speed_profile_at(const ss_speed_profile *p, double t, double *slope);
 /* The first point's time strictly after t, or INFINITY after the last. */
 double ss_speed_profile_next(const ss_speed_profile *p, double t);
+/* The speed of p (or, p NULL, the constant `constant` from t = 0) as a
+ * drive that changes its speed at most at `rate` (rad/s^2, > 0) gives it:
+ * starting from y0 at t = 0, moving towards p at +-rate while behind it,
+ * following it where p changes no faster. A new profile (free it with
+ * ss_speed_profile_free), or NULL when out of memory. */
+ss_speed_profile *ss_speed_profile_slew(const ss_speed_profile *p, double constant, double y0, double rate);
 /* SS_OK when n >= 2, t[0] = 0, times strictly increasing and finite,
  * speeds finite; else SS_ERR_INPUT naming key. */
 int ss_speed_profile_check(const ss_speed_profile *p, const char *key, ss_error *err);
