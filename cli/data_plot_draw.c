@@ -65,12 +65,7 @@ static int draw_data(const void *ctx, double text, double width_px, double heigh
     plmtex("b", 3.0, 0.5, 0.5, d->xlabel);
     double big = fmax(fmax(fabs(y0), fabs(y1)), 1.0);
     plmtex("l", 3.0 + 0.65 * (floor(log10(big)) + (y0 < 0.0 ? 1.0 : 0.0)), 0.5, 0.5, d->ylabel);
-    plvpor(0.0, 1.0, vy1, 1.0);
-    plwind(0.0, 1.0, 0.0, 1.0);
-    plschr(0.0, 1.15 * text);
-    plmtex("t", -1.7, 0.5, 0.5, d->caption);
-    plschr(0.0, 0.9 * text);
-    plmtex("t", -3.6, 0.5, 0.5, d->title);
+    plot_titles(d->caption, d->title, text, vy1);
     plvpor(vx1 + 0.015, 0.995, vy0, vy1);
     plwind(0.0, 1.0, 0.0, 1.0);
     const char *labels[DATA_PLOT_MAX_SERIES];

@@ -20,7 +20,6 @@
 
 #define STUCK_CAPTION "heavy: stuck (the node held by its contact friction)"
 
-/* The page's text (title, case set) above the axes. */
 /* The next run of stuck nodes from *k on: its first node in *k and its last
  * in *e; 0 when there is none. */
 static int stuck_run(const unsigned char *stuck, size_t n, size_t *k, size_t *e)
@@ -35,14 +34,10 @@ static int stuck_run(const unsigned char *stuck, size_t n, size_t *k, size_t *e)
     return 1;
 }
 
+/* The page's text (title, case set) above the axes, the text scale put back. */
 static void titles(const char *caption, const char *title, double text, double y1)
 {
-    plvpor(0.0, 1.0, y1, 1.0);
-    plwind(0.0, 1.0, 0.0, 1.0);
-    plschr(0.0, 1.15 * text);
-    plmtex("t", -1.7, 0.5, 0.5, caption);
-    plschr(0.0, 0.9 * text);
-    plmtex("t", -3.6, 0.5, 0.5, title);
+    plot_titles(caption, title, text, y1);
     plschr(0.0, text);
 }
 

@@ -513,15 +513,20 @@ static void draw_legend(const plot_set *set, PLINT position, double x, double y,
     plot_legend(labels, set->n, position, x, y, line_length, text_scale);
 }
 
-/* The page's title and, under it, the case set, in the band above y1. */
-static void page_titles(const page *pg, const plot_set *set, plot_figure f, double y1)
+void plot_titles(const char *caption, const char *title, double text, double y1)
 {
     plvpor(0.0, 1.0, y1, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);
-    plschr(0.0, 1.15 * pg->text);
-    plmtex("t", -1.7, 0.5, 0.5, caption(set, f));
-    plschr(0.0, 0.9 * pg->text);
-    plmtex("t", -3.6, 0.5, 0.5, set->title);
+    plschr(0.0, 1.15 * text);
+    plmtex("t", -1.7, 0.5, 0.5, caption);
+    plschr(0.0, 0.9 * text);
+    plmtex("t", -3.6, 0.5, 0.5, title);
+}
+
+/* The page's title and, under it, the case set, in the band above y1. */
+static void page_titles(const page *pg, const plot_set *set, plot_figure f, double y1)
+{
+    plot_titles(caption(set, f), set->title, pg->text, y1);
 }
 
 /* The legend right of axes ending at x1, from y1 down (never over a curve). */

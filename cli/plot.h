@@ -181,6 +181,10 @@ int plot_polyline(const double *x, const double *y, size_t n, double x0, double 
  * its own polyline (a gap in the data stays a gap). */
 int plot_polyline_gaps(const double *x, const double *y, size_t n, double x0, double x1, double y0, double y1,
                        double w, double h);
+/* Inside a drawer: a page's title and, under it, the line naming its case,
+ * in the band above y1 (normalized page coordinates); the text scale is left
+ * at the smaller line's. */
+void plot_titles(const char *caption, const char *title, double text, double y1);
 /* Inside a drawer: PLplot's line width, scaled with the page's raster
  * resolution (plwidth's, which stays in device pixels otherwise). */
 void plot_line_width(double width);
