@@ -28,10 +28,14 @@ echo "$out" | grep -q "critical mu_S - mu_K = 0.236" || { echo "unexpected criti
 cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/library.c" $(pkg-config --cflags stickslip) \
     $(pkg-config --libs stickslip) -Wl,-rpath,"$(pkg-config --variable=libdir stickslip)" -o "$prefix/library-shared"
 env -u LD_LIBRARY_PATH "$prefix/library-shared" | grep -q "period 4.51" || { echo "the shared-library example failed"; exit 1; }
-# The lumped string needs LAPACK and CVODE: pkg-config --static lists them.
-cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/chain.c" $(pkg-config --cflags stickslip) \
-    "$(pkg-config --variable=libdir stickslip)/libstickslip.a" $(pkg-config --static --libs-only-other --libs-only-l stickslip | sed 's/-lstickslip//') \
-    -o "$prefix/chain"
+# An example of examples/ linked statically with what pkg-config --static
+# lists (the lumped string needs LAPACK and CVODE), into $prefix/NAME.
+build_static() {
+    cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/$1.c" $(pkg-config --cflags stickslip) \
+        "$(pkg-config --variable=libdir stickslip)/libstickslip.a" \
+        $(pkg-config --static --libs-only-other --libs-only-l stickslip | sed 's/-lstickslip//') -o "$prefix/$1"
+}
+build_static chain
 out=$("$prefix/chain")
 echo "$out"
 # Navarro-Lopez & Cortes (2007) report stick-slip at this operating point.
@@ -39,9 +43,7 @@ echo "$out" | grep -q "stick-slip yes, period 8.31" || { echo "unexpected lumped
 # A controller of the user's own in the loop through the step API (examples/controller.c):
 # SoftSpeed's gains with a 9 kN m motor limit cure the stick-slip of mu_S = 0.75 at 60 rpm
 # (docs/control.md: the stiff drive sticks there), and the limit holds.
-cc -std=c11 -Wall -Wextra -Werror ${STICKSLIP_TEST_CFLAGS:-} "$src/examples/controller.c" $(pkg-config --cflags stickslip) \
-    "$(pkg-config --variable=libdir stickslip)/libstickslip.a" $(pkg-config --static --libs-only-other --libs-only-l stickslip | sed 's/-lstickslip//') \
-    -o "$prefix/controller"
+build_static controller
 out=$("$prefix/controller")
 echo "$out"
 echo "$out" | grep -q "stick-slip no" || { echo "the controller example did not cure the stick-slip"; exit 1; }
