@@ -216,7 +216,9 @@ static void test_exact_and_cvode_agree(const char *drive, const char *tuning, co
 
 /* ---- lumping and tuning against closed forms ---- */
 
-static void test_lumping_and_tuning(void)
+/* The paper's case as a lumped string of 37 elements under a PI drive of
+ * 500 kg m^2, a 25 kg m^2 bit. */
+static ss_config *pi_config(void)
 {
     ss_config *cfg = ss_config_create();
     ss_error err;
@@ -225,6 +227,13 @@ static void test_lumping_and_tuning(void)
                                  {"drive.inertia", "500"},   {"bit.inertia", "25"}};
     for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
         CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
+    return cfg;
+}
+
+static void test_lumping_and_tuning(void)
+{
+    ss_config *cfg = pi_config();
+    ss_error err;
     ss_params p;
     CHECK(ss_config_resolve(cfg, &p, &err) == SS_OK, "%s", err.message);
     ss_chain *ch = NULL;
@@ -278,18 +287,12 @@ static void test_lumping_and_tuning(void)
     ss_config_free(&cfg);
 }
 
-/* The lumped string of the paper's case under a PI drive of 500 kg m^2
- * with the pairs given on top: ss_config_chain's status, the chain in *out
- * (or NULL), the error's key in key. */
+/* pi_config's chain with the pairs given on top: ss_config_chain's status,
+ * the chain in *out (or NULL), the error's key in key. */
 static int pi_chain(const char *const (*pairs)[2], size_t n, ss_chain **out, char *key, size_t key_size)
 {
-    ss_config *cfg = ss_config_create();
+    ss_config *cfg = pi_config();
     ss_error err;
-    ss_config_load_paper(cfg, &err);
-    const char *const kv[][2] = {{"string.model", "lumped"}, {"string.elements", "37"}, {"drive.mode", "pi"},
-                                 {"drive.inertia", "500"},   {"bit.inertia", "25"}};
-    for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
-        CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
     for (size_t i = 0; i < n; i++)
         CHECK(ss_config_set(cfg, pairs[i][0], pairs[i][1], &err) == SS_OK, "%s", err.message);
     *out = NULL;
