@@ -221,6 +221,26 @@ static int set_friction(const ss_config *cfg, const ss_params *p, size_t i, ss_c
     return SS_OK;
 }
 
+/* drive.speed_file: the recorded speed (drive.mode = measured) or the PI's
+ * scheduled set point, read and kept by the chain. */
+static int attach_speed_file(const ss_config *cfg, ss_chain *ch, ss_error *err)
+{
+    if (ch->drive.mode == SS_DRIVE_TORQUE)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
+                            "drive.speed_file gives a speed over time: the drive's (drive.mode = measured) or a PI's "
+                            "set point (drive.mode = pi); a torque drive has none");
+    if (ch->drive.mode == SS_DRIVE_SPEED && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") != 0)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
+                            "drive.speed_file with drive.mode = speed: write drive.mode = measured for a recorded speed");
+    int st = ss_speed_profile_read_csv(ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE), "drive.speed_file",
+                                       &ch->speed_profile, err);
+    if (!st) {
+        ch->drive.profile = ch->speed_profile;
+        ch->drive.speed = ch->speed_profile->speed[0];
+    }
+    return st;
+}
+
 /* drive.acceleration_limit: the set point (PI) or the imposed speed (speed,
  * measured) through a slew-rate limiter from rest at t = 0, which makes it a
  * speed over time (docs/control.md). */
@@ -260,23 +280,8 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
         st = set_friction(cfg, &p, i, ch, err);
     if (!st)
         st = ss_config_drive(cfg, &p, impedance, ch->inertia[0], chain_first_mode, ch, &ch->drive, err);
-    if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE) && ch->drive.mode == SS_DRIVE_TORQUE)
-        st = ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
-                          "drive.speed_file gives a speed over time: the drive's (drive.mode = measured) or a PI's set "
-                          "point (drive.mode = pi); a torque drive has none");
-    if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE) && ch->drive.mode == SS_DRIVE_SPEED &&
-        strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") != 0)
-        st = ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
-                          "drive.speed_file with drive.mode = speed: write drive.mode = measured for a recorded speed");
-    if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE)) {
-        /* the recorded speed, or the PI's scheduled set point, kept by the chain */
-        st = ss_speed_profile_read_csv(ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE), "drive.speed_file",
-                                       &ch->speed_profile, err);
-        if (!st) {
-            ch->drive.profile = ch->speed_profile;
-            ch->drive.speed = ch->speed_profile->speed[0];
-        }
-    }
+    if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE))
+        st = attach_speed_file(cfg, ch, err);
     if (!st && ss_config_is_set(cfg, "drive.acceleration_limit"))
         st = slew_limit(cfg, ch, err);
     if (!st)

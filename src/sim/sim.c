@@ -20,8 +20,7 @@
 #include "core/error.h"
 
 struct ss_sim {
-    ss_chain *chain;     /* the string; its drive is the command's during an advance */
-    ss_drive built_in;   /* the config's drive */
+    ss_chain *chain;     /* the string; its drive the config's, the command's during an advance */
     int has_inertia;     /* drive.inertia given: a motor torque has an inertia to act on */
     ss_chain_options opts; /* the config's solver keys (tolerances, events) */
     double t;
@@ -62,7 +61,7 @@ int ss_sim_create(const ss_config *cfg, size_t case_index, ss_sim **out, ss_erro
         ss_sim_free(&s);
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for %zu states", n);
     }
-    s->built_in = s->last_drive = s->chain->drive;
+    s->last_drive = s->chain->drive;
     s->has_inertia = p.chain_given || ss_config_is_set(cfg, "drive.inertia");
     ss_chain_initial_state(s->chain, s->y);
     s->phase = ss_chain_stick_decision(s->chain, s->y);
@@ -104,7 +103,7 @@ void ss_sim_sample(const ss_sim *sim, ss_chain_sample *out)
 /* The drive of an interval under the command; SS_OK or SS_ERR_INPUT. */
 static int command_drive(const ss_sim *s, const ss_sim_input *in, ss_drive *d, ss_error *err)
 {
-    *d = s->built_in;
+    *d = s->chain->drive;
     if (!in)
         return ss_error_set(err, SS_ERR_INPUT, "input", "no command (ss_sim_input is NULL)");
     switch (in->command) {
