@@ -2,8 +2,12 @@
  * The top drive as every string model takes it (the lumped string of
  * include/stickslip/chain/chain.h, the distributed string of
  * include/stickslip/distributed/dstring.h): an imposed speed, a constant
- * motor torque on the drive's inertia, or a PI speed controller acting on
- * that inertia. The gains' tunings live with the config
+ * motor torque on the drive's inertia, a PI speed controller acting on
+ * that inertia, or ZTorque (Dwars et al., SPE/IADC-173037-MS, 2015): the
+ * same PI following a reference speed that gives way to the string's
+ * torque at the surface, set point - k HP(LP(tau_s)) / zeta, so that the
+ * top looks like a damper zeta / k to a torsional wave (docs/control.md,
+ * section 6). The gains' tunings live with the config
  * (src/config/config_chain.c).
  */
 #ifndef STICKSLIP_DRIVE_H
@@ -18,8 +22,21 @@ extern "C" {
 enum ss_drive_mode {
     SS_DRIVE_SPEED = 0,  /* the top turns at `speed` from t = 0 (the seed's rotary table) */
     SS_DRIVE_TORQUE = 1, /* constant motor torque `torque` on the drive's inertia */
-    SS_DRIVE_PI = 2      /* motor torque kp (speed - w0) + ki * integral of (speed - w0) */
+    SS_DRIVE_PI = 2,     /* motor torque kp (speed - w0) + ki * integral of (speed - w0) */
+    SS_DRIVE_ZTORQUE = 3 /* the PI on the reference speed - k h / zeta, h = HP(LP(tau_s)) (ss_ztorque) */
 };
+
+/* ZTorque's filters: tau_s, the string's torque at the surface (what the
+ * motor torque minus the drive inertia's J dw0/dt measures), through a
+ * first-order low-pass w_l / (s + w_l) and a first-order high-pass
+ * s / (s + w_h), corners w = 2 pi / T given by their periods T as the open
+ * implementations do (NORCE's Simulator4nDOF: exp(-2 pi dt / T) a step). */
+typedef struct ss_ztorque {
+    double gain;      /* k, the fraction of the torque fed back (0.25; 1 absorbs a wave at the corners' middle) */
+    double highpass;  /* T_h, s: the high-pass corner's period (20 s), which takes the mean torque out */
+    double lowpass;   /* T_l, s: the low-pass corner's period (5 ms) */
+    double impedance; /* zeta, N m s/rad: the characteristic impedance of the string at the top */
+} ss_ztorque;
 
 /* A drive speed measured over time (drive.mode = measured, a SPEED drive
  * whose speed follows it): n >= 2 points, times strictly increasing from
@@ -34,12 +51,13 @@ typedef struct ss_drive {
     int mode;      /* enum ss_drive_mode */
     double speed;  /* SPEED: imposed speed (with a profile: its first); PI: set point; rad/s */
     double torque; /* TORQUE: motor torque, N m */
-    double kp;     /* PI: proportional gain, N m s/rad */
-    double ki;     /* PI: integral gain, N m/rad */
-    const ss_speed_profile *profile; /* SPEED: the speed over time, PI: the set point over time (NULL: the
+    double kp;     /* PI, ZTORQUE: proportional gain, N m s/rad */
+    double ki;     /* PI, ZTORQUE: integral gain, N m/rad */
+    const ss_speed_profile *profile; /* SPEED: the speed over time, PI, ZTORQUE: the set point over time (NULL: the
                                       * constant `speed`); not owned */
     double torque_limit; /* PI: the motor's torque limit, N m (0: none); at it the motor gives +-limit and
                           * the integral stops (anti-windup) */
+    ss_ztorque ztorque;  /* ZTORQUE: its filters (else unused) */
 } ss_drive;
 
 #ifdef __cplusplus
