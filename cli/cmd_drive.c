@@ -174,18 +174,25 @@ static void print_gain(const char *label, double v, const char *unit)
 
 static void print_text(const ss_drive_facts *fa, const drive_point *pts, size_t n, const drive_point *first)
 {
-    int pi_mode = fa->drive.mode == SS_DRIVE_PI, speed = fa->drive.mode == SS_DRIVE_SPEED;
+    int pi_mode = ss_drive_is_pi(&fa->drive), speed = fa->drive.mode == SS_DRIVE_SPEED;
+    int ztorque = fa->drive.mode == SS_DRIVE_ZTORQUE;
     printf("Top drive impedance and reflection, r = (zeta - Z) / (zeta + Z)\n");
     printf("  string                 %s%s\n", model_name(fa->string_model),
            fa->string_model == SS_STRING_PENDULUM ? " (its rotary table imposes the speed)" : "");
     printf("  controller             %s", ss_drive_mode_name(fa->drive.mode));
-    printf(pi_mode ? " (Z = kp + i (omega J - ki / omega))\n"
-           : speed ? " (Z infinite: r = -1)\n"
-                   : " (Z = i omega J: |r| = 1)\n");
+    printf(ztorque   ? " (Z = (i omega J + C) / (1 + C k F / zeta), C = kp - i ki / omega, F = HP LP)\n"
+           : pi_mode ? " (Z = kp + i (omega J - ki / omega))\n"
+           : speed   ? " (Z infinite: r = -1)\n"
+                     : " (Z = i omega J: |r| = 1)\n");
     printf("  string impedance zeta  %-10.5g N m s/rad\n", fa->impedance);
     print_gain("drive inertia J", speed ? NAN : fa->drive_inertia, "kg m^2");
     print_gain("kp", pi_mode ? fa->drive.kp : NAN, "N m s/rad");
     print_gain("ki", pi_mode ? fa->drive.ki : NAN, "N m/rad");
+    if (ztorque) {
+        print_gain("ZTorque gain k", fa->drive.ztorque.gain, "");
+        print_gain("high-pass period", fa->drive.ztorque.highpass, "s");
+        print_gain("low-pass period", fa->drive.ztorque.lowpass, "s");
+    }
     printf("  first modes            ");
     for (size_t k = 0; k < fa->n_modes; k++)
         printf("%s%.5g", k ? ", " : "", fa->modes[k] / (2.0 * pi));
@@ -221,7 +228,7 @@ static void print_text(const ss_drive_facts *fa, const drive_point *pts, size_t 
 
 static cJSON *json_of(const ss_drive_facts *fa, const drive_point *pts, size_t n, const drive_point *first)
 {
-    int pi_mode = fa->drive.mode == SS_DRIVE_PI;
+    int pi_mode = ss_drive_is_pi(&fa->drive);
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "string_model", model_name(fa->string_model));
     cJSON_AddStringToObject(root, "drive_mode", ss_drive_mode_name(fa->drive.mode));
@@ -229,6 +236,11 @@ static cJSON *json_of(const ss_drive_facts *fa, const drive_point *pts, size_t n
     cli_json_number(root, "drive_inertia_kg_m2", fa->drive.mode == SS_DRIVE_SPEED ? NAN : fa->drive_inertia);
     cli_json_number(root, "drive_kp_Nms_per_rad", pi_mode ? fa->drive.kp : NAN);
     cli_json_number(root, "drive_ki_Nm_per_rad", pi_mode ? fa->drive.ki : NAN);
+    if (fa->drive.mode == SS_DRIVE_ZTORQUE) {
+        cli_json_number(root, "ztorque_gain", fa->drive.ztorque.gain);
+        cli_json_number(root, "ztorque_highpass_s", fa->drive.ztorque.highpass);
+        cli_json_number(root, "ztorque_lowpass_s", fa->drive.ztorque.lowpass);
+    }
     /* angular frequencies, not shaft speeds: rad/s whatever --units */
     cJSON *w = cJSON_AddArrayToObject(root, "natural_frequencies_rad_s");
     cJSON *h = cJSON_AddArrayToObject(root, "natural_frequencies_hz");
@@ -296,7 +308,10 @@ static int draw(const cli_common *c, const drive_options *o, const ss_drive_fact
     d.n = m;
     for (size_t j = 0; j < fa->n_modes && j < DRIVE_PLOT_MAX_MODES; j++)
         d.modes_hz[d.n_modes++] = fa->modes[j] / (2.0 * pi);
-    if (fa->drive.mode == SS_DRIVE_PI)
+    if (fa->drive.mode == SS_DRIVE_ZTORQUE)
+        snprintf(d.title, sizeof d.title, "Top drive: ZTorque, k %.3g, high-pass %.3g s, low-pass %.3g s",
+                 fa->drive.ztorque.gain, fa->drive.ztorque.highpass, fa->drive.ztorque.lowpass);
+    else if (fa->drive.mode == SS_DRIVE_PI)
         snprintf(d.title, sizeof d.title, "Top drive: PI controller, kp %.5g N m s/rad, ki %.5g N m/rad",
                  fa->drive.kp, fa->drive.ki);
     else if (fa->drive.mode == SS_DRIVE_TORQUE)

@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "output.h"
+#include "stickslip/control/impedance.h"
 
 int cli_lumped_chain(const cli_common *c, const ss_config *cfg, size_t i, ss_chain **chain)
 {
@@ -19,7 +20,8 @@ int cli_lumped_chain(const cli_common *c, const ss_config *cfg, size_t i, ss_cha
 
 static const char *drive_name(int mode)
 {
-    return mode == SS_DRIVE_TORQUE ? "torque" : mode == SS_DRIVE_PI ? "pi" : "speed";
+    const char *name = ss_drive_mode_name(mode);
+    return name ? name : "speed";
 }
 
 static const char *method_name(int method)
@@ -52,8 +54,17 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
             cli_json_number(o, "drive_speed_duration_s", ch->drive.profile->t[ch->drive.profile->n - 1]);
         }
         cli_json_number(o, "drive_inertia_kg_m2", ch->drive.mode == SS_DRIVE_SPEED ? NAN : ch->inertia[0]);
-        cli_json_number(o, "drive_kp_Nms_per_rad", ch->drive.mode == SS_DRIVE_PI ? ch->drive.kp : NAN);
-        cli_json_number(o, "drive_ki_Nm_per_rad", ch->drive.mode == SS_DRIVE_PI ? ch->drive.ki : NAN);
+        cli_json_number(o, "drive_kp_Nms_per_rad", ss_drive_is_pi(&ch->drive) ? ch->drive.kp : NAN);
+        cli_json_number(o, "drive_ki_Nm_per_rad", ss_drive_is_pi(&ch->drive) ? ch->drive.ki : NAN);
+        if (ch->drive.mode == SS_DRIVE_ZTORQUE) {
+            const ss_ztorque *z = &ch->drive.ztorque;
+            cli_json_number(o, "ztorque_gain", z->gain);
+            cli_json_number(o, "ztorque_highpass_s", z->highpass);
+            cli_json_number(o, "ztorque_lowpass_s", z->lowpass);
+            cli_json_number(o, "ztorque_impedance_Nms_per_rad", z->impedance);
+        }
+        cli_json_quantity(o, "drive_torque_limit", CLI_Q_TORQUE,
+                          ch->drive.torque_limit > 0.0 ? ch->drive.torque_limit : NAN);
         cli_json_quantity(o, "drive_torque", CLI_Q_TORQUE, ch->drive.mode == SS_DRIVE_TORQUE ? ch->drive.torque : NAN);
         cli_json_number(o, "bit_inertia_kg_m2", ch->inertia[ch->nodes - 1]);
         cJSON_AddStringToObject(o, "friction_law", law);
@@ -74,9 +85,16 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         if (ch->drive.mode == SS_DRIVE_TORQUE)
             printf(", torque %.6g %s, inertia %.5g kg m^2", cli_units_value(u, CLI_Q_TORQUE, ch->drive.torque),
                    cli_units_label(u, CLI_Q_TORQUE), ch->inertia[0]);
-        else if (ch->drive.mode == SS_DRIVE_PI)
+        else if (ss_drive_is_pi(&ch->drive))
             printf(", kp %.5g N m s/rad, ki %.5g N m/rad, inertia %.5g kg m^2", ch->drive.kp, ch->drive.ki,
                    ch->inertia[0]);
+        if (ch->drive.mode == SS_DRIVE_ZTORQUE)
+            printf(",\n                         ZTorque k %.5g, high-pass %.5g s, low-pass %.5g s, zeta %.5g N m s/rad",
+                   ch->drive.ztorque.gain, ch->drive.ztorque.highpass, ch->drive.ztorque.lowpass,
+                   ch->drive.ztorque.impedance);
+        if (ch->drive.torque_limit > 0.0)
+            printf(", torque limit %.6g %s", cli_units_value(u, CLI_Q_TORQUE, ch->drive.torque_limit),
+                   cli_units_label(u, CLI_Q_TORQUE));
         printf("\n  friction law           %s", law);
         if (ss_friction_law_of(&ch->friction)->speed_dependent)
             printf(", stribeck speed %.5g %s", cli_units_value(u, CLI_Q_SPEED, ch->friction.stribeck_speed),

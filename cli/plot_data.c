@@ -225,6 +225,11 @@ static void drive_text(const ss_drive *d, char *out, size_t size)
         snprintf(out, size, "torque drive %.6g kft#[0x00b7]lbf", d->torque * cli_units_in_use()->torque);
     else if (d->mode == SS_DRIVE_TORQUE)
         snprintf(out, size, "torque drive %.6g N m", d->torque);
+    else if (d->mode == SS_DRIVE_ZTORQUE && d->profile)
+        snprintf(out, size, "ZTorque drive k %.3g, scheduled set point (%zu points)", d->ztorque.gain, d->profile->n);
+    else if (d->mode == SS_DRIVE_ZTORQUE)
+        snprintf(out, size, "ZTorque drive k %.3g, set point %.6g rpm", d->ztorque.gain,
+                 d->speed * 60.0 / (2.0 * PLOT_PI));
     else if (d->profile)
         snprintf(out, size, "PI drive, scheduled set point (%zu points)", d->profile->n);
     else

@@ -16,6 +16,8 @@ stickslip_test(test_vs_ode)
 stickslip_test(test_closed_forms)
 # The top drive's impedance and reflection against their closed forms (issue 13).
 stickslip_test(test_drive_impedance)
+# ZTorque on the lumped string: exact vs CVODE, k = 0, steady slide, torque limit (issue 13).
+stickslip_test(test_ztorque)
 # ss_cycle_analyse against the public solver calls, bit for bit.
 stickslip_test(test_cycle_paths)
 

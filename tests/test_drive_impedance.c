@@ -9,10 +9,15 @@
  * tuning's kp equal to zeta computed here from the paper's drill pipe
  * (J_p sqrt(G rho)) and |r| = 0 at the first mode; the first mode of a
  * two-node [chain] (sqrt(k/J)) and of a uniform distributed string
- * (pi c / (2 L)); the pendulum a speed drive.
+ * (pi c / (2 L)); the pendulum a speed drive. ZTorque against its own
+ * state-space model solved here at s = i omega (the drive's speed, PI
+ * integral and two filter states under a string torque u, the equations of
+ * src/chain/chain_dynamics.c), for random gains, filters and frequencies;
+ * k = 0 is the PI; a stiff inner loop is the damper zeta / (k F).
  */
 #include <complex.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "check.h"
@@ -24,7 +29,7 @@ static double complex closed_reflection(double zeta, double complex z) { return 
 
 static void test_pi_against_closed_form(void)
 {
-    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0};
+    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
     const double inertia = 2900.0, zeta = 950.0;
     const double omegas[] = {1e-3, 0.05, 0.7, 2.9, 3.0, 17.0, 400.0, 1e4};
     for (size_t k = 0; k < sizeof omegas / sizeof omegas[0]; k++) {
@@ -47,7 +52,7 @@ static void test_pi_is_a_damper_at_its_tuning(void)
     const double inertia = 1200.0, w_t = 1.7, zeta = 640.0;
     const double gains[] = {0.0, 100.0, 640.0, 3000.0, 64000.0};
     for (size_t k = 0; k < sizeof gains / sizeof gains[0]; k++) {
-        ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, gains[k], inertia * w_t * w_t, NULL, 0.0};
+        ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, gains[k], inertia * w_t * w_t, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
         double zr, zi, rr, ri, m;
         ss_drive_impedance(&d, inertia, w_t, &zr, &zi, NULL);
         CHECK_CLOSE(zi, 0.0, 1e-12 * w_t * inertia, "Im Z at the tuning frequency");
@@ -62,7 +67,7 @@ static void test_pi_is_a_damper_at_its_tuning(void)
         CHECK(1.0 - lo < 1e-6 && 1.0 - hi < 1e-6, "|r| -> 1: %.17g below, %.17g above (kp %g)", lo, hi, gains[k]);
     }
     /* matched (kp = zeta): nothing comes back at w_t */
-    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, zeta, inertia * w_t * w_t, NULL, 0.0};
+    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, zeta, inertia * w_t * w_t, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
     double m;
     ss_drive_reflection(&d, inertia, zeta, w_t, NULL, NULL, &m, NULL);
     CHECK(m < 1e-12, "matched PI: |r| = %g at the tuning frequency", m);
@@ -78,7 +83,7 @@ static void test_pi_is_a_damper_at_its_tuning(void)
 
 static void test_torque_drive_reflects_everything(void)
 {
-    ss_drive d = {SS_DRIVE_TORQUE, 0.0, 8000.0, 0.0, 0.0, NULL, 0.0};
+    ss_drive d = {SS_DRIVE_TORQUE, 0.0, 8000.0, 0.0, 0.0, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
     const double inertia = 930.0, zeta = 868.3;
     for (double w = 1e-4; w < 1e5; w *= 3.7) {
         double zr, zi, rr, ri, m;
@@ -95,7 +100,7 @@ static void test_torque_drive_reflects_everything(void)
 
 static void test_speed_drive_is_a_held_end(void)
 {
-    ss_drive d = {SS_DRIVE_SPEED, 10.0, 0.0, 0.0, 0.0, NULL, 0.0};
+    ss_drive d = {SS_DRIVE_SPEED, 10.0, 0.0, 0.0, 0.0, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
     for (double w = 1e-3; w < 1e4; w *= 10.0) {
         double zr, zi, rr = 0.0, ri = 1.0, m = 0.0;
         CHECK(ss_drive_impedance(&d, NAN, w, &zr, &zi, NULL) == SS_OK, "speed impedance");
@@ -107,7 +112,7 @@ static void test_speed_drive_is_a_held_end(void)
 
 static void test_errors(void)
 {
-    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0};
+    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
     ss_error err;
     double re = 7.0, im = 7.0;
     const double bad_omega[] = {0.0, -1.0, NAN, INFINITY};
@@ -134,6 +139,106 @@ static void test_errors(void)
               "zeta %g: %s", bad_zeta[k], err.message);
     CHECK(ss_drive_impedance(&d, 1.0, 1.0, &re, &im, NULL) == SS_OK, "NULL err on success");
     CHECK(ss_drive_impedance(NULL, 1.0, 1.0, &re, &im, NULL) == SS_ERR_INPUT, "NULL drive");
+}
+
+/* Z = -u / w0 of the linearised ZTorque drive: J w0' = kp (w_r - w0) + ki z
+ * - u, z' = w_r - w0, x_l' = w_l (u - x_l), x_h' = w_h (x_l - x_h),
+ * w_r = -g (x_l - x_h), g = k / zeta (set point 0; u the string's torque,
+ * sensed exactly), solved as (s I - A) x = B u by Gaussian elimination. */
+static double complex state_space_impedance(const ss_drive *d, double inertia, double omega)
+{
+    const double two_pi = 6.283185307179586;
+    double wl = two_pi / d->ztorque.lowpass, wh = two_pi / d->ztorque.highpass;
+    double g = d->ztorque.gain / d->ztorque.impedance, kp = d->kp, ki = d->ki, j = inertia;
+    /* x = (w0, z, x_l, x_h); A and B (u = 1) */
+    double a[4][4] = {{-kp / j, ki / j, -kp * g / j, kp * g / j},
+                      {-1.0, 0.0, -g, g},
+                      {0.0, 0.0, -wl, 0.0},
+                      {0.0, 0.0, wh, -wh}};
+    double b[4] = {-1.0 / j, 0.0, wl, 0.0};
+    double complex m[4][5];
+    for (int r = 0; r < 4; r++) {
+        for (int c = 0; c < 4; c++)
+            m[r][c] = (r == c ? I * omega : 0.0) - a[r][c];
+        m[r][4] = b[r];
+    }
+    for (int c = 0; c < 4; c++) {
+        int piv = c;
+        for (int r = c + 1; r < 4; r++)
+            if (cabs(m[r][c]) > cabs(m[piv][c]))
+                piv = r;
+        for (int k = 0; k < 5; k++) {
+            double complex t = m[c][k];
+            m[c][k] = m[piv][k];
+            m[piv][k] = t;
+        }
+        for (int r = 0; r < 4; r++) {
+            if (r == c)
+                continue;
+            double complex f = m[r][c] / m[c][c];
+            for (int k = c; k < 5; k++)
+                m[r][k] -= f * m[c][k];
+        }
+    }
+    double complex w0 = m[0][4] / m[0][0];
+    return -1.0 / w0;
+}
+
+static void test_ztorque_against_its_state_space(void)
+{
+    uint64_t seed = 0x9e3779b97f4a7c15u;
+    double worst = 0.0;
+    for (int k = 0; k < 400; k++) {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        double u[6];
+        for (int i = 0; i < 6; i++) {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            u[i] = (double)(seed >> 11) / 9007199254740992.0;
+        }
+        double zeta = 100.0 * pow(100.0, u[0]), inertia = 50.0 * pow(100.0, u[1]);
+        ss_drive d = {SS_DRIVE_ZTORQUE, 5.0, 0.0, zeta * pow(1000.0, u[2]), inertia * pow(100.0, u[3]), NULL, 0.0,
+                      {1.5 * u[4], 2.0 + 40.0 * u[5], 0.001 + 0.05 * u[4], zeta}};
+        double omega = 1e-3 * pow(1e6, u[5] * u[4] + 0.5 * u[0]);
+        double zr, zi;
+        CHECK(ss_drive_impedance(&d, inertia, omega, &zr, &zi, NULL) == SS_OK, "ztorque impedance");
+        double complex want = state_space_impedance(&d, inertia, omega);
+        double err = cabs(zr + I * zi - want) / cabs(want);
+        worst = fmax(worst, err);
+        CHECK(err <= 1e-11, "ZTorque Z(%g) = %g%+gi, its state space %g%+gi", omega, zr, zi, creal(want), cimag(want));
+    }
+    CHECK(worst <= 1e-11, "worst %g", worst);
+    /* k = 0: the inner PI alone */
+    ss_drive d = {SS_DRIVE_ZTORQUE, 5.0, 0.0, 700.0, 2.5e4, NULL, 0.0, {0.0, 20.0, 0.005, 300.0}};
+    double zr, zi;
+    CHECK(ss_drive_impedance(&d, 2900.0, 3.0, &zr, &zi, NULL) == SS_OK, "k = 0");
+    CHECK_REL(zr, 700.0, 1e-14, "k = 0: Re Z = kp");
+    CHECK_REL(zi, 3.0 * 2900.0 - 2.5e4 / 3.0, 1e-14, "k = 0: Im Z = omega J - ki / omega");
+    /* a stiff inner loop with k = 1: Z = zeta / F, F = HP LP; between the
+     * corners (w_h = 0.314, w_l = 1257 rad/s) the pipe's damper: r ~ 0 */
+    d.ztorque.gain = 1.0;
+    d.kp = 1e13; /* J omega / kp < 3e-6 below 10^4 rad/s: the limit's correction */
+    d.ki = 1e9;
+    const double two_pi = 6.283185307179586;
+    for (double w = 0.01; w < 1e4; w *= 3.7) {
+        CHECK(ss_drive_impedance(&d, 2900.0, w, &zr, &zi, NULL) == SS_OK, "stiff");
+        double complex s = I * w, f = s / (s + two_pi / 20.0) * (two_pi / 0.005 / (s + two_pi / 0.005));
+        double complex want = 300.0 / f;
+        CHECK(cabs(zr + I * zi - want) <= 1e-4 * cabs(want), "stiff ZTorque at %g rad/s: Z = %g%+gi vs zeta/F %g%+gi",
+              w, zr, zi, creal(want), cimag(want));
+        if (w > 5.0 && w < 50.0) {
+            double m;
+            CHECK(ss_drive_reflection(&d, 2900.0, 300.0, w, NULL, NULL, &m, NULL) == SS_OK, "reflection");
+            CHECK(m < 0.05, "k = 1 absorbs a wave at %g rad/s: |r| = %g", w, m);
+        }
+    }
+    CHECK(strcmp(ss_drive_mode_name(SS_DRIVE_ZTORQUE), "ztorque") == 0, "the mode's name");
+    d.ztorque.lowpass = 0.0;
+    ss_error err;
+    CHECK(ss_drive_impedance(&d, 2900.0, 1.0, &zr, &zi, &err) == SS_ERR_INPUT, "a zero low-pass period is refused");
 }
 
 /* The paper's case with the overrides "key=value" (NULL-terminated). */
@@ -223,5 +328,6 @@ int main(void)
     test_soft_tuning_matches_the_pipe("lumped");
     test_soft_tuning_matches_the_pipe("distributed");
     test_first_modes();
+    test_ztorque_against_its_state_space();
     return check_report("test_drive_impedance");
 }

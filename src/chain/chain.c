@@ -90,6 +90,7 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
         st = check_number(c->drive.torque, "drive.torque", 0, err);
         break;
     case SS_DRIVE_PI:
+    case SS_DRIVE_ZTORQUE:
         st = c->drive.profile ? ss_speed_profile_check(c->drive.profile, "drive.speed_file", err)
                               : check_number(c->drive.speed, "drive.speed", 1, err);
         if (!st)
@@ -98,9 +99,18 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
             st = check_number(c->drive.ki, "drive.ki", 0, err);
         if (!st)
             st = check_number(c->drive.torque_limit, "drive.torque_limit", 0, err);
+        if (!st && c->drive.mode == SS_DRIVE_ZTORQUE) {
+            st = check_number(c->drive.ztorque.gain, "drive.ztorque_gain", 0, err);
+            if (!st)
+                st = check_number(c->drive.ztorque.highpass, "drive.ztorque_highpass", 1, err);
+            if (!st)
+                st = check_number(c->drive.ztorque.lowpass, "drive.ztorque_lowpass", 1, err);
+            if (!st)
+                st = check_number(c->drive.ztorque.impedance, "drive.ztorque_impedance", 1, err);
+        }
         break;
     default:
-        return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque or pi",
+        return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque, pi or ztorque",
                             c->drive.mode);
     }
     if (st)

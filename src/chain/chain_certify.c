@@ -15,7 +15,11 @@
  * again at later checks when it fails); in a stick g F is
  * absent and H* = H(y*) is the steady hold torque (SPEED and PI drives have
  * no equilibrium in stick: A is singular, no certificate). With
- * A_L = A + g F'(w*) e_bit^T, P solves the Lyapunov equation
+ * A_L = A + g F'(w*) e_bit^T in energy-scaled coordinates (S A_L S^-1,
+ * S = diag(ss_chain_coordinate_scale): twists by sqrt(k), speeds by
+ * sqrt(J), ZTorque's torques by 1/sqrt(k_0); below, lambda_max and the
+ * residual are those of the scaled solution P^, and P = S P^ S is the form
+ * of V in the raw state), P^ solves the Lyapunov equation
  * A_L^T P + P A_L = -I by Bartels-Stewart (real Schur form of A_L by dgees,
  * the quasi-triangular equation by dtrsyl, back-transformed by plain products),
  * symmetrised; dpotrf proves P > 0; the residual R = A_L^T P + P A_L + I is
@@ -79,7 +83,8 @@ typedef struct cert_kind {
     size_t *idx;     /* [m] shared index of reduced component j */
     double *ystar;   /* [m] equilibrium */
     double *p;       /* [m*m] P, column-major */
-    double lam;      /* upper bound of lambda_max(P) */
+    double *scale;   /* [m] s_j = ss_chain_coordinate_scale of component j: P = S P^ S */
+    double lam;      /* upper bound of lambda_max(P^), P^ the Lyapunov solution in scaled coordinates */
     double rho;      /* slip: the invariant level */
     double hstar;    /* stick: H* */
     double kappa_h;  /* stick: sqrt(h^T P^-1 h) */
@@ -113,6 +118,7 @@ static void kind_free(cert_kind *q)
     free(q->idx);
     free(q->ystar);
     free(q->p);
+    free(q->scale);
     memset(q, 0, sizeof *q);
 }
 
@@ -279,8 +285,12 @@ static int prepare(ss_chain_cert *k, int phase, const double *yguess)
     for (size_t i = 0; i < n; i++)
         if (!(i == 0 && c->drive.mode == SS_DRIVE_SPEED) && !(i == b && stick))
             q->idx[m++] = SS_CHAIN_SPEED(c, i);
-    if (c->drive.mode == SS_DRIVE_PI)
+    if (ss_drive_is_pi(&c->drive))
         q->idx[m++] = SS_CHAIN_INTEGRAL(c);
+    if (ss_drive_has_filters(&c->drive)) {
+        q->idx[m++] = SS_CHAIN_LOWPASS(c);
+        q->idx[m++] = SS_CHAIN_HIGHPASS(c);
+    }
     q->m = m;
     if (m < 1 || m > CERT_MAX_DIM)
         return 0;
@@ -294,8 +304,9 @@ static int prepare(ss_chain_cert *k, int phase, const double *yguess)
     int *ipiv = malloc((size_t)m * sizeof *ipiv);
     q->ystar = malloc((size_t)m * sizeof *q->ystar);
     q->p = malloc(mm * sizeof *q->p);
+    q->scale = malloc((size_t)m * sizeof *q->scale);
     int res = -1;
-    if (!a || !chol || !rhs || !x || !dx || !x0 || !ipiv || !q->ystar || !q->p)
+    if (!a || !chol || !rhs || !x || !dx || !x0 || !ipiv || !q->ystar || !q->p || !q->scale)
         goto out;
     res = 0;
     const int dphase = stick ? SS_PHASE_STICK : s;
@@ -380,6 +391,13 @@ static int prepare(ss_chain_cert *k, int phase, const double *yguess)
                 goto out;
         }
     }
+    /* in energy-scaled coordinates y^ = S y (twists, speeds and torques of
+     * very different sizes otherwise make P's rounding bound fail) */
+    for (int j = 0; j < m; j++)
+        q->scale[j] = ss_chain_coordinate_scale(c, q->idx[j]);
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < m; i++)
+            a[(size_t)i + (size_t)j * m] *= q->scale[i] / q->scale[j];
     int ly = lyapunov(m, a, q->p, chol, &q->lam);
     if (ly < 0) {
         res = -1;
@@ -387,6 +405,10 @@ static int prepare(ss_chain_cert *k, int phase, const double *yguess)
     }
     if (ly == 0)
         goto out;
+    /* P = S P^ S; chol stays P^'s (u^T P^-1 u = (S^-1 u)^T P^-1 (S^-1 u)) */
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < m; i++)
+            q->p[(size_t)i + (size_t)j * m] *= q->scale[i] * q->scale[j];
     /* kappa^2 = u^T P^-1 u of the output row u */
     for (int i = 0; i < m; i++)
         rhs[i] = 0.0;
@@ -394,7 +416,7 @@ static int prepare(ss_chain_cert *k, int phase, const double *yguess)
         memset(x, 0, ns * sizeof *x);
         for (int j = 0; j < m; j++) {
             x[q->idx[j]] = 1.0;
-            rhs[j] = ss_chain_hold_torque(&lin, x);
+            rhs[j] = ss_chain_hold_torque(&lin, x) / q->scale[j];
             x[q->idx[j]] = 0.0;
         }
         double kh2 = inverse_form(m, chol, rhs);
@@ -408,7 +430,7 @@ static int prepare(ss_chain_cert *k, int phase, const double *yguess)
         if (!(fabs(q->hstar) < c->friction.static_torque))
             goto out;
     } else {
-        rhs[ib] = 1.0;
+        rhs[ib] = 1.0 / q->scale[ib];
         double k2 = inverse_form(m, chol, rhs);
         if (!(k2 > 0.0) || !isfinite(k2))
             goto out;
@@ -451,7 +473,7 @@ static double level_of(ss_chain_cert *k, const cert_kind *q, const double *y, do
     for (int i = 0; i < m; i++) {
         double yi = y[q->idx[i]];
         d[i] = yi - q->ystar[i];
-        double e = CERT_CVODE_ERROR * (k->atol + k->rtol * fabs(yi));
+        double e = CERT_CVODE_ERROR * (k->atol + k->rtol * fabs(yi)) * q->scale[i];
         e2 += e * e;
     }
     double v = 0.0;
@@ -462,7 +484,7 @@ static double level_of(ss_chain_cert *k, const cert_kind *q, const double *y, do
             s += pj[i] * d[i];
         v += d[j] * s;
     }
-    /* lam holds lambda_max / (1 - eps) >= lambda_max */
+    /* lam holds lambda_max(P^) / (1 - eps): e^T P e <= lam ||S e||^2 */
     *err_root = sqrt(q->lam * e2);
     return fmax(v, 0.0);
 }

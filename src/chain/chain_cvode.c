@@ -11,7 +11,10 @@
  * w_i at 2i + 1, u_i at 2i + 2, theta_bit at 2n). Each speed couples to its
  * neighbours' speeds and twists (two places away at most), the twists to
  * their two speeds, z to w_0, theta_bit to w_{n-1}: a Jacobian of upper and
- * lower bandwidth 2, so a Newton solve costs O(n), not O(n^3) as dense. The
+ * lower bandwidth 2, so a Newton solve costs O(n), not O(n^3) as dense.
+ * ZTorque's two filter states go first (x_h, x_l, then the rest two places
+ * on): x_l follows the top element (u_0, w_0, w_1), w_0 and z follow x_l
+ * and x_h, a bandwidth of 4. The
  * right-hand side and the samples go through the shared layout (a gather
  * into workspace allocated once per run); the Jacobian is written into the
  * band directly from the chain's coefficients.
@@ -97,6 +100,7 @@
 #define CV_STEPS_BASE 1e6
 #define CV_STEPS_PER_SECOND 1e5
 #define CV_BANDWIDTH 2        /* upper and lower, of the interleaved order */
+#define CV_BANDWIDTH_FILTERS 4 /* the same with ZTorque's filters first */
 /* Certificates (hooks->certify): a phase is checked when it has lasted
  * CV_CERT_FIRST s, then each time its length has doubled. */
 #define CV_CERT_FIRST 1.0
@@ -104,6 +108,8 @@
 typedef struct cv_run {
     const ss_chain *c; /* the run's chain: `view` */
     ss_chain view;     /* the caller's, its PI set point following a schedule (drive.profile) */
+    int mode;        /* the caller's drive mode (view's is TORQUE at a torque limit) */
+    size_t lead;     /* CVODE's places before z: 2 with ZTorque's filters (x_h at 0, x_l at 1), else 0 */
     int phase;       /* enum ss_phase of the integration in progress */
     double slope;    /* a measured drive speed: its slope on the piece in progress, rad/s^2 (else 0) */
     int sat;         /* a PI at its torque limit: +1 or -1 (view.drive is then a torque drive), else 0 */
@@ -117,14 +123,20 @@ typedef struct cv_run {
     char msg[256];   /* CVODE's last message */
 } cv_run;
 
-/* Place of the shared components in CVODE's vector (header comment). */
-#define CV_INTEGRAL 0
-#define CV_SPEED(i) (2 * (i) + 1)
-#define CV_TWIST(i) (2 * (i) + 2)
-#define CV_BIT_ANGLE(c) (2 * (c)->nodes)
+/* Place of the shared components in CVODE's vector of run r (header comment). */
+#define CV_HIGHPASS 0
+#define CV_LOWPASS 1
+#define CV_INTEGRAL (r->lead)
+#define CV_SPEED(i) (r->lead + 2 * (i) + 1)
+#define CV_TWIST(i) (r->lead + 2 * (i) + 2)
+#define CV_BIT_ANGLE(c) (r->lead + 2 * (c)->nodes)
 
-static void cv_fill_perm(const ss_chain *c, size_t *perm)
+static void cv_fill_perm(const cv_run *r, const ss_chain *c, size_t *perm)
 {
+    if (r->lead) {
+        perm[CV_HIGHPASS] = SS_CHAIN_HIGHPASS(c);
+        perm[CV_LOWPASS] = SS_CHAIN_LOWPASS(c);
+    }
     perm[CV_INTEGRAL] = SS_CHAIN_INTEGRAL(c);
     for (size_t i = 0; i < c->nodes; i++)
         perm[CV_SPEED(i)] = SS_CHAIN_SPEED(c, i);
@@ -173,16 +185,44 @@ static double cv_set_point_slope(const cv_run *r, double t)
     return slope;
 }
 
-/* The PI's own output kp (set point - w_0) + ki z at time t, whether the
+/* The speed the PI follows at time t: the set point, and under ZTorque
+ * that less k (x_l - x_h) / zeta, whether the motor is at its limit or not. */
+static double cv_reference(const cv_run *r, double t, const double *ys)
+{
+    double w = cv_set_point(r, t);
+    if (r->mode == SS_DRIVE_ZTORQUE) {
+        const ss_chain *c = r->c;
+        w -= c->drive.ztorque.gain * (ys[SS_CHAIN_LOWPASS(c)] - ys[SS_CHAIN_HIGHPASS(c)]) / c->drive.ztorque.impedance;
+    }
+    return w;
+}
+
+/* Its slope: the set point's, and under ZTorque less k (x_l' - x_h') / zeta
+ * from the filters' equations (ss_chain_derivative). */
+static double cv_reference_slope(const cv_run *r, double t, const double *ys)
+{
+    double s = cv_set_point_slope(r, t);
+    if (r->mode == SS_DRIVE_ZTORQUE) {
+        const ss_chain *c = r->c;
+        const ss_ztorque *z = &c->drive.ztorque;
+        const double two_pi = 6.283185307179586;
+        double xl = ys[SS_CHAIN_LOWPASS(c)], xh = ys[SS_CHAIN_HIGHPASS(c)];
+        double dxl = two_pi / z->lowpass * (ss_chain_sensed_torque(c, ys) - xl), dxh = two_pi / z->highpass * (xl - xh);
+        s -= z->gain * (dxl - dxh) / z->impedance;
+    }
+    return s;
+}
+
+/* The PI's own output kp (reference - w_0) + ki z at time t, whether the
  * motor is at its limit or not. */
 static double cv_pi_output(const cv_run *r, double t, const double *ys)
 {
     const ss_drive *d = &r->view.drive;
-    return d->kp * (cv_set_point(r, t) - ys[SS_CHAIN_SPEED(r->c, 0)]) + d->ki * ys[SS_CHAIN_INTEGRAL(r->c)];
+    return d->kp * (cv_reference(r, t, ys) - ys[SS_CHAIN_SPEED(r->c, 0)]) + d->ki * ys[SS_CHAIN_INTEGRAL(r->c)];
 }
 
 /* At the limit, which way the PI's own dynamics would move its output:
- * d/dt (kp e + ki z) with z free, ki e - kp (w_0' - set point'), w_0' that
+ * d/dt (kp e + ki z) with z free, ki e - kp (w_0' - reference'), w_0' that
  * of the motor at the limit. Negative at +limit (positive at -limit): the
  * output comes back inside. */
 static double cv_pi_drift(const cv_run *r, double t, const double *ys)
@@ -191,7 +231,7 @@ static double cv_pi_drift(const cv_run *r, double t, const double *ys)
     double w0 = ys[SS_CHAIN_SPEED(c, 0)];
     double dw0 = (r->sat * c->drive.torque_limit - ss_chain_surface_torque(c, ys) - c->ground_damping[0] * w0) /
                  c->inertia[0];
-    return c->drive.ki * (cv_set_point(r, t) - w0) - c->drive.kp * (dw0 - cv_set_point_slope(r, t));
+    return c->drive.ki * (cv_reference(r, t, ys) - w0) - c->drive.kp * (dw0 - cv_reference_slope(r, t, ys));
 }
 
 static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
@@ -199,14 +239,15 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
     cv_run *r = user;
     const double *y = N_VGetArrayPointer(yv);
     double *dy = N_VGetArrayPointer(dyv);
-    if (r->view.drive.mode == SS_DRIVE_PI && r->view.drive.profile) /* the set point's schedule */
+    if (ss_drive_is_pi(&r->view.drive) && r->view.drive.profile) /* the set point's schedule */
         r->view.drive.speed = ss_speed_profile_at(r->view.drive.profile, t, NULL);
     size_t n = ss_chain_state_size(r->c);
-    ss_chain_derivative(r->c, r->phase, cv_friction(r, y), cv_shared(r, y), r->dys);
+    const double *ys = cv_shared(r, y);
+    ss_chain_derivative(r->c, r->phase, cv_friction(r, y), ys, r->dys);
     r->dys[SS_CHAIN_SPEED(r->c, 0)] += r->slope; /* 0 but under a measured speed */
     if (r->sat && r->view.drive.ki > 0.0) /* at the limit the integral keeps the PI's output there */
         r->dys[SS_CHAIN_INTEGRAL(r->c)] =
-            r->view.drive.kp / r->view.drive.ki * (r->dys[SS_CHAIN_SPEED(r->c, 0)] - cv_set_point_slope(r, t));
+            r->view.drive.kp / r->view.drive.ki * (r->dys[SS_CHAIN_SPEED(r->c, 0)] - cv_reference_slope(r, t, ys));
     for (size_t p = 0; p < n; p++)
         dy[p] = r->dys[r->perm[p]];
     return 0;
@@ -222,9 +263,11 @@ static void cv_band_set(SUNMatrix jac, size_t i, size_t j, double v)
  * slip friction) in CVODE's order, written into the band:
  * J_i w_i' = k_{i-1} u_{i-1} + c_{i-1} (w_{i-1} - w_i) - k_i u_i
  * - c_i (w_i - w_{i+1}) - d_i w_i (+ motor at 0, + friction at the bit),
- * u_i' = w_i - w_{i+1}, z' = speed - w_0 (PI), theta_bit' = w_bit; the rows
- * that ss_chain_derivative holds at zero (w_0 under SPEED, w_bit in stick,
- * z unless PI) are zero. */
+ * u_i' = w_i - w_{i+1}, z' = w_r - w_0 (PI, ZTorque), theta_bit' = w_bit,
+ * ZTorque's x_l' = w_l (k_0 u_0 + c_0 (w_0 - w_1) + d_0 w_0 - x_l) and
+ * x_h' = w_h (x_l - x_h), w_r = speed - g (x_l - x_h), g = k / zeta; the
+ * rows that ss_chain_derivative holds at zero (w_0 under SPEED, w_bit in
+ * stick, z unless PI) are zero. */
 static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *user, N_Vector t1, N_Vector t2,
                   N_Vector t3)
 {
@@ -256,9 +299,14 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
             cv_band_set(jac, row, CV_SPEED(i + 1), c->damping[i] / c->inertia[i]);
             diag -= c->damping[i];
         }
-        if (i == 0 && c->drive.mode == SS_DRIVE_PI) {
+        if (i == 0 && ss_drive_is_pi(&c->drive)) {
             diag -= c->drive.kp;
             cv_band_set(jac, row, CV_INTEGRAL, c->drive.ki / c->inertia[0]);
+        }
+        if (i == 0 && c->drive.mode == SS_DRIVE_ZTORQUE) {
+            double g = c->drive.kp * c->drive.ztorque.gain / c->drive.ztorque.impedance / c->inertia[0];
+            cv_band_set(jac, row, CV_LOWPASS, -g);
+            cv_band_set(jac, row, CV_HIGHPASS, g);
         }
         if (i == b) { /* slip: the slope of the friction at the bit speed */
             double w = N_VGetArrayPointer(yv)[r->bit];
@@ -268,14 +316,37 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
         }
         cv_band_set(jac, row, row, diag / c->inertia[i]);
     }
-    if (c->drive.mode == SS_DRIVE_PI)
+    if (ss_drive_is_pi(&c->drive))
         cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0), -1.0);
+    const ss_ztorque *zt = &c->drive.ztorque;
+    const double two_pi = 6.283185307179586;
+    const double wl = r->lead ? two_pi / zt->lowpass : 0.0, wh = r->lead ? two_pi / zt->highpass : 0.0;
+    const double g = r->mode == SS_DRIVE_ZTORQUE ? zt->gain / zt->impedance : 0.0;
+    if (c->drive.mode == SS_DRIVE_ZTORQUE) {
+        cv_band_set(jac, CV_INTEGRAL, CV_LOWPASS, -g);
+        cv_band_set(jac, CV_INTEGRAL, CV_HIGHPASS, g);
+    }
     if (r->sat && c->drive.ki > 0.0) {
-        /* z' = kp/ki w_0': its w_0 and u_0 terms (the w_1 term lies outside
-         * the band; Newton's iteration needs no more) */
-        double f = c->drive.kp / c->drive.ki / c->inertia[0];
-        cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0), -f * (c->damping[0] + c->ground_damping[0]));
-        cv_band_set(jac, CV_INTEGRAL, CV_TWIST(0), -f * c->stiffness[0]);
+        /* z' = kp/ki (w_0' - w_r'): its w_0 and u_0 terms (without filters
+         * the w_1 term lies outside the band; Newton's iteration needs no
+         * more), and under ZTorque w_r' = speed' - g (x_l' - x_h') */
+        double kk = c->drive.kp / c->drive.ki, f = kk / c->inertia[0], gl = kk * g * wl;
+        cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0),
+                    -f * (c->damping[0] + c->ground_damping[0]) + gl * (c->damping[0] + c->ground_damping[0]));
+        cv_band_set(jac, CV_INTEGRAL, CV_TWIST(0), -f * c->stiffness[0] + gl * c->stiffness[0]);
+        if (r->lead) {
+            cv_band_set(jac, CV_INTEGRAL, CV_SPEED(1), f * c->damping[0] - gl * c->damping[0]);
+            cv_band_set(jac, CV_INTEGRAL, CV_LOWPASS, -kk * g * (wl + wh));
+            cv_band_set(jac, CV_INTEGRAL, CV_HIGHPASS, kk * g * wh);
+        }
+    }
+    if (r->lead) { /* ZTorque's filters */
+        cv_band_set(jac, CV_LOWPASS, CV_LOWPASS, -wl);
+        cv_band_set(jac, CV_LOWPASS, CV_SPEED(0), wl * (c->damping[0] + c->ground_damping[0]));
+        cv_band_set(jac, CV_LOWPASS, CV_TWIST(0), wl * c->stiffness[0]);
+        cv_band_set(jac, CV_LOWPASS, CV_SPEED(1), -wl * c->damping[0]);
+        cv_band_set(jac, CV_HIGHPASS, CV_HIGHPASS, -wh);
+        cv_band_set(jac, CV_HIGHPASS, CV_LOWPASS, wh);
     }
     cv_band_set(jac, CV_BIT_ANGLE(c), CV_SPEED(b), 1.0);
     return 0;
@@ -383,7 +454,7 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
     ss_chain_sample s;
     const double *ys = cv_shared(r, y);
     ss_chain view = *r->c; /* the motor torque at the set point of time t */
-    if (view.drive.mode == SS_DRIVE_PI && view.drive.profile)
+    if (ss_drive_is_pi(&view.drive) && view.drive.profile)
         view.drive.speed = ss_speed_profile_at(view.drive.profile, t, NULL);
     ss_chain_sample_fill(&view, t, ys, phase, cv_sample_friction(&view, phase, ys), event, &s);
     sum->rows++;
@@ -399,8 +470,12 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double rtol = o->rtol > 0.0 ? o->rtol : 1e-10, atol = o->atol > 0.0 ? o->atol : 1e-10;
     const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const double duration = o->duration, dt = o->dt;
-    cv_run run = {NULL, *c, SS_PHASE_STICK, 0.0, 0, 2, CV_SPEED(c->nodes - 1), rtol, atol, 0.0, NULL, NULL, NULL, ""};
+    const size_t lead = ss_drive_has_filters(&c->drive) ? 2 : 0;
+    const sunindextype band = lead ? CV_BANDWIDTH_FILTERS : CV_BANDWIDTH;
+    cv_run run = {NULL, *c, c->drive.mode, lead, SS_PHASE_STICK, 0.0, 0, 2, lead + 2 * c->nodes - 1, rtol, atol, 0.0,
+                  NULL, NULL, NULL, ""};
     run.c = &run.view;
+    const cv_run *r = &run; /* for the CV_ places */
     SUNContext ctx = NULL;
     N_Vector yv = NULL;
     SUNMatrix mat = NULL;
@@ -417,7 +492,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         goto done;
     }
     yv = N_VNew_Serial((sunindextype)n, ctx);
-    mat = yv ? SUNBandMatrix((sunindextype)n, CV_BANDWIDTH, CV_BANDWIDTH, ctx) : NULL;
+    mat = yv ? SUNBandMatrix((sunindextype)n, band, band, ctx) : NULL;
     ls = mat ? SUNLinSol_Band(yv, mat, ctx) : NULL;
     mem = ls ? CVodeCreate(CV_BDF, ctx) : NULL;
     if (!mem) {
@@ -429,7 +504,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         goto done;
     }
     double *y = N_VGetArrayPointer(yv);
-    cv_fill_perm(c, run.perm);
+    cv_fill_perm(&run, c, run.perm);
     double t = 0.0;     /* time of the state in y */
     double kgrid = 0.0; /* next grid index (exact as a double up to 2^53) */
     if (from) {
@@ -445,7 +520,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         y[p] = run.ys[run.perm[p]];
     /* A PI with a torque limit: two more roots, and the motor at its limit
      * already if the output starts beyond it. */
-    if (c->drive.mode == SS_DRIVE_PI && c->drive.torque_limit > 0.0) {
+    if (ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0) {
         run.n_roots = 4;
         /* beyond the limit, or on it (a run resumed at the limit, the step
          * API's) with the PI's own dynamics pushing outwards: at it */

@@ -5,7 +5,13 @@
  * node i has a damper d_i to the ground. With u_i = theta_i - theta_{i+1},
  * the torque transmitted by element i is tau_i = k_i u_i + c_i (w_i - w_{i+1}),
  * and  J_i w_i' = tau_{i-1} - tau_i - d_i w_i  (+ motor torque at node 0,
- * + friction at the bit),  u_i' = w_i - w_{i+1},  z' = speed - w_0.
+ * + friction at the bit),  u_i' = w_i - w_{i+1},  z' = w_r - w_0 with w_r
+ * the PI's reference speed: its set point, or under ZTorque (Dwars et al.,
+ * SPE/IADC-173037-MS, 2015; docs/control.md, section 6)
+ * w_r = speed - k (x_l - x_h) / zeta with the filters
+ * x_l' = w_l (tau_s - x_l) (low-pass) and x_h' = w_h (x_l - x_h) (x_l - x_h
+ * its high-pass), tau_s = tau_0 + d_0 w_0 = T_m - J_0 w_0' the string's
+ * torque at the top as the drive measures it, w = 2 pi / T their corners.
  */
 #include <float.h>
 #include <math.h>
@@ -26,6 +32,31 @@ void ss_chain_initial_state(const ss_chain *c, double *y)
         y[SS_CHAIN_SPEED(c, 0)] = c->drive.speed;
 }
 
+double ss_chain_reference_speed(const ss_chain *c, const double *y)
+{
+    const ss_drive *d = &c->drive;
+    if (d->mode != SS_DRIVE_ZTORQUE)
+        return d->speed;
+    return d->speed - d->ztorque.gain * (y[SS_CHAIN_LOWPASS(c)] - y[SS_CHAIN_HIGHPASS(c)]) / d->ztorque.impedance;
+}
+
+double ss_chain_sensed_torque(const ss_chain *c, const double *y)
+{
+    return element_torque(c, y, 0) + c->ground_damping[0] * y[SS_CHAIN_SPEED(c, 0)];
+}
+
+double ss_chain_coordinate_scale(const ss_chain *c, size_t k)
+{
+    size_t n = c->nodes;
+    if (k < n - 1)
+        return sqrt(c->stiffness[k]);
+    if (k < 2 * n - 1)
+        return sqrt(c->inertia[k - (n - 1)]);
+    if (k > 2 * n) /* tau^2 / k_0 is an energy */
+        return 1.0 / sqrt(c->stiffness[0]);
+    return c->drive.ki > 0.0 ? sqrt(c->drive.ki) : 1.0;
+}
+
 double ss_chain_motor_torque(const ss_chain *c, const double *y)
 {
     double w0 = y[SS_CHAIN_SPEED(c, 0)];
@@ -33,7 +64,8 @@ double ss_chain_motor_torque(const ss_chain *c, const double *y)
     case SS_DRIVE_TORQUE:
         return c->drive.torque;
     case SS_DRIVE_PI:
-        return c->drive.kp * (c->drive.speed - w0) + c->drive.ki * y[SS_CHAIN_INTEGRAL(c)];
+    case SS_DRIVE_ZTORQUE:
+        return c->drive.kp * (ss_chain_reference_speed(c, y) - w0) + c->drive.ki * y[SS_CHAIN_INTEGRAL(c)];
     default:
         return element_torque(c, y, 0) + c->ground_damping[0] * w0;
     }
@@ -77,8 +109,14 @@ void ss_chain_derivative(const ss_chain *c, int phase, double friction, const do
         dw[0] = 0.0;
     if (phase == SS_PHASE_STICK)
         dw[b] = 0.0;
-    dy[SS_CHAIN_INTEGRAL(c)] = c->drive.mode == SS_DRIVE_PI ? c->drive.speed - w[0] : 0.0;
+    dy[SS_CHAIN_INTEGRAL(c)] = ss_drive_is_pi(&c->drive) ? ss_chain_reference_speed(c, y) - w[0] : 0.0;
     dy[SS_CHAIN_BIT_ANGLE(c)] = w[b];
+    if (ss_drive_has_filters(&c->drive)) {
+        const double two_pi = 6.283185307179586;
+        double xl = y[SS_CHAIN_LOWPASS(c)], xh = y[SS_CHAIN_HIGHPASS(c)];
+        dy[SS_CHAIN_LOWPASS(c)] = two_pi / c->drive.ztorque.lowpass * (ss_chain_sensed_torque(c, y) - xl);
+        dy[SS_CHAIN_HIGHPASS(c)] = two_pi / c->drive.ztorque.highpass * (xl - xh);
+    }
 }
 
 void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phase, double friction,

@@ -194,19 +194,13 @@ static int reduced_index(const ss_chain *c, int phase, int *idx)
             continue;
         idx[m++] = (int)SS_CHAIN_SPEED(c, i);
     }
-    if (c->drive.mode == SS_DRIVE_PI)
+    if (ss_drive_is_pi(&c->drive))
         idx[m++] = (int)SS_CHAIN_INTEGRAL(c);
+    if (ss_drive_has_filters(&c->drive)) {
+        idx[m++] = (int)SS_CHAIN_LOWPASS(c);
+        idx[m++] = (int)SS_CHAIN_HIGHPASS(c);
+    }
     return m;
-}
-
-static double coordinate_scale(const ss_chain *c, int k)
-{
-    size_t n = c->nodes;
-    if ((size_t)k < n - 1)
-        return sqrt(c->stiffness[k]);
-    if ((size_t)k < 2 * n - 1)
-        return sqrt(c->inertia[k - (n - 1)]);
-    return c->drive.ki > 0.0 ? sqrt(c->drive.ki) : 1.0;
 }
 
 /* The affine outputs of a full state. */
@@ -363,7 +357,7 @@ static int mode_build(const ss_chain *c, int phase, xmode *md, ss_error *err)
     md->gc[1] = md->gc[0] + m;
     md->Rc = md->gc[1] + m;
     for (int i = 0; i < m; i++)
-        md->scale[i] = coordinate_scale(c, md->idx[i]);
+        md->scale[i] = ss_chain_coordinate_scale(c, (size_t)md->idx[i]);
     /* W holds the energy-scaled A for dgeev (destroyed there), then V^-1. */
     double *a = md->W, *vr = md->V;
     st = mode_matrices(c, md, a, err);
@@ -1073,7 +1067,7 @@ int ss_chain_exact_applies(const ss_chain *c)
     /* and a PI at its torque limit is a phase of another kind: CVODE's too */
     return ss_friction_law_of(&c->friction)->speed_dependent == 0 &&
            (c->drive.mode == SS_DRIVE_TORQUE || !c->drive.profile) &&
-           !(c->drive.mode == SS_DRIVE_PI && c->drive.torque_limit > 0.0);
+           !(ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0);
 }
 
 static void run_free(xrun *r)

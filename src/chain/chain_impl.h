@@ -11,6 +11,8 @@
  *   y[n-1 .. 2n-2] node speeds w_0 .. w_{n-1} (w_{n-1} the bit's)
  *   y[2n-1]        PI integral z = integral of (speed - w_0) dt (0 unless PI)
  *   y[2n]          bit angle theta_{n-1}
+ *   y[2n+1]        ZTorque's low-passed string torque x_l (drive with filters only)
+ *   y[2n+2]        its high-pass filter's state x_h: the filtered torque is x_l - x_h
  * Under SPEED drive w_0 = speed for ever; in stick w_{n-1} = 0.
  */
 #ifndef STICKSLIP_CHAIN_IMPL_H
@@ -23,10 +25,12 @@
 #define SS_CHAIN_SPEED(c, i) ((c)->nodes - 1 + (i))
 #define SS_CHAIN_INTEGRAL(c) (2 * (c)->nodes - 1)
 #define SS_CHAIN_BIT_ANGLE(c) (2 * (c)->nodes)
+#define SS_CHAIN_LOWPASS(c) (2 * (c)->nodes + 1)
+#define SS_CHAIN_HIGHPASS(c) (2 * (c)->nodes + 2)
 
 static inline size_t ss_chain_state_size(const ss_chain *c)
 {
-    return 2 * c->nodes + 1;
+    return 2 * c->nodes + 1 + (ss_drive_has_filters(&c->drive) ? 2 : 0);
 }
 
 /* The rest start: zero twists and speeds, w_0 = speed under SPEED drive. */
@@ -40,6 +44,17 @@ double ss_chain_motor_torque(const ss_chain *c, const double *y);
 double ss_chain_hold_torque(const ss_chain *c, const double *y);
 /* Torque in the top spring and damper (the surface torque). */
 double ss_chain_surface_torque(const ss_chain *c, const double *y);
+/* The speed a PI drive follows at state y: its set point drive.speed, and
+ * under ZTORQUE that less k (x_l - x_h) / zeta. */
+double ss_chain_reference_speed(const ss_chain *c, const double *y);
+/* The string's torque at the top as the drive measures it, the motor
+ * torque less J_0 w_0': the top element's torque plus node 0's damper. */
+double ss_chain_sensed_torque(const ss_chain *c, const double *y);
+/* The size of state component k in units of energy: sqrt(k_i) for a
+ * twist, sqrt(J_i) for a speed, sqrt(ki) for the PI integral (1 without
+ * ki), 1/sqrt(k_0) for ZTorque's filtered torques; the exact path and the
+ * certificates scale their matrices by it. */
+double ss_chain_coordinate_scale(const ss_chain *c, size_t k);
 /* dy/dt in the given phase, with friction torque `friction` on the bit (the
  * rock's torque, signed; ignored in stick, where the bit is locked). */
 void ss_chain_derivative(const ss_chain *c, int phase, double friction, const double *y,

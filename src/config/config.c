@@ -343,7 +343,7 @@ static int name_allowed(size_t id, const char *name)
 {
     static const char *const string_models[] = {"pendulum", "lumped", "distributed", NULL};
     static const char *const booleans[] = {"true", "false", NULL};
-    static const char *const drive_modes[] = {"speed", "torque", "pi", "measured", NULL};
+    static const char *const drive_modes[] = {"speed", "torque", "pi", "ztorque", "measured", NULL};
     static const char *const tunings[] = {"soft", "softspeed", "stiff", NULL};
     static const char *const methods[] = {"auto", "exact", "cvode", NULL};
     static const char *const unit_systems[] = {"si", "field", NULL};
@@ -892,6 +892,10 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
                             "the pendulum's table turns at drive.rpm from t = 0",
                             key);
     }
+    if (p->string_model != SS_STRING_LUMPED && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "ztorque") == 0)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
+                            "drive.mode = ztorque drives the lumped string for now (string.model = lumped, --model "
+                            "lumped); this config's string model is %s", model);
     if (p->string_model != SS_STRING_LUMPED &&
         (strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") == 0 || global(cfg, SS_SET_DRIVE_SPEED_FILE)->set))
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",

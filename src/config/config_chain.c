@@ -18,6 +18,11 @@
  *    frequency with the drive held and the bit free; there the drive is a
  *    damper a Z and reflects (1 - a)/(1 + a) of a wave. stiff is kp = 100 Z
  *    (the drive reflects 98 % of a torsional wave) and ki = kp w1.
+ *  - ztorque is the stiff PI on a reference that gives way to the sensed
+ *    string torque (drive.h, docs/control.md section 6): zeta = Z of the
+ *    top section, k = drive.ztorque_gain (0.25), filter corner periods
+ *    drive.ztorque_highpass (20 s) and drive.ztorque_lowpass (5 ms), the
+ *    defaults of NORCE's Simulator4nDOF.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -146,10 +151,19 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     d->speed = p->table_speed;
     d->profile = NULL;
     d->torque_limit = 0.0;
-    if (strcmp(mode, "pi") != 0 && ss_config_is_set(cfg, "drive.torque_limit"))
+    memset(&d->ztorque, 0, sizeof d->ztorque);
+    const int ztorque = strcmp(mode, "ztorque") == 0;
+    if (strcmp(mode, "pi") != 0 && !ztorque && ss_config_is_set(cfg, "drive.torque_limit"))
         return ss_error_set(err, SS_ERR_INPUT, "drive.torque_limit",
-                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi); drive.mode = %s has none",
+                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi or ztorque); drive.mode = %s "
+                            "has none",
                             mode);
+    static const char *const ztorque_keys[] = {"drive.ztorque_gain", "drive.ztorque_highpass", "drive.ztorque_lowpass"};
+    for (size_t k = 0; k < 3 && !ztorque; k++)
+        if (ss_config_is_set(cfg, ztorque_keys[k]))
+            return ss_error_set(err, SS_ERR_INPUT, ztorque_keys[k],
+                                "%s sets ZTorque's filters (drive.mode = ztorque); drive.mode = %s has none",
+                                ztorque_keys[k], mode);
     if (strcmp(mode, "speed") == 0) {
         d->mode = SS_DRIVE_SPEED;
         return SS_OK;
@@ -174,17 +188,25 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
         d->torque = ss_config_value_or(cfg, SS_SET_DRIVE_TORQUE, 0.0);
         return SS_OK;
     }
-    d->mode = SS_DRIVE_PI;
+    d->mode = ztorque ? SS_DRIVE_ZTORQUE : SS_DRIVE_PI;
     int kp_set = ss_config_is_set(cfg, "drive.kp"), ki_set = ss_config_is_set(cfg, "drive.ki");
     const char *tuning = ss_config_name(cfg, SS_SET_DRIVE_TUNING);
-    int stiff = strcmp(tuning, "stiff") == 0;
+    /* ZTorque's inner speed loop is the stiff PI (docs/control.md, section 6) */
+    if (ztorque && ss_config_is_set(cfg, "drive.tuning") && strcmp(tuning, "stiff") != 0)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.tuning",
+                            "drive.tuning = %s with drive.mode = ztorque: its inner speed loop is stiff (drive.tuning "
+                            "= stiff, or drive.kp and drive.ki)",
+                            tuning);
+    int stiff = ztorque || strcmp(tuning, "stiff") == 0;
     int f_set = ss_config_is_set(cfg, "drive.tune_frequency"), a_set = ss_config_is_set(cfg, "drive.impedance_fraction");
     /* the soft keys tune what the gains given leave to tune, and only soft ones */
     if ((f_set || a_set) && (stiff || (kp_set && ki_set)))
         return ss_error_set(err, SS_ERR_INPUT, f_set ? "drive.tune_frequency" : "drive.impedance_fraction",
                             "drive.%s tunes a soft PI (drive.tuning = soft or softspeed%s); %s",
                             f_set ? "tune_frequency" : "impedance_fraction", stiff ? "" : ", without both gains",
-                            stiff ? "drive.tuning = stiff has its own rule" : "drive.kp and drive.ki are both given");
+                            ztorque ? "ZTorque's inner loop is stiff"
+                            : stiff ? "drive.tuning = stiff has its own rule"
+                                    : "drive.kp and drive.ki are both given");
     if (a_set && kp_set)
         return ss_error_set(err, SS_ERR_INPUT, "drive.impedance_fraction",
                             "drive.impedance_fraction sets kp = a Z; drive.kp is given too: give one of them");
@@ -205,6 +227,12 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     double a = ss_config_value_or(cfg, SS_SET_DRIVE_IMPEDANCE_FRACTION, 1.0);
     d->kp = kp_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : a) * impedance;
     d->ki = ki_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w : drive_inertia * w * w;
+    if (ztorque) {
+        d->ztorque.gain = ss_config_value_or(cfg, SS_SET_DRIVE_ZTORQUE_GAIN, 0.25);
+        d->ztorque.highpass = ss_config_value_or(cfg, SS_SET_DRIVE_ZTORQUE_HIGHPASS, 20.0);
+        d->ztorque.lowpass = ss_config_value_or(cfg, SS_SET_DRIVE_ZTORQUE_LOWPASS, 0.005);
+        d->ztorque.impedance = impedance;
+    }
     return SS_OK;
 }
 

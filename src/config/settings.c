@@ -57,9 +57,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "lumped string: Rayleigh alpha, a damper alpha J_i from every node below the drive to the ground"},
     [SS_SET_BIT_INERTIA] = {"bit", "inertia", NUM, "kg m^2", "0", 0.0, 0, ">= 0",
      "lumped string: inertia added at the bit node (bit and BHA not given as sections)"},
-    [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque, pi or measured",
-     "lumped string: top drive at drive.rpm, at constant drive.torque, PI-controlled to drive.rpm, or at the "
-     "speed of drive.speed_file"},
+    [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque, pi, ztorque or measured",
+     "lumped string: top drive at drive.rpm, at constant drive.torque, PI-controlled to drive.rpm, ZTorque (a "
+     "stiff PI on drive.rpm less k HP(LP(tau_s)) / zeta), or at the speed of drive.speed_file"},
     [SS_SET_DRIVE_TORQUE] = {"drive", "torque", NUM, "N m", NULL, 0.0, 0, ">= 0", "motor torque of drive.mode = torque"},
     [SS_SET_DRIVE_INERTIA] = {"drive", "inertia", NUM, "kg m^2", NULL, 0.0, 1, "> 0",
      "top drive inertia (drive.mode = torque or pi)"},
@@ -74,10 +74,17 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_DRIVE_IMPEDANCE_FRACTION] = {"drive", "impedance_fraction", NUM, "", "1", 0.0, 1, "> 0",
      "soft/softspeed: a, kp = a Z; a wave at w_t reflects (1 - a)/(1 + a)"},
     [SS_SET_DRIVE_TORQUE_LIMIT] = {"drive", "torque_limit", NUM, "N m", "none", 0.0, 1, "> 0",
-     "PI drive: the motor's torque limit; at it the motor gives +-limit and the integral stops (anti-windup)"},
+     "PI or ZTorque drive: the motor's torque limit; at it the motor gives +-limit and the integral holds the "
+     "PI's output there (anti-windup)"},
     [SS_SET_DRIVE_ACCELERATION_LIMIT] = {"drive", "acceleration_limit", NUM, "rad/s^2", "none", 0.0, 1, "> 0",
      "speed, measured or PI drive: the set point (or imposed speed) changes at most this fast, from rest at "
      "t = 0 (e.g. 10 rpm/s)"},
+    [SS_SET_DRIVE_ZTORQUE_GAIN] = {"drive", "ztorque_gain", NUM, "", "0.25", 0.0, 0, ">= 0",
+     "ztorque: k, the share of the sensed string torque fed back (1: the top absorbs a torsional wave)"},
+    [SS_SET_DRIVE_ZTORQUE_HIGHPASS] = {"drive", "ztorque_highpass", NUM, "s", "20", 0.0, 1, "> 0",
+     "ztorque: period T_h of the high-pass filter's corner (2 pi / T_h rad/s), which takes out the mean torque"},
+    [SS_SET_DRIVE_ZTORQUE_LOWPASS] = {"drive", "ztorque_lowpass", NUM, "s", "0.005", 0.0, 1, "> 0",
+     "ztorque: period T_l of the low-pass filter's corner on the sensed torque"},
     [SS_SET_DRIVE_SPEED_FILE] = {"drive", "speed_file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
      "the speed over time of drive.mode = measured, or a PI's set point over time: columns t and speed with "
      "units, e.g. time[s],speed[rpm] (linear between rows, the first row at t = 0, the last held)"},

@@ -10,8 +10,9 @@ w J_td - ki/w vanishes there) and reflects (1 - a)/(1 + a) of a torsional
 wave; and it cures stick-slip that the stiff drive shows: the paper's string
 lumped in 20 elements under a PI drive of 500 kg m^2 at 60 rpm, mu_S 0.72 to
 0.81, is proven stick-slip under drive.tuning = stiff (SSI above 1) and
-proven sliding under drive.tuning = softspeed (the verdicts of docs/lumped.md:
-a proven cycle, a sliding certificate). A measured drive speed
+proven sliding under drive.tuning = softspeed and under drive.mode = ztorque
+(the verdicts of docs/lumped.md: a proven cycle, a sliding certificate), and
+ZTorque with k = 0 is the stiff PI's cycle. A measured drive speed
 (examples/measured-drive.ini): the simulated drive speed is the recorded one
 of examples/startup-speed.csv, interpolated here; it has no verdict, a window
 measures it.
@@ -90,16 +91,28 @@ def main():
     check(p.returncode == 2 and "no limit cycle to prove" in p.stderr, f"measured: no verdict ({p.stderr.strip()})")
     window = run("cycle", "-c", ini, "-s", "run.duration=80", "-s", "run.settle=50")
     check("fixed window" in window, "measured: a window measures it")
-    # the cure: stiff shows stick-slip, softspeed slides
+    # the cure: stiff shows stick-slip, softspeed and ZTorque slide (ZTorque on both paths: the
+    # exact one, and CVODE with its certificate)
     mus = "0.72 0.75 0.78 0.81"
     verdicts = {}
-    for tuning in ("stiff", "softspeed"):
-        doc = json.loads(run("cycle", "--json", *CASE, "-s", "drive.tuning=" + tuning, "-s", "friction.mu_s=" + mus))
-        verdicts[tuning] = [(c["mu_s"], c["verdict"], c["ssi_speed"]) for c in doc["cases"]]
-    for (mu, v_stiff, ssi_stiff), (_, v_soft, ssi_soft) in zip(verdicts["stiff"], verdicts["softspeed"]):
+    drives = {"stiff": ["-s", "drive.tuning=stiff"], "softspeed": ["-s", "drive.tuning=softspeed"],
+              "ztorque": ["-s", "drive.mode=ztorque"],
+              "ztorque-cvode": ["-s", "drive.mode=ztorque", "-s", "solver.method=cvode"]}
+    for name, keys in drives.items():
+        doc = json.loads(run("cycle", "--json", *CASE, *keys, "-s", "friction.mu_s=" + mus))
+        verdicts[name] = [(c["mu_s"], c["verdict"], c["ssi_speed"]) for c in doc["cases"]]
+    for k, (mu, v_stiff, ssi_stiff) in enumerate(verdicts["stiff"]):
         check(v_stiff == "stick-slip" and ssi_stiff > 1.0,
               f"mu_S = {mu}: the stiff drive shows stick-slip (verdict {v_stiff}, SSI {ssi_stiff})")
-        check(v_soft == "sliding", f"mu_S = {mu}: softspeed slides (verdict {v_soft}, SSI {ssi_soft})")
+        for name in ("softspeed", "ztorque", "ztorque-cvode"):
+            _, v, ssi = verdicts[name][k]
+            check(v == "sliding", f"mu_S = {mu}: {name} slides (verdict {v}, SSI {ssi})")
+    # ZTorque's inner loop is the stiff PI: with k = 0 it shows the stiff drive's cycle
+    doc = json.loads(run("cycle", "--json", *CASE, "-s", "drive.mode=ztorque", "-s", "drive.ztorque_gain=0",
+                         "-s", "friction.mu_s=" + mus))
+    for (mu, v, ssi), c in zip(verdicts["stiff"], doc["cases"]):
+        check(c["verdict"] == v and abs(c["ssi_speed"] - ssi) <= 1e-6 * ssi,
+              f"mu_S = {mu}: ZTorque with k = 0 is the stiff PI (SSI {c['ssi_speed']} vs {ssi})")
     finish()
 
 

@@ -55,10 +55,21 @@ def check_rows(doc, what):
             check(p["reflection_re"] == -1.0 and p["reflection_im"] == 0.0 and p["reflection_magnitude"] == 1.0,
                   f"{what}: speed drive r = -1 at {f} Hz: {p}")
             continue
-        z = complex(kp, w * J - ki / w) if mode == "pi" else complex(0.0, w * J)
+        if mode == "ztorque":
+            # (i w J + C) / (1 + C k F / zeta), C = kp + ki / (i w), F = HP LP (corners 2 pi / T)
+            s = 1j * w
+            c = kp + ki / s
+            wh, wl = 2 * math.pi / doc["ztorque_highpass_s"], 2 * math.pi / doc["ztorque_lowpass_s"]
+            f_hl = s / (s + wh) * wl / (s + wl)
+            z = (J * s + c) / (1 + c * doc["ztorque_gain"] * f_hl / zeta)
+        elif mode == "pi":
+            z = complex(kp, w * J - ki / w)
+        else:
+            z = complex(0.0, w * J)
         r = (zeta - z) / (zeta + z)
-        close(p["impedance_re_Nms_per_rad"], z.real, abs(z), f"{what}: Re Z at {f} Hz")
-        close(p["impedance_im_Nms_per_rad"], z.imag, abs(z), f"{what}: Im Z at {f} Hz")
+        rel = 1e-11 if mode == "ztorque" else 1e-12  # complex division in two orders
+        close(p["impedance_re_Nms_per_rad"], z.real, abs(z), f"{what}: Re Z at {f} Hz", rel)
+        close(p["impedance_im_Nms_per_rad"], z.imag, abs(z), f"{what}: Im Z at {f} Hz", rel)
         close(p["impedance_ratio"], abs(z) / zeta, abs(z) / zeta, f"{what}: |Z|/zeta at {f} Hz")
         close(p["reflection_re"], r.real, 1.0, f"{what}: Re r at {f} Hz")
         close(p["reflection_im"], r.imag, 1.0, f"{what}: Im r at {f} Hz")
@@ -95,6 +106,15 @@ def test_closed_forms():
         close(doc["points"][0]["frequency_hz"], 0.001, 0.001, "--from", 1e-15)
         close(doc["points"][-1]["frequency_hz"], 50.0, 50.0, "--to", 1e-15)
         check_rows(doc, "navarro, PI")
+    doc = drive_json(*LUMPED_PI, "-s", "drive.mode=ztorque", "-s", "drive.ztorque_gain=0.6",
+                     "-s", "drive.ztorque_highpass=40", "-s", "drive.ztorque_lowpass=0.02", "--to", "200")
+    if doc:
+        check(doc["drive_mode"] == "ztorque" and doc["ztorque_gain"] == 0.6 and doc["ztorque_highpass_s"] == 40
+              and doc["ztorque_lowpass_s"] == 0.02, f"ztorque's filters in the JSON: {doc.get('ztorque_gain')}")
+        check_rows(doc, "paper lumped, ZTorque")
+        # a stiff inner loop: between the corners (0.025 and 50 Hz) Z ~ zeta / k, |r| ~ (1 - 1/k) / (1 + 1/k) = 0.25 at k = 0.6
+        fm = doc["first_mode"]
+        check(abs(fm["reflection_magnitude"] - 0.25) < 0.05, f"ZTorque k = 0.6 at the first mode: |r| {fm}")
     doc = drive_json()
     if doc:
         check(doc["string_model"] == "pendulum" and doc["drive_mode"] == "speed", "the pendulum: a speed drive")

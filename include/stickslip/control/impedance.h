@@ -11,7 +11,12 @@
  * SPE/IADC 119660, 2009):
  *   speed:  Z infinite (the top is held at its speed): r = -1;
  *   torque: Z = i omega J (a free inertia): |r| = 1 at every omega;
- *   PI:     Z = kp + i (omega J - ki / omega) (torque kp e + ki int e on J).
+ *   PI:     Z = kp + i (omega J - ki / omega) (torque kp e + ki int e on J);
+ *   ZTorque: Z = (i omega J + C) / (1 + C k F / zeta), C = kp - i ki / omega
+ *           the inner PI, F = HP LP = (i omega / (i omega + w_h))
+ *           (w_l / (i omega + w_l)) its filters (docs/control.md, section 6);
+ *           a stiff inner loop (C large) makes it zeta / (k F): the damper
+ *           zeta / k between the corners.
  */
 #ifndef STICKSLIP_CONTROL_IMPEDANCE_H
 #define STICKSLIP_CONTROL_IMPEDANCE_H
@@ -38,7 +43,7 @@ int ss_drive_impedance(const ss_drive *d, double drive_inertia, double omega, do
 int ss_drive_reflection(const ss_drive *d, double drive_inertia, double zeta, double omega, double *re, double *im,
                         double *magnitude, ss_error *err);
 
-/* The mode's name ("speed", "torque", "pi"), or NULL for an unknown mode. */
+/* The mode's name ("speed", "torque", "pi", "ztorque"), or NULL for an unknown mode. */
 const char *ss_drive_mode_name(int mode);
 
 #ifdef __cplusplus

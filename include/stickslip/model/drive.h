@@ -60,6 +60,20 @@ typedef struct ss_drive {
     ss_ztorque ztorque;  /* ZTORQUE: its filters (else unused) */
 } ss_drive;
 
+/* The drive carries ZTorque's filters (its torque sensor): they run, and
+ * are part of the state, whatever the motor does at the moment (a torque
+ * limit, a caller's command). */
+static inline int ss_drive_has_filters(const ss_drive *d)
+{
+    return d->ztorque.impedance > 0.0;
+}
+
+/* A PI speed loop acts (PI, or ZTorque's inner loop). */
+static inline int ss_drive_is_pi(const ss_drive *d)
+{
+    return d->mode == SS_DRIVE_PI || d->mode == SS_DRIVE_ZTORQUE;
+}
+
 #ifdef __cplusplus
 }
 #endif
