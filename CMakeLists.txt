@@ -70,6 +70,7 @@ set(STICKSLIP_SOURCES
   src/units/oilfield.c
   src/units/unit_columns.c
   src/config/config_chain.c
+  src/config/config_schedule.c
   src/config/config_distributed.c
   src/config/config_drive_facts.c
   src/config/config_ini.c

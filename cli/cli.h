@@ -195,6 +195,7 @@ typedef struct cli_chain_sink {
     FILE *fp;
     long rows;
     int too_many;
+    const ss_drive *drive; /* the set point column's (ss_drive_set_point), NULL: left empty */
 } cli_chain_sink;
 /* The header line of a lumped or distributed string's history in the
  * units in use. */

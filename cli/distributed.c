@@ -125,7 +125,7 @@ int cli_distributed_history_write(const char *path, const ss_dstring *s, double 
         fprintf(pout.fp, "t_s,md_%s,torque_%s,speed_%s,stuck\n", u->length_suffix, u->torque_suffix,
                 u->speed_suffix);
     }
-    cli_chain_sink sink = {out.fp, 0, 0};
+    cli_chain_sink sink = {out.fp, 0, 0, &s->drive};
     cli_chain_history_header(out.fp);
     ss_error err;
     int rs = ss_dstring_run(s, &o, cli_chain_history_row, &sink, n_profiles ? write_profiles : NULL, &ps, NULL, &err);

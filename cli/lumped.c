@@ -426,9 +426,10 @@ void cli_chain_history_header(FILE *fp)
 {
     const cli_units *u = cli_units_in_use();
     fprintf(fp,
-            "t_s,bit_angle_rad,bit_speed_%s,bit_torque_%s,friction_torque_%s,drive_speed_%s,drive_torque_%s,"
-            "surface_torque_%s,twist_rad,phase\n",
-            u->speed_suffix, u->torque_suffix, u->torque_suffix, u->speed_suffix, u->torque_suffix, u->torque_suffix);
+            "t_s,bit_angle_rad,bit_speed_%s,bit_torque_%s,friction_torque_%s,drive_speed_%s,set_point_%s,"
+            "drive_torque_%s,surface_torque_%s,twist_rad,phase\n",
+            u->speed_suffix, u->torque_suffix, u->torque_suffix, u->speed_suffix, u->speed_suffix, u->torque_suffix,
+            u->torque_suffix);
 }
 
 int cli_chain_history_row(void *user, const ss_chain_sample *s)
@@ -439,13 +440,17 @@ int cli_chain_history_row(void *user, const ss_chain_sample *s)
         return 1;
     }
     const cli_units *u = cli_units_in_use();
-    const double v[9] = {s->t, s->bit_angle, s->bit_speed * u->speed, s->bit_torque * u->torque,
-                         s->friction_torque * u->torque, s->drive_speed * u->speed, s->drive_torque * u->torque,
-                         s->surface_torque * u->torque, s->twist};
+    /* the set point: the speed the drive is told (empty for a torque drive) */
+    double set = sink->drive ? ss_drive_set_point(sink->drive, s->t) : NAN;
+    const double v[10] = {s->t, s->bit_angle, s->bit_speed * u->speed, s->bit_torque * u->torque,
+                          s->friction_torque * u->torque, s->drive_speed * u->speed, set * u->speed,
+                          s->drive_torque * u->torque, s->surface_torque * u->torque, s->twist};
     char f[32];
-    for (size_t i = 0; i < 9; i++) {
-        cli_format_double(f, sizeof f, v[i]);
-        fputs(f, sink->fp);
+    for (size_t i = 0; i < 10; i++) {
+        if (isfinite(v[i])) {
+            cli_format_double(f, sizeof f, v[i]);
+            fputs(f, sink->fp);
+        }
         fputc(',', sink->fp);
     }
     fputs(ss_phase_name(s->phase), sink->fp);
@@ -462,7 +467,7 @@ int cli_lumped_history_write(const char *path, const ss_chain *ch, const ss_chai
     int st = cli_output_open(&out, path);
     if (st)
         return st;
-    cli_chain_sink sink = {out.fp, 0, 0};
+    cli_chain_sink sink = {out.fp, 0, 0, &ch->drive};
     cli_chain_history_header(out.fp);
     int rs = ss_chain_run(ch, o, cli_chain_history_row, &sink, NULL, &err);
     return cli_history_finish(&out, path, sink.too_many, rs, &err);

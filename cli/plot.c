@@ -235,11 +235,16 @@ static range data_range(const plot_set *set, plot_figure f)
         const double *x, *y;
         double xs, ys;
         columns(set, &set->curves[k], f, &x, &y, &xs, &ys);
+        const double *sp = f == PLOT_DRIVE_SPEED ? set->curves[k].set_point : NULL;
         for (size_t i = 0; i < set->curves[k].n; i++) {
             r.x0 = fmin(r.x0, xs * x[i]);
             r.x1 = fmax(r.x1, xs * x[i]);
             r.y0 = fmin(r.y0, ys * y[i]);
             r.y1 = fmax(r.y1, ys * y[i]);
+            if (sp && isfinite(sp[i])) { /* the set point, drawn beside */
+                r.y0 = fmin(r.y0, ys * sp[i]);
+                r.y1 = fmax(r.y1, ys * sp[i]);
+            }
         }
         if (f == PLOT_PHASE && isfinite(set->curves[k].table_speed)) {
             stick = fmin(stick, -ys * set->curves[k].table_speed);
@@ -447,6 +452,32 @@ static void draw_axes(page *pg, const plot_set *set, plot_figure f, double vx0, 
         columns(set, &set->curves[k], f, &x, &y, &xs, &ys);
         plcol0(curve_colour(k));
         draw_curve(pg, x, y, set->curves[k].n, xs, ys, &r, w, h);
+    }
+    if (f == PLOT_DRIVE_SPEED) {
+        /* the set point beside the response, dashed in the curve's colour,
+         * where it is not the drive speed itself (a speed drive's) */
+        int shown = 0;
+        for (size_t k = 0; k < set->n; k++) {
+            const plot_curve *c = &set->curves[k];
+            int differs = 0;
+            for (size_t i = 0; c->set_point && i < c->n && !differs; i++)
+                differs = isfinite(c->set_point[i]) && c->set_point[i] != c->drive_speed[i];
+            if (!differs)
+                continue;
+            plcol0(curve_colour(k));
+            plot_line_width(1.2);
+            pllsty(2);
+            draw_curve(pg, c->t, c->set_point, c->n, xs, ys, &r, w, h);
+            pllsty(1);
+            plot_line_width(2.0);
+            shown = 1;
+        }
+        if (shown) {
+            plcol0(COL_INK);
+            plschr(0.0, 0.9 * pg->text);
+            plptex(r.x1 - 0.02 * (r.x1 - r.x0), r.y0 + 0.06 * (r.y1 - r.y0), 1.0, 0.0, 1.0, "dashed: set point");
+            plschr(0.0, pg->text);
+        }
     }
     if (f == PLOT_PHASE) {
         /* On top of the curves, dashed: stuck states lie on it. Named in the

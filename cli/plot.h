@@ -49,6 +49,7 @@ typedef struct plot_curve {
      * (the pendulum's table: phi) and the torque at the string's top (the
      * pendulum's massless spring carries the driving torque up) */
     double *bit_speed, *drive_speed, *surface;
+    double *set_point;  /* the speed the drive is told, rad/s (NAN: none, a torque drive, the pendulum) */
     double table_speed; /* phi, rad/s: Fig. 6's stick line at -phi; NAN: none
                          * (the lumped string's drive speed when it is constant) */
 } plot_curve;
@@ -80,9 +81,10 @@ int plot_curve_push(plot_curve *c, const ss_sample *s);
 int plot_set_simulate(plot_set *set, const ss_params *p, const ss_run_options *opts);
 
 /* The lumped string: one row from a chain sample, mapped as above (the
- * chain's friction_torque as it is: T_f with the pendulum's sign); 0 or -1
- * as plot_curve_push. */
-int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s);
+ * chain's friction_torque as it is: T_f with the pendulum's sign), with the
+ * drive's set point at its time (rad/s, NAN: none); 0 or -1 as
+ * plot_curve_push. */
+int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s, double set_point);
 /* Every friction case of the lumped string of cfg (p its resolution, c the
  * options it came from: named in errors and in the title), each through
  * ss_config_chain and ss_chain_run from rest over duration, sampled every
@@ -109,7 +111,8 @@ void plot_dstring_case_label(const ss_params *p, const struct ss_dstring *s, siz
 /* Reads a CSV written by `stickslip simulate` as one more curve, labelled
  * with the file's name. The header must be exactly the simulate columns of
  * the pendulum (every row 6 finite numbers and a phase) or of the lumped
- * string (9 finite numbers and a phase; mapped as plot_curve_push_chain, the
+ * string (10 numbers, the set point's may be empty, and a phase, or the 9
+ * of older files; mapped as plot_curve_push_chain, the
  * stick line at the drive speed when every row has the same one), times
  * never decreasing. Exit
  * status 1 when the file cannot be read, 2 when it is malformed (the error

@@ -2,8 +2,10 @@
  * Reading back the CSV time histories that `stickslip simulate` writes, as
  * curves to plot (plot.h). The parser is strict: the header must be exactly
  * the simulate columns of the pendulum (every row seven fields: six finite
- * numbers and the phase name) or of the lumped string (ten fields: nine
- * finite numbers and the phase), times never decreasing. The first error is
+ * numbers and the phase name) or of the lumped string (eleven fields: ten
+ * finite numbers, of which the set point may be empty, and the phase; or
+ * the ten of the files written before the set point had a column), times
+ * never decreasing. The first error is
  * reported as one line naming the file and the line: exit status 2; a file
  * that cannot be read is status 1.
  */
@@ -23,33 +25,45 @@ typedef struct csv_layout {
     const char *header;
     size_t numbers; /* fields before the phase */
     const char *const *names;
+    int optional;   /* the field that may be empty (NAN), or -1 */
 } csv_layout;
 
 static const char *const pendulum_names[] = {"t_s", "theta_rel_rad", "omega_rel_rad_s", "bit_speed_rad_s",
                                              "drive_torque_Nm", "friction_torque_Nm"};
 static const char *const lumped_names[] = {"t_s", "bit_angle_rad", "bit_speed_rad_s", "bit_torque_Nm",
-                                           "friction_torque_Nm", "drive_speed_rad_s", "drive_torque_Nm",
-                                           "surface_torque_Nm", "twist_rad"};
-#define MAX_NUMBERS 9
+                                           "friction_torque_Nm", "drive_speed_rad_s", "set_point_rad_s",
+                                           "drive_torque_Nm", "surface_torque_Nm", "twist_rad"};
+static const char *const lumped_v1_names[] = {"t_s", "bit_angle_rad", "bit_speed_rad_s", "bit_torque_Nm",
+                                              "friction_torque_Nm", "drive_speed_rad_s", "drive_torque_Nm",
+                                              "surface_torque_Nm", "twist_rad"};
+#define MAX_NUMBERS 10
+#define LAYOUTS 3
 
-static const csv_layout layouts[2] = {
+static const csv_layout layouts[LAYOUTS] = {
     {"t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase", 6,
-     pendulum_names},
+     pendulum_names, -1},
+    {"t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,drive_speed_rad_s,set_point_rad_s,"
+     "drive_torque_Nm,surface_torque_Nm,twist_rad,phase",
+     10, lumped_names, 6},
     {"t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,drive_speed_rad_s,drive_torque_Nm,"
      "surface_torque_Nm,twist_rad,phase",
-     9, lumped_names},
+     9, lumped_v1_names, -1},
 };
 #define PENDULUM (&layouts[0])
 #define LUMPED (&layouts[1])
+#define LUMPED_V1 (&layouts[2]) /* before the set point had a column */
 
 /* The same columns in field units (simulate --units field): rpm and kft.lbf,
  * turned back into SI as they are read. */
-static const char *const field_headers[2] = {
+static const char *const field_headers[LAYOUTS] = {
     "t_s,theta_rel_rad,omega_rel_rpm,bit_speed_rpm,drive_torque_kft_lbf,friction_torque_kft_lbf,phase",
+    "t_s,bit_angle_rad,bit_speed_rpm,bit_torque_kft_lbf,friction_torque_kft_lbf,drive_speed_rpm,set_point_rpm,"
+    "drive_torque_kft_lbf,surface_torque_kft_lbf,twist_rad,phase",
     "t_s,bit_angle_rad,bit_speed_rpm,bit_torque_kft_lbf,friction_torque_kft_lbf,drive_speed_rpm,drive_torque_kft_lbf,"
     "surface_torque_kft_lbf,twist_rad,phase"};
 /* per column: 0 as is, 1 a speed, 2 a torque */
-static const int field_kind[2][MAX_NUMBERS] = {{0, 0, 1, 1, 2, 2}, {0, 0, 1, 2, 2, 1, 2, 2, 0}};
+static const int field_kind[LAYOUTS][MAX_NUMBERS] = {
+    {0, 0, 1, 1, 2, 2}, {0, 0, 1, 2, 2, 1, 1, 2, 2, 0}, {0, 0, 1, 2, 2, 1, 2, 2, 0}};
 
 /* The legend entry: the file's name without folder and ".csv", with PLplot's
  * escape character doubled so that it shows literally. */
@@ -105,6 +119,10 @@ static const char *parse_row(char *line, const csv_layout *lay, double *v, int *
     }
     for (size_t i = 0; i < lay->numbers; i++) {
         ss_error err;
+        if (!field[i][0] && (int)i == lay->optional) {
+            v[i] = NAN;
+            continue;
+        }
         if (!field[i][0] || ss_number_parse(field[i], &v[i], &err)) {
             snprintf(why, sizeof why, "%s = '%.30s': not a finite number", lay->names[i], field[i]);
             return why;
@@ -135,17 +153,18 @@ static int push_parsed(plot_curve *c, const csv_layout *lay, const double *v, in
     }
     ss_chain_sample s;
     memset(&s, 0, sizeof s);
+    size_t k = lay == LUMPED ? 1 : 0; /* the set point's column before the drive torque */
     s.t = v[0];
     s.bit_angle = v[1];
     s.bit_speed = v[2];
     s.bit_torque = v[3];
     s.friction_torque = v[4];
     s.drive_speed = v[5];
-    s.drive_torque = v[6];
-    s.surface_torque = v[7];
-    s.twist = v[8];
+    s.drive_torque = v[6 + k];
+    s.surface_torque = v[7 + k];
+    s.twist = v[8 + k];
     s.phase = phase;
-    return plot_curve_push_chain(c, &s);
+    return plot_curve_push_chain(c, &s, k ? v[6] : NAN);
 }
 
 int plot_set_read_csv(plot_set *set, const char *path)
@@ -201,8 +220,10 @@ int plot_set_read_csv(plot_set *set, const char *path)
         if (len && line[len - 1] == '\r')
             line[--len] = '\0';
         if (line_no == 1) {
-            lay = strcmp(line, PENDULUM->header) == 0 ? PENDULUM : strcmp(line, LUMPED->header) == 0 ? LUMPED : NULL;
-            for (int k = 0; !lay && k < 2; k++)
+            for (int k = 0; !lay && k < LAYOUTS; k++)
+                if (strcmp(line, layouts[k].header) == 0)
+                    lay = &layouts[k];
+            for (int k = 0; !lay && k < LAYOUTS; k++)
                 if (strcmp(line, field_headers[k]) == 0) {
                     lay = &layouts[k];
                     field = field_kind[k];
@@ -213,7 +234,7 @@ int plot_set_read_csv(plot_set *set, const char *path)
                               LUMPED->header);
                 break;
             }
-            if (lay == LUMPED)
+            if (lay != PENDULUM)
                 set->lumped = 1;
             continue;
         }
@@ -231,9 +252,9 @@ int plot_set_read_csv(plot_set *set, const char *path)
         t_prev = v[0];
         if (lay == PENDULUM && c->n == 0)
             c->table_speed = v[3] - v[2]; /* phi = theta_B' - x' */
-        else if (lay == LUMPED && c->n == 0)
+        else if (lay != PENDULUM && c->n == 0)
             c->table_speed = v[5]; /* the drive speed, while it stays constant */
-        else if (lay == LUMPED && v[5] != c->table_speed)
+        else if (lay != PENDULUM && v[5] != c->table_speed)
             constant_drive = 0;
         if (push_parsed(c, lay, v, phase)) {
             if (c->n >= (size_t)PLOT_MAX_ROWS)
@@ -244,7 +265,7 @@ int plot_set_read_csv(plot_set *set, const char *path)
         }
     }
     fclose(fp);
-    if (lay == LUMPED && !constant_drive)
+    if (lay && lay != PENDULUM && !constant_drive)
         c->table_speed = NAN; /* no stick line: the drive's speed varies */
     if (!st && line_no == 0)
         st = cli_fail(CLI_EXIT_INPUT, "%s:1: empty file; expected the header %s (pendulum) or %s (lumped)", path,

@@ -33,6 +33,7 @@ void plot_set_free(plot_set *set)
         free(c->bit_speed);
         free(c->drive_speed);
         free(c->surface);
+        free(c->set_point);
         memset(c, 0, sizeof *c);
     }
     set->n = 0;
@@ -60,7 +61,7 @@ static int grow(double **a, size_t cap)
 
 /* One row: the figures' columns (see plot_curve), then the rig's. */
 typedef struct row {
-    double t, theta, omega, drive, friction, bit_speed, drive_speed, surface;
+    double t, theta, omega, drive, friction, bit_speed, drive_speed, surface, set_point;
 } row;
 
 static int push_row(plot_curve *c, const row *r)
@@ -73,7 +74,7 @@ static int push_row(plot_curve *c, const row *r)
             cap = (size_t)PLOT_MAX_ROWS;
         if (grow(&c->t, cap) || grow(&c->theta, cap) || grow(&c->omega, cap) || grow(&c->drive, cap) ||
             grow(&c->friction, cap) || grow(&c->bit_speed, cap) || grow(&c->drive_speed, cap) ||
-            grow(&c->surface, cap))
+            grow(&c->surface, cap) || grow(&c->set_point, cap))
             return -1;
         c->cap = cap;
     }
@@ -85,6 +86,7 @@ static int push_row(plot_curve *c, const row *r)
     c->bit_speed[c->n] = r->bit_speed;
     c->drive_speed[c->n] = r->drive_speed;
     c->surface[c->n] = r->surface;
+    c->set_point[c->n] = r->set_point;
     c->n++;
     return 0;
 }
@@ -94,24 +96,25 @@ int plot_curve_push(plot_curve *c, const ss_sample *s)
     /* The table turns at phi = theta_B' - theta_Br'; the massless spring
      * carries the same torque at both ends (Eq. 12: J is at the bit). */
     row r = {s->t, s->theta_rel, s->omega_rel, s->drive_torque, s->friction_torque, s->bit_speed,
-             s->bit_speed - s->omega_rel, s->drive_torque};
+             s->bit_speed - s->omega_rel, s->drive_torque, NAN};
     return push_row(c, &r);
 }
 
-int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s)
+int plot_curve_push_chain(plot_curve *c, const ss_chain_sample *s, double set_point)
 {
     /* Relative to the top drive as the pendulum's to the table: theta_bit -
      * theta_top and its rate; the friction torque as the chain reports it,
      * T_f with the pendulum's sign (the holding torque while stuck, +T_K
      * sliding forwards). */
     row r = {s->t, -s->twist, s->bit_speed - s->drive_speed, s->bit_torque, s->friction_torque, s->bit_speed,
-             s->drive_speed, s->surface_torque};
+             s->drive_speed, s->surface_torque, set_point};
     return push_row(c, &r);
 }
 
 typedef struct sink {
     plot_curve *curve;
     int failed;
+    const ss_drive *drive; /* chains: the set point's (NULL: none) */
 } sink;
 
 static int take_sample(void *user, const ss_sample *s)
@@ -127,7 +130,7 @@ static int take_sample(void *user, const ss_sample *s)
 static int take_chain_sample(void *user, const ss_chain_sample *s)
 {
     sink *k = user;
-    if (plot_curve_push_chain(k->curve, s)) {
+    if (plot_curve_push_chain(k->curve, s, k->drive ? ss_drive_set_point(k->drive, s->t) : NAN)) {
         k->failed = 1;
         return 1;
     }
@@ -167,7 +170,7 @@ int plot_set_simulate(plot_set *set, const ss_params *p, const ss_run_options *o
         plot_curve *c = plot_set_add(set, label, sys.table_speed);
         if (!c)
             return cli_fail(CLI_EXIT_INPUT, "more than %d curves on one figure", SS_MAX_CASES);
-        sink k = {c, 0};
+        sink k = {c, 0, NULL};
         ss_error err;
         int rs = ss_trajectory_run(&sys, opts, take_sample, &k, NULL, &err);
         int st = curve_outcome(&k, i);
@@ -243,8 +246,9 @@ static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size
     char source[200], drive[80];
     cli_figures_source(c, source, sizeof source);
     drive_text(&ch->drive, drive, sizeof drive);
-    if (snprintf(out, size, "%s: lumped string, %zu nodes, %s, %s friction",
-                 source, ch->nodes, drive, ss_friction_law_of(&ch->friction)->name) >= (int)size && size > 4)
+    if (snprintf(out, size, "%s: lumped string, %zu nodes, %s, %s friction%s", source, ch->nodes, drive,
+                 ss_friction_law_of(&ch->friction)->name, ch->load ? ", scheduled bit load" : "") >= (int)size &&
+        size > 4)
         snprintf(out + size - 4, 4, "...");
 }
 
@@ -315,7 +319,7 @@ int plot_set_simulate_chain(plot_set *set, const cli_common *c, const ss_config 
             ss_dstring_free(&ds);
             return cli_fail(CLI_EXIT_INPUT, "more than %d curves on one figure", SS_MAX_CASES);
         }
-        sink k = {cv, 0};
+        sink k = {cv, 0, drive};
         int rs;
         if (distributed) {
             ss_dstring_options d = cli_distributed_options(ds, duration, dt);

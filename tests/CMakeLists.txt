@@ -18,6 +18,8 @@ stickslip_test(test_closed_forms)
 stickslip_test(test_drive_impedance)
 # ZTorque on the lumped string: exact vs CVODE, k = 0, steady slide, torque limit (issue 13).
 stickslip_test(test_ztorque)
+# Schedules ([schedule], run.schedule): profiles, breakaways, off bottom, superposition (issue 13).
+stickslip_test(test_schedule)
 # ss_cycle_analyse against the public solver calls, bit for bit.
 stickslip_test(test_cycle_paths)
 

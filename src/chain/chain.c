@@ -36,6 +36,7 @@ void ss_chain_free(ss_chain **chain)
         return;
     free((*chain)->inertia);
     ss_speed_profile_free(&(*chain)->speed_profile);
+    ss_speed_profile_free(&(*chain)->load);
     free(*chain);
     *chain = NULL;
 }
@@ -115,6 +116,15 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
     }
     if (st)
         return st;
+    if (c->load) {
+        st = ss_speed_profile_check(c->load, "bit.wob", err);
+        for (size_t i = 0; !st && i < c->load->n; i++)
+            if (!(c->load->speed[i] >= 0.0))
+                st = ss_error_set(err, SS_ERR_INPUT, "bit.wob", "the bit's load factor %g at t = %g s: must be >= 0",
+                                  c->load->speed[i], c->load->t[i]);
+        if (st)
+            return st;
+    }
     const ss_friction *f = &c->friction;
     st = check_number(f->kinetic_torque, "friction.kinetic_torque", 0, err);
     if (!st)

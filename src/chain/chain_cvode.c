@@ -117,6 +117,8 @@ typedef struct cv_run {
     size_t bit;      /* index of w_bit in CVODE's vector */
     double rtol, atol;
     double peak;     /* slip: largest |w_bit| at the maxima so far in this phase */
+    double ts0, tk0; /* the friction's static and kinetic torques at load factor 1 (ss_chain.load) */
+    double stick_floor; /* the least static limit the stick roots see: 1e-12 T_S at load 1 (1e-100 N m without) */
     size_t *perm;    /* [state size] shared index of CVODE's component p */
     double *ys;      /* [state size] a state in the shared layout */
     double *dys;     /* [state size] its derivative in the shared layout */
@@ -163,6 +165,25 @@ static void cv_message(int code, const char *module, const char *function, char 
     for (char *p = r->msg; *p; p++)
         if ((unsigned char)*p < 0x20 || (unsigned char)*p >= 0x7f)
             *p = ' ';
+}
+
+/* The bit's load at time t (a schedule's, ss_chain.load) on the view's
+ * friction torques. */
+static void cv_load_at(cv_run *r, double t)
+{
+    if (!r->view.load)
+        return;
+    double f = ss_speed_profile_at(r->view.load, t, NULL);
+    r->view.friction.static_torque = r->ts0 * f;
+    r->view.friction.kinetic_torque = r->tk0 * f;
+}
+
+/* The next time after t where a speed over time or the load has a point. */
+static double cv_next_stop(const cv_run *r, const ss_speed_profile *profile, double t)
+{
+    double a = profile ? ss_speed_profile_next(profile, t) : INFINITY;
+    double b = r->view.load ? ss_speed_profile_next(r->view.load, t) : INFINITY;
+    return fmin(a, b);
 }
 
 static double cv_friction(const cv_run *r, const double *y)
@@ -241,6 +262,7 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
     double *dy = N_VGetArrayPointer(dyv);
     if (ss_drive_is_pi(&r->view.drive) && r->view.drive.profile) /* the set point's schedule */
         r->view.drive.speed = ss_speed_profile_at(r->view.drive.profile, t, NULL);
+    cv_load_at(r, t);
     size_t n = ss_chain_state_size(r->c);
     const double *ys = cv_shared(r, y);
     ss_chain_derivative(r->c, r->phase, cv_friction(r, y), ys, r->dys);
@@ -272,9 +294,9 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
                   N_Vector t3)
 {
     cv_run *r = user;
+    cv_load_at(r, t);
     const ss_chain *c = r->c;
     const size_t nodes = c->nodes, b = nodes - 1;
-    (void)t;
     (void)fy;
     (void)t1;
     (void)t2;
@@ -375,6 +397,7 @@ static double cv_band(const ss_chain *c, const double *y)
 static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
 {
     cv_run *r = user;
+    cv_load_at(r, t);
     const double *y = N_VGetArrayPointer(yv), *ys = cv_shared(r, y);
     if (r->n_roots == 4 && (r->sat == 0 || r->view.drive.ki == 0.0)) {
         /* the PI's output reaching +-limit (a P drive: also leaving it) */
@@ -389,7 +412,11 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
         g[3] = r->sat < 0 ? h : 1.0;
     }
     if (r->phase == SS_PHASE_STICK) {
-        double h = ss_chain_hold_torque(r->c, ys), lim = r->c->friction.static_torque + cv_band(r->c, ys);
+        /* at least r->stick_floor: a bit with no static friction (off
+         * bottom) at rest, H = 0, still sees H leave zero as a root (CVODE
+         * sees a sign change as g_lo g_hi < 0, which a limit of DBL_MIN
+         * would underflow to -0) */
+        double h = ss_chain_hold_torque(r->c, ys), lim = fmax(r->c->friction.static_torque + cv_band(r->c, ys), r->stick_floor);
         g[0] = h - lim;
         g[1] = h + lim;
     } else {
@@ -453,9 +480,14 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
 {
     ss_chain_sample s;
     const double *ys = cv_shared(r, y);
-    ss_chain view = *r->c; /* the motor torque at the set point of time t */
+    ss_chain view = *r->c; /* the motor torque at the set point of time t, the friction at its load */
     if (ss_drive_is_pi(&view.drive) && view.drive.profile)
         view.drive.speed = ss_speed_profile_at(view.drive.profile, t, NULL);
+    if (view.load) {
+        double f = ss_speed_profile_at(view.load, t, NULL);
+        view.friction.static_torque = r->ts0 * f;
+        view.friction.kinetic_torque = r->tk0 * f;
+    }
     ss_chain_sample_fill(&view, t, ys, phase, cv_sample_friction(&view, phase, ys), event, &s);
     sum->rows++;
     sum->t_end = t;
@@ -473,7 +505,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const size_t lead = ss_drive_has_filters(&c->drive) ? 2 : 0;
     const sunindextype band = lead ? CV_BANDWIDTH_FILTERS : CV_BANDWIDTH;
     cv_run run = {NULL, *c, c->drive.mode, lead, SS_PHASE_STICK, 0.0, 0, 2, lead + 2 * c->nodes - 1, rtol, atol, 0.0,
-                  NULL, NULL, NULL, ""};
+                  0.0, 0.0, 0.0, NULL, NULL, NULL, ""};
     run.c = &run.view;
     const cv_run *r = &run; /* for the CV_ places */
     SUNContext ctx = NULL;
@@ -505,6 +537,9 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     }
     double *y = N_VGetArrayPointer(yv);
     cv_fill_perm(&run, c, run.perm);
+    run.ts0 = c->friction.static_torque;
+    run.tk0 = c->friction.kinetic_torque;
+    run.stick_floor = run.ts0 > 0.0 ? 1e-12 * run.ts0 : 1e-100;
     double t = 0.0;     /* time of the state in y */
     double kgrid = 0.0; /* next grid index (exact as a double up to 2^53) */
     if (from) {
@@ -514,7 +549,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         kgrid = (double)from->grid;
     } else {
         ss_chain_initial_state(c, run.ys);
-        run.phase = ss_chain_stick_decision(c, run.ys);
+        cv_load_at(&run, 0.0);
+        run.phase = ss_chain_stick_decision(run.c, run.ys);
     }
     for (size_t p = 0; p < n; p++)
         y[p] = run.ys[run.perm[p]];
@@ -552,15 +588,17 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
      * scheduled set point: the same stops (its slope changes there). */
     const ss_speed_profile *profile = c->drive.mode == SS_DRIVE_TORQUE ? NULL : c->drive.profile;
     const int measured = profile && c->drive.mode == SS_DRIVE_SPEED;
+    const int stops = profile || c->load; /* and the bit's load: its points */
     /* after the last point, a stop beyond the run's end (SUNDIALS 6.4 has
      * no CVodeClearStopTime, and keeps a stop time it has returned at) */
     const double no_stop = 2.0 * duration + 1.0;
     double knot = INFINITY;
-    if (profile) {
-        ss_speed_profile_at(profile, t, &run.slope);
+    if (stops) {
+        if (profile)
+            ss_speed_profile_at(profile, t, &run.slope);
         if (!measured)
             run.slope = 0.0;
-        knot = ss_speed_profile_next(profile, t);
+        knot = cv_next_stop(&run, profile, t);
         if (CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: cannot stop at t = %.9g s", knot);
             goto done;
@@ -647,7 +685,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 steps_before += steps_now;
                 steps_now = 0;
                 if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, run.phase) != CV_SUCCESS ||
-                    (profile && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {
+                    (stops && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {
                     st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
                                       run.msg[0] ? run.msg : "(no message)");
                     goto done;
@@ -655,16 +693,18 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 continue;
             }
         }
-        if (profile && t >= knot) {
-            /* the end of a piece of the measured speed: w_0 on its point
-             * exactly, the next piece's slope, a restart */
-            double w = ss_speed_profile_at(profile, knot, &run.slope);
+        int broke = 0; /* the bit's load stepped down at a point: a stuck bit breaks away there */
+        if (stops && t >= knot) {
+            /* the end of a piece of the measured speed (w_0 on its point
+             * exactly, the next piece's slope), of the set point's or of
+             * the load's: a restart */
+            double w = profile ? ss_speed_profile_at(profile, knot, &run.slope) : 0.0;
             if (measured)
                 y[CV_SPEED(0)] = w;
             else
                 run.slope = 0.0;
             t = knot;
-            knot = ss_speed_profile_next(profile, knot);
+            knot = cv_next_stop(&run, profile, knot);
             steps_before += steps_now;
             steps_now = 0;
             if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, run.phase) != CV_SUCCESS ||
@@ -673,10 +713,14 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                                   run.msg[0] ? run.msg : "(no message)");
                 goto done;
             }
-            if (flag != CV_ROOT_RETURN)
+            if (c->load && run.phase == SS_PHASE_STICK) {
+                cv_load_at(&run, t);
+                broke = ss_chain_stick_decision(run.c, cv_shared(&run, y)) != SS_PHASE_STICK;
+            }
+            if (flag != CV_ROOT_RETURN && !broke)
                 continue; /* a grid sample at the point is written at the top */
         }
-        if (flag != CV_ROOT_RETURN) {
+        if (flag != CV_ROOT_RETURN && !broke) {
             if (!grid_left)
                 break;
             continue; /* the grid sample at tout is written at the top */
@@ -690,8 +734,9 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             kgrid += 1.0;
         }
         int next;
+        cv_load_at(&run, t); /* the friction of this time for the decisions */
         if (run.phase == SS_PHASE_STICK) {
-            next = ss_chain_stick_decision(c, cv_shared(&run, y));
+            next = ss_chain_stick_decision(run.c, cv_shared(&run, y));
             if (next == SS_PHASE_STICK) /* a tie at the limit just crossed */
                 next = found[0] ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
         } else {
@@ -706,7 +751,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             if (!at_zero)
                 continue;
             y[run.bit] = 0.0;
-            next = ss_chain_stick_decision(c, cv_shared(&run, y));
+            next = ss_chain_stick_decision(run.c, cv_shared(&run, y));
         }
         /* Restart (a switch, or a slip going on from w_bit = 0). */
         if (t - t_restart <= 1e-12 * (fabs(t) + duration)) {
@@ -746,7 +791,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         run.peak = 0.0;
         steps_before += steps_now;
         if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, next) != CV_SUCCESS ||
-            (profile && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {
+            (stops && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: restart failed at t = %.9g s: %s", t,
                               run.msg[0] ? run.msg : "(no message)");
             goto done;

@@ -1065,7 +1065,8 @@ int ss_chain_exact_applies(const ss_chain *c)
 {
     /* a measured drive speed changes the forcing at every point: CVODE's */
     /* and a PI at its torque limit is a phase of another kind: CVODE's too */
-    return ss_friction_law_of(&c->friction)->speed_dependent == 0 &&
+    /* so is a bit's load over time (a schedule's) */
+    return ss_friction_law_of(&c->friction)->speed_dependent == 0 && !c->load &&
            (c->drive.mode == SS_DRIVE_TORQUE || !c->drive.profile) &&
            !(ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0);
 }

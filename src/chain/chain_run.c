@@ -28,6 +28,10 @@ int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_erro
     if (o->method == SS_METHOD_EXACT && ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0)
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
                             "solver.method = exact: a PI at its torque limit (drive.torque_limit) runs on cvode (or auto)");
+    if (o->method == SS_METHOD_EXACT && c->load)
+        return ss_error_set(err, SS_ERR_INPUT, "solver.method",
+                            "solver.method = exact: a schedule of the bit's load (bit.wob, bit.on_bottom) runs on cvode "
+                            "(or auto)");
     if (o->method == SS_METHOD_EXACT && c->drive.mode != SS_DRIVE_TORQUE && c->drive.profile)
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
                             "solver.method = exact: a speed over time (drive.speed_file) runs on cvode (or auto)");

@@ -65,6 +65,8 @@ struct ss_config {
     slot global[SS_SET_COUNT];
     numbered_values group[3]; /* [GROUP_SECTION], [GROUP_STATION] */
     int sections_from_file;   /* the sections came from string.file */
+    ss_schedule_row *schedule; /* [schedule]'s rows, in the order given */
+    size_t n_schedule, schedule_cap;
 };
 
 ss_config *ss_config_create(void)
@@ -77,6 +79,7 @@ void ss_config_free(ss_config **cfg)
     if (cfg && *cfg) {
         free((*cfg)->group[GROUP_SECTION].v);
         free((*cfg)->group[GROUP_STATION].v);
+        free((*cfg)->schedule);
         free(*cfg);
         *cfg = NULL;
     }
@@ -575,19 +578,62 @@ ss_config *ss_config_copy(const ss_config *cfg)
     if (!c)
         return NULL;
     *c = *cfg;
+    c->group[GROUP_SECTION].v = c->group[GROUP_STATION].v = NULL;
+    c->schedule = NULL;
+    c->schedule_cap = cfg->n_schedule;
     for (int g = GROUP_SECTION; g <= GROUP_STATION; g++) {
-        c->group[g].v = NULL;
         if (!cfg->group[g].n)
             continue;
         c->group[g].v = malloc(cfg->group[g].n * sizeof *c->group[g].v);
         if (!c->group[g].v) {
-            free(c->group[GROUP_SECTION].v);
-            free(c);
+            ss_config_free(&c);
             return NULL;
         }
         memcpy(c->group[g].v, cfg->group[g].v, cfg->group[g].n * sizeof *c->group[g].v);
     }
+    if (cfg->n_schedule) {
+        c->schedule = malloc(cfg->n_schedule * sizeof *c->schedule);
+        if (!c->schedule) {
+            ss_config_free(&c);
+            return NULL;
+        }
+        memcpy(c->schedule, cfg->schedule, cfg->n_schedule * sizeof *c->schedule);
+    }
     return c;
+}
+
+int ss_config_schedule_append(ss_config *cfg, const ss_schedule_row *row, ss_error *err)
+{
+    if (cfg->n_schedule == SS_MAX_SCHEDULE)
+        return ss_error_set(err, SS_ERR_INPUT, "schedule", "[schedule]: more than %d changes", SS_MAX_SCHEDULE);
+    if (cfg->n_schedule == cfg->schedule_cap) {
+        size_t cap = cfg->schedule_cap ? 2 * cfg->schedule_cap : 8;
+        ss_schedule_row *r = realloc(cfg->schedule, cap * sizeof *r);
+        if (!r)
+            return ss_error_set(err, SS_ERR_NOMEM, "schedule", "out of memory for the schedule");
+        cfg->schedule = r;
+        cfg->schedule_cap = cap;
+    }
+    cfg->schedule[cfg->n_schedule++] = *row;
+    return SS_OK;
+}
+
+const ss_schedule_row *ss_config_schedule_rows(const ss_config *cfg, size_t *n)
+{
+    *n = cfg->n_schedule;
+    return cfg->schedule;
+}
+
+int ss_config_quantity(const char *key, const char *text, double *v, ss_error *err)
+{
+    const ss_setting *s = ss_setting_find(key);
+    if (!s || s->kind != SS_VALUE_NUMBER)
+        return ss_error_set(err, SS_ERR_INPUT, key, "%s: not a numeric key", key);
+    ss_setting any = *s; /* the key's unit and text, every value in range */
+    any.min = -INFINITY;
+    any.min_exclusive = 0;
+    int unit_given = 0;
+    return parse_number(key, text, &any, v, &unit_given, err);
 }
 
 int ss_config_is_set(const ss_config *cfg, const char *key)
@@ -892,6 +938,10 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
                             "the pendulum's table turns at drive.rpm from t = 0",
                             key);
     }
+    if (p->string_model != SS_STRING_LUMPED && (cfg->n_schedule || global(cfg, SS_SET_RUN_SCHEDULE)->set))
+        return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                            "a schedule ([schedule], run.schedule) acts on the lumped string for now (string.model = "
+                            "lumped, --model lumped); this config's string model is %s", model);
     if (p->string_model != SS_STRING_LUMPED && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "ztorque") == 0)
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
                             "drive.mode = ztorque drives the lumped string for now (string.model = lumped, --model "
@@ -909,7 +959,8 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
             SS_SET_CONTACT_MU_K, SS_SET_CONTACT_STICK_SPEED,  SS_SET_STRING_CELL_LENGTH,  SS_SET_STRING_VISCOUS_DRAG,
             SS_SET_BIT_ON_BOTTOM};
         for (size_t i = 0; i < sizeof well_keys / sizeof well_keys[0]; i++)
-            if (global(cfg, well_keys[i])->set) {
+            if (global(cfg, well_keys[i])->set &&
+                !(well_keys[i] == SS_SET_BIT_ON_BOTTOM && p->string_model == SS_STRING_LUMPED)) {
                 const ss_setting *k = ss_setting_at(well_keys[i]);
                 return ss_error_set(err, SS_ERR_INPUT, "string.model",
                                     "%s.%s acts on the distributed string only: set string.model = distributed "

@@ -269,6 +269,42 @@ static int attach_speed_file(const ss_config *cfg, ss_chain *ch, ss_error *err)
     return st;
 }
 
+/* The schedule (run.schedule, [schedule]; src/config/config_schedule.c):
+ * the drive's speed over time becomes the chain's speed profile, the bit's
+ * load over time its load; without one, bit.on_bottom = false takes the
+ * bit's friction away for the whole run. */
+static int apply_schedule(const ss_config *cfg, const ss_params *p, ss_chain *ch, ss_error *err)
+{
+    ss_speed_profile *speed = NULL, *load = NULL;
+    int st = ss_config_schedule_profiles(cfg, p, ch->drive.speed, &speed, &load, err);
+    if (st)
+        return st;
+    if (speed && ch->speed_profile)
+        st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                          "a drive.rpm schedule (run.schedule, [schedule]) and drive.speed_file both give the drive's "
+                          "speed over time: give one");
+    else if (speed && ch->drive.mode == SS_DRIVE_TORQUE)
+        st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                          "a drive.rpm schedule (run.schedule, [schedule]) changes a speed or a set point; a torque "
+                          "drive (drive.mode = torque) has none");
+    if (st) {
+        ss_speed_profile_free(&speed);
+        ss_speed_profile_free(&load);
+        return st;
+    }
+    if (speed) {
+        ch->speed_profile = speed;
+        ch->drive.profile = speed;
+        ch->drive.speed = speed->speed[0];
+    }
+    ch->load = load;
+    if (!load && strcmp(ss_config_name(cfg, SS_SET_BIT_ON_BOTTOM), "false") == 0) {
+        ch->friction.static_torque = 0.0;
+        ch->friction.kinetic_torque = 0.0;
+    }
+    return SS_OK;
+}
+
 /* drive.acceleration_limit: the set point (PI) or the imposed speed (speed,
  * measured) through a slew-rate limiter from rest at t = 0, which makes it a
  * speed over time (docs/control.md). */
@@ -310,6 +346,8 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
         st = ss_config_drive(cfg, &p, impedance, ch->inertia[0], chain_first_mode, ch, &ch->drive, err);
     if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE))
         st = attach_speed_file(cfg, ch, err);
+    if (!st)
+        st = apply_schedule(cfg, &p, ch, err);
     if (!st && ss_config_is_set(cfg, "drive.acceleration_limit"))
         st = slew_limit(cfg, ch, err);
     if (!st)

@@ -27,6 +27,34 @@ void ss_config_each_number(const ss_config *cfg, ss_config_number_fn fn, void *u
 /* The text of TEXT key `id`, or NULL when not set. */
 const char *ss_config_text(const ss_config *cfg, size_t id);
 
+/* A row of a schedule (docs/control.md, section 7): at time t, key `id`
+ * (SS_SET_DRIVE_RPM, SS_SET_BIT_WOB, SS_SET_BIT_ON_BOTTOM; enum
+ * ss_setting_id) goes to `value` (in the key's unit; on_bottom 1 or 0),
+ * linearly over `ramp` s (0: at once). */
+typedef struct ss_schedule_row {
+    double t, value, ramp;
+    size_t id;
+} ss_schedule_row;
+/* Appends a row to the config's [schedule] (SS_OK or SS_ERR_NOMEM). */
+int ss_config_schedule_append(ss_config *cfg, const ss_schedule_row *row, ss_error *err);
+/* The [schedule] rows in the order given (NULL, *n = 0 when none). */
+const ss_schedule_row *ss_config_schedule_rows(const ss_config *cfg, size_t *n);
+/* A value of NUM key `key` written with or without a unit, in the key's
+ * unit; no range check. SS_ERR_INPUT naming the key. */
+int ss_config_quantity(const char *key, const char *text, double *v, ss_error *err);
+/* One line of an INI [schedule]: "TIME = KEY VALUE [over RAMP]"
+ * (src/config/config_schedule.c). */
+int ss_config_schedule_line(ss_config *cfg, const char *time, const char *change, ss_error *err);
+/* Every row of the config's schedule, [schedule] then run.schedule's file,
+ * sorted by time (stable); *rows malloc'd (NULL when none). */
+int ss_config_schedule_all(const ss_config *cfg, ss_schedule_row **rows, size_t *n, ss_error *err);
+/* What the schedule makes of a lumped string: the drive's speed over time
+ * from speed0 (rad/s) and the bit's load factor over time (NULL: no
+ * change of it is scheduled); free them with ss_speed_profile_free. */
+struct ss_speed_profile;
+int ss_config_schedule_profiles(const ss_config *cfg, const ss_params *p, double speed0,
+                                struct ss_speed_profile **speed, struct ss_speed_profile **load, ss_error *err);
+
 /* The top drive of the config (drive.mode, drive.rpm, drive.torque, the PI
  * gains or their tuning) for any string model: impedance is Z of the top
  * section, drive_inertia the drive's, and first_mode gives the string's

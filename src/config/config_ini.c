@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "config/config_impl.h"
 #include "core/error.h"
 #include "stickslip/config/config.h"
 
@@ -57,13 +58,16 @@ static int ini_handler_fn(void *user, const char *section, const char *name, con
     char key[256];
     if (!section[0]) {
         snprintf(ctx->err.message, sizeof ctx->err.message, "key '%.60s' is outside any [section]", name);
+    } else if (strcmp(section, "schedule") == 0) {
+        /* [schedule]: TIME = KEY VALUE [over RAMP], times in any order */
+        failed = ss_config_schedule_line(ctx->cfg, name, value, &ctx->err) != 0;
     } else {
         snprintf(key, sizeof key, "%s.%s", section, name);
         char beside[4096];
         const ss_setting *s = ss_setting_find(key);
         size_t name_len = s ? strlen(s->name) : 0;
         int names_file = s && ((name_len >= 4 && strcmp(s->name + name_len - 4, "file") == 0) ||
-                               strcmp(s->name, "witsml") == 0);
+                               strcmp(s->name, "witsml") == 0 || strcmp(s->name, "schedule") == 0);
         if (names_file && value[0] && value[0] != '/') {
             /* a file the config names (string.file, survey.file, drive.speed_file): beside the config, when relative */
             const char *slash = strrchr(ctx->path, '/');

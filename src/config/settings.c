@@ -109,6 +109,10 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "lumped and distributed strings: length of each analysed run from rest (cycle, map, critical)"},
     [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
      "lumped and distributed strings: time left out before measuring the cycle"},
+    [SS_SET_RUN_SCHEDULE] = {"run", "schedule", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
+     "lumped string: changes of drive.rpm, bit.wob, bit.on_bottom over the run: columns time, key, value, "
+     "ramp (e.g. time[s],key,value,ramp[s] then 5,drive.rpm,120 rpm,10); or [schedule] lines "
+     "TIME = KEY VALUE [over RAMP]"},
     [SS_SET_RUN_MAX_DURATION] = {"run", "max_duration", NUM, "s", NUMBER_TEXT(SS_VERDICT_MAX_DURATION), 0.0, 1, "> 0",
      "lumped and distributed strings: budget of simulated time for a verdict (stick-slip, sliding, stuck, "
      "irregular; undecided when it runs out); run.duration or run.settle instead measure a fixed window"},
@@ -134,7 +138,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "distributed string: 0 exact stick; > 0 the published approximation, a cell slower than this is held "
      "(Aarsnes & Shor use 1)"},
     [SS_SET_BIT_ON_BOTTOM] = {"bit", "on_bottom", NAME, "", "true", -INFINITY, 0, "true or false",
-     "distributed string: false lifts the bit off bottom (no bit friction, no WOB in the string)"},
+     "lumped and distributed strings: false lifts the bit off bottom (no bit friction; distributed: no WOB in "
+     "the string); a schedule may change it (run.schedule)"},
     [SS_SET_BIT_DAMPING] = {"bit", "damping", NUM, "N m s/rad", "0", 0.0, 0, ">= 0",
      "lumped and distributed strings: damper from the bit to the ground"},
     [SS_SET_SURVEY_FILE] = {"survey", "file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",

@@ -42,7 +42,8 @@ int ss_speed_profile_check(const ss_speed_profile *p, const char *key, ss_error 
         if (!isfinite(p->t[i]) || !isfinite(p->speed[i]))
             return ss_error_set(err, SS_ERR_INPUT, key, "point %zu: t = %g s, speed = %g rad/s: must be finite", i + 1,
                                 p->t[i], p->speed[i]);
-        if (i && !(p->t[i] > p->t[i - 1]))
+        /* a time given twice is a step (a schedule's); three times, nothing */
+        if (i && !(p->t[i] > p->t[i - 1]) && !(p->t[i] == p->t[i - 1] && (i < 2 || p->t[i - 2] < p->t[i])))
             return ss_error_set(err, SS_ERR_INPUT, key, "point %zu: t = %.17g s is not after %.17g s", i + 1, p->t[i],
                                 p->t[i - 1]);
     }
@@ -79,6 +80,13 @@ double ss_speed_profile_at(const ss_speed_profile *p, double t, double *slope)
     if (slope)
         *slope = s;
     return t <= p->t[k] ? p->speed[k] : p->speed[k] + s * (t - p->t[k]);
+}
+
+double ss_drive_set_point(const ss_drive *d, double t)
+{
+    if (d->mode == SS_DRIVE_TORQUE)
+        return NAN;
+    return d->profile ? ss_speed_profile_at(d->profile, t, NULL) : d->speed;
 }
 
 double ss_speed_profile_next(const ss_speed_profile *p, double t)
@@ -120,6 +128,8 @@ ss_speed_profile *ss_speed_profile_slew(const ss_speed_profile *p, double consta
     append(q, t, y);
     /* each piece of the input, then its last value held (a piece to infinity) */
     for (size_t i = 0; i < in.n; i++) {
+        if (i + 1 < in.n && in.t[i + 1] == in.t[i])
+            continue; /* a step of the input: the next piece starts after it */
         double t1 = i + 1 < in.n ? in.t[i + 1] : INFINITY;
         double s = i + 1 < in.n ? (in.speed[i + 1] - in.speed[i]) / (in.t[i + 1] - in.t[i]) : 0.0;
         while (t < t1) {

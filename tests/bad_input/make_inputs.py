@@ -185,6 +185,27 @@ def configs():
         "invalid-utf8-section.ini": variant({L("[drive]"): "DRIVE_PLACEHOLDER"}).encode()
         .replace(b"DRIVE_PLACEHOLDER", b"[dr\xe9ive]"),
     }
+    # schedules ([schedule], issue 13) on the paper's string lumped in 4 elements
+    lumped4 = variant({line_of("model"): "model = kelvin-voigt"}, append="\n[string]\nmodel = lumped\nelements = 4\n")
+    for name, lines in {
+        "schedule-ok.ini": "5 s = drive.rpm 60 rpm over 2 s\n",
+        "schedule-key.ini": "5 s = drive.mode pi\n",
+        "schedule-time.ini": "soon = drive.rpm 60\n",
+        "schedule-time-unit.ini": "5 kg = drive.rpm 60\n",
+        "schedule-negative-time.ini": "-5 = drive.rpm 60\n",
+        "schedule-ramp.ini": "5 s = bit.on_bottom true over 2 s\n",
+        "schedule-value.ini": "5 s = drive.rpm fast\n",
+        "schedule-value-unit.ini": "5 s = drive.rpm 60 kg\n",
+        "schedule-negative.ini": "5 s = drive.rpm -10 rpm\n",
+        "schedule-no-value.ini": "5 s = drive.rpm\n",
+        "schedule-on-bottom.ini": "5 s = bit.on_bottom maybe\n",
+        "schedule-bad-ramp.ini": "5 s = drive.rpm 60 over a while\n",
+    }.items():
+        c[name] = lumped4 + "\n[schedule]\n" + lines
+    c["schedule-pendulum.ini"] = variant(append="\n[schedule]\n5 s = drive.rpm 60\n")
+    c["schedule-torque-drive.ini"] = lumped4.replace("rpm = 100", "rpm = 100\nmode = torque\ntorque = 5000\ninertia = 500") + \
+        "\n[schedule]\n5 s = drive.rpm 60\n"
+    c["schedule-wob-torques.ini"] = LUMPED + "\n[string]\nmodel = lumped\n\n[schedule]\n5 s = bit.wob 100 kN\n"
     r = random.Random(20240505)
     c["random-bytes.bin"] = bytes(r.randrange(256) for _ in range(4096))
     c["random-bytes-no-nul.bin"] = bytes(r.randrange(1, 256) for _ in range(4096))
@@ -209,6 +230,11 @@ def csvs():
         "speed-backwards.csv": "time[s],speed[rpm]\n0,0\n5,100\n4,100\n",
         "speed-no-speed.csv": "time[s],torque[kNm]\n0,0\n5,10\n",
         "speed-hz.csv": "time[s],speed[Hz]\n0,0\n5,1.5\n",
+        "schedule-ok.csv": "time[s],key,value,ramp[s]\n0,drive.rpm,0 rpm,\n0,drive.rpm,100 rpm,5\n",
+        "schedule-no-key.csv": "time[s],value\n0,100 rpm\n",
+        "schedule-bad-key.csv": "time[s],key,value\n0,drive.mode,pi\n",
+        "schedule-bad-time.csv": "time[s],key,value\n-1,drive.rpm,60\n",
+        "schedule-bad-unit.csv": "time[kg],key,value\n1,drive.rpm,60\n",
         "header-trailing-space.csv": HEADER + " \n" + ROW1 + "\n",
         "few-fields.csv": HEADER + "\n0,1,2\n",
         "many-fields.csv": HEADER + "\n" + ROW1 + ",extra\n",

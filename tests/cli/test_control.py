@@ -26,6 +26,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from clitest import SRC, check, finish, run  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plot"))
+from svg_page import SvgPage  # noqa: E402
+
 CASE = ["--model", "lumped", "--elements", "20", "-s", "drive.mode=pi", "-s", "drive.inertia=500",
         "-s", "drive.rpm=60"]
 
@@ -91,6 +94,33 @@ def main():
     check(p.returncode == 2 and "no limit cycle to prove" in p.stderr, f"measured: no verdict ({p.stderr.strip()})")
     window = run("cycle", "-c", ini, "-s", "run.duration=80", "-s", "run.settle=50")
     check("fixed window" in window, "measured: a window measures it")
+    # a start-up after a connection (examples/startup.ini's [schedule]): the set point column is
+    # the schedule (0 to 120 rpm over 10 s, then held), the bit off bottom until 30 s (no
+    # friction), the weight on from 30 s to 40 s (mu_k W Rbar, W to 160 kN: 5760 N m)
+    ini = os.path.join(SRC, "examples", "startup.ini")
+    out = run("simulate", "-c", ini, "--duration", "60", "--dt", "0.5")
+    rows = list(csv.DictReader(io.StringIO(out)))
+    w120 = 120 * 2 * math.pi / 60
+    off = max(abs(float(r["set_point_rad_s"]) - w120 * min(float(r["t_s"]) / 10.0, 1.0)) for r in rows)
+    check(off <= 1e-12 * w120, f"startup: the set point column is the schedule's ramp ({off} rad/s off)")
+    early = [r for r in rows if float(r["t_s"]) < 30.0]
+    check(early and all(float(r["friction_torque_Nm"]) == 0.0 for r in early if r["phase"] != "stick"),
+          "startup: no bit friction off bottom")
+    late = [r for r in rows if float(r["t_s"]) >= 55.0 and r["phase"] == "slip"]
+    check(late and all(abs(float(r["friction_torque_Nm"]) - 0.5 * 160e3 * 0.072) <= 1e-9 * 5760 for r in late),
+          "startup: mu_k W Rbar on bottom, 5760 N m")
+    p = subprocess.run([sys.argv[1], "cycle", "-c", ini], capture_output=True, text=True)
+    check(p.returncode == 2 and "no limit cycle to prove" in p.stderr, f"startup: no verdict ({p.stderr.strip()})")
+    # the figure shows the set point beside the drive speed
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        svg = os.path.join(tmp, "s.svg")
+        run("plot", "-c", ini, "--duration", "60", "--what", "drive-speed", "-o", svg)
+        texts = SvgPage(svg).text_list()
+        check("dashed: set point" in texts, f"startup: the drive-speed figure draws the set point ({texts})")
+        run("plot", "--model", "lumped", "--elements", "6", "--duration", "5", "--what", "drive-speed", "-o", svg)
+        texts = SvgPage(svg).text_list()
+        check("dashed: set point" not in texts, "a speed drive's set point is its speed: not drawn twice")
     # the cure: stiff shows stick-slip, softspeed and ZTorque slide (ZTorque on both paths: the
     # exact one, and CVODE with its certificate)
     mus = "0.72 0.75 0.78 0.81"

@@ -173,7 +173,8 @@ with open(out) as fh:
     rows = list(csv.reader(fh))
 header = rows[0]
 check(header == ["t_s", "bit_angle_rad", "bit_speed_rad_s", "bit_torque_Nm", "friction_torque_Nm",
-                 "drive_speed_rad_s", "drive_torque_Nm", "surface_torque_Nm", "twist_rad", "phase"],
+                 "drive_speed_rad_s", "set_point_rad_s", "drive_torque_Nm", "surface_torque_Nm", "twist_rad",
+                 "phase"],
       "lumped CSV header %r" % header)
 data = [[float(x) for x in r[:-1]] + [r[-1]] for r in rows[1:]]
 phi = 100 * 2 * math.pi / 60
@@ -181,17 +182,18 @@ T_K, T_S = 0.5 * 160e3 * 0.072, 0.85 * 160e3 * 0.072
 grid = [r for r in data if abs(r[0] / 0.01 - round(r[0] / 0.01)) < 1e-9]
 check(len(grid) >= 1201, "grid rows %d" % len(grid))
 check(all(abs(r[5] - phi) <= 1e-12 * phi for r in data), "drive speed = phi under a speed drive")
+check(all(r[6] == r[5] for r in data), "the set point of a speed drive is its speed")
 check(all(b[0] >= a[0] for a, b in zip(data, data[1:])), "time never decreases")
-stick_rows = [r for r in data if r[9] == "stick"]
-slip_rows = [r for r in data if r[9] in ("slip", "back-slip")]
+stick_rows = [r for r in data if r[10] == "stick"]
+slip_rows = [r for r in data if r[10] in ("slip", "back-slip")]
 check(stick_rows and slip_rows, "both sticks and slips in 12 s")
 check(all(r[2] == 0.0 for r in stick_rows), "the bit is at rest in stick")
 check(all(abs(r[4]) <= T_S * (1 + 1e-12) for r in stick_rows), "stick friction within the static limit")
-check(all(abs(r[4] - math.copysign(T_K, 1 if r[9] == "slip" else -1)) <= 1e-9 * T_K for r in slip_rows),
+check(all(abs(r[4] - math.copysign(T_K, 1 if r[10] == "slip" else -1)) <= 1e-9 * T_K for r in slip_rows),
       "Coulomb friction T_K sign(w) in slip (the resisting torque, as the pendulum)")
 # Events come in pairs at one instant: old phase, then new.
 pairs = [(a, b) for a, b in zip(data, data[1:]) if a[0] == b[0]]
-check(pairs and all(a[9] != b[9] for a, b in pairs), "every switch writes two rows with different phases")
+check(pairs and all(a[10] != b[10] for a, b in pairs), "every switch writes two rows with different phases")
 # Bit angle = integral of the bit speed (trapezoid on 10 ms; the speed is smooth in each phase).
 angle = 0.0
 worst = 0.0

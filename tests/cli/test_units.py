@@ -425,7 +425,7 @@ def main():
                     if us in factor and uf in factor:
                         f = factor[uf] / factor[us]
                         check((us != uf) == ("speed" in hs or "torque" in hs or hs.startswith("md") or
-                                             hs.startswith("omega")), f"{hs} -> {hf}")
+                                             hs.startswith("omega") or hs.startswith("set_point")), f"{hs} -> {hf}")
                         for rs, rf in zip(si_rows[1:], field_rows[1:]):
                             a, b = float(rs[j]), float(rf[j])
                             worst = max(worst, abs(a * f - b) / max(abs(b), 1e-300) if b else abs(a))

@@ -73,7 +73,10 @@ FIGURES = ["fig2-displacement", "fig3-torque", "fig4-friction", "fig5-velocity",
 WHAT = ["displacement", "torque", "friction", "velocity", "phase"]
 HEADER = "t_s,theta_rel_rad,omega_rel_rad_s,bit_speed_rad_s,drive_torque_Nm,friction_torque_Nm,phase"
 LUMPED_HEADER = ("t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,drive_speed_rad_s,"
-                 "drive_torque_Nm,surface_torque_Nm,twist_rad,phase")
+                 "set_point_rad_s,drive_torque_Nm,surface_torque_Nm,twist_rad,phase")
+# the lumped columns before the set point had one (still read)
+LUMPED_HEADER_V1 = ("t_s,bit_angle_rad,bit_speed_rad_s,bit_torque_Nm,friction_torque_Nm,drive_speed_rad_s,"
+                    "drive_torque_Nm,surface_torque_Nm,twist_rad,phase")
 # The lumped string, kept short: 10 elements, 4 s (case 1 breaks away at 2.65 s).
 LUMPED = ["--model", "lumped", "--elements", "10"]
 LUMPED_RUN = ["--duration", "4", "--dt", "0.002"]
@@ -664,6 +667,16 @@ def test_lumped():
         check("lumped --what %s: the CSVs' curves and stick line equal the simulated ones" % what,
               sa.ok and sb.ok and sa.curves() == sb.curves() and len(sa.curves()[0]) == 5 and
               stick_lines(sa) == stick_lines(sb))
+    # a file written before the set point had a column (LUMPED_HEADER_V1) draws the same curves
+    v1 = os.path.join(d, "lumped1-v1.csv")
+    with open(files[0]) as f, open(v1, "w") as g:
+        for line in f:
+            cells = line.rstrip("\n").split(",")
+            g.write(",".join(cells[:6] + cells[7:]) + "\n")
+    run_ok("plot a CSV without the set point", ["plot", "--what", "rig", "--title", "T", "-o", a, v1])
+    run_ok("plot the same CSV with it", ["plot", "--what", "rig", "--title", "T", "-o", b, files[0]])
+    sa, sb = Svg(a), Svg(b)
+    check("the older lumped columns: the same curves", sa.ok and sb.ok and sa.curves() == sb.curves())
     # a torque drive (Navarro-Lopez & Cortes): no stick line, either route
     nlc_csv = os.path.join(d, "nlc.csv")
     run_ok("simulate -c navarro-lopez-cortes.ini", ["simulate", "-c", NLC, "--duration", "10", "-o", nlc_csv])
@@ -686,17 +699,19 @@ def test_lumped():
     target = write(os.path.join(d, "existing.svg"), "keep me\n")
     keep = (target, b"keep me\n")
     bad = {
-        "few-fields.csv": (LUMPED_HEADER + "\n" + row + "\n0.5,1,2,3,4,5,6,slip\n", 3, "expected 10"),
-        "many-fields.csv": (LUMPED_HEADER + "\n" + row + ",1\n", 2, "more than 10"),
-        "pendulum-row.csv": (LUMPED_HEADER + "\n" + "0.5,1,2,3,4,5,slip\n", 2, "expected 10"),
-        "infinite.csv": (LUMPED_HEADER + "\n" + row + "\n" + "0.5,0,0,1,-1,10,1,1,inf,stick\n", 3, "twist_rad"),
-        "nan.csv": (LUMPED_HEADER + "\n" + "0.5,0,0,1,-1,nan,1,1,0,stick\n", 2, "drive_speed_rad_s"),
-        "not-number.csv": (LUMPED_HEADER + "\n" + "0.5,0,x,1,-1,10,1,1,0,stick\n", 2, "bit_speed_rad_s"),
-        "bad-phase.csv": (LUMPED_HEADER + "\n" + "0.5,0,0,1,-1,10,1,1,0,stuck\n", 2, "phase"),
-        "backwards.csv": (LUMPED_HEADER + "\n" + "1,0,0,1,-1,10,1,1,0,stick\n0.5,0,0,1,-1,10,1,1,0,stick\n", 3,
-                          "backwards"),
+        "few-fields.csv": (LUMPED_HEADER + "\n" + row + "\n0.5,1,2,3,4,5,6,slip\n", 3, "expected 11"),
+        "many-fields.csv": (LUMPED_HEADER + "\n" + row + ",1\n", 2, "more than 11"),
+        "pendulum-row.csv": (LUMPED_HEADER + "\n" + "0.5,1,2,3,4,5,slip\n", 2, "expected 11"),
+        "infinite.csv": (LUMPED_HEADER + "\n" + row + "\n" + "0.5,0,0,1,-1,10,10,1,1,inf,stick\n", 3, "twist_rad"),
+        "nan.csv": (LUMPED_HEADER + "\n" + "0.5,0,0,1,-1,nan,10,1,1,0,stick\n", 2, "drive_speed_rad_s"),
+        "nan-set-point.csv": (LUMPED_HEADER + "\n" + "0.5,0,0,1,-1,10,nan,1,1,0,stick\n", 2, "set_point_rad_s"),
+        "not-number.csv": (LUMPED_HEADER + "\n" + "0.5,0,x,1,-1,10,10,1,1,0,stick\n", 2, "bit_speed_rad_s"),
+        "bad-phase.csv": (LUMPED_HEADER + "\n" + "0.5,0,0,1,-1,10,10,1,1,0,stuck\n", 2, "phase"),
+        "backwards.csv": (LUMPED_HEADER + "\n" + "1,0,0,1,-1,10,10,1,1,0,stick\n0.5,0,0,1,-1,10,10,1,1,0,stick\n",
+                          3, "backwards"),
         "header-only.csv": (LUMPED_HEADER + "\n", 2, "no data rows"),
         "bad-header.csv": (LUMPED_HEADER.replace("twist_rad", "twist") + "\n" + row + "\n", 1, LUMPED_HEADER),
+        "v1-many-fields.csv": (LUMPED_HEADER_V1 + "\n" + "0.5,0,0,1,-1,10,1,1,0,0,stick\n", 2, "more than 10"),
     }
     for name, (text, line, needle) in bad.items():
         path = write(os.path.join(d, name), text)

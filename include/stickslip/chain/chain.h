@@ -35,6 +35,9 @@ typedef struct ss_chain {
     ss_friction friction;
     ss_speed_profile *speed_profile; /* owned (freed by ss_chain_free), or NULL: what drive.profile
                                       * points to when the chain keeps its measured speed itself */
+    ss_speed_profile *load; /* owned, or NULL: the bit's load over time (a schedule's bit.wob and
+                             * bit.on_bottom), the factor on the friction's static and kinetic
+                             * torques at time t (values >= 0); CVODE path only */
 } ss_chain;
 
 /* A chain of `nodes` nodes with every array zeroed; NULL if nodes < 2 or

@@ -25,6 +25,7 @@ extern "C" {
 #define SS_MAX_SECTIONS 1000
 #define SS_MAX_STATIONS 100000 /* survey stations, survey.N or a survey file */
 #define SS_MAX_TEXT 64      /* longest text value, with its NUL */
+#define SS_MAX_SCHEDULE 100000 /* changes in a schedule ([schedule] and run.schedule) */
 
 enum ss_value_kind {
     SS_VALUE_NUMBER, /* one finite number */

@@ -38,9 +38,11 @@ typedef struct ss_ztorque {
     double impedance; /* zeta, N m s/rad: the characteristic impedance of the string at the top */
 } ss_ztorque;
 
-/* A drive speed measured over time (drive.mode = measured, a SPEED drive
- * whose speed follows it): n >= 2 points, times strictly increasing from
- * t[0] = 0, linear between them, held at the last speed after the last. */
+/* A speed over time: measured (drive.mode = measured, a SPEED drive whose
+ * speed follows it), a PI's set point, or a schedule's (run.schedule);
+ * also the bit's load factor of a schedule (ss_chain.load). n >= 2 points,
+ * times increasing from t[0] = 0 (a time given twice is a step), linear
+ * between them, held at the last value after the last. */
 typedef struct ss_speed_profile {
     size_t n;
     double *t;     /* [n] s */

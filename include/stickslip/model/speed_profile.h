@@ -29,6 +29,10 @@ void ss_speed_profile_free(ss_speed_profile **p);
 /* The speed at time t (rad/s) and the slope of the piece t lies on (rad/s^2;
  * at a point, the piece after it; 0 after the last point). */
 double ss_speed_profile_at(const ss_speed_profile *p, double t, double *slope);
+/* The speed drive d is told to follow at time t: a speed drive's imposed
+ * speed, a PI's or ZTorque's set point (its profile's, or the constant
+ * d->speed); NAN for a torque drive. */
+double ss_drive_set_point(const ss_drive *d, double t);
 /* The first point's time strictly after t, or INFINITY after the last. */
 double ss_speed_profile_next(const ss_speed_profile *p, double t);
 /* The speed of p (or, p NULL, the constant `constant` from t = 0) as a
@@ -37,8 +41,10 @@ double ss_speed_profile_next(const ss_speed_profile *p, double t);
  * following it where p changes no faster. A new profile (free it with
  * ss_speed_profile_free), or NULL when out of memory. */
 ss_speed_profile *ss_speed_profile_slew(const ss_speed_profile *p, double constant, double y0, double rate);
-/* SS_OK when n >= 2, t[0] = 0, times strictly increasing and finite,
- * speeds finite; else SS_ERR_INPUT naming key. */
+/* SS_OK when n >= 2, t[0] = 0, times increasing and finite (a time given
+ * twice, never three times, is a step: the value jumps there, and at that
+ * time the value is the second), speeds finite; else SS_ERR_INPUT naming
+ * key. */
 int ss_speed_profile_check(const ss_speed_profile *p, const char *key, ss_error *err);
 
 #ifdef __cplusplus
