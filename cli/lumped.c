@@ -65,6 +65,7 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         }
         cli_json_quantity(o, "drive_torque_limit", CLI_Q_TORQUE,
                           ch->drive.torque_limit > 0.0 ? ch->drive.torque_limit : NAN);
+        cli_json_number(o, "drive_power_limit_W", ch->drive.power_limit > 0.0 ? ch->drive.power_limit : NAN);
         cli_json_quantity(o, "drive_torque", CLI_Q_TORQUE, ch->drive.mode == SS_DRIVE_TORQUE ? ch->drive.torque : NAN);
         cli_json_number(o, "bit_inertia_kg_m2", ch->inertia[ch->nodes - 1]);
         cJSON_AddStringToObject(o, "friction_law", law);
@@ -95,6 +96,8 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         if (ch->drive.torque_limit > 0.0)
             printf(", torque limit %.6g %s", cli_units_value(u, CLI_Q_TORQUE, ch->drive.torque_limit),
                    cli_units_label(u, CLI_Q_TORQUE));
+        if (ch->drive.power_limit > 0.0)
+            printf(", power limit %.6g kW (%.5g hp)", ch->drive.power_limit / 1e3, ch->drive.power_limit / 745.69987158227022);
         printf("\n  friction law           %s", law);
         if (ss_friction_law_of(&ch->friction)->speed_dependent)
             printf(", stribeck speed %.5g %s", cli_units_value(u, CLI_Q_SPEED, ch->friction.stribeck_speed),

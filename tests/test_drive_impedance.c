@@ -29,7 +29,7 @@ static double complex closed_reflection(double zeta, double complex z) { return 
 
 static void test_pi_against_closed_form(void)
 {
-    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
+    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0}};
     const double inertia = 2900.0, zeta = 950.0;
     const double omegas[] = {1e-3, 0.05, 0.7, 2.9, 3.0, 17.0, 400.0, 1e4};
     for (size_t k = 0; k < sizeof omegas / sizeof omegas[0]; k++) {
@@ -52,7 +52,7 @@ static void test_pi_is_a_damper_at_its_tuning(void)
     const double inertia = 1200.0, w_t = 1.7, zeta = 640.0;
     const double gains[] = {0.0, 100.0, 640.0, 3000.0, 64000.0};
     for (size_t k = 0; k < sizeof gains / sizeof gains[0]; k++) {
-        ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, gains[k], inertia * w_t * w_t, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
+        ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, gains[k], inertia * w_t * w_t, NULL, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0}};
         double zr, zi, rr, ri, m;
         ss_drive_impedance(&d, inertia, w_t, &zr, &zi, NULL);
         CHECK_CLOSE(zi, 0.0, 1e-12 * w_t * inertia, "Im Z at the tuning frequency");
@@ -67,7 +67,7 @@ static void test_pi_is_a_damper_at_its_tuning(void)
         CHECK(1.0 - lo < 1e-6 && 1.0 - hi < 1e-6, "|r| -> 1: %.17g below, %.17g above (kp %g)", lo, hi, gains[k]);
     }
     /* matched (kp = zeta): nothing comes back at w_t */
-    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, zeta, inertia * w_t * w_t, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
+    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, zeta, inertia * w_t * w_t, NULL, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0}};
     double m;
     ss_drive_reflection(&d, inertia, zeta, w_t, NULL, NULL, &m, NULL);
     CHECK(m < 1e-12, "matched PI: |r| = %g at the tuning frequency", m);
@@ -83,7 +83,7 @@ static void test_pi_is_a_damper_at_its_tuning(void)
 
 static void test_torque_drive_reflects_everything(void)
 {
-    ss_drive d = {SS_DRIVE_TORQUE, 0.0, 8000.0, 0.0, 0.0, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
+    ss_drive d = {SS_DRIVE_TORQUE, 0.0, 8000.0, 0.0, 0.0, NULL, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0}};
     const double inertia = 930.0, zeta = 868.3;
     for (double w = 1e-4; w < 1e5; w *= 3.7) {
         double zr, zi, rr, ri, m;
@@ -100,7 +100,7 @@ static void test_torque_drive_reflects_everything(void)
 
 static void test_speed_drive_is_a_held_end(void)
 {
-    ss_drive d = {SS_DRIVE_SPEED, 10.0, 0.0, 0.0, 0.0, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
+    ss_drive d = {SS_DRIVE_SPEED, 10.0, 0.0, 0.0, 0.0, NULL, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0}};
     for (double w = 1e-3; w < 1e4; w *= 10.0) {
         double zr, zi, rr = 0.0, ri = 1.0, m = 0.0;
         CHECK(ss_drive_impedance(&d, NAN, w, &zr, &zi, NULL) == SS_OK, "speed impedance");
@@ -112,7 +112,7 @@ static void test_speed_drive_is_a_held_end(void)
 
 static void test_errors(void)
 {
-    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0, {0.0, 0.0, 0.0, 0.0}};
+    ss_drive d = {SS_DRIVE_PI, 10.0, 0.0, 700.0, 2.5e4, NULL, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0}};
     ss_error err;
     double re = 7.0, im = 7.0;
     const double bad_omega[] = {0.0, -1.0, NAN, INFINITY};
@@ -200,7 +200,7 @@ static void test_ztorque_against_its_state_space(void)
             u[i] = (double)(seed >> 11) / 9007199254740992.0;
         }
         double zeta = 100.0 * pow(100.0, u[0]), inertia = 50.0 * pow(100.0, u[1]);
-        ss_drive d = {SS_DRIVE_ZTORQUE, 5.0, 0.0, zeta * pow(1000.0, u[2]), inertia * pow(100.0, u[3]), NULL, 0.0,
+        ss_drive d = {SS_DRIVE_ZTORQUE, 5.0, 0.0, zeta * pow(1000.0, u[2]), inertia * pow(100.0, u[3]), NULL, 0.0, 0.0,
                       {1.5 * u[4], 2.0 + 40.0 * u[5], 0.001 + 0.05 * u[4], zeta}};
         double omega = 1e-3 * pow(1e6, u[5] * u[4] + 0.5 * u[0]);
         double zr, zi;
@@ -212,7 +212,7 @@ static void test_ztorque_against_its_state_space(void)
     }
     CHECK(worst <= 1e-11, "worst %g", worst);
     /* k = 0: the inner PI alone */
-    ss_drive d = {SS_DRIVE_ZTORQUE, 5.0, 0.0, 700.0, 2.5e4, NULL, 0.0, {0.0, 20.0, 0.005, 300.0}};
+    ss_drive d = {SS_DRIVE_ZTORQUE, 5.0, 0.0, 700.0, 2.5e4, NULL, 0.0, 0.0, {0.0, 20.0, 0.005, 300.0}};
     double zr, zi;
     CHECK(ss_drive_impedance(&d, 2900.0, 3.0, &zr, &zi, NULL) == SS_OK, "k = 0");
     CHECK_REL(zr, 700.0, 1e-14, "k = 0: Re Z = kp");

@@ -11,7 +11,10 @@
  *    CVODE steps: its roots never fire);
  *  - the exact path, another drive mode and the distributed string refuse it;
  *  - drive.acceleration_limit: a speed drive from rest ramps at the rate to
- *    its speed, to rounding.
+ *    its speed, to rounding;
+ *  - drive.power_limit: the drive node alone at its limit follows the
+ *    closed form of a constant torque, then of a constant power
+ *    (w_0^2 growing linearly), and T_m w_0 never exceeds the limit.
  */
 #include <math.h>
 #include <string.h>
@@ -205,8 +208,40 @@ static void test_acceleration_limit(void)
     ss_config_free(&cfg);
 }
 
+/* A power limit: the drive node alone (a soft spring to a stuck bit) under
+ * a P drive far below its set point is at its limit throughout: at
+ * T_lim = 1000 N m until w_0 = P / T_lim = 20 rad/s (t = J_0 20 / T_lim =
+ * 2 s, J_0 = 100 kg m^2), then at P / w_0: J_0 w_0 w_0' = P, so
+ * w_0^2 = 400 + 2 P (t - 2) / J_0. */
+static void test_power_limit(void)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    const char *text = "[string]\nmodel = lumped\n[chain]\ninertia = 100 1000\nstiffness = 1e-6\n"
+                       "[drive]\nmode = pi\nrpm = 1000 rad/s\nkp = 1e4\nki = 0\ntorque_limit = 1000\n"
+                       "power_limit = 20 kW\n[friction]\nstatic_torque = 1e6\nkinetic_torque = 1e5\n";
+    CHECK(ss_config_load_string(cfg, text, "power", &err) == SS_OK, "%s", err.message);
+    static watch w;
+    memset(&w, 0, sizeof w);
+    CHECK(run(cfg, 6.0, 0.005, &w, &err) == SS_OK, "%s", err.message);
+    double worst = 0.0, power = 0.0;
+    for (size_t i = 0; i < w.n; i++) {
+        double t = w.s[i].t, want = t <= 2.0 ? 1000.0 * t / 100.0 : sqrt(400.0 + 2.0 * 20000.0 * (t - 2.0) / 100.0);
+        worst = fmax(worst, fabs(w.s[i].drive_speed - want) / fmax(want, 1.0));
+        power = fmax(power, fabs(w.s[i].drive_torque * w.s[i].drive_speed));
+        if (t > 2.01)
+            CHECK(fabs(w.s[i].drive_torque * w.s[i].drive_speed - 20000.0) <= 1e-9 * 20000.0,
+                  "at the power limit at t = %g: %.17g W", t, w.s[i].drive_torque * w.s[i].drive_speed);
+    }
+    CHECK(w.n > 1000, "rows %zu", w.n);
+    CHECK(worst <= 1e-6, "w_0 against the closed form of the torque then power limit: %.3g relative", worst);
+    CHECK(power <= 20000.0 * (1.0 + 1e-12), "never above 20 kW: %.17g W", power);
+    ss_config_free(&cfg);
+}
+
 int main(void)
 {
+    test_power_limit();
     test_stall();
     test_limit_in_stick_slip();
     test_high_limit_changes_nothing();

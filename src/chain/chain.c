@@ -100,6 +100,8 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
             st = check_number(c->drive.ki, "drive.ki", 0, err);
         if (!st)
             st = check_number(c->drive.torque_limit, "drive.torque_limit", 0, err);
+        if (!st)
+            st = check_number(c->drive.power_limit, "drive.power_limit", 0, err);
         if (!st && c->drive.mode == SS_DRIVE_ZTORQUE) {
             st = check_number(c->drive.ztorque.gain, "drive.ztorque_gain", 0, err);
             if (!st)

@@ -242,17 +242,39 @@ static double cv_pi_output(const cv_run *r, double t, const double *ys)
     return d->kp * (cv_reference(r, t, ys) - ys[SS_CHAIN_SPEED(r->c, 0)]) + d->ki * ys[SS_CHAIN_INTEGRAL(r->c)];
 }
 
-/* At the limit, which way the PI's own dynamics would move its output:
- * d/dt (kp e + ki z) with z free, ki e - kp (w_0' - reference'), w_0' that
- * of the motor at the limit. Negative at +limit (positive at -limit): the
- * output comes back inside. */
+/* The motor's torque limit at drive speed w0: drive.torque_limit, and
+ * under a power limit P no more than P / |w0| (finite: |w0| taken as at
+ * least 1e-300), and its slope dL/dw0 (*slope; 0 where the torque limit
+ * binds). */
+static double cv_limit(const cv_run *r, double w0, double *slope)
+{
+    const ss_drive *d = &r->view.drive;
+    double lim = d->torque_limit > 0.0 ? d->torque_limit : DBL_MAX, s = 0.0;
+    if (d->power_limit > 0.0) {
+        double a = fmax(fabs(w0), 1e-300), by_power = d->power_limit / a;
+        if (by_power < lim) {
+            lim = by_power;
+            s = -(w0 < 0.0 ? -1.0 : 1.0) * by_power / a;
+        }
+    }
+    if (slope)
+        *slope = s;
+    return lim;
+}
+
+/* At the limit, which way the PI's own dynamics would move its output
+ * against the limit's own motion: d/dt (kp e + ki z) with z free,
+ * ki e - kp (w_0' - reference'), less d/dt (sat L(w_0)) = sat L' w_0', w_0'
+ * that of the motor at the limit. Negative at +limit (positive at -limit):
+ * the output comes back inside. */
 static double cv_pi_drift(const cv_run *r, double t, const double *ys)
 {
     const ss_chain *c = r->c;
-    double w0 = ys[SS_CHAIN_SPEED(c, 0)];
-    double dw0 = (r->sat * c->drive.torque_limit - ss_chain_surface_torque(c, ys) - c->ground_damping[0] * w0) /
-                 c->inertia[0];
-    return c->drive.ki * (cv_reference(r, t, ys) - w0) - c->drive.kp * (dw0 - cv_reference_slope(r, t, ys));
+    double w0 = ys[SS_CHAIN_SPEED(c, 0)], dl;
+    double lim = cv_limit(r, w0, &dl);
+    double dw0 = (r->sat * lim - ss_chain_surface_torque(c, ys) - c->ground_damping[0] * w0) / c->inertia[0];
+    return c->drive.ki * (cv_reference(r, t, ys) - w0) - c->drive.kp * (dw0 - cv_reference_slope(r, t, ys)) -
+           r->sat * dl * dw0;
 }
 
 static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
@@ -265,11 +287,17 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
     cv_load_at(r, t);
     size_t n = ss_chain_state_size(r->c);
     const double *ys = cv_shared(r, y);
+    double dl = 0.0;
+    if (r->sat) /* the motor at its limit, at this speed under a power limit */
+        r->view.drive.torque = r->sat * cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], &dl);
     ss_chain_derivative(r->c, r->phase, cv_friction(r, y), ys, r->dys);
     r->dys[SS_CHAIN_SPEED(r->c, 0)] += r->slope; /* 0 but under a measured speed */
-    if (r->sat && r->view.drive.ki > 0.0) /* at the limit the integral keeps the PI's output there */
+    if (r->sat && r->view.drive.ki > 0.0) { /* at the limit the integral keeps the PI's output there */
+        /* kp (w_r - w_0) + ki z = sat L(w_0): ki z' = sat L' w_0' - kp (w_r' - w_0') */
+        double dw0 = r->dys[SS_CHAIN_SPEED(r->c, 0)];
         r->dys[SS_CHAIN_INTEGRAL(r->c)] =
-            r->view.drive.kp / r->view.drive.ki * (r->dys[SS_CHAIN_SPEED(r->c, 0)] - cv_reference_slope(r, t, ys));
+            (r->sat * dl * dw0 - r->view.drive.kp * (cv_reference_slope(r, t, ys) - dw0)) / r->view.drive.ki;
+    }
     for (size_t p = 0; p < n; p++)
         dy[p] = r->dys[r->perm[p]];
     return 0;
@@ -325,6 +353,11 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
             diag -= c->drive.kp;
             cv_band_set(jac, row, CV_INTEGRAL, c->drive.ki / c->inertia[0]);
         }
+        if (i == 0 && r->sat) { /* the motor at sat L(w_0): its slope under a power limit */
+            double dl;
+            cv_limit(r, N_VGetArrayPointer(yv)[CV_SPEED(0)], &dl);
+            diag += r->sat * dl;
+        }
         if (i == 0 && c->drive.mode == SS_DRIVE_ZTORQUE) {
             double g = c->drive.kp * c->drive.ztorque.gain / c->drive.ztorque.impedance / c->inertia[0];
             cv_band_set(jac, row, CV_LOWPASS, -g);
@@ -352,7 +385,11 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
         /* z' = kp/ki (w_0' - w_r'): its w_0 and u_0 terms (without filters
          * the w_1 term lies outside the band; Newton's iteration needs no
          * more), and under ZTorque w_r' = speed' - g (x_l' - x_h') */
-        double kk = c->drive.kp / c->drive.ki, f = kk / c->inertia[0], gl = kk * g * wl;
+        double dl;
+        cv_limit(r, N_VGetArrayPointer(yv)[CV_SPEED(0)], &dl);
+        /* ki z' = (kp + sat L') w_0' - kp w_r' under a power limit */
+        double kk = c->drive.kp / c->drive.ki, f = (c->drive.kp + r->sat * dl) / c->drive.ki / c->inertia[0];
+        double gl = kk * g * wl;
         cv_band_set(jac, CV_INTEGRAL, CV_SPEED(0),
                     -f * (c->damping[0] + c->ground_damping[0]) + gl * (c->damping[0] + c->ground_damping[0]));
         cv_band_set(jac, CV_INTEGRAL, CV_TWIST(0), -f * c->stiffness[0] + gl * c->stiffness[0]);
@@ -401,7 +438,7 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
     const double *y = N_VGetArrayPointer(yv), *ys = cv_shared(r, y);
     if (r->n_roots == 4 && (r->sat == 0 || r->view.drive.ki == 0.0)) {
         /* the PI's output reaching +-limit (a P drive: also leaving it) */
-        double u = cv_pi_output(r, t, ys), lim = r->view.drive.torque_limit;
+        double u = cv_pi_output(r, t, ys), lim = cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], NULL);
         g[2] = u - lim;
         g[3] = u + lim;
     } else if (r->n_roots == 4) {
@@ -459,11 +496,11 @@ static int cv_set_directions(void *mem, const cv_run *r, int phase)
 
 /* The drive of the run's view for saturation state sat: the PI itself, or
  * a torque drive at +-limit (its integral then stands still). */
-static void cv_saturate(cv_run *r, const ss_chain *c, int sat)
+static void cv_saturate(cv_run *r, const ss_chain *c, int sat, const double *ys)
 {
     r->sat = sat;
     r->view.drive.mode = sat ? SS_DRIVE_TORQUE : c->drive.mode;
-    r->view.drive.torque = sat ? sat * c->drive.torque_limit : c->drive.torque;
+    r->view.drive.torque = sat ? sat * cv_limit(r, ys[SS_CHAIN_SPEED(c, 0)], NULL) : c->drive.torque;
 }
 
 /* The rock's torque on the bit in `phase` at state y. */
@@ -481,6 +518,8 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
     ss_chain_sample s;
     const double *ys = cv_shared(r, y);
     ss_chain view = *r->c; /* the motor torque at the set point of time t, the friction at its load */
+    if (r->sat) /* at the limit of this speed */
+        view.drive.torque = r->sat * cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], NULL);
     if (ss_drive_is_pi(&view.drive) && view.drive.profile)
         view.drive.speed = ss_speed_profile_at(view.drive.profile, t, NULL);
     if (view.load) {
@@ -556,11 +595,12 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         y[p] = run.ys[run.perm[p]];
     /* A PI with a torque limit: two more roots, and the motor at its limit
      * already if the output starts beyond it. */
-    if (ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0) {
+    if (ss_drive_limited(&c->drive)) {
         run.n_roots = 4;
         /* beyond the limit, or on it (a run resumed at the limit, the step
          * API's) with the PI's own dynamics pushing outwards: at it */
-        double u = cv_pi_output(&run, t, run.ys), lim = c->drive.torque_limit, tie = 1e-12 * lim;
+        double u = cv_pi_output(&run, t, run.ys), lim = cv_limit(&run, run.ys[SS_CHAIN_SPEED(c, 0)], NULL);
+        double tie = 1e-12 * lim;
         int sat = 0;
         for (int side = 1; side >= -1 && !sat; side -= 2) {
             if (side * u > lim + tie) {
@@ -571,7 +611,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 run.sat = 0;
             }
         }
-        cv_saturate(&run, c, sat);
+        cv_saturate(&run, c, sat, run.ys);
     }
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
         CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
@@ -680,7 +720,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         else if ((run.sat > 0 && found[2] < 0) || (run.sat < 0 && found[3] > 0))
             sat = 0;
         if (sat != run.sat) {
-            cv_saturate(&run, c, sat);
+            cv_saturate(&run, c, sat, cv_shared(&run, y));
             if (!found[0] && !found[1]) {
                 steps_before += steps_now;
                 steps_now = 0;

@@ -1068,7 +1068,7 @@ int ss_chain_exact_applies(const ss_chain *c)
     /* so is a bit's load over time (a schedule's) */
     return ss_friction_law_of(&c->friction)->speed_dependent == 0 && !c->load &&
            (c->drive.mode == SS_DRIVE_TORQUE || !c->drive.profile) &&
-           !(ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0);
+           !ss_drive_limited(&c->drive);
 }
 
 static void run_free(xrun *r)

@@ -25,9 +25,10 @@ int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_erro
         return ss_error_set(err, SS_ERR_INPUT, "solver.rtol",
                             "tolerances rtol %g, atol %g: need 0 <= rtol < 1 and 0 <= atol (0: default)", o->rtol,
                             o->atol);
-    if (o->method == SS_METHOD_EXACT && ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0)
+    if (o->method == SS_METHOD_EXACT && ss_drive_limited(&c->drive))
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
-                            "solver.method = exact: a PI at its torque limit (drive.torque_limit) runs on cvode (or auto)");
+                            "solver.method = exact: a PI at its torque limit (drive.torque_limit, drive.power_limit) runs "
+                            "on cvode (or auto)");
     if (o->method == SS_METHOD_EXACT && c->load)
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
                             "solver.method = exact: a schedule of the bit's load (bit.wob, bit.on_bottom) runs on cvode "

@@ -130,7 +130,7 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
     /* the Lyapunov certificates are of the linear PI: none with a torque
      * limit (a cycle is still proven by its return; sliding or stuck then
      * stay undecided) */
-    int certify = !(ss_drive_is_pi(&c->drive) && c->drive.torque_limit > 0.0);
+    int certify = !ss_drive_limited(&c->drive);
     ss_chain_hooks hooks = {on_switch, &v, certify, NULL, NULL, NULL};
     ss_chain_summary sum;
     st = ss_chain_run_hooked(c, &o, accumulate, &v, &hooks, &sum, err);

@@ -930,14 +930,21 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
                       : strcmp(model, "distributed") == 0 ? SS_STRING_DISTRIBUTED
                                                           : SS_STRING_PENDULUM;
     if (p->string_model == SS_STRING_PENDULUM &&
-        (global(cfg, SS_SET_DRIVE_TORQUE_LIMIT)->set || global(cfg, SS_SET_DRIVE_ACCELERATION_LIMIT)->set))
+        (global(cfg, SS_SET_DRIVE_TORQUE_LIMIT)->set || global(cfg, SS_SET_DRIVE_ACCELERATION_LIMIT)->set ||
+         global(cfg, SS_SET_DRIVE_POWER_LIMIT)->set))
     {
-        const char *key = global(cfg, SS_SET_DRIVE_TORQUE_LIMIT)->set ? "drive.torque_limit" : "drive.acceleration_limit";
+        const char *key = global(cfg, SS_SET_DRIVE_TORQUE_LIMIT)->set  ? "drive.torque_limit"
+                          : global(cfg, SS_SET_DRIVE_POWER_LIMIT)->set ? "drive.power_limit"
+                                                                       : "drive.acceleration_limit";
         return ss_error_set(err, SS_ERR_INPUT, key,
                             "%s: the drive's limits act on the lumped string (string.model = lumped, --model lumped); "
                             "the pendulum's table turns at drive.rpm from t = 0",
                             key);
     }
+    if (p->string_model == SS_STRING_DISTRIBUTED && global(cfg, SS_SET_DRIVE_POWER_LIMIT)->set)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.power_limit",
+                            "drive.power_limit acts on the lumped string for now (string.model = lumped, --model "
+                            "lumped)");
     if (p->string_model != SS_STRING_LUMPED && (cfg->n_schedule || global(cfg, SS_SET_RUN_SCHEDULE)->set))
         return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
                             "a schedule ([schedule], run.schedule) acts on the lumped string for now (string.model = "

@@ -153,11 +153,14 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     d->torque_limit = 0.0;
     memset(&d->ztorque, 0, sizeof d->ztorque);
     const int ztorque = strcmp(mode, "ztorque") == 0;
-    if (strcmp(mode, "pi") != 0 && !ztorque && ss_config_is_set(cfg, "drive.torque_limit"))
-        return ss_error_set(err, SS_ERR_INPUT, "drive.torque_limit",
-                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi or ztorque); drive.mode = %s "
-                            "has none",
-                            mode);
+    d->power_limit = 0.0;
+    for (int k = 0; k < 2; k++) {
+        const char *key = k ? "drive.power_limit" : "drive.torque_limit";
+        if (strcmp(mode, "pi") != 0 && !ztorque && ss_config_is_set(cfg, key))
+            return ss_error_set(err, SS_ERR_INPUT, key,
+                                "%s limits a PI drive's motor (drive.mode = pi or ztorque); drive.mode = %s has none",
+                                key, mode);
+    }
     static const char *const ztorque_keys[] = {"drive.ztorque_gain", "drive.ztorque_highpass", "drive.ztorque_lowpass"};
     for (size_t k = 0; k < 3 && !ztorque; k++)
         if (ss_config_is_set(cfg, ztorque_keys[k]))
@@ -224,6 +227,7 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
             return st;
     }
     d->torque_limit = ss_config_value_or(cfg, SS_SET_DRIVE_TORQUE_LIMIT, 0.0);
+    d->power_limit = ss_config_value_or(cfg, SS_SET_DRIVE_POWER_LIMIT, 0.0);
     double a = ss_config_value_or(cfg, SS_SET_DRIVE_IMPEDANCE_FRACTION, 1.0);
     d->kp = kp_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KP, 0.0) : (stiff ? 100.0 : a) * impedance;
     d->ki = ki_set ? ss_config_value_or(cfg, SS_SET_DRIVE_KI, 0.0) : stiff ? d->kp * w : drive_inertia * w * w;
