@@ -246,7 +246,11 @@ static void chain_title(const cli_common *c, const ss_chain *ch, char *out, size
     char source[200], drive[80];
     cli_figures_source(c, source, sizeof source);
     drive_text(&ch->drive, drive, sizeof drive);
-    if (snprintf(out, size, "%s: lumped string, %zu nodes, %s, %s friction%s", source, ch->nodes, drive,
+    char switched[80] = "";
+    if (ch->n_switches)
+        snprintf(switched, sizeof switched, ", %s from %.6g s%s", ss_drive_mode_name(ch->switches[0].drive.mode),
+                 ch->switches[0].t, ch->n_switches > 1 ? " (and later switches)" : "");
+    if (snprintf(out, size, "%s: lumped string, %zu nodes, %s%s, %s friction%s", source, ch->nodes, drive, switched,
                  ss_friction_law_of(&ch->friction)->name, ch->load ? ", scheduled bit load" : "") >= (int)size &&
         size > 4)
         snprintf(out + size - 4, 4, "...");

@@ -14,6 +14,9 @@
  *  - a PI set-point step, the bit held (the string linear): the response is
  *    that of the first set point plus that of the step's size started at
  *    the step's time (superposition);
+ *  - drive.mode switches: the same PI again changes nothing (bumpless),
+ *    ZTorque at t = 0 is drive.mode = ztorque, switched on later the motor
+ *    torque does not jump and the stiff PI's stick-slip ends;
  *  - the exact path and the verdict refuse a load over time.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -30,7 +33,7 @@ static const double rpm = 2.0 * 3.14159265358979323846 / 60.0;
 
 typedef struct rows {
     size_t n;
-    ss_chain_sample s[20000];
+    ss_chain_sample s[160000];
 } rows;
 
 static int keep(void *user, const ss_chain_sample *s)
@@ -272,11 +275,84 @@ static void test_set_point_step_superposes(void)
     ss_config_free(&size);
 }
 
+/* drive.mode switches: a switch to the same PI changes nothing (the
+ * integral is set to what it was: bumpless), one at t = 0 is the config's
+ * own mode, the motor torque does not jump where ZTorque is switched on,
+ * and ZTorque switched on in a stiff PI's stick-slip ends it. */
+static void test_mode_switches(void)
+{
+    char base[2048], text[2300];
+    snprintf(base, sizeof base, "%s", paper_pi);
+    char *mu = strstr(base, "mu_s = 0.85");
+    memcpy(mu, "mu_s = 0.75", 11);
+    char *speed = strstr(base, "rpm = 100");
+    memcpy(speed, "rpm =  60", 9);
+    strcat(base, "tuning = stiff\n");
+    static rows a, b;
+    ss_error err;
+    /* the same PI again at 7.0005 s */
+    snprintf(text, sizeof text, "%s[schedule]\n7.0005 s = drive.mode pi\n", base);
+    ss_config *same = from_text(text), *plain = from_text(base);
+    CHECK(run(same, 20.0, 0.01, &a, &err) == SS_OK, "%s", err.message);
+    CHECK(run(plain, 20.0, 0.01, &b, &err) == SS_OK, "%s", err.message);
+    double worst = 0.0, scale = 0.0;
+    CHECK(a.n == b.n, "the same rows (%zu, %zu)", a.n, b.n);
+    for (size_t i = 0; i < a.n && i < b.n; i++) {
+        worst = fmax(worst, fabs(a.s[i].drive_torque - b.s[i].drive_torque));
+        scale = fmax(scale, fabs(b.s[i].drive_torque));
+    }
+    CHECK(worst <= 1e-6 * scale, "a switch to the same PI changes nothing: %.3g of %.6g N m", worst, scale);
+    /* ZTorque from t = 0 by the schedule is drive.mode = ztorque */
+    snprintf(text, sizeof text, "%s[schedule]\n0 s = drive.mode ztorque\n", base);
+    ss_config *at0 = from_text(text), *zt = from_text(base);
+    CHECK(ss_config_set(zt, "drive.mode", "ztorque", &err) == SS_OK, "%s", err.message);
+    CHECK(run(at0, 20.0, 0.01, &a, &err) == SS_OK, "%s", err.message);
+    CHECK(run(zt, 20.0, 0.01, &b, &err) == SS_OK, "%s", err.message);
+    worst = 0.0;
+    /* the schedule runs CVODE, drive.mode = ztorque the exact path: CVODE's accuracy */
+    for (size_t i = 0; i < a.n && i < b.n; i++)
+        if (!a.s[i].event && !b.s[i].event && a.s[i].t == b.s[i].t)
+            worst = fmax(worst, fabs(a.s[i].bit_speed - b.s[i].bit_speed));
+    CHECK(worst <= 1e-6, "a switch to ZTorque at t = 0 is drive.mode = ztorque: %.3g rad/s", worst);
+    /* ZTorque switched on at 60.0005 s: no jump of the motor torque, and the stick-slip ends */
+    snprintf(text, sizeof text, "%s[schedule]\n60.0005 s = drive.mode ztorque\n", base);
+    ss_config *on = from_text(text);
+    CHECK(run(on, 150.0, 0.001, &a, &err) == SS_OK, "%s", err.message);
+    int stuck_late = 0, stuck_early = 0;
+    for (size_t i = 0; i < a.n; i++) {
+        stuck_early |= a.s[i].t < 60.0 && a.s[i].phase == SS_PHASE_STICK;
+        stuck_late |= a.s[i].t > 100.0 && a.s[i].phase == SS_PHASE_STICK;
+    }
+    /* the motor torque 1 ns before the switch and 1 ns after it (the step API) */
+    ss_sim *sim = NULL;
+    CHECK(ss_sim_create(on, 0, &sim, &err) == SS_OK, "%s", err.message);
+    ss_sim_input in = {SS_SIM_BUILT_IN, 0.0};
+    ss_chain_sample before, after;
+    CHECK(sim && ss_sim_advance(sim, 60.0005 - 1e-9, &in, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    if (sim)
+        ss_sim_sample(sim, &before);
+    CHECK(sim && ss_sim_advance(sim, 60.0005 + 1e-9, &in, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    if (sim)
+        ss_sim_sample(sim, &after);
+    CHECK(fabs(after.drive_torque - before.drive_torque) <= 1e-3, "bumpless: the motor torque %.9g then %.9g N m",
+          before.drive_torque, after.drive_torque);
+    ss_sim_free(&sim);
+    CHECK(stuck_early && !stuck_late, "stick-slip before ZTorque, none 40 s after it (%d %d)", stuck_early, stuck_late);
+    CHECK(a.n > 0 && fabs(a.s[a.n - 1].bit_speed - 60 * rpm) <= 1e-3 * 60 * rpm, "the bit at the set point: %g",
+          a.n ? a.s[a.n - 1].bit_speed : NAN);
+    ss_config_free(&same);
+    ss_config_free(&plain);
+    ss_config_free(&at0);
+    ss_config_free(&zt);
+    ss_config_free(&on);
+}
+
 int main(void)
 {
     test_profiles();
     test_breakaway_under_a_wob_schedule();
     test_off_bottom_oscillator();
     test_set_point_step_superposes();
+    test_mode_switches();
     return check_report("test_schedule");
 }

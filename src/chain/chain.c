@@ -37,6 +37,7 @@ void ss_chain_free(ss_chain **chain)
     free((*chain)->inertia);
     ss_speed_profile_free(&(*chain)->speed_profile);
     ss_speed_profile_free(&(*chain)->load);
+    free((*chain)->switches);
     free(*chain);
     *chain = NULL;
 }
@@ -118,6 +119,23 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
     }
     if (st)
         return st;
+    for (size_t k = 0; k < c->n_switches; k++) {
+        const ss_drive_switch *w = &c->switches[k];
+        const ss_drive *d = &w->drive;
+        if (!(w->t > (k ? c->switches[k - 1].t : 0.0)) || !isfinite(w->t))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "the drive's switch %zu at t = %g s: times must be "
+                                "finite, > 0 and increasing", k + 1, w->t);
+        if (d->mode != SS_DRIVE_SPEED && !ss_drive_is_pi(d))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "the drive's switch %zu: to speed, pi or ztorque only",
+                                k + 1);
+        if (ss_drive_has_filters(d) != ss_drive_has_filters(&c->drive) || !(d->kp >= 0.0) || !(d->ki >= 0.0) ||
+            !isfinite(d->kp) || !isfinite(d->ki) || d->profile != c->drive.profile || d->speed != c->drive.speed)
+            return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "the drive's switch %zu: its gains must be finite and "
+                                ">= 0, its filters, speed and profile the chain's drive's", k + 1);
+        if (ss_drive_is_pi(d) && !(c->inertia[0] > 0.0))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.inertia", "the drive's switch %zu to a PI needs the drive's "
+                                "inertia (> 0)", k + 1);
+    }
     if (c->load) {
         st = ss_speed_profile_check(c->load, "bit.wob", err);
         for (size_t i = 0; !st && i < c->load->n; i++)

@@ -108,7 +108,9 @@
 typedef struct cv_run {
     const ss_chain *c; /* the run's chain: `view` */
     ss_chain view;     /* the caller's, its PI set point following a schedule (drive.profile) */
-    int mode;        /* the caller's drive mode (view's is TORQUE at a torque limit) */
+    int mode;        /* the drive's mode in force (view's is TORQUE at a torque limit) */
+    ss_drive base;   /* the drive in force: the caller's, or the last switch's (ss_chain.switches) */
+    size_t next_switch; /* the first of the chain's switches still to come */
     size_t lead;     /* CVODE's places before z: 2 with ZTorque's filters (x_h at 0, x_l at 1), else 0 */
     int phase;       /* enum ss_phase of the integration in progress */
     double slope;    /* a measured drive speed: its slope on the piece in progress, rad/s^2 (else 0) */
@@ -183,7 +185,8 @@ static double cv_next_stop(const cv_run *r, const ss_speed_profile *profile, dou
 {
     double a = profile ? ss_speed_profile_next(profile, t) : INFINITY;
     double b = r->view.load ? ss_speed_profile_next(r->view.load, t) : INFINITY;
-    return fmin(a, b);
+    double s = r->next_switch < r->view.n_switches ? r->view.switches[r->next_switch].t : INFINITY;
+    return fmin(fmin(a, b), s);
 }
 
 static double cv_friction(const cv_run *r, const double *y)
@@ -496,11 +499,55 @@ static int cv_set_directions(void *mem, const cv_run *r, int phase)
 
 /* The drive of the run's view for saturation state sat: the PI itself, or
  * a torque drive at +-limit (its integral then stands still). */
-static void cv_saturate(cv_run *r, const ss_chain *c, int sat, const double *ys)
+static void cv_saturate(cv_run *r, int sat, const double *ys)
 {
     r->sat = sat;
-    r->view.drive.mode = sat ? SS_DRIVE_TORQUE : c->drive.mode;
-    r->view.drive.torque = sat ? sat * cv_limit(r, ys[SS_CHAIN_SPEED(c, 0)], NULL) : c->drive.torque;
+    r->view.drive.mode = sat ? SS_DRIVE_TORQUE : r->base.mode;
+    r->view.drive.torque = sat ? sat * cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], NULL) : r->base.torque;
+}
+
+/* A limited drive starting (or switched on) at time t in state ys: at its
+ * limit already if the PI's output is beyond it, or on it (a run resumed
+ * at the limit, the step API's) with the PI's own dynamics pushing
+ * outwards. */
+static void cv_enter_limit(cv_run *r, double t, const double *ys)
+{
+    double u = cv_pi_output(r, t, ys), lim = cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], NULL);
+    double tie = 1e-12 * lim;
+    int sat = 0;
+    for (int side = 1; side >= -1 && !sat; side -= 2) {
+        if (side * u > lim + tie) {
+            sat = side;
+        } else if (side * u >= lim - tie) {
+            r->sat = side;
+            sat = side * cv_pi_drift(r, t, ys) > 0.0 ? side : 0;
+            r->sat = 0;
+        }
+    }
+    cv_saturate(r, sat, ys);
+}
+
+/* The chain's next switch, at time t, on CVODE's vector y: the drive from
+ * then on; a PI's integral set so that the motor torque goes on as it was
+ * (bumpless), a speed drive's node put at its speed. */
+static void cv_switch(cv_run *r, double t, double *y)
+{
+    const ss_drive_switch *w = &r->view.switches[r->next_switch++];
+    double torque = ss_chain_motor_torque(r->c, cv_shared(r, y)); /* the motor's, before */
+    r->base = w->drive;
+    r->mode = w->drive.mode;
+    r->sat = 0;
+    r->view.drive = w->drive;
+    if (w->drive.mode == SS_DRIVE_SPEED) {
+        y[CV_SPEED(0)] = ss_drive_set_point(&w->drive, t);
+        return;
+    }
+    const double *ys = cv_shared(r, y);
+    if (w->drive.ki > 0.0)
+        y[CV_INTEGRAL] =
+            (torque - w->drive.kp * (cv_reference(r, t, ys) - ys[SS_CHAIN_SPEED(r->c, 0)])) / w->drive.ki;
+    if (ss_drive_limited(&w->drive))
+        cv_enter_limit(r, t, cv_shared(r, y));
 }
 
 /* The rock's torque on the bit in `phase` at state y. */
@@ -543,8 +590,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const double duration = o->duration, dt = o->dt;
     const size_t lead = ss_drive_has_filters(&c->drive) ? 2 : 0;
     const sunindextype band = lead ? CV_BANDWIDTH_FILTERS : CV_BANDWIDTH;
-    cv_run run = {NULL, *c, c->drive.mode, lead, SS_PHASE_STICK, 0.0, 0, 2, lead + 2 * c->nodes - 1, rtol, atol, 0.0,
-                  0.0, 0.0, 0.0, NULL, NULL, NULL, ""};
+    cv_run run = {NULL, *c, c->drive.mode, c->drive, 0, lead, SS_PHASE_STICK, 0.0, 0, 2, lead + 2 * c->nodes - 1,
+                  rtol, atol, 0.0, 0.0, 0.0, 0.0, NULL, NULL, NULL, ""};
     run.c = &run.view;
     const cv_run *r = &run; /* for the CV_ places */
     SUNContext ctx = NULL;
@@ -593,26 +640,21 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     }
     for (size_t p = 0; p < n; p++)
         y[p] = run.ys[run.perm[p]];
-    /* A PI with a torque limit: two more roots, and the motor at its limit
-     * already if the output starts beyond it. */
-    if (ss_drive_limited(&c->drive)) {
-        run.n_roots = 4;
-        /* beyond the limit, or on it (a run resumed at the limit, the step
-         * API's) with the PI's own dynamics pushing outwards: at it */
-        double u = cv_pi_output(&run, t, run.ys), lim = cv_limit(&run, run.ys[SS_CHAIN_SPEED(c, 0)], NULL);
-        double tie = 1e-12 * lim;
-        int sat = 0;
-        for (int side = 1; side >= -1 && !sat; side -= 2) {
-            if (side * u > lim + tie) {
-                sat = side;
-            } else if (side * u >= lim - tie) {
-                run.sat = side;
-                sat = side * cv_pi_drift(&run, t, run.ys) > 0.0 ? side : 0;
-                run.sat = 0;
-            }
-        }
-        cv_saturate(&run, c, sat, run.ys);
+    /* A run resumed after some of the drive's switches: the last of them in force. */
+    while (run.next_switch < c->n_switches && c->switches[run.next_switch].t <= t) {
+        run.base = c->switches[run.next_switch++].drive;
+        run.mode = run.base.mode;
+        run.view.drive = run.base;
     }
+    /* A PI with a torque limit (now or after a switch): two more roots,
+     * and the motor at its limit already if the output starts beyond it. */
+    int limited = ss_drive_limited(&c->drive);
+    for (size_t k = 0; k < c->n_switches; k++)
+        limited |= ss_drive_limited(&c->switches[k].drive);
+    if (limited)
+        run.n_roots = 4;
+    if (ss_drive_limited(&run.base))
+        cv_enter_limit(&run, t, run.ys);
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
         CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
         CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
@@ -627,8 +669,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
      * a stop at its end, where CVODE restarts on the next piece; a PI's
      * scheduled set point: the same stops (its slope changes there). */
     const ss_speed_profile *profile = c->drive.mode == SS_DRIVE_TORQUE ? NULL : c->drive.profile;
-    const int measured = profile && c->drive.mode == SS_DRIVE_SPEED;
-    const int stops = profile || c->load; /* and the bit's load: its points */
+#define CV_MEASURED (profile && run.base.mode == SS_DRIVE_SPEED) /* w_0 follows the profile now */
+    const int stops = profile || c->load || c->n_switches; /* and the bit's load, the drive's switches */
     /* after the last point, a stop beyond the run's end (SUNDIALS 6.4 has
      * no CVodeClearStopTime, and keeps a stop time it has returned at) */
     const double no_stop = 2.0 * duration + 1.0;
@@ -636,7 +678,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     if (stops) {
         if (profile)
             ss_speed_profile_at(profile, t, &run.slope);
-        if (!measured)
+        if (!CV_MEASURED)
             run.slope = 0.0;
         knot = cv_next_stop(&run, profile, t);
         if (CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS) {
@@ -720,7 +762,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         else if ((run.sat > 0 && found[2] < 0) || (run.sat < 0 && found[3] > 0))
             sat = 0;
         if (sat != run.sat) {
-            cv_saturate(&run, c, sat, cv_shared(&run, y));
+            cv_saturate(&run, sat, cv_shared(&run, y));
             if (!found[0] && !found[1]) {
                 steps_before += steps_now;
                 steps_now = 0;
@@ -738,12 +780,17 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             /* the end of a piece of the measured speed (w_0 on its point
              * exactly, the next piece's slope), of the set point's or of
              * the load's: a restart */
+            t = knot;
+            int switched = 0;
+            while (run.next_switch < c->n_switches && c->switches[run.next_switch].t <= t) {
+                cv_switch(&run, t, y); /* the drive from now on */
+                switched = 1;
+            }
             double w = profile ? ss_speed_profile_at(profile, knot, &run.slope) : 0.0;
-            if (measured)
+            if (CV_MEASURED)
                 y[CV_SPEED(0)] = w;
             else
                 run.slope = 0.0;
-            t = knot;
             knot = cv_next_stop(&run, profile, knot);
             steps_before += steps_now;
             steps_now = 0;
@@ -753,7 +800,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                                   run.msg[0] ? run.msg : "(no message)");
                 goto done;
             }
-            if (c->load && run.phase == SS_PHASE_STICK) {
+            if ((c->load || switched) && run.phase == SS_PHASE_STICK) {
                 cv_load_at(&run, t);
                 broke = ss_chain_stick_decision(run.c, cv_shared(&run, y)) != SS_PHASE_STICK;
             }
@@ -838,6 +885,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         }
     }
 
+#undef CV_MEASURED
 done:
     if (hooks && hooks->end_state && yv && (st == SS_OK || st == SS_STOPPED)) {
         memcpy(hooks->end_state, cv_shared(&run, N_VGetArrayPointer(yv)), n * sizeof *hooks->end_state);

@@ -1066,7 +1066,7 @@ int ss_chain_exact_applies(const ss_chain *c)
     /* a measured drive speed changes the forcing at every point: CVODE's */
     /* and a PI at its torque limit is a phase of another kind: CVODE's too */
     /* so is a bit's load over time (a schedule's) */
-    return ss_friction_law_of(&c->friction)->speed_dependent == 0 && !c->load &&
+    return ss_friction_law_of(&c->friction)->speed_dependent == 0 && !c->load && !c->n_switches &&
            (c->drive.mode == SS_DRIVE_TORQUE || !c->drive.profile) &&
            !ss_drive_limited(&c->drive);
 }

@@ -29,6 +29,9 @@ int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_erro
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
                             "solver.method = exact: a PI at its torque limit (drive.torque_limit, drive.power_limit) runs "
                             "on cvode (or auto)");
+    if (o->method == SS_METHOD_EXACT && c->n_switches)
+        return ss_error_set(err, SS_ERR_INPUT, "solver.method",
+                            "solver.method = exact: a schedule of the drive's mode runs on cvode (or auto)");
     if (o->method == SS_METHOD_EXACT && c->load)
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
                             "solver.method = exact: a schedule of the bit's load (bit.wob, bit.on_bottom) runs on cvode "

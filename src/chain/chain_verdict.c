@@ -103,9 +103,9 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
         return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
                             "drive.speed_file (or a drive.rpm schedule): a speed over time has no limit cycle to prove; "
                             "measure a window instead (run.duration, run.settle) or simulate");
-    if (c->load)
+    if (c->load || c->n_switches)
         return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
-                            "run.schedule: a bit's load over time has no limit cycle to prove; measure a window instead "
+                            "run.schedule: a bit's load or a drive over time has no limit cycle to prove; measure a window instead "
                             "(run.duration, run.settle) or simulate");
     ss_chain_options o = *opts;
     o.duration = vo->max_duration;

@@ -144,10 +144,14 @@ static int chain_first_mode(void *ctx, double *w1, ss_error *err)
     return st;
 }
 
-int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
-                    int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, ss_drive *d, ss_error *err)
+/* The drive of mode `mode` under cfg's keys: the config's own mode (own =
+ * 1: every key must fit it), or a mode a schedule switches to (own = 0:
+ * the limits and ZTorque's keys may be the other mode's, and ZTorque's
+ * inner loop is the stiff PI whatever drive.tuning says for the PI). */
+static int drive_of(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
+                    int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, const char *mode, int own,
+                    ss_drive *d, ss_error *err)
 {
-    const char *mode = ss_config_name(cfg, SS_SET_DRIVE_MODE);
     d->speed = p->table_speed;
     d->profile = NULL;
     d->torque_limit = 0.0;
@@ -156,13 +160,13 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     d->power_limit = 0.0;
     for (int k = 0; k < 2; k++) {
         const char *key = k ? "drive.power_limit" : "drive.torque_limit";
-        if (strcmp(mode, "pi") != 0 && !ztorque && ss_config_is_set(cfg, key))
+        if (own && strcmp(mode, "pi") != 0 && !ztorque && ss_config_is_set(cfg, key))
             return ss_error_set(err, SS_ERR_INPUT, key,
                                 "%s limits a PI drive's motor (drive.mode = pi or ztorque); drive.mode = %s has none",
                                 key, mode);
     }
     static const char *const ztorque_keys[] = {"drive.ztorque_gain", "drive.ztorque_highpass", "drive.ztorque_lowpass"};
-    for (size_t k = 0; k < 3 && !ztorque; k++)
+    for (size_t k = 0; k < 3 && !ztorque && own; k++)
         if (ss_config_is_set(cfg, ztorque_keys[k]))
             return ss_error_set(err, SS_ERR_INPUT, ztorque_keys[k],
                                 "%s sets ZTorque's filters (drive.mode = ztorque); drive.mode = %s has none",
@@ -195,13 +199,15 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     int kp_set = ss_config_is_set(cfg, "drive.kp"), ki_set = ss_config_is_set(cfg, "drive.ki");
     const char *tuning = ss_config_name(cfg, SS_SET_DRIVE_TUNING);
     /* ZTorque's inner speed loop is the stiff PI (docs/control.md, section 6) */
-    if (ztorque && ss_config_is_set(cfg, "drive.tuning") && strcmp(tuning, "stiff") != 0)
+    if (own && ztorque && ss_config_is_set(cfg, "drive.tuning") && strcmp(tuning, "stiff") != 0)
         return ss_error_set(err, SS_ERR_INPUT, "drive.tuning",
                             "drive.tuning = %s with drive.mode = ztorque: its inner speed loop is stiff (drive.tuning "
                             "= stiff, or drive.kp and drive.ki)",
                             tuning);
     int stiff = ztorque || strcmp(tuning, "stiff") == 0;
     int f_set = ss_config_is_set(cfg, "drive.tune_frequency"), a_set = ss_config_is_set(cfg, "drive.impedance_fraction");
+    if (!own && ztorque) /* the soft keys are the scheduled PI's */
+        f_set = a_set = 0;
     /* the soft keys tune what the gains given leave to tune, and only soft ones */
     if ((f_set || a_set) && (stiff || (kp_set && ki_set)))
         return ss_error_set(err, SS_ERR_INPUT, f_set ? "drive.tune_frequency" : "drive.impedance_fraction",
@@ -240,6 +246,13 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
     return SS_OK;
 }
 
+int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
+                    int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, ss_drive *d, ss_error *err)
+{
+    return drive_of(cfg, p, impedance, drive_inertia, first_mode, ctx, ss_config_name(cfg, SS_SET_DRIVE_MODE), 1, d,
+                    err);
+}
+
 static int set_friction(const ss_config *cfg, const ss_params *p, size_t i, ss_chain *ch, ss_error *err)
 {
     ss_friction *f = &ch->friction;
@@ -275,27 +288,62 @@ static int attach_speed_file(const ss_config *cfg, ss_chain *ch, ss_error *err)
 
 /* The schedule (run.schedule, [schedule]; src/config/config_schedule.c):
  * the drive's speed over time becomes the chain's speed profile, the bit's
- * load over time its load; without one, bit.on_bottom = false takes the
- * bit's friction away for the whole run. */
-static int apply_schedule(const ss_config *cfg, const ss_params *p, ss_chain *ch, ss_error *err)
+ * load over time its load, its drive.mode rows the chain's switches (each
+ * mode's drive by the config's keys; when one is ZTorque every drive of
+ * the run carries its filters, which then run from t = 0); without a load,
+ * bit.on_bottom = false takes the bit's friction away for the whole run. */
+static int apply_schedule(const ss_config *cfg, const ss_params *p, double impedance, ss_chain *ch, ss_error *err)
 {
+    ss_schedule_row *rows = NULL;
+    size_t n = 0, n_modes = 0;
     ss_speed_profile *speed = NULL, *load = NULL;
-    int st = ss_config_schedule_profiles(cfg, p, ch->drive.speed, &speed, &load, err);
-    if (st)
-        return st;
-    if (speed && ch->speed_profile)
+    int st = ss_config_schedule_all(cfg, &rows, &n, err);
+    if (!st)
+        st = ss_config_schedule_profiles(cfg, rows, n, p, ch->drive.speed, &speed, &load, err);
+    for (size_t i = 0; !st && i < n; i++)
+        n_modes += rows[i].id == SS_SET_DRIVE_MODE;
+    if (!st && speed && ch->speed_profile)
         st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
                           "a drive.rpm schedule (run.schedule, [schedule]) and drive.speed_file both give the drive's "
                           "speed over time: give one");
-    else if (speed && ch->drive.mode == SS_DRIVE_TORQUE)
+    else if (!st && (speed || n_modes) && ch->drive.mode == SS_DRIVE_TORQUE)
         st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
-                          "a drive.rpm schedule (run.schedule, [schedule]) changes a speed or a set point; a torque "
-                          "drive (drive.mode = torque) has none");
+                          "a drive.rpm or drive.mode schedule (run.schedule, [schedule]) changes a speed, a set point or "
+                          "a speed loop; a torque drive (drive.mode = torque) has none");
+    if (!st && n_modes && !(ch->switches = calloc(n_modes, sizeof *ch->switches)))
+        st = ss_error_set(err, SS_ERR_NOMEM, "run.schedule", "out of memory");
+    static const char *const names[] = {[SS_DRIVE_SPEED] = "speed", [SS_DRIVE_PI] = "pi", [SS_DRIVE_ZTORQUE] = "ztorque"};
+    ss_ztorque filters = ch->drive.ztorque;
+    for (size_t i = 0; !st && i < n; i++) {
+        if (rows[i].id != SS_SET_DRIVE_MODE)
+            continue;
+        ss_drive d;
+        st = drive_of(cfg, p, impedance, ch->inertia[0], chain_first_mode, ch, names[(int)rows[i].value], 0, &d, err);
+        if (st)
+            break;
+        if (d.mode == SS_DRIVE_ZTORQUE)
+            filters = d.ztorque;
+        if (rows[i].t == 0.0) { /* where the run starts */
+            ch->drive.mode = d.mode;
+            ch->drive.kp = d.kp;
+            ch->drive.ki = d.ki;
+            ch->drive.torque_limit = d.torque_limit;
+            ch->drive.power_limit = d.power_limit;
+            continue;
+        }
+        ch->switches[ch->n_switches].t = rows[i].t;
+        ch->switches[ch->n_switches++].drive = d;
+    }
+    free(rows);
     if (st) {
         ss_speed_profile_free(&speed);
         ss_speed_profile_free(&load);
         return st;
     }
+    /* one state layout for the whole run: every drive with the filters, if any has them */
+    ch->drive.ztorque = filters;
+    for (size_t k = 0; k < ch->n_switches; k++)
+        ch->switches[k].drive.ztorque = filters;
     if (speed) {
         ch->speed_profile = speed;
         ch->drive.profile = speed;
@@ -351,9 +399,13 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
     if (!st && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE))
         st = attach_speed_file(cfg, ch, err);
     if (!st)
-        st = apply_schedule(cfg, &p, ch, err);
+        st = apply_schedule(cfg, &p, impedance, ch, err);
     if (!st && ss_config_is_set(cfg, "drive.acceleration_limit"))
         st = slew_limit(cfg, ch, err);
+    for (size_t k = 0; !st && k < ch->n_switches; k++) { /* the switches follow the chain's speed */
+        ch->switches[k].drive.speed = ch->drive.speed;
+        ch->switches[k].drive.profile = ch->drive.profile;
+    }
     if (!st)
         st = ss_chain_check(ch, err);
     if (st) {

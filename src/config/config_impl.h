@@ -28,8 +28,9 @@ void ss_config_each_number(const ss_config *cfg, ss_config_number_fn fn, void *u
 const char *ss_config_text(const ss_config *cfg, size_t id);
 
 /* A row of a schedule (docs/control.md, section 7): at time t, key `id`
- * (SS_SET_DRIVE_RPM, SS_SET_BIT_WOB, SS_SET_BIT_ON_BOTTOM; enum
- * ss_setting_id) goes to `value` (in the key's unit; on_bottom 1 or 0),
+ * (SS_SET_DRIVE_RPM, SS_SET_BIT_WOB, SS_SET_BIT_ON_BOTTOM,
+ * SS_SET_DRIVE_MODE; enum ss_setting_id) goes to `value` (in the key's
+ * unit; on_bottom 1 or 0; the mode an enum ss_drive_mode),
  * linearly over `ramp` s (0: at once). */
 typedef struct ss_schedule_row {
     double t, value, ramp;
@@ -48,12 +49,14 @@ int ss_config_schedule_line(ss_config *cfg, const char *time, const char *change
 /* Every row of the config's schedule, [schedule] then run.schedule's file,
  * sorted by time (stable); *rows malloc'd (NULL when none). */
 int ss_config_schedule_all(const ss_config *cfg, ss_schedule_row **rows, size_t *n, ss_error *err);
-/* What the schedule makes of a lumped string: the drive's speed over time
- * from speed0 (rad/s) and the bit's load factor over time (NULL: no
- * change of it is scheduled); free them with ss_speed_profile_free. */
+/* What the rows (ss_config_schedule_all's) make of a lumped string: the
+ * drive's speed over time from speed0 (rad/s) and the bit's load factor
+ * over time (NULL: no change of it is scheduled); free them with
+ * ss_speed_profile_free. drive.mode rows are the caller's. */
 struct ss_speed_profile;
-int ss_config_schedule_profiles(const ss_config *cfg, const ss_params *p, double speed0,
-                                struct ss_speed_profile **speed, struct ss_speed_profile **load, ss_error *err);
+int ss_config_schedule_profiles(const ss_config *cfg, const ss_schedule_row *rows, size_t n, const ss_params *p,
+                                double speed0, struct ss_speed_profile **speed, struct ss_speed_profile **load,
+                                ss_error *err);
 
 /* The top drive of the config (drive.mode, drive.rpm, drive.torque, the PI
  * gains or their tuning) for any string model: impedance is Z of the top

@@ -2,7 +2,8 @@
  * A schedule of changes over a run (issue 13, docs/control.md section 7):
  * the INI's [schedule] lines "TIME = KEY VALUE [over RAMP]" and the CSV of
  * run.schedule (columns time, key, value and, optionally, ramp), each a
- * change of drive.rpm, bit.wob or bit.on_bottom at a time, at once or
+ * change of drive.rpm, bit.wob, bit.on_bottom or drive.mode (speed, pi,
+ * ztorque: the chain's drive switches, src/config/config_chain.c) at a time, at once or
  * linearly over a ramp (a change that comes while a ramp is under way
  * starts from where the ramp has got to); and what they make of a lumped
  * string: the drive's speed over time (a PI's set point, a speed drive's
@@ -21,6 +22,7 @@
 #include "config/settings.h"
 #include "core/error.h"
 #include "stickslip/core/number.h"
+#include "stickslip/model/drive.h"
 #include "stickslip/model/speed_profile.h"
 #include "units/unit_columns.h"
 #include "units/units.h"
@@ -36,6 +38,7 @@ static const struct scheduled {
     {"drive.rpm", SS_SET_DRIVE_RPM, 1},
     {"bit.wob", SS_SET_BIT_WOB, 1},
     {"bit.on_bottom", SS_SET_BIT_ON_BOTTOM, 0},
+    {"drive.mode", SS_SET_DRIVE_MODE, 0},
 };
 
 static const struct scheduled *scheduled_key(const char *key)
@@ -77,8 +80,9 @@ static int make_row(const char *key, const char *value, double t, double ramp, i
     const struct scheduled *k = scheduled_key(key);
     if (!k)
         return ss_error_set(err, SS_ERR_INPUT, SCHEDULE_KEY,
-                            "schedule: '%.40s' at t = %g s: a schedule changes drive.rpm, bit.wob or bit.on_bottom", key,
-                            t);
+                            "schedule: '%.40s' at t = %g s: a schedule changes drive.rpm, drive.mode, bit.wob or "
+                            "bit.on_bottom",
+                            key, t);
     if (ramp_given && !k->ramps)
         return ss_error_set(err, SS_ERR_INPUT, SCHEDULE_KEY, "schedule: %s at t = %g s changes at once (no ramp)", key,
                             t);
@@ -91,6 +95,20 @@ static int make_row(const char *key, const char *value, double t, double ramp, i
                                 "schedule: bit.on_bottom = '%.40s' at t = %g s: must be true or false", value, t);
         row->value = strcmp(value, "true") == 0;
         return SS_OK;
+    }
+    if (k->id == SS_SET_DRIVE_MODE) {
+        static const struct {
+            const char *name;
+            int mode;
+        } modes[] = {{"speed", SS_DRIVE_SPEED}, {"pi", SS_DRIVE_PI}, {"ztorque", SS_DRIVE_ZTORQUE}};
+        for (size_t m = 0; m < sizeof modes / sizeof modes[0]; m++)
+            if (strcmp(value, modes[m].name) == 0) {
+                row->value = modes[m].mode;
+                return SS_OK;
+            }
+        return ss_error_set(err, SS_ERR_INPUT, SCHEDULE_KEY,
+                            "schedule: drive.mode = '%.40s' at t = %g s: a schedule switches to speed, pi or ztorque",
+                            value, t);
     }
     int st = ss_config_quantity(key, value, &row->value, err);
     if (st)
@@ -372,14 +390,12 @@ static int has_key(const ss_schedule_row *rows, size_t n, size_t id)
     return 0;
 }
 
-int ss_config_schedule_profiles(const ss_config *cfg, const ss_params *p, double speed0, ss_speed_profile **speed,
-                                ss_speed_profile **load, ss_error *err)
+int ss_config_schedule_profiles(const ss_config *cfg, const ss_schedule_row *rows, size_t n, const ss_params *p,
+                                double speed0, ss_speed_profile **speed, ss_speed_profile **load, ss_error *err)
 {
     *speed = *load = NULL;
-    ss_schedule_row *rows;
-    size_t n;
-    int st = ss_config_schedule_all(cfg, &rows, &n, err);
-    if (st || !n)
+    int st = SS_OK;
+    if (!n)
         return st;
     knots a = {0}, w = {0}, b = {0}, f = {0};
     int mem = 0;
@@ -423,7 +439,6 @@ done:
         ss_speed_profile_free(speed);
         ss_speed_profile_free(load);
     }
-    free(rows);
     free(a.t), free(a.v), free(w.t), free(w.v), free(b.t), free(b.v), free(f.t), free(f.v);
     return st;
 }

@@ -113,7 +113,7 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
      "lumped and distributed strings: time left out before measuring the cycle"},
     [SS_SET_RUN_SCHEDULE] = {"run", "schedule", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
-     "lumped string: changes of drive.rpm, bit.wob, bit.on_bottom over the run: columns time, key, value, "
+     "lumped string: changes of drive.rpm, drive.mode, bit.wob, bit.on_bottom over the run: columns time, key, value, "
      "ramp (e.g. time[s],key,value,ramp[s] then 5,drive.rpm,120 rpm,10); or [schedule] lines "
      "TIME = KEY VALUE [over RAMP]"},
     [SS_SET_RUN_MAX_DURATION] = {"run", "max_duration", NUM, "s", NUMBER_TEXT(SS_VERDICT_MAX_DURATION), 0.0, 1, "> 0",

@@ -157,11 +157,15 @@ int ss_sim_advance(ss_sim *sim, double t_next, const ss_sim_input *in, ss_chain_
     ss_chain_hooks hooks = {NULL, NULL, 0, NULL, sim->scratch, &phase};
     ss_chain_summary sum = {0};
     ss_drive keep = c->drive;
+    size_t keep_switches = c->n_switches;
     c->drive = d;
+    if (in->command != SS_SIM_BUILT_IN)
+        c->n_switches = 0; /* the caller's command holds over the interval */
     st = ss_chain_options_check(c, &o, err);
     if (!st)
         st = ss_chain_run_cvode(c, &o, fn, user, &sum, &from, &hooks, err);
     c->drive = keep;
+    c->n_switches = keep_switches;
     if (st != SS_OK && st != SS_STOPPED)
         return st;
     /* A stop on the first of a switch's two samples leaves the old phase
@@ -172,6 +176,9 @@ int ss_sim_advance(ss_sim *sim, double t_next, const ss_sim_input *in, ss_chain_
     sim->phase = phase;
     sim->t = st == SS_OK ? t_next : sum.t_end;
     sim->last_drive = d;
+    /* the built-in drive: the last of the schedule's switches by now */
+    for (size_t k = 0; in->command == SS_SIM_BUILT_IN && k < c->n_switches && c->switches[k].t <= sim->t; k++)
+        sim->last_drive = c->switches[k].drive;
     return st;
 }
 

@@ -189,7 +189,7 @@ def configs():
     lumped4 = variant({line_of("model"): "model = kelvin-voigt"}, append="\n[string]\nmodel = lumped\nelements = 4\n")
     for name, lines in {
         "schedule-ok.ini": "5 s = drive.rpm 60 rpm over 2 s\n",
-        "schedule-key.ini": "5 s = drive.mode pi\n",
+        "schedule-key.ini": "5 s = drive.tuning stiff\n",
         "schedule-time.ini": "soon = drive.rpm 60\n",
         "schedule-time-unit.ini": "5 kg = drive.rpm 60\n",
         "schedule-negative-time.ini": "-5 = drive.rpm 60\n",
@@ -200,6 +200,9 @@ def configs():
         "schedule-no-value.ini": "5 s = drive.rpm\n",
         "schedule-on-bottom.ini": "5 s = bit.on_bottom maybe\n",
         "schedule-bad-ramp.ini": "5 s = drive.rpm 60 over a while\n",
+        "schedule-mode.ini": "5 s = drive.mode turbo\n",
+        "schedule-mode-measured.ini": "5 s = drive.mode measured\n",
+        "schedule-pi-no-inertia.ini": "5 s = drive.mode pi\n",
     }.items():
         c[name] = lumped4 + "\n[schedule]\n" + lines
     c["schedule-pendulum.ini"] = variant(append="\n[schedule]\n5 s = drive.rpm 60\n")
@@ -232,7 +235,7 @@ def csvs():
         "speed-hz.csv": "time[s],speed[Hz]\n0,0\n5,1.5\n",
         "schedule-ok.csv": "time[s],key,value,ramp[s]\n0,drive.rpm,0 rpm,\n0,drive.rpm,100 rpm,5\n",
         "schedule-no-key.csv": "time[s],value\n0,100 rpm\n",
-        "schedule-bad-key.csv": "time[s],key,value\n0,drive.mode,pi\n",
+        "schedule-bad-key.csv": "time[s],key,value\n0,drive.tuning,stiff\n",
         "schedule-bad-time.csv": "time[s],key,value\n-1,drive.rpm,60\n",
         "schedule-bad-unit.csv": "time[kg],key,value\n1,drive.rpm,60\n",
         "header-trailing-space.csv": HEADER + " \n" + ROW1 + "\n",

@@ -24,6 +24,15 @@
 extern "C" {
 #endif
 
+/* A switch of the drive at time t (a schedule's drive.mode): from t on the
+ * drive is `drive` (its speed and profile those of the chain's drive), the
+ * PI's integral set so that the motor torque does not jump (bumpless), a
+ * speed drive's node put at its speed. */
+typedef struct ss_drive_switch {
+    double t;
+    ss_drive drive;
+} ss_drive_switch;
+
 /* The string. Arrays are owned by the chain (ss_chain_create). */
 typedef struct ss_chain {
     size_t nodes;           /* n >= 2 */
@@ -38,6 +47,9 @@ typedef struct ss_chain {
     ss_speed_profile *load; /* owned, or NULL: the bit's load over time (a schedule's bit.wob and
                              * bit.on_bottom), the factor on the friction's static and kinetic
                              * torques at time t (values >= 0); CVODE path only */
+    ss_drive_switch *switches; /* owned, [n_switches], times increasing and > 0: the drive's switches
+                                * (a schedule's drive.mode); CVODE path only */
+    size_t n_switches;
 } ss_chain;
 
 /* A chain of `nodes` nodes with every array zeroed; NULL if nodes < 2 or
