@@ -12,6 +12,8 @@
  *  - the exact path, another drive mode and the distributed string refuse it;
  *  - drive.acceleration_limit: a speed drive from rest ramps at the rate to
  *    its speed, to rounding;
+ *  - a PI starting beyond its limit: the integral clamped, no jump of the
+ *    motor torque where it leaves the limit;
  *  - drive.power_limit: the drive node alone at its limit follows the
  *    closed form of a constant torque, then of a constant power
  *    (w_0^2 growing linearly), and T_m w_0 never exceeds the limit.
@@ -239,8 +241,33 @@ static void test_power_limit(void)
     ss_config_free(&cfg);
 }
 
+/* A PI whose output starts beyond its limit (kp Omega = 31 kN m against
+ * 5.5 kN m): its integral is clamped so that the output is the limit, so
+ * it leaves the limit without a jump of the motor torque and comes back to
+ * it as a string winding up against a held bit makes it (the stall). */
+static void test_start_beyond_the_limit(void)
+{
+    ss_config *cfg = pi_config("2.5", "5500");
+    ss_error err;
+    const char *const kv[][2] = {{"string.elements", "50"}, {"drive.kp", "3000"}, {"drive.ki", "3000"}};
+    for (size_t i = 0; i < 3; i++)
+        CHECK(ss_config_set(cfg, kv[i][0], kv[i][1], &err) == SS_OK, "%s", err.message);
+    static watch w;
+    memset(&w, 0, sizeof w);
+    CHECK(run(cfg, 20.0, 0.01, &w, &err) == SS_OK, "%s", err.message);
+    double jump = 0.0;
+    for (size_t i = 1; i < w.n; i++)
+        jump = fmax(jump, fabs(w.s[i].drive_torque - w.s[i - 1].drive_torque));
+    CHECK(w.n > 1000 && w.s[0].drive_torque == 5500.0, "the motor starts at its limit (%g)", w.s[0].drive_torque);
+    CHECK(jump <= 0.05 * 5500.0, "no jump of the motor torque leaving the limit: at most %g N m in 10 ms", jump);
+    CHECK(w.worst <= 5500.0 * (1.0 + 1e-12), "never beyond the limit: %.17g", w.worst);
+    CHECK(fabs(w.last_torque - 5500.0) <= 1e-9 * 5500.0, "stalled at the limit in the end: %g", w.last_torque);
+    ss_config_free(&cfg);
+}
+
 int main(void)
 {
+    test_start_beyond_the_limit();
     test_power_limit();
     test_stall();
     test_limit_in_stick_slip();

@@ -506,25 +506,37 @@ static void cv_saturate(cv_run *r, int sat, const double *ys)
     r->view.drive.torque = sat ? sat * cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], NULL) : r->base.torque;
 }
 
-/* A limited drive starting (or switched on) at time t in state ys: at its
- * limit already if the PI's output is beyond it, or on it (a run resumed
- * at the limit, the step API's) with the PI's own dynamics pushing
- * outwards. */
-static void cv_enter_limit(cv_run *r, double t, const double *ys)
+/* A limited drive starting (or switched on) at time t in CVODE's state y:
+ * at its limit already if the PI's output is beyond it, the integral then
+ * clamped so that the output is the limit (anti-windup: it leaves the
+ * limit without a jump; a P drive, without an integral, leaves it when its
+ * output comes back), or on it (a run resumed at the limit, the step
+ * API's) with the PI's own dynamics pushing outwards. */
+static void cv_enter_limit(cv_run *r, double t, double *y)
 {
-    double u = cv_pi_output(r, t, ys), lim = cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], NULL);
+    const double *ys = cv_shared(r, y);
+    double w0 = ys[SS_CHAIN_SPEED(r->c, 0)];
+    double u = cv_pi_output(r, t, ys), lim = cv_limit(r, w0, NULL);
     double tie = 1e-12 * lim;
     int sat = 0;
     for (int side = 1; side >= -1 && !sat; side -= 2) {
         if (side * u > lim + tie) {
             sat = side;
+            if (r->view.drive.ki > 0.0) {
+                y[CV_INTEGRAL] = (side * lim - r->view.drive.kp * (cv_reference(r, t, ys) - w0)) / r->view.drive.ki;
+                ys = cv_shared(r, y);
+                /* on the limit now: at it only while the PI would push outwards */
+                r->sat = side;
+                sat = side * cv_pi_drift(r, t, ys) > 0.0 ? side : 0;
+                r->sat = 0;
+            }
         } else if (side * u >= lim - tie) {
             r->sat = side;
             sat = side * cv_pi_drift(r, t, ys) > 0.0 ? side : 0;
             r->sat = 0;
         }
     }
-    cv_saturate(r, sat, ys);
+    cv_saturate(r, sat, cv_shared(r, y));
 }
 
 /* The chain's next switch, at time t, on CVODE's vector y: the drive from
@@ -547,7 +559,7 @@ static void cv_switch(cv_run *r, double t, double *y)
         y[CV_INTEGRAL] =
             (torque - w->drive.kp * (cv_reference(r, t, ys) - ys[SS_CHAIN_SPEED(r->c, 0)])) / w->drive.ki;
     if (ss_drive_limited(&w->drive))
-        cv_enter_limit(r, t, cv_shared(r, y));
+        cv_enter_limit(r, t, y);
 }
 
 /* The rock's torque on the bit in `phase` at state y. */
@@ -654,7 +666,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     if (limited)
         run.n_roots = 4;
     if (ss_drive_limited(&run.base))
-        cv_enter_limit(&run, t, run.ys);
+        cv_enter_limit(&run, t, y);
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
         CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
         CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
@@ -763,7 +775,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             sat = 0;
         if (sat != run.sat) {
             cv_saturate(&run, sat, cv_shared(&run, y));
-            if (!found[0] && !found[1]) {
+            /* (at a point of a profile too: its restart below, with the next stop) */
+            if (!found[0] && !found[1] && !(stops && t >= knot)) {
                 steps_before += steps_now;
                 steps_now = 0;
                 if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, run.phase) != CV_SUCCESS ||
