@@ -94,6 +94,7 @@ set(STICKSLIP_SOURCES
   src/chain/verdict_ring.c
   src/distributed/dstring.c
   src/distributed/dstring_analysis.c
+  src/distributed/dstring_drive.c
   src/distributed/dstring_ends.c
   src/distributed/dstring_modes.c
   src/distributed/dstring_run.c

@@ -393,7 +393,11 @@ static void test_end_steps(void)
                        b0, b1, s->step};
         double y[2] = {x[0], x[1]};
         rk4(drive_rhs, &d, s->step, 2000, y);
-        ss_dstring_drive_step(&dm, x, b0, b1);
+        ss_drive_state ds = {x[0], x[1], 0, 0, 0.0};
+        ss_drive_out dout;
+        CHECK(ss_dstring_drive_advance(&dm, &ds, 0.0, b0, b1, &dout) == SS_OK, "drive step");
+        x[0] = ds.w;
+        x[1] = ds.z;
         worst_drive = fmax(worst_drive, fabs(x[0] - y[0]) / (fabs(y[0]) + s->drive.speed));
         worst_drive = fmax(worst_drive, fabs(x[1] - y[1]) / (fabs(y[1]) + s->drive.speed * s->step));
 

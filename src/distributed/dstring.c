@@ -40,6 +40,7 @@ void ss_dstring_free(ss_dstring **s)
     if (!s || !*s)
         return;
     free((*s)->impedance);
+    ss_speed_profile_free(&(*s)->speed_profile);
     free(*s);
     *s = NULL;
 }
@@ -91,9 +92,15 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
         (st = check_value(s->bit_inertia, "bit.inertia", 0, err)) ||
         (st = check_value(s->bit_damping, "bit.damping", 0, err)))
         return st;
+    const ss_speed_profile *profile = s->drive.mode == SS_DRIVE_TORQUE ? NULL : s->drive.profile;
+    if (profile && (st = ss_speed_profile_check(profile, "drive.speed_file", err)))
+        return st;
+    if (s->drive.torque_limit != 0.0 && s->drive.mode != SS_DRIVE_PI)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.torque_limit",
+                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi)");
     switch (s->drive.mode) {
     case SS_DRIVE_SPEED:
-        st = check_value(s->drive.speed, "drive.speed", 1, err);
+        st = profile ? SS_OK : check_value(s->drive.speed, "drive.speed", 1, err);
         break;
     case SS_DRIVE_TORQUE:
         if (!(st = check_value(s->drive_inertia, "drive.inertia", 1, err)))
@@ -101,9 +108,10 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
         break;
     case SS_DRIVE_PI:
         if (!(st = check_value(s->drive_inertia, "drive.inertia", 1, err)) &&
-            !(st = check_value(s->drive.speed, "drive.speed", 1, err)) &&
-            !(st = check_value(s->drive.kp, "drive.kp", 0, err)))
-            st = check_value(s->drive.ki, "drive.ki", 0, err);
+            !(st = profile ? SS_OK : check_value(s->drive.speed, "drive.speed", 1, err)) &&
+            !(st = check_value(s->drive.kp, "drive.kp", 0, err)) &&
+            !(st = check_value(s->drive.ki, "drive.ki", 0, err)))
+            st = check_value(s->drive.torque_limit, "drive.torque_limit", 0, err);
         break;
     default:
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque or pi",

@@ -1,9 +1,6 @@
 /*
- * The two ends of the distributed string over one step (dstring_impl.h).
- * The top drive's inertia is linear: its one-step map e^{Mh}, phi_1(Mh),
- * phi_2(Mh) comes once per run from the exponential of the block matrix
- * [[Mh, I, 0], [0, 0, I], [0, 0, 0]] (Taylor series after scaling, then
- * squaring), so a step costs a few products. The bit's inertia with
+ * The bit of the distributed string over one step (dstring_impl.h; the top
+ * drive is src/distributed/dstring_drive.c). The bit's inertia with
  * Coulomb friction is piecewise linear: in slip its speed is
  *   w(u) = w_s e^{-x} + F0 (1 - e^{-x}) + (A1/Z) u g(x),  x = Z u / J,
  * with F0 = (a(s) - sigma Fk)/Z, A1 the slope of the arriving wave (Z here
@@ -16,112 +13,6 @@
 #include <math.h>
 
 #include "distributed/dstring_impl.h"
-
-/* e^B for an n x n matrix (n <= 6), row-major: Taylor to degree 18 on
- * B / 2^k with ||B / 2^k||_1 <= 1/2 (truncation below 1e-22), then k
- * squarings. */
-static void small_expm(int n, const double *B, double *E)
-{
-    double norm = 0.0;
-    for (int j = 0; j < n; j++) {
-        double col = 0.0;
-        for (int i = 0; i < n; i++)
-            col += fabs(B[i * n + j]);
-        norm = fmax(norm, col);
-    }
-    int k = 0;
-    double scale = 1.0;
-    while (norm * scale > 0.5) {
-        scale *= 0.5;
-        k++;
-    }
-    double A[36], T[36], R[36], W[36];
-    for (int i = 0; i < n * n; i++)
-        A[i] = B[i] * scale;
-    /* R = I + A (I + A/2 (I + A/3 (...))) by Horner */
-    for (int i = 0; i < n * n; i++)
-        R[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
-    for (int d = 18; d >= 1; d--) {
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++) {
-                double acc = 0.0;
-                for (int l = 0; l < n; l++)
-                    acc += A[i * n + l] * R[l * n + j];
-                T[i * n + j] = acc / d + (i == j ? 1.0 : 0.0);
-            }
-        for (int i = 0; i < n * n; i++)
-            R[i] = T[i];
-    }
-    for (int s = 0; s < k; s++) {
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++) {
-                double acc = 0.0;
-                for (int l = 0; l < n; l++)
-                    acc += R[i * n + l] * R[l * n + j];
-                W[i * n + j] = acc;
-            }
-        for (int i = 0; i < n * n; i++)
-            R[i] = W[i];
-    }
-    for (int i = 0; i < n * n; i++)
-        E[i] = R[i];
-}
-
-void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
-{
-    double J = s->drive_inertia, h = s->step, Z = s->impedance[0];
-    int pi = s->drive.mode == SS_DRIVE_PI;
-    double kp = pi ? s->drive.kp : 0.0, ki = pi ? s->drive.ki : 0.0;
-    double M[2][2] = {{-(kp + Z + s->drive_damping) / J, ki / J}, {pi ? -1.0 : 0.0, 0.0}};
-    double B[36] = {0}, E6[36];
-    for (int i = 0; i < 2; i++) {
-        for (int j = 0; j < 2; j++)
-            B[i * 6 + j] = M[i][j] * h;
-        B[i * 6 + 2 + i] = 1.0;
-        B[(2 + i) * 6 + 4 + i] = 1.0;
-    }
-    small_expm(6, B, E6);
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++) {
-            m->E[i][j] = E6[i * 6 + j];
-            m->P1[i][j] = E6[i * 6 + 2 + j];
-            m->P2[i][j] = E6[i * 6 + 4 + j];
-        }
-    m->h = h;
-    m->inertia = J;
-    m->kp = kp;
-    m->ki = ki;
-    m->set_point = pi ? s->drive.speed : 0.0;
-    m->u_torque = pi ? 0.0 : s->drive.torque;
-    m->u = pi ? kp * s->drive.speed : s->drive.torque;
-    m->phi_i = pi ? s->drive.speed : 0.0;
-}
-
-void ss_dstring_drive_step(const ss_drive_map *m, double x[2], double b0, double b1)
-{
-    double f0[2] = {(m->u - b0) / m->inertia, m->phi_i};
-    double f1 = -(b1 - b0) / m->inertia; /* its second component is 0 */
-    double y[2];
-    for (int i = 0; i < 2; i++)
-        y[i] = m->E[i][0] * x[0] + m->E[i][1] * x[1] +
-               m->h * (m->P1[i][0] * f0[0] + m->P1[i][1] * f0[1] + m->P2[i][0] * f1);
-    x[0] = y[0];
-    x[1] = y[1];
-}
-
-double ss_dstring_drive_step_held(const ss_drive_map *m, double x[2], double b)
-{
-    /* the mean of the state over the step: (1/h) int_0^h x = P1 x(0) + h P2 f0 (f1 = 0) */
-    double f0[2] = {(m->u - b) / m->inertia, m->phi_i};
-    double mean = m->P1[0][0] * x[0] + m->P1[0][1] * x[1] + m->h * (m->P2[0][0] * f0[0] + m->P2[0][1] * f0[1]);
-    ss_dstring_drive_step(m, x, b, b);
-    return mean;
-}
-
-double ss_dstring_drive_torque(const ss_drive_map *m, const double x[2])
-{
-    return m->kp * (m->set_point - x[0]) + m->ki * x[1] + m->u_torque;
-}
 
 /* 1/m! for m = 1 .. 25 */
 static const double inv_factorial[25] = {

@@ -3,37 +3,80 @@
  * (src/distributed/dstring_run.c) calls them (src/distributed/dstring_ends.c).
  * An end with inertia is a first-order system driven by the wave arriving
  * at it; its step functions take that wave linear in time over the step
- * (the run holds it constant: see below); both are solved in closed form.
+ * (the run holds it constant); both are solved in closed form: the drive in
+ * src/distributed/dstring_drive.c, the bit in src/distributed/dstring_ends.c.
  */
 #ifndef STICKSLIP_DSTRING_IMPL_H
 #define STICKSLIP_DSTRING_IMPL_H
 
 #include "stickslip/distributed/dstring.h"
 
-/* The top drive's inertia over one step h: its state x = (w0, I), I the
- * integral of (set point - w0) (PI only), obeys x' = M x + f0 + f1 s/h with
- * f0 = ((u - b0)/J, phi_i), f1 = (-(b1 - b0)/J, 0) where b0, b1 are the
- * waves arriving from below at the step's ends, u the constant part of the
- * motor torque (kp phi for PI, the torque for TORQUE) and phi_i the set
- * point (PI) or 0. Then x(h) = E x(0) + h P1 f0 + h P2 f1 with E = e^{Mh},
- * P1 = phi_1(Mh), P2 = phi_2(Mh) (phi_k(A) = sum A^j / (j + k)!). */
+/* The top drive over one step (src/distributed/dstring_drive.c). Its
+ * inertia is linear between events: the state x = (w0, z), z the integral
+ * of (set point - w0) (PI), obeys x' = A x + g(s) on each piece of the step
+ * with g linear in s (the arriving wave b from below and the set point are
+ * linear in time there), so x(d) = E x(0) + d P1 g(0) + d P2 (g(d) - g(0))
+ * with E = e^{Ad}, Pk = phi_k(Ad) (phi_k(X) = sum X^j / (j + k)!), and the
+ * mean of x over the piece is P1 x(0) + d P2 g(0) + d P3 (g(d) - g(0)).
+ * A step is cut into pieces at the set point's knots (drive.speed_file
+ * under a PI) and at the events of the motor's torque limit: the PI's
+ * output reaching +-limit, and, at the limit, the PI's own dynamics turning
+ * its output back inside (then A is the torque drive's at +-limit and the
+ * integral follows z' = kp/ki (w0' - set point')). The events are roots of
+ * the closed-form motion inside the piece. */
+typedef struct ss_phi_set {
+    double E[2][2], P1[2][2], P2[2][2], P3[2][2];
+} ss_phi_set;
+
 typedef struct ss_drive_map {
-    double E[2][2], P1[2][2], P2[2][2];
-    double h, inertia, u, phi_i;
-    double kp, ki, set_point; /* the motor torque at a state: kp (set_point - w) + ki I + u_torque */
-    double u_torque;          /* TORQUE: the motor torque; PI: 0 */
+    int mode;       /* enum ss_drive_mode of the string's drive */
+    double h, inertia, resistance; /* step; J; Z of the top segment + the drive's damper */
+    double damping;                /* the drive's damper to the ground */
+    double kp, ki, set_point;      /* PI (else 0); set_point the constant one (PI) or the speed (SPEED) */
+    double u_torque;               /* TORQUE: the motor torque; else 0 */
+    double limit;                  /* PI: the motor's torque limit (0: none) */
+    const ss_speed_profile *profile; /* SPEED: the imposed speed over time; PI: the set point; or NULL */
+    double A[2][2], A_sat[2][2];   /* the drive's dynamics: free (PI, TORQUE), at the limit */
+    ss_phi_set full, full_sat;     /* their maps over a whole step */
+    double osc;                    /* the imaginary part of A's eigenvalues (0 when real), rad/s */
 } ss_drive_map;
 
-/* The map of the drive of s (TORQUE or PI) over one step s->step. */
+/* The drive's state between steps: speed, PI integral, at the limit or not
+ * (+1, -1, 0), and the cursor into the profile (t[knot] <= t, with the
+ * imposed angle turned up to t[knot] under SPEED). */
+typedef struct ss_drive_state {
+    double w, z;
+    int sat;
+    size_t knot;
+    double knot_angle;
+} ss_drive_state;
+
+/* What a step of the drive gave: the angle it turned (its mean speed times
+ * h), the motor's work and the drive damper's dissipation over it (the
+ * trapezoid of each piece), the motor torque at its end, the events. */
+typedef struct ss_drive_out {
+    double angle, work, damper, motor;
+    int events;
+} ss_drive_out;
+
+/* The map of the drive of s over one step s->step (every mode). */
 void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m);
-/* One step: x (w0, I) from t_n to t_n + h, b0 and b1 the waves arriving at
- * t_n and t_n + h. */
-void ss_dstring_drive_step(const ss_drive_map *m, double x[2], double b0, double b1);
-/* One step with the arriving wave held at b over it (b0 = b1 = b); returns
- * the drive's mean speed over the step. */
-double ss_dstring_drive_step_held(const ss_drive_map *m, double x[2], double b);
-/* The motor torque at state x. */
-double ss_dstring_drive_torque(const ss_drive_map *m, const double x[2]);
+/* The state at t = 0, from rest: at the limit already when the PI's output
+ * kp * set point starts beyond it. */
+void ss_dstring_drive_start(const ss_drive_map *m, ss_drive_state *x);
+/* TORQUE, PI: one step from t0 to t0 + h, the wave arriving from below
+ * linear from b0 to b1 over it. SS_OK, or SS_ERR_NUMERIC if the limit
+ * switched more often in the step than any motion can. */
+int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0, double b0, double b1,
+                             ss_drive_out *out);
+/* The motor torque at state x and time t (TORQUE, PI). */
+double ss_dstring_drive_motor(const ss_drive_map *m, const ss_drive_state *x, double t);
+/* SPEED: the imposed speed at t (t never decreasing from call to call) and,
+ * in *angle, the angle turned from 0 to t (exact: the profile is linear
+ * between its points). */
+double ss_dstring_imposed_speed(const ss_drive_map *m, ss_drive_state *x, double t, double *angle);
+/* The set point (PI) or the imposed speed (SPEED) at t, and its slope. */
+double ss_dstring_set_point(const ss_drive_map *m, double t, double *slope);
 
 /* The bit with inertia J > 0 at the lower end of a segment of impedance Z,
  * a damper C to the ground and Coulomb friction (static limit Fs >= kinetic

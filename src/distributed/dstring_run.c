@@ -208,11 +208,10 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
     const double h = s->step, Z0 = s->impedance[0], band = s->stick_speed;
     int speed_mode = s->drive.mode == SS_DRIVE_SPEED;
     ss_drive_map dm;
-    if (!speed_mode)
-        ss_dstring_drive_map(s, &dm);
-    double x[2] = {0.0, 0.0}; /* the drive's speed and PI integral */
+    ss_drive_state ds; /* the drive's speed, PI integral, limit and profile cursor */
+    ss_dstring_drive_map(s, &dm);
+    ss_dstring_drive_start(&dm, &ds);
     double top_angle = 0.0, bit_angle = 0.0, bit_friction = 0.0;
-    double motor_last = 0.0;
     int bit_sigma = 0;
     double bit_speed = 0.0;
     /* the probe's: the ends the step before, stuck nodes with contact */
@@ -222,11 +221,10 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
         stuck_nodes += s->contact_static[k] > 0.0;
     const int bit_has_friction = s->bit.static_torque > 0.0;
 
-    /* t = 0: at rest, the drive turns (SPEED) or its motor starts */
-    double w0 = speed_mode ? s->drive.speed : 0.0;
+    /* t = 0: at rest, the drive turns (SPEED: at the profile's first speed) or its motor starts */
+    double w0 = speed_mode ? ss_dstring_imposed_speed(&dm, &ds, 0.0, &top_angle) : 0.0;
     r.a[0] = 2.0 * Z0 * w0;
-    double motor = speed_mode ? Z0 * w0 + s->drive_damping * w0 : ss_dstring_drive_torque(&dm, x);
-    motor_last = motor;
+    double motor = speed_mode ? Z0 * w0 + s->drive_damping * w0 : ss_dstring_drive_motor(&dm, &ds, 0.0);
     long step = 0;
     for (;;) {
         double t = (double)step * h;
@@ -255,7 +253,7 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
             smp.event = 0;
             int stop = 0;
             if (probe) {
-                double xs[2] = {speed_mode ? w0 : x[0], speed_mode ? 0.0 : x[1]};
+                double xs[2] = {speed_mode ? w0 : ds.w, speed_mode ? 0.0 : ds.z};
                 ss_dstring_probe pr = {step, &smp, stuck_nodes > 0 || (bit_has_friction && bit_sigma == 0),
                                        r.a, r.b, r.a_prev, r.b_prev, r.law.state,
                                        {xs[0], xs[1]}, {x_prev[0], x_prev[1]},
@@ -295,20 +293,27 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
         r.b_prev = r.b;
         r.b = tmp;
 
-        /* the top drive */
+        /* the top drive: an imposed speed takes its value at the node time
+         * (its angle the exact integral); an inertia is integrated over the
+         * step under the packet that arrived, split at the set point's knots
+         * and the torque limit's events */
         double b_top = r.b_prev[1], w_mean;
         if (speed_mode) {
-            w0 = w_mean = s->drive.speed;
-            top_angle = w0 * (double)step * h;
+            w0 = w_mean = ss_dstring_imposed_speed(&dm, &ds, (double)step * h, &top_angle);
         } else {
-            double w_before = x[0];
-            w_mean = ss_dstring_drive_step_held(&dm, x, b_top);
-            w0 = x[0];
-            motor = ss_dstring_drive_torque(&dm, x);
-            top_angle += w_mean * h;
-            sum.work_in += 0.5 * (motor_last * w_before + motor * w0) * h;
-            sum.dissipated_drive += 0.5 * s->drive_damping * (w_before * w_before + w0 * w0) * h;
-            motor_last = motor;
+            ss_drive_out dout;
+            if (ss_dstring_drive_advance(&dm, &ds, (double)(step - 1) * h, b_top, b_top, &dout)) {
+                st = ss_error_set(err, SS_ERR_NUMERIC, "drive.torque_limit",
+                                  "the drive switched at its torque limit more than 16 times in the step at t = %g s",
+                                  (double)(step - 1) * h);
+                break;
+            }
+            w_mean = dout.angle / h;
+            w0 = ds.w;
+            motor = dout.motor;
+            top_angle += dout.angle;
+            sum.work_in += dout.work;
+            sum.dissipated_drive += dout.damper;
         }
         r.a[0] = b_top + 2.0 * Z0 * w_mean;
         if (speed_mode)

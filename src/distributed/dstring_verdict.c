@@ -122,6 +122,10 @@ int ss_dstring_decide(const ss_dstring *s, const ss_chain_verdict_options *vo, s
     int st = ss_chain_verdict_options_check(vo, err);
     if (st || (st = ss_dstring_check(s, err)))
         return st;
+    if (s->drive.mode != SS_DRIVE_TORQUE && s->drive.profile)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
+                            "drive.speed_file: a speed over time has no limit cycle to prove; measure a window "
+                            "instead (run.duration, run.settle) or simulate");
     int k_max = vo->k_max > 0 ? vo->k_max : SS_VERDICT_K_MAX;
     double tol = vo->tolerance > 0.0 ? vo->tolerance : SS_VERDICT_TOLERANCE;
     dverdict v;

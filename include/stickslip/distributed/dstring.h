@@ -8,8 +8,10 @@
  * so their transport is exact. The along-string friction f and drag k_v of
  * each cell act at its node: a massless node with set-valued Coulomb
  * contact (a stuck node holds any torque up to its static limit), solved
- * exactly from the waves arriving at it. The top drive (imposed speed, or
- * an inertia under a motor torque or a PI controller) and the bit (an
+ * exactly from the waves arriving at it. The top drive (imposed speed,
+ * constant or over time, or an inertia under a motor torque or a PI
+ * controller, its set point constant or over time, its motor torque
+ * limited or not) and the bit (an
  * inertia or a massless end, with the bit's Coulomb friction on bottom)
  * close the two ends; an end with inertia is integrated in closed form
  * over each step under the packet that arrives, and sends back the step's
@@ -24,6 +26,7 @@
 #include "stickslip/core/status.h"
 #include "stickslip/laws/friction.h"
 #include "stickslip/model/drive.h"
+#include "stickslip/model/speed_profile.h"
 #include "stickslip/model/string_model.h"
 
 #ifdef __cplusplus
@@ -44,7 +47,9 @@ typedef struct ss_dstring {
     double stick_speed;      /* 0: exact set-valued stick; > 0: the published band approximation (a
                                 node slower than this at the step before is held up to its static
                                 limit, faster ones slide at the kinetic torque) */
-    ss_drive drive;
+    ss_drive drive;       /* drive.profile, when set, is speed_profile or the caller's */
+    ss_speed_profile *speed_profile; /* owned (ss_dstring_free frees it): the drive's speed or set point over
+                                        time (drive.speed_file, drive.acceleration_limit), or NULL */
     double drive_inertia; /* kg m^2, > 0 for TORQUE and PI */
     double drive_damping; /* N m s/rad from the drive to the ground */
     double bit_inertia;   /* kg m^2 at the bit node; 0: a massless end */
