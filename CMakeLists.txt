@@ -71,6 +71,7 @@ set(STICKSLIP_SOURCES
   src/units/unit_columns.c
   src/config/config_chain.c
   src/config/config_distributed.c
+  src/config/config_drive_profile.c
   src/config/config_drive_facts.c
   src/config/config_ini.c
   src/config/config_verdict.c

@@ -888,15 +888,15 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
     {
         const char *key = global(cfg, SS_SET_DRIVE_TORQUE_LIMIT)->set ? "drive.torque_limit" : "drive.acceleration_limit";
         return ss_error_set(err, SS_ERR_INPUT, key,
-                            "%s: the drive's limits act on the lumped string (string.model = lumped, --model lumped); "
-                            "the pendulum's table turns at drive.rpm from t = 0",
+                            "%s: the drive's limits act on the lumped and distributed strings (string.model = "
+                            "lumped or distributed); the pendulum's table turns at drive.rpm from t = 0",
                             key);
     }
-    if (p->string_model != SS_STRING_LUMPED &&
+    if (p->string_model == SS_STRING_PENDULUM &&
         (strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") == 0 || global(cfg, SS_SET_DRIVE_SPEED_FILE)->set))
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
-                            "drive.mode = measured (drive.speed_file) drives the lumped string for now (string.model = "
-                            "lumped, --model lumped); this config's string model is %s", model);
+                            "drive.mode = measured (drive.speed_file) drives the lumped and distributed strings "
+                            "(string.model = lumped or distributed); this config's string model is %s", model);
     if (p->string_model != SS_STRING_DISTRIBUTED) {
         /* the well's keys act on the distributed string only: refuse them
          * elsewhere rather than leave them without effect */

@@ -282,13 +282,10 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     s->bit.kinetic_torque = on_bottom ? p.kinetic_torque : 0.0;
     s->bit.stribeck_speed = ss_config_value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
     string_modes modes = {sec, ns, s->bit_inertia};
-    if (!st && (ss_config_is_set(cfg, "drive.torque_limit") || ss_config_is_set(cfg, "drive.acceleration_limit"))) {
-        const char *key = ss_config_is_set(cfg, "drive.torque_limit") ? "drive.torque_limit" : "drive.acceleration_limit";
-        st = ss_error_set(err, SS_ERR_INPUT, key, "%s: the drive's limits act on the lumped string for now "
-                          "(string.model = lumped)", key);
-    }
     if (!st)
         st = ss_config_drive(cfg, &p, s->impedance[0], s->drive_inertia, dstring_first_mode, &modes, &s->drive, err);
+    if (!st)
+        st = ss_config_drive_profile(cfg, &s->drive, &s->speed_profile, err);
     if (!st)
         st = ss_dstring_check(s, err);
 done:

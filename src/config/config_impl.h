@@ -41,5 +41,13 @@ int ss_config_top_impedance(const ss_config *cfg, const ss_params *p, const stru
 int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
                     int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, struct ss_drive *d,
                     ss_error *err);
+/* drive.speed_file and drive.acceleration_limit on the drive d that
+ * ss_config_drive made (src/config/config_drive_profile.c): the profile
+ * read or slewed goes to *owned (NULL before; the string keeps it) and d
+ * points at it. SS_OK (nothing to do without those keys) or an input error
+ * naming the key. */
+struct ss_speed_profile;
+int ss_config_drive_profile(const ss_config *cfg, struct ss_drive *d, struct ss_speed_profile **owned,
+                            ss_error *err);
 
 #endif
