@@ -267,6 +267,17 @@ static void event_at(const piece *S, const event_fn *f, double u, double out[4])
     out[1] += f->p1;
 }
 
+/* The size of F's terms at the piece's start: its rounding is about
+ * DBL_EPSILON times this. */
+static double event_size(const piece *S, const event_fn *f)
+{
+    double dx[2];
+    for (int i = 0; i < 2; i++)
+        dx[i] = S->A[i][0] * S->x0[0] + S->A[i][1] * S->x0[1] + S->g0[i];
+    return fabs(f->c[0] * S->x0[0]) + fabs(f->c[1] * S->x0[1]) + fabs(f->e[0] * dx[0]) + fabs(f->e[1] * dx[1]) +
+           fabs(f->p0);
+}
+
 /* Where derivative k of F (0: F itself) changes sign in (lo, hi], its sign
  * at lo being sign_lo and at hi the other: the first point past the change
  * (the bracket's far end, to 4 ulps of d), Newton inside the bracket. */
@@ -459,12 +470,14 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
                     event_fn f = event_of(m, x->sat ? 0 : side, x->sat, set, slope);
                     double v0[4], vd[4];
                     event_at(&S, &f, 0.0, v0);
-                    if (x->sat && v0[0] > 0.0) { /* the drift already turned inwards (b jumped, a knot) */
+                    /* the drift already turned inwards (b jumped, a knot), beyond rounding: a
+                     * P drive's test is the output's own, which the entry just crossed */
+                    if (x->sat && v0[0] > 1e-12 * event_size(&S, &f)) {
                         best = 0.0;
                         next_sat = 0;
                         break;
                     }
-                    /* free, a start beyond the limit by rounding: the threshold moves with it */
+                    /* a start beyond the threshold by rounding: the threshold moves with it */
                     f.p0 -= fmax(v0[0], 0.0);
                     v0[0] = fmin(v0[0], 0.0);
                     event_at(&S, &f, d, vd);
