@@ -9,7 +9,8 @@
  *    spends time at it;
  *  - a limit above every torque reached leaves the run as it was (the same
  *    CVODE steps: its roots never fire);
- *  - the exact path, another drive mode and the distributed string refuse it;
+ *  - the exact path and another drive mode refuse it (the distributed
+ *    string takes it under a PI: tests/test_dstring_drive.c);
  *  - drive.acceleration_limit: a speed drive from rest ramps at the rate to
  *    its speed, to rounding.
  */
@@ -144,9 +145,14 @@ static void test_refused(void)
     cfg = pi_config("0.85", "9000");
     CHECK(ss_config_set(cfg, "string.model", "distributed", &err) == SS_OK, "%s", err.message);
     CHECK(ss_config_set(cfg, "string.cell_length", "20", &err) == SS_OK, "%s", err.message);
+    /* the distributed string takes it (tests/test_dstring_drive.c), under a PI only */
     ss_dstring *ds = NULL;
-    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.torque_limit") == 0,
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_OK && ds->drive.torque_limit == 9000.0,
           "the distributed string: %s", err.message);
+    ss_dstring_free(&ds);
+    CHECK(ss_config_set(cfg, "drive.mode", "speed", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.torque_limit") == 0,
+          "the distributed string's speed drive: %s", err.message);
     ss_dstring_free(&ds);
     ss_config_free(&cfg);
 }

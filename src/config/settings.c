@@ -58,8 +58,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_BIT_INERTIA] = {"bit", "inertia", NUM, "kg m^2", "0", 0.0, 0, ">= 0",
      "lumped string: inertia added at the bit node (bit and BHA not given as sections)"},
     [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque, pi or measured",
-     "lumped string: top drive at drive.rpm, at constant drive.torque, PI-controlled to drive.rpm, or at the "
-     "speed of drive.speed_file"},
+     "top drive at drive.rpm, at constant drive.torque, PI-controlled to drive.rpm, or at the speed of "
+     "drive.speed_file (lumped and distributed strings)"},
     [SS_SET_DRIVE_TORQUE] = {"drive", "torque", NUM, "N m", NULL, 0.0, 0, ">= 0", "motor torque of drive.mode = torque"},
     [SS_SET_DRIVE_INERTIA] = {"drive", "inertia", NUM, "kg m^2", NULL, 0.0, 1, "> 0",
      "top drive inertia (drive.mode = torque or pi)"},
