@@ -72,6 +72,7 @@ set(STICKSLIP_SOURCES
   src/config/config_chain.c
   src/config/config_schedule.c
   src/config/config_distributed.c
+  src/config/config_drive_profile.c
   src/config/config_drive_facts.c
   src/config/config_ini.c
   src/config/config_verdict.c
@@ -95,6 +96,7 @@ set(STICKSLIP_SOURCES
   src/chain/verdict_ring.c
   src/distributed/dstring.c
   src/distributed/dstring_analysis.c
+  src/distributed/dstring_drive.c
   src/distributed/dstring_ends.c
   src/distributed/dstring_modes.c
   src/distributed/dstring_run.c

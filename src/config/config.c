@@ -937,9 +937,10 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
                           : global(cfg, SS_SET_DRIVE_POWER_LIMIT)->set ? "drive.power_limit"
                                                                        : "drive.acceleration_limit";
         return ss_error_set(err, SS_ERR_INPUT, key,
-                            "%s: the drive's limits act on the lumped string (string.model = lumped, --model lumped); "
-                            "the pendulum's table turns at drive.rpm from t = 0",
-                            key);
+                            "%s: the drive's limits act on the %s (string.model = %s); the pendulum's table turns at "
+                            "drive.rpm from t = 0",
+                            key, strcmp(key, "drive.power_limit") == 0 ? "lumped string" : "lumped and distributed strings",
+                            strcmp(key, "drive.power_limit") == 0 ? "lumped" : "lumped or distributed");
     }
     if (p->string_model == SS_STRING_DISTRIBUTED && global(cfg, SS_SET_DRIVE_POWER_LIMIT)->set)
         return ss_error_set(err, SS_ERR_INPUT, "drive.power_limit",
@@ -953,11 +954,11 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
                             "drive.mode = ztorque drives the lumped string for now (string.model = lumped, --model "
                             "lumped); this config's string model is %s", model);
-    if (p->string_model != SS_STRING_LUMPED &&
+    if (p->string_model == SS_STRING_PENDULUM &&
         (strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "measured") == 0 || global(cfg, SS_SET_DRIVE_SPEED_FILE)->set))
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
-                            "drive.mode = measured (drive.speed_file) drives the lumped string for now (string.model = "
-                            "lumped, --model lumped); this config's string model is %s", model);
+                            "drive.mode = measured (drive.speed_file) drives the lumped and distributed strings "
+                            "(string.model = lumped or distributed); this config's string model is %s", model);
     if (p->string_model != SS_STRING_DISTRIBUTED) {
         /* the well's keys act on the distributed string only: refuse them
          * elsewhere rather than leave them without effect */
