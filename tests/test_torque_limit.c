@@ -13,6 +13,8 @@
  *    string takes it under a PI: tests/test_dstring_drive.c);
  *  - drive.acceleration_limit: a speed drive from rest ramps at the rate to
  *    its speed, to rounding;
+ *  - a speed drive at its torque limit lets go of its speed as the closed
+ *    form of its inertia against the string says;
  *  - a PI starting beyond its limit: the integral clamped, no jump of the
  *    motor torque where it leaves the limit;
  *  - drive.power_limit: the drive node alone at its limit follows the
@@ -143,9 +145,15 @@ static void test_refused(void)
               "exact refused: %s", err.message);
         ss_chain_free(&ch);
     }
+    /* a lumped speed drive takes a limit (test_speed_drive_limit), a torque drive none */
     CHECK(ss_config_set(cfg, "drive.mode", "speed", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_OK && ch->drive.torque_limit == 9000.0, "a speed drive: %s",
+          err.message);
+    ss_chain_free(&ch);
+    CHECK(ss_config_set(cfg, "drive.mode", "torque", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_set(cfg, "drive.torque", "5000", &err) == SS_OK, "%s", err.message);
     CHECK(ss_config_chain(cfg, 0, &ch, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.torque_limit") == 0,
-          "a speed drive: %s", err.message);
+          "a torque drive: %s", err.message);
     ss_config_free(&cfg);
     cfg = pi_config("0.85", "9000");
     CHECK(ss_config_set(cfg, "string.model", "distributed", &err) == SS_OK, "%s", err.message);
@@ -271,8 +279,46 @@ static void test_start_beyond_the_limit(void)
     ss_config_free(&cfg);
 }
 
+/* A speed drive with a torque limit: a drive node (J_0 = 100 kg m^2) on a
+ * spring k = 1000 N m/rad to a bit held by a huge static friction, at
+ * Omega = 2 rad/s. It holds its speed while the spring winds up, tau = k
+ * Omega t, until tau = T_lim = 600 N m at t_1 = 0.3 s; then the motor gives
+ * T_lim and J_0 w_0' = T_lim - k u: w_0 = Omega cos(w (t - t_1)),
+ * w = sqrt(k / J_0), while it lags its set speed. */
+static void test_speed_drive_limit(void)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    const char *text = "[string]\nmodel = lumped\n[chain]\ninertia = 100 1000\nstiffness = 1000\n"
+                       "[drive]\nmode = speed\nrpm = 2 rad/s\ntorque_limit = 600\n"
+                       "[friction]\nstatic_torque = 1e6\nkinetic_torque = 1e5\n";
+    CHECK(ss_config_load_string(cfg, text, "speed limit", &err) == SS_OK, "%s", err.message);
+    static watch w;
+    memset(&w, 0, sizeof w);
+    w.limit = 600.0;
+    CHECK(run(cfg, 1.2, 0.002, &w, &err) == SS_OK, "%s", err.message);
+    const double om = sqrt(10.0), t1 = 0.3;
+    double worst = 0.0, held = 0.0;
+    for (size_t i = 0; i < w.n; i++) {
+        double t = w.s[i].t;
+        if (t < t1) {
+            held = fmax(held, fabs(w.s[i].drive_speed - 2.0));
+            worst = fmax(worst, fabs(w.s[i].drive_torque - 1000.0 * 2.0 * t) / 600.0);
+        } else if (t > t1 && t < t1 + 3.14159265358979 / om) {
+            worst = fmax(worst, fabs(w.s[i].drive_speed - 2.0 * cos(om * (t - t1))) / 2.0);
+            CHECK(w.s[i].drive_torque == 600.0, "at the limit at t = %g: %.17g N m", t, w.s[i].drive_torque);
+        }
+    }
+    CHECK(w.n > 500, "rows %zu", w.n);
+    CHECK(held == 0.0, "on its speed before the limit: %g rad/s off", held);
+    CHECK(worst <= 1e-6, "the torque k Omega t, then w_0 = Omega cos(w (t - t_1)): %.3g relative", worst);
+    CHECK(w.worst <= 600.0 * (1.0 + 1e-12), "never beyond the limit: %.17g", w.worst);
+    ss_config_free(&cfg);
+}
+
 int main(void)
 {
+    test_speed_drive_limit();
     test_start_beyond_the_limit();
     test_power_limit();
     test_stall();

@@ -87,6 +87,13 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
         if (!st && c->drive.profile && c->drive.speed != c->drive.profile->speed[0])
             st = ss_error_set(err, SS_ERR_INPUT, "drive.speed", "drive.speed %g rad/s: a measured drive starts at its "
                               "first speed, %g rad/s", c->drive.speed, c->drive.profile->speed[0]);
+        if (!st)
+            st = check_number(c->drive.torque_limit, "drive.torque_limit", 0, err);
+        if (!st)
+            st = check_number(c->drive.power_limit, "drive.power_limit", 0, err);
+        if (!st && ss_drive_limited(&c->drive) && !(c->inertia[0] > 0.0))
+            st = ss_error_set(err, SS_ERR_INPUT, "drive.inertia", "a speed drive with a limit needs the drive's inertia "
+                              "(> 0): it turns freely at its limit");
         break;
     case SS_DRIVE_TORQUE:
         st = check_number(c->drive.torque, "drive.torque", 0, err);

@@ -280,6 +280,16 @@ static double cv_pi_drift(const cv_run *r, double t, const double *ys)
            r->sat * dl * dw0;
 }
 
+/* A speed drive on its speed: the motor torque that keeps w_0 on the set
+ * speed Omega(t), J_0 Omega' + tau_0 + d_0 w_0 (the top element's torque
+ * and node 0's damper, and the inertia's share along a ramp). */
+static double cv_speed_torque(const cv_run *r, double t, const double *ys)
+{
+    const ss_chain *c = r->c;
+    return c->inertia[0] * cv_set_point_slope(r, t) + ss_chain_surface_torque(c, ys) +
+           c->ground_damping[0] * ys[SS_CHAIN_SPEED(c, 0)];
+}
+
 static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
 {
     cv_run *r = user;
@@ -294,8 +304,9 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector dyv, void *user)
     if (r->sat) /* the motor at its limit, at this speed under a power limit */
         r->view.drive.torque = r->sat * cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], &dl);
     ss_chain_derivative(r->c, r->phase, cv_friction(r, y), ys, r->dys);
-    r->dys[SS_CHAIN_SPEED(r->c, 0)] += r->slope; /* 0 but under a measured speed */
-    if (r->sat && r->view.drive.ki > 0.0) { /* at the limit the integral keeps the PI's output there */
+    if (!r->sat)
+        r->dys[SS_CHAIN_SPEED(r->c, 0)] += r->slope; /* 0 but under a measured speed (not at its limit) */
+    if (r->sat && r->view.drive.ki > 0.0 && r->base.mode != SS_DRIVE_SPEED) { /* the integral keeps the output there */
         /* kp (w_r - w_0) + ki z = sat L(w_0): ki z' = sat L' w_0' - kp (w_r' - w_0') */
         double dw0 = r->dys[SS_CHAIN_SPEED(r->c, 0)];
         r->dys[SS_CHAIN_INTEGRAL(r->c)] =
@@ -439,7 +450,18 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
     cv_run *r = user;
     cv_load_at(r, t);
     const double *y = N_VGetArrayPointer(yv), *ys = cv_shared(r, y);
-    if (r->n_roots == 4 && (r->sat == 0 || r->view.drive.ki == 0.0)) {
+    if (r->n_roots == 4 && r->base.mode == SS_DRIVE_SPEED) {
+        double w0 = ys[SS_CHAIN_SPEED(r->c, 0)];
+        if (!r->sat) { /* the torque that holds the speed reaching +-limit */
+            double req = cv_speed_torque(r, t, ys), lim = cv_limit(r, w0, NULL);
+            g[2] = req - lim;
+            g[3] = req + lim;
+        } else { /* at the limit: back on the set speed (from the side it fell behind on) */
+            double lag = w0 - cv_set_point(r, t);
+            g[2] = r->sat > 0 ? lag : 1.0;
+            g[3] = r->sat < 0 ? lag : 1.0;
+        }
+    } else if (r->n_roots == 4 && (r->sat == 0 || r->view.drive.ki == 0.0)) {
         /* the PI's output reaching +-limit (a P drive: also leaving it) */
         double u = cv_pi_output(r, t, ys), lim = cv_limit(r, ys[SS_CHAIN_SPEED(r->c, 0)], NULL);
         g[2] = u - lim;
@@ -492,8 +514,11 @@ static int cv_set_directions(void *mem, const cv_run *r, int phase)
         dir[0] = -1;
         dir[1] = 0;
     }
-    dir[2] = r->sat > 0 ? -1 : r->sat < 0 ? 0 : 1;
-    dir[3] = r->sat < 0 ? 1 : r->sat > 0 ? 0 : -1;
+    /* a speed drive at +limit leaves as its speed rises back to the set
+     * speed, at -limit as it falls back */
+    int speed = r->base.mode == SS_DRIVE_SPEED;
+    dir[2] = r->sat > 0 ? (speed ? 1 : -1) : r->sat < 0 ? 0 : 1;
+    dir[3] = r->sat < 0 ? (speed ? -1 : 1) : r->sat > 0 ? 0 : -1;
     return CVodeSetRootDirection(mem, dir);
 }
 
@@ -587,6 +612,8 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
         view.friction.kinetic_torque = r->tk0 * f;
     }
     ss_chain_sample_fill(&view, t, ys, phase, cv_sample_friction(&view, phase, ys), event, &s);
+    if (!r->sat && r->base.mode == SS_DRIVE_SPEED && r->n_roots == 4)
+        s.drive_torque = cv_speed_torque(r, t, ys); /* a limited speed drive: its inertia's share too */
     sum->rows++;
     sum->t_end = t;
     return fn ? fn(user, &s) : 0;
@@ -771,8 +798,18 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
             sat = 1;
         else if (run.sat == 0 && found[3] < 0)
             sat = -1;
-        else if ((run.sat > 0 && found[2] < 0) || (run.sat < 0 && found[3] > 0))
+        else if ((run.sat > 0 && found[2] != 0) || (run.sat < 0 && found[3] != 0)) /* (the directions set) */
             sat = 0;
+        if (sat == 0 && run.sat && run.base.mode == SS_DRIVE_SPEED) {
+            /* back on its speed: held there, unless it needs more than the limit right away */
+            y[CV_SPEED(0)] = cv_set_point(&run, t);
+            if (profile)
+                ss_speed_profile_at(profile, t, &run.slope);
+            const double *ys = cv_shared(&run, y);
+            double req = cv_speed_torque(&run, t, ys), lim = cv_limit(&run, ys[SS_CHAIN_SPEED(c, 0)], NULL);
+            if (run.sat * req > lim)
+                sat = run.sat;
+        }
         if (sat != run.sat) {
             cv_saturate(&run, sat, cv_shared(&run, y));
             /* (at a point of a profile too: its restart below, with the next stop) */
@@ -800,7 +837,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 switched = 1;
             }
             double w = profile ? ss_speed_profile_at(profile, knot, &run.slope) : 0.0;
-            if (CV_MEASURED)
+            if (CV_MEASURED && !run.sat)
                 y[CV_SPEED(0)] = w;
             else
                 run.slope = 0.0;

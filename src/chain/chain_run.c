@@ -27,7 +27,7 @@ int ss_chain_options_check(const ss_chain *c, const ss_chain_options *o, ss_erro
                             o->atol);
     if (o->method == SS_METHOD_EXACT && ss_drive_limited(&c->drive))
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",
-                            "solver.method = exact: a PI at its torque limit (drive.torque_limit, drive.power_limit) runs "
+                            "solver.method = exact: a drive at its torque limit (drive.torque_limit, drive.power_limit) runs "
                             "on cvode (or auto)");
     if (o->method == SS_METHOD_EXACT && c->n_switches)
         return ss_error_set(err, SS_ERR_INPUT, "solver.method",

@@ -160,17 +160,29 @@ static int drive_of(const ss_config *cfg, const ss_params *p, double impedance, 
     d->power_limit = 0.0;
     for (int k = 0; k < 2; k++) {
         const char *key = k ? "drive.power_limit" : "drive.torque_limit";
-        if (own && strcmp(mode, "pi") != 0 && !ztorque && ss_config_is_set(cfg, key))
+        if (own && strcmp(mode, "torque") == 0 && ss_config_is_set(cfg, key))
             return ss_error_set(err, SS_ERR_INPUT, key,
-                                "%s limits a PI drive's motor (drive.mode = pi or ztorque); drive.mode = %s has none",
-                                key, mode);
+                                "%s limits a speed or PI drive's motor; a torque drive (drive.mode = torque) gives its "
+                                "drive.torque",
+                                key);
     }
+    /* a speed drive at its limit lets go of its speed: its inertia then matters */
+    int limited = ss_config_is_set(cfg, "drive.torque_limit") || ss_config_is_set(cfg, "drive.power_limit");
+    if (own && limited && (strcmp(mode, "speed") == 0 || strcmp(mode, "measured") == 0) && !p->chain_given &&
+        p->string_model == SS_STRING_LUMPED && !ss_config_is_set(cfg, "drive.inertia"))
+        return ss_error_set(err, SS_ERR_INPUT, "drive.inertia",
+                            "drive.inertia is missing: a speed drive with a limit (drive.torque_limit, "
+                            "drive.power_limit) turns freely at it, and needs the top drive's inertia (kg m^2)");
     static const char *const ztorque_keys[] = {"drive.ztorque_gain", "drive.ztorque_highpass", "drive.ztorque_lowpass"};
     for (size_t k = 0; k < 3 && !ztorque && own; k++)
         if (ss_config_is_set(cfg, ztorque_keys[k]))
             return ss_error_set(err, SS_ERR_INPUT, ztorque_keys[k],
                                 "%s sets ZTorque's filters (drive.mode = ztorque); drive.mode = %s has none",
                                 ztorque_keys[k], mode);
+    if (strcmp(mode, "speed") == 0 || strcmp(mode, "measured") == 0) {
+        d->torque_limit = ss_config_value_or(cfg, SS_SET_DRIVE_TORQUE_LIMIT, 0.0);
+        d->power_limit = ss_config_value_or(cfg, SS_SET_DRIVE_POWER_LIMIT, 0.0);
+    }
     if (strcmp(mode, "speed") == 0) {
         d->mode = SS_DRIVE_SPEED;
         return SS_OK;

@@ -57,9 +57,10 @@ typedef struct ss_drive {
     double ki;     /* PI, ZTORQUE: integral gain, N m/rad */
     const ss_speed_profile *profile; /* SPEED: the speed over time, PI, ZTORQUE: the set point over time (NULL: the
                                       * constant `speed`); not owned */
-    double torque_limit; /* PI, ZTORQUE: the motor's torque limit, N m (0: none); at it the motor gives
-                          * +-limit and the integral holds the output there (anti-windup) */
-    double power_limit;  /* PI, ZTORQUE: the motor's power limit, W (0: none): |T_m w_0| <= it, so the torque
+    double torque_limit; /* SPEED, PI, ZTORQUE: the motor's torque limit, N m (0: none); at it the motor
+                          * gives +-limit (a PI's integral holds the output there: anti-windup; a speed
+                          * drive lets its speed go until it is back on its set speed) */
+    double power_limit;  /* the same: the motor's power limit, W (0: none): |T_m w_0| <= it, so the torque
                           * limit at speed w_0 is min(torque_limit, power_limit / |w_0|) */
     ss_ztorque ztorque;  /* ZTORQUE: its filters (else unused) */
 } ss_drive;
@@ -72,10 +73,11 @@ static inline int ss_drive_has_filters(const ss_drive *d)
     return d->ztorque.impedance > 0.0;
 }
 
-/* The motor of a PI (or ZTorque) drive has a torque or a power limit. */
+/* The motor of a speed, PI or ZTorque drive has a torque or a power
+ * limit (a speed drive at its limit no longer holds its speed). */
 static inline int ss_drive_limited(const ss_drive *d)
 {
-    return (d->mode == SS_DRIVE_PI || d->mode == SS_DRIVE_ZTORQUE) && (d->torque_limit > 0.0 || d->power_limit > 0.0);
+    return d->mode != SS_DRIVE_TORQUE && (d->torque_limit > 0.0 || d->power_limit > 0.0);
 }
 
 /* A PI speed loop acts (PI, or ZTorque's inner loop). */
