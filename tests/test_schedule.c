@@ -75,6 +75,15 @@ static const char *const paper_pi = "[string]\nmodel = lumped\nelements = 8\n"
                                     "[friction]\nmu_s = 0.85\nmu_k = 0.5\n[damping]\nratio = 0.1\n"
                                     "[drive]\nmode = pi\ninertia = 500\nrpm = 100\n";
 
+/* paper_pi with mu_s and the set point written over (texts of the same
+ * widths as "0.85" and "100"), then `extra` lines in [drive]. */
+static void paper_pi_with(char *out, size_t size, const char *mu_s, const char *rpm_text, const char *extra)
+{
+    snprintf(out, size, "%s%s", paper_pi, extra);
+    memcpy(strstr(out, "mu_s = 0.85") + 7, mu_s, 4);
+    memcpy(strstr(out, "rpm = 100") + 6, rpm_text, 3);
+}
+
 static void test_profiles(void)
 {
     char text[2048];
@@ -250,9 +259,7 @@ static void test_set_point_step_superposes(void)
     /* mu_s = 2.5 holds the bit: the string is linear. 40 rpm, then a step
      * to 100 rpm at 1 s: the 40 rpm run plus a 60 rpm run delayed by 1 s */
     char base[2048], text[2300];
-    snprintf(base, sizeof base, "%s", paper_pi);
-    char *mu = strstr(base, "mu_s = 0.85");
-    memcpy(mu, "mu_s = 2.50", 11);
+    paper_pi_with(base, sizeof base, "2.50", "100", "");
     snprintf(text, sizeof text, "%s[schedule]\n0 s = drive.rpm 40 rpm\n1 s = drive.rpm 100 rpm\n", base);
     ss_config *stepped = from_text(text), *first = from_text(base), *size = from_text(base);
     ss_error err;
@@ -282,12 +289,7 @@ static void test_set_point_step_superposes(void)
 static void test_mode_switches(void)
 {
     char base[2048], text[2300];
-    snprintf(base, sizeof base, "%s", paper_pi);
-    char *mu = strstr(base, "mu_s = 0.85");
-    memcpy(mu, "mu_s = 0.75", 11);
-    char *speed = strstr(base, "rpm = 100");
-    memcpy(speed, "rpm =  60", 9);
-    strcat(base, "tuning = stiff\n");
+    paper_pi_with(base, sizeof base, "0.75", " 60", "tuning = stiff\n");
     static rows a, b;
     ss_error err;
     /* the same PI again at 7.0005 s */
