@@ -393,7 +393,7 @@ static void test_end_steps(void)
                        b0, b1, s->step};
         double y[2] = {x[0], x[1]};
         rk4(drive_rhs, &d, s->step, 2000, y);
-        ss_drive_state ds = {x[0], x[1], 0, 0, 0.0};
+        ss_drive_state ds = {x[0], x[1], 0, 0, 0.0, 0.0, 0.0};
         ss_drive_out dout;
         CHECK(ss_dstring_drive_advance(&dm, &ds, 0.0, b0, b1, &dout) == SS_OK, "drive step");
         x[0] = ds.w;

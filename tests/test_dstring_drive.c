@@ -428,7 +428,7 @@ static void test_step_vs_rk4(void)
         s->drive.torque_limit = H.L;
         ss_drive_map dm;
         ss_dstring_drive_map(s, &dm);
-        ss_drive_state ds = {w, zi, 0, 0, 0.0};
+        ss_drive_state ds = {w, zi, 0, 0, 0.0, 0.0, 0.0};
         ss_drive_out out;
         CHECK(ss_dstring_drive_advance(&dm, &ds, t0, b0, b1, &out) == SS_OK, "case %d: the step", c);
         double y[3] = {w, zi, 0.0};

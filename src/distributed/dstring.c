@@ -95,9 +95,12 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
     const ss_speed_profile *profile = s->drive.mode == SS_DRIVE_TORQUE ? NULL : s->drive.profile;
     if (profile && (st = ss_speed_profile_check(profile, "drive.speed_file", err)))
         return st;
-    if (s->drive.torque_limit != 0.0 && s->drive.mode != SS_DRIVE_PI)
+    if (s->drive.torque_limit != 0.0 && !ss_drive_is_pi(&s->drive))
         return ss_error_set(err, SS_ERR_INPUT, "drive.torque_limit",
-                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi)");
+                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi or ztorque)");
+    if (s->drive.power_limit != 0.0 && !ss_drive_is_pi(&s->drive))
+        return ss_error_set(err, SS_ERR_INPUT, "drive.power_limit",
+                            "drive.power_limit limits a PI drive's motor (drive.mode = pi or ztorque)");
     switch (s->drive.mode) {
     case SS_DRIVE_SPEED:
         st = profile ? SS_OK : check_value(s->drive.speed, "drive.speed", 1, err);
@@ -107,14 +110,21 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
             st = check_value(s->drive.torque, "drive.torque", 0, err);
         break;
     case SS_DRIVE_PI:
+    case SS_DRIVE_ZTORQUE:
         if (!(st = check_value(s->drive_inertia, "drive.inertia", 1, err)) &&
             !(st = profile ? SS_OK : check_value(s->drive.speed, "drive.speed", 1, err)) &&
             !(st = check_value(s->drive.kp, "drive.kp", 0, err)) &&
-            !(st = check_value(s->drive.ki, "drive.ki", 0, err)))
-            st = check_value(s->drive.torque_limit, "drive.torque_limit", 0, err);
+            !(st = check_value(s->drive.ki, "drive.ki", 0, err)) &&
+            !(st = check_value(s->drive.torque_limit, "drive.torque_limit", 0, err)))
+            st = check_value(s->drive.power_limit, "drive.power_limit", 0, err);
+        if (!st && s->drive.mode == SS_DRIVE_ZTORQUE &&
+            !(st = check_value(s->drive.ztorque.gain, "drive.ztorque_gain", 0, err)) &&
+            !(st = check_value(s->drive.ztorque.highpass, "drive.ztorque_highpass", 1, err)) &&
+            !(st = check_value(s->drive.ztorque.lowpass, "drive.ztorque_lowpass", 1, err)))
+            st = check_value(s->drive.ztorque.impedance, "drive.ztorque_impedance", 1, err);
         break;
     default:
-        return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque or pi",
+        return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque, pi or ztorque",
                             s->drive.mode);
     }
     if (st)

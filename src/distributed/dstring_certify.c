@@ -19,7 +19,8 @@
  * a step. A speed-dependent bit law (its deviation is not linear), a drive
  * speed or set point over time, a motor torque limit (at it the drive is
  * not the linear PI) and a steady speed at or below stick_speed give no
- * certificate: such runs end by a cycle, irregular or undecided.
+ * certificate, nor does ZTorque (its filters store no energy of the PI's
+ * form): such runs end by a cycle, irregular or undecided.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -35,8 +36,10 @@ int ss_dstring_certificate_init(const ss_dstring *s, ss_dstring_certificate *c)
     c->tau = NULL;
     if (ss_friction_law_of(&s->bit)->speed_dependent)
         return 0; /* the bit's deviation is not linear */
-    if ((s->drive.mode != SS_DRIVE_TORQUE && s->drive.profile) || s->drive.torque_limit > 0.0)
-        return 0; /* a speed over time has no steady state; a motor at its limit is not the linear PI */
+    if ((s->drive.mode != SS_DRIVE_TORQUE && s->drive.profile) || s->drive.torque_limit > 0.0 ||
+        s->drive.power_limit > 0.0 || ss_drive_has_filters(&s->drive))
+        return 0; /* a speed over time has no steady state; a motor at its limit is not the linear PI; ZTorque's
+                   * filters have no energy of the PI's form */
     /* The steady torque at the top, A0 + A1 W, from the bit up. */
     double A0 = s->bit.kinetic_torque, A1 = s->bit_damping;
     for (size_t k = 1; k + 1 < n; k++) {

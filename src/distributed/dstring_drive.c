@@ -2,24 +2,28 @@
  * The top drive of the distributed string over one step (dstring_impl.h,
  * docs/control.md): an imposed speed (constant, measured or slewed: the
  * profile's value at each node time, the angle its exact integral), a
- * constant motor torque, or a PI with a constant or scheduled set point and
- * an optional motor torque limit. Between events the drive's inertia and
- * integral are a linear system x' = A x + g(s) whose input g is linear over
- * each piece of the step (the wave from below and the set point are), so a
- * piece is exact in closed form through e^{Ad} and phi_1..3(Ad): by the
- * series of the 2 x 2 matrix when ||Ad|| <= 1/2, else through the
- * exponential of the 8 x 8 block matrix [[Ad, I, 0, 0], [0, 0, I, 0],
- * [0, 0, 0, I], [0, 0, 0, 0]] (Taylor after scaling, then squaring), whose
- * first block row is (E, P1, P2, P3). A step is cut at the set point's
- * knots (its slope changes there) and at the limit's events, each the first
- * root inside the piece of a function F(u) = c.x + e.x' + p0 + p1 u: the
- * PI's output reaching +-limit, or, at the limit, its own drift
- * ki (set point - w0) - kp (w0' - set point') turning inwards (the lumped
- * string's rule, cv_pi_drift). F'' = (c + A^T e).e^{Au} x''(0) has at most
- * one zero on a piece shorter than pi over A's oscillation rate, so the
- * piece splits where F'' and then F' change sign into stretches where F is
- * monotone, and the root is bracketed and found by Newton's method inside
- * the shrinking bracket (bisection when a step leaves it).
+ * constant motor torque, a PI, or ZTorque (the PI on a reference that gives
+ * way to the sensed torque b + R w0 through two filters), its set point
+ * constant or scheduled, its motor torque limited or not. Between events
+ * the drive (speed, integral, filters) is a linear system x' = A x + g(s)
+ * whose input g is linear over each piece of the step (the wave from below
+ * and the set point are), so a piece is exact in closed form through
+ * e^{Ad} and phi_1..3(Ad): by their series when ||Ad|| <= 1/2, else
+ * through the exponential of the block matrix [[Ad, I, 0, 0], [0, 0, I, 0],
+ * [0, 0, 0, I], [0, 0, 0, 0]] (8 x 8, or 16 x 16 with the filters; Taylor
+ * after scaling, then squaring), whose first block row is (E, P1, P2, P3).
+ * A step is cut at the set point's knots (its slope changes there) and at
+ * the limit's events, each the first root inside the piece of a function
+ * F(u) = c.x + e.x' + p0 + p1 u: the PI's output reaching +-limit, or, at
+ * the limit, its own drift ki (ref - w0) - kp (w0' - ref') turning inwards
+ * (the lumped string's rule, cv_pi_drift). The first root cannot be stepped
+ * over: F''' = (c + A^T e).e^{A(u-a)} x'''(a), so on [a, a + D]
+ * |F'''| <= K = |c + A^T e|_inf |x'''(a)|_1 e^{|A|_1 D} and F stays below
+ * the cubic F(a) + F'(a) s + F''(a) s^2/2 + K s^3/6. A stretch where that
+ * cubic stays negative holds no root; one where F' provably stays positive
+ * and F ends above zero holds exactly one (Newton's method inside the
+ * shrinking bracket, bisection when a step leaves it); any other stretch is
+ * halved, the earlier half searched first.
  */
 #include <float.h>
 #include <math.h>
@@ -27,8 +31,12 @@
 
 #include "distributed/dstring_impl.h"
 
+#define DIM SS_DRIVE_DIM
+
 /* Switches of the limit in one step beyond which the step is refused. */
 #define DRIVE_MAX_EVENTS 16
+
+static const double two_pi = 6.283185307179586;
 
 /* e^B for an n x n matrix (n <= 16), row-major: Taylor to degree 18 on
  * B / 2^k with ||B / 2^k||_1 <= 1/2 (truncation below 1e-22), then k
@@ -77,26 +85,47 @@ static void small_expm(int n, const double *B, double *E)
     memcpy(E, R, (size_t)(n * n) * sizeof *E);
 }
 
-/* E = e^{Ad}, Pk = phi_k(Ad), k = 1, 2, 3. */
-static void phi_maps(const double *A, double d, ss_phi_set *out)
+/* The 1-norm (largest column sum) of the leading dim x dim block of A. */
+static double norm1(int dim, const double *A)
 {
-    double X[2][2] = {{A[0] * d, A[1] * d}, {A[2] * d, A[3] * d}};
-    double norm = fmax(fabs(X[0][0]) + fabs(X[1][0]), fabs(X[0][1]) + fabs(X[1][1]));
+    double norm = 0.0;
+    for (int j = 0; j < dim; j++) {
+        double col = 0.0;
+        for (int i = 0; i < dim; i++)
+            col += fabs(A[i * DIM + j]);
+        norm = fmax(norm, col);
+    }
+    return norm;
+}
+
+/* E = e^{Ad}, Pk = phi_k(Ad), k = 1, 2, 3, of the leading dim x dim block
+ * (the rest zero). */
+static void phi_maps(int dim, const double *A, double d, ss_phi_set *out)
+{
+    memset(out, 0, sizeof *out);
+    double X[DIM][DIM] = {{0}};
+    for (int i = 0; i < dim; i++)
+        for (int j = 0; j < dim; j++)
+            X[i][j] = A[i * DIM + j] * d;
+    double norm = norm1(dim, &X[0][0]);
     if (norm <= 0.5) {
         /* sum_j X^j / (j + k)!: the coefficients 1/(j + k)! by recurrence */
-        double S[4][2][2] = {{{0}}}, Pw[2][2] = {{1.0, 0.0}, {0.0, 1.0}}, c[4] = {1.0, 1.0, 0.5, 1.0 / 6.0};
+        double S[4][DIM][DIM] = {{{0}}}, Pw[DIM][DIM] = {{0}}, c[4] = {1.0, 1.0, 0.5, 1.0 / 6.0};
+        for (int i = 0; i < dim; i++)
+            Pw[i][i] = 1.0;
         double pnorm = 1.0; /* ||X^j|| / j! */
         for (int j = 0; j < 40; j++) {
             for (int k = 0; k < 4; k++)
-                for (int a = 0; a < 2; a++)
-                    for (int b = 0; b < 2; b++)
+                for (int a = 0; a < dim; a++)
+                    for (int b = 0; b < dim; b++)
                         S[k][a][b] += c[k] * Pw[a][b];
             if (pnorm < 1e-18)
                 break;
-            double Q[2][2];
-            for (int a = 0; a < 2; a++)
-                for (int b = 0; b < 2; b++)
-                    Q[a][b] = Pw[a][0] * X[0][b] + Pw[a][1] * X[1][b];
+            double Q[DIM][DIM] = {{0}};
+            for (int a = 0; a < dim; a++)
+                for (int b = 0; b < dim; b++)
+                    for (int l = 0; l < dim; l++)
+                        Q[a][b] += Pw[a][l] * X[l][b];
             memcpy(Pw, Q, sizeof Pw);
             for (int k = 0; k < 4; k++)
                 c[k] /= (double)(j + 1 + k);
@@ -108,29 +137,22 @@ static void phi_maps(const double *A, double d, ss_phi_set *out)
         memcpy(out->P3, S[3], sizeof out->P3);
         return;
     }
-    double B[64] = {0}, R[64];
-    for (int i = 0; i < 2; i++) {
-        for (int j = 0; j < 2; j++)
-            B[i * 8 + j] = X[i][j];
+    const int n = 4 * dim;
+    double B[256] = {0}, R[256];
+    for (int i = 0; i < dim; i++) {
+        for (int j = 0; j < dim; j++)
+            B[i * n + j] = X[i][j];
         for (int blk = 0; blk < 3; blk++)
-            B[(2 * blk + i) * 8 + 2 * (blk + 1) + i] = 1.0;
+            B[(dim * blk + i) * n + dim * (blk + 1) + i] = 1.0;
     }
-    small_expm(8, B, R);
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++) {
-            out->E[i][j] = R[i * 8 + j];
-            out->P1[i][j] = R[i * 8 + 2 + j];
-            out->P2[i][j] = R[i * 8 + 4 + j];
-            out->P3[i][j] = R[i * 8 + 6 + j];
+    small_expm(n, B, R);
+    for (int i = 0; i < dim; i++)
+        for (int j = 0; j < dim; j++) {
+            out->E[i][j] = R[i * n + j];
+            out->P1[i][j] = R[i * n + dim + j];
+            out->P2[i][j] = R[i * n + 2 * dim + j];
+            out->P3[i][j] = R[i * n + 3 * dim + j];
         }
-}
-
-/* The imaginary part of the eigenvalues of A (0 when they are real). */
-static double oscillation(const double *A)
-{
-    double tr = A[0] + A[3], det = A[0] * A[3] - A[1] * A[2];
-    double q = 4.0 * det - tr * tr;
-    return q > 0.0 ? 0.5 * sqrt(q) : 0.0;
 }
 
 void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
@@ -138,8 +160,9 @@ void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
     memset(m, 0, sizeof *m);
     const ss_drive *d = &s->drive;
     double J = s->drive_inertia, R = s->impedance[0] + s->drive_damping;
-    int pi = d->mode == SS_DRIVE_PI;
+    int pi = ss_drive_is_pi(d);
     m->mode = d->mode;
+    m->dim = ss_drive_has_filters(d) && d->mode != SS_DRIVE_SPEED ? 4 : 2;
     m->h = s->step;
     m->inertia = J;
     m->resistance = R;
@@ -149,10 +172,18 @@ void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
     m->set_point = d->mode == SS_DRIVE_TORQUE ? 0.0 : d->speed;
     m->u_torque = d->mode == SS_DRIVE_TORQUE ? d->torque : 0.0;
     m->limit = pi ? d->torque_limit : 0.0;
+    m->power = pi ? d->power_limit : 0.0;
     m->profile = d->mode == SS_DRIVE_TORQUE ? NULL : d->profile;
     if (d->mode == SS_DRIVE_SPEED)
         return;
-    /* free: J w' = kp (set - w) + ki z + torque - b - R w, z' = set - w (PI) */
+    if (m->dim == 4) {
+        m->gain = d->mode == SS_DRIVE_ZTORQUE ? d->ztorque.gain / d->ztorque.impedance : 0.0;
+        m->w_low = two_pi / d->ztorque.lowpass;
+        m->w_high = two_pi / d->ztorque.highpass;
+    }
+    /* free: J w' = kp (ref - w) + ki z + torque - b - R w, z' = ref - w (PI),
+     * ref = set - gain (x_l - x_h) */
+    const double g = m->gain;
     m->A[0][0] = -(m->kp + R) / J;
     m->A[0][1] = m->ki / J;
     m->A[1][0] = pi ? -1.0 : 0.0;
@@ -160,9 +191,22 @@ void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
      * holds the PI's output at the limit (its ODE here is a placeholder) */
     m->A_sat[0][0] = -R / J;
     m->A_sat[1][0] = -1.0;
-    phi_maps(&m->A[0][0], m->h, &m->full);
-    phi_maps(&m->A_sat[0][0], m->h, &m->full_sat);
-    m->osc = oscillation(&m->A[0][0]);
+    if (m->dim == 4) {
+        m->A[0][2] = -m->kp * g / J;
+        m->A[0][3] = m->kp * g / J;
+        m->A[1][2] = pi ? -g : 0.0;
+        m->A[1][3] = pi ? g : 0.0;
+        /* the filters, free or at the limit: x_l' = w_l (b + R w - x_l), x_h' = w_h (x_l - x_h) */
+        double (*const both[2])[DIM] = {m->A, m->A_sat};
+        for (int k = 0; k < 2; k++) {
+            both[k][2][0] = m->w_low * R;
+            both[k][2][2] = -m->w_low;
+            both[k][3][2] = m->w_high;
+            both[k][3][3] = -m->w_high;
+        }
+    }
+    phi_maps(m->dim, &m->A[0][0], m->h, &m->full);
+    phi_maps(m->dim, &m->A_sat[0][0], m->h, &m->full_sat);
 }
 
 double ss_dstring_set_point(const ss_drive_map *m, double t, double *slope)
@@ -212,25 +256,32 @@ double ss_dstring_imposed_speed(const ss_drive_map *m, ss_drive_state *x, double
 /* ---- one piece of a step: x' = A x + g0 + g1 u/d on [0, d] ---- */
 
 typedef struct piece {
-    double A[2][2];
-    double x0[2], g0[2], g1[2], d;
+    int dim;
+    double A[DIM][DIM];
+    double x0[DIM], g0[DIM], g1[DIM], d;
+    double norm;       /* |A|_1 */
     ss_phi_set at_end; /* the maps at d */
 } piece;
 
 /* The state at u and its first three derivatives (the maps P at u). */
-static void piece_state(const piece *S, const ss_phi_set *P, double u, double x[4][2])
+static void piece_state(const piece *S, const ss_phi_set *P, double u, double x[4][DIM])
 {
+    const int n = S->dim;
     double r = u / S->d;
-    for (int i = 0; i < 2; i++)
-        x[0][i] = P->E[i][0] * S->x0[0] + P->E[i][1] * S->x0[1] +
-                  u * (P->P1[i][0] * S->g0[0] + P->P1[i][1] * S->g0[1]) +
-                  u * r * (P->P2[i][0] * S->g1[0] + P->P2[i][1] * S->g1[1]);
-    for (int i = 0; i < 2; i++)
-        x[1][i] = S->A[i][0] * x[0][0] + S->A[i][1] * x[0][1] + S->g0[i] + S->g1[i] * r;
-    for (int i = 0; i < 2; i++)
-        x[2][i] = S->A[i][0] * x[1][0] + S->A[i][1] * x[1][1] + S->g1[i] / S->d;
-    for (int i = 0; i < 2; i++)
-        x[3][i] = S->A[i][0] * x[2][0] + S->A[i][1] * x[2][1];
+    memset(x, 0, 4 * sizeof x[0]);
+    for (int i = 0; i < n; i++) {
+        double acc = 0.0;
+        for (int j = 0; j < n; j++)
+            acc += P->E[i][j] * S->x0[j] + u * P->P1[i][j] * S->g0[j] + u * r * P->P2[i][j] * S->g1[j];
+        x[0][i] = acc;
+    }
+    for (int k = 1; k < 4; k++)
+        for (int i = 0; i < n; i++) {
+            double acc = 0.0;
+            for (int j = 0; j < n; j++)
+                acc += S->A[i][j] * x[k - 1][j];
+            x[k][i] = acc + (k == 1 ? S->g0[i] + S->g1[i] * r : k == 2 ? S->g1[i] / S->d : 0.0);
+        }
 }
 
 /* The maps at u: I at 0, the stored ones at d, else computed. */
@@ -239,61 +290,82 @@ static const ss_phi_set *maps_at(const piece *S, double u, ss_phi_set *room)
     if (u == S->d)
         return &S->at_end;
     if (u == 0.0) {
-        static const ss_phi_set zero = {{{1.0, 0.0}, {0.0, 1.0}}, {{1.0, 0.0}, {0.0, 1.0}},
-                                        {{0.5, 0.0}, {0.0, 0.5}}, {{1.0 / 6.0, 0.0}, {0.0, 1.0 / 6.0}}};
-        return &zero;
+        memset(room, 0, sizeof *room);
+        for (int i = 0; i < S->dim; i++) {
+            room->E[i][i] = room->P1[i][i] = 1.0;
+            room->P2[i][i] = 0.5;
+            room->P3[i][i] = 1.0 / 6.0;
+        }
+        return room;
     }
-    phi_maps(&S->A[0][0], u, room);
+    phi_maps(S->dim, &S->A[0][0], u, room);
     return room;
 }
 
 /* An event function F(u) = c.x + e.x' + p0 + p1 u. */
 typedef struct event_fn {
-    double c[2], e[2], p0, p1;
+    double c[DIM], e[DIM], p0, p1;
 } event_fn;
 
-/* F and its first three derivatives at u: f[0..3]. */
-static void event_at(const piece *S, const event_fn *f, double u, double out[4])
+/* F and its first three derivatives at u: f[0..3]; f[4] = |c + A^T e|_inf
+ * |x'''(u)|_1, the bound on |F'''| from u on before its growth e^{|A|_1 s}. */
+static void event_at(const piece *S, const event_fn *f, double u, double out[5])
 {
+    const int n = S->dim;
     ss_phi_set room;
-    double x[4][2];
+    double x[4][DIM];
     piece_state(S, maps_at(S, u, &room), u, x);
-    for (int k = 0; k < 3; k++)
-        out[k] = f->c[0] * x[k][0] + f->c[1] * x[k][1] + f->e[0] * x[k + 1][0] + f->e[1] * x[k + 1][1];
-    /* x'''' = A x''' */
-    double x4[2] = {S->A[0][0] * x[3][0] + S->A[0][1] * x[3][1], S->A[1][0] * x[3][0] + S->A[1][1] * x[3][1]};
-    out[3] = f->c[0] * x[3][0] + f->c[1] * x[3][1] + f->e[0] * x4[0] + f->e[1] * x4[1];
+    double x4[DIM] = {0}, v_inf = 0.0, x3_1 = 0.0; /* x'''' = A x''' */
+    for (int i = 0; i < n; i++) {
+        double v = f->c[i];
+        for (int j = 0; j < n; j++) {
+            x4[i] += S->A[i][j] * x[3][j];
+            v += S->A[j][i] * f->e[j];
+        }
+        v_inf = fmax(v_inf, fabs(v));
+        x3_1 += fabs(x[3][i]);
+    }
+    for (int k = 0; k < 4; k++) {
+        double acc = 0.0;
+        for (int i = 0; i < n; i++)
+            acc += f->c[i] * x[k][i] + f->e[i] * (k < 3 ? x[k + 1][i] : x4[i]);
+        out[k] = acc;
+    }
     out[0] += f->p0 + f->p1 * u;
     out[1] += f->p1;
+    out[4] = v_inf * x3_1;
 }
 
 /* The size of F's terms at the piece's start: its rounding is about
  * DBL_EPSILON times this. */
 static double event_size(const piece *S, const event_fn *f)
 {
-    double dx[2];
-    for (int i = 0; i < 2; i++)
-        dx[i] = S->A[i][0] * S->x0[0] + S->A[i][1] * S->x0[1] + S->g0[i];
-    return fabs(f->c[0] * S->x0[0]) + fabs(f->c[1] * S->x0[1]) + fabs(f->e[0] * dx[0]) + fabs(f->e[1] * dx[1]) +
-           fabs(f->p0);
+    double size = fabs(f->p0);
+    for (int i = 0; i < S->dim; i++) {
+        double dx = S->g0[i];
+        for (int j = 0; j < S->dim; j++)
+            dx += S->A[i][j] * S->x0[j];
+        size += fabs(f->c[i] * S->x0[i]) + fabs(f->e[i] * dx);
+    }
+    return size;
 }
 
-/* Where derivative k of F (0: F itself) changes sign in (lo, hi], its sign
- * at lo being sign_lo and at hi the other: the first point past the change
- * (the bracket's far end, to 4 ulps of d), Newton inside the bracket. */
-static double sign_change(const piece *S, const event_fn *f, int k, double lo, double hi, double sign_lo)
+/* Where F changes sign in (lo, hi], F(lo) <= 0 < F(hi) and F increasing
+ * between: the first point past the change (to 4 ulps of d), Newton inside
+ * the bracket. */
+static double sign_change(const piece *S, const event_fn *f, double lo, double hi)
 {
     double u = 0.5 * (lo + hi);
     for (int it = 0; it < 200; it++) {
-        double v[4];
+        double v[5];
         event_at(S, f, u, v);
-        if (sign_lo * v[k] > 0.0 || (k == 0 && v[0] <= 0.0 && sign_lo < 0.0))
+        if (v[0] <= 0.0)
             lo = u;
         else
             hi = u;
         if (hi - lo <= 4.0 * DBL_EPSILON * S->d)
             break;
-        double next = v[k + 1] != 0.0 ? u - v[k] / v[k + 1] : 0.5 * (lo + hi);
+        double next = v[1] != 0.0 ? u - v[0] / v[1] : 0.5 * (lo + hi);
         if (!(next > lo && next < hi))
             next = 0.5 * (lo + hi);
         u = next;
@@ -301,108 +373,126 @@ static double sign_change(const piece *S, const event_fn *f, int k, double lo, d
     return hi;
 }
 
-/* The first u in (a, b] where F > 0, F having one sign of F'' on [a, b]
- * (so F' is monotone there); F(a) <= 0. va, vb: F and derivatives at the
- * ends. -1 if none. */
-static double crossing_convex(const piece *S, const event_fn *f, double a, double b, const double va[4],
-                              const double vb[4])
+/* 1 when q(s) = f0 + f1 s + f2 s^2/2 + K s^3/6 < 0 for every s in (0, D]
+ * (f0 <= 0; at s -> 0 the first non-zero coefficient decides). */
+static int cubic_negative(double f0, double f1, double f2, double K, double D)
 {
-    if (vb[0] > 0.0)
-        return sign_change(S, f, 0, a, b, -1.0); /* {F > 0} is one interval holding b */
-    if (!(va[1] > 0.0 && vb[1] < 0.0))
-        return -1.0; /* monotone, or a minimum inside: below zero throughout */
-    /* a maximum inside: the tangents at the ends bound it */
-    double um = (vb[0] - va[0] + va[1] * a - vb[1] * b) / (va[1] - vb[1]);
-    if (!(va[0] + va[1] * (um - a) > 0.0))
-        return -1.0;
-    double c = sign_change(S, f, 1, a, b, 1.0), vc[4];
-    event_at(S, f, c, vc);
-    if (!(vc[0] > 0.0))
-        return -1.0;
-    return sign_change(S, f, 0, a, c, -1.0);
-}
-
-/* The first u in (0, d] where F > 0, given F(0) <= 0 (v0: F and its
- * derivatives at 0, vd at d), or -1. */
-static double first_crossing(const piece *S, const event_fn *f, double osc, const double v0[4], const double vd[4])
-{
-    /* pieces on which F'' has at most one zero: shorter than pi / osc */
-    int n = osc * S->d > 3.0 ? (int)ceil(osc * S->d / 3.0) : 1;
-    double a = 0.0, va[4];
-    memcpy(va, v0, sizeof va);
-    for (int i = 1; i <= n; i++) {
-        double b = i == n ? S->d : S->d * (double)i / (double)n, vb[4];
-        if (i == n)
-            memcpy(vb, vd, sizeof vb);
-        else
-            event_at(S, f, b, vb);
-        double r;
-        if (va[2] * vb[2] < 0.0) {
-            double c = sign_change(S, f, 2, a, b, va[2] > 0.0 ? 1.0 : -1.0), vc[4];
-            event_at(S, f, c, vc);
-            if (vc[0] > 0.0)
-                return sign_change(S, f, 0, a, c, -1.0) ;
-            if ((r = crossing_convex(S, f, a, c, va, vc)) >= 0.0 || (r = crossing_convex(S, f, c, b, vc, vb)) >= 0.0)
-                return r;
-        } else if ((r = crossing_convex(S, f, a, b, va, vb)) >= 0.0) {
-            return r;
+    if (!(f0 < 0.0 || (f0 == 0.0 && (f1 < 0.0 || (f1 == 0.0 && f2 < 0.0)))))
+        return 0;
+    double q_end = f0 + D * (f1 + D * (0.5 * f2 + D * K / 6.0));
+    if (!(q_end < 0.0))
+        return 0;
+    /* q' = f1 + f2 s + K s^2 / 2: its roots inside (0, D) */
+    double roots[2];
+    int nr = 0;
+    if (K > 0.0) {
+        double disc = f2 * f2 - 2.0 * K * f1;
+        if (disc >= 0.0) {
+            double sq = sqrt(disc);
+            roots[nr++] = (-f2 - sq) / K;
+            roots[nr++] = (-f2 + sq) / K;
         }
-        a = b;
-        memcpy(va, vb, sizeof va);
+    } else if (f2 != 0.0) {
+        roots[nr++] = -f1 / f2;
     }
-    return -1.0;
+    for (int i = 0; i < nr; i++) {
+        double s = roots[i];
+        if (s > 0.0 && s < D && !(f0 + s * (f1 + s * (0.5 * f2 + s * K / 6.0)) < 0.0))
+            return 0;
+    }
+    return 1;
 }
 
-/* The events' functions at the set point (value w_s, slope ws) of the piece:
- * free, F = sigma (kp (set - w) + ki z) - limit (the output beyond it); at
- * the limit with ki > 0, F = -sigma (ki (set - w) - kp (w' - set')) (the
- * PI's own drift turned inwards); at the limit of a P drive,
- * F = limit - sigma kp (set - w). */
+/* The first u in (a, b] where F > 0, F(a) <= 0 (va, vb: event_at at the
+ * ends), or -1: the search of the header comment. */
+static double first_crossing(const piece *S, const event_fn *f, double a, double b, const double va[5],
+                             const double vb[5], int depth)
+{
+    double D = b - a, K = va[4] * exp(S->norm * D);
+    if (cubic_negative(va[0], va[1], va[2], K, D))
+        return -1.0;
+    /* F' >= F'(a) + F''(a) s - K s^2/2 > 0 on [0, D]: one root, if F(b) > 0 */
+    if (va[1] > 0.0 && va[1] + D * (va[2] - 0.5 * K * D) > 0.0)
+        return vb[0] > 0.0 ? sign_change(S, f, a, b) : -1.0;
+    if (depth > 60 || D <= 4.0 * DBL_EPSILON * S->d)
+        return vb[0] > 0.0 ? b : -1.0; /* a graze to rounding */
+    double m = 0.5 * (a + b), vm[5];
+    event_at(S, f, m, vm);
+    double r = first_crossing(S, f, a, m, va, vm, depth + 1);
+    if (r >= 0.0)
+        return r;
+    if (vm[0] > 0.0)
+        return m;
+    return first_crossing(S, f, m, b, vm, vb, depth + 1);
+}
+
+/* The events' functions at the set point (value w_s, slope ws) of the
+ * piece, ref = set - gain (x_l - x_h): free, F = sigma (kp (ref - w) + ki z)
+ * - limit (the output beyond it); at the limit with ki > 0,
+ * F = -sigma (ki (ref - w) - kp (w' - ref')) (the PI's own drift turned
+ * inwards); at the limit of a P drive, F = limit - sigma kp (ref - w). */
 static event_fn event_of(const ss_drive_map *m, int free_side, int sat, double ws, double slope)
 {
     event_fn f;
     memset(&f, 0, sizeof f);
-    double L = m->limit;
+    double L = m->limit, g = m->gain;
     if (!sat) {
-        double g = (double)free_side;
-        f.c[0] = -g * m->kp;
-        f.c[1] = g * m->ki;
-        f.p0 = g * m->kp * ws - L;
-        f.p1 = g * m->kp * slope;
+        double s = (double)free_side;
+        f.c[0] = -s * m->kp;
+        f.c[1] = s * m->ki;
+        f.c[2] = -s * m->kp * g;
+        f.c[3] = s * m->kp * g;
+        f.p0 = s * m->kp * ws - L;
+        f.p1 = s * m->kp * slope;
     } else if (m->ki > 0.0) {
-        double g = (double)sat;
-        f.c[0] = g * m->ki;
-        f.e[0] = g * m->kp;
-        f.p0 = -g * (m->ki * ws + m->kp * slope);
-        f.p1 = -g * m->ki * slope;
+        double s = (double)sat;
+        f.c[0] = s * m->ki;
+        f.c[2] = s * m->ki * g;
+        f.c[3] = -s * m->ki * g;
+        f.e[0] = s * m->kp;
+        f.e[2] = s * m->kp * g;
+        f.e[3] = -s * m->kp * g;
+        f.p0 = -s * (m->ki * ws + m->kp * slope);
+        f.p1 = -s * m->ki * slope;
     } else {
-        double g = (double)sat;
-        f.c[0] = g * m->kp;
-        f.p0 = L - g * m->kp * ws;
-        f.p1 = -g * m->kp * slope;
+        double s = (double)sat;
+        f.c[0] = s * m->kp;
+        f.c[2] = s * m->kp * g;
+        f.c[3] = -s * m->kp * g;
+        f.p0 = L - s * m->kp * ws;
+        f.p1 = -s * m->kp * slope;
     }
     return f;
 }
 
-static double motor_at(const ss_drive_map *m, int sat, double w, double z, double set)
+/* The PI's reference at set point `set` and filter states (x_l, x_h). */
+static double reference(const ss_drive_map *m, double set, double xl, double xh)
+{
+    return set - m->gain * (xl - xh);
+}
+
+static double motor_at(const ss_drive_map *m, int sat, const double x[DIM], double set)
 {
     if (sat)
         return (double)sat * m->limit;
-    return m->kp * (set - w) + m->ki * z + m->u_torque;
+    return m->kp * (reference(m, set, x[2], x[3]) - x[0]) + m->ki * x[1] + m->u_torque;
 }
 
 double ss_dstring_drive_motor(const ss_drive_map *m, const ss_drive_state *x, double t)
 {
-    return motor_at(m, x->sat, x->w, x->z, m->mode == SS_DRIVE_PI ? ss_dstring_set_point(m, t, NULL) : 0.0);
+    double v[DIM] = {x->w, x->z, x->xl, x->xh};
+    int pi = m->mode == SS_DRIVE_PI || m->mode == SS_DRIVE_ZTORQUE;
+    return motor_at(m, x->sat, v, pi ? ss_dstring_set_point(m, t, NULL) : 0.0);
 }
 
 void ss_dstring_drive_start(const ss_drive_map *m, ss_drive_state *x)
 {
     memset(x, 0, sizeof *x);
-    if (m->mode != SS_DRIVE_PI || !(m->limit > 0.0))
+    if (!(m->mode == SS_DRIVE_PI || m->mode == SS_DRIVE_ZTORQUE) || !(m->limit > 0.0))
         return;
-    /* from rest: the output kp set(0); on the limit (to a tie), at it if the
-     * PI's own drift pushes outwards (the motor at the limit, b = 0) */
+    /* from rest (the filters at 0): the output kp set(0); on the limit (to a
+     * tie), at it if the PI's own drift pushes outwards (the motor at the
+     * limit, b = 0) */
     double slope, set = ss_dstring_set_point(m, 0.0, &slope), u = m->kp * set, L = m->limit, tie = 1e-12 * L;
     for (int side = 1; side >= -1 && !x->sat; side -= 2) {
         if (side * u > L + tie) {
@@ -421,14 +511,16 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
 {
     memset(out, 0, sizeof *out);
     const double h = m->h, J = m->inertia, b_slope = (b1 - b0) / h;
-    const ss_speed_profile *p = m->mode == SS_DRIVE_PI ? m->profile : NULL;
-    const int pi = m->mode == SS_DRIVE_PI, limited = pi && m->limit > 0.0;
+    const int pi = m->mode == SS_DRIVE_PI || m->mode == SS_DRIVE_ZTORQUE, limited = pi && m->limit > 0.0;
+    const int dim = m->dim;
+    const ss_speed_profile *p = pi ? m->profile : NULL;
     double s = 0.0, set = m->set_point, slope = 0.0;
     if (p) {
         cursor_to(p, x, t0);
         set = piece_value(p, x->knot, t0, &slope);
     }
-    double motor = motor_at(m, x->sat, x->w, x->z, set);
+    double xv[DIM] = {x->w, x->z, x->xl, x->xh};
+    double motor = motor_at(m, x->sat, xv, set);
     while (s < h) {
         /* the piece's end: the next knot inside the step, or the step's end */
         double end = h;
@@ -442,9 +534,10 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
         }
         double d = end - s, ba = b0 + b_slope * s;
         piece S;
+        memset(&S, 0, sizeof S);
+        S.dim = dim;
         S.d = d;
-        S.x0[0] = x->w;
-        S.x0[1] = x->z;
+        memcpy(S.x0, xv, sizeof S.x0);
         if (x->sat) {
             memcpy(S.A, m->A_sat, sizeof S.A);
             S.g0[0] = ((double)x->sat * m->limit - ba) / J;
@@ -455,20 +548,25 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
         S.g0[1] = pi ? set : 0.0;
         S.g1[0] = d * ((x->sat ? 0.0 : m->kp * slope) - b_slope) / J;
         S.g1[1] = pi ? d * slope : 0.0;
+        if (dim == 4) { /* the sensed torque b + R w drives the low-pass */
+            S.g0[2] = m->w_low * ba;
+            S.g1[2] = m->w_low * d * b_slope;
+        }
+        S.norm = norm1(dim, &S.A[0][0]);
         double used = d; /* how far the piece goes: to an event, or to its end */
         int next_sat = x->sat;
         if (d > 0.0) {
             if (s == 0.0 && d == h)
                 S.at_end = x->sat ? m->full_sat : m->full;
             else
-                phi_maps(&S.A[0][0], d, &S.at_end);
+                phi_maps(dim, &S.A[0][0], d, &S.at_end);
             if (limited) {
                 double best = INFINITY;
                 for (int side = 1; side >= -1; side -= 2) {
                     if (x->sat && side != x->sat)
                         continue;
                     event_fn f = event_of(m, x->sat ? 0 : side, x->sat, set, slope);
-                    double v0[4], vd[4];
+                    double v0[5], vd[5];
                     event_at(&S, &f, 0.0, v0);
                     /* the drift already turned inwards (b jumped, a knot), beyond rounding: a
                      * P drive's test is the output's own, which the entry just crossed */
@@ -481,7 +579,7 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
                     f.p0 -= fmax(v0[0], 0.0);
                     v0[0] = fmin(v0[0], 0.0);
                     event_at(&S, &f, d, vd);
-                    double r = first_crossing(&S, &f, x->sat ? 0.0 : m->osc, v0, vd);
+                    double r = first_crossing(&S, &f, 0.0, d, v0, vd, 0);
                     if (r >= 0.0 && r < best) {
                         best = r;
                         next_sat = x->sat ? 0 : side;
@@ -492,36 +590,36 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
             }
         }
         /* advance to used */
-        double w_end = x->w, z_end = x->z, angle = 0.0;
+        double x_end[DIM], angle = 0.0;
+        memcpy(x_end, xv, sizeof x_end);
         if (used > 0.0) {
             ss_phi_set room;
             const ss_phi_set *P = maps_at(&S, used, &room);
-            double st[4][2];
+            double st[4][DIM];
             piece_state(&S, P, used, st);
-            double r = used / d;
-            angle = used * (P->P1[0][0] * S.x0[0] + P->P1[0][1] * S.x0[1] +
-                            used * (P->P2[0][0] * S.g0[0] + P->P2[0][1] * S.g0[1]) +
-                            used * r * (P->P3[0][0] * S.g1[0] + P->P3[0][1] * S.g1[1]));
-            w_end = st[0][0];
-            z_end = st[0][1];
+            double r = used / d, acc = 0.0;
+            for (int j = 0; j < dim; j++)
+                acc += P->P1[0][j] * S.x0[j] + used * P->P2[0][j] * S.g0[j] + used * r * P->P3[0][j] * S.g1[j];
+            angle = used * acc;
+            memcpy(x_end, st[0], sizeof x_end);
         }
         double set_end = set + slope * used;
         if (x->sat && m->ki > 0.0) /* the integral holds the output at the limit */
-            z_end = ((double)x->sat * m->limit - m->kp * (set_end - w_end)) / m->ki;
-        double motor_end = motor_at(m, x->sat, w_end, z_end, set_end);
+            x_end[1] = ((double)x->sat * m->limit - m->kp * (reference(m, set_end, x_end[2], x_end[3]) - x_end[0])) /
+                       m->ki;
+        double motor_end = motor_at(m, x->sat, x_end, set_end);
         out->angle += angle;
         /* the motor's work: at the limit exactly (a constant torque), else the trapezoid */
-        out->work += x->sat ? (double)x->sat * m->limit * angle : 0.5 * used * (motor * x->w + motor_end * w_end);
-        out->damper += 0.5 * used * m->damping * (x->w * x->w + w_end * w_end);
-        x->w = w_end;
-        x->z = z_end;
+        out->work += x->sat ? (double)x->sat * m->limit * angle : 0.5 * used * (motor * xv[0] + motor_end * x_end[0]);
+        out->damper += 0.5 * used * m->damping * (xv[0] * xv[0] + x_end[0] * x_end[0]);
+        memcpy(xv, x_end, sizeof xv);
         if (used < d || (next_sat != x->sat)) {
             if (++out->events > DRIVE_MAX_EVENTS)
                 return SS_ERR_NUMERIC;
             x->sat = next_sat;
             s = used < d ? s + used : end;
             set = set_end;
-            motor = motor_at(m, x->sat, x->w, x->z, set);
+            motor = motor_at(m, x->sat, xv, set);
             if (used < d)
                 continue;
         } else {
@@ -532,9 +630,13 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
         if (at_knot && s >= end) {
             x->knot++;
             set = piece_value(p, x->knot, p->t[x->knot], &slope);
-            motor = motor_at(m, x->sat, x->w, x->z, set);
+            motor = motor_at(m, x->sat, xv, set);
         }
     }
+    x->w = xv[0];
+    x->z = xv[1];
+    x->xl = xv[2];
+    x->xh = xv[3];
     out->motor = motor;
     return SS_OK;
 }

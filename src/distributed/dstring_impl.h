@@ -12,43 +12,54 @@
 #include "stickslip/distributed/dstring.h"
 
 /* The top drive over one step (src/distributed/dstring_drive.c). Its
- * inertia is linear between events: the state x = (w0, z), z the integral
- * of (set point - w0) (PI), obeys x' = A x + g(s) on each piece of the step
- * with g linear in s (the arriving wave b from below and the set point are
- * linear in time there), so x(d) = E x(0) + d P1 g(0) + d P2 (g(d) - g(0))
- * with E = e^{Ad}, Pk = phi_k(Ad) (phi_k(X) = sum X^j / (j + k)!), and the
- * mean of x over the piece is P1 x(0) + d P2 g(0) + d P3 (g(d) - g(0)).
- * A step is cut into pieces at the set point's knots (drive.speed_file
- * under a PI) and at the events of the motor's torque limit: the PI's
- * output reaching +-limit, and, at the limit, the PI's own dynamics turning
- * its output back inside (then A is the torque drive's at +-limit and the
- * integral follows z' = kp/ki (w0' - set point')). The events are roots of
- * the closed-form motion inside the piece. */
+ * inertia is linear between events: the state x = (w0, z, x_l, x_h), z the
+ * integral of (reference - w0) (PI, ZTorque), x_l and x_h ZTorque's filter
+ * states (only when the drive carries filters: dim 4, else dim 2), obeys
+ * x' = A x + g(s) on each piece of the step with g linear in s (the
+ * arriving wave b from below and the set point are linear in time there),
+ * so x(d) = E x(0) + d P1 g(0) + d P2 (g(d) - g(0)) with E = e^{Ad},
+ * Pk = phi_k(Ad) (phi_k(X) = sum X^j / (j + k)!), and the mean of x over
+ * the piece is P1 x(0) + d P2 g(0) + d P3 (g(d) - g(0)). ZTorque's sensed
+ * torque is T_m - J w0' = b + R w0 (the string's torque at node 0, b + Z w0,
+ * and the drive's damper), linear in the state. A step is cut into pieces
+ * at the set point's knots (drive.speed_file under a PI) and at the events
+ * of the motor's torque limit: the PI's output reaching +-limit, and, at
+ * the limit, the PI's own dynamics turning its output back inside (then A
+ * is the torque drive's at +-limit and the integral follows
+ * z' = kp/ki (w0' - reference')). The events are roots of the closed-form
+ * motion inside the piece. */
+#define SS_DRIVE_DIM 4
+
 typedef struct ss_phi_set {
-    double E[2][2], P1[2][2], P2[2][2], P3[2][2];
+    double E[SS_DRIVE_DIM][SS_DRIVE_DIM], P1[SS_DRIVE_DIM][SS_DRIVE_DIM], P2[SS_DRIVE_DIM][SS_DRIVE_DIM],
+        P3[SS_DRIVE_DIM][SS_DRIVE_DIM];
 } ss_phi_set;
 
 typedef struct ss_drive_map {
     int mode;       /* enum ss_drive_mode of the string's drive */
+    int dim;        /* 2 (w0, z), or 4 with ZTorque's filters (x_l, x_h) */
     double h, inertia, resistance; /* step; J; Z of the top segment + the drive's damper */
     double damping;                /* the drive's damper to the ground */
-    double kp, ki, set_point;      /* PI (else 0); set_point the constant one (PI) or the speed (SPEED) */
+    double kp, ki, set_point;      /* PI, ZTorque (else 0); set_point the constant one (PI) or the speed (SPEED) */
     double u_torque;               /* TORQUE: the motor torque; else 0 */
-    double limit;                  /* PI: the motor's torque limit (0: none) */
+    double limit;                  /* PI, ZTorque: the motor's torque limit (0: none) */
+    double power;                  /* PI, ZTorque: the motor's power limit, W (0: none) */
+    double gain;                   /* ZTorque: k / zeta (the reference gives way by gain (x_l - x_h)); else 0 */
+    double w_low, w_high;          /* the filters' corners 2 pi / T, rad/s (dim 4) */
     const ss_speed_profile *profile; /* SPEED: the imposed speed over time; PI: the set point; or NULL */
-    double A[2][2], A_sat[2][2];   /* the drive's dynamics: free (PI, TORQUE), at the limit */
+    double A[SS_DRIVE_DIM][SS_DRIVE_DIM], A_sat[SS_DRIVE_DIM][SS_DRIVE_DIM]; /* free (PI, TORQUE), at the limit */
     ss_phi_set full, full_sat;     /* their maps over a whole step */
-    double osc;                    /* the imaginary part of A's eigenvalues (0 when real), rad/s */
 } ss_drive_map;
 
 /* The drive's state between steps: speed, PI integral, at the limit or not
- * (+1, -1, 0), and the cursor into the profile (t[knot] <= t, with the
- * imposed angle turned up to t[knot] under SPEED). */
+ * (+1, -1, 0), the cursor into the profile (t[knot] <= t, with the imposed
+ * angle turned up to t[knot] under SPEED), ZTorque's filter states. */
 typedef struct ss_drive_state {
     double w, z;
     int sat;
     size_t knot;
     double knot_angle;
+    double xl, xh;
 } ss_drive_state;
 
 /* What a step of the drive gave: the angle it turned (its mean speed times
@@ -117,7 +128,7 @@ typedef struct ss_dstring_probe {
     int stuck;
     const double *a, *b, *a_prev, *b_prev;
     const double *state; /* [n] +1, 0, -1 of the nodes along the string (1 .. n-2) */
-    double drive[2], drive_prev[2]; /* speed and PI integral (SPEED: the speed and 0) */
+    double drive[4], drive_prev[4]; /* speed, PI integral, ZTorque's x_l, x_h (SPEED: the speed and 0s) */
     double bit_speed, bit_speed_prev;
     int bit_sigma;
 } ss_dstring_probe;

@@ -215,7 +215,7 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
     int bit_sigma = 0;
     double bit_speed = 0.0;
     /* the probe's: the ends the step before, stuck nodes with contact */
-    double x_prev[2] = {0.0, 0.0}, bit_speed_prev = 0.0;
+    double x_prev[4] = {0.0, 0.0, 0.0, 0.0}, bit_speed_prev = 0.0;
     size_t stuck_nodes = 0;
     for (size_t k = 1; k + 1 < n; k++)
         stuck_nodes += s->contact_static[k] > 0.0;
@@ -253,14 +253,13 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
             smp.event = 0;
             int stop = 0;
             if (probe) {
-                double xs[2] = {speed_mode ? w0 : ds.w, speed_mode ? 0.0 : ds.z};
+                double xs[4] = {speed_mode ? w0 : ds.w, speed_mode ? 0.0 : ds.z, ds.xl, ds.xh};
                 ss_dstring_probe pr = {step, &smp, stuck_nodes > 0 || (bit_has_friction && bit_sigma == 0),
                                        r.a, r.b, r.a_prev, r.b_prev, r.law.state,
-                                       {xs[0], xs[1]}, {x_prev[0], x_prev[1]},
+                                       {xs[0], xs[1], xs[2], xs[3]}, {x_prev[0], x_prev[1], x_prev[2], x_prev[3]},
                                        bit_speed, bit_speed_prev, bit_sigma};
                 stop = probe(probe_user, &pr);
-                x_prev[0] = xs[0];
-                x_prev[1] = xs[1];
+                memcpy(x_prev, xs, sizeof x_prev);
                 bit_speed_prev = bit_speed;
             }
             if (due && !stop) {
