@@ -84,6 +84,7 @@ stickslip_test(test_dstring)
 # The distributed string's drive over time and its torque limit (issue 13): a measured speed against
 # d'Alembert, the drive's step against hybrid Runge-Kutta, the stall, the lumped string's convergence.
 stickslip_test(test_dstring_drive)
+stickslip_test(test_dstring_ztorque)
 # The well's geometry (issue 11): minimum curvature against hand formulas and a
 # textbook example, the soft-string normal force against closed forms, bad surveys.
 stickslip_test(test_well)

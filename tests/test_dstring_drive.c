@@ -15,7 +15,8 @@
  *    carries the limit, its twist tends to T_lim L / (G J_p), the motor is
  *    at +limit exactly, never beyond;
  *  - the lumped string of many elements (CVODE, the same limit, the same
- *    scheduled set point) converges on the distributed string;
+ *    scheduled set point, ZTorque with and without the limit) converges on
+ *    the distributed string;
  *  - the energy balance with the limit and a schedule closes at first
  *    order in the cell, as without them;
  *  - bad configs name their key.
@@ -603,7 +604,8 @@ static ss_config *model_config(const char *const *kv, const char *elements)
     return cfg;
 }
 
-static void lumped_convergence(const char *what, const char *const *kv, double duration, double limit)
+static void lumped_convergence(const char *what, const char *const *kv, double duration, double limit,
+                               double torque_bound)
 {
     enum { ROWS = 2048 };
     static double dw[ROWS], dm[ROWS], lw[ROWS], lm[ROWS];
@@ -632,7 +634,8 @@ static void lumped_convergence(const char *what, const char *const *kv, double d
           off_w[0], off_w[1], off_w[2]);
     CHECK(off_m[2] < off_m[1] && off_m[1] < off_m[0], "%s: the motor torque converges (%.3g %.3g %.3g)", what,
           off_m[0], off_m[1], off_m[2]);
-    CHECK(off_w[2] < 0.01 && off_m[2] < 0.01, "%s: 100 elements within 1 %% (%.3g, %.3g)", what, off_w[2], off_m[2]);
+    CHECK(off_w[2] < 0.01 && off_m[2] < torque_bound, "%s: 100 elements within 1 %% in speed, %g in torque (%.3g, %.3g)",
+          what, torque_bound, off_w[2], off_m[2]);
     if (limit > 0.0) {
         CHECK(d.worst <= limit * (1.0 + 1e-12), "%s: distributed motor within the limit (%.17g)", what, d.worst);
         CHECK(d.at_limit > 10, "%s: the limit binds (%ld rows at it)", what, d.at_limit);
@@ -647,7 +650,7 @@ static void test_lumped_limit(void)
     static const char *const kv[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "3000",
                                      "drive.ki", "3000", "drive.torque_limit", "5500",
                                      "drive.acceleration_limit", "30 rpm/s", NULL};
-    lumped_convergence("torque limit", kv, 12.0, 5500.0);
+    lumped_convergence("torque limit", kv, 12.0, 5500.0, 0.01);
 }
 
 static void test_lumped_schedule(void)
@@ -657,11 +660,30 @@ static void test_lumped_schedule(void)
     write_temp_file("schedule", csv, strlen(csv), path);
     const char *const kv[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500",
                               "drive.ki", "2000", "drive.speed_file", path, NULL};
-    lumped_convergence("scheduled set point", kv, 12.0, 0.0);
+    lumped_convergence("scheduled set point", kv, 12.0, 0.0, 0.01);
     const char *const kv_limit[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500",
                                     "drive.ki", "2000", "drive.speed_file", path, "drive.torque_limit", "5000", NULL};
-    lumped_convergence("scheduled set point and torque limit", kv_limit, 12.0, 5000.0);
+    lumped_convergence("scheduled set point and torque limit", kv_limit, 12.0, 5000.0, 0.01);
     remove(path);
+}
+
+static void test_lumped_ztorque(void)
+{
+    /* ZTorque (k = 0.25) on the given stiff inner loop, from rest through
+     * the acceleration limit, with and without the torque limit; the
+     * low-pass corner at 63 rad/s, which 100 elements of 10 m resolve (the
+     * default 1257 rad/s lies above the chain's cut-off 2 c / l = 640 rad/s,
+     * and the lumped motor torque then converges only slowly); the motor
+     * torque, kp (30000 N m s/rad) times a speed error, converges at about
+     * half order (12 %, 8.8 %, 6.3 % at 25/50/100 elements): bound 10 %, 15 %
+     * with the limit */
+    static const char *const kv[] = {"drive.mode", "ztorque", "drive.inertia", "500", "drive.kp", "30000",
+                                     "drive.ki", "30000", "drive.acceleration_limit", "30 rpm/s", "drive.ztorque_lowpass", "0.1", NULL};
+    lumped_convergence("ZTorque", kv, 12.0, 0.0, 0.10);
+    static const char *const kv_limit[] = {"drive.mode", "ztorque", "drive.inertia", "500", "drive.kp", "30000",
+                                           "drive.ki", "30000", "drive.acceleration_limit", "30 rpm/s",
+                                           "drive.torque_limit", "5500", "drive.ztorque_lowpass", "0.1", NULL};
+    lumped_convergence("ZTorque and torque limit", kv_limit, 12.0, 5500.0, 0.15);
 }
 
 /* ---- 6. energy ---- */
@@ -775,5 +797,6 @@ int main(void)
     test_refusals();
     test_lumped_limit();
     test_lumped_schedule();
+    test_lumped_ztorque();
     return check_report("test_dstring_drive");
 }

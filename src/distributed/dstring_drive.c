@@ -18,7 +18,8 @@
  * the limit, its own drift ki (ref - w0) - kp (w0' - ref') turning inwards
  * (the lumped string's rule, cv_pi_drift). The first root cannot be stepped
  * over: F''' = (c + A^T e).e^{A(u-a)} x'''(a), so on [a, a + D]
- * |F'''| <= K = |c + A^T e|_inf |x'''(a)|_1 e^{|A|_1 D} and F stays below
+ * |F'''| <= K = |S (c + A^T e)|_inf |S^-1 x'''(a)|_1 e^{|S^-1 A S|_1 D}
+ * (S any positive diagonal: the one that balances A) and F stays below
  * the cubic F(a) + F'(a) s + F''(a) s^2/2 + K s^3/6. A stretch where that
  * cubic stays negative holds no root; one where F' provably stays positive
  * and F ends above zero holds exactly one (Newton's method inside the
@@ -96,6 +97,39 @@ static double norm1(int dim, const double *A)
         norm = fmax(norm, col);
     }
     return norm;
+}
+
+/* A diagonal scaling S with S^-1 A S balanced (each state's off-diagonal
+ * row and column sums made equal, Osborne's iteration: the state's units
+ * differ by orders of magnitude, rad/s beside N m), and |S^-1 A S|_1. */
+static double balanced_norm(int dim, const double *A, double *scale)
+{
+    for (int i = 0; i < dim; i++)
+        scale[i] = 1.0;
+    for (int sweep = 0; sweep < 20; sweep++) {
+        int moved = 0;
+        for (int i = 0; i < dim; i++) {
+            double r = 0.0, c = 0.0;
+            for (int j = 0; j < dim; j++)
+                if (j != i) {
+                    r += fabs(A[i * DIM + j]) * scale[j] / scale[i];
+                    c += fabs(A[j * DIM + i]) * scale[i] / scale[j];
+                }
+            if (r > 0.0 && c > 0.0) {
+                double f = sqrt(r / c);
+                if (f < 0.9 || f > 1.1)
+                    moved = 1;
+                scale[i] *= f;
+            }
+        }
+        if (!moved)
+            break;
+    }
+    double B[DIM * DIM] = {0};
+    for (int i = 0; i < dim; i++)
+        for (int j = 0; j < dim; j++)
+            B[i * DIM + j] = A[i * DIM + j] * scale[j] / scale[i];
+    return norm1(dim, B);
 }
 
 /* E = e^{Ad}, Pk = phi_k(Ad), k = 1, 2, 3, of the leading dim x dim block
@@ -259,7 +293,8 @@ typedef struct piece {
     int dim;
     double A[DIM][DIM];
     double x0[DIM], g0[DIM], g1[DIM], d;
-    double norm;       /* |A|_1 */
+    double scale[DIM]; /* a diagonal S that balances A (Osborne's iteration) */
+    double norm;       /* |S^-1 A S|_1 */
     ss_phi_set at_end; /* the maps at d */
 } piece;
 
@@ -307,8 +342,9 @@ typedef struct event_fn {
     double c[DIM], e[DIM], p0, p1;
 } event_fn;
 
-/* F and its first three derivatives at u: f[0..3]; f[4] = |c + A^T e|_inf
- * |x'''(u)|_1, the bound on |F'''| from u on before its growth e^{|A|_1 s}. */
+/* F and its first three derivatives at u: f[0..3]; f[4] =
+ * |S (c + A^T e)|_inf |S^-1 x'''(u)|_1, the bound on |F'''| from u on
+ * before its growth e^{|S^-1 A S|_1 s} (F''' = v.S e^{S^-1 A S s} S^-1 x'''). */
 static void event_at(const piece *S, const event_fn *f, double u, double out[5])
 {
     const int n = S->dim;
@@ -322,8 +358,8 @@ static void event_at(const piece *S, const event_fn *f, double u, double out[5])
             x4[i] += S->A[i][j] * x[3][j];
             v += S->A[j][i] * f->e[j];
         }
-        v_inf = fmax(v_inf, fabs(v));
-        x3_1 += fabs(x[3][i]);
+        v_inf = fmax(v_inf, fabs(v) * S->scale[i]);
+        x3_1 += fabs(x[3][i]) / S->scale[i];
     }
     for (int k = 0; k < 4; k++) {
         double acc = 0.0;
@@ -552,7 +588,7 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
             S.g0[2] = m->w_low * ba;
             S.g1[2] = m->w_low * d * b_slope;
         }
-        S.norm = norm1(dim, &S.A[0][0]);
+        S.norm = balanced_norm(dim, &S.A[0][0], S.scale);
         double used = d; /* how far the piece goes: to an event, or to its end */
         int next_sat = x->sat;
         if (d > 0.0) {
