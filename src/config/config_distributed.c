@@ -366,8 +366,8 @@ int ss_config_dstring_facts(const ss_config *cfg, size_t i, ss_dstring_facts *f,
                     ? 2.0 * pi / w1
                     : NAN;
     f->period_uniform = uniform && s->bit_inertia == 0.0 ? 4.0 * f->length / c0 : NAN;
-    f->kp = s->drive.mode == SS_DRIVE_PI ? s->drive.kp : NAN;
-    f->ki = s->drive.mode == SS_DRIVE_PI ? s->drive.ki : NAN;
+    f->kp = ss_drive_is_pi(&s->drive) ? s->drive.kp : NAN;
+    f->ki = ss_drive_is_pi(&s->drive) ? s->drive.ki : NAN;
     free(cells);
     free(sec);
     ss_dstring_free(&s);
