@@ -59,7 +59,7 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "lumped string: inertia added at the bit node (bit and BHA not given as sections)"},
     [SS_SET_DRIVE_MODE] = {"drive", "mode", NAME, "", "speed", -INFINITY, 0, "speed, torque, pi, ztorque or measured",
      "top drive at drive.rpm, at constant drive.torque, PI-controlled to drive.rpm, ZTorque (a stiff PI on "
-     "drive.rpm less k HP(LP(tau_s)) / zeta; lumped string), or at the speed of drive.speed_file"},
+     "drive.rpm less k HP(LP(tau_s)) / zeta; lumped and distributed strings), or at the speed of drive.speed_file"},
     [SS_SET_DRIVE_TORQUE] = {"drive", "torque", NUM, "N m", NULL, 0.0, 0, ">= 0", "motor torque of drive.mode = torque"},
     [SS_SET_DRIVE_INERTIA] = {"drive", "inertia", NUM, "kg m^2", NULL, 0.0, 1, "> 0",
      "top drive inertia (drive.mode = torque or pi)"},
