@@ -86,6 +86,9 @@ static int make_row(const char *key, const char *value, double t, double ramp, i
     if (ramp_given && !k->ramps)
         return ss_error_set(err, SS_ERR_INPUT, SCHEDULE_KEY, "schedule: %s at t = %g s changes at once (no ramp)", key,
                             t);
+    if (!isfinite(t + ramp))
+        return ss_error_set(err, SS_ERR_INPUT, SCHEDULE_KEY, "schedule: %s at t = %g s over %g s: ends at no finite time",
+                            key, t, ramp);
     row->t = t;
     row->ramp = ramp;
     row->id = k->id;
@@ -195,11 +198,12 @@ static int csv_row(void *user, const ss_unit_header *h, char **fields, size_t li
                           line, t, ramp);
     if (st)
         return st;
+    if (r->n == SS_MAX_SCHEDULE)
+        return ss_error_set(err, SS_ERR_INPUT, "run.schedule", "%s: more than %d changes", r->path, SS_MAX_SCHEDULE);
     if (r->n == r->cap) {
         size_t cap = r->cap ? 2 * r->cap : 16;
         if (cap > SS_MAX_SCHEDULE)
-            return ss_error_set(err, SS_ERR_INPUT, "run.schedule", "%s: more than %d changes", r->path,
-                                SS_MAX_SCHEDULE);
+            cap = SS_MAX_SCHEDULE;
         ss_schedule_row *rows = realloc(r->rows, cap * sizeof *rows);
         if (!rows)
             return ss_error_set(err, SS_ERR_NOMEM, "run.schedule", "out of memory");
@@ -217,12 +221,18 @@ static int csv_row(void *user, const ss_unit_header *h, char **fields, size_t li
     return SS_OK;
 }
 
+/* A row's time and its place in the order given. */
+typedef struct ordered {
+    double t;
+    size_t at;
+} ordered;
+
 static int by_time(const void *a, const void *b)
 {
-    const ss_schedule_row *x = a, *y = b;
+    const ordered *x = a, *y = b;
     if (x->t != y->t)
         return x->t < y->t ? -1 : 1;
-    return 0;
+    return (x->at > y->at) - (x->at < y->at);
 }
 
 int ss_config_schedule_all(const ss_config *cfg, ss_schedule_row **rows, size_t *n, ss_error *err)
@@ -247,27 +257,31 @@ int ss_config_schedule_all(const ss_config *cfg, ss_schedule_row **rows, size_t 
         free(r.rows);
         return SS_OK;
     }
-    /* the order given, [schedule] first, kept among equal times (a stable
-     * sort: insertion, on an index) */
-    ss_schedule_row *all = malloc(total * sizeof *all);
-    if (!all) {
+    /* the order given, [schedule] first, kept among equal times: sorted by
+     * (time, place given), so qsort's instability does not matter */
+    ss_schedule_row *given = malloc(total * sizeof *given);
+    ordered *order = malloc(total * sizeof *order);
+    if (!given || !order) {
+        free(given);
+        free(order);
         free(r.rows);
         return ss_error_set(err, SS_ERR_NOMEM, SCHEDULE_KEY, "out of memory");
     }
     if (ni)
-        memcpy(all, inline_rows, ni * sizeof *all);
+        memcpy(given, inline_rows, ni * sizeof *given);
     if (r.n)
-        memcpy(all + ni, r.rows, r.n * sizeof *all);
+        memcpy(given + ni, r.rows, r.n * sizeof *given);
     free(r.rows);
-    for (size_t i = 1; i < total; i++) {
-        ss_schedule_row x = all[i];
-        size_t j = i;
-        while (j > 0 && by_time(&all[j - 1], &x) > 0) {
-            all[j] = all[j - 1];
-            j--;
-        }
-        all[j] = x;
-    }
+    for (size_t i = 0; i < total; i++)
+        order[i] = (ordered){given[i].t, i};
+    qsort(order, total, sizeof *order, by_time);
+    ss_schedule_row *all = malloc(total * sizeof *all);
+    for (size_t i = 0; all && i < total; i++)
+        all[i] = given[order[i].at];
+    free(given);
+    free(order);
+    if (!all)
+        return ss_error_set(err, SS_ERR_NOMEM, SCHEDULE_KEY, "out of memory");
     *rows = all;
     *n = total;
     return SS_OK;
@@ -300,12 +314,26 @@ static int knots_add(knots *k, double t, double v)
     return 0;
 }
 
+/* The first of knots k at or after t (k->n when none): a binary search. */
+static size_t knots_first_at(const knots *k, double t)
+{
+    size_t lo = 0, hi = k->n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (k->t[mid] < t)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /* The value at t of knots k, from the right (after a step at t), the last held. */
 static double knots_right(const knots *k, double t)
 {
-    size_t i = k->n;
-    while (i > 0 && k->t[i - 1] > t)
-        i--;
+    size_t i = knots_first_at(k, t); /* then past every knot at t */
+    while (i < k->n && k->t[i] == t)
+        i++;
     if (i == 0)
         return k->v[0];
     if (i == k->n || k->t[i - 1] == t)
@@ -316,9 +344,7 @@ static double knots_right(const knots *k, double t)
 /* From the left (before a step at t). */
 static double knots_left(const knots *k, double t)
 {
-    size_t i = 0;
-    while (i < k->n && k->t[i] < t)
-        i++;
+    size_t i = knots_first_at(k, t);
     if (i == k->n)
         return k->v[k->n - 1];
     if (k->t[i] == t || i == 0)
