@@ -201,6 +201,7 @@ def configs():
         "schedule-on-bottom.ini": "5 s = bit.on_bottom maybe\n",
         "schedule-bad-ramp.ini": "5 s = drive.rpm 60 over a while\n",
         "schedule-mode.ini": "5 s = drive.mode turbo\n",
+        "schedule-endless-ramp.ini": "1e308 s = drive.rpm 50 over 1e308 s\n",
         "schedule-mode-measured.ini": "5 s = drive.mode measured\n",
         "schedule-pi-no-inertia.ini": "5 s = drive.mode pi\n",
     }.items():
