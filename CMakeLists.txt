@@ -97,6 +97,8 @@ set(STICKSLIP_SOURCES
   src/distributed/dstring.c
   src/distributed/dstring_analysis.c
   src/distributed/dstring_drive.c
+  src/distributed/dstring_drive_limit.c
+  src/distributed/dstring_profile.c
   src/distributed/dstring_ends.c
   src/distributed/dstring_modes.c
   src/distributed/dstring_run.c

@@ -85,6 +85,9 @@ stickslip_test(test_dstring)
 # d'Alembert, the drive's step against hybrid Runge-Kutta, the stall, the lumped string's convergence.
 stickslip_test(test_dstring_drive)
 stickslip_test(test_dstring_ztorque)
+# The motor's power limit and a speed drive's limit on the distributed string (issue 13): closed forms on a
+# long string, the lumped string's convergence.
+stickslip_test(test_dstring_power)
 # The well's geometry (issue 11): minimum curvature against hand formulas and a
 # textbook example, the soft-string normal force against closed forms, bad surveys.
 stickslip_test(test_well)

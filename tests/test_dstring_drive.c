@@ -759,7 +759,7 @@ static void test_refusals(void)
 {
     ss_config *cfg = vertical_config();
     set(cfg, "drive.torque_limit", "5000");
-    refused(cfg, "drive.torque_limit", "a torque limit on a speed drive");
+    refused(cfg, "drive.inertia", "a torque limit on a speed drive without its inertia");
     ss_config_free(&cfg);
     cfg = vertical_config();
     set(cfg, "drive.mode", "torque");

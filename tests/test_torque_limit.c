@@ -158,14 +158,24 @@ static void test_refused(void)
     cfg = pi_config("0.85", "9000");
     CHECK(ss_config_set(cfg, "string.model", "distributed", &err) == SS_OK, "%s", err.message);
     CHECK(ss_config_set(cfg, "string.cell_length", "20", &err) == SS_OK, "%s", err.message);
-    /* the distributed string takes it (tests/test_dstring_drive.c), under a PI only */
+    /* the distributed string takes it (tests/test_dstring_drive.c), under a PI and under a speed drive with
+     * its inertia (tests/test_dstring_power.c); a torque drive none */
     ss_dstring *ds = NULL;
     CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_OK && ds->drive.torque_limit == 9000.0,
           "the distributed string: %s", err.message);
     ss_dstring_free(&ds);
     CHECK(ss_config_set(cfg, "drive.mode", "speed", &err) == SS_OK, "%s", err.message);
-    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.torque_limit") == 0,
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_OK && ds->drive.torque_limit == 9000.0,
           "the distributed string's speed drive: %s", err.message);
+    ss_dstring_free(&ds);
+    CHECK(ss_config_set(cfg, "drive.power_limit", "500 kW", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_OK && ds->drive.power_limit == 500e3,
+          "the distributed string's power limit: %s", err.message);
+    ss_dstring_free(&ds);
+    CHECK(ss_config_set(cfg, "drive.mode", "torque", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_set(cfg, "drive.torque", "5000", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &ds, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.torque_limit") == 0,
+          "the distributed string's torque drive: %s", err.message);
     ss_dstring_free(&ds);
     ss_config_free(&cfg);
 }

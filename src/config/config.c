@@ -939,13 +939,8 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
         return ss_error_set(err, SS_ERR_INPUT, key,
                             "%s: the drive's limits act on the %s (string.model = %s); the pendulum's table turns at "
                             "drive.rpm from t = 0",
-                            key, strcmp(key, "drive.power_limit") == 0 ? "lumped string" : "lumped and distributed strings",
-                            strcmp(key, "drive.power_limit") == 0 ? "lumped" : "lumped or distributed");
+                            key, "lumped and distributed strings", "lumped or distributed");
     }
-    if (p->string_model == SS_STRING_DISTRIBUTED && global(cfg, SS_SET_DRIVE_POWER_LIMIT)->set)
-        return ss_error_set(err, SS_ERR_INPUT, "drive.power_limit",
-                            "drive.power_limit acts on the lumped string for now (string.model = lumped, --model "
-                            "lumped)");
     if (p->string_model != SS_STRING_LUMPED && (cfg->n_schedule || global(cfg, SS_SET_RUN_SCHEDULE)->set))
         return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
                             "a schedule ([schedule], run.schedule) acts on the lumped string for now (string.model = "

@@ -168,8 +168,9 @@ static int drive_of(const ss_config *cfg, const ss_params *p, double impedance, 
     }
     /* a speed drive at its limit lets go of its speed: its inertia then matters */
     int limited = ss_config_is_set(cfg, "drive.torque_limit") || ss_config_is_set(cfg, "drive.power_limit");
-    if (own && limited && (strcmp(mode, "speed") == 0 || strcmp(mode, "measured") == 0) && !p->chain_given &&
-        p->string_model == SS_STRING_LUMPED && !ss_config_is_set(cfg, "drive.inertia"))
+    if (own && limited && (strcmp(mode, "speed") == 0 || strcmp(mode, "measured") == 0) &&
+        ((!p->chain_given && p->string_model == SS_STRING_LUMPED) || p->string_model == SS_STRING_DISTRIBUTED) &&
+        !ss_config_is_set(cfg, "drive.inertia"))
         return ss_error_set(err, SS_ERR_INPUT, "drive.inertia",
                             "drive.inertia is missing: a speed drive with a limit (drive.torque_limit, "
                             "drive.power_limit) turns freely at it, and needs the top drive's inertia (kg m^2)");

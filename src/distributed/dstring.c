@@ -95,15 +95,26 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
     const ss_speed_profile *profile = s->drive.mode == SS_DRIVE_TORQUE ? NULL : s->drive.profile;
     if (profile && (st = ss_speed_profile_check(profile, "drive.speed_file", err)))
         return st;
-    if (s->drive.torque_limit != 0.0 && !ss_drive_is_pi(&s->drive))
+    if (s->drive.torque_limit != 0.0 && s->drive.mode == SS_DRIVE_TORQUE)
         return ss_error_set(err, SS_ERR_INPUT, "drive.torque_limit",
-                            "drive.torque_limit limits a PI drive's motor (drive.mode = pi or ztorque)");
-    if (s->drive.power_limit != 0.0 && !ss_drive_is_pi(&s->drive))
+                            "drive.torque_limit limits a speed or PI drive's motor; a torque drive (drive.mode = "
+                            "torque) gives its drive.torque");
+    if (s->drive.power_limit != 0.0 && s->drive.mode == SS_DRIVE_TORQUE)
         return ss_error_set(err, SS_ERR_INPUT, "drive.power_limit",
-                            "drive.power_limit limits a PI drive's motor (drive.mode = pi or ztorque)");
+                            "drive.power_limit limits a speed or PI drive's motor; a torque drive (drive.mode = "
+                            "torque) gives its drive.torque");
     switch (s->drive.mode) {
     case SS_DRIVE_SPEED:
         st = profile ? SS_OK : check_value(s->drive.speed, "drive.speed", 1, err);
+        if (!st && (s->drive.torque_limit != 0.0 || s->drive.power_limit != 0.0)) {
+            /* at its limit the drive turns freely: its inertia matters */
+            if (!(st = check_value(s->drive.torque_limit, "drive.torque_limit", 0, err)) &&
+                !(st = check_value(s->drive.power_limit, "drive.power_limit", 0, err)) &&
+                !(s->drive_inertia > 0.0))
+                st = ss_error_set(err, SS_ERR_INPUT, "drive.inertia",
+                                  "drive.inertia is missing: a speed drive with a limit (drive.torque_limit, "
+                                  "drive.power_limit) turns freely at it, and needs the top drive's inertia (kg m^2)");
+        }
         break;
     case SS_DRIVE_TORQUE:
         if (!(st = check_value(s->drive_inertia, "drive.inertia", 1, err)))

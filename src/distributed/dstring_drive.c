@@ -205,8 +205,11 @@ void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
     m->ki = pi ? d->ki : 0.0;
     m->set_point = d->mode == SS_DRIVE_TORQUE ? 0.0 : d->speed;
     m->u_torque = d->mode == SS_DRIVE_TORQUE ? d->torque : 0.0;
-    m->limit = pi ? d->torque_limit : 0.0;
-    m->power = pi ? d->power_limit : 0.0;
+    m->limit = ss_drive_limited(d) ? d->torque_limit : 0.0;
+    m->power = ss_drive_limited(d) ? d->power_limit : 0.0;
+    /* a power limit (the motor's torque P / |w0| at it), a speed drive's
+     * limit: src/distributed/dstring_drive_limit.c */
+    m->nonlinear = m->power > 0.0 || (d->mode == SS_DRIVE_SPEED && m->limit > 0.0);
     m->profile = d->mode == SS_DRIVE_TORQUE ? NULL : d->profile;
     if (d->mode == SS_DRIVE_SPEED)
         return;
@@ -243,37 +246,6 @@ void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
     phi_maps(m->dim, &m->A_sat[0][0], m->h, &m->full_sat);
 }
 
-double ss_dstring_set_point(const ss_drive_map *m, double t, double *slope)
-{
-    if (slope)
-        *slope = 0.0;
-    return m->profile ? ss_speed_profile_at(m->profile, t, slope) : m->set_point;
-}
-
-/* The profile's piece at cursor k: its value at t >= t[k] (the formula of
- * ss_speed_profile_at) and slope. */
-static double piece_value(const ss_speed_profile *p, size_t k, double t, double *slope)
-{
-    if (k + 1 >= p->n) {
-        *slope = 0.0;
-        return p->speed[k];
-    }
-    double s = (p->speed[k + 1] - p->speed[k]) / (p->t[k + 1] - p->t[k]);
-    *slope = s;
-    return t <= p->t[k] ? p->speed[k] : p->speed[k] + s * (t - p->t[k]);
-}
-
-/* Moves the cursor past every knot at or before t (SPEED: adding each
- * piece's exact area to the angle). */
-static void cursor_to(const ss_speed_profile *p, ss_drive_state *x, double t)
-{
-    while (x->knot + 1 < p->n && p->t[x->knot + 1] <= t) {
-        size_t k = x->knot;
-        x->knot_angle += 0.5 * (p->speed[k] + p->speed[k + 1]) * (p->t[k + 1] - p->t[k]);
-        x->knot++;
-    }
-}
-
 double ss_dstring_imposed_speed(const ss_drive_map *m, ss_drive_state *x, double t, double *angle)
 {
     const ss_speed_profile *p = m->profile;
@@ -281,8 +253,8 @@ double ss_dstring_imposed_speed(const ss_drive_map *m, ss_drive_state *x, double
         *angle = m->set_point * t;
         return m->set_point;
     }
-    cursor_to(p, x, t);
-    double slope, dt = t - p->t[x->knot], w = piece_value(p, x->knot, t, &slope);
+    ss_dstring_profile_cursor(p, x, t);
+    double slope, dt = t - p->t[x->knot], w = ss_dstring_profile_piece(p, x->knot, t, &slope);
     *angle = x->knot_angle + (x->knot + 1 < p->n ? 0.5 * (p->speed[x->knot] + w) : w) * dt;
     return w;
 }
@@ -516,6 +488,8 @@ static double motor_at(const ss_drive_map *m, int sat, const double x[DIM], doub
 
 double ss_dstring_drive_motor(const ss_drive_map *m, const ss_drive_state *x, double t)
 {
+    if (m->nonlinear)
+        return ss_dstring_drive_limit_motor(m, x, t, 0.0);
     double v[DIM] = {x->w, x->z, x->xl, x->xh};
     int pi = m->mode == SS_DRIVE_PI || m->mode == SS_DRIVE_ZTORQUE;
     return motor_at(m, x->sat, v, pi ? ss_dstring_set_point(m, t, NULL) : 0.0);
@@ -524,6 +498,11 @@ double ss_dstring_drive_motor(const ss_drive_map *m, const ss_drive_state *x, do
 void ss_dstring_drive_start(const ss_drive_map *m, ss_drive_state *x)
 {
     memset(x, 0, sizeof *x);
+    if (m->mode == SS_DRIVE_SPEED) {
+        if (m->nonlinear)
+            ss_dstring_drive_limit_start(m, x);
+        return;
+    }
     if (!(m->mode == SS_DRIVE_PI || m->mode == SS_DRIVE_ZTORQUE) || !(m->limit > 0.0))
         return;
     /* from rest (the filters at 0): the output kp set(0); on the limit (to a
@@ -545,6 +524,8 @@ void ss_dstring_drive_start(const ss_drive_map *m, ss_drive_state *x)
 int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0, double b0, double b1,
                              ss_drive_out *out)
 {
+    if (m->nonlinear)
+        return ss_dstring_drive_limit_advance(m, x, t0, b0, b1, out);
     memset(out, 0, sizeof *out);
     const double h = m->h, J = m->inertia, b_slope = (b1 - b0) / h;
     const int pi = m->mode == SS_DRIVE_PI || m->mode == SS_DRIVE_ZTORQUE, limited = pi && m->limit > 0.0;
@@ -552,8 +533,8 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
     const ss_speed_profile *p = pi ? m->profile : NULL;
     double s = 0.0, set = m->set_point, slope = 0.0;
     if (p) {
-        cursor_to(p, x, t0);
-        set = piece_value(p, x->knot, t0, &slope);
+        ss_dstring_profile_cursor(p, x, t0);
+        set = ss_dstring_profile_piece(p, x->knot, t0, &slope);
     }
     double xv[DIM] = {x->w, x->z, x->xl, x->xh};
     double motor = motor_at(m, x->sat, xv, set);
@@ -665,7 +646,7 @@ int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0
         }
         if (at_knot && s >= end) {
             x->knot++;
-            set = piece_value(p, x->knot, p->t[x->knot], &slope);
+            set = ss_dstring_profile_piece(p, x->knot, p->t[x->knot], &slope);
             motor = motor_at(m, x->sat, xv, set);
         }
     }

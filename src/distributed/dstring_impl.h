@@ -42,8 +42,10 @@ typedef struct ss_drive_map {
     double damping;                /* the drive's damper to the ground */
     double kp, ki, set_point;      /* PI, ZTorque (else 0); set_point the constant one (PI) or the speed (SPEED) */
     double u_torque;               /* TORQUE: the motor torque; else 0 */
-    double limit;                  /* PI, ZTorque: the motor's torque limit (0: none) */
-    double power;                  /* PI, ZTorque: the motor's power limit, W (0: none) */
+    double limit;                  /* PI, ZTorque, SPEED: the motor's torque limit (0: none) */
+    double power;                  /* PI, ZTorque, SPEED: the motor's power limit, W (0: none) */
+    int nonlinear;                 /* a power limit, or a speed drive's limit: the drive's steps by
+                                    * src/distributed/dstring_drive_limit.c */
     double gain;                   /* ZTorque: k / zeta (the reference gives way by gain (x_l - x_h)); else 0 */
     double w_low, w_high;          /* the filters' corners 2 pi / T, rad/s (dim 4) */
     const ss_speed_profile *profile; /* SPEED: the imposed speed over time; PI: the set point; or NULL */
@@ -88,6 +90,23 @@ double ss_dstring_drive_motor(const ss_drive_map *m, const ss_drive_state *x, do
 double ss_dstring_imposed_speed(const ss_drive_map *m, ss_drive_state *x, double t, double *angle);
 /* The set point (PI) or the imposed speed (SPEED) at t, and its slope. */
 double ss_dstring_set_point(const ss_drive_map *m, double t, double *slope);
+
+/* The profile's piece at cursor k: its value at t >= t[k] and slope. */
+double ss_dstring_profile_piece(const ss_speed_profile *p, size_t k, double t, double *slope);
+/* Moves the cursor past every knot at or before t (adding each piece's
+ * exact area to knot_angle). */
+void ss_dstring_profile_cursor(const ss_speed_profile *p, ss_drive_state *x, double t);
+
+/* The drive whose motor equation is nonlinear or whose speed is held until
+ * a limit (m->nonlinear: a power limit on a PI or ZTorque drive, a speed
+ * drive's torque or power limit; src/distributed/dstring_drive_limit.c).
+ * The limit at speed w, min(torque limit, P / |w|), and its slope dL/dw. */
+double ss_dstring_drive_limit_at(const ss_drive_map *m, double w, double *slope);
+void ss_dstring_drive_limit_start(const ss_drive_map *m, ss_drive_state *x);
+int ss_dstring_drive_limit_advance(const ss_drive_map *m, ss_drive_state *x, double t0, double b0, double b1,
+                                   ss_drive_out *out);
+/* The motor torque at x and t with the wave b arriving from below. */
+double ss_dstring_drive_limit_motor(const ss_drive_map *m, const ss_drive_state *x, double t, double b);
 
 /* The bit with inertia J > 0 at the lower end of a segment of impedance Z,
  * a damper C to the ground and Coulomb friction (static limit Fs >= kinetic

@@ -206,7 +206,8 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
                        ss_friction_law_of(&s->bit)->speed_dependent ? &s->bit : NULL};
     int bit_massive = s->bit_inertia > 0.0;
     const double h = s->step, Z0 = s->impedance[0], band = s->stick_speed;
-    int speed_mode = s->drive.mode == SS_DRIVE_SPEED;
+    /* (a speed drive with a limit is an inertia: it steps as the others) */
+    int speed_mode = s->drive.mode == SS_DRIVE_SPEED && !ss_drive_limited(&s->drive);
     ss_drive_map dm;
     ss_drive_state ds; /* the drive's speed, PI integral, limit and profile cursor */
     ss_dstring_drive_map(s, &dm);
@@ -222,7 +223,7 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
     const int bit_has_friction = s->bit.static_torque > 0.0;
 
     /* t = 0: at rest, the drive turns (SPEED: at the profile's first speed) or its motor starts */
-    double w0 = speed_mode ? ss_dstring_imposed_speed(&dm, &ds, 0.0, &top_angle) : 0.0;
+    double w0 = speed_mode ? ss_dstring_imposed_speed(&dm, &ds, 0.0, &top_angle) : ds.w;
     r.a[0] = 2.0 * Z0 * w0;
     double motor = speed_mode ? Z0 * w0 + s->drive_damping * w0 : ss_dstring_drive_motor(&dm, &ds, 0.0);
     long step = 0;
