@@ -16,7 +16,9 @@
  *    P / Omega), after which J w w' = P - R w^2 as above;
  *  - the lumped string of many elements (CVODE) converges on the
  *    distributed one under a PI with a torque and power limit (leaving the
- *    limit by the PI's own drift), and under a speed drive with a limit;
+ *    limit by the PI's own drift), ZTorque with a power limit, and a speed
+ *    drive with a torque limit (its motor torque's mean difference: the
+ *    largest is a jump onto or off the limit one sample early or late);
  *  - a speed drive's limit without drive.inertia names that key.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -295,6 +297,16 @@ static void test_lumped_power(void)
     convergence("PI with torque and power limits", kv, 12.0, 30000.0, 0.01, 0);
 }
 
+static void test_lumped_ztorque_power(void)
+{
+    /* ZTorque (k = 0.25) on a stiff inner loop, the low-pass corner at 63 rad/s as in
+     * tests/test_dstring_drive.c (whose motor torque converges at about half order: bound 15 %) */
+    static const char *const kv[] = {"drive.mode", "ztorque", "drive.inertia", "500", "drive.kp", "30000",
+                                     "drive.ki", "30000", "drive.acceleration_limit", "30 rpm/s",
+                                     "drive.power_limit", "30 kW", "drive.ztorque_lowpass", "0.1", NULL};
+    convergence("ZTorque with a power limit", kv, 12.0, 30000.0, 0.15, 0);
+}
+
 static void test_lumped_speed(void)
 {
     static const char *const kv[] = {"drive.mode", "speed", "drive.inertia", "500", "drive.torque_limit", "4500",
@@ -334,6 +346,7 @@ int main(void)
     test_speed_closed_form(1);
     test_refused();
     test_lumped_power();
+    test_lumped_ztorque_power();
     test_lumped_speed();
     return check_report("test_dstring_power");
 }
