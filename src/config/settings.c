@@ -74,11 +74,12 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_DRIVE_IMPEDANCE_FRACTION] = {"drive", "impedance_fraction", NUM, "", "1", 0.0, 1, "> 0",
      "soft/softspeed: a, kp = a Z; a wave at w_t reflects (1 - a)/(1 + a)"},
     [SS_SET_DRIVE_TORQUE_LIMIT] = {"drive", "torque_limit", NUM, "N m", "none", 0.0, 1, "> 0",
-     "PI or ZTorque drive: the motor's torque limit; at it the motor gives +-limit and the integral holds the "
-     "PI's output there (anti-windup)"},
+     "speed, measured, PI or ZTorque drive: the motor's torque limit; at it the motor gives +-limit, the "
+     "integral holding the PI's output there (anti-windup), a speed drive (with drive.inertia) free until back "
+     "on its speed"},
     [SS_SET_DRIVE_POWER_LIMIT] = {"drive", "power_limit", NUM, "W", "none", 0.0, 1, "> 0",
-     "PI or ZTorque drive: the motor's power limit (e.g. 1000 hp); its torque limit at speed w is "
-     "min(drive.torque_limit, P / |w|)"},
+     "speed, measured, PI or ZTorque drive: the motor's power limit (e.g. 1000 hp); its torque limit at "
+     "speed w is min(drive.torque_limit, P / |w|)"},
     [SS_SET_DRIVE_ACCELERATION_LIMIT] = {"drive", "acceleration_limit", NUM, "rad/s^2", "none", 0.0, 1, "> 0",
      "speed, measured or PI drive: the set point (or imposed speed) changes at most this fast, from rest at "
      "t = 0 (e.g. 10 rpm/s)"},
