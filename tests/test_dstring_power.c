@@ -19,6 +19,9 @@
  *    limit by the PI's own drift), ZTorque with a power limit, and a speed
  *    drive with a torque limit (its motor torque's mean difference: the
  *    largest is a jump onto or off the limit one sample early or late);
+ *  - the energy balance with contact, drag, a scheduled set point and a
+ *    power limit on the PI, or a speed drive's torque and power limit,
+ *    closes at first order in the cell;
  *  - a speed drive's limit without drive.inertia names that key.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -314,6 +317,95 @@ static void test_lumped_speed(void)
     convergence("speed drive with a torque limit", kv, 12.0, 0.0, 0.02, 1);
 }
 
+/* ---- the energy balance ---- */
+
+static ss_speed_profile *profile_of(size_t n, const double *t, const double *w)
+{
+    ss_speed_profile *p = calloc(1, sizeof *p);
+    p->n = n;
+    p->t = malloc(n * sizeof *p->t);
+    p->speed = malloc(n * sizeof *p->speed);
+    memcpy(p->t, t, n * sizeof *t);
+    memcpy(p->speed, w, n * sizeof *w);
+    return p;
+}
+
+typedef struct top_watch {
+    double power, limit, worst_power, worst_torque;
+    long at_limit;
+} top_watch;
+
+static int top_row(void *user, const ss_chain_sample *s)
+{
+    top_watch *w = user;
+    double p = fabs(s->drive_torque * s->drive_speed), L = w->limit > 0.0 ? w->limit : INFINITY;
+    if (w->power > 0.0)
+        L = fmin(L, w->power / fmax(fabs(s->drive_speed), 1e-300));
+    w->worst_power = fmax(w->worst_power, p);
+    w->worst_torque = fmax(w->worst_torque, fabs(s->drive_torque));
+    w->at_limit += fabs(fabs(s->drive_torque) - L) <= 1e-9 * L;
+    return 0;
+}
+
+/* The energy balance of test_dstring_drive.c's energy runs (contact along
+ * the string, drag, a massive bit, a scheduled set point) with a power
+ * limit on the PI, and a speed drive with a torque and a power limit: it
+ * closes at first order in the cell as without them. */
+static void test_energy(int speed)
+{
+    double res[3];
+    static const double pt[] = {0.0, 0.77, 2.1, 2.9, 30.0}, pw[] = {0.0, 3.0, 3.0, 5.0, 5.0};
+    long events = 0;
+    for (int i = 0; i < 3; i++) {
+        size_t segments = (size_t)100 << i, n = segments + 1;
+        ss_dstring *s = ss_dstring_create(n);
+        s->step = 0.4 / (double)segments;
+        for (size_t j = 0; j < segments; j++)
+            s->impedance[j] = 400.0;
+        for (size_t k = 0; k < n; k++)
+            s->md[k] = (double)k;
+        for (size_t k = 1; k + 1 < n; k++) {
+            s->contact_static[k] = 4000.0 / (double)(n - 2);
+            s->contact_kinetic[k] = 2500.0 / (double)(n - 2);
+            s->drag[k] = 40.0 / (double)(n - 2);
+        }
+        s->drive.mode = speed ? SS_DRIVE_SPEED : SS_DRIVE_PI;
+        s->drive_inertia = 1500.0;
+        s->drive_damping = 30.0;
+        s->drive.kp = speed ? 0.0 : 2000.0;
+        s->drive.ki = speed ? 0.0 : 4000.0;
+        s->drive.torque_limit = speed ? 5200.0 : 0.0;
+        s->drive.power_limit = speed ? 20000.0 : 18000.0;
+        s->speed_profile = profile_of(5, pt, pw);
+        s->drive.profile = s->speed_profile;
+        s->drive.speed = 0.0;
+        s->bit_inertia = 40.0;
+        s->bit.static_torque = 2000.0;
+        s->bit.kinetic_torque = 1200.0;
+        top_watch w = {s->drive.power_limit, s->drive.torque_limit, 0.0, 0.0, 0};
+        ss_dstring_options o = {15.0, 100};
+        ss_dstring_summary m;
+        ss_error err;
+        CHECK(ss_dstring_run(s, &o, top_row, &w, NULL, NULL, &m, &err) == SS_OK, "energy run: %s", err.message);
+        double out = m.dissipated_contact + m.dissipated_drag + m.dissipated_bit + m.dissipated_drive + m.stored;
+        res[i] = fabs((m.work_in - out) / m.work_in);
+        events += w.at_limit;
+        CHECK(w.worst_power <= s->drive.power_limit * (1.0 + 1e-12), "energy run: within the power limit (%.17g)",
+              w.worst_power);
+        if (speed)
+            CHECK(w.worst_torque <= 5200.0 * (1.0 + 1e-12), "energy run: within the torque limit (%.17g)",
+                  w.worst_torque);
+        ss_dstring_free(&s);
+    }
+    printf("energy, %s: residual %.3g %.3g %.3g at 100/200/400 cells; %ld rows at the limit\n",
+           speed ? "a speed drive with a torque and power limit" : "a PI with a power limit", res[0], res[1], res[2],
+           events);
+    CHECK(events > 0, "the limit binds in the energy runs");
+    CHECK(res[0] < 1e-3, "energy balance off by %.3g at 100 cells", res[0]);
+    CHECK(res[1] < 0.6 * res[0] && res[2] < 0.6 * res[1], "the balance closes at first order (%.3g %.3g %.3g)", res[0],
+          res[1], res[2]);
+}
+
 static void test_refused(void)
 {
     ss_config *cfg = long_string();
@@ -344,6 +436,8 @@ int main(void)
     test_power_closed_form();
     test_speed_closed_form(0);
     test_speed_closed_form(1);
+    test_energy(0);
+    test_energy(1);
     test_refused();
     test_lumped_power();
     test_lumped_ztorque_power();
