@@ -946,10 +946,10 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
         return ss_error_set(err, SS_ERR_INPUT, "drive.power_limit",
                             "drive.power_limit acts on the lumped string for now (string.model = lumped, --model "
                             "lumped)");
-    if (p->string_model != SS_STRING_LUMPED && (cfg->n_schedule || global(cfg, SS_SET_RUN_SCHEDULE)->set))
+    if (p->string_model == SS_STRING_PENDULUM && (cfg->n_schedule || global(cfg, SS_SET_RUN_SCHEDULE)->set))
         return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
-                            "a schedule ([schedule], run.schedule) acts on the lumped string for now (string.model = "
-                            "lumped, --model lumped); this config's string model is %s", model);
+                            "a schedule ([schedule], run.schedule) acts on the lumped and distributed strings "
+                            "(string.model = lumped or distributed); this config's string model is %s", model);
     if (p->string_model == SS_STRING_PENDULUM && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "ztorque") == 0)
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
                             "drive.mode = ztorque drives the lumped and distributed strings (string.model = lumped or "

@@ -166,6 +166,57 @@ static int make_grid(const ss_config *cfg, const ss_section *sec, size_t ns, dou
     return SS_OK;
 }
 
+/* A schedule on the distributed string (docs/control.md section 7): its
+ * drive.rpm rows become the drive's speed over time (a PI's set point, a
+ * speed drive's imposed speed: s->speed_profile, which
+ * drive.acceleration_limit then slews as it would drive.speed_file's), its
+ * bit.wob and bit.on_bottom rows the load factor on the bit's friction
+ * torques (s->load; the torques are then the on-bottom ones, the factor
+ * holding bit.on_bottom's zero). The string's tension (the WOB's, axial) is
+ * bit.on_bottom's and bit.wob's as configured: a schedule changes only the
+ * bit's friction. drive.mode rows are refused (the lumped string's). */
+static int dstring_schedule(const ss_config *cfg, const ss_params *p, size_t i, ss_dstring *s, ss_error *err)
+{
+    ss_schedule_row *rows = NULL;
+    size_t n = 0;
+    ss_speed_profile *speed = NULL, *load = NULL;
+    int st = ss_config_schedule_all(cfg, &rows, &n, err);
+    for (size_t k = 0; !st && k < n; k++)
+        if (rows[k].id == SS_SET_DRIVE_MODE)
+            st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                              "a drive.mode schedule (drive.mode at t = %g s) switches the lumped string's drive for "
+                              "now (string.model = lumped); the distributed string takes drive.rpm, bit.wob and "
+                              "bit.on_bottom",
+                              rows[k].t);
+    if (!st)
+        st = ss_config_schedule_profiles(cfg, rows, n, p, s->drive.speed, &speed, &load, err);
+    free(rows);
+    if (!st && speed && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE))
+        st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                          "a drive.rpm schedule (run.schedule, [schedule]) and drive.speed_file both give the drive's "
+                          "speed over time: give one");
+    else if (!st && speed && s->drive.mode == SS_DRIVE_TORQUE)
+        st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                          "a drive.rpm schedule (run.schedule, [schedule]) changes a speed or a set point; a torque "
+                          "drive (drive.mode = torque) has none");
+    if (st) {
+        ss_speed_profile_free(&speed);
+        ss_speed_profile_free(&load);
+        return st;
+    }
+    if (speed) {
+        s->speed_profile = speed;
+        s->drive.profile = speed;
+        s->drive.speed = speed->speed[0];
+    }
+    if (load) {
+        s->load = load;
+        s->bit.static_torque = p->static_torque[i];
+        s->bit.kinetic_torque = p->kinetic_torque;
+    }
+    return SS_OK;
+}
+
 int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstring **out, ss_error *err)
 {
     *out = NULL;
@@ -284,6 +335,8 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     string_modes modes = {sec, ns, s->bit_inertia};
     if (!st)
         st = ss_config_drive(cfg, &p, s->impedance[0], s->drive_inertia, dstring_first_mode, &modes, &s->drive, err);
+    if (!st)
+        st = dstring_schedule(cfg, &p, i, s, err);
     if (!st)
         st = ss_config_drive_profile(cfg, &s->drive, &s->speed_profile, err);
     if (!st)

@@ -41,6 +41,7 @@ void ss_dstring_free(ss_dstring **s)
         return;
     free((*s)->impedance);
     ss_speed_profile_free(&(*s)->speed_profile);
+    ss_speed_profile_free(&(*s)->load);
     free(*s);
     *s = NULL;
 }
@@ -95,6 +96,12 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
     const ss_speed_profile *profile = s->drive.mode == SS_DRIVE_TORQUE ? NULL : s->drive.profile;
     if (profile && (st = ss_speed_profile_check(profile, "drive.speed_file", err)))
         return st;
+    if (s->load && (st = ss_speed_profile_check(s->load, "run.schedule", err)))
+        return st;
+    for (size_t i = 0; s->load && i < s->load->n; i++)
+        if (!(s->load->speed[i] >= 0.0))
+            return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                                "the bit's load factor %g at t = %g s: must be >= 0", s->load->speed[i], s->load->t[i]);
     if (s->drive.torque_limit != 0.0 && !ss_drive_is_pi(&s->drive))
         return ss_error_set(err, SS_ERR_INPUT, "drive.torque_limit",
                             "drive.torque_limit limits a PI drive's motor (drive.mode = pi or ztorque)");

@@ -251,10 +251,11 @@ double ss_dstring_set_point(const ss_drive_map *m, double t, double *slope)
 }
 
 /* The profile's piece at cursor k: its value at t >= t[k] (the formula of
- * ss_speed_profile_at) and slope. */
+ * ss_speed_profile_at) and slope; a piece of length 0 (a step: a time given
+ * twice) holds its first value with slope 0 (the cursor passes it at once). */
 static double piece_value(const ss_speed_profile *p, size_t k, double t, double *slope)
 {
-    if (k + 1 >= p->n) {
+    if (k + 1 >= p->n || !(p->t[k + 1] > p->t[k])) {
         *slope = 0.0;
         return p->speed[k];
     }

@@ -106,13 +106,14 @@ typedef struct law_slip {
     const ss_bit_node *b;
     double a0, slope; /* a(s) = a0 + slope s, s from the step's start */
     int sigma;
+    double c0, cs; /* the load factor c(s) = c0 + cs s on the law's torques (1, 0 without a schedule) */
 } law_slip;
 
 /* d/ds of (w, angle, friction work) */
 static void law_rhs(const law_slip *L, double s, const double y[3], double dy[3])
 {
     double speed = L->sigma * y[0]; /* >= 0 while the slip lasts */
-    double T = ss_friction_kinetic(L->b->law, speed > 0.0 ? speed : 0.0);
+    double T = (L->c0 + L->cs * s) * ss_friction_kinetic(L->b->law, speed > 0.0 ? speed : 0.0);
     dy[0] = (L->a0 + L->slope * s - L->b->resistance * y[0] - L->sigma * T) / L->b->inertia;
     dy[1] = y[0];
     dy[2] = T * (speed > 0.0 ? speed : 0.0);
@@ -145,8 +146,9 @@ static void law_slip_run(const law_slip *L, double s0, double ws, double h, doub
                          double *work, int *ended, double *s_end)
 {
     const ss_bit_node *b = L->b;
+    double cmax = fmax(L->c0 + L->cs * s0, L->c0 + L->cs * h);
     double rate = b->resistance / b->inertia +
-                  fabs(ss_friction_law_of(b->law)->kinetic_slope(b->law, 0.0)) / b->inertia;
+                  cmax * fabs(ss_friction_law_of(b->law)->kinetic_slope(b->law, 0.0)) / b->inertia;
     double span = h - s0;
     double m = fmin(fmax(8.0, ceil(span * rate * 128.0)), 1e6);
     double d = span / m, y[3] = {ws, 0.0, 0.0}, s = s0;
@@ -185,40 +187,70 @@ static void law_slip_run(const law_slip *L, double s0, double ws, double h, doub
 #define BIT_MAX_SWITCHES 16
 
 /* The stick rule where a slip ends (w = 0): held while the string's torque
- * `hold` is within the static limit, else slipping the way it pulls (a
- * breakaway, counted). The new sigma. */
-static int after_stop(const ss_bit_node *b, double hold, ss_bit_step *out)
+ * `hold` is within the static limit `limit` there, else slipping the way it
+ * pulls (a breakaway, counted). The new sigma. */
+static int after_stop(double limit, double hold, ss_bit_step *out)
 {
-    if (fabs(hold) <= b->static_limit)
+    if (fabs(hold) <= limit)
         return 0;
     out->breakaways++;
     return hold > 0.0 ? 1 : -1;
 }
 
+/* The integral of u w(u) over [0, H] of a Coulomb slip (the friction work
+ * of a kinetic torque that changes linearly): Gauss-Legendre, five points
+ * on each of up to 32 panels (the slip's exponential resolved to about
+ * 1e-12 relative; only the energy's account uses it). */
+static double slip_moment(const slip_law *L, double H)
+{
+    static const double node[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                                   0.9061798459386640};
+    static const double weight[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                     0.4786286704993665, 0.2369268850561891};
+    int panels = (int)fmin(fmax(ceil(L->lambda * H / 2.0), 1.0), 32.0);
+    double width = H / panels, acc = 0.0;
+    for (int k = 0; k < panels; k++)
+        for (int i = 0; i < 5; i++) {
+            double u = width * (k + 0.5 * (1.0 + node[i]));
+            acc += weight[i] * u * slip_speed(L, u, NULL, NULL);
+        }
+    return 0.5 * width * acc;
+}
+
 int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, double a1, ss_bit_step *out)
+{
+    return ss_dstring_bit_piece(b, b->h, 1.0, 1.0, w, sigma, a0, a1, out);
+}
+
+int ss_dstring_bit_piece(const ss_bit_node *b, double h, double c0, double c1, double *w, int *sigma, double a0,
+                         double a1, ss_bit_step *out)
 {
     out->angle = 0.0;
     out->dissipated = 0.0;
     out->breakaways = 0;
-    double h = b->h, slope = (a1 - a0) / h, s = 0.0, ws = *w;
+    double slope = (a1 - a0) / h, s = 0.0, ws = *w;
+    /* the friction over the piece: Fs(s) = fs0 + fss s, Fk(s) = fk0 + fks s */
+    const double cs = (c1 - c0) / h;
+    const double fs0 = c0 * b->static_limit, fss = cs * b->static_limit;
+    const double fk0 = c0 * b->kinetic, fks = cs * b->kinetic;
     int sg = *sigma, done = 0;
     for (int sw = 0; sw <= BIT_MAX_SWITCHES && !done; sw++) {
         double as = a0 + slope * s;
         if (sg == 0) {
             /* stuck: the string's torque at the bit is a; free once |a| > Fs */
-            double Fs = b->static_limit;
+            double Fs = fs0 + fss * s, Fs1 = fs0 + fss * h;
             if (fabs(as) > Fs) {
                 sg = as > 0.0 ? 1 : -1;
                 out->breakaways++;
                 continue;
             }
-            if (fabs(a1) <= Fs) {
+            if (fabs(a1) <= Fs1) {
                 ws = 0.0;
                 done = 1;
                 break;
             }
-            /* a linear: it reaches +-Fs (the one a1 is beyond) once in (s, h] */
-            double bound = a1 > 0.0 ? Fs : -Fs, at = s + (bound - as) / slope;
+            /* a - Fs (or a + Fs, the side a1 is beyond) is linear: it crosses 0 once in (s, h] */
+            double side = a1 > 0.0 ? 1.0 : -1.0, at = s + (side * Fs - as) / (slope - side * fss);
             s = fmin(fmax(at, s), h);
             sg = a1 > 0.0 ? 1 : -1;
             out->breakaways++;
@@ -231,7 +263,7 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
         }
         if (b->law) {
             /* a speed-dependent law: Runge-Kutta through the slip */
-            law_slip LS = {b, a0, slope, sg};
+            law_slip LS = {b, a0, slope, sg, c0, cs};
             double w_end, angle, work, s_end;
             int ended;
             law_slip_run(&LS, s, ws, h, &w_end, &angle, &work, &ended, &s_end);
@@ -244,11 +276,13 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
             }
             s = s_end;
             ws = 0.0;
-            sg = after_stop(b, a0 + slope * s, out);
+            sg = after_stop(fs0 + fss * s, a0 + slope * s, out);
             done = s >= h;
             continue;
         }
-        slip_law L = {ws, (as - sg * b->kinetic) / b->resistance, slope / b->resistance, b->resistance / b->inertia};
+        double Fk = fk0 + fks * s;
+        slip_law L = {ws, (as - sg * Fk) / b->resistance, (slope - sg * fks) / b->resistance,
+                      b->resistance / b->inertia};
         double H = h - s, angle;
         double wH = slip_speed(&L, H, NULL, &angle);
         /* sigma w is convex or concave in u (its second derivative has the
@@ -267,17 +301,17 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
         }
         if (end < 0.0) {
             out->angle += angle;
-            out->dissipated += b->kinetic * sg * angle;
+            out->dissipated += Fk * sg * angle + (fks != 0.0 ? fks * sg * slip_moment(&L, H) : 0.0);
             ws = wH;
             done = 1;
             break;
         }
         slip_speed(&L, end, NULL, &angle);
         out->angle += angle;
-        out->dissipated += b->kinetic * sg * angle;
+        out->dissipated += Fk * sg * angle + (fks != 0.0 ? fks * sg * slip_moment(&L, end) : 0.0);
         s += end;
         ws = 0.0;
-        sg = after_stop(b, a0 + slope * s, out);
+        sg = after_stop(fs0 + fss * s, a0 + slope * s, out);
         done = s >= h;
     }
     if (!done)

@@ -114,6 +114,13 @@ typedef struct ss_bit_step {
  * where |a| reaches Fs). SS_OK, or SS_ERR_NUMERIC if the step would need
  * more switches than any physical motion has in one step. */
 int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, double a1, ss_bit_step *out);
+/* The same over a piece of length h (not b->h) with the friction torques
+ * (static limit and kinetic, or a speed-dependent law's) scaled by a load
+ * factor linear from c0 to c1 over it (a schedule's, ss_dstring.load):
+ * exact, as the friction then enters the slip's forcing and the stick
+ * rule's bound linearly. ss_dstring_bit_step is h = b->h, c0 = c1 = 1. */
+int ss_dstring_bit_piece(const ss_bit_node *b, double h, double c0, double c1, double *w, int *sigma, double a0,
+                         double a1, ss_bit_step *out);
 
 /* What the verdict (src/distributed/dstring_verdict.c) sees of a run at
  * every step, t = 0 included: the sample of the step, whether the string

@@ -114,6 +114,33 @@ static size_t step_nodes_exact(size_t n, const node_arrays *restrict L, const do
     return stuck;
 }
 
+/* The bit with inertia over the step from t0 (the arriving wave a constant
+ * over it): without a load over time, ss_dstring_bit_step; with one, the
+ * step cut at the load's points inside it, the factor linear on each piece
+ * (ss_dstring_bit_piece), so the friction is the load's exactly. */
+static int bit_load_step(const ss_speed_profile *load, const ss_bit_node *b, double t0, double *w, int *sigma,
+                         double a, ss_bit_step *out)
+{
+    if (!load)
+        return ss_dstring_bit_step(b, w, sigma, a, a, out);
+    const double t1 = t0 + b->h;
+    double u = t0;
+    memset(out, 0, sizeof *out);
+    while (u < t1) {
+        double slope, next = ss_speed_profile_next(load, u), c0 = ss_speed_profile_at(load, u, &slope);
+        double end = next < t1 ? next : t1, d = end - u;
+        ss_bit_step part;
+        int st = ss_dstring_bit_piece(b, d, c0, c0 + slope * d, w, sigma, a, a, &part);
+        if (st)
+            return st;
+        out->angle += part.angle;
+        out->dissipated += part.dissipated;
+        out->breakaways += part.breakaways;
+        u = end;
+    }
+    return SS_OK;
+}
+
 typedef struct run_buffers {
     double *block; /* the one allocation the arrays share (a and b swap with a_prev and b_prev) */
     double *a, *b, *a_prev, *b_prev, *w;
@@ -344,10 +371,11 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
 
         /* the bit */
         double a_bit = r.a_prev[n - 2], bit_mean = 0.0;
+        double load = s->load ? ss_speed_profile_at(s->load, (double)step * h, NULL) : 1.0; /* at the node time */
         if (bit_massive) {
             ss_bit_step out;
             double w_before = bit_speed;
-            if (ss_dstring_bit_step(&bit, &bit_speed, &bit_sigma, a_bit, a_bit, &out)) {
+            if (bit_load_step(s->load, &bit, t, &bit_speed, &bit_sigma, a_bit, &out)) {
                 st = ss_error_set(err, SS_ERR_NUMERIC, "", "the bit switched more than 16 times in the step at t = %g s",
                                   t);
                 break;
@@ -358,13 +386,16 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
             sum.dissipated_drag += 0.5 * s->bit_damping * (w_before * w_before + bit_speed * bit_speed) * h;
             sum.breakaways += out.breakaways;
             bit_friction = bit_sigma == 0 ? a_bit
-                           : bit.law  ? bit_sigma * ss_friction_kinetic(&s->bit, fabs(bit_speed))
-                                      : bit_sigma * s->bit.kinetic_torque;
+                           : bit.law  ? bit_sigma * load * ss_friction_kinetic(&s->bit, fabs(bit_speed))
+                                      : bit_sigma * load * s->bit.kinetic_torque;
         } else {
             bit_angle += bit_speed * h; /* the speed held over the step before */
             signed char state = (signed char)bit_sigma;
             double F;
-            bit_speed = node_speed(&bit_law, a_bit, &state, bit_speed, band, &F);
+            node_law at = bit_law; /* a massless bit's rule acts at the node time: its friction there */
+            at.fs *= load;
+            at.fk *= load;
+            bit_speed = node_speed(&at, a_bit, &state, bit_speed, band, &F);
             if (bit_sigma == 0 && state != 0)
                 sum.breakaways++;
             bit_sigma = state;

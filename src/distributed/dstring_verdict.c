@@ -126,7 +126,11 @@ int ss_dstring_decide(const ss_dstring *s, const ss_chain_verdict_options *vo, s
         return st;
     if (s->drive.mode != SS_DRIVE_TORQUE && s->drive.profile)
         return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
-                            "drive.speed_file: a speed over time has no limit cycle to prove; measure a window "
+                            "drive.speed_file (or a drive.rpm schedule): a speed over time has no limit cycle to "
+                            "prove; measure a window instead (run.duration, run.settle) or simulate");
+    if (s->load)
+        return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                            "run.schedule: a bit's load over time has no limit cycle to prove; measure a window "
                             "instead (run.duration, run.settle) or simulate");
     int k_max = vo->k_max > 0 ? vo->k_max : SS_VERDICT_K_MAX;
     double tol = vo->tolerance > 0.0 ? vo->tolerance : SS_VERDICT_TOLERANCE;

@@ -55,6 +55,8 @@ typedef struct ss_dstring {
     double bit_inertia;   /* kg m^2 at the bit node; 0: a massless end */
     double bit_damping;   /* N m s/rad from the bit to the ground */
     ss_friction bit;      /* the bit's Coulomb friction (static, kinetic torques; zeros off bottom) */
+    ss_speed_profile *load; /* owned (ss_dstring_free frees it): the bit's load factor over time (a schedule's
+                               bit.wob and bit.on_bottom, >= 0), the factor on bit's torques, or NULL (1) */
 } ss_dstring;
 
 /* A string of `nodes` nodes with every array zeroed; NULL if nodes < 3 or
