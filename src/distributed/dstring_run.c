@@ -123,20 +123,23 @@ static int bit_load_step(const ss_speed_profile *load, const ss_bit_node *b, dou
 {
     if (!load)
         return ss_dstring_bit_step(b, w, sigma, a, a, out);
-    const double t1 = t0 + b->h;
-    double u = t0;
+    const double h = b->h;
+    double at = t0, u = 0.0; /* the piece from u (its factor taken at the time `at`: t0, then each point's) */
     memset(out, 0, sizeof *out);
-    while (u < t1) {
-        double slope, next = ss_speed_profile_next(load, u), c0 = ss_speed_profile_at(load, u, &slope);
-        double end = next < t1 ? next : t1, d = end - u;
-        ss_bit_step part;
-        int st = ss_dstring_bit_piece(b, d, c0, c0 + slope * d, w, sigma, a, a, &part);
-        if (st)
-            return st;
-        out->angle += part.angle;
-        out->dissipated += part.dissipated;
-        out->breakaways += part.breakaways;
+    while (u < h) {
+        double slope, next = ss_speed_profile_next(load, at), c0 = ss_speed_profile_at(load, at, &slope);
+        double end = next - t0 < h ? next - t0 : h, d = end - u;
+        if (d > 0.0) { /* (points closer than rounding of the step's time: nothing between them) */
+            ss_bit_step part;
+            int st = ss_dstring_bit_piece(b, d, c0, c0 + slope * d, w, sigma, a, a, &part);
+            if (st)
+                return st;
+            out->angle += part.angle;
+            out->dissipated += part.dissipated;
+            out->breakaways += part.breakaways;
+        }
         u = end;
+        at = next;
     }
     return SS_OK;
 }

@@ -203,6 +203,7 @@ def configs():
         "schedule-mode.ini": "5 s = drive.mode turbo\n",
         "schedule-mode-measured.ini": "5 s = drive.mode measured\n",
         "schedule-pi-no-inertia.ini": "5 s = drive.mode pi\n",
+        "schedule-wob.ini": "5 s = bit.wob 100 kN over 2 s\n",
     }.items():
         c[name] = lumped4 + "\n[schedule]\n" + lines
     c["schedule-pendulum.ini"] = variant(append="\n[schedule]\n5 s = drive.rpm 60\n")
