@@ -85,6 +85,9 @@ stickslip_test(test_dstring)
 # d'Alembert, the drive's step against hybrid Runge-Kutta, the stall, the lumped string's convergence.
 stickslip_test(test_dstring_drive)
 stickslip_test(test_dstring_ztorque)
+# Schedules on the distributed string (issue 13): drive.rpm rows as drive.speed_file, a set-point step against
+# steep ramps and the lumped string, WOB steps and ramps breaking the bit away exactly, off bottom.
+stickslip_test(test_dstring_schedule)
 # The well's geometry (issue 11): minimum curvature against hand formulas and a
 # textbook example, the soft-string normal force against closed forms, bad surveys.
 stickslip_test(test_well)

@@ -184,9 +184,9 @@ static int dstring_schedule(const ss_config *cfg, const ss_params *p, size_t i, 
     for (size_t k = 0; !st && k < n; k++)
         if (rows[k].id == SS_SET_DRIVE_MODE)
             st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
-                              "a drive.mode schedule (run.schedule, [schedule]: drive.mode at t = %g s) switches the lumped string's drive for "
-                              "now (string.model = lumped); the distributed string takes drive.rpm, bit.wob and "
-                              "bit.on_bottom",
+                              "a drive.mode schedule (run.schedule, [schedule]: drive.mode at t = %g s) switches the "
+                              "lumped string's drive for now (string.model = lumped); the distributed string takes "
+                              "drive.rpm, bit.wob and bit.on_bottom",
                               rows[k].t);
     if (!st)
         st = ss_config_schedule_profiles(cfg, rows, n, p, s->drive.speed, &speed, &load, err);
