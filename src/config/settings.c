@@ -113,8 +113,9 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
      "lumped and distributed strings: time left out before measuring the cycle"},
     [SS_SET_RUN_SCHEDULE] = {"run", "schedule", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
-     "lumped string: changes of drive.rpm, drive.mode, bit.wob, bit.on_bottom over the run: columns time, key, value, "
-     "ramp (e.g. time[s],key,value,ramp[s] then 5,drive.rpm,120 rpm,10); or [schedule] lines "
+     "lumped and distributed strings: changes of drive.rpm, drive.mode (lumped only), bit.wob, bit.on_bottom over "
+     "the run (on the distributed string they change the bit's friction, not the string's tension): columns time, "
+     "key, value, ramp (e.g. time[s],key,value,ramp[s] then 5,drive.rpm,120 rpm,10); or [schedule] lines "
      "TIME = KEY VALUE [over RAMP]"},
     [SS_SET_RUN_MAX_DURATION] = {"run", "max_duration", NUM, "s", NUMBER_TEXT(SS_VERDICT_MAX_DURATION), 0.0, 1, "> 0",
      "lumped and distributed strings: budget of simulated time for a verdict (stick-slip, sliding, stuck, "
@@ -142,7 +143,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "(Aarsnes & Shor use 1)"},
     [SS_SET_BIT_ON_BOTTOM] = {"bit", "on_bottom", NAME, "", "true", -INFINITY, 0, "true or false",
      "lumped and distributed strings: false lifts the bit off bottom (no bit friction; distributed: no WOB in "
-     "the string); a schedule may change it (run.schedule)"},
+     "the string); a schedule may change it (run.schedule; on the distributed string the bit's friction only, "
+     "the string's tension stays as configured)"},
     [SS_SET_BIT_DAMPING] = {"bit", "damping", NUM, "N m s/rad", "0", 0.0, 0, ">= 0",
      "lumped and distributed strings: damper from the bit to the ground"},
     [SS_SET_SURVEY_FILE] = {"survey", "file", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
