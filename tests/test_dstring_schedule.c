@@ -8,7 +8,8 @@
  *  - a set-point step (a time given twice): steep ramps in a speed file
  *    converge on it at first order in the ramp's width, and the lumped
  *    string of 25, 50, 100 elements (CVODE, the same schedule) converges on
- *    the distributed string;
+ *    the distributed string; a step under the torque-limited PI and ZTorque
+ *    runs finite, its energy too;
  *  - a WOB step that takes the static limit below the torque that holds the
  *    bit breaks it away at the step's time inside the grid step: the bit's
  *    speed at the step's end is the closed-form slip from that time (the
@@ -247,6 +248,44 @@ static void test_step_vs_ramps(void)
             CHECK(off_w[2] <= off_w[1] && off_w[1] <= off_w[0], "speed: the ramps converge");
         }
         free(ref.v);
+    }
+    remove(sched);
+}
+
+/* A step under a torque-limited PI and ZTorque, and the energy's account:
+ * the drive's pieces pass the step's piece of length 0 (before, its slope
+ * (v1 - v0) / 0 made the set point NaN on it: the motor's work NaN, and at
+ * the limit the integral NaN; a ZTorque run with the limit and a step did
+ * not finish). */
+static void test_step_limited(void)
+{
+    char sched[64];
+    const char *a = "time[s],key,value,ramp[s]\n0,drive.rpm,50 rpm,\n2.0037,drive.rpm,120 rpm,\n";
+    write_temp_file("dlim", a, strlen(a), sched);
+    static const char *const modes[2] = {"pi", "ztorque"};
+    for (int m = 0; m < 2; m++) {
+        const char *const kv[] = {"drive.mode", modes[m], "drive.inertia", "500", "drive.torque_limit", "4000",
+                                  "run.schedule", sched, NULL};
+        ss_config *cfg = model_config(kv, NULL);
+        ss_dstring *s = NULL;
+        ss_error err;
+        CHECK(ss_config_dstring(cfg, 0, 0.01, &s, &err) == SS_OK, "%s", err.message);
+        if (s) {
+            tape t = {0};
+            ss_dstring_summary sum;
+            ss_dstring_options o = {4.0, lround(0.01 / s->step)};
+            CHECK(ss_dstring_run(s, &o, record_row, &t, NULL, NULL, &sum, &err) == SS_OK, "%s", err.message);
+            int finite = isfinite(sum.work_in) && isfinite(sum.dissipated_drive), at_limit = 0;
+            for (size_t i = 0; i < t.n; i++) {
+                finite &= isfinite(t.v[i]);
+                at_limit += i % 10 == 6 && t.v[i] == 4000.0;
+            }
+            CHECK(finite, "%s: a step at the torque limit: the run and its energy finite", modes[m]);
+            CHECK(at_limit > 10, "%s: the limit binds (%d rows)", modes[m], at_limit);
+            free(t.v);
+        }
+        ss_dstring_free(&s);
+        ss_config_free(&cfg);
     }
     remove(sched);
 }
@@ -583,6 +622,7 @@ int main(void)
     test_schedule_is_speed_file();
     test_step_vs_ramps();
     test_step_vs_lumped();
+    test_step_limited();
     test_wob_step();
     test_wob_ramp();
     test_constant_factor();
