@@ -30,47 +30,13 @@
 #include "check.h"
 #include "distributed/dstring_impl.h"
 #include "stickslip.h"
+#include "dstring_cases.h"
 #include "temp_file.h"
 #include "test_random.h"
 
 static const double pi = 3.14159265358979323846;
 
-static ss_speed_profile *profile_of(size_t n, const double *t, const double *w)
-{
-    ss_speed_profile *p = calloc(1, sizeof *p);
-    p->n = n;
-    p->t = malloc(n * sizeof *p->t);
-    p->speed = malloc(n * sizeof *p->speed);
-    memcpy(p->t, t, n * sizeof *t);
-    memcpy(p->speed, w, n * sizeof *w);
-    return p;
-}
-
 /* ---- 1. a constant measured speed is the speed drive ---- */
-
-typedef struct tape {
-    double *v;
-    size_t n, cap;
-} tape;
-
-static void tape_put(tape *t, double x)
-{
-    if (t->n == t->cap) {
-        t->cap = t->cap ? 2 * t->cap : 4096;
-        t->v = realloc(t->v, t->cap * sizeof *t->v);
-    }
-    t->v[t->n++] = x;
-}
-
-static int record_row(void *user, const ss_chain_sample *s)
-{
-    tape *t = user;
-    const double f[] = {s->t, s->bit_angle, s->bit_speed, s->bit_torque, s->friction_torque, s->drive_speed,
-                        s->drive_torque, s->surface_torque, s->twist, (double)s->phase};
-    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
-        tape_put(t, f[i]);
-    return 0;
-}
 
 static int record_view(void *user, const ss_dstring_view *v)
 {
@@ -229,12 +195,6 @@ static ss_config *vertical_config(void)
                       "[friction]\nmu_s = 0.8\nmu_k = 0.5\n[drive]\nrpm = 60\n[damping]\nratio = 0\n";
     CHECK(ss_config_load_string(cfg, ini, "vertical", &err) == SS_OK, "%s", err.message);
     return cfg;
-}
-
-static void set(ss_config *cfg, const char *key, const char *value)
-{
-    ss_error err;
-    CHECK(ss_config_set(cfg, key, value, &err) == SS_OK, "%s = %s: %s", key, value, err.message);
 }
 
 static void test_acceleration_limit(void)
@@ -537,71 +497,7 @@ static int run_series(const ss_config *cfg, int lumped, double duration, series 
     x->n = 0;
     x->worst = 0.0;
     x->at_limit = 0;
-    if (lumped) {
-        ss_chain *ch = NULL;
-        int st = ss_config_chain(cfg, 0, &ch, err);
-        if (st)
-            return st;
-        ss_chain_options o;
-        ss_config_solver(cfg, duration, x->dt, &o, err);
-        o.method = SS_METHOD_CVODE;
-        st = ss_chain_run(ch, &o, series_row, x, NULL, err);
-        ss_chain_free(&ch);
-        return st;
-    }
-    ss_dstring *s = NULL;
-    int st = ss_config_dstring(cfg, 0, x->dt, &s, err);
-    if (st)
-        return st;
-    ss_dstring_options o = {duration, lround(x->dt / s->step)};
-    st = ss_dstring_run(s, &o, series_row, x, NULL, NULL, NULL, err);
-    ss_dstring_free(&s);
-    return st;
-}
-
-/* The largest difference of two series over the first n samples, relative
- * to the largest value of the reference. */
-static double series_off(const double *a, const double *b, size_t n)
-{
-    double off = 0.0, scale = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        off = fmax(off, fabs(a[i] - b[i]));
-        scale = fmax(scale, fabs(b[i]));
-    }
-    return off / scale;
-}
-
-/* The vertical string for the distributed string (elements NULL) or the
- * lumped one of `elements`, with the drive's keys kv (pairs, NULL-ended):
- * the lumped mass damping alpha = 0.5 /s is the distributed drag
- * alpha rho J_p and bit damper alpha J_bit. */
-static ss_config *model_config(const char *const *kv, const char *elements)
-{
-    const double od = 0.127, id = 0.1086, rho = 7850.0, alpha = 0.5;
-    double jp = pi * (pow(od, 4) - pow(id, 4)) / 32.0;
-    char text[1024];
-    snprintf(text, sizeof text,
-             "[string]\nmodel = %s\n[section.1]\nlength = 1000\nod = 0.127\nid = 0.1086\n"
-             "[bit]\nradius = 0.1\nwob = 100000\ninertia = 50\n"
-             "[friction]\nmu_s = 0.8\nmu_k = 0.5\n[drive]\nrpm = 60\n[damping]\nratio = 0\n",
-             elements ? "lumped" : "distributed");
-    ss_config *cfg = ss_config_create();
-    ss_error err;
-    CHECK(ss_config_load_string(cfg, text, "vertical", &err) == SS_OK, "%s", err.message);
-    char v[64];
-    if (elements) {
-        set(cfg, "string.elements", elements);
-        set(cfg, "string.mass_damping", "0.5");
-    } else {
-        set(cfg, "string.cell_length", "5");
-        snprintf(v, sizeof v, "%.17g", alpha * rho * jp);
-        set(cfg, "string.viscous_drag", v);
-        snprintf(v, sizeof v, "%.17g", alpha * 50.0);
-        set(cfg, "bit.damping", v);
-    }
-    for (size_t i = 0; kv[i]; i += 2)
-        set(cfg, kv[i], kv[i + 1]);
-    return cfg;
+    return run_model(cfg, lumped, duration, x->dt, series_row, x, err);
 }
 
 static void lumped_convergence(const char *what, const char *const *kv, double duration, double limit,
@@ -697,32 +593,13 @@ static double residual(const ss_dstring_summary *m)
 static void test_energy(void)
 {
     double res[3];
-    static const double pt[] = {0.0, 0.77, 2.1, 2.9, 30.0}, pw[] = {0.0, 3.0, 3.0, 5.0, 5.0};
     long events = 0;
     for (int i = 0; i < 3; i++) {
-        size_t segments = (size_t)100 << i, n = segments + 1;
-        ss_dstring *s = ss_dstring_create(n);
-        s->step = 0.4 / (double)segments;
-        for (size_t j = 0; j < segments; j++)
-            s->impedance[j] = 400.0;
-        for (size_t k = 0; k < n; k++)
-            s->md[k] = (double)k;
-        for (size_t k = 1; k + 1 < n; k++) {
-            s->contact_static[k] = 4000.0 / (double)(n - 2);
-            s->contact_kinetic[k] = 2500.0 / (double)(n - 2);
-            s->drag[k] = 40.0 / (double)(n - 2);
-        }
+        ss_dstring *s = energy_string((size_t)100 << i);
         s->drive.mode = SS_DRIVE_PI;
-        s->drive_inertia = 1500.0;
-        s->drive_damping = 30.0;
         s->drive.kp = 2000.0;
         s->drive.ki = 4000.0;
         s->drive.torque_limit = 5200.0;
-        s->speed_profile = profile_of(5, pt, pw);
-        s->drive.profile = s->speed_profile;
-        s->bit_inertia = 40.0;
-        s->bit.static_torque = 2000.0;
-        s->bit.kinetic_torque = 1200.0;
         limit_watch w;
         memset(&w, 0, sizeof w);
         w.limit = 5200.0;

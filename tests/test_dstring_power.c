@@ -32,12 +32,7 @@
 
 #include "check.h"
 #include "stickslip.h"
-
-static void set(ss_config *cfg, const char *key, const char *value)
-{
-    ss_error err;
-    CHECK(ss_config_set(cfg, key, value, &err) == SS_OK, "%s = %s: %s", key, value, err.message);
-}
+#include "dstring_cases.h"
 
 enum { ROWS = 4096 };
 
@@ -182,37 +177,6 @@ static void test_speed_closed_form(int power)
     ss_config_free(&cfg);
 }
 
-/* ---- the lumped string converges on the distributed one ---- */
-
-static ss_config *model_config(const char *const *kv, const char *elements)
-{
-    const double pi = 3.14159265358979323846, od = 0.127, id = 0.1086, rho = 7850.0, alpha = 0.5;
-    double jp = pi * (pow(od, 4) - pow(id, 4)) / 32.0;
-    char text[1024];
-    snprintf(text, sizeof text,
-             "[string]\nmodel = %s\n[section.1]\nlength = 1000\nod = 0.127\nid = 0.1086\n"
-             "[bit]\nradius = 0.1\nwob = 100000\ninertia = 50\n"
-             "[friction]\nmu_s = 0.8\nmu_k = 0.5\n[drive]\nrpm = 60\n[damping]\nratio = 0\n",
-             elements ? "lumped" : "distributed");
-    ss_config *cfg = ss_config_create();
-    ss_error err;
-    CHECK(ss_config_load_string(cfg, text, "vertical", &err) == SS_OK, "%s", err.message);
-    char v[64];
-    if (elements) {
-        set(cfg, "string.elements", elements);
-        set(cfg, "string.mass_damping", "0.5");
-    } else {
-        set(cfg, "string.cell_length", "5");
-        snprintf(v, sizeof v, "%.17g", alpha * rho * jp);
-        set(cfg, "string.viscous_drag", v);
-        snprintf(v, sizeof v, "%.17g", alpha * 50.0);
-        set(cfg, "bit.damping", v);
-    }
-    for (size_t i = 0; kv[i]; i += 2)
-        set(cfg, kv[i], kv[i + 1]);
-    return cfg;
-}
-
 static int run_lumped(const ss_config *cfg, double duration, double dt, rows *r, ss_error *err)
 {
     ss_chain *ch = NULL;
@@ -317,19 +281,6 @@ static void test_lumped_speed(void)
     convergence("speed drive with a torque limit", kv, 12.0, 0.0, 0.02, 1);
 }
 
-/* ---- the energy balance ---- */
-
-static ss_speed_profile *profile_of(size_t n, const double *t, const double *w)
-{
-    ss_speed_profile *p = calloc(1, sizeof *p);
-    p->n = n;
-    p->t = malloc(n * sizeof *p->t);
-    p->speed = malloc(n * sizeof *p->speed);
-    memcpy(p->t, t, n * sizeof *t);
-    memcpy(p->speed, w, n * sizeof *w);
-    return p;
-}
-
 typedef struct top_watch {
     double power, limit, worst_power, worst_torque;
     long at_limit;
@@ -354,34 +305,15 @@ static int top_row(void *user, const ss_chain_sample *s)
 static void test_energy(int speed)
 {
     double res[3];
-    static const double pt[] = {0.0, 0.77, 2.1, 2.9, 30.0}, pw[] = {0.0, 3.0, 3.0, 5.0, 5.0};
     long events = 0;
     for (int i = 0; i < 3; i++) {
-        size_t segments = (size_t)100 << i, n = segments + 1;
-        ss_dstring *s = ss_dstring_create(n);
-        s->step = 0.4 / (double)segments;
-        for (size_t j = 0; j < segments; j++)
-            s->impedance[j] = 400.0;
-        for (size_t k = 0; k < n; k++)
-            s->md[k] = (double)k;
-        for (size_t k = 1; k + 1 < n; k++) {
-            s->contact_static[k] = 4000.0 / (double)(n - 2);
-            s->contact_kinetic[k] = 2500.0 / (double)(n - 2);
-            s->drag[k] = 40.0 / (double)(n - 2);
-        }
+        ss_dstring *s = energy_string((size_t)100 << i);
         s->drive.mode = speed ? SS_DRIVE_SPEED : SS_DRIVE_PI;
-        s->drive_inertia = 1500.0;
-        s->drive_damping = 30.0;
         s->drive.kp = speed ? 0.0 : 2000.0;
         s->drive.ki = speed ? 0.0 : 4000.0;
         s->drive.torque_limit = speed ? 5200.0 : 0.0;
         s->drive.power_limit = speed ? 20000.0 : 18000.0;
-        s->speed_profile = profile_of(5, pt, pw);
-        s->drive.profile = s->speed_profile;
         s->drive.speed = 0.0;
-        s->bit_inertia = 40.0;
-        s->bit.static_torque = 2000.0;
-        s->bit.kinetic_torque = 1200.0;
         top_watch w = {s->drive.power_limit, s->drive.torque_limit, 0.0, 0.0, 0};
         ss_dstring_options o = {15.0, 100};
         ss_dstring_summary m;
