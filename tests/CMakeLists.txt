@@ -59,6 +59,8 @@ stickslip_test(test_chain_modes)
 stickslip_test(test_chain_validation)
 stickslip_test(test_chain_cvode)
 stickslip_test(test_sim)
+# The step API on the distributed string: intervals = one run, save/restore, a caller's PI (issue 13).
+stickslip_test(test_sim_dstring)
 stickslip_test(test_measured_drive)
 stickslip_test(test_torque_limit)
 # The lumped string through the CLI (issue 6): lumping, frequencies, gains,

@@ -186,4 +186,36 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
                           ss_dstring_view_fn view_fn, void *view_user, ss_dstring_probe_fn probe, void *probe_user,
                           ss_dstring_summary *summary, ss_error *err);
 
+/* A run's whole state at a step, to start a run from and to hand back its
+ * end (the step API, src/sim/sim.c): the waves every node sent at the step
+ * and the step before, the speeds (the band rule's memory), the nodes'
+ * states (+1, 0, -1), the drive's state (under an imposed speed w0 is the
+ * drive's speed, and drive.w follows it), the bit's, the angles, the step
+ * count and the sums so far (summary.stored unused). pending is the work
+ * and the damper's dissipation an imposed speed has counted already for
+ * the coming step (its packets are sent at the step; 0 for an inertia). */
+typedef struct ss_dstring_carry {
+    double *a, *b, *a_prev, *b_prev, *w, *state; /* [n] each, the caller's */
+    ss_drive_state drive;
+    double w0, motor, top_angle, bit_angle, bit_speed, bit_friction;
+    int bit_sigma;
+    long step;
+    ss_dstring_summary sum;
+    double pending_work, pending_damper;
+} ss_dstring_carry;
+
+/* The state at t = 0, from rest, as ss_dstring_run starts (its arrays the
+ * caller's, of s->nodes each). */
+void ss_dstring_carry_start(const ss_dstring *s, ss_dstring_carry *c);
+/* The sample of the state (as ss_dstring_run writes it). */
+void ss_dstring_carry_sample(const ss_dstring *s, const ss_dstring_carry *c, ss_chain_sample *out);
+/* Runs s (checked by the caller: ss_dstring_check; its drive that of the
+ * interval, a torque drive's torque of either sign) from the state *from to step
+ * end_step (> from->step), a sample through fn at every step after the
+ * first (end included), and writes the state reached into *to (arrays of
+ * its own; to may not be from): at end_step (SS_OK), at the sample fn
+ * stopped on (SS_STOPPED), untouched on an error. */
+int ss_dstring_run_carry(const ss_dstring *s, const ss_dstring_carry *from, long end_step, ss_chain_sample_fn fn,
+                         void *user, ss_dstring_carry *to, ss_error *err);
+
 #endif

@@ -71,11 +71,19 @@ typedef struct node_arrays {
     double *state; /* +1, 0, -1 */
 } node_arrays;
 
+#if defined(__GNUC__)
+#define SS_NOINLINE __attribute__((noinline))
+#else
+#define SS_NOINLINE
+#endif
+
 /* One step of every node along the string by the exact rule (contact_sign),
  * in arrays; returns how many nodes with contact are stuck. Adds F w and
  * C w^2 to *contact and *drag when they are not NULL (the energy's pass:
- * only when the caller asks for a summary). */
-static size_t step_nodes_exact(size_t n, const node_arrays *restrict L, const double *restrict a_prev,
+ * only when the caller asks for a summary). A call of its own: inlined
+ * into the stepping loop (GCC, -O3) it ran 20 % slower, 2.2 against 1.84 ns
+ * a node and step in bench_dstring. */
+SS_NOINLINE static size_t step_nodes_exact(size_t n, const node_arrays *restrict L, const double *restrict a_prev,
                              const double *restrict b_prev, double *restrict a, double *restrict b,
                              double *restrict w_out, double *contact, double *drag)
 {
@@ -204,18 +212,71 @@ int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain
     return ss_dstring_run_probed(s, opts, fn, user, view_fn, view_user, NULL, NULL, summary, err);
 }
 
-int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
-                          ss_dstring_view_fn view_fn, void *view_user, ss_dstring_probe_fn probe, void *probe_user,
-                          ss_dstring_summary *summary, ss_error *err)
+/* The sample of a state (t, the ends, the waves at the top and the bit). */
+static void fill_sample(ss_chain_sample *smp, double t, double bit_angle, double bit_speed, double bit_torque,
+                        double bit_friction, double w0, double motor, double tau_top, double top_angle, int bit_sigma)
+{
+    smp->t = t;
+    smp->bit_angle = bit_angle;
+    smp->bit_speed = bit_speed;
+    smp->bit_torque = bit_torque;
+    smp->friction_torque = bit_friction;
+    smp->drive_speed = w0;
+    smp->drive_torque = motor;
+    smp->surface_torque = tau_top;
+    smp->twist = top_angle - bit_angle;
+    smp->phase = bit_sigma == 0 ? SS_PHASE_STICK : bit_sigma > 0 ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
+    smp->event = 0;
+}
+
+void ss_dstring_carry_sample(const ss_dstring *s, const ss_dstring_carry *c, ss_chain_sample *out)
+{
+    size_t n = s->nodes;
+    fill_sample(out, (double)c->step * s->step, c->bit_angle, c->bit_speed, 0.5 * (c->a_prev[n - 2] + c->b[n - 1]),
+                c->bit_friction, c->w0, c->motor, 0.5 * (c->a[0] + c->b_prev[1]), c->top_angle, c->bit_sigma);
+}
+
+/* A speed drive without a limit: its speed imposed (no inertia stepped). */
+static int imposed_speed_mode(const ss_dstring *s)
+{
+    return s->drive.mode == SS_DRIVE_SPEED && !ss_drive_limited(&s->drive);
+}
+
+void ss_dstring_carry_start(const ss_dstring *s, ss_dstring_carry *c)
+{
+    size_t n = s->nodes;
+    double *arrays[6] = {c->a, c->b, c->a_prev, c->b_prev, c->w, c->state};
+    for (int i = 0; i < 6; i++)
+        memset(arrays[i], 0, n * sizeof *arrays[i]);
+    ss_drive_map dm;
+    ss_dstring_drive_map(s, &dm);
+    ss_dstring_drive_start(&dm, &c->drive);
+    int speed_mode = imposed_speed_mode(s);
+    c->top_angle = c->bit_angle = c->bit_speed = c->bit_friction = 0.0;
+    c->bit_sigma = 0;
+    c->step = 0;
+    memset(&c->sum, 0, sizeof c->sum);
+    c->pending_work = c->pending_damper = 0.0;
+    const double Z0 = s->impedance[0];
+    c->w0 = speed_mode ? ss_dstring_imposed_speed(&dm, &c->drive, 0.0, &c->top_angle) : c->drive.w;
+    if (speed_mode)
+        c->drive.w = c->w0;
+    c->a[0] = 2.0 * Z0 * c->w0;
+    c->motor = speed_mode ? Z0 * c->w0 + s->drive_damping * c->w0 : ss_dstring_drive_motor(&dm, &c->drive, 0.0);
+}
+
+/* The stepping loop from rest (from NULL) or from a state (*from: no
+ * sample at its step, the energy an imposed speed counted for the coming
+ * step redone if it changed), to step `steps`; the end state into *to
+ * when not NULL (on SS_OK and SS_STOPPED). */
+static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain_sample_fn fn, void *user,
+                    ss_dstring_view_fn view_fn, void *view_user, ss_dstring_probe_fn probe, void *probe_user,
+                    int energy, const ss_dstring_carry *from, ss_dstring_carry *to, ss_dstring_summary *summary,
+                    ss_error *err)
 {
     ss_dstring_summary sum;
     memset(&sum, 0, sizeof sum);
-    if (summary)
-        *summary = sum;
-    int st = ss_dstring_check(s, err);
-    long steps = 0;
-    if (st || (st = options_check(s, opts, &steps, err)))
-        return st;
+    int st = SS_OK;
     size_t n = s->nodes;
     run_buffers r;
     if (alloc_buffers(&r, n))
@@ -237,7 +298,7 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
     int bit_massive = s->bit_inertia > 0.0;
     const double h = s->step, Z0 = s->impedance[0], band = s->stick_speed;
     /* (a speed drive with a limit is an inertia: it steps as the others) */
-    int speed_mode = s->drive.mode == SS_DRIVE_SPEED && !ss_drive_limited(&s->drive);
+    int speed_mode = imposed_speed_mode(s);
     ss_drive_map dm;
     ss_drive_state ds; /* the drive's speed, PI integral, limit and profile cursor */
     ss_dstring_drive_map(s, &dm);
@@ -257,63 +318,93 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
     r.a[0] = 2.0 * Z0 * w0;
     double motor = speed_mode ? Z0 * w0 + s->drive_damping * w0 : ss_dstring_drive_motor(&dm, &ds, 0.0);
     long step = 0;
-    for (;;) {
-        double t = (double)step * h;
-        /* the work of the drive and its damper over the coming step (SPEED:
-         * constant over it, as the packets it sends; else the trapezoid of
-         * the step just ended, counted below) */
+    double pend_work = 0.0, pend_damper = 0.0; /* what an imposed speed counted for the coming step */
+    double angle_offset = 0.0; /* resumed under an imposed speed: its angle there less the speed's from 0 */
+    if (from) {
+        double *const dst[6] = {r.a, r.b, r.a_prev, r.b_prev, r.w, r.law.state};
+        const double *const src[6] = {from->a, from->b, from->a_prev, from->b_prev, from->w, from->state};
+        for (int i = 0; i < 6; i++)
+            memcpy(dst[i], src[i], n * sizeof *dst[i]);
+        ds = from->drive;
+        w0 = from->w0;
+        motor = from->motor;
+        top_angle = from->top_angle;
+        bit_angle = from->bit_angle;
+        bit_speed = from->bit_speed;
+        bit_friction = from->bit_friction;
+        bit_sigma = from->bit_sigma;
+        step = from->step;
+        sum = from->sum;
+        if (speed_mode) { /* the imposed angle from where the last interval left it */
+            ss_drive_state cursor = ds;
+            double angle_then;
+            (void)ss_dstring_imposed_speed(&dm, &cursor, (double)step * h, &angle_then);
+            angle_offset = top_angle - angle_then;
+        }
+        /* the coming step's work under this interval's drive, replacing what
+         * the last one counted when it differs */
         if (speed_mode) {
             double tau_top = 0.5 * (r.a[0] + r.b_prev[1]);
-            sum.work_in += (tau_top + s->drive_damping * w0) * w0 * h;
-            sum.dissipated_drive += s->drive_damping * w0 * w0 * h;
+            pend_work = (tau_top + s->drive_damping * w0) * w0 * h;
+            pend_damper = s->drive_damping * w0 * w0 * h;
         }
-        int due = step % opts->sample_every == 0;
-        if (due || probe) {
-            double tau_top = 0.5 * (r.a[0] + r.b_prev[1]);
-            ss_chain_sample smp;
-            smp.t = t;
-            smp.bit_angle = bit_angle;
-            smp.bit_speed = bit_speed;
-            smp.bit_torque = 0.5 * (r.a_prev[n - 2] + r.b[n - 1]);
-            smp.friction_torque = bit_friction;
-            smp.drive_speed = w0;
-            smp.drive_torque = motor;
-            smp.surface_torque = tau_top;
-            smp.twist = top_angle - bit_angle;
-            smp.phase = bit_sigma == 0 ? SS_PHASE_STICK : bit_sigma > 0 ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
-            smp.event = 0;
-            int stop = 0;
-            if (probe) {
-                double xs[4] = {speed_mode ? w0 : ds.w, speed_mode ? 0.0 : ds.z, ds.xl, ds.xh};
-                ss_dstring_probe pr = {step, &smp, stuck_nodes > 0 || (bit_has_friction && bit_sigma == 0),
-                                       r.a, r.b, r.a_prev, r.b_prev, r.law.state,
-                                       {xs[0], xs[1], xs[2], xs[3]}, {x_prev[0], x_prev[1], x_prev[2], x_prev[3]},
-                                       bit_speed, bit_speed_prev, bit_sigma};
-                stop = probe(probe_user, &pr);
-                memcpy(x_prev, xs, sizeof x_prev);
-                bit_speed_prev = bit_speed;
+        if (pend_work != from->pending_work || pend_damper != from->pending_damper) {
+            sum.work_in += pend_work - from->pending_work;
+            sum.dissipated_drive += pend_damper - from->pending_damper;
+        }
+    }
+    for (int resumed = from != NULL;; resumed = 0) {
+        double t = (double)step * h;
+        if (!resumed) { /* (resumed: the state at the start was sampled, its energy counted) */
+            /* the work of the drive and its damper over the coming step (SPEED:
+             * constant over it, as the packets it sends; else the trapezoid of
+             * the step just ended, counted below) */
+            if (speed_mode) {
+                double tau_top = 0.5 * (r.a[0] + r.b_prev[1]);
+                pend_work = (tau_top + s->drive_damping * w0) * w0 * h;
+                pend_damper = s->drive_damping * w0 * w0 * h;
+                sum.work_in += pend_work;
+                sum.dissipated_drive += pend_damper;
             }
-            if (due && !stop) {
-                sum.rows++;
-                stop = fn && fn(user, &smp);
+            int due = step % sample_every == 0;
+            if (due || probe) {
+                double tau_top = 0.5 * (r.a[0] + r.b_prev[1]);
+                ss_chain_sample smp;
+                fill_sample(&smp, t, bit_angle, bit_speed, 0.5 * (r.a_prev[n - 2] + r.b[n - 1]), bit_friction, w0,
+                            motor, tau_top, top_angle, bit_sigma);
+                int stop = 0;
+                if (probe) {
+                    double xs[4] = {speed_mode ? w0 : ds.w, speed_mode ? 0.0 : ds.z, ds.xl, ds.xh};
+                    ss_dstring_probe pr = {step, &smp, stuck_nodes > 0 || (bit_has_friction && bit_sigma == 0),
+                                           r.a, r.b, r.a_prev, r.b_prev, r.law.state,
+                                           {xs[0], xs[1], xs[2], xs[3]}, {x_prev[0], x_prev[1], x_prev[2], x_prev[3]},
+                                           bit_speed, bit_speed_prev, bit_sigma};
+                    stop = probe(probe_user, &pr);
+                    memcpy(x_prev, xs, sizeof x_prev);
+                    bit_speed_prev = bit_speed;
+                }
+                if (due && !stop) {
+                    sum.rows++;
+                    stop = fn && fn(user, &smp);
+                }
+                if (due && !stop && view_fn) {
+                    for (size_t k = 1; k + 1 < n; k++)
+                        r.state[k] = (signed char)r.law.state[k];
+                    r.w[0] = w0;
+                    r.w[n - 1] = bit_speed;
+                    r.state[0] = (signed char)((w0 > 0.0) - (w0 < 0.0));
+                    r.state[n - 1] = (signed char)bit_sigma;
+                    ss_dstring_view v = {s, t, r.a, r.b, r.a_prev, r.b_prev, r.w, r.state};
+                    stop = view_fn(view_user, &v);
+                }
+                if (stop) {
+                    st = SS_STOPPED;
+                    break;
+                }
             }
-            if (due && !stop && view_fn) {
-                for (size_t k = 1; k + 1 < n; k++)
-                    r.state[k] = (signed char)r.law.state[k];
-                r.w[0] = w0;
-                r.w[n - 1] = bit_speed;
-                r.state[0] = (signed char)((w0 > 0.0) - (w0 < 0.0));
-                r.state[n - 1] = (signed char)bit_sigma;
-                ss_dstring_view v = {s, t, r.a, r.b, r.a_prev, r.b_prev, r.w, r.state};
-                stop = view_fn(view_user, &v);
-            }
-            if (stop) {
-                st = SS_STOPPED;
+            if (step == steps)
                 break;
-            }
         }
-        if (step == steps)
-            break;
         step++;
         /* what was sent is now what arrives */
         double *tmp = r.a_prev;
@@ -330,6 +421,7 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
         double b_top = r.b_prev[1], w_mean;
         if (speed_mode) {
             w0 = w_mean = ss_dstring_imposed_speed(&dm, &ds, (double)step * h, &top_angle);
+            top_angle += angle_offset;
         } else {
             ss_drive_out dout;
             if (ss_dstring_drive_advance(&dm, &ds, (double)(step - 1) * h, b_top, b_top, &dout)) {
@@ -367,8 +459,8 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
                 drag += L.drag * w * w;
             }
         } else {
-            stuck_nodes = step_nodes_exact(n, &r.law, r.a_prev, r.b_prev, r.a, r.b, r.w, summary ? &contact : NULL,
-                             summary ? &drag : NULL);
+            stuck_nodes = step_nodes_exact(n, &r.law, r.a_prev, r.b_prev, r.a, r.b, r.w, energy ? &contact : NULL,
+                             energy ? &drag : NULL);
         }
         sum.dissipated_contact += contact * h;
         sum.dissipated_drag += drag * h;
@@ -380,8 +472,8 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
             ss_bit_step out;
             double w_before = bit_speed;
             if (bit_load_step(s->load, &bit, t, &bit_speed, &bit_sigma, a_bit, &out)) {
-                st = ss_error_set(err, SS_ERR_NUMERIC, "", "the bit switched more than 16 times in the step at t = %g s",
-                                  t);
+                st = ss_error_set(err, SS_ERR_NUMERIC, "",
+                                  "the bit switched more than 16 times in the step at t = %g s", t);
                 break;
             }
             bit_angle += out.angle;
@@ -414,8 +506,51 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
     sum.t_end = (double)step * h;
     sum.stored = line_energy(s, r.a, r.b) + 0.5 * s->bit_inertia * bit_speed * bit_speed +
                  (speed_mode ? 0.0 : 0.5 * s->drive_inertia * w0 * w0);
+    if (to && (st == SS_OK || st == SS_STOPPED)) {
+        double *const dst[6] = {to->a, to->b, to->a_prev, to->b_prev, to->w, to->state};
+        const double *const src[6] = {r.a, r.b, r.a_prev, r.b_prev, r.w, r.law.state};
+        for (int i = 0; i < 6; i++)
+            memmove(dst[i], src[i], n * sizeof *dst[i]);
+        to->drive = ds;
+        if (speed_mode)
+            to->drive.w = w0; /* an inertia after it starts at the imposed speed */
+        to->w0 = w0;
+        to->motor = motor;
+        to->top_angle = top_angle;
+        to->bit_angle = bit_angle;
+        to->bit_speed = bit_speed;
+        to->bit_friction = bit_friction;
+        to->bit_sigma = bit_sigma;
+        to->step = step;
+        to->sum = sum;
+        to->pending_work = speed_mode ? pend_work : 0.0;
+        to->pending_damper = speed_mode ? pend_damper : 0.0;
+    }
     free_buffers(&r);
     if (summary)
         *summary = sum;
     return st;
+}
+
+int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
+                          ss_dstring_view_fn view_fn, void *view_user, ss_dstring_probe_fn probe, void *probe_user,
+                          ss_dstring_summary *summary, ss_error *err)
+{
+    if (summary)
+        memset(summary, 0, sizeof *summary);
+    int st = ss_dstring_check(s, err);
+    long steps = 0;
+    if (st || (st = options_check(s, opts, &steps, err)))
+        return st;
+    return run_core(s, steps, opts->sample_every, fn, user, view_fn, view_user, probe, probe_user, summary != NULL,
+                    NULL, NULL, summary, err);
+}
+
+int ss_dstring_run_carry(const ss_dstring *s, const ss_dstring_carry *from, long end_step, ss_chain_sample_fn fn,
+                         void *user, ss_dstring_carry *to, ss_error *err)
+{
+    if (!(end_step > from->step))
+        return ss_error_set(err, SS_ERR_INPUT, "t_next", "step %ld: must be after the current %ld", end_step,
+                            from->step);
+    return run_core(s, end_step, 1, fn, user, NULL, NULL, NULL, NULL, 1, from, to, NULL, err);
 }
