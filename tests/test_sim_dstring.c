@@ -13,6 +13,9 @@
  *    interval of m grid steps, its integral by Euler's rule) converges to
  *    the built-in PI at first order in the interval: the largest error in
  *    the bit speed over 2 s halves with m (m = 16, 8, 4, 2, 1; mu_S 0.55);
+ *  - a torque-limited built-in PI given back after a caller's brake (a
+ *    motor torque of -5 kN m, the limit not applying to it) reaches its
+ *    limit and holds it;
  *  - bad calls and states are input errors, the state unchanged.
  */
 #include <math.h>
@@ -286,8 +289,38 @@ static void test_bad_calls(void)
     ss_config_free(&cfg);
 }
 
+/* The largest motor torque of a tape's samples. */
+static double tape_top_torque(const tape *t)
+{
+    double top = 0.0;
+    for (size_t i = 6; i < t->n; i += 10)
+        top = fmax(top, fabs(t->v[i]));
+    return top;
+}
+
+/* A torque-limited built-in PI taken over by the caller's torque and then
+ * given back: its motor stays within the limit. */
+static void test_limited_pi_resumed(void)
+{
+    ss_config *cfg = dist_config("pi", "drive.torque_limit", "9000");
+    ss_sim *sim = sim_of(cfg);
+    ss_error err;
+    tape t = {0};
+    const ss_sim_input own = {SS_SIM_BUILT_IN, 0.0}, brake = {SS_SIM_MOTOR_TORQUE, -5000.0};
+    CHECK(sim && ss_sim_advance(sim, 1.0, &own, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(sim && ss_sim_advance(sim, 1.5, &brake, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(sim && ss_sim_advance(sim, 3.0, &own, record_row, &t, &err) == SS_OK, "%s", err.message);
+    printf("a limited PI resumed after a caller's brake: largest motor torque %.17g N m (limit 9000)\n",
+           tape_top_torque(&t));
+    CHECK(tape_top_torque(&t) == 9000.0, "the limit reached and held: %.17g", tape_top_torque(&t));
+    free(t.v);
+    ss_sim_free(&sim);
+    ss_config_free(&cfg);
+}
+
 int main(void)
 {
+    test_limited_pi_resumed();
     test_intervals_are_the_run();
     test_speed_command_is_the_speed_drive();
     test_save_restore();

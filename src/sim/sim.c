@@ -237,6 +237,8 @@ static int advance_dstring(ss_sim *sim, double t_next, const ss_sim_input *in, c
     ss_dstring view = *s;
     view.drive = *d;
     view.drive.torque = 0.0; /* checked as the config's drive; a command's torque is of either sign (a brake) */
+    if (in->command == SS_SIM_MOTOR_TORQUE)
+        view.drive.torque_limit = view.drive.power_limit = 0.0; /* the caller's torque, as it is */
     int st = ss_dstring_check(&view, err);
     if (st)
         return st;

@@ -29,10 +29,11 @@
  * the interval's steps as the torque drive's (the motor's torque limits do
  * not apply to it); an imposed speed sets the drive's speed at the
  * interval's start and holds it (with the config's torque or power limit:
- * a limited speed drive, which needs drive.inertia). A caller's command
- * between two built-in intervals leaves the built-in PI's integral where
- * it was; a built-in PI with a torque limit then resumes with the limit's
- * flag it had.
+ * a limited speed drive, which needs drive.inertia). A motor torque may
+ * be of either sign here (a motor that brakes; the lumped string's takes
+ * >= 0). A caller's command between two built-in intervals leaves the
+ * built-in PI's integral where it was; a torque-limited PI then resumes
+ * with the limit's flag it had, and its motor within the limit.
  */
 #ifndef STICKSLIP_SIM_H
 #define STICKSLIP_SIM_H
