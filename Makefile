@@ -75,8 +75,11 @@ fuzz: deps-test
 # fontconfig, pango, cairo, ltdl; libgomp's thread TLS). test_format's own
 # checks fail under valgrind, whose x87 arithmetic has 64-bit, not 80-bit,
 # long double precision (the CSV formatter relies on 80 bits): for it only
-# memcheck's verdict counts.
-VALGRIND = valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+# memcheck's verdict counts. STICKSLIP_MEMCHECK=1 in the tests' environment
+# leaves out the distributed tests' lumped-convergence runs (CVODE at 25 to
+# 100 elements, minutes under valgrind; that code is memcheck's in
+# test_chain_cvode).
+VALGRIND = STICKSLIP_MEMCHECK=1 valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
 	--suppressions=$(CURDIR)/tests/valgrind.supp
 MEMCHECK_DIR = $(abspath $(BUILD))/memcheck
 MEMCHECK_JOBS ?= $(shell nproc 2>/dev/null || echo 2)

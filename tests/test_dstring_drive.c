@@ -672,8 +672,12 @@ int main(void)
     test_stall();
     test_energy();
     test_refusals();
-    test_lumped_limit();
-    test_lumped_schedule();
-    test_lumped_ztorque();
+    /* the lumped string's convergence (CVODE at 25, 50, 100 elements): its
+     * code is memcheck's in test_chain_cvode; here it only takes time */
+    if (!getenv("STICKSLIP_MEMCHECK")) {
+        test_lumped_limit();
+        test_lumped_schedule();
+        test_lumped_ztorque();
+    }
     return check_report("test_dstring_drive");
 }

@@ -371,8 +371,12 @@ int main(void)
     test_energy(0);
     test_energy(1);
     test_refused();
-    test_lumped_power();
-    test_lumped_ztorque_power();
-    test_lumped_speed();
+    /* the lumped string's convergence (CVODE at 25, 50, 100 elements): its
+     * code is memcheck's in test_chain_cvode; here it only takes time */
+    if (!getenv("STICKSLIP_MEMCHECK")) {
+        test_lumped_power();
+        test_lumped_ztorque_power();
+        test_lumped_speed();
+    }
     return check_report("test_dstring_power");
 }
