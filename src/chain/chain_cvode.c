@@ -251,18 +251,7 @@ static double cv_pi_output(const cv_run *r, double t, const double *ys)
  * binds). */
 static double cv_limit(const cv_run *r, double w0, double *slope)
 {
-    const ss_drive *d = &r->view.drive;
-    double lim = d->torque_limit > 0.0 ? d->torque_limit : DBL_MAX, s = 0.0;
-    if (d->power_limit > 0.0) {
-        double a = fmax(fabs(w0), 1e-300), by_power = d->power_limit / a;
-        if (by_power < lim) {
-            lim = by_power;
-            s = -(w0 < 0.0 ? -1.0 : 1.0) * by_power / a;
-        }
-    }
-    if (slope)
-        *slope = s;
-    return lim;
+    return ss_drive_limit_at(r->view.drive.torque_limit, r->view.drive.power_limit, w0, slope);
 }
 
 /* At the limit, which way the PI's own dynamics would move its output

@@ -47,17 +47,7 @@
 
 double ss_dstring_drive_limit_at(const ss_drive_map *m, double w, double *slope)
 {
-    double lim = m->limit > 0.0 ? m->limit : DBL_MAX, s = 0.0;
-    if (m->power > 0.0) {
-        double a = fmax(fabs(w), 1e-300), by_power = m->power / a;
-        if (by_power < lim) {
-            lim = by_power;
-            s = -(w < 0.0 ? -1.0 : 1.0) * by_power / a;
-        }
-    }
-    if (slope)
-        *slope = s;
-    return lim;
+    return ss_drive_limit_at(m->limit, m->power, w, slope);
 }
 
 /* One piece's inputs: the wave b = b0 + b1 u and the set point

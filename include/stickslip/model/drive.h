@@ -13,6 +13,7 @@
 #ifndef STICKSLIP_DRIVE_H
 #define STICKSLIP_DRIVE_H
 
+#include <float.h>
 #include <stddef.h>
 
 #ifdef __cplusplus
@@ -78,6 +79,27 @@ static inline int ss_drive_has_filters(const ss_drive *d)
 static inline int ss_drive_limited(const ss_drive *d)
 {
     return d->mode != SS_DRIVE_TORQUE && (d->torque_limit > 0.0 || d->power_limit > 0.0);
+}
+
+/* The motor's torque limit at speed w0: torque_limit (0: none), and under
+ * a power limit (0: none) no more than power_limit / |w0| (finite: |w0|
+ * taken as at least 1e-300); *slope (may be NULL) gets dL/dw0, 0 where the
+ * torque limit binds. DBL_MAX when neither limits. */
+static inline double ss_drive_limit_at(double torque_limit, double power_limit, double w0, double *slope)
+{
+    double lim = torque_limit > 0.0 ? torque_limit : DBL_MAX, s = 0.0;
+    if (power_limit > 0.0) {
+        double a = w0 < 0.0 ? -w0 : w0;
+        a = a > 1e-300 ? a : 1e-300;
+        double by_power = power_limit / a;
+        if (by_power < lim) {
+            lim = by_power;
+            s = -(w0 < 0.0 ? -1.0 : 1.0) * by_power / a;
+        }
+    }
+    if (slope)
+        *slope = s;
+    return lim;
 }
 
 /* A PI speed loop acts (PI, or ZTorque's inner loop). */
