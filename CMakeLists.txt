@@ -42,6 +42,7 @@ set(STICKSLIP_SOURCES
   src/core/csv.c
   src/core/status.c
   src/core/return_map.c
+  src/core/gsl_library.c
   src/laws/damping_kelvin_voigt.c
   src/laws/damping_paper.c
   src/laws/damping_registry.c
@@ -75,6 +76,7 @@ set(STICKSLIP_SOURCES
   src/config/config_drive_profile.c
   src/config/config_drive_facts.c
   src/config/config_ini.c
+  src/config/config_write.c
   src/config/config_verdict.c
   src/config/config_warnings.c
   src/config/config_string_verdict.c
@@ -104,6 +106,10 @@ set(STICKSLIP_SOURCES
   src/distributed/dstring_run.c
   src/distributed/dstring_verdict.c
   src/distributed/dstring_certify.c
+  src/fit/record.c
+  src/fit/fit_model.c
+  src/fit/fit_compare.c
+  src/fit/fit.c
 )
 # The distributed string's node loop is written without branches; the
 # compiler puts it in vector lanes only when it may take FP comparisons as
@@ -130,12 +136,16 @@ find_package(Threads REQUIRED)
 # libxml2 (WITSML, issue 12): its headers at build time; the library itself
 # is loaded with dlopen when a WITSML file is read (src/formats/xml_library.c).
 pkg_check_modules(LIBXML2 REQUIRED libxml-2.0)
+# GSL (nonlinear least squares and quasi-random points, issue 14; Debian:
+# libgsl-dev): its headers at build time; the library is loaded with dlopen
+# on the first fit (src/core/gsl_library.c).
+find_path(GSL_INCLUDE_DIR gsl/gsl_multifit_nlinear.h REQUIRED)
 # inih reads INI configs (ss_config_load_file, src/config/config_ini.c).
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
 add_library(stickslip_objects OBJECT ${STICKSLIP_SOURCES})
 target_include_directories(stickslip_objects PRIVATE ${SUNDIALS_INCLUDE_DIR} ${UDUNITS2_INCLUDE_DIR}
-                           ${LIBXML2_INCLUDE_DIRS} ${INIH_INCLUDE_DIRS})
+                           ${LIBXML2_INCLUDE_DIRS} ${INIH_INCLUDE_DIRS} ${GSL_INCLUDE_DIR})
 set_target_properties(stickslip_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stickslip_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -239,6 +249,7 @@ add_executable(stickslip
   cli/figures.c
   cli/cmd_plot.c
   cli/cmd_drive.c
+  cli/cmd_fit.c
   cli/lumped.c
   cli/distributed.c
 )

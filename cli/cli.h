@@ -129,6 +129,7 @@ int cli_cmd_keys(int argc, char **argv);
 int cli_cmd_map(int argc, char **argv);
 int cli_cmd_plot(int argc, char **argv); /* cmd_plot.c: figures with PLplot */
 int cli_cmd_drive(int argc, char **argv); /* cmd_drive.c: the top drive's impedance */
+int cli_cmd_fit(int argc, char **argv);   /* cmd_fit.c: the model fitted to a record */
 
 /* Help shared by the subcommands: the common options' lines, and the same
  * without --json (for commands that write CSV). */

@@ -27,6 +27,7 @@ static const char program_help[] =
     "  keys       the configuration keys, their units, defaults and ranges\n"
     "  plot       figures: Figs. 2-6, the rig's quantities, depth pictures or a CSV of yours\n"
     "  drive      the top drive's impedance and reflection coefficient over frequency\n"
+    "  fit        calibrate: config keys fitted to a measured record (least squares)\n"
     "\n"
     "study, params, cycle, critical and simulate take (simulate writes CSV, not --json):\n"
     "%s"
@@ -73,7 +74,7 @@ int main(int argc, char **argv)
     } commands[] = {
         {"study", cli_cmd_study},       {"params", cli_cmd_params},     {"cycle", cli_cmd_cycle},
         {"critical", cli_cmd_critical}, {"simulate", cli_cmd_simulate}, {"keys", cli_cmd_keys},       {"map", cli_cmd_map},
-        {"plot", cli_cmd_plot},         {"drive", cli_cmd_drive},
+        {"plot", cli_cmd_plot},         {"drive", cli_cmd_drive}, {"fit", cli_cmd_fit},
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) {

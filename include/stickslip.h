@@ -29,5 +29,6 @@
 #include "stickslip/formats/witsml.h"
 #include "stickslip/distributed/dstring.h"
 #include "stickslip/sim/sim.h"
+#include "stickslip/fit/fit.h"
 
 #endif

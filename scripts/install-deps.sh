@@ -3,15 +3,16 @@
 # Run as root, or with sudo available. Without options: what building and
 # running need (make run). --test adds what the tests need (make test, CI:
 # Python for the CLI tests, clang and its sanitizer run-time for the fuzzers,
-# valgrind). --bench adds the benchmark-only packages of bench/peers/ (SciPy,
-# GSL); nothing else needs them. SUNDIALS (CVODE) and LAPACK are needed by the
-# library for the lumped string (issue 6).
+# valgrind). --bench adds the benchmark-only packages of bench/peers/ (NumPy,
+# SciPy); nothing else needs them. SUNDIALS (CVODE) and LAPACK are needed by
+# the library for the lumped string (issue 6); GSL's headers for `fit` (issue
+# 14: the library itself is loaded only by a fit).
 set -eu
-packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev"
+packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev libgsl-dev"
 test_packages="python3 clang libclang-rt-dev valgrind"
 case "${1:-}" in
     --test) packages="$packages $test_packages" ;;
-    --bench) packages="$packages $test_packages python3-numpy python3-scipy libgsl-dev" ;;
+    --bench) packages="$packages $test_packages python3-numpy python3-scipy" ;;
     "") ;;
     *) echo "install-deps: unknown option $1 (--test, --bench)" >&2; exit 2 ;;
 esac

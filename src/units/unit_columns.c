@@ -18,6 +18,21 @@
 #include "stickslip/core/number.h"
 #include "units/units.h"
 
+/* The unit suffixes stickslip's own CSVs write (simulate, map, fit's
+ * series: bit_speed_rad_s, surface_torque_kft_lbf), as UDUNITS-2 reads them;
+ * NULL for any other text. */
+static const char *own_suffix(const char *unit)
+{
+    static const char *const table[][2] = {
+        {"rad_s", "rad/s"}, {"Nm", "N m"},           {"kft_lbf", "kft.lbf"},       {"kg_m2", "kg m2"},
+        {"Nm_per_rad", "N m/rad"}, {"Nms_per_rad", "N m s/rad"}, {"m_s", "m/s"},
+    };
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+        if (strcmp(unit, table[i][0]) == 0)
+            return table[i][1];
+    return NULL;
+}
+
 /* The wanted column heading h names (-1: none), and where its unit begins. */
 static int column_of(const ss_unit_column *wanted, int n, const char *h, const char **rest)
 {
@@ -68,6 +83,9 @@ int ss_unit_header_read(ss_unit_header *h, const ss_unit_column *wanted, int n, 
         char name[48], tail[SS_CSV_LINE];
         snprintf(tail, sizeof tail, "x%s", rest); /* a one-letter name before the unit */
         ss_units_split_heading(tail, name, sizeof name, unit[c], sizeof unit[c]);
+        const char *own = rest[0] == '_' ? own_suffix(unit[c]) : NULL;
+        if (own)
+            snprintf(unit[c], sizeof unit[c], "%s", own);
     }
     const ss_units *units = NULL;
     for (int c = 0; c < n; c++) {

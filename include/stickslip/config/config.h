@@ -89,6 +89,12 @@ int ss_config_load_string(ss_config *cfg, const char *text, const char *name, ss
 /* Sets the paper's case (Sect. 3.1), the embedded default. */
 int ss_config_load_paper(ss_config *cfg, ss_error *err);
 
+/* The config as INI text that ss_config_load_string reads back to the same
+ * values (numbers to 17 digits, files a key names as absolute paths,
+ * [schedule] rows; a run.schedule file stays a file): *text malloc'd. SS_OK
+ * or SS_ERR_NOMEM. */
+int ss_config_format_ini(const ss_config *cfg, char **text, ss_error *err);
+
 /* Section i (0: the top) of the config's string as resolved (densities and
  * moduli filled in from [material]) and its name (section.N.name, or
  * "section N"); SS_ERR_INPUT if there is no such section. */
