@@ -20,6 +20,7 @@ stickslip_test(test_drive_impedance)
 stickslip_test(test_ztorque)
 # Schedules ([schedule], run.schedule): profiles, breakaways, off bottom, superposition (issue 13).
 stickslip_test(test_schedule)
+stickslip_test(test_fit)
 # ss_cycle_analyse against the public solver calls, bit for bit.
 stickslip_test(test_cycle_paths)
 

@@ -56,18 +56,28 @@ static void put(text_buf *b, const char *fmt, ...)
     }
 }
 
-/* One key's line under its header, headers kept in order of first use. */
+/* The lines under each header, headers kept in order of first use. */
+#define MAX_HEADERS 1024
 typedef struct lines {
-    text_buf out;
-    char header[96];
+    text_buf out; /* a sink for lines past MAX_HEADERS headers (an error) */
+    size_t n;
+    char name[MAX_HEADERS][96];
+    text_buf block[MAX_HEADERS];
+    int failed;
 } lines;
 
-static void header(lines *l, const char *h)
+/* The block of header h (a new one at the end when h is new). */
+static text_buf *header(lines *l, const char *h)
 {
-    if (strcmp(l->header, h) == 0)
-        return;
-    put(&l->out, "%s[%s]\n", l->out.n ? "\n" : "", h);
-    snprintf(l->header, sizeof l->header, "%s", h);
+    for (size_t i = 0; i < l->n; i++)
+        if (strcmp(l->name[i], h) == 0)
+            return &l->block[i];
+    if (l->n == MAX_HEADERS) {
+        l->failed = 1;
+        return &l->out; /* a sink, discarded */
+    }
+    snprintf(l->name[l->n], sizeof l->name[l->n], "%s", h);
+    return &l->block[l->n++];
 }
 
 typedef struct number_pass {
@@ -87,11 +97,11 @@ static void number_line(void *user, const char *key, size_t id, const double *v,
     const char *dot = strrchr(key, '.');
     char h[96];
     snprintf(h, sizeof h, "%.*s", (int)(dot - key), key);
-    header(p->l, h);
-    put(&p->l->out, "%s =", dot + 1);
+    text_buf *b = header(p->l, h);
+    put(b, "%s =", dot + 1);
     for (size_t i = 0; i < n; i++)
-        put(&p->l->out, " %.17g", v[i]);
-    put(&p->l->out, "\n");
+        put(b, " %.17g", v[i]);
+    put(b, "\n");
 }
 
 static int names_file(const ss_setting *s)
@@ -104,8 +114,9 @@ static int names_file(const ss_setting *s)
 int ss_config_format_ini(const ss_config *cfg, char **text, ss_error *err)
 {
     *text = NULL;
-    lines l;
-    memset(&l, 0, sizeof l);
+    lines *l = calloc(1, sizeof *l);
+    if (!l)
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory writing the config");
     /* names and texts of the global keys, then their numbers (each under its header) */
     char key[96];
     int sections_from_file = 0;
@@ -126,12 +137,11 @@ int ss_config_format_ini(const ss_config *cfg, char **text, ss_error *err)
             v = full;
         if (id == SS_SET_STRING_FILE || id == SS_SET_STRING_WITSML)
             sections_from_file = 1;
-        header(&l, s->section);
-        put(&l.out, "%s = %s\n", s->name, v);
+        put(header(l, s->section), "%s = %s\n", s->name, v);
     }
-    number_pass globals = {&l, 0, sections_from_file};
+    number_pass globals = {l, 0, sections_from_file};
     ss_config_each_number(cfg, number_line, &globals);
-    number_pass numbered = {&l, 1, sections_from_file};
+    number_pass numbered = {l, 1, sections_from_file};
     ss_config_each_number(cfg, number_line, &numbered);
     /* the sections' names */
     for (size_t i = 0; !sections_from_file; i++) {
@@ -143,30 +153,38 @@ int ss_config_format_ini(const ss_config *cfg, char **text, ss_error *err)
         if (!ss_config_is_set(cfg, key))
             continue;
         snprintf(key, sizeof key, "section.%zu", i + 1);
-        header(&l, key);
-        put(&l.out, "name = %s\n", name);
+        put(header(l, key), "name = %s\n", name);
     }
     size_t n;
     const ss_schedule_row *rows = ss_config_schedule_rows(cfg, &n);
     for (size_t i = 0; i < n; i++) {
         const ss_schedule_row *r = &rows[i];
         const ss_setting *s = ss_setting_at(r->id);
-        header(&l, "schedule");
-        put(&l.out, "%.17g = %s.%s ", r->t, s->section, s->name);
+        text_buf *b = header(l, "schedule");
+        put(b, "%.17g = %s.%s ", r->t, s->section, s->name);
         if (r->id == SS_SET_DRIVE_MODE)
-            put(&l.out, "%s", r->value == SS_DRIVE_PI ? "pi" : r->value == SS_DRIVE_ZTORQUE ? "ztorque" : "speed");
+            put(b, "%s", r->value == SS_DRIVE_PI ? "pi" : r->value == SS_DRIVE_ZTORQUE ? "ztorque" : "speed");
         else if (r->id == SS_SET_BIT_ON_BOTTOM)
-            put(&l.out, "%s", r->value != 0.0 ? "true" : "false");
+            put(b, "%s", r->value != 0.0 ? "true" : "false");
         else
-            put(&l.out, "%.17g", r->value);
+            put(b, "%.17g", r->value);
         if (r->ramp > 0.0)
-            put(&l.out, " over %.17g", r->ramp);
-        put(&l.out, "\n");
+            put(b, " over %.17g", r->ramp);
+        put(b, "\n");
     }
-    if (l.out.failed || !l.out.s) {
-        free(l.out.s);
+    text_buf all = {NULL, 0, 0, 0};
+    int failed = l->failed || l->out.failed;
+    for (size_t i = 0; i < l->n; i++) {
+        put(&all, "%s[%s]\n%s", i ? "\n" : "", l->name[i], l->block[i].s ? l->block[i].s : "");
+        failed |= l->block[i].failed;
+        free(l->block[i].s);
+    }
+    free(l->out.s);
+    free(l);
+    if (failed || all.failed || !all.s) {
+        free(all.s);
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory writing the config");
     }
-    *text = l.out.s;
+    *text = all.s;
     return SS_OK;
 }

@@ -200,24 +200,34 @@ static void friction_starts(const fit_window *w, const ss_params *p, double stuc
         return;
     double slip_sum = 0.0, brk_sum = 0.0, sum = 0.0, peak = -INFINITY;
     long slips = 0, breaks = 0;
+    int stuck_state = 0;
+    size_t last_stuck = 0;
     for (size_t k = 0; k < w->n; k++) {
         size_t i = w->i0 + k;
         sum += tq[i];
         peak = tq[i] > peak ? tq[i] : peak;
         if (!bit)
             continue;
-        if (fabs(bit[i]) > stuck_speed) {
+        double a = fabs(bit[i]);
+        if (a <= stuck_speed) {
+            stuck_state = 1;
+            last_stuck = i;
+        } else if (a > 3.0 * stuck_speed) {
             slip_sum += tq[i];
             slips++;
-            if (k && fabs(bit[i - 1]) <= stuck_speed) {
-                brk_sum += tq[i - 1];
+            if (stuck_state) {
+                /* a breakaway: the torque the bit held last */
+                brk_sum += tq[last_stuck];
                 breaks++;
+                stuck_state = 0;
             }
         }
     }
     (void)p;
     *tk = slips > 0 ? slip_sum / (double)slips : sum / (double)w->n;
     *ts = breaks > 0 ? brk_sum / (double)breaks : peak;
+    if (!(*ts >= *tk && *tk >= 0.0))
+        *ts = *tk = NAN; /* no plausible pair: the config's values instead */
 }
 
 static int setup_parameters(problem *pb, const ss_config *cfg, double *start, ss_error *err)

@@ -40,19 +40,71 @@ void fit_lowpass(double *x, size_t n, double dt, double cutoff)
     }
 }
 
+double fit_noise_sigma(const double *x, size_t n)
+{
+    if (n < 3)
+        return 0.0;
+    /* the median absolute first difference: white noise of sigma gives
+     * differences of sigma sqrt(2), whose median magnitude is 0.6745 of that;
+     * a smooth signal sampled finely adds little */
+    double *d = malloc((n - 1) * sizeof *d);
+    if (!d)
+        return 0.0;
+    for (size_t i = 1; i < n; i++)
+        d[i - 1] = fabs(x[i] - x[i - 1]);
+    size_t m = n - 1, k = m / 2;
+    /* quickselect of the k-th smallest */
+    size_t lo = 0, hi = m - 1;
+    while (lo < hi) {
+        double pivot = d[k];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (d[i] < pivot)
+                i++;
+            while (d[j] > pivot)
+                j--;
+            if (i <= j) {
+                double tmp = d[i];
+                d[i] = d[j];
+                d[j] = tmp;
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break;
+    }
+    double med = d[k];
+    free(d);
+    return med / (0.6745 * 1.41421356237309504880);
+}
+
 ss_fit_stats fit_stats(const double *t, const double *w, size_t n, double stuck_speed)
 {
     ss_fit_stats s = {NAN, NAN, NAN, 0};
     if (n < 2)
         return s;
     double stuck_time = 0.0, peak = 0.0, first = NAN, last = NAN;
+    /* a breakaway: the bit leaves the band |w| <= stuck_speed and passes
+     * 3 stuck_speed before it comes back (noise inside the band, or a
+     * sample just over its edge, is no breakaway) */
+    int stuck_state = fabs(w[0]) <= stuck_speed;
     for (size_t i = 0; i < n; i++) {
         int stuck = fabs(w[i]) <= stuck_speed;
         if (i + 1 < n && stuck)
             stuck_time += t[i + 1] - t[i];
         if (fabs(w[i]) > peak)
             peak = fabs(w[i]);
-        if (i && stuck == 0 && fabs(w[i - 1]) <= stuck_speed) {
+        if (stuck) {
+            stuck_state = 1;
+        } else if (stuck_state && fabs(w[i]) > 3.0 * stuck_speed) {
+            stuck_state = 0;
             s.breakaways++;
             if (isnan(first))
                 first = t[i];
@@ -225,7 +277,13 @@ void fit_window_quality(const fit_window *w, const fit_trace *tr, double config_
         mean_drive += fabs(drive ? drive[w->i0 + i]
                                  : fit_trace_at(tr, SS_CHANNEL_DRIVE_SPEED, tm[i] - r->t[0], &cursor));
     mean_drive /= (double)w->n;
+    /* 2 % of the mean drive speed, or three times the measured bit speed's
+     * noise when that is more (docs/fit.md, section 4) */
     q->stuck_speed = 0.02 * mean_drive > 0.0 ? 0.02 * mean_drive : 1e-6;
+    if (r->v[SS_CHANNEL_BIT_SPEED]) {
+        double noise = 3.0 * fit_noise_sigma(r->v[SS_CHANNEL_BIT_SPEED] + w->i0, w->n);
+        q->stuck_speed = noise > q->stuck_speed ? noise : q->stuck_speed;
+    }
     double *model_w = malloc(w->n * sizeof *model_w);
     ss_fit_stats none = {NAN, NAN, NAN, 0};
     q->measured = q->model = none;

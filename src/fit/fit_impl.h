@@ -38,6 +38,10 @@ double fit_trace_at(const fit_trace *tr, int channel, double t, size_t *cursor);
  * and backward over n samples a step dt apart, in place. */
 void fit_lowpass(double *x, size_t n, double dt, double cutoff);
 
+/* The standard deviation of white noise on x[0..n), from the median of its
+ * first differences (0 when n < 3). */
+double fit_noise_sigma(const double *x, size_t n);
+
 /* The stick-slip figures of bit speeds w[0..n) at times t (fit.h). */
 ss_fit_stats fit_stats(const double *t, const double *w, size_t n, double stuck_speed);
 

@@ -106,7 +106,7 @@ def circles(graph):
 
 
 # The folders from the bottom up: each may use only the folders before it.
-FOLDER_ORDER = ["core", "units", "laws", "model", "control", "well", "formats", "pendulum", "chain", "distributed", "config", "sweep", "sim"]
+FOLDER_ORDER = ["core", "units", "laws", "model", "control", "well", "formats", "pendulum", "chain", "distributed", "config", "sweep", "sim", "fit"]
 
 
 def main():

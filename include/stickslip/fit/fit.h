@@ -67,9 +67,9 @@ typedef struct ss_record {
 int ss_record_read_csv(const char *path, ss_record **out, ss_error *err);
 void ss_record_free(ss_record **r);
 
-/* The stick-slip figures of a bit speed series over [t0, t1]: the bit is
- * counted stuck where |bit speed| <= stuck_speed; a breakaway is a stuck
- * sample followed by a moving one. */
+/* The stick-slip figures of a bit speed series over a window: the bit is
+ * counted stuck where |bit speed| <= stuck_speed; a breakaway is the bit
+ * leaving that band and passing 3 stuck_speed before it is back in it. */
 typedef struct ss_fit_stats {
     double stick_fraction; /* of the window's time */
     double period;         /* mean time between breakaways, s (NAN: fewer than two) */
@@ -119,7 +119,8 @@ typedef struct ss_fit_quality {
     double nrmse[SS_CHANNEL_COUNT]; /* RMS error / measured range, each target; NAN: not a target */
     double baseline_nrmse_bit_speed; /* "the bit turns with the top drive": NAN without a bit speed */
     ss_fit_stats measured, model;   /* of the bit speed (measured: NAN fields without one) */
-    double stuck_speed;             /* rad/s: the stats' threshold (2 % of the mean drive speed) */
+    double stuck_speed;             /* rad/s: the stats' threshold (2 % of the mean drive speed, or 3 sigma of
+                                     * the measured bit speed's noise when more) */
 } ss_fit_quality;
 
 typedef struct ss_fit_result {
