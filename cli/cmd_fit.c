@@ -23,8 +23,9 @@ static const char help[] =
     "of record and model. docs/fit.md derives it all.\n"
     "JSON keys: record, string_model, targets, parameters [{key, value, std_error, start,\n"
     "identified}], correlation, lags_s, fit {window_s, samples, nrmse_<target>,\n"
-    "baseline_nrmse_bit_speed, cost, iterations, model_runs, starts, converged, stuck_speed_rad_s,\n"
-    "measured {stick_fraction, period_s, peak_bit_speed_rad_s, breakaways}, model {...}},\n"
+    "baseline_nrmse_bit_speed, cost, iterations, model_runs, starts, converged, stop_reason,\n"
+    "stuck_speed_rad_s, measured {stick_fraction, period_s, peak_bit_speed_rad_s, breakaways},\n"
+    "model {...}},\n"
     "validation {the same, without cost and iterations} with --validate.\n"
     "\n"
     "options:\n"
@@ -291,12 +292,17 @@ static cJSON *result_json(const fit_cli *f, const ss_config *cfg, const ss_fit_r
             cJSON_AddItemToArray(row, cli_json_number_item(r->correlation[a][b]));
         cJSON_AddItemToArray(cm, row);
     }
+    cJSON *lags = cJSON_AddObjectToObject(root, "lags_s");
+    for (size_t j = 0; j < r->n; j++)
+        if (strncmp(r->key[j], "lag.", 4) == 0)
+            cli_json_number(lags, r->key[j] + 4, r->value[j]);
     cJSON *fit = quality_json(&r->quality);
     cli_json_number(fit, "cost", r->cost);
     cJSON_AddNumberToObject(fit, "iterations", (double)r->iterations);
     cJSON_AddNumberToObject(fit, "model_runs", (double)r->evaluations);
     cJSON_AddNumberToObject(fit, "starts", (double)r->starts_run);
     cJSON_AddBoolToObject(fit, "converged", r->converged);
+    cJSON_AddStringToObject(fit, "stop_reason", r->stop_reason);
     cJSON_AddItemToObject(root, "fit", fit);
     if (val)
         cJSON_AddItemToObject(root, "validation", quality_json(val));
@@ -346,8 +352,10 @@ static void print_result(const fit_cli *f, const ss_config *cfg, const ss_fit_re
         for (size_t b = a + 1; b < r->n; b++)
             if (fabs(r->correlation[a][b]) > 0.9)
                 printf("  correlation %s / %s: %.4f\n", r->key[a], r->key[b], r->correlation[a][b]);
+    char how[120];
+    snprintf(how, sizeof how, "stopped (GSL: %.80s)", r->stop_reason);
     printf("  %s after %zu iterations (best of %d start%s, %zu model runs), cost %.4g\n",
-           r->converged ? "converged" : "stopped at the iteration limit", r->iterations, r->starts_run,
+           r->converged ? "converged" : how, r->iterations, r->starts_run,
            r->starts_run == 1 ? "" : "s", r->evaluations, r->cost);
     print_quality("fit window", &r->quality);
     if (val)

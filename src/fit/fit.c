@@ -230,7 +230,7 @@ static void friction_starts(const fit_window *w, const ss_params *p, double stuc
         *ts = *tk = NAN; /* no plausible pair: the config's values instead */
 }
 
-static int setup_parameters(problem *pb, const ss_config *cfg, double *start, ss_error *err)
+static int setup_parameters(problem *pb, const ss_config *cfg, double *start, int *guessed, ss_error *err)
 {
     const ss_fit_options *o = pb->o;
     const ss_record *r = pb->rec;
@@ -287,9 +287,10 @@ static int setup_parameters(problem *pb, const ss_config *cfg, double *start, ss
                     guess = tk / (wob * radius);
                 else if (strcmp(fp->key, "friction.mu_s") == 0)
                     guess = ts / (wob * radius);
-                if (isfinite(guess) && guess > lo && guess < hi)
+                if (isfinite(guess) && guess > lo && guess < hi) {
                     v = guess;
-                else if (!config_value(cfg, fp->key, &v))
+                    guessed[j] = 1;
+                } else if (!config_value(cfg, fp->key, &v))
                     v = isfinite(lo) && isfinite(hi) ? 0.5 * (lo + hi) : NAN;
                 if (isnan(v))
                     return ss_error_set(err, SS_ERR_INPUT, "--fit", "--fit %s: no starting value: give it in the "
@@ -386,7 +387,7 @@ done:
 /* One optimisation from u0; its cost, the workspace kept in *best when it
  * beats *best_cost. */
 static int optimise(problem *pb, const double *u0, gsl_multifit_nlinear_workspace *w, double *cost, int *converged,
-                    ss_error *err)
+                    int *gsl_status, ss_error *err)
 {
     const ss_gsl_library *gsl = pb->gsl;
     gsl_multifit_nlinear_fdf fdf;
@@ -411,6 +412,7 @@ static int optimise(problem *pb, const double *u0, gsl_multifit_nlinear_workspac
     if (pb->failed)
         return err->status;
     *converged = st == GSL_SUCCESS;
+    *gsl_status = st;
     const gsl_vector *f = gsl->residual(w);
     double c = 0.0;
     for (size_t i = 0; i < pb->n; i++)
@@ -585,9 +587,10 @@ int ss_fit_run(const ss_config *cfg, const ss_record *rec, const ss_fit_options 
     pb.gsl = gsl;
     pb.p = o->n_params;
     double first[SS_FIT_MAX_PARAMS];
+    int guessed[SS_FIT_MAX_PARAMS] = {0};
     /* one run of the config as given: the start's check and the stuck speed */
     if (!(st = fit_model_run(cfg, o->case_index, pb.drive.n ? &pb.drive : NULL, pb.duration, pb.dt, &pb.trace, err)))
-        st = setup_parameters(&pb, cfg, first, err);
+        st = setup_parameters(&pb, cfg, first, guessed, err);
     if (!st && pb.n <= pb.p)
         st = ss_error_set(err, SS_ERR_INPUT, "--window", "%zu residuals for %zu parameters: widen the window", pb.n,
                           pb.p);
@@ -597,11 +600,22 @@ int ss_fit_run(const ss_config *cfg, const ss_record *rec, const ss_fit_options 
     if (!st)
         st = starting_points(&pb, gsl, first, o->starts, u, err);
     if (!st) {
-        /* the first start must be a model the config allows */
+        /* the first start must be a model the config allows; closed-form
+         * starts that clash with the fixed keys (mu_S from the record below
+         * the config's mu_K) give way to the config's values */
         ss_error e;
-        if (run_at(&pb, first, &e)) {
+        int rs = run_at(&pb, first, &e);
+        for (size_t j = 0; rs == SS_ERR_INPUT && j < pb.p; j++)
+            if (guessed[j] && config_value(cfg, pb.par[j].key, &first[j])) {
+                guessed[j] = 0;
+                rs = run_at(&pb, first, &e);
+            }
+        if (rs) {
             *err = e;
             st = e.status;
+        } else {
+            for (size_t j = 0; j < pb.p; j++)
+                u[0][j] = to_free(&pb.par[j], first[j]);
         }
     }
     gsl_multifit_nlinear_parameters params = gsl->default_parameters();
@@ -612,17 +626,18 @@ int ss_fit_run(const ss_config *cfg, const ss_record *rec, const ss_fit_options 
     if (!st && !w)
         st = ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for the fit");
     double best_cost = INFINITY, best_u[SS_FIT_MAX_PARAMS];
-    int best_converged = 0;
+    int best_converged = 0, best_status = 0;
     size_t best_iter = 0;
     for (int s = 0; !st && s < o->starts; s++) {
         double cost = INFINITY;
-        int conv = 0;
-        if ((st = optimise(&pb, u[s], w, &cost, &conv, err)))
+        int conv = 0, gs = 0;
+        if ((st = optimise(&pb, u[s], w, &cost, &conv, &gs, err)))
             break;
         out->starts_run++;
         if (cost < best_cost) {
             best_cost = cost;
             best_converged = conv;
+            best_status = gs;
             best_iter = gsl->niter(w);
             const gsl_vector *x = gsl->position(w);
             for (size_t j = 0; j < pb.p; j++)
@@ -665,6 +680,7 @@ int ss_fit_run(const ss_config *cfg, const ss_record *rec, const ss_fit_options 
         out->cost = best_cost;
         out->iterations = best_iter;
         out->converged = best_converged;
+        snprintf(out->stop_reason, sizeof out->stop_reason, "%s", gsl->strerror(best_status));
         for (size_t j = 0; j < pb.p; j++)
             if (pb.par[j].lag_channel >= 0)
                 out->lag[pb.par[j].lag_channel] = out->value[j];

@@ -146,9 +146,9 @@ int fit_window_init(fit_window *w, const ss_record *r, const ss_fit_options *o, 
     if (isnan(t1))
         t1 = r->t[r->n - 1];
     if (!(t1 > t0))
-        return ss_error_set(err, SS_ERR_INPUT, "--window", "window %g:%g s: its end must be after its start", t0, t1);
+        return ss_error_set(err, SS_ERR_INPUT, "--window", "--window %g:%g s: its end must be after its start", t0, t1);
     if (t0 < r->t[0] || t1 > r->t[r->n - 1])
-        return ss_error_set(err, SS_ERR_INPUT, "--window", "window %g:%g s lies outside the record (%g to %g s)", t0,
+        return ss_error_set(err, SS_ERR_INPUT, "--window", "--window %g:%g s lies outside the record (%g to %g s)", t0,
                             t1, r->t[0], r->t[r->n - 1]);
     size_t i0 = 0;
     while (i0 < r->n && r->t[i0] < t0)
@@ -157,7 +157,7 @@ int fit_window_init(fit_window *w, const ss_record *r, const ss_fit_options *o, 
     while (i1 < r->n && r->t[i1] <= t1)
         i1++;
     if (i1 - i0 < 3)
-        return ss_error_set(err, SS_ERR_INPUT, "--window", "window %g:%g s holds %zu record sample%s: at least 3 needed",
+        return ss_error_set(err, SS_ERR_INPUT, "--window", "--window %g:%g s holds %zu record sample%s: at least 3 needed",
                             t0, t1, i1 - i0, i1 - i0 == 1 ? "" : "s");
     w->rec = r;
     w->t0 = t0;

@@ -253,6 +253,14 @@ def csvs():
         "blank-line.csv": HEADER + "\n" + ROW1 + "\n\n" + ROW2 + "\n",
         "long-line.csv": HEADER + "\n0," + "1" * 2000 + ",0,0,0,0,stick\n",
         "nul-byte.csv": (HEADER + "\n" + ROW1 + "\n").encode() + b"0.01,0,0\x00,0,0,0,slip\n",
+        # records for `fit` (issue 14)
+        "fit-good.csv": "t[s],bit_speed[rpm],bit_torque[kNm]\n0,0,1\n0.5,10,2\n1,20,3\n1.5,0,4\n2,5,5\n",
+        "fit-no-time.csv": "bit_speed[rpm],bit_torque[kNm]\n0,1\n10,2\n20,3\n",
+        "fit-no-channel.csv": "t[s],pressure[psi]\n0,1\n1,2\n2,3\n",
+        "fit-backwards.csv": "t[s],bit_speed[rpm]\n0,0\n1,10\n0.5,20\n2,0\n",
+        "fit-nan.csv": "t[s],bit_speed[rpm]\n0,0\n1,NaN\n2,0\n",
+        "fit-wrong-unit.csv": "t[s],bit_speed[m]\n0,0\n1,10\n2,0\n",
+        "fit-two-rows.csv": "t[s],bit_speed[rpm]\n0,0\n1,10\n",
     }
 
 

@@ -133,7 +133,8 @@ typedef struct ss_fit_result {
     int identified[SS_FIT_MAX_PARAMS]; /* 0: error above half the value, or |correlation| > 0.99 */
     double cost;                       /* sum of squares at the optimum: sum_k w_k^2 NRMSE_k^2 */
     size_t iterations, evaluations;    /* of the best start; model runs over all starts */
-    int starts_run, converged;         /* converged: GSL's test met (else the iteration limit ended it) */
+    int starts_run, converged;         /* converged: GSL's test met by the best start */
+    char stop_reason[80];              /* GSL's word on how the best start ended ("success", "...") */
     double lag[SS_CHANNEL_COUNT];      /* the fitted lags, s (0 when not fitted) */
     ss_fit_quality quality;            /* over the fitting window */
     ss_config *fitted;                 /* the config with the fitted values (lags are no config key) */
