@@ -6,6 +6,7 @@
 #include <cjson/cJSON.h>
 
 #include "cli.h"
+#include "data_plot.h"
 #include "output.h"
 
 static const char help[] =
@@ -46,12 +47,16 @@ static const char help[] =
     "  --validate A:B        run the fitted model over a second window and report the same measures\n"
     "  --series FILE         CSV of the window's measured and fitted series (t_s, <target>_measured,\n"
     "                        <target>_model)\n"
+    "  --image FILE          a figure of the measured and fitted speed over the window (bit_speed,\n"
+    "                        else drive_speed, else the first target; .svg, .png or .pdf)\n"
+    "  --loop-image FILE     the torque-speed loop: torque (bit_torque, else surface_torque, else\n"
+    "                        drive_torque) against bit speed, measured dots, model line\n"
     "  --case N              which friction.mu_s value (default 1)\n"
     "  -o FILE               the fitted config as INI (runs with cycle, simulate, ...)\n"
     "%s";
 
 typedef struct fit_cli {
-    const char *data, *series;
+    const char *data, *series, *image, *loop_image;
     ss_fit_options o;
     double validate[2];
     int targets_given;
@@ -203,6 +208,12 @@ static int parse_options(int argc, char **argv, cli_common *c, fit_cli *f)
             c->output = v;
         } else if (strcmp(a, "--series") == 0 && v) {
             f->series = v;
+        } else if ((strcmp(a, "--image") == 0 || strcmp(a, "--loop-image") == 0) && v) {
+            const char *dot = strrchr(v, '.');
+            plot_format fmt;
+            if (!dot || plot_format_parse(dot + 1, &fmt))
+                return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': the name must end in .svg, .png or .pdf", a, v);
+            *(a[2] == 'i' ? &f->image : &f->loop_image) = v;
         } else if (!v && a[0] == '-') {
             return cli_fail(CLI_EXIT_INPUT, "option %s needs a value", a);
         } else {
@@ -379,6 +390,99 @@ static int write_ini(const char *path, const ss_config *fitted)
     return st;
 }
 
+static const char *const channel_label[SS_CHANNEL_COUNT] = {"top-drive speed", "bit speed", "bit torque",
+                                                              "surface torque", "motor torque", "WOB"};
+
+static int first_of(const ss_fit_series *s, const int *order, int n)
+{
+    for (int k = 0; k < n; k++)
+        if (s->model[order[k]])
+            return order[k];
+    return -1;
+}
+
+static int render(const data_plot *d, const char *path)
+{
+    plot_format fmt;
+    const char *dot = strrchr(path, '.');
+    plot_format_parse(dot + 1, &fmt); /* checked when parsed */
+    return data_plot_render(d, fmt, path);
+}
+
+/* The measured and fitted series of one channel against time. */
+static int draw_series(const fit_cli *f, const ss_fit_series *s, const char *path)
+{
+    static const int order[] = {SS_CHANNEL_BIT_SPEED, SS_CHANNEL_DRIVE_SPEED, SS_CHANNEL_BIT_TORQUE,
+                                SS_CHANNEL_SURFACE_TORQUE, SS_CHANNEL_DRIVE_TORQUE};
+    int c = first_of(s, order, 5);
+    const cli_units *u = cli_units_in_use();
+    int speed = c == SS_CHANNEL_BIT_SPEED || c == SS_CHANNEL_DRIVE_SPEED;
+    double scale = speed ? u->speed : u->torque;
+    double *buf = malloc(2 * s->n * sizeof *buf);
+    if (!buf)
+        return cli_fail(CLI_EXIT_IO, "out of memory for the figure");
+    data_plot d;
+    memset(&d, 0, sizeof d);
+    d.n = s->n;
+    d.x = s->t;
+    for (size_t i = 0; i < s->n; i++) {
+        buf[i] = s->measured[c][i] * scale;
+        buf[s->n + i] = s->model[c][i] * scale;
+    }
+    const char *unit = speed ? u->speed_label : u->torque_label;
+    snprintf(d.series[0].label, sizeof d.series[0].label, "measured");
+    d.series[0].y = buf;
+    d.series[0].dots = 1;
+    snprintf(d.series[1].label, sizeof d.series[1].label, "fitted model");
+    d.series[1].y = buf + s->n;
+    d.n_series = 2;
+    snprintf(d.xlabel, sizeof d.xlabel, "time [s]");
+    snprintf(d.ylabel, sizeof d.ylabel, "%s [%s]", channel_label[c], unit);
+    snprintf(d.title, sizeof d.title, "Fit: measured and fitted %s", channel_label[c]);
+    snprintf(d.caption, sizeof d.caption, "%.200s", f->data);
+    int st = render(&d, path);
+    free(buf);
+    return st;
+}
+
+/* Torque against bit speed: the loop a memoryless friction law cannot open. */
+static int draw_loop(const fit_cli *f, const ss_fit_series *s, const char *path)
+{
+    static const int torques[] = {SS_CHANNEL_BIT_TORQUE, SS_CHANNEL_SURFACE_TORQUE, SS_CHANNEL_DRIVE_TORQUE};
+    int tq = first_of(s, torques, 3);
+    if (tq < 0 || !s->model[SS_CHANNEL_BIT_SPEED])
+        return cli_fail(CLI_EXIT_INPUT, "--loop-image: needs bit_speed and a torque (bit_torque, surface_torque or "
+                        "drive_torque) among the targets");
+    const cli_units *u = cli_units_in_use();
+    double *buf = malloc(4 * s->n * sizeof *buf);
+    if (!buf)
+        return cli_fail(CLI_EXIT_IO, "out of memory for the figure");
+    data_plot d;
+    memset(&d, 0, sizeof d);
+    d.n = s->n;
+    d.x = buf;
+    for (size_t i = 0; i < s->n; i++) {
+        buf[i] = s->measured[SS_CHANNEL_BIT_SPEED][i] * u->speed;
+        buf[s->n + i] = s->measured[tq][i] * u->torque;
+        buf[2 * s->n + i] = s->model[SS_CHANNEL_BIT_SPEED][i] * u->speed;
+        buf[3 * s->n + i] = s->model[tq][i] * u->torque;
+    }
+    snprintf(d.series[0].label, sizeof d.series[0].label, "measured");
+    d.series[0].y = buf + s->n;
+    d.series[0].dots = 1;
+    snprintf(d.series[1].label, sizeof d.series[1].label, "fitted model");
+    d.series[1].x = buf + 2 * s->n;
+    d.series[1].y = buf + 3 * s->n;
+    d.n_series = 2;
+    snprintf(d.xlabel, sizeof d.xlabel, "bit speed [%s]", u->speed_label);
+    snprintf(d.ylabel, sizeof d.ylabel, "%s [%s]", channel_label[tq], u->torque_label);
+    snprintf(d.title, sizeof d.title, "Fit: %s against bit speed", channel_label[tq]);
+    snprintf(d.caption, sizeof d.caption, "%.200s", f->data);
+    int st = render(&d, path);
+    free(buf);
+    return st;
+}
+
 static int write_series(const char *path, const ss_fit_series *s)
 {
     cli_output out;
@@ -444,11 +548,16 @@ int cli_cmd_fit(int argc, char **argv)
             else
                 validated = 1;
         }
-        if (!st && f.series &&
+        int want_series = f.series || f.image || f.loop_image;
+        if (!st && want_series &&
             ss_fit_evaluate(r.fitted, rec, &f.o, r.quality.t0, r.quality.t1, r.lag, &r.quality, &series, &err))
             st = cli_config_fail(&c, &err);
         if (!st && f.series)
             st = write_series(f.series, &series);
+        if (!st && f.image)
+            st = draw_series(&f, &series, f.image);
+        if (!st && f.loop_image)
+            st = draw_loop(&f, &series, f.loop_image);
         if (!st && c.output)
             st = write_ini(c.output, r.fitted);
         if (!st) {

@@ -21,6 +21,8 @@
 typedef struct data_series {
     char label[160]; /* legend entry, PLplot text: the column's name and unit */
     double *y;       /* [n]; NAN where the cell is a gap */
+    const double *x; /* [n] its own x (a loop: torque against speed), or NULL: the plot's */
+    int dots;        /* 1: points (a measured record), 0: a line */
 } data_series;
 
 typedef struct data_plot {

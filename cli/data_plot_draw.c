@@ -18,14 +18,13 @@ static void extent(const data_plot *d, double *x0, double *x1, double *y0, doubl
     *x0 = *y0 = INFINITY;
     *x1 = *y1 = -INFINITY;
     for (size_t i = 0; i < d->n; i++) {
-        if (!isfinite(d->x[i]))
-            continue;
         for (size_t k = 0; k < d->n_series; k++) {
+            const double *xs = d->series[k].x ? d->series[k].x : d->x;
             double y = d->series[k].y[i];
-            if (!isfinite(y))
+            if (!isfinite(y) || !isfinite(xs[i]))
                 continue;
-            *x0 = fmin(*x0, d->x[i]);
-            *x1 = fmax(*x1, d->x[i]);
+            *x0 = fmin(*x0, xs[i]);
+            *x1 = fmax(*x1, xs[i]);
             *y0 = fmin(*y0, y);
             *y1 = fmax(*y1, y);
         }
@@ -55,9 +54,20 @@ static int draw_data(const void *ctx, double text, double width_px, double heigh
     plot_line_width(2.0);
     int failed = 0;
     for (size_t k = 0; !failed && k < d->n_series; k++) {
+        const data_series *s = &d->series[k];
+        const double *xs = s->x ? s->x : d->x;
         plcol0((PLINT)(COL_FIRST_CURVE + k % PLOT_PALETTE_SIZE));
-        failed = plot_polyline_gaps(d->x, d->series[k].y, d->n, x0, x1, y0, y1, (vx1 - vx0) * width_px,
-                                    (vy1 - vy0) * height_px);
+        if (s->dots) {
+            /* finite points only, one PLplot dot each */
+            for (size_t i = 0; i < d->n; i++)
+                if (isfinite(xs[i]) && isfinite(s->y[i])) {
+                    PLFLT px = xs[i], py = s->y[i];
+                    plpoin(1, &px, &py, 1);
+                }
+        } else {
+            failed = plot_polyline_gaps(xs, s->y, d->n, x0, x1, y0, y1, (vx1 - vx0) * width_px,
+                                        (vy1 - vy0) * height_px);
+        }
     }
     plot_line_width(1.0);
     plcol0(COL_INK);

@@ -25,7 +25,7 @@
 #include "output.h"
 #include "plot.h"
 
-#define PLOT_MODULE_ABI 5
+#define PLOT_MODULE_ABI 6
 #define PLOT_MODULE_FILE "stickslip-plot.so"
 #define PLOT_MODULE_ENTRY "stickslip_plot_module"
 
