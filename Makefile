@@ -42,6 +42,7 @@ bench: build
 	./$(BUILD)/bench/bench_startup ./$(BUILD)/stickslip
 	./$(BUILD)/bench/bench_map
 	./$(BUILD)/bench/bench_dstring
+	./$(BUILD)/bench/bench_fit
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan

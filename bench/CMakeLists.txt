@@ -31,3 +31,7 @@ add_dependencies(bench_map stickslip)
 # cells and its memory (issue 11).
 add_executable(bench_dstring bench_dstring.c)
 target_link_libraries(bench_dstring PRIVATE stickslip_static)
+# bench_fit: `fit` of 3 parameters on a 4 s window of 1 kHz data, pendulum
+# and 20-element lumped string (issue 14).
+add_executable(bench_fit bench_fit.c)
+target_link_libraries(bench_fit PRIVATE stickslip_static)
