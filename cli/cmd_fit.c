@@ -99,7 +99,7 @@ static int add_param(ss_fit_options *o, const char *item, size_t len, int lag)
     }
     if (strlen(text) >= SS_FIT_KEY_MAX)
         return cli_fail(CLI_EXIT_INPUT, "--fit %.60s: key too long", text);
-    snprintf(p->key, sizeof p->key, "%s", text);
+    snprintf(p->key, sizeof p->key, "%.*s", SS_FIT_KEY_MAX - 1, text);
     o->n_params++;
     return 0;
 }
