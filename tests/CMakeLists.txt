@@ -59,6 +59,7 @@ stickslip_test(test_chain_modes)
 stickslip_test(test_chain_validation)
 stickslip_test(test_chain_cvode)
 stickslip_test(test_sim)
+stickslip_test(test_sim_brake)
 # The step API on the distributed string: intervals = one run, save/restore, a caller's PI (issue 13).
 stickslip_test(test_sim_dstring)
 stickslip_test(test_measured_drive)

@@ -8,7 +8,10 @@
  * drive. The run's grid is the single time t_next (grid index 1 of step
  * t_next), so CVODE takes the steps it would take anyway and writes the
  * end sample there; its end state comes back through the run's hooks. The
- * PI integral is part of the state and only moves under a built-in PI.
+ * PI integral is part of the state and only moves under a built-in PI. A
+ * motor torque command may be of either sign (a motor that brakes): the
+ * chain is checked as the config's drive with that torque set aside, the
+ * config's own torque drive keeping drive.torque >= 0.
  *
  * The distributed string (string.model = distributed, ss_config_dstring at
  * the grid of string.cell_length) steps on its fixed grid: an advance runs
@@ -299,7 +302,11 @@ int ss_sim_advance(ss_sim *sim, double t_next, const ss_sim_input *in, ss_chain_
     c->drive = d;
     if (in->command != SS_SIM_BUILT_IN)
         c->n_switches = 0; /* the caller's command holds over the interval */
+    /* checked as the config's drive (a torque drive's drive.torque >= 0);
+     * a command's torque is of either sign (a motor that brakes) */
+    c->drive.torque = in->command == SS_SIM_MOTOR_TORQUE ? 0.0 : d.torque;
     st = ss_chain_options_check(c, &o, err);
+    c->drive.torque = d.torque;
     if (!st)
         st = ss_chain_run_cvode(c, &o, fn, user, &sum, &from, &hooks, err);
     c->drive = keep;

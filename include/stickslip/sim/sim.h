@@ -6,7 +6,9 @@
  * the simulation starts at rest with the bit stuck (t = 0) and each
  * ss_sim_advance runs it to t_next holding the command for the interval: a
  * motor torque on the drive's inertia, an imposed drive speed, or the
- * config's drive. Every interval is integrated by the CVODE path (any
+ * config's drive. A motor torque may be of either sign on both strings (a
+ * motor that brakes; only the config's own torque drive keeps
+ * drive.torque >= 0). Every interval is integrated by the CVODE path (any
  * friction law; stick and slip switches are events inside it), so the
  * state at t_next is a pure function of the state at the interval's start
  * and the command: a state saved with ss_sim_save and put back with
@@ -29,9 +31,7 @@
  * the interval's steps as the torque drive's (the motor's torque limits do
  * not apply to it); an imposed speed sets the drive's speed at the
  * interval's start and holds it (with the config's torque or power limit:
- * a limited speed drive, which needs drive.inertia). A motor torque may
- * be of either sign here (a motor that brakes; the lumped string's takes
- * >= 0). A caller's command between two built-in intervals leaves the
+ * a limited speed drive, which needs drive.inertia). A caller's command between two built-in intervals leaves the
  * built-in PI's integral where it was; a torque-limited PI then resumes
  * with the limit's flag it had, and its motor within the limit.
  */
