@@ -100,6 +100,7 @@ set(STICKSLIP_SOURCES
   src/distributed/dstring_drive_limit.c
   src/distributed/dstring_profile.c
   src/distributed/dstring_ends.c
+  src/distributed/dstring_switch.c
   src/distributed/dstring_modes.c
   src/distributed/dstring_run.c
   src/distributed/dstring_verdict.c

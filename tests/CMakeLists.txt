@@ -94,6 +94,10 @@ stickslip_test(test_dstring_power)
 # Schedules on the distributed string (issue 13): drive.rpm rows as drive.speed_file, a set-point step against
 # steep ramps and the lumped string, WOB steps and ramps breaking the bit away exactly, off bottom.
 stickslip_test(test_dstring_schedule)
+# The drive's switches on the distributed string (issue 13): the lumped string converging on them, bumpless,
+# ZTorque switched on in stick-slip, the step API, refusals.
+stickslip_test(test_dstring_switch)
+target_compile_definitions(test_dstring_switch PRIVATE SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The well's geometry (issue 11): minimum curvature against hand formulas and a
 # textbook example, the soft-string normal force against closed forms, bad surveys.
 stickslip_test(test_well)

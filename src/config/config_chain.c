@@ -266,6 +266,13 @@ int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, 
                     err);
 }
 
+int ss_config_drive_scheduled(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
+                              int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, const char *mode,
+                              ss_drive *d, ss_error *err)
+{
+    return drive_of(cfg, p, impedance, drive_inertia, first_mode, ctx, mode, 0, d, err);
+}
+
 static int set_friction(const ss_config *cfg, const ss_params *p, size_t i, ss_chain *ch, ss_error *err)
 {
     ss_friction *f = &ch->friction;

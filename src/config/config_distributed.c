@@ -172,38 +172,65 @@ static int make_grid(const ss_config *cfg, const ss_section *sec, size_t ns, dou
  * drive.acceleration_limit then slews as it would drive.speed_file's), its
  * bit.wob and bit.on_bottom rows the load factor on the bit's friction
  * torques (s->load; the torques are then the on-bottom ones, the factor
- * holding bit.on_bottom's zero). The string's tension (the WOB's, axial) is
- * bit.on_bottom's and bit.wob's as configured: a schedule changes only the
- * bit's friction. drive.mode rows are refused (the lumped string's). */
-static int dstring_schedule(const ss_config *cfg, const ss_params *p, size_t i, ss_dstring *s, ss_error *err)
+ * holding bit.on_bottom's zero), its drive.mode rows the string's switches
+ * (each mode's drive by the config's keys, as the lumped string's; when one
+ * is ZTorque every drive of the run carries its filters). The string's
+ * tension (the WOB's, axial) is bit.on_bottom's and bit.wob's as
+ * configured: a schedule changes only the bit's friction. */
+static int dstring_schedule(const ss_config *cfg, const ss_params *p, size_t i, string_modes *modes, ss_dstring *s,
+                            ss_error *err)
 {
     ss_schedule_row *rows = NULL;
-    size_t n = 0;
+    size_t n = 0, n_modes = 0;
     ss_speed_profile *speed = NULL, *load = NULL;
     int st = ss_config_schedule_all(cfg, &rows, &n, err);
     for (size_t k = 0; !st && k < n; k++)
-        if (rows[k].id == SS_SET_DRIVE_MODE)
-            st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
-                              "a drive.mode schedule (run.schedule, [schedule]: drive.mode at t = %g s) switches the "
-                              "lumped string's drive for now (string.model = lumped); the distributed string takes "
-                              "drive.rpm, bit.wob and bit.on_bottom",
-                              rows[k].t);
+        n_modes += rows[k].id == SS_SET_DRIVE_MODE;
     if (!st)
         st = ss_config_schedule_profiles(cfg, rows, n, p, s->drive.speed, &speed, &load, err);
-    free(rows);
     if (!st && speed && ss_config_text(cfg, SS_SET_DRIVE_SPEED_FILE))
         st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
                           "a drive.rpm schedule (run.schedule, [schedule]) and drive.speed_file both give the drive's "
                           "speed over time: give one");
-    else if (!st && speed && s->drive.mode == SS_DRIVE_TORQUE)
+    else if (!st && (speed || n_modes) && s->drive.mode == SS_DRIVE_TORQUE)
         st = ss_error_set(err, SS_ERR_INPUT, "run.schedule",
-                          "a drive.rpm schedule (run.schedule, [schedule]) changes a speed or a set point; a torque "
-                          "drive (drive.mode = torque) has none");
+                          "a drive.rpm or drive.mode schedule (run.schedule, [schedule]) changes a speed, a set point or "
+                          "a speed loop; a torque drive (drive.mode = torque) has none");
+    if (!st && n_modes && !(s->switches = calloc(n_modes, sizeof *s->switches)))
+        st = ss_error_set(err, SS_ERR_NOMEM, "run.schedule", "out of memory");
+    static const char *const names[] = {[SS_DRIVE_SPEED] = "speed", [SS_DRIVE_PI] = "pi", [SS_DRIVE_ZTORQUE] = "ztorque"};
+    ss_ztorque filters = s->drive.ztorque;
+    for (size_t k = 0; !st && k < n; k++) {
+        if (rows[k].id != SS_SET_DRIVE_MODE)
+            continue;
+        ss_drive d;
+        st = ss_config_drive_scheduled(cfg, p, s->impedance[0], s->drive_inertia, dstring_first_mode, modes,
+                                       names[(int)rows[k].value], &d, err);
+        if (st)
+            break;
+        if (d.mode == SS_DRIVE_ZTORQUE)
+            filters = d.ztorque;
+        if (rows[k].t == 0.0) { /* where the run starts */
+            s->drive.mode = d.mode;
+            s->drive.kp = d.kp;
+            s->drive.ki = d.ki;
+            s->drive.torque_limit = d.torque_limit;
+            s->drive.power_limit = d.power_limit;
+            continue;
+        }
+        s->switches[s->n_switches].t = rows[k].t;
+        s->switches[s->n_switches++].drive = d;
+    }
+    free(rows);
     if (st) {
         ss_speed_profile_free(&speed);
         ss_speed_profile_free(&load);
         return st;
     }
+    /* one state for the whole run: every drive with the filters, if any has them */
+    s->drive.ztorque = filters;
+    for (size_t k = 0; k < s->n_switches; k++)
+        s->switches[k].drive.ztorque = filters;
     if (speed) {
         s->speed_profile = speed;
         s->drive.profile = speed;
@@ -336,9 +363,13 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     if (!st)
         st = ss_config_drive(cfg, &p, s->impedance[0], s->drive_inertia, dstring_first_mode, &modes, &s->drive, err);
     if (!st)
-        st = dstring_schedule(cfg, &p, i, s, err);
+        st = dstring_schedule(cfg, &p, i, &modes, s, err);
     if (!st)
         st = ss_config_drive_profile(cfg, &s->drive, &s->speed_profile, err);
+    for (size_t k = 0; !st && k < s->n_switches; k++) { /* the switches follow the drive's speed */
+        s->switches[k].drive.speed = s->drive.speed;
+        s->switches[k].drive.profile = s->drive.profile;
+    }
     if (!st)
         st = ss_dstring_check(s, err);
 done:

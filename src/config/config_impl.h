@@ -72,6 +72,12 @@ int ss_config_top_impedance(const ss_config *cfg, const ss_params *p, const stru
 int ss_config_drive(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
                     int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, struct ss_drive *d,
                     ss_error *err);
+/* The same for a mode a schedule switches to (speed, pi, ztorque): the
+ * limits and ZTorque's keys may be the other mode's, and ZTorque's inner
+ * loop is the stiff PI whatever drive.tuning says for the PI. */
+int ss_config_drive_scheduled(const ss_config *cfg, const ss_params *p, double impedance, double drive_inertia,
+                              int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, const char *mode,
+                              struct ss_drive *d, ss_error *err);
 /* drive.speed_file and drive.acceleration_limit on the drive d that
  * ss_config_drive made (src/config/config_drive_profile.c): the profile
  * read or slewed goes to *owned (NULL before; the string keeps it) and d

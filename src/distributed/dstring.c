@@ -42,6 +42,7 @@ void ss_dstring_free(ss_dstring **s)
     free((*s)->impedance);
     ss_speed_profile_free(&(*s)->speed_profile);
     ss_speed_profile_free(&(*s)->load);
+    free((*s)->switches);
     free(*s);
     *s = NULL;
 }
@@ -60,6 +61,48 @@ static int check_entry(const double *v, size_t i, const char *name, int positive
     char key[64];
     snprintf(key, sizeof key, "dstring.%s.%zu", name, i + 1);
     return check_value(v[i], key, positive, err);
+}
+
+/* The drive's switches (a schedule's drive.mode): increasing times > 0,
+ * to speed, pi or ztorque, each sharing the drive's speed, profile and
+ * filters; a PI needs the drive's inertia. ZTorque's filters are stepped
+ * under every drive of such a run but a speed drive with a limit (its
+ * steps on its speed hold no filters): that pair is refused. */
+static int check_switches(const ss_dstring *s, ss_error *err)
+{
+    int filters = ss_drive_has_filters(&s->drive);
+    int limited_speed = s->drive.mode == SS_DRIVE_SPEED && ss_drive_limited(&s->drive);
+    for (size_t k = 0; k < s->n_switches; k++) {
+        const ss_drive_switch *w = &s->switches[k];
+        const ss_drive *d = &w->drive;
+        if (!(w->t > (k ? s->switches[k - 1].t : 0.0)) || !isfinite(w->t))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "the drive's switch %zu at t = %g s: times must be "
+                                "finite, > 0 and increasing", k + 1, w->t);
+        if (d->mode != SS_DRIVE_SPEED && !ss_drive_is_pi(d))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "the drive's switch %zu: to speed, pi or ztorque only",
+                                k + 1);
+        if (s->drive.mode == SS_DRIVE_TORQUE)
+            return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "the drive's switch %zu: a torque drive has no "
+                                "speed loop to switch", k + 1);
+        if (ss_drive_has_filters(d) != filters || !(d->kp >= 0.0) || !(d->ki >= 0.0) || !isfinite(d->kp) ||
+            !isfinite(d->ki) || !(d->torque_limit >= 0.0) || !(d->power_limit >= 0.0) || d->profile != s->drive.profile ||
+            d->speed != s->drive.speed)
+            return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "the drive's switch %zu: its gains and limits must be "
+                                "finite and >= 0, its filters, speed and profile the string's drive's", k + 1);
+        if (ss_drive_is_pi(d) && !(s->drive_inertia > 0.0))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.inertia", "the drive's switch %zu to a PI needs the drive's "
+                                "inertia (> 0)", k + 1);
+        if (d->mode == SS_DRIVE_SPEED && ss_drive_limited(d) && !(s->drive_inertia > 0.0))
+            return ss_error_set(err, SS_ERR_INPUT, "drive.inertia", "the drive's switch %zu to a speed drive with a "
+                                "limit needs the drive's inertia (> 0)", k + 1);
+        limited_speed |= d->mode == SS_DRIVE_SPEED && ss_drive_limited(d);
+    }
+    if (s->n_switches && filters && limited_speed)
+        return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
+                            "a drive.mode schedule with ztorque and a speed drive with a limit (drive.torque_limit, "
+                            "drive.power_limit) on the distributed string: the limited speed drive's steps do not "
+                            "carry ZTorque's filters; drop the limit or the speed row, or use string.model = lumped");
+    return SS_OK;
 }
 
 int ss_dstring_check(const ss_dstring *s, ss_error *err)
@@ -145,7 +188,7 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode", "drive mode %d: must be speed, torque, pi or ztorque",
                             s->drive.mode);
     }
-    if (st)
+    if (st || (st = check_switches(s, err)))
         return st;
     const ss_friction *f = &s->bit;
     if ((st = check_value(f->kinetic_torque, "friction.kinetic_torque", 0, err)) ||

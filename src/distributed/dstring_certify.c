@@ -37,7 +37,7 @@ int ss_dstring_certificate_init(const ss_dstring *s, ss_dstring_certificate *c)
     if (ss_friction_law_of(&s->bit)->speed_dependent)
         return 0; /* the bit's deviation is not linear */
     if ((s->drive.mode != SS_DRIVE_TORQUE && s->drive.profile) || s->drive.torque_limit > 0.0 ||
-        s->drive.power_limit > 0.0 || ss_drive_has_filters(&s->drive))
+        s->drive.power_limit > 0.0 || ss_drive_has_filters(&s->drive) || s->n_switches)
         return 0; /* a speed over time has no steady state; a motor at its limit is not the linear PI; ZTorque's
                    * filters have no energy of the PI's form */
     /* The steady torque at the top, A0 + A1 W, from the bit up. */

@@ -108,6 +108,34 @@ int ss_dstring_drive_limit_advance(const ss_drive_map *m, ss_drive_state *x, dou
 /* The motor torque at x and t with the wave b arriving from below. */
 double ss_dstring_drive_limit_motor(const ss_drive_map *m, const ss_drive_state *x, double t, double b);
 
+/* The drives of a run with switches (src/distributed/dstring_switch.c):
+ * the string's drive and each switch's, mapped, and the first grid step at
+ * which each is in force (the first grid time at or after its time). */
+typedef struct ss_drive_plan {
+    size_t count;        /* 1 + the string's n_switches */
+    ss_drive_map *maps;  /* [count] */
+    long *from_step;     /* [count], from_step[0] = 0 */
+    int filters;         /* ZTorque's filters measure under every drive of the run */
+    double w_low, w_high; /* their corners, rad/s */
+} ss_drive_plan;
+
+/* SS_OK or SS_ERR_NOMEM (nothing to free then). */
+int ss_dstring_plan_init(const ss_dstring *s, ss_drive_plan *p);
+void ss_dstring_plan_free(ss_drive_plan *p);
+/* The index of the drive in force at grid step `step`. */
+size_t ss_dstring_plan_at(const ss_drive_plan *p, long step);
+/* An imposed speed (a speed drive without a limit: no inertia stepped). */
+int ss_dstring_map_imposed(const ss_drive_map *m);
+/* The switch to the drive m at time t, the drive turning at w0 under the
+ * motor torque `motor`: bumpless (a PI's integral set so that its motor
+ * torque goes on, a limit entered with the integral clamped on it; a
+ * limited speed drive put on its speed; an imposed speed from the next node
+ * time). */
+void ss_dstring_switch_to(const ss_drive_map *m, ss_drive_state *x, double t, double w0, double motor);
+/* ZTorque's filters over a step of h under a sensed torque tau held (an
+ * imposed speed in a run whose drives carry the filters). */
+void ss_dstring_filters_held(const ss_drive_plan *p, ss_drive_state *x, double tau, double h);
+
 /* The bit with inertia J > 0 at the lower end of a segment of impedance Z,
  * a damper C to the ground and Coulomb friction (static limit Fs >= kinetic
  * Fk): with a the wave arriving from above, J w' = a - (Z + C) w -

@@ -236,6 +236,13 @@ void ss_dstring_carry_sample(const ss_dstring *s, const ss_dstring_carry *c, ss_
                 c->bit_friction, c->w0, c->motor, 0.5 * (c->a[0] + c->b_prev[1]), c->top_angle, c->bit_sigma);
 }
 
+/* The motor torque of an inertia's drive m at state x and time t, the
+ * wave b arriving from below (the limited drives' torque may depend on it). */
+static double m_motor_of(const ss_drive_map *m, const ss_drive_state *x, double t, double b)
+{
+    return m->nonlinear ? ss_dstring_drive_limit_motor(m, x, t, b) : ss_dstring_drive_motor(m, x, t);
+}
+
 /* A speed drive without a limit: its speed imposed (no inertia stepped). */
 static int imposed_speed_mode(const ss_dstring *s)
 {
@@ -297,12 +304,18 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
                        ss_friction_law_of(&s->bit)->speed_dependent ? &s->bit : NULL};
     int bit_massive = s->bit_inertia > 0.0;
     const double h = s->step, Z0 = s->impedance[0], band = s->stick_speed;
+    /* the drives of the run (the string's, then a schedule's switches) */
+    ss_drive_plan plan;
+    if (ss_dstring_plan_init(s, &plan)) {
+        free_buffers(&r);
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory for the drive's %zu switches", s->n_switches);
+    }
+    size_t in_force = 0;
+    const ss_drive_map *dm = &plan.maps[0];
     /* (a speed drive with a limit is an inertia: it steps as the others) */
-    int speed_mode = imposed_speed_mode(s);
-    ss_drive_map dm;
+    int speed_mode = ss_dstring_map_imposed(dm);
     ss_drive_state ds; /* the drive's speed, PI integral, limit and profile cursor */
-    ss_dstring_drive_map(s, &dm);
-    ss_dstring_drive_start(&dm, &ds);
+    ss_dstring_drive_start(dm, &ds);
     double top_angle = 0.0, bit_angle = 0.0, bit_friction = 0.0;
     int bit_sigma = 0;
     double bit_speed = 0.0;
@@ -314,9 +327,9 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
     const int bit_has_friction = s->bit.static_torque > 0.0;
 
     /* t = 0: at rest, the drive turns (SPEED: at the profile's first speed) or its motor starts */
-    double w0 = speed_mode ? ss_dstring_imposed_speed(&dm, &ds, 0.0, &top_angle) : ds.w;
+    double w0 = speed_mode ? ss_dstring_imposed_speed(dm, &ds, 0.0, &top_angle) : ds.w;
     r.a[0] = 2.0 * Z0 * w0;
-    double motor = speed_mode ? Z0 * w0 + s->drive_damping * w0 : ss_dstring_drive_motor(&dm, &ds, 0.0);
+    double motor = speed_mode ? Z0 * w0 + s->drive_damping * w0 : ss_dstring_drive_motor(dm, &ds, 0.0);
     long step = 0;
     double pend_work = 0.0, pend_damper = 0.0; /* what an imposed speed counted for the coming step */
     double angle_offset = 0.0; /* resumed under an imposed speed: its angle there less the speed's from 0 */
@@ -335,10 +348,14 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
         bit_sigma = from->bit_sigma;
         step = from->step;
         sum = from->sum;
+        /* the drive in force at this step (its switch applied where the last run reached it) */
+        in_force = ss_dstring_plan_at(&plan, step);
+        dm = &plan.maps[in_force];
+        speed_mode = ss_dstring_map_imposed(dm);
         if (speed_mode) { /* the imposed angle from where the last interval left it */
             ss_drive_state cursor = ds;
             double angle_then;
-            (void)ss_dstring_imposed_speed(&dm, &cursor, (double)step * h, &angle_then);
+            (void)ss_dstring_imposed_speed(dm, &cursor, (double)step * h, &angle_then);
             angle_offset = top_angle - angle_then;
         }
         /* the coming step's work under this interval's drive, replacing what
@@ -356,6 +373,20 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
     for (int resumed = from != NULL;; resumed = 0) {
         double t = (double)step * h;
         if (!resumed) { /* (resumed: the state at the start was sampled, its energy counted) */
+            /* the drive's switches due at this grid time: bumpless, from now on */
+            while (in_force + 1 < plan.count && plan.from_step[in_force + 1] <= step) {
+                dm = &plan.maps[++in_force];
+                ss_dstring_switch_to(dm, &ds, t, w0, motor);
+                speed_mode = ss_dstring_map_imposed(dm);
+                if (speed_mode) { /* the imposed angle goes on from the angle turned */
+                    ss_drive_state cursor = ds;
+                    double angle_then;
+                    (void)ss_dstring_imposed_speed(dm, &cursor, t, &angle_then);
+                    angle_offset = top_angle - angle_then;
+                } else {
+                    motor = m_motor_of(dm, &ds, t, r.b[1]);
+                }
+            }
             /* the work of the drive and its damper over the coming step (SPEED:
              * constant over it, as the packets it sends; else the trapezoid of
              * the step just ended, counted below) */
@@ -420,11 +451,13 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
          * and the torque limit's events */
         double b_top = r.b_prev[1], w_mean;
         if (speed_mode) {
-            w0 = w_mean = ss_dstring_imposed_speed(&dm, &ds, (double)step * h, &top_angle);
+            if (plan.filters) /* ZTorque's filters measure b + R w0 held over the step */
+                ss_dstring_filters_held(&plan, &ds, b_top + (Z0 + s->drive_damping) * w0, h);
+            w0 = w_mean = ss_dstring_imposed_speed(dm, &ds, (double)step * h, &top_angle);
             top_angle += angle_offset;
         } else {
             ss_drive_out dout;
-            if (ss_dstring_drive_advance(&dm, &ds, (double)(step - 1) * h, b_top, b_top, &dout)) {
+            if (ss_dstring_drive_advance(dm, &ds, (double)(step - 1) * h, b_top, b_top, &dout)) {
                 st = ss_error_set(err, SS_ERR_NUMERIC, "drive.torque_limit",
                                   "the drive switched at its torque limit more than 16 times in the step at t = %g s",
                                   (double)(step - 1) * h);
@@ -527,6 +560,7 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
         to->pending_damper = speed_mode ? pend_damper : 0.0;
     }
     free_buffers(&r);
+    ss_dstring_plan_free(&plan);
     if (summary)
         *summary = sum;
     return st;

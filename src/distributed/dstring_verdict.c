@@ -128,6 +128,10 @@ int ss_dstring_decide(const ss_dstring *s, const ss_chain_verdict_options *vo, s
         return ss_error_set(err, SS_ERR_INPUT, "drive.speed_file",
                             "drive.speed_file (or a drive.rpm schedule): a speed over time has no limit cycle to "
                             "prove; measure a window instead (run.duration, run.settle) or simulate");
+    if (s->n_switches)
+        return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
+                            "run.schedule: a drive.mode schedule has no limit cycle to prove; measure a window "
+                            "instead (run.duration, run.settle) or simulate");
     if (s->load)
         return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
                             "run.schedule: a bit's load over time has no limit cycle to prove; measure a window "

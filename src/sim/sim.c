@@ -242,6 +242,10 @@ static int advance_dstring(ss_sim *sim, double t_next, const ss_sim_input *in, c
     view.drive.torque = 0.0; /* checked as the config's drive; a command's torque is of either sign (a brake) */
     if (in->command == SS_SIM_MOTOR_TORQUE)
         view.drive.torque_limit = view.drive.power_limit = 0.0; /* the caller's torque, as it is */
+    if (in->command != SS_SIM_BUILT_IN) {
+        view.switches = NULL; /* the caller's command holds over the interval */
+        view.n_switches = 0;
+    }
     int st = ss_dstring_check(&view, err);
     if (st)
         return st;

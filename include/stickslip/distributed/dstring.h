@@ -57,6 +57,10 @@ typedef struct ss_dstring {
     ss_friction bit;      /* the bit's Coulomb friction (static, kinetic torques; zeros off bottom) */
     ss_speed_profile *load; /* owned (ss_dstring_free frees it): the bit's load factor over time (a schedule's
                                bit.wob and bit.on_bottom, >= 0), the factor on bit's torques, or NULL (1) */
+    ss_drive_switch *switches; /* owned (ss_dstring_free frees it), [n_switches], times increasing and > 0:
+                                * the drive's switches (a schedule's drive.mode: speed, pi, ztorque), each
+                                * acting at the first grid time at or after its time (docs/control.md 7) */
+    size_t n_switches;
 } ss_dstring;
 
 /* A string of `nodes` nodes with every array zeroed; NULL if nodes < 3 or

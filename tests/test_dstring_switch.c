@@ -1,0 +1,342 @@
+/*
+ * The drive's switches on the distributed string (a schedule's drive.mode;
+ * docs/control.md section 7, src/distributed/dstring_switch.c) against
+ * values from elsewhere:
+ *  - a schedule speed -> pi -> ztorque -> speed with a set-point step, the
+ *    switch times off the grid, on the vertical 1000 m string of
+ *    tests/dstring_cases.h: the lumped string of 25, 50, 100 elements (CVODE,
+ *    the same schedule, its own bumpless switches) converges on it in the
+ *    drive speed, the motor torque and the bit speed (left out under
+ *    STICKSLIP_MEMCHECK, like the other lumped-convergence runs);
+ *  - bumpless: at each switch's grid time the new drive's motor torque is
+ *    the old drive's there (the run without that switch, identical up to
+ *    it) to the rounding of k_i z = T_m - k_p (w_r - w_0);
+ *  - a switch at t = 0 to ztorque is drive.mode = ztorque bit for bit; a
+ *    switch to the PI in force changes the run by rounding only;
+ *  - ZTorque switched on in stick-slip (examples/ztorque-on.ini on the
+ *    distributed string): the bit sticks under the stiff PI and no longer
+ *    after the switch;
+ *  - the built-in drive with switches through the step API in intervals
+ *    is one run bit for bit (a switch found again on resuming);
+ *  - ZTorque with a limited speed drive in one schedule is refused (one
+ *    line naming drive.mode), and so is the verdict of a mode schedule.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip.h"
+#include "dstring_cases.h"
+#include "temp_file.h"
+
+static const char *const tour = "time[s],key,value,ramp[s]\n"
+                                "0,drive.mode,speed,\n"
+                                "1.5037,drive.mode,pi,\n"
+                                "3.0041,drive.rpm,75 rpm,\n"
+                                "4.5013,drive.mode,ztorque,\n"
+                                "6.5029,drive.mode,speed,\n";
+static const double switch_t[3] = {1.5037, 4.5013, 6.5029};
+
+/* The vertical string's PI keys with the schedule at path (distributed:
+ * elements NULL). */
+static ss_config *tour_config(const char *path, const char *elements)
+{
+    const char *const kv[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500",
+                              "drive.ki", "2000", "run.schedule", path, NULL};
+    return model_config(kv, elements);
+}
+
+/* ---- 1. the lumped string converges on the distributed switches ---- */
+
+typedef struct series {
+    double dt;
+    double *w, *m, *b;
+    size_t n, cap;
+} series;
+
+static int series_row(void *user, const ss_chain_sample *s)
+{
+    series *x = user;
+    if (s->event)
+        return 0;
+    long k = lround(s->t / x->dt);
+    if (fabs(s->t - (double)k * x->dt) > 1e-9 || (size_t)k != x->n || x->n == x->cap)
+        return 0;
+    x->w[x->n] = s->drive_speed;
+    x->m[x->n] = s->drive_torque;
+    x->b[x->n++] = s->bit_speed;
+    return 0;
+}
+
+static void test_vs_lumped(void)
+{
+    enum { ROWS = 1024 };
+    static double dw[ROWS], dm[ROWS], db[ROWS], lw[ROWS], lm[ROWS], lb[ROWS];
+    const double duration = 8.0;
+    char path[64];
+    write_temp_file("dswitch", tour, strlen(tour), path);
+    series d = {0.01, dw, dm, db, 0, ROWS}, l = {0.01, lw, lm, lb, 0, ROWS};
+    ss_error err;
+    ss_config *cfg = tour_config(path, NULL);
+    CHECK(run_model(cfg, 0, duration, d.dt, series_row, &d, &err) == SS_OK, "distributed: %s", err.message);
+    ss_config_free(&cfg);
+    double off_w[3], off_m[3], off_z[3], off_b[3];
+    static const char *const elements[3] = {"25", "50", "100"};
+    for (int i = 0; i < 3; i++) {
+        l.n = 0;
+        cfg = tour_config(path, elements[i]);
+        CHECK(run_model(cfg, 1, duration, l.dt, series_row, &l, &err) == SS_OK, "lumped: %s", err.message);
+        ss_config_free(&cfg);
+        size_t n = l.n < d.n ? l.n : d.n;
+        CHECK(n + 1 >= (size_t)(duration / 0.01), "rows %zu, %zu", l.n, d.n);
+        off_w[i] = series_off(lw, dw, n);
+        /* the motor torque where the drive is an inertia, the PI's phase and ZTorque's apart:
+         * under an imposed speed the lumped string reports its top spring's torque, the
+         * distributed string b + Z w0, which differ by the wave's impulse Z w0 at a speed step
+         * (1871 N m against 0 at t = 0) */
+        size_t a = (size_t)ceil(switch_t[0] / 0.01), b = (size_t)floor(switch_t[1] / 0.01),
+               c = (size_t)ceil(switch_t[1] / 0.01), e = (size_t)floor(switch_t[2] / 0.01);
+        off_m[i] = series_off(lm + a, dm + a, b - a);
+        off_z[i] = series_off(lm + c, dm + c, e - c);
+        off_b[i] = series_off(lb, db, n);
+    }
+    printf("speed -> pi -> ztorque -> speed: lumped vs distributed, 25/50/100 elements: drive speed %.3g %.3g %.3g, "
+           "motor torque under the PI %.3g %.3g %.3g and ZTorque %.3g %.3g %.3g, bit speed %.3g %.3g %.3g\n",
+           off_w[0], off_w[1], off_w[2], off_m[0], off_m[1], off_m[2], off_z[0], off_z[1], off_z[2], off_b[0], off_b[1],
+           off_b[2]);
+    CHECK(off_w[2] < off_w[1] && off_w[1] < off_w[0], "the drive speed converges");
+    CHECK(off_m[2] < off_m[1] && off_m[1] < off_m[0], "the motor torque converges under the PI");
+    CHECK(off_z[2] < off_z[1] && off_z[1] < off_z[0], "the motor torque converges under ZTorque");
+    CHECK(off_b[2] < off_b[1] && off_b[1] < off_b[0], "the bit speed converges");
+    /* ZTorque's 5 ms low-pass (1257 rad/s) is near the highest mode of 100 elements of 10 m
+     * (2 c / l = 1000 rad/s): its motor torque converges slowly, as in test_dstring_drive, and
+     * is held to converging only */
+    CHECK(off_w[2] < 0.02 && off_m[2] < 0.05 && off_b[2] < 0.05,
+          "100 elements within 2 %% in the drive speed, 5 %% in the bit speed and the PI's motor torque");
+    remove(path);
+}
+
+/* ---- 2. bumpless ---- */
+
+/* Every grid step's sample of cfg's distributed run to t_end. */
+static void grid_tape(const ss_config *cfg, double t_end, tape *t, double *h)
+{
+    ss_dstring *s = NULL;
+    ss_error err;
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &s, &err) == SS_OK, "%s", err.message);
+    if (!s)
+        return;
+    *h = s->step;
+    ss_dstring_options o = {t_end, 1};
+    CHECK(ss_dstring_run(s, &o, record_row, t, NULL, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    ss_dstring_free(&s);
+}
+
+static void test_bumpless(void)
+{
+    /* the schedule's first j + 1 switches against its first j: the same run to the (j+1)-th switch's grid time */
+    const char *cut[3];
+    static char texts[3][512];
+    for (int j = 0; j < 3; j++) {
+        const char *end = strstr(tour, j == 0 ? "1.5037" : j == 1 ? "4.5013" : "6.5029");
+        /* (a ZTorque switch after the run: its drives carry the filters as the whole schedule's do) */
+        snprintf(texts[j], sizeof texts[j], "%.*s100,drive.mode,ztorque,\n", (int)(end - tour), tour);
+        cut[j] = texts[j];
+    }
+    char full[64];
+    write_temp_file("dbump", tour, strlen(tour), full);
+    ss_config *cfg = tour_config(full, NULL);
+    tape a = {0};
+    double h = 0.0;
+    grid_tape(cfg, 7.0, &a, &h);
+    ss_config_free(&cfg);
+    const double kp = 1500.0, eps = 2.220446049250313e-16;
+    for (int j = 0; j < 3 && h > 0.0; j++) {
+        char path[64];
+        write_temp_file("dbcut", cut[j], strlen(cut[j]), path);
+        cfg = tour_config(path, NULL);
+        tape b = {0};
+        grid_tape(cfg, 7.0, &b, &h);
+        ss_config_free(&cfg);
+        remove(path);
+        long k = (long)ceil(switch_t[j] / h * (1.0 - 1e-12));
+        size_t row = (size_t)k * 10;
+        int same_before = a.n == b.n && memcmp(a.v, b.v, row * sizeof *a.v) == 0;
+        CHECK(same_before, "switch %d: the runs agree bit for bit before it", j + 1);
+        if (row + 10 <= a.n && row + 10 <= b.n) {
+            double before = b.v[row + 6], after = a.v[row + 6], w0 = a.v[row + 5];
+            /* z = (T - kp e)/ki, then T = kp e + ki z: a few roundings of |T| and |kp e| */
+            double tol = 16.0 * eps * (fabs(before) + kp * (75.0 * 3.14159265358979 / 30.0 + fabs(w0)));
+            printf("switch %d at %.4f s (grid time %.6f s): motor torque %.9g before, %.9g after (tolerance %.2g)\n",
+                   j + 1, switch_t[j], a.v[row], before, after, tol);
+            CHECK(fabs(after - before) <= tol, "switch %d: bumpless, %.17g vs %.17g", j + 1, after, before);
+            CHECK(a.v[row] >= switch_t[j] && a.v[row] - switch_t[j] < h, "switch %d: at the first grid time at or "
+                  "after it", j + 1);
+        }
+        free(b.v);
+    }
+    free(a.v);
+    remove(full);
+}
+
+/* ---- 3. a switch at 0 is the mode; a switch to the same PI changes nothing ---- */
+
+static void test_same_runs(void)
+{
+    const char *at_zero = "time[s],key,value,ramp[s]\n0,drive.mode,ztorque,\n";
+    char path[64];
+    write_temp_file("dzero", at_zero, strlen(at_zero), path);
+    const char *const kz[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.tuning", "stiff",
+                              "run.schedule", path, NULL};
+    const char *const kd[] = {"drive.mode", "ztorque", "drive.inertia", "500", NULL};
+    ss_config *c1 = model_config(kz, NULL), *c2 = model_config(kd, NULL);
+    tape a = {0}, b = {0};
+    double h = 0.0;
+    grid_tape(c1, 3.0, &a, &h);
+    grid_tape(c2, 3.0, &b, &h);
+    CHECK(a.n == b.n && a.n > 0 && memcmp(a.v, b.v, a.n * sizeof *a.v) == 0,
+          "a switch to ztorque at t = 0 is drive.mode = ztorque bit for bit");
+    free(a.v);
+    free(b.v);
+    ss_config_free(&c1);
+    ss_config_free(&c2);
+    remove(path);
+    const char *same = "time[s],key,value,ramp[s]\n1.2345,drive.mode,pi,\n";
+    write_temp_file("dsame", same, strlen(same), path);
+    const char *const ks[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500",
+                              "drive.ki", "2000", "run.schedule", path, NULL};
+    const char *const kn[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500", "drive.ki", "2000", NULL};
+    c1 = model_config(ks, NULL);
+    c2 = model_config(kn, NULL);
+    a = (tape){0};
+    b = (tape){0};
+    grid_tape(c1, 4.0, &a, &h);
+    grid_tape(c2, 4.0, &b, &h);
+    double off = 0.0;
+    for (size_t i = 0; i < a.n && a.n == b.n; i++)
+        off = fmax(off, fabs(a.v[i] - b.v[i]) / (1.0 + fabs(b.v[i])));
+    printf("a switch to the PI in force: the run within %.3g (relative) of the run without it\n", off);
+    CHECK(a.n == b.n && off < 1e-10, "a switch to the same PI: %g", off);
+    free(a.v);
+    free(b.v);
+    ss_config_free(&c1);
+    ss_config_free(&c2);
+    remove(path);
+}
+
+/* ---- 4. ZTorque switched on in stick-slip ---- */
+
+static int stuck_rows(void *user, const ss_chain_sample *s)
+{
+    double *f = user; /* [0] stuck before 60 s (from 30 s), [1] after 120 s, [2] [3] their row counts */
+    int i = s->t >= 30.0 && s->t < 60.0 ? 0 : s->t >= 120.0 ? 1 : -1;
+    if (i >= 0) {
+        f[i] += s->phase == SS_PHASE_STICK;
+        f[i + 2] += 1.0;
+    }
+    return 0;
+}
+
+static void test_ztorque_on(void)
+{
+    ss_config *cfg = ss_config_create();
+    ss_error err;
+    CHECK(ss_config_load_file(cfg, SOURCE_DIR "/examples/ztorque-on.ini", &err) == SS_OK, "%s", err.message);
+    set(cfg, "string.model", "distributed");
+    set(cfg, "string.cell_length", "10");
+    ss_dstring *s = NULL;
+    CHECK(ss_config_dstring(cfg, 0, 0.01, &s, &err) == SS_OK, "%s", err.message);
+    double f[4] = {0.0, 0.0, 0.0, 0.0};
+    if (s) {
+        CHECK(s->n_switches == 1 && s->switches[0].t == 60.0 && s->switches[0].drive.mode == SS_DRIVE_ZTORQUE,
+              "one switch to ztorque at 60 s");
+        ss_dstring_options o = {150.0, lround(0.01 / s->step)};
+        CHECK(ss_dstring_run(s, &o, stuck_rows, f, NULL, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    }
+    ss_dstring_free(&s);
+    ss_config_free(&cfg);
+    double before = f[0] / f[2], after = f[1] / f[3];
+    printf("ZTorque switched on at 60 s (distributed): stick fraction %.3f over 30-60 s, %.3f over 120-150 s\n",
+           before, after);
+    CHECK(before > 0.1, "the stiff PI sticks and slips: %g", before);
+    CHECK(after == 0.0, "no sticking after the switch: %g", after);
+}
+
+/* ---- 5. the step API: intervals with switches are one run ---- */
+
+static int keep_row(void *user, const ss_chain_sample *s)
+{
+    return record_row(user, s);
+}
+
+static void test_step_api(void)
+{
+    char path[64];
+    write_temp_file("dsim", tour, strlen(tour), path);
+    ss_config *cfg = tour_config(path, NULL);
+    tape one = {0}, many = {0};
+    double h = 0.0;
+    grid_tape(cfg, 7.0, &one, &h);
+    ss_sim *sim = NULL;
+    ss_error err;
+    CHECK(ss_sim_create(cfg, 0, &sim, &err) == SS_OK, "%s", err.message);
+    const ss_sim_input own = {SS_SIM_BUILT_IN, 0.0};
+    double t_last = one.n >= 10 ? one.v[one.n - 10] : 0.0; /* the run's last grid time */
+    for (int k = 1; sim && ss_sim_time(sim) < t_last; k++) {
+        double t = fmin(0.37 * k, t_last);
+        CHECK(ss_sim_advance(sim, t, &own, keep_row, &many, &err) == SS_OK, "%s", err.message);
+    }
+    /* the intervals' samples are the run's after t = 0 */
+    CHECK(one.n >= 10 && many.n == one.n - 10 && memcmp(many.v, one.v + 10, many.n * sizeof *one.v) == 0,
+          "the built-in drive with switches in intervals of 0.37 s is one run bit for bit (%zu, %zu values)", many.n,
+          one.n);
+    ss_sim_free(&sim);
+    free(one.v);
+    free(many.v);
+    ss_config_free(&cfg);
+    remove(path);
+}
+
+/* ---- 6. refusals ---- */
+
+static void test_refusals(void)
+{
+    char path[64];
+    const char *text = "time[s],key,value,ramp[s]\n2,drive.mode,ztorque,\n";
+    write_temp_file("drefuse", text, strlen(text), path);
+    const char *const kv[] = {"drive.mode", "speed", "drive.inertia", "500", "drive.torque_limit", "20000",
+                              "run.schedule", path, NULL};
+    ss_config *cfg = model_config(kv, NULL);
+    ss_dstring *s = NULL;
+    ss_error err;
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &s, &err) == SS_ERR_INPUT && strcmp(err.key, "drive.mode") == 0 &&
+              strstr(err.message, "ztorque"),
+          "ztorque with a limited speed drive: %s", err.message);
+    ss_dstring_free(&s);
+    ss_config_free(&cfg);
+    remove(path);
+    const char *modes = "time[s],key,value,ramp[s]\n2,drive.mode,ztorque,\n3,drive.mode,pi,\n";
+    write_temp_file("dverdict", modes, strlen(modes), path);
+    cfg = tour_config(path, NULL);
+    ss_chain_verdict v;
+    CHECK(ss_config_dstring_verdict(cfg, 0, &v, &err) == SS_ERR_INPUT && strcmp(err.key, "run.schedule") == 0,
+          "the verdict of a mode schedule: %s", err.message);
+    ss_config_free(&cfg);
+    remove(path);
+}
+
+int main(void)
+{
+    setvbuf(stdout, NULL, _IONBF, 0);
+    test_bumpless();
+    test_same_runs();
+    test_ztorque_on();
+    test_step_api();
+    test_refusals();
+    if (!getenv("STICKSLIP_MEMCHECK"))
+        test_vs_lumped();
+    return check_report("test_dstring_switch");
+}
