@@ -10,7 +10,12 @@
  *    STICKSLIP_MEMCHECK, like the other lumped-convergence runs);
  *  - bumpless: at each switch's grid time the new drive's motor torque is
  *    the old drive's there (the run without that switch, identical up to
- *    it) to the rounding of k_i z = T_m - k_p (w_r - w_0);
+ *    it) to the rounding of k_i z = T_m - k_p (w_r - w_0) (speed -> pi,
+ *    pi -> ztorque moved onto a grid time, ztorque -> speed);
+ *  - a pi -> ztorque switch inside a step acts at its own time: switched
+ *    at t_k + h/2, the state a step later lies strictly between the runs
+ *    switched at t_k and at t_k + h (a switch at the grid time would be
+ *    the latter's);
  *  - a switch at t = 0 to ztorque is drive.mode = ztorque bit for bit; a
  *    switch to the PI in force changes the run by rounding only;
  *  - ZTorque switched on in stick-slip (examples/ztorque-on.ini on the
@@ -38,7 +43,7 @@ static const char *const tour = "time[s],key,value,ramp[s]\n"
                                 "3.0041,drive.rpm,75 rpm,\n"
                                 "4.5013,drive.mode,ztorque,\n"
                                 "6.5029,drive.mode,speed,\n";
-static const double switch_t[3] = {1.5037, 4.5013, 6.5029};
+static double switch_t[3] = {1.5037, 4.5013, 6.5029};
 
 /* The vertical string's PI keys with the schedule at path (distributed:
  * elements NULL). */
@@ -135,6 +140,31 @@ static void grid_tape(const ss_config *cfg, double t_end, tape *t, double *h)
     ss_dstring_free(&s);
 }
 
+/* The tour with its ZTorque switch moved to t2 (%.17g). */
+static void tour_with(double t2, char *out, size_t size)
+{
+    snprintf(out, size,
+             "time[s],key,value,ramp[s]\n0,drive.mode,speed,\n1.5037,drive.mode,pi,\n3.0041,drive.rpm,75 rpm,\n"
+             "%.17g,drive.mode,ztorque,\n6.5029,drive.mode,speed,\n",
+             t2);
+}
+
+/* The grid step of the tour's string. */
+static double tour_step(void)
+{
+    char path[64];
+    write_temp_file("dstep", tour, strlen(tour), path);
+    ss_config *cfg = tour_config(path, NULL);
+    ss_dstring *s = NULL;
+    ss_error err;
+    CHECK(ss_config_dstring(cfg, 0, 0.0, &s, &err) == SS_OK, "%s", err.message);
+    double h = s ? s->step : 0.0;
+    ss_dstring_free(&s);
+    ss_config_free(&cfg);
+    remove(path);
+    return h;
+}
+
 static void test_bumpless(void)
 {
     /* the schedule's first j + 1 switches against its first j: the same run to the (j+1)-th switch's grid time */
@@ -146,8 +176,18 @@ static void test_bumpless(void)
         snprintf(texts[j], sizeof texts[j], "%.*s100,drive.mode,ztorque,\n", (int)(end - tour), tour);
         cut[j] = texts[j];
     }
+    /* the ZTorque switch moved onto a grid time (a switch off the grid between two PIs is cut
+     * into its step: section 2b); the transfer is the same function */
+    const double h0 = tour_step();
+    switch_t[1] = floor(4.5013 / h0) * h0;
+    static char moved[512];
+    tour_with(switch_t[1], moved, sizeof moved);
+    for (int j = 0; j < 3; j++) {
+        const char *end = strstr(moved, j == 0 ? "1.5037" : j == 1 ? "4.50" : "6.5029");
+        snprintf(texts[j], sizeof texts[j], "%.*s100,drive.mode,ztorque,\n", (int)(end - moved), moved);
+    }
     char full[64];
-    write_temp_file("dbump", tour, strlen(tour), full);
+    write_temp_file("dbump", moved, strlen(moved), full);
     ss_config *cfg = tour_config(full, NULL);
     tape a = {0};
     double h = 0.0;
@@ -180,6 +220,40 @@ static void test_bumpless(void)
     }
     free(a.v);
     remove(full);
+    switch_t[1] = 4.5013;
+}
+
+/* ---- 2b. a switch between two inertias' drives acts at its own time inside the step ---- */
+
+static void test_inside_step(void)
+{
+    const double h = tour_step();
+    const long k = (long)floor(4.5013 / h);
+    double m[3], w[3];
+    const double theta[3] = {0.0, 0.5, 1.0};
+    for (int i = 0; i < 3 && h > 0.0; i++) {
+        char text[512], path[64];
+        tour_with(((double)k + theta[i]) * h, text, sizeof text);
+        write_temp_file("dinside", text, strlen(text), path);
+        ss_config *cfg = tour_config(path, NULL);
+        tape t = {0};
+        double hh = 0.0;
+        grid_tape(cfg, 4.6, &t, &hh);
+        size_t row = (size_t)(k + 2) * 10; /* t_{k+2}: one step after the latest of the switches */
+        m[i] = row + 10 <= t.n ? t.v[row + 6] : NAN;
+        w[i] = row + 10 <= t.n ? t.v[row + 5] : NAN;
+        free(t.v);
+        ss_config_free(&cfg);
+        remove(path);
+    }
+    double fm = (m[1] - m[2]) / (m[0] - m[2]), fw = (w[1] - w[2]) / (w[0] - w[2]);
+    printf("pi -> ztorque at t_k, t_k + h/2, t_k + h: motor torque at t_k+2 %.9g %.9g %.9g (the middle %.3f of the way), "
+           "drive speed %.9g %.9g %.9g (%.3f)\n",
+           m[0], m[1], m[2], fm, w[0], w[1], w[2], fw);
+    CHECK(m[0] != m[2] && fm > 0.05 && fm < 0.95, "the motor torque of a switch inside the step lies between the grid "
+          "times' (%g)", fm);
+    CHECK(w[0] != w[2] && fw > 0.05 && fw < 0.95, "the drive speed of a switch inside the step lies between the grid "
+          "times' (%g)", fw);
 }
 
 /* ---- 3. a switch at 0 is the mode; a switch to the same PI changes nothing ---- */
@@ -332,6 +406,7 @@ int main(void)
 {
     setvbuf(stdout, NULL, _IONBF, 0);
     test_bumpless();
+    test_inside_step();
     test_same_runs();
     test_ztorque_on();
     test_step_api();

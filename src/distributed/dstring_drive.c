@@ -246,6 +246,14 @@ void ss_dstring_drive_map(const ss_dstring *s, ss_drive_map *m)
     phi_maps(m->dim, &m->A_sat[0][0], m->h, &m->full_sat);
 }
 
+void ss_dstring_drive_map_span(const ss_drive_map *m, double d, ss_drive_map *out)
+{
+    *out = *m;
+    out->h = d;
+    phi_maps(m->dim, &m->A[0][0], d, &out->full);
+    phi_maps(m->dim, &m->A_sat[0][0], d, &out->full_sat);
+}
+
 double ss_dstring_imposed_speed(const ss_drive_map *m, ss_drive_state *x, double t, double *angle)
 {
     const ss_speed_profile *p = m->profile;

@@ -82,6 +82,9 @@ void ss_dstring_drive_start(const ss_drive_map *m, ss_drive_state *x);
  * switched more often in the step than any motion can. */
 int ss_dstring_drive_advance(const ss_drive_map *m, ss_drive_state *x, double t0, double b0, double b1,
                              ss_drive_out *out);
+/* The map m over a part d of its step (d <= m->h): the same drive, its
+ * step maps for d (a step cut at a switch of the drive). */
+void ss_dstring_drive_map_span(const ss_drive_map *m, double d, ss_drive_map *out);
 /* The motor torque at state x and time t (TORQUE, PI). */
 double ss_dstring_drive_motor(const ss_drive_map *m, const ss_drive_state *x, double t);
 /* SPEED: the imposed speed at t (t never decreasing from call to call) and,
@@ -115,6 +118,9 @@ typedef struct ss_drive_plan {
     size_t count;        /* 1 + the string's n_switches */
     ss_drive_map *maps;  /* [count] */
     long *from_step;     /* [count], from_step[0] = 0 */
+    double *at;          /* [count]: each switch's time (at[0] = 0) */
+    int *inside;         /* [count]: the switch is cut into its step exactly (an inertia's drive to an
+                          * inertia's, off the grid); else it acts at the grid time from_step */
     int filters;         /* ZTorque's filters measure under every drive of the run */
     double w_low, w_high; /* their corners, rad/s */
 } ss_drive_plan;
@@ -122,6 +128,12 @@ typedef struct ss_drive_plan {
 /* SS_OK or SS_ERR_NOMEM (nothing to free then). */
 int ss_dstring_plan_init(const ss_dstring *s, ss_drive_plan *p);
 void ss_dstring_plan_free(ss_drive_plan *p);
+/* The step from t0 of the drive in force (index *k of the plan) with the
+ * switches inside it cut in exactly (plan->inside): each part of the step
+ * under its own drive, the bumpless transfer at the switch's time; *k moves
+ * past them. As ss_dstring_drive_advance otherwise (b held over the step). */
+int ss_dstring_plan_advance(const ss_drive_plan *p, size_t *k, long step, ss_drive_state *x, double t0, double b,
+                            ss_drive_out *out);
 /* The index of the drive in force at grid step `step`. */
 size_t ss_dstring_plan_at(const ss_drive_plan *p, long step);
 /* An imposed speed (a speed drive without a limit: no inertia stepped). */

@@ -457,7 +457,10 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
             top_angle += angle_offset;
         } else {
             ss_drive_out dout;
-            if (ss_dstring_drive_advance(dm, &ds, (double)(step - 1) * h, b_top, b_top, &dout)) {
+            /* (a switch inside the step between two inertias' drives: cut in at its time) */
+            int failed = ss_dstring_plan_advance(&plan, &in_force, step, &ds, (double)(step - 1) * h, b_top, &dout);
+            dm = &plan.maps[in_force];
+            if (failed) {
                 st = ss_error_set(err, SS_ERR_NUMERIC, "drive.torque_limit",
                                   "the drive switched at its torque limit more than 16 times in the step at t = %g s",
                                   (double)(step - 1) * h);
