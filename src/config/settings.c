@@ -114,7 +114,7 @@ static const ss_setting settings[SS_SET_COUNT] = {
     [SS_SET_RUN_SETTLE] = {"run", "settle", NUM, "s", "30", 0.0, 0, ">= 0 and < run.duration",
      "lumped and distributed strings: time left out before measuring the cycle"},
     [SS_SET_RUN_SCHEDULE] = {"run", "schedule", TEXT, "", NULL, -INFINITY, 0, "a CSV path",
-     "lumped and distributed strings: changes of drive.rpm, drive.mode (lumped only), bit.wob, bit.on_bottom over "
+     "lumped and distributed strings: changes of drive.rpm, drive.mode, bit.wob, bit.on_bottom over "
      "the run (on the distributed string they change the bit's friction, not the string's tension): columns time, "
      "key, value, ramp (e.g. time[s],key,value,ramp[s] then 5,drive.rpm,120 rpm,10); or [schedule] lines "
      "TIME = KEY VALUE [over RAMP]"},
