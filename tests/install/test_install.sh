@@ -48,6 +48,13 @@ out=$("$prefix/controller")
 echo "$out"
 echo "$out" | grep -q "stick-slip no" || { echo "the controller example did not cure the stick-slip"; exit 1; }
 echo "$out" | grep -q "limit 9000: held" || { echo "the controller example's torque limit did not hold"; exit 1; }
+# The same controller on the distributed string (the wave equation on 5 m cells), its intervals
+# ending at the first grid time at or after each 10 ms.
+out=$("$prefix/controller" distributed)
+echo "$out"
+echo "$out" | grep -q "distributed string" || { echo "the controller example did not run the distributed string"; exit 1; }
+echo "$out" | grep -q "stick-slip no" || { echo "the controller example did not cure the distributed stick-slip"; exit 1; }
+echo "$out" | grep -q "limit 9000: held" || { echo "the controller example's torque limit did not hold (distributed)"; exit 1; }
 "$prefix/bin/stickslip" --version
 # The installed program finds its plotting module (LIBDIR/stickslip/) and draws.
 [ -n "$(find "$prefix" -path '*/stickslip/stickslip-plot.so')" ] || { echo "no plotting module installed"; exit 1; }
