@@ -16,6 +16,10 @@
  *    at t_k + h/2, the state a step later lies strictly between the runs
  *    switched at t_k and at t_k + h (a switch at the grid time would be
  *    the latter's);
+ *  - the energy's account closes across switches as for the drives alone
+ *    (an imposed speed's motor gives the inertia its kinetic energy as it
+ *    lets go and takes it back as it picks it up; the packet sent at the
+ *    switch's step paid once);
  *  - a switch at t = 0 to ztorque is drive.mode = ztorque bit for bit; a
  *    switch to the PI in force changes the run by rounding only;
  *  - ZTorque switched on in stick-slip (examples/ztorque-on.ini on the
@@ -256,6 +260,57 @@ static void test_inside_step(void)
           "times' (%g)", fw);
 }
 
+/* ---- 2c. the energy's account across switches ---- */
+
+/* work in less everything dissipated and stored at t_end, relative to the work in */
+static double balance_of(const char *text, double t_end)
+{
+    char path[64];
+    write_temp_file("denergy", text, strlen(text), path);
+    ss_config *cfg = tour_config(path, NULL);
+    ss_dstring *s = NULL;
+    ss_error err;
+    double off = NAN;
+    CHECK(ss_config_dstring(cfg, 0, 0.01, &s, &err) == SS_OK, "%s", err.message);
+    if (s) {
+        ss_dstring_summary m;
+        ss_dstring_options o = {t_end, lround(0.01 / s->step)};
+        CHECK(ss_dstring_run(s, &o, NULL, NULL, NULL, NULL, &m, &err) == SS_OK, "%s", err.message);
+        double out = m.dissipated_contact + m.dissipated_drag + m.dissipated_bit + m.dissipated_drive + m.stored;
+        off = (m.work_in - out) / m.work_in;
+    }
+    ss_dstring_free(&s);
+    ss_config_free(&cfg);
+    remove(path);
+    return off;
+}
+
+static void test_energy(void)
+{
+    /* the drives alone (their balances close at first order in the cell), then switched */
+    static const char *const head = "time[s],key,value,ramp[s]\n";
+    char text[6][256];
+    static const char *const rows[6] = {"3.0041,drive.rpm,75 rpm,\n",
+                                        "0,drive.mode,speed,\n3.0041,drive.rpm,75 rpm,\n",
+                                        "0,drive.mode,ztorque,\n3.0041,drive.rpm,75 rpm,\n",
+                                        "0,drive.mode,speed,\n1.5037,drive.mode,pi,\n3.0041,drive.rpm,75 rpm,\n",
+                                        "1.5037,drive.mode,speed,\n3.0041,drive.rpm,75 rpm,\n", NULL};
+    double e[6];
+    for (int i = 0; i < 5; i++) {
+        snprintf(text[i], sizeof text[i], "%s%s", head, rows[i]);
+        e[i] = balance_of(text[i], 8.0);
+    }
+    e[5] = balance_of(tour, 8.0);
+    printf("energy balance over 8 s (relative to the work in): pi %.3g, speed %.3g, ztorque %.3g alone; speed -> pi "
+           "%.3g, pi -> speed %.3g, the tour %.3g\n",
+           e[0], e[1], e[2], e[3], e[4], e[5]);
+    double lone = fabs(e[0]) + fabs(e[1]);
+    CHECK(fabs(e[3]) <= 2.0 * lone && fabs(e[4]) <= 2.0 * lone,
+          "a switch to or from an imposed speed keeps the balance of the drives alone: %g, %g against %g", e[3], e[4],
+          lone);
+    CHECK(fabs(e[5]) <= 2.0 * (lone + fabs(e[2])), "the tour's balance: %g", e[5]);
+}
+
 /* ---- 3. a switch at 0 is the mode; a switch to the same PI changes nothing ---- */
 
 static void test_same_runs(void)
@@ -407,6 +462,7 @@ int main(void)
     setvbuf(stdout, NULL, _IONBF, 0);
     test_bumpless();
     test_inside_step();
+    test_energy();
     test_same_runs();
     test_ztorque_on();
     test_step_api();

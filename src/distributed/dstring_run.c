@@ -376,8 +376,19 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
             /* the drive's switches due at this grid time: bumpless, from now on */
             while (in_force + 1 < plan.count && plan.from_step[in_force + 1] <= step) {
                 dm = &plan.maps[++in_force];
+                int was_imposed = speed_mode;
                 ss_dstring_switch_to(dm, &ds, t, w0, motor);
                 speed_mode = ss_dstring_map_imposed(dm);
+                if (speed_mode != was_imposed) {
+                    /* an imposed speed's motor gives the inertia its energy as it lets go of it, and
+                     * takes it back as it picks it up (the inertia stores none under it) */
+                    sum.work_in += 0.5 * s->drive_inertia * (speed_mode ? -w0 * w0 : ds.w * ds.w);
+                    /* the packet sent at this step: an imposed speed pays for it over the coming
+                     * step (below), an inertia has paid in the step just ended: paid once */
+                    double tau_top = 0.5 * (r.a[0] + r.b_prev[1]), sign = speed_mode ? -1.0 : 1.0;
+                    sum.work_in += sign * (tau_top + s->drive_damping * w0) * w0 * h;
+                    sum.dissipated_drive += sign * s->drive_damping * w0 * w0 * h;
+                }
                 if (speed_mode) { /* the imposed angle goes on from the angle turned */
                     ss_drive_state cursor = ds;
                     double angle_then;
