@@ -8,6 +8,8 @@
  *    the same schedule, its own bumpless switches) converges on it in the
  *    drive speed, the motor torque and the bit speed (left out under
  *    STICKSLIP_MEMCHECK, like the other lumped-convergence runs);
+ *  - a speed drive with a torque limit (at its limit) switched to the PI
+ *    with the same limit: the lumped string converges on it too;
  *  - bumpless: at each switch's grid time the new drive's motor torque is
  *    the old drive's there (the run without that switch, identical up to
  *    it) to the rounding of k_i z = T_m - k_p (w_r - w_0) (speed -> pi,
@@ -125,6 +127,51 @@ static void test_vs_lumped(void)
      * is held to converging only */
     CHECK(off_w[2] < 0.02 && off_m[2] < 0.05 && off_b[2] < 0.05,
           "100 elements within 2 %% in the drive speed, 5 %% in the bit speed and the PI's motor torque");
+    remove(path);
+}
+
+/* The limited switch: a speed drive with a 4.5 kN m motor limit (an inertia, at its limit from
+ * 0.65 s), a PI with the same limit from 1.5037 s (a switch between inertias, cut into its step),
+ * to 3 s; against the lumped string. (Not further: after a set-point step the lumped string's
+ * limited PI gives more than its limit at times, 5.5 kN m for 4.5, which its CVODE path misses;
+ * the distributed string's stays on it.) */
+static void test_limited_vs_lumped(void)
+{
+    enum { ROWS = 700 };
+    static double dw[ROWS], dm[ROWS], db[ROWS], lw[ROWS], lm[ROWS], lb[ROWS];
+    const char *text = "time[s],key,value,ramp[s]\n0,drive.mode,speed,\n1.5037,drive.mode,pi,\n";
+    char path[64];
+    write_temp_file("dlimit", text, strlen(text), path);
+    const char *const kv[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500", "drive.ki", "2000",
+                              "drive.torque_limit", "4500", "run.schedule", path, NULL};
+    series d = {0.01, dw, dm, db, 0, ROWS}, l = {0.01, lw, lm, lb, 0, ROWS};
+    ss_error err;
+    ss_config *cfg = model_config(kv, NULL);
+    CHECK(run_model(cfg, 0, 3.0, d.dt, series_row, &d, &err) == SS_OK, "distributed: %s", err.message);
+    ss_config_free(&cfg);
+    int at_limit = 0;
+    for (size_t i = 0; i < d.n; i++)
+        at_limit += fabs(dm[i]) == 4500.0;
+    double off_w[3], off_m[3], off_b[3];
+    static const char *const elements[3] = {"25", "50", "100"};
+    for (int i = 0; i < 3; i++) {
+        l.n = 0;
+        cfg = model_config(kv, elements[i]);
+        CHECK(run_model(cfg, 1, 3.0, l.dt, series_row, &l, &err) == SS_OK, "lumped: %s", err.message);
+        ss_config_free(&cfg);
+        size_t n = l.n < d.n ? l.n : d.n;
+        off_w[i] = series_off(lw, dw, n);
+        off_m[i] = series_off(lm + 1, dm + 1, n - 1); /* (t = 0: the impulsive start, see test_vs_lumped) */
+        off_b[i] = series_off(lb, db, n);
+    }
+    printf("limited speed -> limited pi: distributed at the limit %d of %zu rows; lumped vs distributed, 25/50/100 "
+           "elements: drive speed %.3g %.3g %.3g, motor torque %.3g %.3g %.3g, bit speed %.3g %.3g %.3g\n",
+           at_limit, d.n, off_w[0], off_w[1], off_w[2], off_m[0], off_m[1], off_m[2], off_b[0], off_b[1], off_b[2]);
+    CHECK(at_limit > 10, "the limit binds");
+    CHECK(off_w[2] < off_w[1] && off_w[1] < off_w[0], "the drive speed converges");
+    CHECK(off_m[2] < off_m[1] && off_m[1] < off_m[0], "the motor torque converges");
+    CHECK(off_b[2] < off_b[1] && off_b[1] < off_b[0], "the bit speed converges");
+    CHECK(off_w[2] < 0.01, "100 elements within 1 %% in the drive speed");
     remove(path);
 }
 
@@ -467,7 +514,9 @@ int main(void)
     test_ztorque_on();
     test_step_api();
     test_refusals();
-    if (!getenv("STICKSLIP_MEMCHECK"))
+    if (!getenv("STICKSLIP_MEMCHECK")) {
         test_vs_lumped();
+        test_limited_vs_lumped();
+    }
     return check_report("test_dstring_switch");
 }
