@@ -14,6 +14,9 @@
  * node cannot chatter: it switches at most once a step. Energy is counted
  * as the scheme carries it (each invariant a packet held for one step,
  * energy a^2 dt / 4Z), in which the massless nodes balance it exactly.
+ * The drive in force changes at a schedule's switches
+ * (src/distributed/dstring_switch.c: cut into the step between two
+ * inertias' drives, else at the first grid time at or after the switch).
  */
 #include <math.h>
 #include <stdlib.h>
