@@ -27,7 +27,9 @@
  * ZTorque filters, profile cursor and limit flag, the bit's speed and
  * phase, the angles, the step and the energy sums), so the built-in drive
  * in any intervals on the grid is ss_dstring_run bit for bit, and a
- * restored state advances bit for bit as it did. A motor torque holds over
+ * restored state advances bit for bit as it did; a schedule's drive.mode
+ * switches are found again on resuming (the drive in force is a function
+ * of the grid step). A motor torque holds over
  * the interval's steps as the torque drive's (the motor's torque limits do
  * not apply to it); an imposed speed sets the drive's speed at the
  * interval's start and holds it (with the config's torque or power limit:
