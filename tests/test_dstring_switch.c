@@ -132,14 +132,15 @@ static void test_vs_lumped(void)
 
 /* The limited switch: a speed drive with a 4.5 kN m motor limit (an inertia, at its limit from
  * 0.65 s), a PI with the same limit from 1.5037 s (a switch between inertias, cut into its step),
- * to 3 s; against the lumped string. (Not further: after a set-point step the lumped string's
- * limited PI gives more than its limit at times, 5.5 kN m for 4.5, which its CVODE path misses;
- * the distributed string's stays on it.) */
+ * a set-point step at 3.0041 s that takes the PI's output beyond its limit, to 6 s; against the
+ * lumped string (whose CVODE path, before this test, let the step break a held bit away
+ * backwards and the output leave the limit 1.3 kN m above it). */
 static void test_limited_vs_lumped(void)
 {
     enum { ROWS = 700 };
     static double dw[ROWS], dm[ROWS], db[ROWS], lw[ROWS], lm[ROWS], lb[ROWS];
-    const char *text = "time[s],key,value,ramp[s]\n0,drive.mode,speed,\n1.5037,drive.mode,pi,\n";
+    const char *text = "time[s],key,value,ramp[s]\n0,drive.mode,speed,\n1.5037,drive.mode,pi,\n"
+                       "3.0041,drive.rpm,75 rpm,\n";
     char path[64];
     write_temp_file("dlimit", text, strlen(text), path);
     const char *const kv[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500", "drive.ki", "2000",
@@ -147,7 +148,7 @@ static void test_limited_vs_lumped(void)
     series d = {0.01, dw, dm, db, 0, ROWS}, l = {0.01, lw, lm, lb, 0, ROWS};
     ss_error err;
     ss_config *cfg = model_config(kv, NULL);
-    CHECK(run_model(cfg, 0, 3.0, d.dt, series_row, &d, &err) == SS_OK, "distributed: %s", err.message);
+    CHECK(run_model(cfg, 0, 6.0, d.dt, series_row, &d, &err) == SS_OK, "distributed: %s", err.message);
     ss_config_free(&cfg);
     int at_limit = 0;
     for (size_t i = 0; i < d.n; i++)
@@ -157,7 +158,11 @@ static void test_limited_vs_lumped(void)
     for (int i = 0; i < 3; i++) {
         l.n = 0;
         cfg = model_config(kv, elements[i]);
-        CHECK(run_model(cfg, 1, 3.0, l.dt, series_row, &l, &err) == SS_OK, "lumped: %s", err.message);
+        CHECK(run_model(cfg, 1, 6.0, l.dt, series_row, &l, &err) == SS_OK, "lumped: %s", err.message);
+        double top = 0.0;
+        for (size_t q = 0; q < l.n; q++)
+            top = fmax(top, fabs(lm[q]));
+        CHECK(top <= 4500.0 * (1.0 + 1e-9), "lumped %s: the motor within its limit (%.17g)", elements[i], top);
         ss_config_free(&cfg);
         size_t n = l.n < d.n ? l.n : d.n;
         off_w[i] = series_off(lw, dw, n);

@@ -17,15 +17,23 @@
  *    form of its inertia against the string says;
  *  - a PI starting beyond its limit: the integral clamped, no jump of the
  *    motor torque where it leaves the limit;
+ *  - a set-point step that takes a limited PI's output beyond its limit
+ *    while the bit is held (a root of the limit at the schedule's stop):
+ *    the bit stays held (its torque within T_S), the integral is clamped
+ *    on the limit, so no sample is beyond it and the motor torque leaves
+ *    it without a jump, and every slip's speed has its phase's sign;
  *  - drive.power_limit: the drive node alone at its limit follows the
  *    closed form of a constant torque, then of a constant power
  *    (w_0^2 growing linearly), and T_m w_0 never exceeds the limit.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <string.h>
 
 #include "check.h"
 #include "stickslip.h"
+#include "dstring_cases.h"
+#include "temp_file.h"
 
 static ss_config *pi_config(const char *mu_s, const char *limit)
 {
@@ -326,8 +334,47 @@ static void test_speed_drive_limit(void)
     ss_config_free(&cfg);
 }
 
+static void test_step_beyond_the_limit(void)
+{
+    /* the vertical string of dstring_cases.h in 50 elements: the bit (T_S = 0.8 x 1e5 N x 2/3 x
+     * 0.1 m = 5333 N m) sticks again at 2.91 s; the set point steps 60 -> 75 rpm at 3.0041 s,
+     * kp x 15 rpm = 2356 N m above an output of 3457 N m: beyond the 4500 N m limit */
+    const char *text = "time[s],key,value,ramp[s]\n3.0041,drive.rpm,75 rpm,\n";
+    char path[64];
+    write_temp_file("dlimstep", text, strlen(text), path);
+    const char *const kv[] = {"drive.mode", "pi", "drive.inertia", "500", "drive.kp", "1500", "drive.ki", "2000",
+                              "drive.torque_limit", "4500", "run.schedule", path, NULL};
+    ss_config *cfg = model_config(kv, "50");
+    tape t = {0};
+    ss_error err;
+    CHECK(run_model(cfg, 1, 6.0, 0.002, record_row, &t, &err) == SS_OK, "%s", err.message);
+    const double ts = 0.8 * 1e5 * 2.0 / 3.0 * 0.1;
+    double top = 0.0, jump = 0.0;
+    int signs = 1, held = -1;
+    for (size_t i = 0; i + 10 <= t.n; i += 10) {
+        const double *r = t.v + i; /* t, bit angle, bit speed, bit torque, friction, drive speed, motor, ... phase */
+        top = fmax(top, fabs(r[6]));
+        signs &= !(r[9] == SS_PHASE_SLIP_FORWARD && r[2] < 0.0) && !(r[9] == SS_PHASE_SLIP_BACKWARD && r[2] > 0.0);
+        if (held < 0 && r[0] > 3.0041)
+            held = r[9] == SS_PHASE_STICK && fabs(r[3]) < ts;
+        if (i >= 10 && r[0] > 3.1 && r[0] - r[-10] > 1e-3) /* consecutive grid samples 2 ms apart */
+            jump = fmax(jump, fabs(r[6] - r[-4]));
+    }
+    printf("a set-point step beyond the limit: motor at most %.9g N m (limit 4500), largest change in 2 ms after "
+           "3.1 s %.3g N m\n", top, jump);
+    CHECK(held == 1, "the bit stays held through the step (its torque within T_S = %g N m)", ts);
+    CHECK(top <= 4500.0 * (1.0 + 1e-9), "no motor torque beyond the limit: %.17g", top);
+    CHECK(signs, "every slip's speed has its phase's sign");
+    /* |dT_m/dt| <= kp |w0'| + ki |e| <= 1500 x 9 + 2000 x 2.5 = 18500 N m/s off the limit: 37 N m in 2 ms */
+    CHECK(jump < 100.0, "the motor torque leaves the limit without a jump: %g N m in 2 ms", jump);
+    free(t.v);
+    ss_config_free(&cfg);
+    remove(path);
+}
+
 int main(void)
 {
+    test_step_beyond_the_limit();
     test_speed_drive_limit();
     test_start_beyond_the_limit();
     test_power_limit();

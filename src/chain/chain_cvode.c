@@ -825,6 +825,11 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                 cv_switch(&run, t, y); /* the drive from now on */
                 switched = 1;
             }
+            /* a limited PI whose set point stepped here: its output may have jumped beyond the
+             * limit (a root at the stop, but not a crossing): the integral clamped on it, as at a
+             * start (so that it leaves the limit without a jump of the motor torque) */
+            if (!switched && ss_drive_is_pi(&run.base) && ss_drive_limited(&run.base))
+                cv_enter_limit(&run, t, y);
             double w = profile ? ss_speed_profile_at(profile, knot, &run.slope) : 0.0;
             if (CV_MEASURED && !run.sat)
                 y[CV_SPEED(0)] = w;
@@ -863,6 +868,10 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         cv_load_at(&run, t); /* the friction of this time for the decisions */
         if (run.phase == SS_PHASE_STICK) {
             next = ss_chain_stick_decision(run.c, cv_shared(&run, y));
+            /* no root of the bit's: the drive's limit at a stop of the profile (its restart
+             * done above), the bit held */
+            if (next == SS_PHASE_STICK && !found[0] && !found[1])
+                continue;
             if (next == SS_PHASE_STICK) /* a tie at the limit just crossed */
                 next = found[0] ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
         } else {
