@@ -235,6 +235,7 @@ add_executable(stickslip
   cli/cmd_simulate.c
   cli/cmd_keys.c
   cli/cmd_map.c
+  cli/cells.c
   cli/map_image.c
   cli/map_labels.c
   cli/format.c

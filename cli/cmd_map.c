@@ -26,6 +26,7 @@
 
 #include "cli.h"
 #include "map_image.h"
+#include "cells.h"
 #include "map_labels.h"
 #include "output.h"
 
@@ -75,44 +76,6 @@ static const char help[] =
     "  --quiet               no progress bar on stderr\n"
     "%s";
 
-typedef struct axis {
-    char key[128];
-    double lo, hi;
-    long n;
-} axis;
-
-static int parse_axis(const char *opt, const char *text, axis *a)
-{
-    const char *eq = strchr(text, '=');
-    if (!eq || eq == text || (size_t)(eq - text) >= sizeof a->key)
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': expected KEY=LO:HI:N", opt, text);
-    snprintf(a->key, sizeof a->key, "%.*s", (int)(eq - text), text);
-    const ss_setting *s = ss_setting_find(a->key);
-    if (!s || (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST) || strcmp(s->section, "start") == 0)
-        return cli_fail(CLI_EXIT_INPUT, "%s: '%.60s' is not a numeric key of the model (see stickslip keys)", opt,
-                        a->key);
-    char part[3][64];
-    const char *p = eq + 1;
-    for (int k = 0; k < 3; k++) {
-        const char *end = (k < 2) ? strchr(p, ':') : p + strlen(p);
-        if (!end || (size_t)(end - p) >= sizeof part[k])
-            return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': expected KEY=LO:HI:N", opt, text);
-        snprintf(part[k], sizeof part[k], "%.*s", (int)(end - p), p);
-        p = end + 1;
-    }
-    double n;
-    ss_error err;
-    if (ss_number_parse(part[0], &a->lo, &err) || ss_number_parse(part[1], &a->hi, &err) ||
-        ss_number_parse(part[2], &n, &err))
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': %s; expected KEY=LO:HI:N", opt, text, err.message);
-    if (!(n >= 1 && n <= 1e6 && n == floor(n)))
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': N must be a whole number from 1 to 1e6", opt, text);
-    if (!(a->lo <= a->hi) || (n > 1 && a->lo == a->hi))
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': LO must be below HI (equal only with N = 1)", opt, text);
-    a->n = (long)n;
-    return 0;
-}
-
 /* --zrange LO:HI: two finite numbers, LO below HI. */
 static int parse_zrange(const char *text, double *lo, double *hi)
 {
@@ -132,28 +95,10 @@ static int parse_zrange(const char *text, double *lo, double *hi)
     return 0;
 }
 
-static double axis_value(const axis *a, long i)
-{
-    if (a->n == 1)
-        return a->lo;
-    if (i == a->n - 1)
-        return a->hi;
-    return a->lo + (a->hi - a->lo) * ((double)i / (double)(a->n - 1));
-}
-
 /* The map is of the lumped string: its rows have the verdict columns. Set
  * before any cell is computed, read-only after. */
 static int map_lumped;      /* a string model's cells (lumped or distributed): runs from rest */
 static int map_distributed; /* the distributed string's */
-
-typedef struct cell {
-    int valid, stick_slip;
-    int steady;  /* a pendulum cell in steady sliding: its fields but the peak are fixed */
-    int open;    /* lumped: undecided or irregular, no boundary placed next to it */
-    int verdict; /* lumped: enum ss_verdict, or -1 measured over the run.duration window */
-    int k;       /* lumped stick-slip: cycle_breakaways */
-    double period, stick_fraction, peak, torque_range, ssi;
-} cell;
 
 #define ROW_TEXT 256       /* room for one CSV row (8 numbers of <= 25 characters) */
 #define NUMBER_ROOM 64     /* cli_format_double's room for its fast path */
@@ -186,57 +131,13 @@ typedef struct worker {
     ss_config *work;
     ss_params p;
     int cx, cy; /* ss_params_patch codes of the keys, 0: general path */
-    cell *cells;
+    cli_cell *cells;
     char *text;
     size_t len;
     text_cache y, peak;
 } worker;
 
-/* A string model's cell: its verdict from rest (ss_config_verdict), or with
- * run.duration/run.settle set a run measured after run.settle. */
-static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
-{
-    ss_error err;
-    out->verdict = -1;
-    out->period = out->stick_fraction = out->peak = out->torque_range = out->ssi = NAN;
-    if (ss_config_chain_windowed(work)) {
-        ss_chain_cycle cy;
-        if (map_distributed ? ss_config_dstring_cycle(work, which, &cy, &err)
-                            : ss_config_chain_cycle(work, which, &cy, &err))
-            return;
-        out->valid = 1;
-        out->stick_slip = cy.stick_slip;
-        out->period = cy.stick_slip ? cy.period : NAN;
-        out->stick_fraction = cy.stick_fraction;
-        out->peak = cy.bit_speed_max;
-        out->torque_range = cy.surface_torque_max - cy.surface_torque_min;
-        out->ssi = cy.ssi_speed;
-        return;
-    }
-    ss_chain_verdict v;
-    if (ss_config_verdict(work, which, &v, &err))
-        return;
-    const ss_chain_cycle *cy = &v.stats;
-    out->valid = 1;
-    out->verdict = v.verdict;
-    out->stick_slip = v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR;
-    out->open = v.verdict == SS_VERDICT_UNDECIDED || v.verdict == SS_VERDICT_IRREGULAR;
-    out->stick_fraction = cy->stick_fraction;
-    if (v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR) {
-        out->k = v.cycle_breakaways;
-        out->period = cy->period; /* NAN when irregular */
-        out->peak = cy->bit_speed_max;
-        out->torque_range = cy->surface_torque_max - cy->surface_torque_min;
-        out->ssi = cy->ssi_speed;
-    } else if (v.verdict == SS_VERDICT_SLIDING) {
-        /* The limit is steady sliding (its steady bit speed is not reported). */
-        out->torque_range = out->ssi = 0.0;
-    } else if (v.verdict == SS_VERDICT_STUCK) {
-        out->peak = out->torque_range = 0.0; /* the limit is at rest; ssi has no meaning */
-    }
-}
-
-static void compute_cell_si(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
+static void compute_cell_si(worker *w, const cli_axis *x, double xv, const cli_axis *y, double yv, size_t which, cli_cell *out)
 {
     ss_error err;
     ss_params general;
@@ -249,76 +150,27 @@ static void compute_cell_si(worker *w, const axis *x, double xv, const axis *y, 
             return;
         p = &general;
     }
-    if (p->string_model != SS_STRING_PENDULUM) {
-        compute_lumped_cell(w->work, which < p->n_cases ? which : 0, out);
-        return;
-    }
-    ss_system sys = ss_params_system(p, which < p->n_cases ? which : 0);
-    ss_cycle cy;
-    if (ss_cycle_analyse(&sys, 0, &cy, &err))
-        return;
-    out->valid = 1;
-    out->stick_slip = cy.stick_slip;
-    if (cy.stick_slip) {
-        out->period = cy.period;
-        out->stick_fraction = cy.stick_time / cy.period;
-        out->peak = cy.peak_bit_speed;
-        out->torque_range = cy.torque_max - cy.torque_min;
-        /* Over a periodic cycle the mean bit speed is phi exactly and the
-         * minimum is 0 (the stick): ssi = peak / (2 phi). */
-        out->ssi = cy.peak_bit_speed / (2.0 * sys.table_speed);
-    } else {
-        out->steady = 1;
-        out->period = NAN;
-        out->peak = sys.table_speed;
-    }
+    if (p->string_model != SS_STRING_PENDULUM)
+        cli_cell_string_model(w->work, which < p->n_cases ? which : 0, map_distributed, out);
+    else
+        cli_cell_pendulum(p, which < p->n_cases ? which : 0, out);
 }
 
 /* The cell in the units in use (--units, output.units): its peak bit speed
  * and torque range (in SI the factors are 1, the values unchanged). */
-static void compute_cell(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
+static void compute_cell(worker *w, const cli_axis *x, double xv, const cli_axis *y, double yv, size_t which, cli_cell *out)
 {
-    const cli_units *u = cli_units_in_use();
     compute_cell_si(w, x, xv, y, yv, which, out);
-    out->peak *= u->speed;
-    out->torque_range *= u->torque;
-}
-
-/* A lumped cell's row: the pendulum's columns, then measure, verdict and
- * cycle_breakaways; empty fields where a value has no meaning. */
-static char *format_lumped_cell(double xv, double yv, const cell *c, char *p)
-{
-    char *end = p + ROW_TEXT - 2;
-    double values[5] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
-    p += cli_format_double(p, (size_t)(end - p), xv);
-    *p++ = ',';
-    p += cli_format_double(p, (size_t)(end - p), yv);
-    *p++ = ',';
-    if (c->valid && c->verdict != SS_VERDICT_UNDECIDED)
-        *p++ = c->stick_slip ? '1' : '0';
-    for (int k = 0; k < 5; k++) {
-        *p++ = ',';
-        if (c->valid && isfinite(values[k]))
-            p += cli_format_double(p, (size_t)(end - p), values[k]);
-    }
-    if (c->valid)
-        p += snprintf(p, (size_t)(end - p), ",%s,%s,", c->verdict < 0 ? "window" : "verdict",
-                      c->verdict < 0 ? "" : ss_verdict_name(c->verdict));
-    else
-        p += snprintf(p, (size_t)(end - p), ",,,");
-    if (c->valid && c->verdict == SS_VERDICT_STICK_SLIP)
-        p += snprintf(p, (size_t)(end - p), "%d", c->k);
-    *p++ = '\n';
-    return p;
+    cli_cell_to_units(out);
 }
 
 /* The cell's CSV row at p, built by hand (printf would cost more than the
  * cell); x_text is the x value's text when formatted once (else NULL).
  * Returns the end of the row. */
-static char *format_cell(worker *w, double xv, const char *x_text, size_t x_len, double yv, const cell *c, char *p)
+static char *format_cell(worker *w, double xv, const char *x_text, size_t x_len, double yv, const cli_cell *c, char *p)
 {
     if (map_lumped)
-        return format_lumped_cell(xv, yv, c, p);
+        return cli_cell_format_row((const double[]){xv, yv}, 2, c, 1, p);
     if (x_text) {
         memcpy(p, x_text, 32);
         p += x_len;
@@ -359,7 +211,7 @@ static const char *const field_labels[] = {"stick-slip severity index", "period 
 static const char *const field_labels_field[] = {"stick-slip severity index", "period [s]", "stick fraction",
                                                  "peak bit speed [rpm]", "drive torque range [kft.lbf]"};
 
-static double field_value(const cell *c, int field)
+static double field_value(const cli_cell *c, int field)
 {
     if (!c->valid || (c->open && !c->stick_slip)) /* invalid or undecided */
         return NAN;
@@ -375,25 +227,25 @@ static double field_value(const cell *c, int field)
 /* Exact boundary points of this row (between neighbouring cells in x) and
  * of the columns between the previous row and this one (in y); row and
  * prev_row classify the cells: 1 stick-slip, 0 not, -1 invalid. */
-static int add_boundaries(map_image *img, ss_config *work, const axis *x, const axis *y, long j,
+static int add_boundaries(map_image *img, ss_config *work, const cli_axis *x, const cli_axis *y, long j,
                           const signed char *row, const signed char *prev_row, size_t which)
 {
     ss_error err;
-    double yv = axis_value(y, j), v;
+    double yv = cli_axis_value(y, j), v;
     for (long i = 0; i + 1 < x->n; i++) {
         if (row[i] < 0 || row[i + 1] < 0 || row[i] == row[i + 1])
             continue;
         ss_config_set_number(work, y->key, yv, &err);
-        ss_param_refine(work, x->key, which, axis_value(x, i), axis_value(x, i + 1), row[i], &v);
+        ss_param_refine(work, x->key, which, cli_axis_value(x, i), cli_axis_value(x, i + 1), row[i], &v);
         if (map_image_add_boundary(img, v, yv, j))
             return -1;
     }
     for (long i = 0; prev_row && i < x->n; i++) {
         if (row[i] < 0 || prev_row[i] < 0 || prev_row[i] == row[i])
             continue;
-        double xv = axis_value(x, i);
+        double xv = cli_axis_value(x, i);
         ss_config_set_number(work, x->key, xv, &err);
-        ss_param_refine(work, y->key, which, axis_value(y, j - 1), yv, prev_row[i], &v);
+        ss_param_refine(work, y->key, which, cli_axis_value(y, j - 1), yv, prev_row[i], &v);
         if (map_image_add_boundary(img, xv, v, -1 - i))
             return -1;
     }
@@ -421,7 +273,7 @@ int cli_cmd_map(int argc, char **argv)
 {
     cli_common c;
     memset(&c, 0, sizeof c);
-    axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
+    cli_axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
     double case_no = 1;
     int quiet = 0, have_x = 0, have_y = 0, field = 0, zfixed = 0, page_given = 0, dpi_given = 0;
     double zlo = 0.0, zhi = 0.0;
@@ -438,10 +290,10 @@ int cli_cmd_map(int argc, char **argv)
         if ((strcmp(a, "--x") == 0 || strcmp(a, "--y") == 0) && i + 1 >= argc)
             return cli_fail(CLI_EXIT_INPUT, "option %s needs KEY=LO:HI:N", a);
         if (strcmp(a, "--x") == 0) {
-            st = parse_axis(a, argv[++i], &x);
+            st = cli_parse_axis(a, argv[++i], &x);
             have_x = 1;
         } else if (strcmp(a, "--y") == 0) {
-            st = parse_axis(a, argv[++i], &y);
+            st = cli_parse_axis(a, argv[++i], &y);
             have_y = 1;
         } else if (strcmp(a, "--case") == 0) {
             st = cli_number_option(argc, argv, &i, &case_no);
@@ -550,7 +402,7 @@ int cli_cmd_map(int argc, char **argv)
         workers[t].cy = cy;
     }
     for (long i = 0; !oom && x_text && i < x.n; i++) {
-        x_value[i] = axis_value(&x, i);
+        x_value[i] = cli_axis_value(&x, i);
         x_len[i] = cli_format_double(x_text + (size_t)i * NUMBER_ROOM, NUMBER_ROOM, x_value[i]);
     }
     /* the picture's words, from the config before it goes */
@@ -594,16 +446,16 @@ int cli_cmd_map(int argc, char **argv)
         skip = stop;
         char *q = w->text;
         long ci = c0 % x.n, cj = c0 / x.n; /* the block's first cell; then counted on */
-        double yv = axis_value(&y, cj);
+        double yv = cli_axis_value(&y, cj);
         for (long k = c0; !skip && k < c1; k++) {
-            double xv = x_text ? x_value[ci] : axis_value(&x, ci);
-            cell *cl = &w->cells[k - c0];
+            double xv = x_text ? x_value[ci] : cli_axis_value(&x, ci);
+            cli_cell *cl = &w->cells[k - c0];
             compute_cell(w, &x, xv, &y, yv, which, cl);
             q = format_cell(w, xv, x_text ? x_text + (size_t)ci * NUMBER_ROOM : NULL, x_text ? x_len[ci] : 0, yv, cl,
                             q);
             if (++ci == x.n) {
                 ci = 0;
-                yv = axis_value(&y, ++cj);
+                yv = cli_axis_value(&y, ++cj);
             }
         }
         w->len = (size_t)(q - w->text);
@@ -616,7 +468,7 @@ int cli_cmd_map(int argc, char **argv)
                     stop = 1;
                 }
                 for (long k = c0; !stop && k < c1; k++) {
-                    const cell *cl = &w->cells[k - c0];
+                    const cli_cell *cl = &w->cells[k - c0];
                     invalid += !cl->valid;
                     if (!image)
                         continue;
