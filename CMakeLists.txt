@@ -236,6 +236,8 @@ add_executable(stickslip
   cli/cmd_keys.c
   cli/cmd_map.c
   cli/cells.c
+  cli/cmd_sweep.c
+  cli/checkpoint.c
   cli/map_image.c
   cli/map_labels.c
   cli/format.c

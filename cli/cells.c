@@ -99,6 +99,7 @@ void cli_cell_pendulum(const ss_params *p, size_t which, cli_cell *out)
 {
     ss_error err;
     memset(out, 0, sizeof *out);
+    out->verdict = -1; /* no verdict: the exact cycle */
     ss_system sys = ss_params_system(p, which);
     ss_cycle cy;
     if (ss_cycle_analyse(&sys, 0, &cy, &err))

@@ -261,6 +261,11 @@ def csvs():
         "fit-nan.csv": "t[s],bit_speed[rpm]\n0,0\n1,NaN\n2,0\n",
         "fit-wrong-unit.csv": "t[s],bit_speed[m]\n0,0\n1,10\n2,0\n",
         "fit-two-rows.csv": "t[s],bit_speed[rpm]\n0,0\n1,10\n",
+        # case lists for `sweep --cases` (issue 15)
+        "cases-bad-key.csv": "friction.mu_s,drive.nope\n0.8,60\n",
+        "cases-bad-number.csv": "friction.mu_s,drive.rpm\n0.8,sixty\n",
+        "cases-few-fields.csv": "friction.mu_s,drive.rpm\n0.8\n",
+        "cases-header-only.csv": "friction.mu_s,drive.rpm\n",
     }
 
 
