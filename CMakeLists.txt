@@ -83,6 +83,7 @@ set(STICKSLIP_SOURCES
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c
+  src/sweep/sampling.c
   src/sim/sim.c
   src/chain/chain.c
   src/chain/chain_analysis.c
@@ -237,6 +238,7 @@ add_executable(stickslip
   cli/cmd_map.c
   cli/cells.c
   cli/cmd_sweep.c
+  cli/cmd_ensemble.c
   cli/checkpoint.c
   cli/map_image.c
   cli/map_labels.c

@@ -131,6 +131,7 @@ int cli_cmd_plot(int argc, char **argv); /* cmd_plot.c: figures with PLplot */
 int cli_cmd_drive(int argc, char **argv); /* cmd_drive.c: the top drive's impedance */
 int cli_cmd_fit(int argc, char **argv);   /* cmd_fit.c: the model fitted to a record */
 int cli_cmd_sweep(int argc, char **argv); /* cmd_sweep.c: an N-dimensional grid or a list of cases */
+int cli_cmd_ensemble(int argc, char **argv); /* cmd_ensemble.c: stick-slip under uncertain inputs */
 
 /* Help shared by the subcommands: the common options' lines, and the same
  * without --json (for commands that write CSV). */

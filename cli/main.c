@@ -28,6 +28,7 @@ static const char program_help[] =
     "  plot       figures: Figs. 2-6, the rig's quantities, depth pictures or a CSV of yours\n"
     "  drive      the top drive's impedance and reflection coefficient over frequency\n"
     "  sweep      any number of keys over a grid or a list of cases, one CSV row per case\n"
+    "  ensemble   the probability of stick-slip under uncertain inputs, and their sensitivities\n"
     "  fit        calibrate: config keys fitted to a measured record (least squares)\n"
     "\n"
     "study, params, cycle, critical and simulate take (simulate writes CSV, not --json):\n"
@@ -75,7 +76,7 @@ int main(int argc, char **argv)
     } commands[] = {
         {"study", cli_cmd_study},       {"params", cli_cmd_params},     {"cycle", cli_cmd_cycle},
         {"critical", cli_cmd_critical}, {"simulate", cli_cmd_simulate}, {"keys", cli_cmd_keys},       {"map", cli_cmd_map},
-        {"plot", cli_cmd_plot},         {"drive", cli_cmd_drive}, {"fit", cli_cmd_fit}, {"sweep", cli_cmd_sweep},
+        {"plot", cli_cmd_plot},         {"drive", cli_cmd_drive}, {"fit", cli_cmd_fit}, {"sweep", cli_cmd_sweep}, {"ensemble", cli_cmd_ensemble},
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) {

@@ -73,6 +73,8 @@ add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lum
 add_test(NAME test_control COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_control.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 # stickslip sweep: map's rows, grids, lists, resume (issue 15).
 add_test(NAME test_sweep COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_sweep.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# stickslip ensemble: known answers, sensitivity, threads, resume (issue 15).
+add_test(NAME test_ensemble COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_ensemble.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 # stickslip fit on the README's example (issue 14).
 add_test(NAME test_fit_example COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_fit_example.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_exact)

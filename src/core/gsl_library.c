@@ -56,7 +56,8 @@ static void load_gsl(void)
              TABLE(qrng_sobol, gsl_qrng_type, "gsl_qrng_sobol") &&
              TABLE(qrng_niederreiter_2, gsl_qrng_type, "gsl_qrng_niederreiter_2") &&
              CALL(qrng_alloc, "gsl_qrng_alloc") && CALL(qrng_free, "gsl_qrng_free") &&
-             CALL(qrng_get, "gsl_qrng_get") && CALL(strerror, "gsl_strerror");
+             CALL(qrng_get, "gsl_qrng_get") && CALL(strerror, "gsl_strerror") &&
+             CALL(ugaussian_pinv, "gsl_cdf_ugaussian_Pinv");
     if (!ok) {
         snprintf(gsl_why, sizeof gsl_why, "a GSL without gsl_multifit_nlinear or gsl_qrng (GSL 2.2 or later needed)");
         return;

@@ -9,6 +9,7 @@
 #ifndef STICKSLIP_GSL_LIBRARY_H
 #define STICKSLIP_GSL_LIBRARY_H
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_matrix.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_qrng.h>
@@ -45,6 +46,8 @@ typedef struct ss_gsl_library {
     void (*qrng_free)(gsl_qrng *q);
     int (*qrng_get)(const gsl_qrng *q, double x[]);
     const char *(*strerror)(int gsl_errno);
+    /* the standard normal's quantile (gsl_cdf.h) */
+    double (*ugaussian_pinv)(double p);
 } ss_gsl_library;
 
 /* GSL's calls (loaded once per process); SS_ERR_IO when GSL cannot be
