@@ -240,6 +240,7 @@ add_executable(stickslip
   cli/cmd_sweep.c
   cli/cmd_ensemble.c
   cli/checkpoint.c
+  cli/farm.c
   cli/map_image.c
   cli/map_labels.c
   cli/format.c
@@ -290,6 +291,29 @@ if(NOT STICKSLIP_SANITIZE AND NOT CMAKE_C_FLAGS MATCHES "sanitize")
   target_link_options(stickslip_plot PRIVATE -Wl,--no-undefined) # all it needs is PLplot, libm and libc
 endif()
 add_dependencies(stickslip stickslip_plot) # building the program builds what it draws with
+
+# The MPI module (cli/mpi_module.h): MPI_Init and point-to-point calls,
+# loaded by the program only under mpirun (cli/farm.c), built when an MPI is
+# found (Debian: libopenmpi-dev, scripts/install-deps.sh --mpi). Without it
+# the program is the same and refuses to run under mpirun with several ranks.
+option(STICKSLIP_MPI "Build the MPI module when an MPI is found" ON)
+if(STICKSLIP_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(STICKSLIP_MPI AND MPI_C_FOUND)
+  add_library(stickslip_mpi MODULE cli/mpi_module.c)
+  set_target_properties(stickslip_mpi PROPERTIES OUTPUT_NAME stickslip-mpi PREFIX "" SUFFIX ".so"
+                        C_VISIBILITY_PRESET hidden)
+  target_include_directories(stickslip_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  target_link_libraries(stickslip_mpi PRIVATE MPI::MPI_C)
+  add_dependencies(stickslip stickslip_mpi)
+  install(TARGETS stickslip_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/stickslip)
+  set(STICKSLIP_HAVE_MPI 1)
+  message(STATUS "stickslip: MPI module built (${MPI_C_LIB_NAMES})")
+else()
+  set(STICKSLIP_HAVE_MPI 0)
+  message(STATUS "stickslip: no MPI found: the program runs alone (install libopenmpi-dev for mpirun)")
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

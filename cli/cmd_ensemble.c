@@ -23,6 +23,7 @@
 #include "cells.h"
 #include "checkpoint.h"
 #include "cli.h"
+#include "farm.h"
 
 static const char help[] =
     "usage: stickslip ensemble --vary KEY=DIST [--vary ...] [--samples N] [OPTIONS]\n"
@@ -339,6 +340,66 @@ static int parse_vary(ensemble *e, const char *text)
     return 0;
 }
 
+/* A run: the threads' configs, the output, the next row to take in. */
+typedef struct ensemble_run {
+    ensemble *e;
+    ss_config **work; /* one per thread */
+    cli_checkpoint *out; /* NULL: no sample file */
+    long block, next_row;
+} ensemble_run;
+
+/* Block b's samples, run and written as rows. */
+static size_t sample_rows(void *user, int thread, long b, char *text)
+{
+    const ensemble_run *r = user;
+    const ensemble *e = r->e;
+    ss_config *work = r->work[thread];
+    long c0 = b * r->block, c1 = c0 + r->block < e->n ? c0 + r->block : e->n;
+    char *q = text;
+    for (long i = c0; i < c1; i++) {
+        cli_cell cell;
+        memset(&cell, 0, sizeof cell);
+        ss_error err;
+        int bad = 0;
+        for (int k = 0; !bad && k < e->d; k++)
+            bad = ss_config_set_number(work, e->keys[k], e->x[(size_t)i * (size_t)e->d + (size_t)k], &err) != 0;
+        if (!bad) {
+            cli_cell_compute(work, e->which, &cell);
+            cli_cell_to_units(&cell);
+        }
+        double v[MAX_INPUTS + 1];
+        row_keys(e, i, v);
+        q = cli_cell_format_row(v, e->d + 1, &cell, e->string_model, q);
+    }
+    return (size_t)(q - text);
+}
+
+/* Block b's rows in order: each sample's outcome read back (whoever ran it),
+ * the rows a resumed file lacks to the file. */
+static int emit_samples(void *user, long b, const char *text, size_t len)
+{
+    ensemble_run *r = user;
+    (void)b;
+    const char *end = text + len, *from = NULL;
+    char line[8192];
+    for (const char *row = text; row < end;) {
+        const char *nl = memchr(row, '\n', (size_t)(end - row));
+        size_t n = (size_t)(nl - row);
+        if (n >= sizeof line)
+            return cli_fail(CLI_EXIT_IO, "ensemble: a sample's row of %zu characters", n);
+        memcpy(line, row, n);
+        line[n] = '\0';
+        long index = strtol(line, NULL, 10);
+        if (index >= r->next_row) {
+            if (!from)
+                from = row;
+            row_is_sample(r->e, index, line);
+        }
+        row = nl + 1;
+    }
+    return from && r->out ? cli_checkpoint_write(r->out, from, (size_t)(end - from)) : 0;
+}
+
 static void ensemble_free(ensemble *e)
 {
     free(e->x);
@@ -436,13 +497,14 @@ int cli_cmd_ensemble(int argc, char **argv)
         h += sprintf(h, "%s,", e.keys[k]);
     snprintf(h, sizeof header - (size_t)(h - header), "%s", cli_cell_header(e.string_model, fields, sizeof fields));
     cli_checkpoint out = {0};
-    int done = 0, writing = c.output != NULL;
+    int worker = cli_farm_rank() != 0;
+    int done = 0, writing = c.output != NULL && !worker;
     if (writing && (st = cli_checkpoint_open(&out, c.output, header, resume_run, e.n, row_is_sample, &e, &done))) {
         ensemble_free(&e);
         ss_config_free(&base);
         return st;
     }
-    if (!writing && resume_run) {
+    if (!c.output && resume_run) {
         ensemble_free(&e);
         ss_config_free(&base);
         return cli_fail(CLI_EXIT_INPUT, "--resume needs -o FILE (the samples' checkpoint)");
@@ -471,69 +533,36 @@ int cli_cmd_ensemble(int argc, char **argv)
 #ifdef _OPENMP
     threads = omp_get_max_threads();
 #endif
-    long first = done ? e.n : out.rows, block = e.string_model ? 1 : 256;
-    long blocks = (e.n - first + block - 1) / block;
-    ss_config **work = calloc((size_t)threads, sizeof *work);
-    char **text = calloc((size_t)threads, sizeof *text);
-    size_t room = (size_t)block * ((size_t)(e.d + 1) * 32 + CLI_CELL_ROW_TEXT);
-    int oom = !work || !text, stop = 0, shown = -1, show = !quiet && isatty(2);
+    ensemble_run run;
+    memset(&run, 0, sizeof run);
+    run.e = &e;
+    run.out = writing ? &out : NULL;
+    run.block = e.string_model ? 1 : 256;
+    long first = done ? e.n : out.rows;
+    run.next_row = first;
+    run.work = calloc((size_t)threads, sizeof *run.work);
+    int oom = !run.work;
     for (int t = 0; !oom && t < threads; t++)
-        oom = !(work[t] = ss_config_copy(base)) || !(text[t] = malloc(room));
-    long finished = first;
-    if (!oom) {
-#pragma omp parallel for ordered schedule(dynamic, 1)
-        for (long b = 0; b < blocks; b++) {
-            int t = 0;
-#ifdef _OPENMP
-            t = omp_get_thread_num();
-#endif
-            long c0 = first + b * block, c1 = c0 + block < e.n ? c0 + block : e.n;
-            char *q = text[t];
-            for (long i = c0; i < c1; i++) {
-                cli_cell cell;
-                memset(&cell, 0, sizeof cell);
-                ss_error cerr;
-                int bad = 0;
-                for (int k = 0; !bad && k < e.d; k++)
-                    bad = ss_config_set_number(work[t], e.keys[k], e.x[(size_t)i * (size_t)e.d + (size_t)k], &cerr);
-                if (!bad)
-                    cli_cell_compute(work[t], e.which, &cell);
-                keep(&e, i, &cell); /* SI: the statistics' */
-                cli_cell_to_units(&cell);
-                double v[MAX_INPUTS + 1];
-                row_keys(&e, i, v);
-                if (writing)
-                    q = cli_cell_format_row(v, e.d + 1, &cell, e.string_model, q);
-            }
-#pragma omp ordered
-            {
-                if (!stop) {
-                    if (writing && cli_checkpoint_write(&out, text[t], (size_t)(q - text[t]))) {
-#pragma omp atomic write
-                        stop = 1;
-                    }
-                    finished = c1;
-                    int percent = (int)(100 * finished / e.n);
-                    if (show && percent != shown) {
-                        shown = percent;
-                        cli_progress("ensemble", finished, e.n);
-                    }
-                }
-            }
-        }
-    }
-    for (int t = 0; work && text && t < threads; t++) {
-        ss_config_free(&work[t]);
-        free(text[t]);
-    }
-    free(work);
-    free(text);
+        oom = !(run.work[t] = ss_config_copy(base));
+    long n_blocks = (e.n + run.block - 1) / run.block;
+    cli_farm farm = {done ? n_blocks : first / run.block, n_blocks,
+                     (size_t)run.block * ((size_t)(e.d + 1) * 32 + CLI_CELL_ROW_TEXT), sample_rows, emit_samples, &run,
+                     !quiet && !worker && isatty(2) ? "ensemble" : NULL};
+    if (!oom)
+        st = cli_farm_run(&farm);
+    for (int t = 0; run.work && t < threads; t++)
+        ss_config_free(&run.work[t]);
+    free(run.work);
     ss_config_free(&base);
-    if (oom || stop) {
+    if (worker) {
+        ensemble_free(&e);
+        return oom ? CLI_EXIT_IO : 0;
+    }
+    if (oom || st) {
         if (writing)
             cli_checkpoint_close(&out);
         ensemble_free(&e);
-        return oom ? cli_fail(CLI_EXIT_IO, "ensemble: out of memory") : CLI_EXIT_IO;
+        return oom ? cli_fail(CLI_EXIT_IO, "ensemble: out of memory") : st;
     }
     if (writing && !done && (st = cli_checkpoint_commit(&out))) {
         ensemble_free(&e);

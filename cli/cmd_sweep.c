@@ -20,6 +20,7 @@
 #include "cells.h"
 #include "checkpoint.h"
 #include "cli.h"
+#include "farm.h"
 
 static const char help[] =
     "usage: stickslip sweep (--param KEY=LO:HI:N ... | --cases FILE.csv) [OPTIONS]\n"
@@ -163,9 +164,23 @@ static int read_cases(const char *path, sweep *s)
     return st;
 }
 
-/* One block's rows into text: the cases [c0, c1). */
-static size_t block_text(const sweep *s, ss_config *work, long c0, long c1, char *text, long *invalid)
+/* A run of the sweep: the threads' configs, the output, what it has done. */
+typedef struct sweep_run {
+    const sweep *s;
+    ss_config **work; /* one per thread */
+    cli_checkpoint *out;
+    long block;       /* cases per block */
+    long skip_rows;   /* rows of the first block that a resumed file holds already */
+    long first_row, invalid;
+} sweep_run;
+
+/* Block b's rows into text: the cases [b block, (b + 1) block). */
+static size_t block_text(void *user, int thread, long b, char *text)
 {
+    const sweep_run *r = user;
+    const sweep *s = r->s;
+    ss_config *work = r->work[thread];
+    long c0 = b * r->block, c1 = c0 + r->block < s->n_cases ? c0 + r->block : s->n_cases;
     char *q = text;
     double v[MAX_KEYS];
     for (long i = c0; i < c1; i++) {
@@ -180,10 +195,38 @@ static size_t block_text(const sweep *s, ss_config *work, long c0, long c1, char
             cli_cell_compute(work, s->which, &c);
             cli_cell_to_units(&c);
         }
-        *invalid += !c.valid;
         q = cli_cell_format_row(v, s->n_keys, &c, s->string_model, q);
     }
     return (size_t)(q - text);
+}
+
+/* A row is a refused case's when every field after the keys is empty. */
+static int row_invalid(const char *row, const char *end, int n_keys)
+{
+    for (int k = 0; k < n_keys && row < end; row++)
+        k += *row == ',';
+    for (; row < end && *row != '\n'; row++)
+        if (*row != ',')
+            return 0;
+    return 1;
+}
+
+/* Block b's text, in order: the rows a resumed file lacks, to the output. */
+static int emit_rows(void *user, long b, const char *text, size_t len)
+{
+    sweep_run *r = user;
+    (void)b;
+    const char *p = text, *end = text + len;
+    if (r->skip_rows) {
+        for (; r->skip_rows && p < end; r->skip_rows--)
+            p = (const char *)memchr(p, '\n', (size_t)(end - p)) + 1;
+    }
+    for (const char *row = p; row < end;) {
+        const char *nl = memchr(row, '\n', (size_t)(end - row));
+        r->invalid += row_invalid(row, nl, r->s->n_keys);
+        row = nl + 1;
+    }
+    return cli_checkpoint_write(r->out, p, (size_t)(end - p));
 }
 
 typedef struct resume_check {
@@ -286,11 +329,13 @@ int cli_cmd_sweep(int argc, char **argv)
     for (int k = 0; k < s.n_keys; k++)
         h += sprintf(h, "%s,", s.keys[k]);
     snprintf(h, sizeof header - (size_t)(h - header), "%s", cli_cell_header(s.string_model, fields, sizeof fields));
+    int worker = cli_farm_rank() != 0;
     cli_checkpoint out;
+    memset(&out, 0, sizeof out);
     resume_check rc = {&s};
     int done = 0;
-    if ((st = cli_checkpoint_open(&out, c.output, header, resume_run, s.n_cases, row_is_case, &rc, &done)) ||
-        done) {
+    if (!worker &&
+        ((st = cli_checkpoint_open(&out, c.output, header, resume_run, s.n_cases, row_is_case, &rc, &done)) || done)) {
         if (done && !quiet)
             fprintf(stderr, "stickslip: sweep: %s is complete (nothing to resume)\n", c.output);
         free(s.list);
@@ -301,65 +346,36 @@ int cli_cmd_sweep(int argc, char **argv)
 #ifdef _OPENMP
     threads = omp_get_max_threads();
 #endif
-    long block = s.string_model ? 1 : PENDULUM_BLOCK, first = out.rows;
-    long blocks = (s.n_cases - first + block - 1) / block;
-    ss_config **work = calloc((size_t)threads, sizeof *work);
-    char **text = calloc((size_t)threads, sizeof *text);
-    size_t room = (size_t)block * ((size_t)s.n_keys * 32 + CLI_CELL_ROW_TEXT);
-    int oom = !work || !text;
+    sweep_run run;
+    memset(&run, 0, sizeof run);
+    run.s = &s;
+    run.out = &out;
+    run.block = s.string_model ? 1 : PENDULUM_BLOCK;
+    run.skip_rows = out.rows % run.block;
+    run.first_row = out.rows;
+    run.work = calloc((size_t)threads, sizeof *run.work);
+    int oom = !run.work;
     for (int t = 0; !oom && t < threads; t++)
-        oom = !(work[t] = ss_config_copy(base)) || !(text[t] = malloc(room));
-    long invalid = 0, finished = first;
-    int stop = 0, shown = -1, show = !quiet && isatty(2);
-    if (!oom) {
-#pragma omp parallel for ordered schedule(dynamic, 1)
-        for (long b = 0; b < blocks; b++) {
-            int t = 0;
-#ifdef _OPENMP
-            t = omp_get_thread_num();
-#endif
-            long c0 = first + b * block, c1 = c0 + block < s.n_cases ? c0 + block : s.n_cases, bad = 0;
-            int skip;
-#pragma omp atomic read
-            skip = stop;
-            size_t len = skip ? 0 : block_text(&s, work[t], c0, c1, text[t], &bad);
-#pragma omp ordered
-            {
-                if (!stop) {
-                    if (cli_checkpoint_write(&out, text[t], len)) {
-#pragma omp atomic write
-                        stop = 1;
-                    }
-                    invalid += bad;
-                    finished = c1;
-                    int percent = (int)(100 * finished / s.n_cases);
-                    if (show && percent != shown) {
-                        shown = percent;
-                        cli_progress("sweep", finished, s.n_cases);
-                    }
-                }
-            }
-        }
-    }
-    for (int t = 0; work && text && t < threads; t++) {
-        ss_config_free(&work[t]);
-        free(text[t]);
-    }
-    free(work);
-    free(text);
+        oom = !(run.work[t] = ss_config_copy(base));
+    cli_farm farm = {out.rows / run.block, (s.n_cases + run.block - 1) / run.block,
+                     (size_t)run.block * ((size_t)s.n_keys * 32 + CLI_CELL_ROW_TEXT), block_text, emit_rows, &run,
+                     !quiet && !worker && isatty(2) ? "sweep" : NULL};
+    if (!oom)
+        st = cli_farm_run(&farm);
+    for (int t = 0; run.work && t < threads; t++)
+        ss_config_free(&run.work[t]);
+    free(run.work);
     free(s.list);
     ss_config_free(&base);
-    if (oom) {
+    if (worker)
+        return oom ? CLI_EXIT_IO : 0;
+    if (oom || st) {
         cli_checkpoint_close(&out);
-        return cli_fail(CLI_EXIT_IO, "sweep: out of memory");
-    }
-    if (stop) {
-        cli_checkpoint_close(&out);
-        return CLI_EXIT_IO;
+        return oom ? cli_fail(CLI_EXIT_IO, "sweep: out of memory") : st;
     }
     st = cli_checkpoint_commit(&out);
-    if (!st && invalid)
-        fprintf(stderr, "stickslip: sweep: %ld of %ld cases have invalid parameters (empty fields)\n", invalid,
-                s.n_cases - first);
+    if (!st && run.invalid)
+        fprintf(stderr, "stickslip: sweep: %ld of %ld cases have invalid parameters (empty fields)\n", run.invalid,
+                s.n_cases - run.first_row);
     return st;
 }

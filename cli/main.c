@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "farm.h"
 #include "plot_module.h"
 
 static const char program_help[] =
@@ -80,9 +81,22 @@ int main(int argc, char **argv)
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) {
+            /* under mpirun (several ranks): sweep and ensemble share their
+             * cases out (cli/farm.c); any other command runs on rank 0 alone */
+            int st = cli_farm_start();
+            if (st)
+                return st;
+            int farmed = strcmp(argv[1], "sweep") == 0 || strcmp(argv[1], "ensemble") == 0;
+            if (cli_farm_rank() != 0 && !farmed) {
+                cli_farm_end();
+                return 0;
+            }
             if (will_draw(argv[1], argc - 1, argv + 1) && cli_plot_module_require())
-                return CLI_EXIT_IO;
-            return cli_flush_warnings(commands[i].run(argc - 1, argv + 1));
+                st = CLI_EXIT_IO;
+            else
+                st = cli_flush_warnings(commands[i].run(argc - 1, argv + 1));
+            cli_farm_end();
+            return st;
         }
     return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys, "
                                     "plot, map, drive (see stickslip --help)",
