@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -172,6 +173,55 @@ char *cli_cell_format_row(const double *keys, int n_keys, const cli_cell *c, int
     }
     *p++ = '\n';
     return p;
+}
+
+/* A field's number, NAN when it is empty. */
+static double field_number(const char *f)
+{
+    return *f && *f != ',' && *f != '\n' ? strtod(f, NULL) : NAN;
+}
+
+int cli_cell_parse_row(const char *row, int n_keys, int string_model, cli_cell *c)
+{
+    memset(c, 0, sizeof *c);
+    c->verdict = -1;
+    const char *f[9] = {0};
+    const char *p = row;
+    for (int k = 0; k < n_keys && p; k++) {
+        p = strchr(p, ',');
+        p = p ? p + 1 : NULL;
+    }
+    int want = string_model ? 9 : 6;
+    for (int k = 0; k < want && p; k++) {
+        f[k] = p;
+        const char *comma = strchr(p, ',');
+        p = comma ? comma + 1 : NULL;
+    }
+    if (!f[want - 1])
+        return -1;
+    c->stick_slip = f[0][0] == '1';
+    c->period = field_number(f[1]);
+    c->stick_fraction = field_number(f[2]);
+    c->peak = field_number(f[3]);
+    c->torque_range = field_number(f[4]);
+    c->ssi = field_number(f[5]);
+    if (!string_model) {
+        c->valid = f[0][0] == '0' || f[0][0] == '1';
+        c->steady = c->valid && !c->stick_slip;
+        return 0;
+    }
+    c->valid = f[6][0] && f[6][0] != ',';
+    if (c->valid && strncmp(f[6], "verdict,", 8) == 0) {
+        for (int v = SS_VERDICT_UNDECIDED; v <= SS_VERDICT_IRREGULAR; v++) {
+            const char *name = ss_verdict_name(v);
+            size_t len = strlen(name);
+            if (strncmp(f[7], name, len) == 0 && f[7][len] == ',')
+                c->verdict = v;
+        }
+        c->open = c->verdict == SS_VERDICT_UNDECIDED || c->verdict == SS_VERDICT_IRREGULAR;
+        c->k = (int)strtol(f[8], NULL, 10);
+    }
+    return 0;
 }
 
 const char *cli_cell_header(int string_model, char *buf, size_t size)

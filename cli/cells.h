@@ -51,6 +51,10 @@ void cli_cell_to_units(cli_cell *c);
  * (cli_cell_to_units: in the units in use); the row's end (after its '\n').
  * p needs n_keys * 32 + CLI_CELL_ROW_TEXT bytes. */
 char *cli_cell_format_row(const double *keys, int n_keys, const cli_cell *c, int string_model, char *p);
+/* A row cli_cell_format_row wrote, read back (its keys skipped): 0, or -1
+ * when it is not such a row. The numbers are the row's (as written: the
+ * peak and torque range in the units they were written in). */
+int cli_cell_parse_row(const char *row, int n_keys, int string_model, cli_cell *c);
 /* The header's field names after the keys (no newline). */
 const char *cli_cell_header(int string_model, char *buf, size_t size);
 

@@ -96,24 +96,9 @@ static int row_is_sample(void *user, long r, const char *line)
     size_t n = (size_t)(p - want);
     if (strncmp(line, want, n) != 0)
         return 0;
-    /* stick_slip, period_s, stick_fraction, peak, torque_range, ssi[, measure, verdict, k] */
-    const char *f[9] = {0};
-    const char *q = line + n;
-    for (int k = 0; k < 9 && q; k++) {
-        f[k] = q;
-        q = strchr(q, ',');
-        if (q)
-            q++;
-    }
     cli_cell c;
-    memset(&c, 0, sizeof c);
-    c.verdict = -1;
-    c.valid = f[5] && (f[0][0] != ',' || f[5][0] != ',' || (f[7] && f[7][0] && f[7][0] != ','));
-    if (f[7] && strncmp(f[7], "undecided", 9) == 0)
-        c.verdict = SS_VERDICT_UNDECIDED;
-    c.stick_slip = f[0][0] == '1';
-    c.period = f[1][0] && f[1][0] != ',' ? strtod(f[1], NULL) : NAN;
-    c.ssi = f[5] && f[5][0] && f[5][0] != ',' && f[5][0] != '\n' ? strtod(f[5], NULL) : NAN;
+    if (cli_cell_parse_row(line, e->d + 1, e->string_model, &c))
+        return 0;
     keep(e, r, &c);
     return 1;
 }
@@ -376,9 +361,10 @@ static size_t sample_rows(void *user, int thread, long b, char *text)
 
 /* Block b's rows in order: each sample's outcome read back (whoever ran it),
  * the rows a resumed file lacks to the file. */
-static int emit_samples(void *user, long b, const char *text, size_t len)
+static int emit_samples(void *user, int thread, long b, const char *text, size_t len)
 {
     ensemble_run *r = user;
+    (void)thread;
     (void)b;
     const char *end = text + len, *from = NULL;
     char line[8192];

@@ -25,6 +25,7 @@
 #endif
 
 #include "cli.h"
+#include "farm.h"
 #include "map_image.h"
 #include "cells.h"
 #include "map_labels.h"
@@ -269,6 +270,93 @@ static void buffers_free(worker *workers, int threads, char *x_text, size_t *x_l
     free(prev_cls);
 }
 
+/* A map's run over the farm (cli/farm.c): what the blocks and their writer share. */
+typedef struct map_run {
+    const cli_axis *x, *y;
+    size_t which;
+    worker *workers;
+    const char *x_text;
+    const size_t *x_len;
+    const double *x_value;
+    long block, total;
+    FILE *fp;       /* rank 0's output, NULL on a worker rank */
+    map_image *img; /* NULL: no picture */
+    signed char *row_cls, *prev_cls;
+    int field;
+    long invalid;
+    int oom, write_errno;
+} map_run;
+
+/* Block b's cells and their rows, by the thread's worker. */
+static size_t map_block(void *user, int thread, long b, char *text)
+{
+    const map_run *r = user;
+    worker *w = &r->workers[thread];
+    const cli_axis *x = r->x, *y = r->y;
+    long c0 = b * r->block, c1 = c0 + r->block < r->total ? c0 + r->block : r->total;
+    char *q = text;
+    long ci = c0 % x->n, cj = c0 / x->n; /* the block's first cell; then counted on */
+    double yv = cli_axis_value(y, cj);
+    for (long k = c0; k < c1; k++) {
+        double xv = r->x_text ? r->x_value[ci] : cli_axis_value(x, ci);
+        cli_cell *cl = &w->cells[k - c0];
+        compute_cell(w, x, xv, y, yv, r->which, cl);
+        q = format_cell(w, xv, r->x_text ? r->x_text + (size_t)ci * NUMBER_ROOM : NULL, r->x_text ? r->x_len[ci] : 0,
+                        yv, cl, q);
+        if (++ci == x->n) {
+            ci = 0;
+            yv = cli_axis_value(y, ++cj);
+        }
+    }
+    return (size_t)(q - text);
+}
+
+/* Block b's rows in order: written, and the picture's cells and boundary
+ * (its cells the thread's, or read back from the rows another rank sent). */
+static int map_emit(void *user, int thread, long b, const char *text, size_t len)
+{
+    map_run *r = user;
+    const cli_axis *x = r->x;
+    if (fwrite(text, 1, len, r->fp) != len || ferror(r->fp)) {
+        r->write_errno = errno;
+        return CLI_EXIT_IO;
+    }
+    long c0 = b * r->block, c1 = c0 + r->block < r->total ? c0 + r->block : r->total;
+    const char *row = text;
+    worker *w = &r->workers[thread >= 0 ? thread : 0];
+    for (long k = c0; k < c1; k++) {
+        cli_cell parsed;
+        const cli_cell *cl = &w->cells[k - c0];
+        if (thread < 0) {
+            cli_cell_parse_row(row, 2, map_lumped, &parsed);
+            cl = &parsed;
+            row = strchr(row, '\n') + 1;
+        }
+        r->invalid += !cl->valid;
+        if (!r->img)
+            continue;
+        long i = k % x->n, j = k / x->n;
+        map_image_set(r->img, i, j, field_value(cl, r->field));
+        map_image_mark(r->img, i, j,
+                       !cl->valid || !cl->open ? MAP_MARK_NONE
+                       : cl->stick_slip        ? MAP_MARK_IRREGULAR
+                                               : MAP_MARK_UNDECIDED);
+        /* no boundary next to an undecided or irregular cell */
+        r->row_cls[i] = cl->valid && !cl->open ? (signed char)cl->stick_slip : -1;
+        if (i + 1 < x->n)
+            continue;
+        /* the row is complete: its boundary points */
+        if (add_boundaries(r->img, w->work, x, r->y, j, r->row_cls, j > 0 ? r->prev_cls : NULL, r->which)) {
+            r->oom = 1;
+            return CLI_EXIT_IO;
+        }
+        signed char *swap = r->prev_cls;
+        r->prev_cls = r->row_cls;
+        r->row_cls = swap;
+    }
+    return 0;
+}
+
 int cli_cmd_map(int argc, char **argv)
 {
     cli_common c;
@@ -415,98 +503,44 @@ int cli_cmd_map(int argc, char **argv)
     }
     ss_config_free(&base);
     cli_output out;
-    if (!oom && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
+    memset(&out, 0, sizeof out);
+    int is_worker = cli_farm_rank() != 0;
+    if (is_worker && image)
+        image = NULL; /* rank 0 draws */
+    if (!oom && !is_worker && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
         oom = -1;
     if (oom) {
         buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
         map_image_free(&img);
         return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
-    int show = !quiet && isatty(2);
+    int show = !quiet && isatty(2) && !is_worker;
     map_lumped = p.string_model != SS_STRING_PENDULUM;
     map_distributed = p.string_model == SS_STRING_DISTRIBUTED;
     int map_windowed = map_lumped && ss_config_chain_windowed(workers[0].work);
     const cli_units *u = cli_units_in_use();
-    fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_%s,torque_range_%s,ssi%s\n", x.key,
-            y.key, u->speed_suffix, u->torque_suffix, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
-    long invalid = 0, done = 0;
-    int stop = 0; /* 1: a write failed or the image ran out of memory */
-    int write_errno = 0;
-    int shown = -1;
-#pragma omp parallel for ordered schedule(dynamic, 1)
-    for (long b = 0; b < blocks; b++) {
-        int t = 0;
-#ifdef _OPENMP
-        t = omp_get_thread_num();
-#endif
-        worker *w = &workers[t];
-        long c0 = b * block, c1 = c0 + block < total ? c0 + block : total;
-        int skip;
-#pragma omp atomic read
-        skip = stop;
-        char *q = w->text;
-        long ci = c0 % x.n, cj = c0 / x.n; /* the block's first cell; then counted on */
-        double yv = cli_axis_value(&y, cj);
-        for (long k = c0; !skip && k < c1; k++) {
-            double xv = x_text ? x_value[ci] : cli_axis_value(&x, ci);
-            cli_cell *cl = &w->cells[k - c0];
-            compute_cell(w, &x, xv, &y, yv, which, cl);
-            q = format_cell(w, xv, x_text ? x_text + (size_t)ci * NUMBER_ROOM : NULL, x_text ? x_len[ci] : 0, yv, cl,
-                            q);
-            if (++ci == x.n) {
-                ci = 0;
-                yv = cli_axis_value(&y, ++cj);
-            }
-        }
-        w->len = (size_t)(q - w->text);
-#pragma omp ordered
-        {
-            if (!stop) {
-                if (fwrite(w->text, 1, w->len, out.fp) != w->len || ferror(out.fp)) {
-                    write_errno = errno; /* errno is the writing thread's own */
-#pragma omp atomic write
-                    stop = 1;
-                }
-                for (long k = c0; !stop && k < c1; k++) {
-                    const cli_cell *cl = &w->cells[k - c0];
-                    invalid += !cl->valid;
-                    if (!image)
-                        continue;
-                    long i = k % x.n, j = k / x.n;
-                    map_image_set(&img, i, j, field_value(cl, field));
-                    map_image_mark(&img, i, j,
-                                   !cl->valid || !cl->open ? MAP_MARK_NONE
-                                   : cl->stick_slip        ? MAP_MARK_IRREGULAR
-                                                           : MAP_MARK_UNDECIDED);
-                    /* no boundary next to an undecided or irregular cell */
-                    row_cls[i] = cl->valid && !cl->open ? (signed char)cl->stick_slip : -1;
-                    if (i + 1 < x.n)
-                        continue;
-                    /* the row is complete: its boundary points */
-                    if (add_boundaries(&img, w->work, &x, &y, j, row_cls, j > 0 ? prev_cls : NULL, which)) {
-                        oom = 1;
-#pragma omp atomic write
-                        stop = 1;
-                    }
-                    signed char *swap = prev_cls;
-                    prev_cls = row_cls;
-                    row_cls = swap;
-                }
-                done += c1 - c0;
-                int percent = (int)(100 * done / total);
-                if (show && percent != shown) {
-                    shown = percent;
-                    cli_progress("map", done, total);
-                }
-            }
-        }
+    if (!is_worker)
+        fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_%s,torque_range_%s,ssi%s\n", x.key,
+                y.key, u->speed_suffix, u->torque_suffix, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
+    map_run run = {&x, &y, which, workers, x_text, x_len, x_value, block, total, is_worker ? NULL : out.fp,
+                   image ? &img : NULL, row_cls, prev_cls, field, 0, 0, 0};
+    cli_farm farm = {0, blocks, (size_t)block * ROW_TEXT, map_block, map_emit, &run, show ? "map" : NULL};
+    st = cli_farm_run(&farm);
+    long invalid = run.invalid;
+    int write_errno = run.write_errno;
+    oom |= run.oom;
+    if (is_worker) {
+        buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
+        map_image_free(&img);
+        return 0;
     }
     buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
-    if (oom) {
+    if (oom || (st && !write_errno)) {
         cli_output_abort(&out);
         map_image_free(&img);
-        return cli_fail(CLI_EXIT_IO, "map: out of memory");
+        return oom ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
+    st = 0; /* a failed write is reported by the commit below */
     if (image) {
         /* The picture first: if it cannot be drawn, the CSV is not kept either. */
         const char *const *labels = cli_units_in_use()->field ? field_labels_field : field_labels;

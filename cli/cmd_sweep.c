@@ -212,9 +212,10 @@ static int row_invalid(const char *row, const char *end, int n_keys)
 }
 
 /* Block b's text, in order: the rows a resumed file lacks, to the output. */
-static int emit_rows(void *user, long b, const char *text, size_t len)
+static int emit_rows(void *user, int thread, long b, const char *text, size_t len)
 {
     sweep_run *r = user;
+    (void)thread;
     (void)b;
     const char *p = text, *end = text + len;
     if (r->skip_rows) {

@@ -143,6 +143,16 @@ static int threads_here(void)
 #endif
 }
 
+/* The progress bar, redrawn when its percentage changes. */
+static void progress(const cli_farm *f, long done, long total, int *shown)
+{
+    int percent = (int)(100 * done / total);
+    if (f->label && percent != *shown) {
+        *shown = percent;
+        cli_progress(f->label, done, total);
+    }
+}
+
 /* One process: threads take blocks; the text goes out in block order. */
 static int run_local(const cli_farm *f)
 {
@@ -152,7 +162,7 @@ static int run_local(const cli_farm *f)
     for (int t = 0; !st && t < threads; t++)
         if (!(text[t] = malloc(f->block_room)))
             st = cli_fail(CLI_EXIT_IO, "out of memory");
-    int stop = st;
+    int stop = st, shown = -1;
     long total = f->n_blocks - f->first_block;
 #pragma omp parallel for ordered schedule(dynamic, 1)
     for (long b = f->first_block; b < f->n_blocks; b++) {
@@ -167,13 +177,12 @@ static int run_local(const cli_farm *f)
 #pragma omp ordered
         {
             if (!stop) {
-                int e = f->emit(f->user, b, text[t], len);
+                int e = f->emit(f->user, t, b, text[t], len);
                 if (e) {
 #pragma omp atomic write
                     stop = e;
                 }
-                if (f->label)
-                    cli_progress(f->label, b - f->first_block + 1, total);
+                progress(f, b - f->first_block + 1, total, &shown);
             }
         }
     }
@@ -237,7 +246,7 @@ static int run_master(const cli_farm *f)
     size_t *pending_len = calloc((size_t)(n > 0 ? n : 1), sizeof *pending_len);
     if (!pending || !pending_len)
         mpi->abort(CLI_EXIT_IO);
-    int active = size - 1, st = 0;
+    int active = size - 1, st = 0, shown = -1;
     long total = n - f->first_block;
     while (active > 0) {
         int src, tag;
@@ -267,12 +276,12 @@ static int run_master(const cli_farm *f)
             threads = (int32_t)head[1]; /* a chunk as big as the last */
             while (next_emit < n && pending[next_emit]) {
                 if (!st)
-                    st = f->emit(f->user, next_emit, pending[next_emit], pending_len[next_emit]);
+                    st = f->emit(f->user, -1, next_emit, pending[next_emit], pending_len[next_emit]);
                 free(pending[next_emit]);
                 pending[next_emit] = NULL;
                 next_emit++;
-                if (f->label && !st)
-                    cli_progress(f->label, next_emit - f->first_block, total);
+                if (!st)
+                    progress(f, next_emit - f->first_block, total, &shown);
             }
         }
         free(buf);

@@ -21,9 +21,11 @@ typedef struct cli_farm {
     size_t block_room;          /* bytes a block's text may take */
     /* block b's text into text (block_room bytes); its length */
     size_t (*compute)(void *user, int thread, long b, char *text);
-    /* in block order, in the single process or on rank 0; non-zero stops
-     * the farm (an error already reported: its exit status) */
-    int (*emit)(void *user, long b, const char *text, size_t len);
+    /* in block order, in the single process or on rank 0; thread: the one
+     * whose compute made the text (its state is still the block's), -1 when
+     * another rank made it; non-zero stops the farm (an error already
+     * reported: its exit status) */
+    int (*emit)(void *user, int thread, long b, const char *text, size_t len);
     void *user;
     const char *label; /* the progress bar's, or NULL: none */
 } cli_farm;
