@@ -48,6 +48,7 @@ set(STICKSLIP_SOURCES
   src/laws/damping_viscous_bit.c
   src/laws/friction_coulomb.c
   src/laws/friction_exponential.c
+  src/laws/friction_lugre.c
   src/laws/friction_registry.c
   src/model/string_model.c
   src/model/string_table.c

@@ -102,6 +102,11 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         if (ss_friction_law_of(&ch->friction)->speed_dependent)
             printf(", stribeck speed %.5g %s", cli_units_value(u, CLI_Q_SPEED, ch->friction.stribeck_speed),
                    cli_units_label(u, CLI_Q_SPEED));
+        if (ss_friction_law_of(&ch->friction) == &ss_friction_lugre) /* SI: these keys have no field units */
+            printf(", exponent %.5g\n  lugre                  sigma_0 %.6g N m/rad, sigma_1 %.6g N m s/rad, sigma_2 %.6g "
+                   "N m s/rad, stuck below %.5g rad/s",
+                   ch->friction.stribeck_exponent, ch->friction.bristle_stiffness, ch->friction.bristle_damping,
+                   ch->friction.viscous, ch->friction.stick_speed);
         printf("\n  natural frequencies    ");
         for (size_t i = 0; i < nw; i++)
             printf("%s%.5g", i ? ", " : "", cli_units_value(u, CLI_Q_SPEED, w[i]));

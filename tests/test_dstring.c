@@ -437,7 +437,7 @@ static void test_law_path(void)
     for (int c = 0; c < 300; c++) {
         double Z = logu(&r, 50.0, 3000.0), J = logu(&r, 0.5, 500.0), F = Z * logu(&r, 0.05, 5.0);
         double h = (c % 2) ? 10.0 * J / Z : logu(&r, 1e-4, 1e-2); /* odd cases: long enough to stop in */
-        ss_friction law = {&ss_friction_exponential, F, F, logu(&r, 0.1, 10.0)};
+        ss_friction law = {.law = &ss_friction_exponential, .static_torque = F, .kinetic_torque = F, .stribeck_speed = logu(&r, 0.1, 10.0)};
         ss_bit_node closed = {J, Z, F, F, h, NULL}, numeric = {J, Z, F, F, h, &law};
         double w0 = logu(&r, 0.01, 10.0);
         double a0 = (c % 2) ? 0.5 * F : F + Z * w0 * (2.0 * u01(&r) - 0.5), a1 = a0 * (1.0 + 0.3 * (u01(&r) - 0.5));

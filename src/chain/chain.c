@@ -162,7 +162,38 @@ int ss_chain_check(const ss_chain *c, ss_error *err)
         return ss_error_set(err, SS_ERR_INPUT, "friction.static_torque",
                             "static torque %g N m is below the kinetic torque %g N m: must be >= it",
                             f->static_torque, f->kinetic_torque);
-    if (ss_friction_law_of(f)->speed_dependent)
-        return check_number(f->stribeck_speed, "friction.stribeck_speed", 1, err);
+    if (ss_friction_law_of(f)->speed_dependent) {
+        st = check_number(f->stribeck_speed, "friction.stribeck_speed", 1, err);
+        if (st)
+            return st;
+    }
+    if (ss_friction_states(f) > SS_FRICTION_MAX_STATES)
+        return ss_error_set(err, SS_ERR_INPUT, "friction.law", "friction.law = %s: %zu internal states, at most %d",
+                            ss_friction_law_of(f)->name, ss_friction_states(f), SS_FRICTION_MAX_STATES);
+    if (ss_friction_law_of(f) == &ss_friction_lugre) {
+        /* g(w) >= T_K divides z' (friction_lugre.c) */
+        if (!(f->kinetic_torque > 0.0))
+            return ss_error_set(err, SS_ERR_INPUT, "friction.kinetic_torque",
+                                "friction.kinetic_torque = %g N m: friction.law = lugre needs T_K > 0", f->kinetic_torque);
+        if (!st)
+            st = check_number(f->bristle_stiffness, "friction.lugre_stiffness", 1, err);
+        if (!st)
+            st = check_number(f->bristle_damping, "friction.lugre_damping", 0, err);
+        if (!st)
+            st = check_number(f->viscous, "friction.lugre_viscous", 0, err);
+        if (!st)
+            st = check_number(f->stribeck_exponent, "friction.stribeck_exponent", 1, err);
+        if (st)
+            return st;
+    }
+    if (ss_friction_states(f) > 0) {
+        st = check_number(f->stick_speed, "friction.stick_speed", 1, err);
+        if (st)
+            return st;
+        if (c->load)
+            return ss_error_set(err, SS_ERR_INPUT, "bit.wob",
+                                "a schedule of the bit's load (bit.wob, bit.on_bottom) with friction.law = %s: not "
+                                "supported (use coulomb or exponential)", ss_friction_law_of(f)->name);
+    }
     return SS_OK;
 }

@@ -71,6 +71,19 @@
  * the outcome (stick again or not) is right when the first trough of the
  * bit speed lies outside the graze band above (1.6e-7 rad/s for the
  * paper's numbers: 3.4e-8 of the critical T_S - T_K).
+ *
+ * A friction law with memory (friction.h; LuGre): its states z go last in
+ * CVODE's vector (after theta_bit, z_j at 2n + 1 + j), coupled to w_bit
+ * (two places away) and to each other, so the band stays 2 for one state
+ * (states + 1 in general). The law's torque is smooth in (w_bit, z): the bit
+ * is never locked, there is no stick root and no restart; the phase is a
+ * label, stick while |w_bit| < friction.stick_speed, and the roots are
+ * w_bit -+ stick_speed crossing (either way), which switch the label (and
+ * count breakaways) without restarting CVODE. The Jacobian's friction
+ * entries come from the law's analytic partials. The bristles are stiff
+ * (their frequency sqrt(sigma_0 / J_bit) far above the string's): BDF steps
+ * over them once damped. No certificate is tried (chain_certify.c treats the
+ * friction as a memoryless curve).
  */
 #include <float.h>
 #include <math.h>
@@ -134,6 +147,7 @@ typedef struct cv_run {
 #define CV_SPEED(i) (r->lead + 2 * (i) + 1)
 #define CV_TWIST(i) (r->lead + 2 * (i) + 2)
 #define CV_BIT_ANGLE(c) (r->lead + 2 * (c)->nodes)
+#define CV_FSTATE(c, j) (r->lead + 2 * (c)->nodes + 1 + (j))
 
 static void cv_fill_perm(const cv_run *r, const ss_chain *c, size_t *perm)
 {
@@ -147,6 +161,8 @@ static void cv_fill_perm(const cv_run *r, const ss_chain *c, size_t *perm)
     for (size_t i = 0; i + 1 < c->nodes; i++)
         perm[CV_TWIST(i)] = SS_CHAIN_TWIST(c, i);
     perm[CV_BIT_ANGLE(c)] = SS_CHAIN_BIT_ANGLE(c);
+    for (size_t j = 0; j < ss_friction_states(&c->friction); j++)
+        perm[CV_FSTATE(c, j)] = SS_CHAIN_FRICTION_STATE(c, j);
 }
 
 /* CVODE's vector y into the shared layout, in r->ys (returned). */
@@ -191,7 +207,10 @@ static double cv_next_stop(const cv_run *r, const ss_speed_profile *profile, dou
 
 static double cv_friction(const cv_run *r, const double *y)
 {
-    return r->phase == SS_PHASE_STICK ? 0.0 : ss_chain_slip_friction(r->c, r->phase, y[r->bit]);
+    const ss_chain *c = r->c;
+    if (ss_chain_smooth(c)) /* the law's own torque at (w_bit, z) */
+        return -ss_friction_law_of(&c->friction)->state_torque(&c->friction, y[r->bit], y + CV_FSTATE(c, 0));
+    return r->phase == SS_PHASE_STICK ? 0.0 : ss_chain_slip_friction(c, r->phase, y[r->bit]);
 }
 
 /* A PI's set point at time t (scheduled or constant) and its slope. */
@@ -338,7 +357,8 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
         cv_band_set(jac, CV_TWIST(i), CV_SPEED(i + 1), -1.0);
     }
     for (size_t i = 0; i < nodes; i++) {
-        if ((i == 0 && c->drive.mode == SS_DRIVE_SPEED) || (i == b && r->phase == SS_PHASE_STICK))
+        if ((i == 0 && c->drive.mode == SS_DRIVE_SPEED) ||
+            (i == b && r->phase == SS_PHASE_STICK && !ss_chain_smooth(c)))
             continue;
         const size_t row = CV_SPEED(i);
         double diag = -c->ground_damping[i];
@@ -366,7 +386,21 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix jac, void *use
             cv_band_set(jac, row, CV_LOWPASS, -g);
             cv_band_set(jac, row, CV_HIGHPASS, g);
         }
-        if (i == b) { /* slip: the slope of the friction at the bit speed */
+        if (i == b && ss_chain_smooth(c)) { /* a law with memory: -T(w_bit, z) and z' */
+            const ss_friction_law *law = ss_friction_law_of(&c->friction);
+            const double *y = N_VGetArrayPointer(yv);
+            const size_t k = law->states;
+            double dt_dw, dt_dz[SS_FRICTION_MAX_STATES], dr_dw[SS_FRICTION_MAX_STATES],
+                dr_dz[SS_FRICTION_MAX_STATES * SS_FRICTION_MAX_STATES];
+            law->state_partials(&c->friction, y[r->bit], y + CV_FSTATE(c, 0), &dt_dw, dt_dz, dr_dw, dr_dz);
+            diag -= dt_dw;
+            for (size_t j = 0; j < k; j++) {
+                cv_band_set(jac, row, CV_FSTATE(c, j), -dt_dz[j] / c->inertia[b]);
+                cv_band_set(jac, CV_FSTATE(c, j), row, dr_dw[j]);
+                for (size_t l = 0; l < k; l++)
+                    cv_band_set(jac, CV_FSTATE(c, j), CV_FSTATE(c, l), dr_dz[j * k + l]);
+            }
+        } else if (i == b) { /* slip: the slope of the friction at the bit speed */
             double w = N_VGetArrayPointer(yv)[r->bit];
             double sw = w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : (double)r->phase;
             double slope = ss_friction_law_of(&c->friction)->kinetic_slope(&c->friction, fabs(w));
@@ -462,7 +496,13 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
         g[2] = r->sat > 0 ? h : 1.0;
         g[3] = r->sat < 0 ? h : 1.0;
     }
-    if (r->phase == SS_PHASE_STICK) {
+    if (ss_chain_smooth(r->c)) {
+        /* a law with memory: the bit speed leaving or entering the stick
+         * label's band |w_bit| < stick_speed */
+        double v = r->c->friction.stick_speed;
+        g[0] = y[r->bit] - v;
+        g[1] = y[r->bit] + v;
+    } else if (r->phase == SS_PHASE_STICK) {
         /* at least r->stick_floor: a bit with no static friction (off
          * bottom) at rest, H = 0, still sees H leave zero as a root (CVODE
          * sees a sign change as g_lo g_hi < 0, which a limit of DBL_MIN
@@ -496,7 +536,10 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *user)
 static int cv_set_directions(void *mem, const cv_run *r, int phase)
 {
     int dir[4];
-    if (phase == SS_PHASE_STICK) {
+    if (ss_chain_smooth(r->c)) { /* the label's band crossed either way */
+        dir[0] = 0;
+        dir[1] = 0;
+    } else if (phase == SS_PHASE_STICK) {
         dir[0] = 1;
         dir[1] = -1;
     } else {
@@ -579,6 +622,8 @@ static void cv_switch(cv_run *r, double t, double *y)
 /* The rock's torque on the bit in `phase` at state y. */
 static double cv_sample_friction(const ss_chain *c, int phase, const double *y)
 {
+    if (ss_chain_smooth(c))
+        return ss_chain_friction_at(c, phase, y);
     if (phase == SS_PHASE_STICK)
         return -ss_chain_hold_torque(c, y);
     return ss_chain_slip_friction(c, phase, y[SS_CHAIN_SPEED(c, c->nodes - 1)]);
@@ -617,7 +662,10 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     const long max_events = o->max_events > 0 ? o->max_events : 10000000L;
     const double duration = o->duration, dt = o->dt;
     const size_t lead = ss_drive_has_filters(&c->drive) ? 2 : 0;
-    const sunindextype band = lead ? CV_BANDWIDTH_FILTERS : CV_BANDWIDTH;
+    const int smooth = ss_chain_smooth(c);
+    sunindextype band = lead ? CV_BANDWIDTH_FILTERS : CV_BANDWIDTH;
+    if ((sunindextype)ss_friction_states(&c->friction) + 1 > band) /* the law's states after theta_bit */
+        band = (sunindextype)ss_friction_states(&c->friction) + 1;
     cv_run run = {NULL, *c, c->drive.mode, c->drive, 0, lead, SS_PHASE_STICK, 0.0, 0, 2, lead + 2 * c->nodes - 1,
                   rtol, atol, 0.0, 0.0, 0.0, 0.0, NULL, NULL, NULL, ""};
     run.c = &run.view;
@@ -645,7 +693,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
         goto done;
     }
-    if (hooks && hooks->certify && !(cert = ss_chain_cert_create(c, rtol, atol))) {
+    if (hooks && hooks->certify && !smooth && !(cert = ss_chain_cert_create(c, rtol, atol))) {
         st = ss_error_set(err, SS_ERR_NOMEM, "", "cvode path: out of memory (%zu states)", n);
         goto done;
     }
@@ -665,6 +713,10 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         ss_chain_initial_state(c, run.ys);
         cv_load_at(&run, 0.0);
         run.phase = ss_chain_stick_decision(run.c, run.ys);
+    }
+    if (smooth) { /* the label of the bit's speed */
+        double w = run.ys[SS_CHAIN_SPEED(c, c->nodes - 1)], v = c->friction.stick_speed;
+        run.phase = w >= v ? SS_PHASE_SLIP_FORWARD : w <= -v ? SS_PHASE_SLIP_BACKWARD : SS_PHASE_STICK;
     }
     for (size_t p = 0; p < n; p++)
         y[p] = run.ys[run.perm[p]];
@@ -770,7 +822,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
                               flag, run.msg[0] ? run.msg : "(no message)");
             goto done;
         }
-        if (run.phase == SS_PHASE_STICK)
+        if (run.phase == SS_PHASE_STICK && !smooth)
             y[run.bit] = 0.0;
         t = tret;
         /* the roots found, read before any restart (which clears them) */
@@ -861,7 +913,13 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         }
         int next;
         cv_load_at(&run, t); /* the friction of this time for the decisions */
-        if (run.phase == SS_PHASE_STICK) {
+        if (smooth) {
+            /* the label's band: w_bit rising through +v slips forward,
+             * falling through -v backward, coming back inside sticks */
+            if (!found[0] && !found[1])
+                continue;
+            next = found[0] > 0 ? SS_PHASE_SLIP_FORWARD : found[1] < 0 ? SS_PHASE_SLIP_BACKWARD : SS_PHASE_STICK;
+        } else if (run.phase == SS_PHASE_STICK) {
             next = ss_chain_stick_decision(run.c, cv_shared(&run, y));
             if (next == SS_PHASE_STICK) /* a tie at the limit just crossed */
                 next = found[0] ? SS_PHASE_SLIP_FORWARD : SS_PHASE_SLIP_BACKWARD;
@@ -915,6 +973,8 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         run.phase = next;
         peaked = 0;
         run.peak = 0.0;
+        if (smooth)
+            continue; /* a label: CVODE goes on without a restart */
         steps_before += steps_now;
         if (CVodeReInit(mem, t, yv) != CV_SUCCESS || cv_set_directions(mem, &run, next) != CV_SUCCESS ||
             (stops && CVodeSetStopTime(mem, isfinite(knot) ? knot : no_stop) != CV_SUCCESS)) {

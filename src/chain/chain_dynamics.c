@@ -12,6 +12,8 @@
  * x_l' = w_l (tau_s - x_l) (low-pass) and x_h' = w_h (x_l - x_h) (x_l - x_h
  * its high-pass), tau_s = tau_0 + d_0 w_0 = T_m - J_0 w_0' the string's
  * torque at the top as the drive measures it, w = 2 pi / T their corners.
+ * A friction law with memory (friction.h) adds its states z' from the bit
+ * speed, and its torque -T(w_bit, z) acts on a bit that is never locked.
  */
 #include <float.h>
 #include <math.h>
@@ -87,6 +89,14 @@ double ss_chain_slip_friction(const ss_chain *c, int s, double w)
     return -(double)s * ss_friction_kinetic(&c->friction, fabs(w));
 }
 
+double ss_chain_friction_at(const ss_chain *c, int phase, const double *y)
+{
+    if (ss_chain_smooth(c))
+        return -ss_friction_law_of(&c->friction)->state_torque(&c->friction, y[SS_CHAIN_SPEED(c, c->nodes - 1)],
+                                                                y + SS_CHAIN_FRICTION_STATE(c, 0));
+    return phase == SS_PHASE_STICK ? 0.0 : ss_chain_slip_friction(c, phase, y[SS_CHAIN_SPEED(c, c->nodes - 1)]);
+}
+
 void ss_chain_derivative(const ss_chain *c, int phase, double friction, const double *y, double *dy)
 {
     size_t n = c->nodes, b = n - 1;
@@ -107,7 +117,7 @@ void ss_chain_derivative(const ss_chain *c, int phase, double friction, const do
     }
     if (c->drive.mode == SS_DRIVE_SPEED)
         dw[0] = 0.0;
-    if (phase == SS_PHASE_STICK)
+    if (phase == SS_PHASE_STICK && !ss_chain_smooth(c))
         dw[b] = 0.0;
     dy[SS_CHAIN_INTEGRAL(c)] = ss_drive_is_pi(&c->drive) ? ss_chain_reference_speed(c, y) - w[0] : 0.0;
     dy[SS_CHAIN_BIT_ANGLE(c)] = w[b];
@@ -117,6 +127,9 @@ void ss_chain_derivative(const ss_chain *c, int phase, double friction, const do
         dy[SS_CHAIN_LOWPASS(c)] = two_pi / c->drive.ztorque.lowpass * (ss_chain_sensed_torque(c, y) - xl);
         dy[SS_CHAIN_HIGHPASS(c)] = two_pi / c->drive.ztorque.highpass * (xl - xh);
     }
+    if (ss_chain_smooth(c))
+        ss_friction_law_of(&c->friction)->state_rate(&c->friction, w[b], y + SS_CHAIN_FRICTION_STATE(c, 0),
+                                                     dy + SS_CHAIN_FRICTION_STATE(c, 0));
 }
 
 void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phase, double friction,

@@ -13,7 +13,10 @@
  *   y[2n]          bit angle theta_{n-1}
  *   y[2n+1]        ZTorque's low-passed string torque x_l (drive with filters only)
  *   y[2n+2]        its high-pass filter's state x_h: the filtered torque is x_l - x_h
- * Under SPEED drive w_0 = speed for ever; in stick w_{n-1} = 0.
+ *   then           the friction law's internal states (laws with memory, LuGre's z)
+ * Under SPEED drive w_0 = speed for ever; in stick w_{n-1} = 0 (memoryless
+ * laws; under a law with memory the bit is never locked and "stick" is a
+ * label: |w_{n-1}| < friction.stick_speed).
  */
 #ifndef STICKSLIP_CHAIN_IMPL_H
 #define STICKSLIP_CHAIN_IMPL_H
@@ -28,9 +31,17 @@
 #define SS_CHAIN_LOWPASS(c) (2 * (c)->nodes + 1)
 #define SS_CHAIN_HIGHPASS(c) (2 * (c)->nodes + 2)
 
+#define SS_CHAIN_FRICTION_STATE(c, j) (2 * (c)->nodes + 1 + (ss_drive_has_filters(&(c)->drive) ? 2 : 0) + (j))
+
 static inline size_t ss_chain_state_size(const ss_chain *c)
 {
-    return 2 * c->nodes + 1 + (ss_drive_has_filters(&c->drive) ? 2 : 0);
+    return 2 * c->nodes + 1 + (ss_drive_has_filters(&c->drive) ? 2 : 0) + ss_friction_states(&c->friction);
+}
+
+/* The friction law has internal states: the bit is never locked. */
+static inline int ss_chain_smooth(const ss_chain *c)
+{
+    return ss_friction_states(&c->friction) > 0;
 }
 
 /* The rest start: zero twists and speeds, w_0 = speed under SPEED drive. */
@@ -61,6 +72,10 @@ void ss_chain_derivative(const ss_chain *c, int phase, double friction, const do
                          double *dy);
 /* The friction torque on a slipping bit in direction s (+1/-1) at speed w. */
 double ss_chain_slip_friction(const ss_chain *c, int s, double w);
+/* The rock's torque on the bit at state y in `phase`: 0 in a (locked)
+ * stick, the slip friction in a slip; under a law with memory -T(w, z)
+ * from the state whatever the phase label. */
+double ss_chain_friction_at(const ss_chain *c, int phase, const double *y);
 /* The sample of state y at time t in `phase`; friction is the rock's torque
  * (the sample reports T_f = -friction, the pendulum's sign). */
 void ss_chain_sample_fill(const ss_chain *c, double t, const double *y, int phase, double friction,

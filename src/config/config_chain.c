@@ -276,6 +276,20 @@ static int set_friction(const ss_config *cfg, const ss_params *p, size_t i, ss_c
     if (f->law && f->law->speed_dependent && isnan(f->stribeck_speed))
         return ss_error_set(err, SS_ERR_INPUT, "friction.stribeck_speed",
                             "friction.stribeck_speed is missing: friction.law = %s needs omega_s (rad/s)", f->law->name);
+    if (f->law == &ss_friction_lugre) {
+        /* LuGre's defaults (docs/lumped.md, section 4): sigma_0 from the
+         * presliding angle T_S / sigma_0, sigma_1 critical damping of the
+         * bristle with the bit node's inertia, sigma_2 = 0, delta = 2 (the
+         * paper's), stuck below omega_s */
+        double angle = ss_config_value_or(cfg, SS_SET_FRICTION_PRESLIDING_ANGLE, 1e-3);
+        f->bristle_stiffness = ss_config_value_or(cfg, SS_SET_FRICTION_LUGRE_STIFFNESS, f->static_torque / angle);
+        double jb = ch->inertia[ch->nodes - 1];
+        f->bristle_damping = ss_config_value_or(cfg, SS_SET_FRICTION_LUGRE_DAMPING,
+                                                2.0 * sqrt(f->bristle_stiffness * jb));
+        f->viscous = ss_config_value_or(cfg, SS_SET_FRICTION_LUGRE_VISCOUS, 0.0);
+        f->stribeck_exponent = ss_config_value_or(cfg, SS_SET_FRICTION_STRIBECK_EXPONENT, 2.0);
+        f->stick_speed = ss_config_value_or(cfg, SS_SET_FRICTION_STICK_SPEED, f->stribeck_speed);
+    }
     return SS_OK;
 }
 

@@ -329,6 +329,10 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     s->bit_inertia = ss_config_value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
     s->bit_damping = ss_config_value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
     s->bit.law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
+    if (!st && s->bit.law && s->bit.law->states)
+        st = ss_error_set(err, SS_ERR_INPUT, "friction.law",
+                          "friction.law = %s: the distributed string's bit takes coulomb or exponential (a law with "
+                          "memory runs on string.model = lumped)", s->bit.law->name);
     s->bit.static_torque = on_bottom ? p.static_torque[i] : 0.0;
     s->bit.kinetic_torque = on_bottom ? p.kinetic_torque : 0.0;
     s->bit.stribeck_speed = ss_config_value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);

@@ -18,9 +18,9 @@ static double coulomb_slope(const ss_friction *f, double abs_speed)
 }
 
 const ss_friction_law ss_friction_coulomb = {
-    "coulomb",
-    "static limit T_S, constant sliding torque T_K (the seed, Eqs. 8-11)",
-    0,
-    coulomb_kinetic,
-    coulomb_slope,
+    .name = "coulomb",
+    .summary = "static limit T_S, constant sliding torque T_K (the seed, Eqs. 8-11)",
+    .speed_dependent = 0,
+    .kinetic = coulomb_kinetic,
+    .kinetic_slope = coulomb_slope,
 };

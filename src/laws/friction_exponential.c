@@ -21,9 +21,9 @@ static double exponential_slope(const ss_friction *f, double abs_speed)
 }
 
 const ss_friction_law ss_friction_exponential = {
-    "exponential",
-    "T_K + (T_S - T_K) exp(-|w|/omega_s): velocity weakening (friction.stribeck_speed)",
-    1,
-    exponential_kinetic,
-    exponential_slope,
+    .name = "exponential",
+    .summary = "T_K + (T_S - T_K) exp(-|w|/omega_s): velocity weakening (friction.stribeck_speed)",
+    .speed_dependent = 1,
+    .kinetic = exponential_kinetic,
+    .kinetic_slope = exponential_slope,
 };

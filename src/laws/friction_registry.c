@@ -6,6 +6,7 @@
 static const ss_friction_law *const laws[] = {
     &ss_friction_coulomb,
     &ss_friction_exponential,
+    &ss_friction_lugre,
 };
 
 size_t ss_friction_law_count(void)
@@ -34,4 +35,9 @@ const ss_friction_law *ss_friction_law_of(const ss_friction *f)
 double ss_friction_kinetic(const ss_friction *f, double abs_speed)
 {
     return ss_friction_law_of(f)->kinetic(f, abs_speed);
+}
+
+size_t ss_friction_states(const ss_friction *f)
+{
+    return ss_friction_law_of(f)->states;
 }

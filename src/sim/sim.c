@@ -122,6 +122,10 @@ int ss_sim_create(const ss_config *cfg, size_t case_index, ss_sim **out, ss_erro
         return SS_OK;
     }
     st = ss_config_chain(cfg, case_index, &s->chain, err);
+    if (!st && ss_friction_states(&s->chain->friction))
+        st = ss_error_set(err, SS_ERR_INPUT, "friction.law",
+                          "friction.law = %s: the step API takes coulomb or exponential (a law with memory runs on "
+                          "simulate and cycle)", ss_friction_law_of(&s->chain->friction)->name);
     if (!st)
         st = ss_config_solver(cfg, 1.0, 1.0, &s->opts, err);
     if (st) {
