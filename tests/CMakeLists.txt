@@ -58,6 +58,8 @@ target_link_libraries(test_threads PRIVATE Threads::Threads)
 stickslip_test(test_chain_modes)
 stickslip_test(test_chain_validation)
 stickslip_test(test_chain_cvode)
+# The LuGre friction law (issue 14): the 1995 example against RK4, the Coulomb limit, hysteresis.
+stickslip_test(test_lugre)
 stickslip_test(test_sim)
 # The step API on the distributed string: intervals = one run, save/restore, a caller's PI (issue 13).
 stickslip_test(test_sim_dstring)

@@ -653,6 +653,34 @@ static int cv_emit(const cv_run *r, double t, const double *y, int phase, int ev
     return fn ? fn(user, &s) : 0;
 }
 
+/* CVODE's tolerances: rtol, and atol on every component but a friction
+ * law's states, whose atol is atol k / sigma_0 (k the last spring's
+ * stiffness) when that is smaller: an error of the bristles' deflection z
+ * then weighs on the bit's torque (sigma_0 dz) no more than the same atol
+ * on the last twist (k du). z is of order T_S / sigma_0, far below the
+ * twists: with atol alone, 1e-10 rad of a z of 1.5e-5 rad left 1.6e-5 of
+ * the bit speed's range as error in the 1995 example (tests/test_lugre.c). */
+static int cv_tolerances(void *mem, const cv_run *r, N_Vector like, double rtol, double atol)
+{
+    const ss_chain *c = r->c;
+    size_t k = ss_friction_states(&c->friction);
+    if (!k)
+        return CVodeSStolerances(mem, rtol, atol);
+    N_Vector av = N_VClone(like);
+    if (!av)
+        return CV_MEM_FAIL;
+    double *a = N_VGetArrayPointer(av);
+    size_t n = ss_chain_state_size(c);
+    for (size_t p = 0; p < n; p++)
+        a[p] = atol;
+    double s0 = c->friction.bristle_stiffness, ks = c->stiffness[c->nodes - 2];
+    for (size_t j = 0; j < k; j++)
+        a[CV_FSTATE(c, j)] = s0 > ks ? atol * ks / s0 : atol;
+    int st = CVodeSVtolerances(mem, rtol, av);
+    N_VDestroy(av);
+    return st;
+}
+
 int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sample_fn fn, void *user,
                        ss_chain_summary *sum, const ss_chain_resume *from, const ss_chain_hooks *hooks,
                        ss_error *err)
@@ -736,7 +764,7 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
     if (ss_drive_limited(&run.base))
         cv_enter_limit(&run, t, y);
     if (CVodeSetErrHandlerFn(mem, cv_message, &run) != CV_SUCCESS || CVodeSetUserData(mem, &run) != CV_SUCCESS ||
-        CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || CVodeSStolerances(mem, rtol, atol) != CV_SUCCESS ||
+        CVodeInit(mem, cv_rhs, t, yv) != CV_SUCCESS || cv_tolerances(mem, &run, yv, rtol, atol) != CV_SUCCESS ||
         CVodeSetLinearSolver(mem, ls, mat) != CVLS_SUCCESS || CVodeSetJacFn(mem, cv_jac) != CVLS_SUCCESS ||
         CVodeSetMaxNumSteps(mem, CV_MAX_STEPS) != CV_SUCCESS || CVodeRootInit(mem, run.n_roots, cv_roots) != CV_SUCCESS ||
         CVodeSetNoInactiveRootWarn(mem) != CV_SUCCESS || cv_set_directions(mem, &run, run.phase) != CV_SUCCESS) {
