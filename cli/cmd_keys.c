@@ -18,14 +18,14 @@ int cli_cmd_keys(int argc, char **argv)
         }
         return cli_fail(CLI_EXIT_INPUT, "keys: unknown option '%.40s' (see stickslip keys --help)", argv[i]);
     }
-    printf("%-24s %-10s %-22s %-24s %s\n", "key", "unit", "default", "allowed", "meaning");
+    printf("%-26s %-10s %-22s %-24s %s\n", "key", "unit", "default", "allowed", "meaning");
     for (size_t i = 0; i < ss_setting_count(); i++) {
         const ss_setting *s = ss_setting_at(i);
         char key[64];
         int numbered = strcmp(s->section, "section") == 0 ||
                        (strcmp(s->section, "survey") == 0 && strcmp(s->name, "file") != 0);
         snprintf(key, sizeof key, "%s%s.%s", s->section, numbered ? ".N" : "", s->name);
-        printf("%-24s %-10s %-22s %-24s %s\n", key, *s->unit ? s->unit : "-",
+        printf("%-26s %-10s %-22s %-24s %s\n", key, *s->unit ? s->unit : "-",
                s->default_value ? s->default_value : "none", s->allowed, s->doc);
     }
     printf("\nEither [section.N], [lumped] or [chain] (node by node, string.model = lumped); either\n"

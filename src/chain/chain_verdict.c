@@ -2,7 +2,8 @@
  * The verdict of a lumped string (ss_chain_decide in chain.h): one run from
  * rest, up to a budget of simulated time, that ends as soon as something is
  * proven. At every breakaway the run hands its full state (twists, speeds,
- * PI integral; not the bit angle) to the model-free return-map detector of
+ * PI integral, a friction law's internal states; not the bit angle) to the
+ * model-free return-map detector of
  * src/core/return_map.h, which stops it once a k-cycle (k <= k_max) repeats
  * within the tolerance: stick-slip, with statistics over exactly those k
  * breakaway intervals (each interval's are accumulated from its samples and
@@ -49,6 +50,7 @@ typedef struct vrun {
     const ss_chain *c;
     ss_return_map map;
     int *group;
+    double *point; /* [map size] a law with memory: the breakaway state with its friction states */
     ss_verdict_ring ring;
     int found;
     ss_return_cycle cycle;
@@ -68,8 +70,15 @@ static int on_switch(void *user, double t, const double *y, int from, int to)
         return 0;
     /* Close the interval at the breakaway itself, from its state. */
     ss_chain_sample s;
-    ss_chain_sample_fill(v->c, t, y, SS_PHASE_STICK, -ss_chain_hold_torque(v->c, y), 1, &s);
+    double friction = ss_chain_smooth(v->c) ? ss_chain_friction_at(v->c, SS_PHASE_STICK, y) : -ss_chain_hold_torque(v->c, y);
+    ss_chain_sample_fill(v->c, t, y, SS_PHASE_STICK, friction, 1, &s);
     ss_verdict_ring_close(&v->ring, &s, v->ring.prev.phase == SS_PHASE_STICK);
+    if (v->point) { /* twists, speeds, integral, then the law's states */
+        size_t n2 = 2 * v->c->nodes, k = ss_friction_states(&v->c->friction);
+        memcpy(v->point, y, n2 * sizeof *y);
+        memcpy(v->point + n2, y + SS_CHAIN_FRICTION_STATE(v->c, 0), k * sizeof *y);
+        y = v->point;
+    }
     if (ss_return_map_push(&v->map, t, y, &v->cycle)) {
         v->found = 1;
         return 1;
@@ -116,17 +125,21 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
     vrun v;
     memset(&v, 0, sizeof v);
     v.c = c;
-    size_t n = c->nodes, m = 2 * n; /* twists, speeds, integral: all but the bit angle */
+    /* twists, speeds, integral: all but the bit angle (and ZTorque's
+     * filters); a law with memory's states as a group of their own */
+    size_t n = c->nodes, m = 2 * n + ss_friction_states(&c->friction);
     v.group = malloc(m * sizeof *v.group);
-    if (!v.group || ss_return_map_init(&v.map, m, v.group, k_max, tol) ||
+    v.point = m > 2 * n ? malloc(m * sizeof *v.point) : NULL;
+    if (!v.group || (m > 2 * n && !v.point) || ss_return_map_init(&v.map, m, v.group, k_max, tol) ||
         ss_verdict_ring_init(&v.ring, v.map.depth)) {
         free(v.group);
+        free(v.point);
         ss_return_map_free(&v.map);
         ss_verdict_ring_free(&v.ring);
         return ss_error_set(err, SS_ERR_NOMEM, "", "verdict: out of memory");
     }
     for (size_t i = 0; i < m; i++)
-        v.group[i] = i < n - 1 ? 0 : i < 2 * n - 1 ? 1 : 2;
+        v.group[i] = i < n - 1 ? 0 : i < 2 * n - 1 ? 1 : i < 2 * n ? 2 : 3;
     /* the Lyapunov certificates are of the linear PI: none with a torque
      * limit (a cycle is still proven by its return; sliding or stuck then
      * stay undecided) */
@@ -155,6 +168,7 @@ int ss_chain_decide(const ss_chain *c, const ss_chain_options *opts, const ss_ch
     out->stats.method = sum.method;
     out->stats.exact_until = sum.exact_until;
     free(v.group);
+    free(v.point);
     ss_verdict_ring_free(&v.ring);
     ss_return_map_free(&v.map);
     return st;

@@ -948,7 +948,8 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
     if (p->string_model == SS_STRING_PENDULUM && strcmp(ss_config_name(cfg, SS_SET_FRICTION_LAW), "lugre") == 0)
         return ss_error_set(err, SS_ERR_INPUT, "friction.law",
                             "friction.law = lugre has no closed form on the pendulum (string.model = pendulum): use "
-                            "string.model = lumped with string.elements = 1, the pendulum at constant speed");
+                            "string.model = lumped (string.elements = 1 with damping.model = kelvin-voigt or "
+                            "viscous-bit is the pendulum at constant speed)");
     if (p->string_model == SS_STRING_PENDULUM && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "ztorque") == 0)
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
                             "drive.mode = ztorque drives the lumped and distributed strings (string.model = lumped or "

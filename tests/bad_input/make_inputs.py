@@ -211,6 +211,15 @@ def configs():
     c["schedule-torque-drive.ini"] = lumped4.replace("rpm = 100", "rpm = 100\nmode = torque\ntorque = 5000\ninertia = 500") + \
         "\n[schedule]\n5 s = drive.rpm 60\n"
     c["schedule-wob-torques.ini"] = LUMPED + "\n[string]\nmodel = lumped\n\n[schedule]\n5 s = bit.wob 100 kN\n"
+    # the LuGre law (issue 14): a bad sigma in a file, the models that refuse it
+    lugre = LUMPED.replace("kinetic_torque = 5760", "kinetic_torque = 5760\nlaw = lugre\nstribeck_speed = 1") + \
+        "\n[string]\nmodel = lumped\n"
+    c["lugre-negative-stiffness.ini"] = lugre.replace("law = lugre", "law = lugre\nlugre_stiffness = -1e7")
+    c["lugre-infinite-damping.ini"] = lugre.replace("law = lugre", "law = lugre\nlugre_damping = inf")
+    c["lugre-wob-schedule.ini"] = variant(
+        replace={L("mu_k"): "mu_k = 0.5\nlaw = lugre\nstribeck_speed = 1", L("model"): "model = kelvin-voigt"},
+        append="\n[string]\nmodel = lumped\nelements = 4\n\n[schedule]\n5 s = bit.wob 100 kN\n")
+    c["lugre-pendulum.ini"] = variant(replace={L("mu_k"): "mu_k = 0.5\nlaw = lugre\nstribeck_speed = 1"})
     r = random.Random(20240505)
     c["random-bytes.bin"] = bytes(r.randrange(256) for _ in range(4096))
     c["random-bytes-no-nul.bin"] = bytes(r.randrange(1, 256) for _ in range(4096))

@@ -4,10 +4,12 @@
  * dampers in parallel, with dampers to the ground at any node, a top drive
  * (constant speed, constant motor torque, or an inertia under a PI speed
  * controller) and a friction law at the bit with exact stick: a stuck bit is
- * locked until the torque needed to hold it exceeds the static limit. Runs
- * go by one of two paths: the exact modal path (Coulomb friction: each phase
- * is linear and solved in closed form) or SUNDIALS CVODE (any law), both with
- * the same events and outputs. docs/lumped.md derives the model.
+ * locked until the torque needed to hold it exceeds the static limit (a law
+ * with memory, LuGre, is smooth instead: the bit is never locked, "stuck"
+ * is |w| below friction.stick_speed). Runs go by one of two paths: the exact
+ * modal path (Coulomb friction: each phase is linear and solved in closed
+ * form) or SUNDIALS CVODE (any law), both with the same events and outputs.
+ * docs/lumped.md derives the model.
  */
 #ifndef STICKSLIP_CHAIN_H
 #define STICKSLIP_CHAIN_H
@@ -114,7 +116,8 @@ typedef struct ss_chain_sample {
     double bit_angle;       /* rad, 0 at t = 0 */
     double bit_speed;       /* rad/s */
     double bit_torque;      /* torque of the string on the bit (last spring and damper), N m */
-    double friction_torque; /* T_f resisting the bit, N m, signed as the pendulum's (Eqs. 8-11): T(w) sign(w) in slip, H in stick */
+    double friction_torque; /* T_f resisting the bit, N m, signed as the pendulum's (Eqs. 8-11): T(w) sign(w) in slip, H in stick
+                               (a law with memory: its T(w, z) in every phase) */
     double drive_speed;     /* top drive speed w_0, rad/s */
     double drive_torque;    /* motor torque (SPEED: the torque that keeps the speed), N m */
     double surface_torque;  /* torque in the top spring and damper, N m */

@@ -1,8 +1,8 @@
 /*
- * Bit friction laws for the lumped string (src/chain_*.c): the torque of the
+ * Bit friction laws for the lumped string (src/chain/chain_*.c): the torque of the
  * rock on a slipping bit as a function of its speed, and the static limit
  * that holds a stuck bit. Each law is a constant table in its own file
- * (src/friction_<name>.c) plus one line in src/laws/friction_registry.c. In a
+ * (src/laws/friction_<name>.c) plus one line in src/laws/friction_registry.c. In a
  * memoryless law (states = 0) the stick is exact: a stuck bit is locked (its
  * degree of freedom removed) until the torque needed to hold it exceeds T_S;
  * no such law is regularised. A law with memory (states > 0, e.g. LuGre)
