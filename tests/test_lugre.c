@@ -14,7 +14,9 @@
  * the last one is held to what the measured rate predicts. (3) Hysteresis
  * (frictional lag): below |w| = T_K / sigma_1 the torque on the
  * accelerating branch of a slip exceeds that on the decelerating one at the
- * same speed (derivation in the comment of hysteresis()).
+ * same speed (derivation in the comment of hysteresis()). Also: the law's
+ * analytic partial derivatives (CVODE's Jacobian) against central
+ * differences, and its steady sliding on the Stribeck curve.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -22,8 +24,10 @@
 
 #include "check.h"
 #include "stickslip/chain/chain.h"
+#include "stickslip/config/config.h"
 #include "stickslip/core/status.h"
 #include "stickslip/pendulum/solver.h"
+#include "stickslip/sim/sim.h"
 
 typedef struct lugre_case {
     double J, K, c, W; /* bit inertia, spring, parallel damper, drive speed */
@@ -476,8 +480,118 @@ static void hysteresis(void)
     ss_chain_free(&c);
 }
 
+/* ---------------------------------------------------------------- the law's partials */
+/* The analytic partial derivatives that CVODE's Jacobian takes (friction_
+ * lugre.c) against central differences, and steady sliding: at z = g(w)
+ * sgn(w) / sigma_0, z' = 0 and T = g(w) sgn(w) + sigma_2 w. */
+static void partials(void)
+{
+    const ss_friction_law *law = &ss_friction_lugre;
+    CHECK(law->states == 1 && law->speed_dependent, "lugre's table");
+    unsigned seed = 12345u;
+    double worst = 0.0;
+    for (int i = 0; i < 3000; i++) {
+        seed = seed * 1103515245u + 12345u;
+        double u1 = (double)(seed >> 8) / 16777216.0;
+        seed = seed * 1103515245u + 12345u;
+        double u2 = (double)(seed >> 8) / 16777216.0;
+        seed = seed * 1103515245u + 12345u;
+        double u3 = (double)(seed >> 8) / 16777216.0;
+        ss_friction f = {.law = law, .static_torque = 1.5, .kinetic_torque = 1.0, .stribeck_speed = 1e-3,
+                         .bristle_stiffness = 1e5, .bristle_damping = 316.0, .viscous = 0.4,
+                         .stribeck_exponent = i % 3 == 0 ? 1.0 : i % 3 == 1 ? 2.0 : 0.5, .stick_speed = 1e-3};
+        double w = (u1 < 0.5 ? -1.0 : 1.0) * f.stribeck_speed * pow(10.0, -3.0 + 5.0 * u2);
+        double z = (2.4 * u3 - 1.2) * f.static_torque / f.bristle_stiffness;
+        double dtw, dtz, drw, drz;
+        law->state_partials(&f, w, &z, &dtw, &dtz, &drw, &drz);
+        double hw = 1e-6 * fabs(w), hz = 1e-6 * f.static_torque / f.bristle_stiffness;
+        double zp = z + hz, zm = z - hz, rp, rm;
+        double ndtw = (law->state_torque(&f, w + hw, &z) - law->state_torque(&f, w - hw, &z)) / (2.0 * hw);
+        double ndtz = (law->state_torque(&f, w, &zp) - law->state_torque(&f, w, &zm)) / (2.0 * hz);
+        law->state_rate(&f, w + hw, &z, &rp);
+        law->state_rate(&f, w - hw, &z, &rm);
+        double ndrw = (rp - rm) / (2.0 * hw);
+        law->state_rate(&f, w, &zp, &rp);
+        law->state_rate(&f, w, &zm, &rm);
+        double ndrz = (rp - rm) / (2.0 * hz);
+        /* scales: a partial's size against the terms it is made of */
+        double e1 = fabs(dtw - ndtw) / (fabs(ndtw) + f.bristle_damping);
+        double e2 = fabs(dtz - ndtz) / (fabs(ndtz) + f.bristle_stiffness);
+        double e3 = fabs(drw - ndrw) / (fabs(ndrw) + 1.0);
+        double e4 = fabs(drz - ndrz) / (fabs(ndrz) + f.bristle_stiffness * fabs(w) / f.kinetic_torque);
+        double e = fmax(fmax(e1, e2), fmax(e3, e4));
+        worst = fmax(worst, e);
+        CHECK(e < 1e-6, "partials at w = %g, z = %g, delta = %g: %g %g %g %g", w, z, f.stribeck_exponent, e1, e2, e3,
+              e4);
+        /* steady sliding */
+        double g = law->kinetic(&f, fabs(w)), zs = copysign(g, w) / f.bristle_stiffness, r;
+        law->state_rate(&f, w, &zs, &r);
+        CHECK(fabs(r) <= 1e-12 * fabs(w), "z' = %g at steady sliding, w = %g", r, w);
+        CHECK_CLOSE(law->state_torque(&f, w, &zs), copysign(g, w) + f.viscous * w, 1e-12 * g, "steady torque");
+    }
+    printf("analytic partials against central differences: worst scaled difference %.3g (3000 points)\n", worst);
+}
+
+/* ---------------------------------------------------------------- the config */
+/* The keys' defaults (src/config/config_chain.c): sigma_0 = T_S / presliding
+ * angle, sigma_1 = 2 sqrt(sigma_0 J_bit), sigma_2 = 0, delta = 2, stuck
+ * below omega_s; given values win; the models that refuse lugre name
+ * friction.law. */
+static void config_keys(void)
+{
+    static const char ini[] = "[string]\nmodel = lumped\n[lumped]\ninertia = 124.7\nstiffness = 335.6\n"
+                              "[drive]\nrpm = 100\n[friction]\nlaw = lugre\nstatic_torque = 9792\n"
+                              "kinetic_torque = 5760\nstribeck_speed = 1\n[damping]\nratio = 0.1\n"
+                              "model = kelvin-voigt\n";
+    ss_error err;
+    ss_config *cfg = ss_config_create();
+    ss_chain *c = NULL;
+    CHECK(cfg && ss_config_load_string(cfg, ini, "lugre", &err) == 0, "load");
+    CHECK(ss_config_chain(cfg, 0, &c, &err) == 0, "chain: %s", err.message);
+    if (c) {
+        const ss_friction *f = &c->friction;
+        CHECK(f->law == &ss_friction_lugre, "law");
+        CHECK_REL(f->bristle_stiffness, 9792.0 / 1e-3, 1e-15, "sigma_0 default");
+        CHECK_REL(f->bristle_damping, 2.0 * sqrt(f->bristle_stiffness * c->inertia[c->nodes - 1]), 1e-15,
+                  "sigma_1 default");
+        CHECK(f->viscous == 0.0 && f->stribeck_exponent == 2.0 && f->stick_speed == 1.0, "sigma_2, delta, stick speed");
+        ss_chain_free(&c);
+    }
+    CHECK(ss_config_set(cfg, "friction.presliding_angle", "2e-3", &err) == 0, "set");
+    CHECK(ss_config_chain(cfg, 0, &c, &err) == 0, "chain");
+    if (c) {
+        CHECK_REL(c->friction.bristle_stiffness, 9792.0 / 2e-3, 1e-15, "sigma_0 from the angle");
+        ss_chain_free(&c);
+    }
+    CHECK(ss_config_set(cfg, "friction.lugre_stiffness", "3e6", &err) == 0 &&
+              ss_config_set(cfg, "friction.lugre_damping", "7", &err) == 0 &&
+              ss_config_set(cfg, "friction.lugre_viscous", "0.5", &err) == 0 &&
+              ss_config_set(cfg, "friction.stribeck_exponent", "1", &err) == 0 &&
+              ss_config_set(cfg, "friction.stick_speed", "0.01", &err) == 0,
+          "set");
+    CHECK(ss_config_chain(cfg, 0, &c, &err) == 0, "chain");
+    if (c) {
+        const ss_friction *f = &c->friction;
+        CHECK(f->bristle_stiffness == 3e6 && f->bristle_damping == 7.0 && f->viscous == 0.5 &&
+                  f->stribeck_exponent == 1.0 && f->stick_speed == 0.01,
+              "given values");
+        ss_chain_free(&c);
+    }
+    ss_sim *sim = NULL;
+    CHECK(ss_sim_create(cfg, 0, &sim, &err) == SS_ERR_INPUT && strcmp(err.key, "friction.law") == 0,
+          "the step API refuses lugre naming friction.law");
+    ss_sim_free(&sim);
+    CHECK(ss_config_set(cfg, "string.model", "pendulum", &err) == 0, "set");
+    ss_params p;
+    CHECK(ss_config_resolve(cfg, &p, &err) == SS_ERR_INPUT && strcmp(err.key, "friction.law") == 0,
+          "the pendulum refuses lugre naming friction.law");
+    ss_config_free(&cfg);
+}
+
 int main(void)
 {
+    config_keys();
+    partials();
     paper_example();
     coulomb_limit();
     hysteresis();
