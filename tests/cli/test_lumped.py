@@ -253,5 +253,25 @@ if cr and cr.get("value") is not None:
 else:
     check(False, "critical --param on the lumped string found no boundary: %r" % cr)
 
+# ---- the LuGre law (docs/lumped.md, section 4): cycle and simulate run examples/lugre.ini ----
+lug = os.path.join(SRC, "examples", "lugre.ini")
+lc = run_json("cycle", "-c", lug)
+if lc:
+    phi = 100 * 2 * math.pi / 60
+    for c in lc["cases"]:
+        check(c["verdict"] == "stick-slip" and c["method"] == "cvode", "lugre: stick-slip by CVODE: %r" % c)
+        close(c["bit_speed_mean_rad_s"], phi, 1e-6, "lugre: a cycle turns the bit at the drive's speed on average")
+    p = run("simulate", "-c", lug, "--duration", "80", "--dt", "0.01")
+    rows = list(csv.DictReader(io.StringIO(p.stdout)))
+    v_st = 1.0  # friction.stick_speed's default, the Stribeck speed
+    bad = [r for r in rows if abs(abs(float(r["bit_speed_rad_s"])) - v_st) > 1e-9 and
+           (r["phase"] == "stick") != (abs(float(r["bit_speed_rad_s"])) < v_st)]
+    check(rows and not bad, "lugre: the stick label is |w| < friction.stick_speed: %r" % bad[:2])
+    starts = [float(rows[i]["t_s"]) for i in range(1, len(rows))
+              if rows[i - 1]["phase"] == "stick" and rows[i]["phase"] != "stick"]
+    check(len(starts) > 3, "lugre: breakaways in simulate %d" % len(starts))
+    if len(starts) > 3:
+        close(starts[-1] - starts[-2], lc["cases"][0]["period_s"], 1e-6, "lugre: simulate's last period = cycle's")
+
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(1 if failed else 0)
