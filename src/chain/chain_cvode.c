@@ -845,6 +845,14 @@ int ss_chain_run_cvode(const ss_chain *c, const ss_chain_options *o, ss_chain_sa
         }
         if (flag == CV_TOO_MUCH_WORK)
             continue; /* time advanced: a step budget, not a failure */
+        if (flag < 0 && smooth && flag == CV_ERR_FAILURE) { /* docs/lumped.md, section 4: stiffness */
+            st = ss_error_set(err, SS_ERR_NUMERIC, "solver.atol",
+                              "cvode path: CVODE failed at t = %.9g s under friction.law = %s (the bristles' tolerance "
+                              "solver.atol k/sigma_0 = %.3g rad too tight for their stiffness): raise solver.atol or "
+                              "lower friction.lugre_stiffness", tret, ss_friction_law_of(&c->friction)->name,
+                              atol * fmin(1.0, c->stiffness[c->nodes - 2] / c->friction.bristle_stiffness));
+            goto done;
+        }
         if (flag < 0) {
             st = ss_error_set(err, SS_ERR_NUMERIC, "", "cvode path: CVODE failed at t = %.9g s (flag %d): %s", tret,
                               flag, run.msg[0] ? run.msg : "(no message)");
