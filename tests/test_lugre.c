@@ -209,7 +209,7 @@ static size_t peaks(const trace *r, double level, double *tp, double *wp, size_t
 static void paper_example(void)
 {
     lugre_case p = canudas();
-    const double duration = UNDER_VALGRIND() ? 8.0 : 30.0, dt = 0.01;
+    const double duration = UNDER_VALGRIND() ? 16.0 : 30.0, dt = 0.01; /* valgrind: two slips */
     const size_t n = (size_t)lround(duration / dt) + 1;
     double *w[3], *tb[3];
     const double h[3] = {4e-5, 2e-5, 1e-5};
@@ -269,8 +269,8 @@ static void paper_example(void)
     size_t np = peaks(&r[1], 0.5 * p.W, tp[0], wp[0], 16);
     trace rk = {n, n, r[1].t, w[2], tb[2], NULL, NULL, 1};
     size_t nq = peaks(&rk, 0.5 * p.W, tp[1], wp[1], 16);
-    CHECK(np >= 4 && np == nq, "peaks: %zu and %zu", np, nq);
-    if (np >= 4 && np == nq) {
+    CHECK(np >= (UNDER_VALGRIND() ? 2u : 4u) && np == nq, "peaks: %zu and %zu", np, nq);
+    if (np >= 2 && np == nq) {
         double per = tp[0][np - 1] - tp[0][np - 2], per_rk = tp[1][np - 1] - tp[1][np - 2];
         printf("period %.9g s (RK4 %.9g), peak bit speed %.9g rad/s (RK4 %.9g), %zu slips\n", per, per_rk,
                wp[0][np - 1], wp[1][np - 1], np);
