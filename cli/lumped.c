@@ -69,6 +69,13 @@ void cli_lumped_params(const ss_chain *ch, cJSON *json)
         cli_json_quantity(o, "drive_torque", CLI_Q_TORQUE, ch->drive.mode == SS_DRIVE_TORQUE ? ch->drive.torque : NAN);
         cli_json_number(o, "bit_inertia_kg_m2", ch->inertia[ch->nodes - 1]);
         cJSON_AddStringToObject(o, "friction_law", law);
+        if (ss_friction_law_of(&ch->friction) == &ss_friction_lugre) { /* SI in either unit system */
+            cli_json_number(o, "lugre_stiffness_Nm_per_rad", ch->friction.bristle_stiffness);
+            cli_json_number(o, "lugre_damping_Nms_per_rad", ch->friction.bristle_damping);
+            cli_json_number(o, "lugre_viscous_Nms_per_rad", ch->friction.viscous);
+            cli_json_number(o, "stribeck_exponent", ch->friction.stribeck_exponent);
+            cli_json_quantity(o, "stick_speed", CLI_Q_SPEED, ch->friction.stick_speed);
+        }
         cJSON *f = cli_json_quantity_array(o, "natural_frequencies", CLI_Q_SPEED);
         for (size_t i = 0; i < nw; i++)
             cJSON_AddItemToArray(f, cli_json_quantity_item(CLI_Q_SPEED, w[i]));
