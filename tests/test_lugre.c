@@ -222,7 +222,7 @@ static void paper_example(void)
         }
         rk4(&p, h[k], dt, n, w[k], tb[k]);
     }
-    /* Convergence of RK4: differences between halvings fall by 2^4 = 16. */
+    /* RK4's convergence: the differences between successive halvings. */
     double d01 = max_diff(w[0], w[1], n), d12 = max_diff(w[1], w[2], n);
     double e01 = max_diff(tb[0], tb[1], n), e12 = max_diff(tb[1], tb[2], n);
     printf("RK4 at h = 4e-5, 2e-5, 1e-5: bit speed differences %.3g, %.3g (ratio %.3g); torque %.3g, %.3g (ratio %.3g)\n",
@@ -286,13 +286,12 @@ static void paper_example(void)
         double tq[16], wq[16];
         size_t nc = peaks(&q, 0.5 * p.W, tq, wq, 16);
         if (nc >= 2) {
-            double perc = tq[nc - 1] - tq[nc - 2], bound = 0.0;
+            double perc = tq[nc - 1] - tq[nc - 2];
             printf("memoryless Coulomb + viscous sigma_2: period %.9g s (LuGre off by %.3g), peak %.9g rad/s (off %.3g)\n",
                    perc, per / perc - 1.0, wq[nc - 1], wp[0][np - 1] / wq[nc - 1] - 1.0);
             /* printed, not asserted: at sigma_0 = 1e5 the bristles' time
              * scale keeps LuGre a few 1e-3 to 1e-2 off (the convergence is
              * measured in coulomb_limit) */
-            (void)bound;
         }
         trace_free(&q);
         ss_chain_free(&cc);
