@@ -103,6 +103,7 @@ set(STICKSLIP_SOURCES
   src/distributed/dstring_drive_limit.c
   src/distributed/dstring_profile.c
   src/distributed/dstring_ends.c
+  src/distributed/dstring_switch.c
   src/distributed/dstring_modes.c
   src/distributed/dstring_run.c
   src/distributed/dstring_verdict.c
@@ -235,6 +236,7 @@ add_executable(stickslip
   cli/cmd_simulate.c
   cli/cmd_keys.c
   cli/cmd_map.c
+  cli/cells.c
   cli/map_image.c
   cli/map_labels.c
   cli/format.c

@@ -62,6 +62,7 @@ stickslip_test(test_chain_cvode)
 # The LuGre friction law (issue 14): the 1995 example against RK4, the Coulomb limit, hysteresis.
 stickslip_test(test_lugre)
 stickslip_test(test_sim)
+stickslip_test(test_sim_brake)
 # The step API on the distributed string: intervals = one run, save/restore, a caller's PI (issue 13).
 stickslip_test(test_sim_dstring)
 stickslip_test(test_measured_drive)
@@ -72,6 +73,8 @@ add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lum
 # The top drive's controllers (issue 13): SoftSpeed's gains in closed form, its cure of stick-slip
 # that the stiff drive shows.
 add_test(NAME test_control COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_control.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# stickslip fit on the README's example (issue 14).
+add_test(NAME test_fit_example COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_fit_example.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_exact)
 # Verdicts of the lumped string through the CLI (issue 10 §1).
 add_test(NAME test_verdict COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_verdict.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
@@ -96,6 +99,10 @@ stickslip_test(test_dstring_power)
 # Schedules on the distributed string (issue 13): drive.rpm rows as drive.speed_file, a set-point step against
 # steep ramps and the lumped string, WOB steps and ramps breaking the bit away exactly, off bottom.
 stickslip_test(test_dstring_schedule)
+# The drive's switches on the distributed string (issue 13): the lumped string converging on them, bumpless,
+# ZTorque switched on in stick-slip, the step API, refusals.
+stickslip_test(test_dstring_switch)
+target_compile_definitions(test_dstring_switch PRIVATE SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The well's geometry (issue 11): minimum curvature against hand formulas and a
 # textbook example, the soft-string normal force against closed forms, bad surveys.
 stickslip_test(test_well)
