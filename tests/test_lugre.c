@@ -11,7 +11,8 @@
  * grows (sigma_1 critical, sigma_2 = 0) LuGre with delta = 1 tends to the
  * exponential law with exact stick, and with T_S = T_K to Coulomb; the
  * errors of the first peaks of the bit speed shrink with every decade, and
- * the last one is held to what the measured rate predicts. (3) Hysteresis
+ * the last one is held to what the measured rate predicts; the same on the
+ * seed's string (10 elements) under a ZTorque drive. (3) Hysteresis
  * (frictional lag): below |w| = T_K / sigma_1 the torque on the
  * accelerating branch of a slip exceeds that on the decelerating one at the
  * same speed (derivation in the comment of hysteresis()). Also: the law's
@@ -404,6 +405,69 @@ static void coulomb_limit(void)
     }
 }
 
+/* The same limit on the seed's string cut into 10 elements under a ZTorque
+ * drive (its two filter states ahead in CVODE's band, the PI integral, the
+ * bristle state after the bit angle): the largest bit speed of the first
+ * 12 s and its time against the exponential law (delta = 1), sigma_0 =
+ * T_S / presliding angle from 1e-2 to 1e-5 rad, sigma_1 the default
+ * (critical with the bit node). */
+static double string_peak(const char *law, double angle, double *t_peak)
+{
+    static const char base[] =
+        "[section.1]\nlength = 2800\nod = 0.127\nid = 0.1086\n[section.2]\nlength = 200\nod = 0.1651\n"
+        "id = 0.0572\n[bit]\nradius = 0.108\nwob = 160e3\n[drive]\nrpm = 100\nmode = ztorque\ninertia = 500\n"
+        "[friction]\nmu_s = 1.0\nmu_k = 0.5\nstribeck_speed = 1\nstribeck_exponent = 1\n[damping]\nratio = 0.1\n"
+        "model = kelvin-voigt\n[string]\nmodel = lumped\nelements = 10\n";
+    ss_error err;
+    ss_config *cfg = ss_config_create();
+    ss_chain *c = NULL;
+    char num[32];
+    snprintf(num, sizeof num, "%.17g", angle);
+    double peak = NAN;
+    if (cfg && ss_config_load_string(cfg, base, "string", &err) == 0 &&
+        ss_config_set(cfg, "friction.law", law, &err) == 0 &&
+        ss_config_set(cfg, "friction.presliding_angle", num, &err) == 0 && ss_config_chain(cfg, 0, &c, &err) == 0) {
+        trace r;
+        if (run_chain(c, 12.0, 1e-3, 1e-10, &r) == 0 && r.n > 0) {
+            size_t k = 0;
+            for (size_t i = 1; i < r.n; i++)
+                if (r.w[i] > r.w[k])
+                    k = i;
+            peak = r.w[k];
+            *t_peak = r.t[k];
+        }
+        trace_free(&r);
+    } else {
+        fprintf(stderr, "string_peak: %s\n", err.message);
+    }
+    ss_chain_free(&c);
+    ss_config_free(&cfg);
+    return peak;
+}
+
+static void string_limit(void)
+{
+    double t_ref = NAN, w_ref = string_peak("exponential", 1.0, &t_ref), e[4], et[4];
+    const int decades = UNDER_VALGRIND() ? 3 : 4;
+    CHECK(isfinite(w_ref), "exponential run on the string");
+    for (int d = 0; d < decades; d++) {
+        double angle = pow(10.0, -2 - d), tp = NAN, wp = string_peak("lugre", angle, &tp);
+        CHECK(isfinite(wp), "lugre run on the string at angle %g", angle);
+        e[d] = fabs(wp / w_ref - 1.0);
+        et[d] = fabs(tp - t_ref) / t_ref;
+        printf("string, ZTorque, presliding angle %g rad: peak bit speed %.9g rad/s at %.6g s (exponential %.9g at %.6g; "
+               "off %.3g, %.3g)\n",
+               angle, wp, tp, w_ref, t_ref, e[d], et[d]);
+    }
+    for (int d = 1; d < decades; d++) {
+        CHECK(e[d] < e[d - 1] / 2.0, "string: peak error not shrinking: %g then %g", e[d - 1], e[d]);
+        CHECK(et[d] < et[d - 1] / 2.0, "string: peak time error not shrinking: %g then %g", et[d - 1], et[d]);
+    }
+    int L = decades - 1;
+    CHECK(e[L] <= 1.5 * e[L - 1] * e[L - 1] / e[L - 2], "string: last peak error %g above the rate's %g", e[L],
+          e[L - 1] * e[L - 1] / e[L - 2]);
+}
+
 /* ---------------------------------------------------------------- (3) hysteresis */
 /* T at bit speed v on the branch i0..i1 (w monotone there), by linear
  * interpolation; NAN when v is outside it. */
@@ -593,6 +657,7 @@ int main(void)
     partials();
     paper_example();
     coulomb_limit();
+    string_limit();
     hysteresis();
     return check_report("test_lugre");
 }
