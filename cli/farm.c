@@ -266,10 +266,11 @@ static int run_master(const cli_farm *f)
                 uint64_t l;
                 memcpy(&l, buf + 16 + 8 * (size_t)k, 8);
                 long b = (long)head[0] + k;
-                pending[b] = malloc(l ? l : 1);
+                pending[b] = malloc(l + 1);
                 if (!pending[b])
                     mpi->abort(CLI_EXIT_IO);
                 memcpy(pending[b], buf + at, l);
+                pending[b][l] = '\0'; /* the writer may read it as a string */
                 pending_len[b] = l;
                 at += l;
             }

@@ -23,7 +23,7 @@ typedef struct cli_farm {
     size_t (*compute)(void *user, int thread, long b, char *text);
     /* in block order, in the single process or on rank 0; thread: the one
      * whose compute made the text (its state is still the block's), -1 when
-     * another rank made it; non-zero stops the farm (an error already
+     * another rank made it (the text is then followed by a NUL); non-zero stops the farm (an error already
      * reported: its exit status) */
     int (*emit)(void *user, int thread, long b, const char *text, size_t len);
     void *user;

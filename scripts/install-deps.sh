@@ -6,15 +6,19 @@
 # valgrind). --bench adds the benchmark-only packages of bench/peers/ (NumPy,
 # SciPy); nothing else needs them. SUNDIALS (CVODE) and LAPACK are needed by
 # the library for the lumped string (issue 6); GSL's headers for `fit` (issue
-# 14: the library itself is loaded only by a fit).
+# 14: the library itself is loaded only by a fit). --mpi adds Open MPI for the
+# MPI build (mpirun stickslip map/sweep/ensemble, issue 15); the tests install
+# it too, to run under mpirun; a plain build and run never need it.
 set -eu
 packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev libgsl-dev"
-test_packages="python3 clang libclang-rt-dev valgrind"
+test_packages="python3 clang libclang-rt-dev valgrind libopenmpi-dev openmpi-bin"
+mpi_packages="libopenmpi-dev openmpi-bin"
 case "${1:-}" in
     --test) packages="$packages $test_packages" ;;
     --bench) packages="$packages $test_packages python3-numpy python3-scipy" ;;
+    --mpi) packages="$packages $mpi_packages" ;;
     "") ;;
-    *) echo "install-deps: unknown option $1 (--test, --bench)" >&2; exit 2 ;;
+    *) echo "install-deps: unknown option $1 (--test, --bench, --mpi)" >&2; exit 2 ;;
 esac
 missing=""
 for p in $packages; do

@@ -77,6 +77,10 @@ add_test(NAME test_control COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_co
 add_test(NAME test_sweep COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_sweep.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 # stickslip ensemble: known answers, sensitivity, threads, resume (issue 15).
 add_test(NAME test_ensemble COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_ensemble.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# map, sweep and ensemble under mpirun -n 2 and 3 (issue 15); skipped with
+# the reason when there is no mpirun or no MPI module.
+add_test(NAME test_mpi COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_mpi.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_mpi PROPERTIES SKIP_RETURN_CODE 77)
 # stickslip fit on the README's example (issue 14).
 add_test(NAME test_fit_example COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_fit_example.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_exact)
