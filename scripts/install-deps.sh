@@ -11,7 +11,7 @@
 # it too, to run under mpirun; a plain build and run never need it.
 set -eu
 packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev libgsl-dev"
-test_packages="python3 clang libclang-rt-dev valgrind libopenmpi-dev openmpi-bin"
+test_packages="python3 clang libclang-rt-dev valgrind procps libopenmpi-dev openmpi-bin"
 mpi_packages="libopenmpi-dev openmpi-bin"
 case "${1:-}" in
     --test) packages="$packages $test_packages" ;;

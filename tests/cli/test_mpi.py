@@ -10,8 +10,8 @@ the MPI module (stickslip-mpi.so beside the program) is not there.
     sweep and ensemble write what the single process writes, byte for byte,
     for the pendulum and the lumped string;
   - a command that is not farmed (critical) prints once, as alone;
-  - a sweep under mpirun killed while it runs and resumed under mpirun
-    gives the uninterrupted file.
+  - a sweep under mpirun whose ranks are all killed while it runs, resumed
+    under mpirun, gives the uninterrupted file.
 Prints failed checks and "N passed, M failed"; exits non-zero on failure.
 """
 import os
@@ -92,8 +92,14 @@ def main():
                 with open(part + ".partial") as f:
                     if f.read().count("\n") >= 4:
                         break
+        # every rank first (mpirun starts them in sessions of their own), then mpirun
+        subprocess.run(["pkill", "-KILL", "-f", part], stdin=subprocess.DEVNULL)
         os.killpg(p.pid, signal.SIGKILL)
         p.wait()
+        for _ in range(100):
+            if subprocess.run(["pgrep", "-f", part], stdout=subprocess.DEVNULL).returncode != 0:
+                break
+            time.sleep(0.05)
         check(not os.path.exists(part), "a killed mpirun leaves no FILE")
         mpirun(2, *args, "-o", part, "--resume")
         got = open(part, "rb").read() if os.path.exists(part) else b""
