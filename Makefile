@@ -124,6 +124,8 @@ memcheck: deps-test build
 	  echo "cli-plot-csv 0 $$bin plot --what velocity input.csv input4.csv -o velocity.svg"; \
 	  echo "cli-bad-config 2 $$bin params -c $$src/tests/bad_input/configs/random-bytes.bin"; \
 	  echo "cli-bad-csv 2 $$bin plot $$src/tests/bad_input/csv/time-backwards.csv -o bad.svg"; \
+	  echo "cli-sweep 0 $$bin sweep --param friction.mu_s=0.5:1:5 --param drive.rpm=40:120:3 --quiet -o sweep.csv"; \
+	  echo "cli-ensemble 0 $$bin ensemble --vary friction.mu_s=uniform:0.5:1 --vary damping.ratio=normal:0.08:0.01 --samples 200 --quiet --json -o ensemble.csv"; \
 	  echo "cli-fit 0 $$bin fit --data input.csv --fit friction.mu_k --window 10:20 --starts 2 -o fitted.ini --loop-image loop.png"; \
 	  echo "cli-dev-full 1 $$bin simulate --duration 2 -o /dev/full"; \
 	  echo "cli-lumped-cycle 0 $$bin cycle --model lumped --elements 10 --duration 20 --json"; \
