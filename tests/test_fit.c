@@ -418,6 +418,50 @@ static void test_lumped_string(void)
     ss_config_free(&guess);
 }
 
+/* Friction with memory: the LuGre law on the one-element string (CVODE),
+ * its T_S and T_K found again from a record of itself, and both
+ * determined although correlated. */
+static void test_lugre(void)
+{
+    if (memcheck())
+        return;
+    const char *const base[][2] = {
+        {"string.model", "lumped"},        {"lumped.inertia", "124.7"},      {"lumped.stiffness", "335.6"},
+        {"drive.rpm", "100"},              {"friction.law", "lugre"},        {"friction.stribeck_speed", "1"},
+        {"friction.presliding_angle", "1e-3"}, {"damping.ratio", "0.1"},     {"damping.model", "kelvin-voigt"},
+    };
+    ss_config *truth = config_with(base, sizeof base / sizeof base[0]);
+    ss_config *guess = config_with(base, sizeof base / sizeof base[0]);
+    ss_error err;
+    CHECK(ss_config_set(truth, "friction.static_torque", "9792", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_set(truth, "friction.kinetic_torque", "5760", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_set(guess, "friction.static_torque", "9000", &err) == SS_OK, "%s", err.message);
+    CHECK(ss_config_set(guess, "friction.kinetic_torque", "5000", &err) == SS_OK, "%s", err.message);
+    rec_builder b;
+    chain_record(truth, 5e-3, 20.0, &b);
+    add_noise(&b.r, 0.01, 5, SS_CHANNEL_BIT_SPEED, SS_CHANNEL_SURFACE_TORQUE);
+    ss_fit_options o;
+    ss_fit_options_default(&o);
+    set_param(&o, "friction.static_torque", -INFINITY, INFINITY);
+    set_param(&o, "friction.kinetic_torque", -INFINITY, INFINITY);
+    o.weight[SS_CHANNEL_BIT_SPEED] = o.weight[SS_CHANNEL_SURFACE_TORQUE] = 1.0;
+    o.window[0] = 10.0;
+    o.window[1] = 19.9;
+    o.starts = 1;
+    ss_fit_result r;
+    int st = ss_fit_run(guess, &b.r, &o, &r, &err);
+    CHECK(st == SS_OK, "%s", err.message);
+    if (!st) {
+        CHECK(fabs(r.value[0] - 9792) <= 3.0 * r.std_error[0], "T_S %g +- %g", r.value[0], r.std_error[0]);
+        CHECK(fabs(r.value[1] - 5760) <= 3.0 * r.std_error[1], "T_K %g +- %g", r.value[1], r.std_error[1]);
+        CHECK(r.identified[0] && r.identified[1], "both determined (correlation %g)", r.correlation[0][1]);
+        ss_fit_result_free(&r);
+    }
+    record_free(&b);
+    ss_config_free(&truth);
+    ss_config_free(&guess);
+}
+
 /* ss_config_format_ini: the text loads back to the same config. */
 static void test_ini_round_trip(void)
 {
@@ -455,5 +499,6 @@ int main(void)
     test_measured_drive();
     test_pendulum_coverage();
     test_lumped_string();
+    test_lugre();
     return check_report("test_fit");
 }

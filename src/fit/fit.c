@@ -314,6 +314,38 @@ static int setup_parameters(problem *pb, const ss_config *cfg, double *start, in
     return SS_OK;
 }
 
+extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w,
+                   double *work, const int *lwork, int *info, size_t jobz_len, size_t uplo_len);
+
+/* Parameters the data determine only in a combination: an eigenvalue of
+ * the correlation matrix (of the parameters with finite errors) below
+ * 1e-3, a variance inflation above 1000, flags every parameter whose
+ * share of that eigenvector exceeds 0.25 (LAPACK's dsyev; docs/fit.md,
+ * section 3). Finite-difference noise gives a degenerate direction a small
+ * but false curvature, so its errors can look modest; its correlations do
+ * not. */
+static void flag_combinations(size_t p, ss_fit_result *out)
+{
+    int idx[SS_FIT_MAX_PARAMS], m = 0;
+    for (size_t r = 0; r < p; r++)
+        if (isfinite(out->std_error[r]) && out->std_error[r] > 0.0)
+            idx[m++] = (int)r;
+    if (m < 2)
+        return;
+    double a[SS_FIT_MAX_PARAMS * SS_FIT_MAX_PARAMS], w[SS_FIT_MAX_PARAMS], work[64 * SS_FIT_MAX_PARAMS];
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < m; j++)
+            a[j * m + i] = i == j ? 1.0 : out->correlation[idx[i]][idx[j]];
+    int lwork = (int)(sizeof work / sizeof work[0]), info = 0;
+    dsyev_("V", "L", &m, a, &m, w, work, &lwork, &info, 1, 1);
+    if (info != 0)
+        return;
+    for (int k = 0; k < m && w[k] < 1e-3; k++) /* ascending */
+        for (int i = 0; i < m; i++)
+            if (fabs(a[k * m + i]) > 0.25)
+                out->identified[idx[i]] = 0;
+}
+
 /* The Jacobian of the residuals in the parameters' own units at value[] and
  * the residuals there: J_theta = J_u / (d theta / d u). */
 static void covariance(const problem *pb, const ss_gsl_library *gsl, const gsl_matrix *ju, const gsl_vector *f,
@@ -371,12 +403,9 @@ static void covariance(const problem *pb, const ss_gsl_library *gsl, const gsl_m
     for (size_t r = 0; r < p; r++) {
         const parameter *q = &pb->par[r];
         double size = q->lag_channel >= 0 ? 0.25 * (q->hi - q->lo) : 0.5 * fabs(value[r]);
-        int ok = isfinite(out->std_error[r]) && out->std_error[r] <= size;
-        for (size_t c = 0; c < p && ok; c++)
-            if (c != r && !(fabs(out->correlation[r][c]) <= 0.99))
-                ok = 0;
-        out->identified[r] = ok;
+        out->identified[r] = isfinite(out->std_error[r]) && out->std_error[r] <= size;
     }
+    flag_combinations(p, out);
 done:
     if (j)
         gsl->matrix_free(j);

@@ -130,7 +130,9 @@ typedef struct ss_fit_result {
     double std_error[SS_FIT_MAX_PARAMS]; /* INFINITY: the data do not determine it */
     double start[SS_FIT_MAX_PARAMS];     /* the first start's value */
     double correlation[SS_FIT_MAX_PARAMS][SS_FIT_MAX_PARAMS];
-    int identified[SS_FIT_MAX_PARAMS]; /* 0: error above half the value, or |correlation| > 0.99 */
+    int identified[SS_FIT_MAX_PARAMS]; /* 0: error above half the value (a lag: a quarter of its bounds'
+                                        * width), or part of a combination the data determine alone (an
+                                        * eigenvalue of the correlation matrix below 1e-3) */
     double cost;                       /* sum of squares at the optimum: sum_k w_k^2 NRMSE_k^2 */
     size_t iterations, evaluations;    /* of the best start; model runs over all starts */
     int starts_run, converged;         /* converged: GSL's test met by the best start */
