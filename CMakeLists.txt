@@ -242,6 +242,7 @@ add_executable(stickslip
   cli/cmd_ensemble.c
   cli/checkpoint.c
   cli/farm.c
+  cli/critical_farm.c
   cli/map_image.c
   cli/map_labels.c
   cli/format.c

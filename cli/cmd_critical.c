@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "critical_farm.h"
+#include "farm.h"
 
 static const char help[] =
     "usage: stickslip critical [OPTIONS]\n"
@@ -67,13 +69,6 @@ static int parse_range(const char *text, double *lo, double *hi)
     return 0;
 }
 
-/* The progress bar of a lumped scan on a terminal (each point a run). */
-static void critical_progress(void *user, int done, int total)
-{
-    (void)user;
-    cli_progress("critical", done, total);
-}
-
 /* The lumped string's default scan: LUMPED_POINTS geometric points from
  * the key's value / LUMPED_FACTOR to * LUMPED_FACTOR. */
 #define LUMPED_POINTS 41
@@ -119,23 +114,19 @@ static int critical_param(const cli_common *c, const char *key, const char *rang
             scan.hi = 1.0;
         }
     }
-    if (!st && p.string_model != SS_STRING_PENDULUM && isatty(2)) {
-        scan.progress = critical_progress;
-        scan.progress_user = NULL;
-    }
     /* each grid point gives at most one entry (a boundary below it, or its own verdict) */
     ss_param_boundary *found = st ? NULL : malloc((size_t)scan.points * sizeof *found);
     int n = 0, at_lo = -1;
     ss_error err;
     if (!st && !found)
         st = cli_fail(CLI_EXIT_IO, "critical: out of memory");
-    if (!st && ss_param_boundaries(cfg, key, &scan, found, scan.points, &n, &at_lo, &err))
-        st = cli_fail(CLI_EXIT_INPUT, "critical: %s", err.message);
+    if (!st && cli_param_boundaries(cfg, key, &scan, lumped, found, &n, &at_lo, &err))
+        st = cli_fail(err.status == SS_ERR_INPUT ? CLI_EXIT_INPUT : CLI_EXIT_IO, "critical: %s", err.message);
     int windowed = !st && ss_config_chain_windowed(cfg);
     ss_config_free(&cfg);
-    if (st) {
+    if (st || cli_farm_rank() != 0) {
         free(found);
-        return st;
+        return st; /* a worker rank prints nothing */
     }
     int boundaries = 0;
     for (int i = 0; i < n; i++)
@@ -262,8 +253,8 @@ int cli_cmd_critical(int argc, char **argv)
     }
     if (!st)
         st = cli_critical_compute(&p, p.model, &dt);
-    if (st)
-        return st;
+    if (st || cli_farm_rank() != 0)
+        return st; /* the closed form: rank 0 prints it */
     int possible = isfinite(dt);
     double arm = p.friction_from_torques ? NAN : p.wob * p.effective_radius;
     double dmu = dt / arm;

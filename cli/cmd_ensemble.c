@@ -531,7 +531,7 @@ int cli_cmd_ensemble(int argc, char **argv)
     for (int t = 0; !oom && t < threads; t++)
         oom = !(run.work[t] = ss_config_copy(base));
     long n_blocks = (e.n + run.block - 1) / run.block;
-    cli_farm farm = {done ? n_blocks : first / run.block, n_blocks,
+    cli_farm farm = {done ? n_blocks : first / run.block, n_blocks, NULL,
                      (size_t)run.block * ((size_t)(e.d + 1) * 32 + CLI_CELL_ROW_TEXT), sample_rows, emit_samples, &run,
                      !quiet && !worker && isatty(2) ? "ensemble" : NULL};
     if (!oom)

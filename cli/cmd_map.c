@@ -524,7 +524,7 @@ int cli_cmd_map(int argc, char **argv)
                 y.key, u->speed_suffix, u->torque_suffix, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
     map_run run = {&x, &y, which, workers, x_text, x_len, x_value, block, total, is_worker ? NULL : out.fp,
                    image ? &img : NULL, row_cls, prev_cls, field, 0, 0, 0};
-    cli_farm farm = {0, blocks, (size_t)block * ROW_TEXT, map_block, map_emit, &run, show ? "map" : NULL};
+    cli_farm farm = {0, blocks, NULL, (size_t)block * ROW_TEXT, map_block, map_emit, &run, show ? "map" : NULL};
     st = cli_farm_run(&farm);
     long invalid = run.invalid;
     int write_errno = run.write_errno;

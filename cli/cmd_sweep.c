@@ -358,7 +358,7 @@ int cli_cmd_sweep(int argc, char **argv)
     int oom = !run.work;
     for (int t = 0; !oom && t < threads; t++)
         oom = !(run.work[t] = ss_config_copy(base));
-    cli_farm farm = {out.rows / run.block, (s.n_cases + run.block - 1) / run.block,
+    cli_farm farm = {out.rows / run.block, (s.n_cases + run.block - 1) / run.block, NULL,
                      (size_t)run.block * ((size_t)s.n_keys * 32 + CLI_CELL_ROW_TEXT), block_text, emit_rows, &run,
                      !quiet && !worker && isatty(2) ? "sweep" : NULL};
     if (!oom)

@@ -27,7 +27,16 @@
 #define STICKSLIP_MPI_MODULE_REL "../lib/stickslip"
 #endif
 
+/* Each farm run is a round of its own, the same on every rank, with tags
+ * of its own: a worker that is done with one round may ask in the next
+ * while the master still serves the last (MPI guarantees tags to 32767). */
 enum { TAG_REQUEST = 1, TAG_TASK = 2, TAG_RESULT = 3 };
+static int round_no;
+
+static int tag_of(int kind)
+{
+    return 4 * (round_no % 8000) + kind;
+}
 
 /* The process's place in the run: set once at the start, before any thread. */
 static const mpi_module *mpi;
@@ -98,11 +107,18 @@ static void nap(void)
     nanosleep(&ts, NULL);
 }
 
-/* Waits for a message from any rank: its source, tag and length. */
-static void wait_message(int *source, int *tag, size_t *len)
+/* Waits for a request or a result of this round from any rank: its
+ * source, kind and length. */
+static void wait_message(int *source, int *kind, size_t *len)
 {
-    while (!mpi->poll(source, tag, len))
+    for (;;) {
+        for (int k = TAG_REQUEST; k <= TAG_RESULT; k += 2)
+            if (mpi->poll(tag_of(k), source, len)) {
+                *kind = k;
+                return;
+            }
         nap();
+    }
 }
 
 void cli_farm_end(void)
@@ -119,15 +135,15 @@ void cli_farm_end(void)
                 size_t len;
                 wait_message(&src, &tag, &len);
                 char *buf = malloc(len ? len : 1);
-                mpi->recv(src, tag, buf, len);
+                mpi->recv(src, tag_of(tag), buf, len);
                 free(buf);
-                mpi->send(src, TAG_TASK, stop, sizeof stop);
+                mpi->send(src, tag_of(TAG_TASK), stop, sizeof stop);
             }
         } else {
             int32_t threads = 1;
             int64_t task[2];
-            mpi->send(0, TAG_REQUEST, &threads, sizeof threads);
-            mpi->recv(0, TAG_TASK, task, sizeof task);
+            mpi->send(0, tag_of(TAG_REQUEST), &threads, sizeof threads);
+            mpi->recv(0, tag_of(TAG_TASK), task, sizeof task);
         }
     }
     mpi->finalize();
@@ -173,11 +189,12 @@ static int run_local(const cli_farm *f)
         int skip;
 #pragma omp atomic read
         skip = stop;
-        size_t len = skip ? 0 : f->compute(f->user, t, b, text[t]);
+        long id = f->ids ? f->ids[b] : b;
+        size_t len = skip ? 0 : f->compute(f->user, t, id, text[t]);
 #pragma omp ordered
         {
             if (!stop) {
-                int e = f->emit(f->user, t, b, text[t], len);
+                int e = f->emit(f->user, t, id, text[t], len);
                 if (e) {
 #pragma omp atomic write
                     stop = e;
@@ -196,20 +213,26 @@ static int run_local(const cli_farm *f)
 static int run_worker(const cli_farm *f)
 {
     int32_t threads = (int32_t)threads_here();
-    if (mpi->send(0, TAG_REQUEST, &threads, sizeof threads))
+    if (mpi->send(0, tag_of(TAG_REQUEST), &threads, sizeof threads))
         return CLI_EXIT_IO;
     size_t room = (size_t)threads * f->block_room;
     char *text = malloc(room), *packet = malloc(16 + 8 * (size_t)threads + room);
     size_t *len = malloc((size_t)threads * sizeof *len);
     if (!text || !packet || !len)
         mpi->abort(CLI_EXIT_IO);
+    int64_t *task = malloc((2 + (size_t)threads) * sizeof *task);
+    if (!task)
+        mpi->abort(CLI_EXIT_IO);
     for (;;) {
-        int64_t task[2];
-        if (mpi->recv(0, TAG_TASK, task, sizeof task))
+        /* first, count, then (when the blocks have numbers of their own) each block's */
+        if (mpi->recv(0, tag_of(TAG_TASK), task, (2 + (size_t)threads) * sizeof *task))
             mpi->abort(CLI_EXIT_IO);
         if (task[1] == 0)
             break;
         long first = (long)task[0], count = (long)task[1];
+        int numbered = task[1] < 0;
+        if (numbered)
+            count = -count;
 #pragma omp parallel for schedule(dynamic, 1)
         for (long k = 0; k < count; k++) {
             int t = 0;
@@ -217,7 +240,8 @@ static int run_worker(const cli_farm *f)
             t = omp_get_thread_num();
 #endif
             (void)t;
-            len[k] = f->compute(f->user, (int)k, first + k, text + (size_t)k * f->block_room);
+            long id = numbered ? (long)task[2 + k] : first + k;
+            len[k] = f->compute(f->user, (int)k, id, text + (size_t)k * f->block_room);
         }
         /* first, count, the lengths, then the texts one after another */
         int64_t head[2] = {first, count};
@@ -229,9 +253,10 @@ static int run_worker(const cli_farm *f)
             memcpy(packet + at, text + (size_t)k * f->block_room, len[k]);
             at += len[k];
         }
-        if (mpi->send(0, TAG_RESULT, packet, at))
+        if (mpi->send(0, tag_of(TAG_RESULT), packet, at))
             mpi->abort(CLI_EXIT_IO);
     }
+    free(task);
     free(text);
     free(packet);
     free(len);
@@ -253,7 +278,7 @@ static int run_master(const cli_farm *f)
         size_t len;
         wait_message(&src, &tag, &len);
         char *buf = malloc(len ? len : 1);
-        if (!buf || mpi->recv(src, tag, buf, len))
+        if (!buf || mpi->recv(src, tag_of(tag), buf, len))
             mpi->abort(CLI_EXIT_IO);
         int32_t threads = 1;
         if (tag == TAG_REQUEST) {
@@ -277,7 +302,8 @@ static int run_master(const cli_farm *f)
             threads = (int32_t)head[1]; /* a chunk as big as the last */
             while (next_emit < n && pending[next_emit]) {
                 if (!st)
-                    st = f->emit(f->user, -1, next_emit, pending[next_emit], pending_len[next_emit]);
+                    st = f->emit(f->user, -1, f->ids ? f->ids[next_emit] : next_emit, pending[next_emit],
+                                 pending_len[next_emit]);
                 free(pending[next_emit]);
                 pending[next_emit] = NULL;
                 next_emit++;
@@ -286,16 +312,25 @@ static int run_master(const cli_farm *f)
             }
         }
         free(buf);
-        int64_t task[2] = {next, 0};
+        int64_t task[2 + 256] = {next, 0};
+        size_t words = 2;
         if (!st && next < n) {
             long count = threads > 0 ? threads : 1;
+            count = count <= 256 ? count : 256;
             count = next + count <= n ? count : n - next;
             task[1] = count;
+            if (f->ids) {
+                /* numbered blocks: a negative count, then the numbers */
+                task[1] = -count;
+                for (long k = 0; k < count; k++)
+                    task[2 + k] = f->ids[next + k];
+                words += (size_t)count;
+            }
             next += count;
         }
         if (task[1] == 0)
             active--;
-        mpi->send(src, TAG_TASK, task, sizeof task);
+        mpi->send(src, tag_of(TAG_TASK), task, words * sizeof *task);
     }
     for (long b = 0; b < n; b++)
         free(pending[b]);
@@ -309,5 +344,7 @@ int cli_farm_run(const cli_farm *f)
     if (!mpi)
         return run_local(f);
     farm_ran = 1;
-    return rank == 0 ? run_master(f) : run_worker(f);
+    int st = rank == 0 ? run_master(f) : run_worker(f);
+    round_no++;
+    return st;
 }

@@ -18,6 +18,9 @@
 
 typedef struct cli_farm {
     long first_block, n_blocks; /* blocks first_block .. n_blocks - 1 are computed */
+    /* NULL, or the blocks' own numbers: the k-th block computed is ids[k] (k from first_block to n_blocks - 1;
+     * rank 0's list, sent with each task: a worker rank needs none) */
+    const long *ids;
     size_t block_room;          /* bytes a block's text may take */
     /* block b's text into text (block_room bytes); its length */
     size_t (*compute)(void *user, int thread, long b, char *text);

@@ -81,14 +81,14 @@ int main(int argc, char **argv)
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) {
-            /* under mpirun (several ranks): map, sweep and ensemble share
-             * their cases out (cli/farm.c); any other command runs on rank 0
-             * alone */
+            /* under mpirun (several ranks): map, sweep, ensemble and critical
+             * share their cases out (cli/farm.c); any other command runs on
+             * rank 0 alone */
             int st = cli_farm_start();
             if (st)
                 return st;
             int farmed = strcmp(argv[1], "map") == 0 || strcmp(argv[1], "sweep") == 0 ||
-                         strcmp(argv[1], "ensemble") == 0;
+                         strcmp(argv[1], "ensemble") == 0 || strcmp(argv[1], "critical") == 0;
             if (cli_farm_rank() != 0 && !farmed) {
                 cli_farm_end();
                 return 0;

@@ -31,15 +31,14 @@ static int send(int dest, int tag, const void *buf, size_t len)
     return MPI_Send(buf, (int)len, MPI_BYTE, dest, tag, MPI_COMM_WORLD) == MPI_SUCCESS ? 0 : -1;
 }
 
-static int poll(int *source, int *tag, size_t *len)
+static int poll(int tag, int *source, size_t *len)
 {
     int flag = 0, count = 0;
     MPI_Status st;
-    if (MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st) != MPI_SUCCESS || !flag)
+    if (MPI_Iprobe(MPI_ANY_SOURCE, tag, MPI_COMM_WORLD, &flag, &st) != MPI_SUCCESS || !flag)
         return 0;
     MPI_Get_count(&st, MPI_BYTE, &count);
     *source = st.MPI_SOURCE;
-    *tag = st.MPI_TAG;
     *len = (size_t)count;
     return 1;
 }

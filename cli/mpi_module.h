@@ -9,7 +9,7 @@
 
 #include <stddef.h>
 
-#define MPI_MODULE_ABI 1
+#define MPI_MODULE_ABI 2
 #define MPI_MODULE_FILE "stickslip-mpi.so"
 #define MPI_MODULE_ENTRY "stickslip_mpi_module"
 
@@ -20,8 +20,8 @@ typedef struct mpi_module {
     void (*finalize)(void);
     /* blocking send of len bytes with a tag */
     int (*send)(int dest, int tag, const void *buf, size_t len);
-    /* a message waiting from any rank? 1 with its source, tag and length, 0 none */
-    int (*poll)(int *source, int *tag, size_t *len);
+    /* a message with this tag waiting from any rank? 1 with its source and length, 0 none */
+    int (*poll)(int tag, int *source, size_t *len);
     /* the message `poll` announced (or the next from source with tag, waiting for it) */
     int (*recv)(int source, int tag, void *buf, size_t len);
     /* MPI_Abort of every rank */

@@ -7,6 +7,7 @@
 #include "stickslip/sweep/param_boundary.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/error.h"
@@ -50,8 +51,7 @@ int ss_config_sticks(const ss_config *cfg, size_t which, int *sticks, ss_error *
     return SS_OK;
 }
 
-/* The predicate at key = v; -1 when that configuration is invalid. */
-static int sticks_at(ss_config *work, const char *key, size_t which, double v, ss_error *err)
+int ss_param_sticks_at(ss_config *work, const char *key, size_t which, double v, ss_error *err)
 {
     int sticks = 0;
     if (ss_config_set_number(work, key, v, err) || ss_config_sticks(work, which, &sticks, err))
@@ -67,7 +67,7 @@ void ss_param_refine(ss_config *work, const char *key, size_t which, double lo, 
         double mid = lo + 0.5 * (hi - lo);
         if (!(mid > lo && mid < hi) || !(mid != lo && mid != hi))
             break;
-        int m = sticks_at(work, key, which, mid, &err);
+        int m = ss_param_sticks_at(work, key, which, mid, &err);
         if (m < 0 || m > 1)
             break; /* invalid, undecided or irregular inside: keep the bracket found */
         if (m == sticks_at_lo)
@@ -78,7 +78,7 @@ void ss_param_refine(ss_config *work, const char *key, size_t which, double lo, 
     *value = sticks_at_lo ? lo : hi; /* the side that sticks */
 }
 
-static double grid_value(const ss_param_scan *scan, int i)
+double ss_param_grid_value(const ss_param_scan *scan, int i)
 {
     if (i == scan->points - 1)
         return scan->hi;
@@ -86,12 +86,15 @@ static double grid_value(const ss_param_scan *scan, int i)
     return scan->log_spacing ? scan->lo * pow(scan->hi / scan->lo, u) : scan->lo + (scan->hi - scan->lo) * u;
 }
 
-int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_scan *scan, ss_param_boundary *out,
-                        int max_out, int *found, int *sticks_at_lo, ss_error *err)
+size_t ss_param_case(const char *key, const ss_param_scan *scan)
 {
     const ss_setting *s = ss_setting_find(key);
-    *found = 0;
-    *sticks_at_lo = -1;
+    return s && s->kind == SS_VALUE_LIST ? 0 : scan->which;
+}
+
+int ss_param_scan_check(const char *key, const ss_param_scan *scan, ss_error *err)
+{
+    const ss_setting *s = ss_setting_find(key);
     if (!s || (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST))
         return ss_error_set(err, SS_ERR_INPUT, key ? key : "", "'%s': not a numeric config key (see stickslip keys)",
                             key ? key : "");
@@ -99,54 +102,78 @@ int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_sc
         (scan->log_spacing && !(scan->lo > 0.0)))
         return ss_error_set(err, SS_ERR_INPUT, key, "range %g to %g with %d points: need lo < hi%s and >= 2 points",
                             scan->lo, scan->hi, scan->points, scan->log_spacing ? ", lo > 0 for a log grid" : "");
-    size_t which = s->kind == SS_VALUE_LIST ? 0 : scan->which;
-    ss_config *work = ss_config_copy(cfg);
-    if (!work)
-        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
-    ss_error point_err;
-    int prev = -1, st = SS_OK, any = 0; /* any: a valid point (decided or not) */
-    double prev_v = NAN;
+    return SS_OK;
+}
+
+int ss_param_bracket(const int *sticks, int i)
+{
+    return i > 0 && (sticks[i] == 0 || sticks[i] == 1) && (sticks[i - 1] == 0 || sticks[i - 1] == 1) &&
+           sticks[i] != sticks[i - 1];
+}
+
+void ss_param_assemble(const ss_param_scan *scan, const int *sticks, const double *refined, ss_param_boundary *out,
+                       int max_out, int *found, int *sticks_at_lo)
+{
+    *found = 0;
+    *sticks_at_lo = -1;
     for (int i = 0; i < scan->points; i++) {
-        double v = grid_value(scan, i);
-        int now = sticks_at(work, key, which, v, &point_err);
-        if (scan->progress)
-            scan->progress(scan->progress_user, i + 1, scan->points);
-        if (now < 0) {
-            prev = -1; /* no bracket across an invalid point */
-            continue;
-        }
-        any = 1;
+        int now = sticks[i];
+        if (now < 0)
+            continue; /* invalid: no bracket across it */
         if (now > 1) {
             /* Undecided or irregular: reported as such, and no bracket across it. */
-            if (*found < max_out) {
-                out[*found].value = v;
-                out[*found].stick_slip_above = 0;
-                out[*found].kind = now;
-                out[*found].point = i;
-            }
+            if (*found < max_out)
+                out[*found] = (ss_param_boundary){ss_param_grid_value(scan, i), 0, now, i};
             (*found)++;
-            prev = -1;
             continue;
         }
         if (*sticks_at_lo < 0)
             *sticks_at_lo = now;
-        if (prev >= 0 && now != prev) {
-            double value;
-            ss_param_refine(work, key, which, prev_v, v, prev, &value);
-            if (*found < max_out) {
-                out[*found].value = value;
-                out[*found].stick_slip_above = now;
-                out[*found].kind = 0;
-                out[*found].point = i;
-            }
+        if (ss_param_bracket(sticks, i)) {
+            if (*found < max_out)
+                out[*found] = (ss_param_boundary){refined[i], now, 0, i};
             (*found)++;
         }
-        prev = now;
-        prev_v = v;
     }
-    if (!any)
+}
+
+int ss_param_boundaries(const ss_config *cfg, const char *key, const ss_param_scan *scan, ss_param_boundary *out,
+                        int max_out, int *found, int *sticks_at_lo, ss_error *err)
+{
+    *found = 0;
+    *sticks_at_lo = -1;
+    int st = ss_param_scan_check(key, scan, err);
+    if (st)
+        return st;
+    size_t which = ss_param_case(key, scan);
+    ss_config *work = ss_config_copy(cfg);
+    int *sticks = malloc((size_t)scan->points * sizeof *sticks);
+    double *refined = malloc((size_t)scan->points * sizeof *refined);
+    if (!work || !sticks || !refined) {
+        ss_config_free(&work);
+        free(sticks);
+        free(refined);
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+    }
+    ss_error point_err;
+    int any = 0; /* a valid point (decided or not) */
+    for (int i = 0; i < scan->points; i++) {
+        sticks[i] = ss_param_sticks_at(work, key, which, ss_param_grid_value(scan, i), &point_err);
+        any |= sticks[i] >= 0;
+        refined[i] = NAN;
+        if (ss_param_bracket(sticks, i))
+            ss_param_refine(work, key, which, ss_param_grid_value(scan, i - 1), ss_param_grid_value(scan, i),
+                            sticks[i - 1], &refined[i]);
+        if (scan->progress)
+            scan->progress(scan->progress_user, i + 1, scan->points);
+    }
+    if (any)
+        ss_param_assemble(scan, sticks, refined, out, max_out, found, sticks_at_lo);
+    else
         st = ss_error_set(err, SS_ERR_INPUT, key, "%s: no valid configuration in %g to %g (%s)", key, scan->lo,
                           scan->hi, point_err.message);
     ss_config_free(&work);
+    free(sticks);
+    free(refined);
     return st;
 }

@@ -9,7 +9,9 @@ the MPI module (stickslip-mpi.so beside the program) is not there.
   - `mpirun -n 2` and `-n 3` (--oversubscribe) of map (with its picture),
     sweep and ensemble write what the single process writes, byte for byte,
     for the pendulum and the lumped string;
-  - a command that is not farmed (critical) prints once, as alone;
+  - critical's scan (its grid points, then its brackets' bisections) under
+    mpirun finds the single process's boundaries to the bit, lumped and
+    pendulum; its closed form prints once, as alone;
   - a sweep under mpirun whose ranks are all killed while it runs, resumed
     under mpirun, gives the uninterrupted file.
 Prints failed checks and "N passed, M failed"; exits non-zero on failure.
@@ -76,7 +78,12 @@ def main():
         alone = run(*ens, "--json")
         check(mpirun(2, *ens, "--json") == alone, "ensemble: mpirun -n 2 reports as alone")
         crit = run("critical", "--json")
-        check(mpirun(2, "critical", "--json") == crit, "critical under mpirun prints once, as alone")
+        check(mpirun(2, "critical", "--json") == crit, "critical's closed form under mpirun prints once, as alone")
+        for args in (["critical", "--model", "lumped", "--elements", "6", "--json"],
+                     ["critical", "--param", "drive.rpm", "--json"]):
+            alone = run(*args)
+            for n in (2, 3):
+                check(mpirun(n, *args) == alone, f"{args}: mpirun -n {n} finds the single process's boundaries")
         # killed under mpirun, resumed under mpirun
         args = ["sweep", "--model", "lumped", "--elements", "8", "--param", "friction.mu_s=0.55:1.1:8", "--param",
                 "drive.rpm=30:150:8", "--quiet"]

@@ -51,6 +51,24 @@ typedef struct ss_param_scan {
     void *progress_user;
 } ss_param_scan;
 
+/* The pieces of ss_param_boundaries, for a caller that spreads the work
+ * (the CLI over threads and MPI ranks): the scan's i-th grid value (lo
+ * and hi exactly at the ends; geometric with log_spacing); the predicate
+ * at key = v on work (which it modifies): 0, 1, SS_STICKS_UNDECIDED,
+ * SS_STICKS_IRREGULAR, or -1 for a configuration the config refuses (err
+ * filled); the friction case the scan judges (a list key: 0); the scan's
+ * checks (SS_ERR_INPUT naming key); 1 when grid point i ends a bracket
+ * to refine (it and point i - 1 decided, with other answers); and the
+ * boundaries from the grid's predicates and each bracket's refined value
+ * (refined[i] for a bracket ending at i), in grid order. */
+double ss_param_grid_value(const ss_param_scan *scan, int i);
+int ss_param_sticks_at(ss_config *work, const char *key, size_t which, double v, ss_error *err);
+size_t ss_param_case(const char *key, const ss_param_scan *scan);
+int ss_param_scan_check(const char *key, const ss_param_scan *scan, ss_error *err);
+int ss_param_bracket(const int *sticks, int i);
+void ss_param_assemble(const ss_param_scan *scan, const int *sticks, const double *refined, ss_param_boundary *out,
+                       int max_out, int *found, int *sticks_at_lo);
+
 /* Finds the boundaries of stick-slip in key over the scan's range (grid
  * points where the configuration is invalid are skipped). Writes up to
  * max_out into out (boundaries and undecided/irregular points, in grid
