@@ -95,6 +95,9 @@ int cli_load_params(const cli_common *c, ss_params *params);
  * freed with ss_config_free; and its resolution with errors reported. */
 int cli_load_config(const cli_common *c, ss_config **cfg);
 int cli_resolve(const cli_common *c, const ss_config *cfg, ss_params *params);
+/* Both, and --case N checked against the config's friction cases (a whole
+ * number from 1): the exit status; *cfg is NULL after an error. */
+int cli_load_case(const cli_common *c, double case_no, ss_config **cfg, ss_params *params);
 /* Reports a configuration error (the file's name, then the message):
  * exit status 1 when out of memory, else 2. */
 int cli_config_fail(const cli_common *c, const ss_error *err);

@@ -448,11 +448,7 @@ int cli_cmd_ensemble(int argc, char **argv)
                                                                                : 0u;
     ss_config *base = NULL;
     ss_params p;
-    int st = cli_load_config(&c, &base);
-    if (!st)
-        st = cli_resolve(&c, base, &p);
-    if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
-        st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
+    int st = cli_load_case(&c, case_no, &base, &p);
     e.n = (long)samples;
     if (!st) {
         e.x = malloc((size_t)e.n * (size_t)e.d * sizeof *e.x);

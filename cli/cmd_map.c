@@ -441,11 +441,7 @@ int cli_cmd_map(int argc, char **argv)
         return cli_fail(CLI_EXIT_INPUT, "map: %ld x %ld cells: at most 1e9", x.n, y.n);
     ss_config *base = NULL;
     ss_params p;
-    int st = cli_load_config(&c, &base);
-    if (!st)
-        st = cli_resolve(&c, base, &p);
-    if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
-        st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
+    int st = cli_load_case(&c, case_no, &base, &p);
     if (st) {
         ss_config_free(&base);
         return st;

@@ -313,11 +313,7 @@ int cli_cmd_sweep(int argc, char **argv)
     ss_config *base = NULL;
     ss_params p;
     if (!st)
-        st = cli_load_config(&c, &base);
-    if (!st)
-        st = cli_resolve(&c, base, &p);
-    if (!st && !(case_no >= 1 && case_no <= (double)p.n_cases && case_no == floor(case_no)))
-        st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, p.n_cases);
+        st = cli_load_case(&c, case_no, &base, &p);
     if (st) {
         free(s.list);
         ss_config_free(&base);

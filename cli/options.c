@@ -304,6 +304,18 @@ int cli_load_config(const cli_common *c, ss_config **out)
     return st;
 }
 
+int cli_load_case(const cli_common *c, double case_no, ss_config **cfg, ss_params *params)
+{
+    int st = cli_load_config(c, cfg);
+    if (!st)
+        st = cli_resolve(c, *cfg, params);
+    if (!st && !(case_no >= 1 && case_no <= (double)params->n_cases && case_no == floor(case_no)))
+        st = cli_fail(CLI_EXIT_INPUT, "--case %g: must be a whole number from 1 to %zu", case_no, params->n_cases);
+    if (st)
+        ss_config_free(cfg);
+    return st;
+}
+
 int cli_config_fail(const cli_common *c, const ss_error *err)
 {
     return cli_fail(err->status == SS_ERR_NOMEM || err->status == SS_ERR_IO ? CLI_EXIT_IO : CLI_EXIT_INPUT, "%s%s%s",
