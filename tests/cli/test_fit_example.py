@@ -11,6 +11,8 @@ usage: test_fit_example.py STICKSLIP_BINARY SOURCE_DIR
     each flagged as identified, and the fit's and validation's
     nrmse_bit_speed lie near the noise's 2 % (below 3 %) and far below
     baseline_nrmse_bit_speed;
+  - --cutoff 20 low-passes both series: the error falls below half, the
+    values stay within 1 %;
   - -o writes an INI that `cycle` runs and that holds the fitted values;
   - --series writes the window's series (t_s, then each target measured
     and fitted); --image and --loop-image write SVGs.
@@ -60,6 +62,16 @@ def main():
             check(q["nrmse_bit_speed"] < 0.2 * q["baseline_nrmse_bit_speed"],
                   f"{part}: the model beats the baseline {q['baseline_nrmse_bit_speed']}")
             check("nrmse_surface_torque" in q, f"{part} has nrmse_surface_torque")
+        # --cutoff 20 Hz: both series low-passed; the noise's share of the error
+        # falls (20 Hz of the record's 250 Hz band: about sqrt(20/250)), the
+        # values stay within 1 % (the errors of filtered noise are optimistic)
+        lp = json.loads(run("fit", "-c", os.path.join(EX, "model.ini"), "--data", os.path.join(EX, "record.csv"),
+                            "--fit", "friction.mu_s,friction.mu_k,damping.ratio", "--window", "6:10",
+                            "--target", "bit_speed,surface_torque", "--cutoff", "20", "--json"))
+        check(lp["fit"]["nrmse_bit_speed"] < 0.5 * j["fit"]["nrmse_bit_speed"],
+              f"low-passed error {lp['fit']['nrmse_bit_speed']} against {j['fit']['nrmse_bit_speed']}")
+        for p in lp["parameters"]:
+            check(abs(p["value"] - TRUTH[p["key"]]) <= 0.01 * TRUTH[p["key"]], f"low-passed {p['key']} {p['value']}")
         # the fitted config runs and holds the values
         with open(fitted) as f:
             text = f.read()
