@@ -86,6 +86,20 @@ int cli_checkpoint_open(cli_checkpoint *c, const char *path, const char *header,
     struct stat st;
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
         return cli_fail(CLI_EXIT_IO, "cannot write %s: it is a directory", path);
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        /* a device or a pipe (/dev/null, a FIFO): written in place, never
+         * replaced, and no checkpoint */
+        if (resume_run)
+            return cli_fail(CLI_EXIT_INPUT, "--resume: %s is no regular file (a device or a pipe has no checkpoint)",
+                            path);
+        c->fp = fopen(path, "w");
+        if (!c->fp)
+            return cli_fail(CLI_EXIT_IO, "cannot write %s: %s", path, strerror(errno));
+        c->is_device = 1;
+        if (fprintf(c->fp, "%s\n", header) < 0)
+            return cli_fail(CLI_EXIT_IO, "cannot write %s: %s", path, strerror(errno));
+        return 0;
+    }
     if (resume_run) {
         int r = resume(c, header, max_rows, fn, user);
         if (r >= 0)
@@ -111,8 +125,8 @@ int cli_checkpoint_open(cli_checkpoint *c, const char *path, const char *header,
 int cli_checkpoint_write(cli_checkpoint *c, const char *text, size_t len)
 {
     if (fwrite(text, 1, len, c->fp) != len || fflush(c->fp))
-        return cli_fail(CLI_EXIT_IO, "cannot write %s: %s", c->is_stdout ? "standard output" : c->partial,
-                        strerror(errno));
+        return cli_fail(CLI_EXIT_IO, "cannot write %s: %s",
+                        c->is_stdout ? "standard output" : c->is_device ? c->path : c->partial, strerror(errno));
     return 0;
 }
 
@@ -120,6 +134,11 @@ int cli_checkpoint_commit(cli_checkpoint *c)
 {
     if (c->is_stdout)
         return fflush(stdout) ? cli_fail(CLI_EXIT_IO, "cannot write standard output: %s", strerror(errno)) : 0;
+    if (c->is_device) {
+        int failed = fclose(c->fp) != 0;
+        c->fp = NULL;
+        return failed ? cli_fail(CLI_EXIT_IO, "cannot write %s: %s", c->path, strerror(errno)) : 0;
+    }
     int failed = fflush(c->fp) || fsync(fileno(c->fp));
     failed |= fclose(c->fp) != 0;
     c->fp = NULL;

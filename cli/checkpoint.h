@@ -5,8 +5,9 @@
  * A run started again with --resume reads PATH.partial back, keeps its
  * complete rows when each is the row the run would write there (the caller
  * checks), drops a torn last line, and goes on from there: the finished
- * file is the one an uninterrupted run writes. Standard output has no
- * checkpoint.
+ * file is the one an uninterrupted run writes. Standard output, a device
+ * and a pipe (/dev/null) have no checkpoint: they are written in place and
+ * never replaced.
  */
 #ifndef STICKSLIP_CLI_CHECKPOINT_H
 #define STICKSLIP_CLI_CHECKPOINT_H
@@ -17,6 +18,7 @@ typedef struct cli_checkpoint {
     FILE *fp;
     char path[4096], partial[4112];
     int is_stdout;
+    int is_device; /* PATH is a device or a pipe: written in place, no checkpoint */
     long rows; /* rows already in the file (resumed) */
 } cli_checkpoint;
 
