@@ -83,6 +83,7 @@ set(STICKSLIP_SOURCES
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c
+  src/sweep/map_cell.c
   src/sim/sim.c
   src/chain/chain.c
   src/chain/chain_analysis.c

@@ -12,7 +12,7 @@
  * speed patches the resolved parameters (ss_params_patch, bit for bit the
  * same as resolving again); other keys set and resolve the config. Axis
  * values (up to AXIS_TABLE_MAX of them) and repeated fields are formatted
- * once.
+ * once. The cell itself is computed by the library (src/sweep/map_cell.c).
  */
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -28,6 +28,7 @@
 #include "map_image.h"
 #include "map_labels.h"
 #include "output.h"
+#include "stickslip/sweep/map_cell.h"
 
 static const char help[] =
     "usage: stickslip map --x KEY=LO:HI:N --y KEY=LO:HI:N [OPTIONS]\n"
@@ -146,14 +147,7 @@ static double axis_value(const axis *a, long i)
 static int map_lumped;      /* a string model's cells (lumped or distributed): runs from rest */
 static int map_distributed; /* the distributed string's */
 
-typedef struct cell {
-    int valid, stick_slip;
-    int steady;  /* a pendulum cell in steady sliding: its fields but the peak are fixed */
-    int open;    /* lumped: undecided or irregular, no boundary placed next to it */
-    int verdict; /* lumped: enum ss_verdict, or -1 measured over the run.duration window */
-    int k;       /* lumped stick-slip: cycle_breakaways */
-    double period, stick_fraction, peak, torque_range, ssi;
-} cell;
+typedef ss_map_cell cell; /* src/sweep/map_cell.c */
 
 #define ROW_TEXT 256       /* room for one CSV row (8 numbers of <= 25 characters) */
 #define NUMBER_ROOM 64     /* cli_format_double's room for its fast path */
@@ -192,94 +186,12 @@ typedef struct worker {
     text_cache y, peak;
 } worker;
 
-/* A string model's cell: its verdict from rest (ss_config_verdict), or with
- * run.duration/run.settle set a run measured after run.settle. */
-static void compute_lumped_cell(const ss_config *work, size_t which, cell *out)
-{
-    ss_error err;
-    out->verdict = -1;
-    out->period = out->stick_fraction = out->peak = out->torque_range = out->ssi = NAN;
-    if (ss_config_chain_windowed(work)) {
-        ss_chain_cycle cy;
-        if (map_distributed ? ss_config_dstring_cycle(work, which, &cy, &err)
-                            : ss_config_chain_cycle(work, which, &cy, &err))
-            return;
-        out->valid = 1;
-        out->stick_slip = cy.stick_slip;
-        out->period = cy.stick_slip ? cy.period : NAN;
-        out->stick_fraction = cy.stick_fraction;
-        out->peak = cy.bit_speed_max;
-        out->torque_range = cy.surface_torque_max - cy.surface_torque_min;
-        out->ssi = cy.ssi_speed;
-        return;
-    }
-    ss_chain_verdict v;
-    if (ss_config_verdict(work, which, &v, &err))
-        return;
-    const ss_chain_cycle *cy = &v.stats;
-    out->valid = 1;
-    out->verdict = v.verdict;
-    out->stick_slip = v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR;
-    out->open = v.verdict == SS_VERDICT_UNDECIDED || v.verdict == SS_VERDICT_IRREGULAR;
-    out->stick_fraction = cy->stick_fraction;
-    if (v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR) {
-        out->k = v.cycle_breakaways;
-        out->period = cy->period; /* NAN when irregular */
-        out->peak = cy->bit_speed_max;
-        out->torque_range = cy->surface_torque_max - cy->surface_torque_min;
-        out->ssi = cy->ssi_speed;
-    } else if (v.verdict == SS_VERDICT_SLIDING) {
-        /* The limit is steady sliding (its steady bit speed is not reported). */
-        out->torque_range = out->ssi = 0.0;
-    } else if (v.verdict == SS_VERDICT_STUCK) {
-        out->peak = out->torque_range = 0.0; /* the limit is at rest; ssi has no meaning */
-    }
-}
-
-static void compute_cell_si(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
-{
-    ss_error err;
-    ss_params general;
-    const ss_params *p = &w->p;
-    memset(out, 0, sizeof *out);
-    if (!w->cx || ss_params_patch(&w->p, w->cx, xv) || ss_params_patch(&w->p, w->cy, yv)) {
-        /* the general path: other keys, or a value a patch refuses */
-        if (ss_config_set_number(w->work, x->key, xv, &err) || ss_config_set_number(w->work, y->key, yv, &err) ||
-            ss_config_resolve(w->work, &general, &err))
-            return;
-        p = &general;
-    }
-    if (p->string_model != SS_STRING_PENDULUM) {
-        compute_lumped_cell(w->work, which < p->n_cases ? which : 0, out);
-        return;
-    }
-    ss_system sys = ss_params_system(p, which < p->n_cases ? which : 0);
-    ss_cycle cy;
-    if (ss_cycle_analyse(&sys, 0, &cy, &err))
-        return;
-    out->valid = 1;
-    out->stick_slip = cy.stick_slip;
-    if (cy.stick_slip) {
-        out->period = cy.period;
-        out->stick_fraction = cy.stick_time / cy.period;
-        out->peak = cy.peak_bit_speed;
-        out->torque_range = cy.torque_max - cy.torque_min;
-        /* Over a periodic cycle the mean bit speed is phi exactly and the
-         * minimum is 0 (the stick): ssi = peak / (2 phi). */
-        out->ssi = cy.peak_bit_speed / (2.0 * sys.table_speed);
-    } else {
-        out->steady = 1;
-        out->period = NAN;
-        out->peak = sys.table_speed;
-    }
-}
-
 /* The cell in the units in use (--units, output.units): its peak bit speed
  * and torque range (in SI the factors are 1, the values unchanged). */
 static void compute_cell(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
 {
     const cli_units *u = cli_units_in_use();
-    compute_cell_si(w, x, xv, y, yv, which, out);
+    ss_map_cell_compute(w->work, &w->p, w->cx, w->cy, x->key, xv, y->key, yv, which, out);
     out->peak *= u->speed;
     out->torque_range *= u->torque;
 }

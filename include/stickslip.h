@@ -18,6 +18,7 @@
 #include "stickslip/pendulum/trajectory.h"
 #include "stickslip/pendulum/boundary.h"
 #include "stickslip/sweep/param_boundary.h"
+#include "stickslip/sweep/map_cell.h"
 #include "stickslip/laws/friction.h"
 #include "stickslip/chain/chain.h"
 #include "stickslip/well/survey.h"
