@@ -287,6 +287,8 @@ if(NOT STICKSLIP_SANITIZE AND NOT CMAKE_C_FLAGS MATCHES "sanitize")
 endif()
 add_dependencies(stickslip stickslip_plot) # building the program builds what it draws with
 
+# The Python package (python/, docs/python.md): when an interpreter with NumPy is found.
+add_subdirectory(python)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
