@@ -5,7 +5,7 @@ BUILD ?= build
 CMAKE_FLAGS ?=
 ARGS ?=
 
-.PHONY: all deps deps-test build compile run test asan bench clean
+.PHONY: all deps deps-test build compile run test asan bench clean python
 
 all: build
 
@@ -29,6 +29,19 @@ run: build
 test: deps-test
 	@$(MAKE) --no-print-directory compile
 	ctest --test-dir $(BUILD) --output-on-failure -j 2
+
+# The Python package (issue 16, docs/python.md) in one command: the Debian
+# packages it needs (install-deps.sh --python), the build (the extension in
+# build/python/stickslip), then the package installed by
+# scripts/install-python.sh into the virtual environment PYTHON_VENV (.venv,
+# with the system's site packages: Debian's NumPy), or with
+# PYTHON_INSTALL=user into the interpreter's user site.
+PYTHON_INSTALL ?= venv
+PYTHON_VENV ?= .venv
+python:
+	@sh scripts/install-deps.sh --python
+	@$(MAKE) --no-print-directory compile CMAKE_FLAGS="$(CMAKE_FLAGS) -DSTICKSLIP_PYTHON=ON"
+	@sh scripts/install-python.sh $(BUILD) $(PYTHON_INSTALL) $(PYTHON_VENV)
 
 # The suite built with AddressSanitizer and UndefinedBehaviorSanitizer.
 asan: deps-test

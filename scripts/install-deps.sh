@@ -6,15 +6,20 @@
 # valgrind). --bench adds the benchmark-only packages of bench/peers/ (NumPy,
 # SciPy); nothing else needs them. SUNDIALS (CVODE) and LAPACK are needed by
 # the library for the lumped string (issue 6); GSL's headers for `fit` (issue
-# 14: the library itself is loaded only by a fit).
+# 14: the library itself is loaded only by a fit). --python: what the Python
+# package needs to build and install (make python, issue 16: the headers,
+# NumPy, venv); --test includes its tests' (NumPy, pytest) so that make test
+# runs them. Debian's packages only: nothing from PyPI.
 set -eu
 packages="gcc make cmake pkg-config libinih-dev libcjson-dev libplplot-dev plplot-driver-cairo libsundials-dev liblapack-dev libudunits2-dev libexpat1-dev libxml2-dev libgsl-dev"
-test_packages="python3 clang libclang-rt-dev valgrind"
+python_packages="python3 python3-dev python3-numpy python3-venv"
+test_packages="python3 clang libclang-rt-dev valgrind python3-dev python3-numpy python3-pytest"
 case "${1:-}" in
     --test) packages="$packages $test_packages" ;;
     --bench) packages="$packages $test_packages python3-numpy python3-scipy" ;;
+    --python) packages="$packages $python_packages" ;;
     "") ;;
-    *) echo "install-deps: unknown option $1 (--test, --bench)" >&2; exit 2 ;;
+    *) echo "install-deps: unknown option $1 (--test, --bench, --python)" >&2; exit 2 ;;
 esac
 missing=""
 for p in $packages; do

@@ -129,3 +129,27 @@ add_test(NAME test_startup COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/startup/tes
 add_test(NAME test_distributed COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_distributed.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 # A config in field units against its SI twin, command by command (issue 12).
 add_test(NAME test_units_cli COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_units.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# The Python package (issue 16, python/, docs/python.md): pytest on
+# python/tests against this build's CLI, and the quickstart example as a
+# script. Skipped (CTest's "Not Run", with the reason in the output) when no
+# interpreter with NumPy and its headers was found (python/CMakeLists.txt)
+# or it has no pytest (Debian: python3-numpy python3-dev python3-pytest).
+set(STICKSLIP_PYTHON_TEST_SKIP "${STICKSLIP_PYTHON_SKIP}")
+if(STICKSLIP_PYTHON_EXECUTABLE)
+  execute_process(COMMAND ${STICKSLIP_PYTHON_EXECUTABLE} -c "import pytest" RESULT_VARIABLE no_pytest
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(no_pytest)
+    set(STICKSLIP_PYTHON_TEST_SKIP "${STICKSLIP_PYTHON_EXECUTABLE} has no pytest (Debian: python3-pytest)")
+  endif()
+endif()
+if(STICKSLIP_PYTHON_TEST_SKIP)
+  add_test(NAME test_python COMMAND sh -c "echo 'test_python skipped: $0'; exit 77" "${STICKSLIP_PYTHON_TEST_SKIP}")
+  set_tests_properties(test_python PROPERTIES SKIP_RETURN_CODE 77)
+else()
+  add_test(NAME test_python COMMAND ${STICKSLIP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_SOURCE_DIR}/python/tests)
+  add_test(NAME test_python_quickstart COMMAND ${STICKSLIP_PYTHON_EXECUTABLE}
+           ${CMAKE_SOURCE_DIR}/python/examples/quickstart.py ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(test_python test_python_quickstart PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;STICKSLIP_CLI=$<TARGET_FILE:stickslip>;MPLBACKEND=Agg")
+endif()
