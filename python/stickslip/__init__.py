@@ -1,9 +1,9 @@
 """stickslip: exact torsional stick-slip of drill strings, from Python.
 
-The C library (https://... the project's README) behind a small API with
-NumPy arrays out: a Config (the paper's case, an INI file or text, keys set
-one by one), and the CLI's computations on it -- cycle, simulate, critical,
-map, params -- for every string model (string.model = pendulum, lumped,
+The project's C library behind a small API with NumPy arrays out: a
+Config (the paper's case, an INI file or text, keys set one by one), and
+the CLI's computations on it -- cycle, simulate, critical, map, params --
+for every string model (string.model = pendulum, lumped,
 distributed). Every number is the double the CLI's JSON or CSV holds: the
 extension (stickslip._core, the CPython C API) makes the same library calls.
 Computations release the GIL, so threads run them in parallel. Errors of

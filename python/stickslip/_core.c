@@ -34,7 +34,10 @@ static PyObject *raise_status(int status, const char *key, const char *message)
     PyObject *type = status == SS_ERR_NOMEM                              ? PyExc_MemoryError
                      : status == SS_ERR_INPUT || status == SS_ERR_IO ? input_error
                                                                          : solver_error;
-    PyObject *exc = PyObject_CallFunction(type, "s", message);
+    /* a path in the message may not be UTF-8: such bytes become U+FFFD */
+    PyObject *text = PyUnicode_DecodeUTF8(message, (Py_ssize_t)strlen(message), "replace");
+    PyObject *exc = text ? PyObject_CallOneArg(type, text) : NULL;
+    Py_XDECREF(text);
     if (!exc)
         return NULL;
     if (type != PyExc_MemoryError) {
@@ -494,7 +497,7 @@ static int cycle_compute(ss_config *cfg, cycle_work *w, ss_error *err)
         for (size_t i = 0; i < p->n_cases; i++) {
             ss_system sys = ss_params_system(p, i);
             if (ss_cycle_analyse(&sys, 0, &w->cycles[i], err)) {
-                fail_case(err, p, i, SS_ERR_INPUT);
+                fail_case(err, p, i, err->status);
                 return err->status;
             }
         }

@@ -70,6 +70,21 @@ def test_errors_are_the_library_messages(cli):
         c.set("nope.key", 1)
 
 
+def test_solver_error_is_the_library_message(cli):
+    """CVODE asked for more accuracy than doubles hold fails at once: SolverError, the CLI's exit 1."""
+    sets = {"string.model": "lumped", "string.elements": "3", "solver.method": "cvode", "solver.rtol": "1e-300",
+            "solver.atol": "1e-300"}
+    cfg = stickslip.Config.default()
+    args = []
+    for k, v in sets.items():
+        cfg.set(k, v)
+        args += ["-s", "%s=%s" % (k, v)]
+    with pytest.raises(stickslip.SolverError) as e:
+        stickslip.simulate(cfg, duration=1)
+    p = cli("simulate", *args, "--duration", "1", "-o", "/dev/null", check=False)
+    assert p.returncode == 1 and str(e.value) in p.stderr and "CVODE" in str(e.value)
+
+
 def test_error_classes():
     assert issubclass(stickslip.InputError, stickslip.Error) and issubclass(stickslip.InputError, ValueError)
     assert issubclass(stickslip.SolverError, stickslip.Error) and issubclass(stickslip.SolverError, RuntimeError)
