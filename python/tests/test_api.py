@@ -195,8 +195,11 @@ def _rss_kib():
 
 
 def test_no_leak_over_1e5_calls():
-    """10^5 calls through every kind of result and an error: RSS grows by less than 8 MiB after a warm-up,
-    and Python's own allocations by less than 1 MiB."""
+    """10^5 calls through every kind of result and an error, after a warm-up: the process's RSS grows by
+    less than 4 MiB (a C leak of 40 bytes a call would pass it), and Python's own allocations left over
+    between call 10^4 and call 10^5 are below 256 KiB (under 3 bytes a call; a leaked object is 16 or
+    more). tracemalloc compares two points of one session: CPython's own tables (the dict of interned
+    strings, resized now and then as the result dicts' keys come and go) are there at both."""
     base = stickslip.Config.default().set("friction.mu_s", 0.8)
 
     def calls(n):
@@ -223,9 +226,12 @@ def test_no_leak_over_1e5_calls():
     calls(5000)
     rss0 = _rss_kib()
     tracemalloc.start()
-    calls(100000)
-    current, _ = tracemalloc.get_traced_memory()
+    calls(10000)
+    at_1e4, _ = tracemalloc.get_traced_memory()
+    calls(90000)
+    at_1e5, _ = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     grown = _rss_kib() - rss0
-    assert grown < 8 * 1024, "RSS grew by %d KiB over 1e5 calls" % grown
-    assert current < 1 << 20, "Python allocations left: %d bytes" % current
+    print("1e5 calls: RSS grew by %d KiB; Python allocations %+d bytes from call 1e4 to 1e5" % (grown, at_1e5 - at_1e4))
+    assert grown < 4 * 1024, "RSS grew by %d KiB over 1e5 calls" % grown
+    assert at_1e5 - at_1e4 < 256 * 1024, "Python allocations grew by %d bytes over 9e4 calls" % (at_1e5 - at_1e4)
