@@ -11,6 +11,7 @@ the library raise InputError or SolverError with its message. docs/python.md
 has the details.
 """
 import math as _math
+import os as _os
 
 import numpy as _np
 
@@ -182,7 +183,7 @@ def critical(cfg, param=None, range=None, points=None, case=0):
     return result
 
 
-def map(cfg, x, y, case=0):
+def map(cfg, x, y, case=0, threads=None):
     """A stability map over two keys, as `stickslip map` (its CSV's columns as 2-D arrays).
 
     x, y: (key, lo, hi, n), n points from lo to hi inclusive. Returns a dict: "x" and "y" (the axis
@@ -190,10 +191,15 @@ def map(cfg, x, y, case=0):
     empty: stick_slip (1, 0), period_s, stick_fraction, peak_bit_speed_rad_s, torque_range_Nm, ssi,
     cycle_breakaways (string models' proven cycles); "verdict" (int8: VERDICTS code, -1 pendulum or
     window, -2 invalid cell), "valid" (bool), "model" and "invalid" (the count of invalid cells).
+    threads: how many threads share the cells (default: the CPUs this process may use, as the CLI's
+    OpenMP map); the result is the same for any number.
     """
+    if threads is None:
+        threads = _cpus()
     xk, xlo, xhi, xn = _axis("x", x)
     yk, ylo, yhi, yn = _axis("y", y)
-    model, xs, ys, planes, verdict, invalid = _core.map(_config(cfg), xk, xlo, xhi, xn, yk, ylo, yhi, yn, int(case))
+    model, xs, ys, planes, verdict, invalid = _core.map(_config(cfg), xk, xlo, xhi, xn, yk, ylo, yhi, yn, int(case),
+                                                            int(threads))
     shape = (len(ys), len(xs))
     data = _np.frombuffer(planes, dtype="<f8").reshape((len(MAP_FIELDS),) + shape)
     v = _np.frombuffer(verdict, dtype="i1").reshape(shape)
@@ -212,6 +218,13 @@ def _axis(name, a):
     if isinstance(n, bool) or float(n) != int(n):
         raise InputError("%s: N must be a whole number from 1 to 1e6" % name)
     return str(key), float(lo), float(hi), int(n)
+
+
+def _cpus():
+    try:
+        return max(1, len(_os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return _os.cpu_count() or 1
 
 
 def _nan(v):

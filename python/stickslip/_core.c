@@ -15,6 +15,7 @@
 #include <Python.h>
 
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -1126,13 +1127,14 @@ enum { MAP_STICK_SLIP, MAP_PERIOD, MAP_STICK_FRACTION, MAP_PEAK, MAP_TORQUE_RANG
 typedef struct map_args {
     axis x, y;
     long which;
+    int threads;          /* >= 1 */
     int model;
     double *out;          /* MAP_DOUBLES planes of nx * ny */
     signed char *verdict; /* nx * ny: enum ss_verdict, -1 window, -2 invalid */
     long invalid;
 } map_args;
 
-static void map_store(map_args *a, size_t at, size_t cells, const ss_map_cell *c)
+static void map_store(const map_args *a, size_t at, size_t cells, const ss_map_cell *c)
 {
     double *o[MAP_DOUBLES];
     for (int k = 0; k < MAP_DOUBLES; k++) {
@@ -1140,7 +1142,6 @@ static void map_store(map_args *a, size_t at, size_t cells, const ss_map_cell *c
         *o[k] = NAN;
     }
     a->verdict[at] = c->valid ? (signed char)c->verdict : -2;
-    a->invalid += !c->valid;
     if (!c->valid)
         return;
     double values[5] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
@@ -1168,6 +1169,57 @@ static void map_store(map_args *a, size_t at, size_t cells, const ss_map_cell *c
             *o[MAP_PERIOD + k] = values[k];
 }
 
+/* The map's cells shared out among threads in blocks taken in turn (a
+ * string model's cell, a run from rest, is a block of its own); each thread
+ * has its own working config and resolved parameters, as each of the CLI's
+ * OpenMP threads has (cli/cmd_map.c), so a cell's value does not depend on
+ * which thread computed it or in what order. */
+#define MAP_BLOCK 256
+
+typedef struct map_job {
+    map_args *a;
+    const ss_config *base;
+    const ss_params *p;
+    int cx, cy;
+    size_t cells, block, next, done;
+    pthread_mutex_t lock;
+    long invalid;
+} map_job;
+
+static void *map_thread(void *user)
+{
+    map_job *job = user;
+    map_args *a = job->a;
+    ss_params fast = *job->p;
+    ss_config *work = ss_config_copy(job->base);
+    long invalid = 0;
+    size_t done = 0;
+    for (; work;) {
+        pthread_mutex_lock(&job->lock);
+        size_t c0 = job->next;
+        job->next = c0 + job->block < job->cells ? c0 + job->block : job->cells;
+        size_t c1 = job->next;
+        pthread_mutex_unlock(&job->lock);
+        if (c0 >= c1)
+            break;
+        for (size_t k = c0; k < c1; k++) {
+            long i = (long)(k % (size_t)a->x.n), j = (long)(k / (size_t)a->x.n);
+            ss_map_cell c;
+            ss_map_cell_compute(work, &fast, job->cx, job->cy, a->x.key, axis_value(&a->x, i), a->y.key,
+                                axis_value(&a->y, j), (size_t)a->which, &c);
+            map_store(a, k, job->cells, &c);
+            invalid += !c.valid;
+        }
+        done += c1 - c0;
+    }
+    pthread_mutex_lock(&job->lock);
+    job->invalid += invalid;
+    job->done += done;
+    pthread_mutex_unlock(&job->lock);
+    ss_config_free(&work);
+    return NULL;
+}
+
 static int map_compute(const ss_config *base, map_args *a, ss_error *err)
 {
     if (axis_check("x", &a->x, err) || axis_check("y", &a->y, err))
@@ -1180,6 +1232,10 @@ static int map_compute(const ss_config *base, map_args *a, ss_error *err)
         fail(err, SS_ERR_INPUT, "map: %ld x %ld cells: at most 1e9", a->x.n, a->y.n);
         return err->status;
     }
+    if (!(a->threads >= 1 && a->threads <= 1024)) {
+        fail(err, SS_ERR_INPUT, "map: threads %d: must be from 1 to 1024", a->threads);
+        return err->status;
+    }
     ss_params p;
     if (ss_config_resolve(base, &p, err))
         return err->status;
@@ -1188,6 +1244,7 @@ static int map_compute(const ss_config *base, map_args *a, ss_error *err)
         fail(err, SS_ERR_INPUT, "case %ld: must be a whole number from 0 to %zu", a->which, p.n_cases - 1);
         return err->status;
     }
+    /* the CLI's fast path: both keys patch the resolved parameters */
     int cx = 0, cy = 0;
     if (p.string_model == SS_STRING_PENDULUM && (cx = ss_params_patch_find(&p, a->x.key)) != 0)
         cy = ss_params_patch_find(&p, a->y.key);
@@ -1196,21 +1253,27 @@ static int map_compute(const ss_config *base, map_args *a, ss_error *err)
     size_t cells = (size_t)a->x.n * (size_t)a->y.n;
     a->out = malloc(cells * MAP_DOUBLES * sizeof *a->out);
     a->verdict = malloc(cells);
-    ss_config *work = ss_config_copy(base);
-    if (!a->out || !a->verdict || !work) {
-        ss_config_free(&work);
+    if (!a->out || !a->verdict) {
         fail(err, SS_ERR_NOMEM, "map: out of memory");
         return err->status;
     }
-    for (long j = 0; j < a->y.n; j++) {
-        double yv = axis_value(&a->y, j);
-        for (long i = 0; i < a->x.n; i++) {
-            ss_map_cell c;
-            ss_map_cell_compute(work, &p, cx, cy, a->x.key, axis_value(&a->x, i), a->y.key, yv, (size_t)a->which, &c);
-            map_store(a, (size_t)j * (size_t)a->x.n + (size_t)i, cells, &c);
-        }
+    map_job job = {a, base, &p, cx, cy, cells, p.string_model == SS_STRING_PENDULUM ? MAP_BLOCK : 1, 0, 0,
+                   PTHREAD_MUTEX_INITIALIZER, 0};
+    size_t threads = (size_t)a->threads < cells ? (size_t)a->threads : cells;
+    pthread_t tid[1024];
+    size_t started = 0;
+    for (; started + 1 < threads; started++)
+        if (pthread_create(&tid[started], NULL, map_thread, &job))
+            break; /* fewer threads: the others share the work */
+    map_thread(&job);
+    for (size_t t = 0; t < started; t++)
+        pthread_join(tid[t], NULL);
+    pthread_mutex_destroy(&job.lock);
+    a->invalid = job.invalid;
+    if (job.done < cells) { /* no thread could copy the config */
+        fail(err, SS_ERR_NOMEM, "map: out of memory");
+        return err->status;
     }
-    ss_config_free(&work);
     return 0;
 }
 
@@ -1221,8 +1284,8 @@ static PyObject *core_map(PyObject *unused, PyObject *args)
     const char *xk, *yk;
     map_args a;
     memset(&a, 0, sizeof a);
-    if (!PyArg_ParseTuple(args, "Osddlsddll:map", &c, &xk, &a.x.lo, &a.x.hi, &a.x.n, &yk, &a.y.lo, &a.y.hi, &a.y.n,
-                          &a.which))
+    if (!PyArg_ParseTuple(args, "Osddlsddlli:map", &c, &xk, &a.x.lo, &a.x.hi, &a.x.n, &yk, &a.y.lo, &a.y.hi, &a.y.n,
+                          &a.which, &a.threads))
         return NULL;
     ss_error err;
     if (strlen(xk) >= sizeof a.x.key || strlen(yk) >= sizeof a.y.key)
@@ -1317,7 +1380,7 @@ static PyMethodDef core_methods[] = {
     {"cycle", core_cycle, METH_VARARGS, "cycle(config[, duration, settle]): as cycle --json."},
     {"simulate", core_simulate, METH_VARARGS, "simulate(config, duration, dt, case, cycles, start): (model, records)."},
     {"critical", core_critical, METH_VARARGS, "critical(config, key, lo, hi, points, case): as critical --json."},
-    {"map", core_map, METH_VARARGS, "map(config, xkey, xlo, xhi, xn, ykey, ylo, yhi, yn, case): the map's planes."},
+    {"map", core_map, METH_VARARGS, "map(config, xkey, xlo, xhi, xn, ykey, ylo, yhi, yn, case, threads): the map's planes."},
     {"names", core_names, METH_NOARGS, "(verdict names, phase names)."},
     {NULL, NULL, 0, NULL}};
 

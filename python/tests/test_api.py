@@ -170,6 +170,25 @@ def test_threads_give_the_results_of_one_thread():
         assert results[i] == serial[i % 4]
 
 
+@pytest.mark.parametrize("model", ["pendulum", "lumped"])
+def test_map_threads_give_the_map_of_one_thread(model):
+    """map(threads=N) shares the cells among N threads: every plane the same bytes as with one."""
+    c = stickslip.Config.default()
+    if model == "lumped":
+        c.set("string.model", "lumped").set("string.elements", 4)
+        axes = dict(x=("friction.mu_s", 0.5, 1, 5), y=("drive.rpm", 20, 200, 3))
+    else:
+        axes = dict(x=("friction.mu_s", 0.3, 1, 90), y=("damping.ratio", 0.02, 0.3, 70))  # invalid cells too
+    one = stickslip.map(c, threads=1, **axes)
+    for n in (2, 3, 16):
+        m = stickslip.map(c, threads=n, **axes)
+        for k in stickslip.MAP_FIELDS + ("verdict",):
+            assert m[k].tobytes() == one[k].tobytes(), (n, k)
+        assert m["invalid"] == one["invalid"]
+    with pytest.raises(stickslip.InputError, match="threads"):
+        stickslip.map(c, threads=0, **axes)
+
+
 def test_config_changed_while_another_thread_computes():
     """A computation works on a copy: setting keys meanwhile changes nothing of its result."""
     c = stickslip.Config.default()
