@@ -51,9 +51,10 @@ class Config(_core.Config):
 
     @classmethod
     def from_file(cls, path):
-        """An INI config file (files it names by relative paths are beside it)."""
+        """An INI config file: a str, bytes or os.PathLike path (files it names by relative paths are
+        beside it)."""
         c = cls()
-        c.load_file(str(path))
+        c.load_file(_os.fspath(path))
         return c
 
     @classmethod

@@ -1040,13 +1040,12 @@ static PyObject *critical_result(const critical_args *a)
     for (int i = 0; list && (i < a->n || (a->n == 0 && i == 0)); i++) {
         PyObject *o = PyDict_New();
         int r = !o || put_str(o, "param", a->key);
-        if (r) {
-        } else if (a->n == 0) {
+        if (!r && a->n == 0) {
             r = put_none(o, "value") || put_none(o, "stick_slip_above") || put_bool(o, "stick_slip", a->at_lo == 1);
-        } else if (a->found[i].kind) {
+        } else if (!r && a->found[i].kind) {
             r = put_num(o, "value", a->found[i].value) ||
                 put_str(o, "verdict", a->found[i].kind == SS_STICKS_UNDECIDED ? "undecided" : "irregular");
-        } else {
+        } else if (!r) {
             r = put_num(o, "value", a->found[i].value) || put_bool(o, "stick_slip_above", a->found[i].stick_slip_above);
         }
         if (r || PyList_Append(list, o))

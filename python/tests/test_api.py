@@ -39,6 +39,13 @@ def test_config_list_value_is_the_mu_s_of_each_case():
     assert [case["mu_s"] for case in stickslip.cycle(c)] == c["friction.mu_s"]
 
 
+def test_config_from_file_takes_any_path():
+    import pathlib
+    ref = stickslip.Config.from_file(example("paper.ini")).params()
+    assert stickslip.Config.from_file(pathlib.Path(example("paper.ini"))).params() == ref
+    assert stickslip.Config.from_file(example("paper.ini").encode()).params() == ref
+
+
 def test_config_copy_is_independent():
     a = stickslip.Config.default()
     for b in (a.copy(), copy.copy(a), copy.deepcopy(a)):
