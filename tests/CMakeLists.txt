@@ -143,7 +143,7 @@ if(STICKSLIP_PYTHON_EXECUTABLE)
   endif()
 endif()
 if(STICKSLIP_PYTHON_TEST_SKIP)
-  add_test(NAME test_python COMMAND sh -c "echo 'test_python skipped: $0'; exit 77" "${STICKSLIP_PYTHON_TEST_SKIP}")
+  add_test(NAME test_python COMMAND sh -c "echo test_python skipped: \"$0\"; exit 77" "${STICKSLIP_PYTHON_TEST_SKIP}")
   set_tests_properties(test_python PROPERTIES SKIP_RETURN_CODE 77)
 else()
   add_test(NAME test_python COMMAND ${STICKSLIP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
