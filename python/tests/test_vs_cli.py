@@ -58,6 +58,24 @@ def random_cases(n, seed):
     return out
 
 
+def random_lumped(n, seed):
+    """Random lumped strings: elements, speed, friction, damping ratio, drive mode."""
+    rng = random.Random(seed)
+    out = []
+    for _ in range(n):
+        sets = [("string.model", "lumped"), ("string.elements", str(rng.randint(2, 8))),
+                ("drive.rpm", repr(round(rng.uniform(30, 150), 2))), ("friction.mu_s", repr(round(rng.uniform(0.55, 1.0), 3))),
+                ("damping.ratio", repr(round(rng.uniform(0.02, 0.3), 3)))]
+        if rng.random() < 0.5:
+            sets += [("drive.mode", "pi"), ("drive.inertia", repr(round(rng.uniform(300, 900), 1)))]
+        args, cfg = [], stickslip.Config.default()
+        for k, v in sets:
+            args += ["-s", "%s=%s" % (k, v)]
+            cfg.set(k, v)
+        out.append((args, cfg))
+    return out
+
+
 def lumped():
     args = ["-s", "string.model=lumped", "-s", "string.elements=10"]
     cfg = stickslip.Config.default().set("string.model", "lumped").set("string.elements", 10)
@@ -88,6 +106,13 @@ def test_cycle_as_cli_json(cli_json, args, cfg):
     ref = cli_json("cycle", *args)
     assert_same(stickslip.cycle(cfg), ref["cases"])
     assert_same(stickslip.cycle(cfg, report=True), ref)
+
+
+@pytest.mark.parametrize("args,cfg", random_lumped(4, 11), ids=["lumped%d" % i for i in range(4)])
+def test_random_lumped_as_cli(cli_json, cli_csv, args, cfg):
+    assert_same(cfg.params(), cli_json("params", *args))
+    assert_same(stickslip.cycle(cfg, report=True), cli_json("cycle", *args))
+    assert_history(stickslip.simulate(cfg, duration=5, dt=0.01), *cli_csv("simulate", *args, "--duration", "5", "--dt", "0.01"))
 
 
 @pytest.mark.parametrize("args,cfg", MODELS[1:], ids=["lumped", "distributed"])
