@@ -12,7 +12,7 @@
  * speed patches the resolved parameters (ss_params_patch, bit for bit the
  * same as resolving again); other keys set and resolve the config. Axis
  * values (up to AXIS_TABLE_MAX of them) and repeated fields are formatted
- * once. The cell itself is computed by the library (src/sweep/map_cell.c).
+ * once.
  */
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -25,10 +25,11 @@
 #endif
 
 #include "cli.h"
+#include "farm.h"
 #include "map_image.h"
+#include "cells.h"
 #include "map_labels.h"
 #include "output.h"
-#include "stickslip/sweep/map_cell.h"
 
 static const char help[] =
     "usage: stickslip map --x KEY=LO:HI:N --y KEY=LO:HI:N [OPTIONS]\n"
@@ -76,44 +77,6 @@ static const char help[] =
     "  --quiet               no progress bar on stderr\n"
     "%s";
 
-typedef struct axis {
-    char key[128];
-    double lo, hi;
-    long n;
-} axis;
-
-static int parse_axis(const char *opt, const char *text, axis *a)
-{
-    const char *eq = strchr(text, '=');
-    if (!eq || eq == text || (size_t)(eq - text) >= sizeof a->key)
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': expected KEY=LO:HI:N", opt, text);
-    snprintf(a->key, sizeof a->key, "%.*s", (int)(eq - text), text);
-    const ss_setting *s = ss_setting_find(a->key);
-    if (!s || (s->kind != SS_VALUE_NUMBER && s->kind != SS_VALUE_LIST) || strcmp(s->section, "start") == 0)
-        return cli_fail(CLI_EXIT_INPUT, "%s: '%.60s' is not a numeric key of the model (see stickslip keys)", opt,
-                        a->key);
-    char part[3][64];
-    const char *p = eq + 1;
-    for (int k = 0; k < 3; k++) {
-        const char *end = (k < 2) ? strchr(p, ':') : p + strlen(p);
-        if (!end || (size_t)(end - p) >= sizeof part[k])
-            return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': expected KEY=LO:HI:N", opt, text);
-        snprintf(part[k], sizeof part[k], "%.*s", (int)(end - p), p);
-        p = end + 1;
-    }
-    double n;
-    ss_error err;
-    if (ss_number_parse(part[0], &a->lo, &err) || ss_number_parse(part[1], &a->hi, &err) ||
-        ss_number_parse(part[2], &n, &err))
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': %s; expected KEY=LO:HI:N", opt, text, err.message);
-    if (!(n >= 1 && n <= 1e6 && n == floor(n)))
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': N must be a whole number from 1 to 1e6", opt, text);
-    if (!(a->lo <= a->hi) || (n > 1 && a->lo == a->hi))
-        return cli_fail(CLI_EXIT_INPUT, "%s '%.60s': LO must be below HI (equal only with N = 1)", opt, text);
-    a->n = (long)n;
-    return 0;
-}
-
 /* --zrange LO:HI: two finite numbers, LO below HI. */
 static int parse_zrange(const char *text, double *lo, double *hi)
 {
@@ -133,21 +96,10 @@ static int parse_zrange(const char *text, double *lo, double *hi)
     return 0;
 }
 
-static double axis_value(const axis *a, long i)
-{
-    if (a->n == 1)
-        return a->lo;
-    if (i == a->n - 1)
-        return a->hi;
-    return a->lo + (a->hi - a->lo) * ((double)i / (double)(a->n - 1));
-}
-
 /* The map is of the lumped string: its rows have the verdict columns. Set
  * before any cell is computed, read-only after. */
 static int map_lumped;      /* a string model's cells (lumped or distributed): runs from rest */
 static int map_distributed; /* the distributed string's */
-
-typedef ss_map_cell cell; /* src/sweep/map_cell.c */
 
 #define ROW_TEXT 256       /* room for one CSV row (8 numbers of <= 25 characters) */
 #define NUMBER_ROOM 64     /* cli_format_double's room for its fast path */
@@ -180,57 +132,46 @@ typedef struct worker {
     ss_config *work;
     ss_params p;
     int cx, cy; /* ss_params_patch codes of the keys, 0: general path */
-    cell *cells;
+    cli_cell *cells;
     char *text;
     size_t len;
     text_cache y, peak;
 } worker;
 
-/* The cell in the units in use (--units, output.units): its peak bit speed
- * and torque range (in SI the factors are 1, the values unchanged). */
-static void compute_cell(worker *w, const axis *x, double xv, const axis *y, double yv, size_t which, cell *out)
+static void compute_cell_si(worker *w, const cli_axis *x, double xv, const cli_axis *y, double yv, size_t which, cli_cell *out)
 {
-    const cli_units *u = cli_units_in_use();
-    ss_map_cell_compute(w->work, &w->p, w->cx, w->cy, x->key, xv, y->key, yv, which, out);
-    out->peak *= u->speed;
-    out->torque_range *= u->torque;
+    ss_error err;
+    ss_params general;
+    const ss_params *p = &w->p;
+    memset(out, 0, sizeof *out);
+    if (!w->cx || ss_params_patch(&w->p, w->cx, xv) || ss_params_patch(&w->p, w->cy, yv)) {
+        /* the general path: other keys, or a value a patch refuses */
+        if (ss_config_set_number(w->work, x->key, xv, &err) || ss_config_set_number(w->work, y->key, yv, &err) ||
+            ss_config_resolve(w->work, &general, &err))
+            return;
+        p = &general;
+    }
+    if (p->string_model != SS_STRING_PENDULUM)
+        cli_cell_string_model(w->work, which < p->n_cases ? which : 0, map_distributed, out);
+    else
+        cli_cell_pendulum(p, which < p->n_cases ? which : 0, out);
 }
 
-/* A lumped cell's row: the pendulum's columns, then measure, verdict and
- * cycle_breakaways; empty fields where a value has no meaning. */
-static char *format_lumped_cell(double xv, double yv, const cell *c, char *p)
+/* The cell in the units in use (--units, output.units): its peak bit speed
+ * and torque range (in SI the factors are 1, the values unchanged). */
+static void compute_cell(worker *w, const cli_axis *x, double xv, const cli_axis *y, double yv, size_t which, cli_cell *out)
 {
-    char *end = p + ROW_TEXT - 2;
-    double values[5] = {c->period, c->stick_fraction, c->peak, c->torque_range, c->ssi};
-    p += cli_format_double(p, (size_t)(end - p), xv);
-    *p++ = ',';
-    p += cli_format_double(p, (size_t)(end - p), yv);
-    *p++ = ',';
-    if (c->valid && c->verdict != SS_VERDICT_UNDECIDED)
-        *p++ = c->stick_slip ? '1' : '0';
-    for (int k = 0; k < 5; k++) {
-        *p++ = ',';
-        if (c->valid && isfinite(values[k]))
-            p += cli_format_double(p, (size_t)(end - p), values[k]);
-    }
-    if (c->valid)
-        p += snprintf(p, (size_t)(end - p), ",%s,%s,", c->verdict < 0 ? "window" : "verdict",
-                      c->verdict < 0 ? "" : ss_verdict_name(c->verdict));
-    else
-        p += snprintf(p, (size_t)(end - p), ",,,");
-    if (c->valid && c->verdict == SS_VERDICT_STICK_SLIP)
-        p += snprintf(p, (size_t)(end - p), "%d", c->k);
-    *p++ = '\n';
-    return p;
+    compute_cell_si(w, x, xv, y, yv, which, out);
+    cli_cell_to_units(out);
 }
 
 /* The cell's CSV row at p, built by hand (printf would cost more than the
  * cell); x_text is the x value's text when formatted once (else NULL).
  * Returns the end of the row. */
-static char *format_cell(worker *w, double xv, const char *x_text, size_t x_len, double yv, const cell *c, char *p)
+static char *format_cell(worker *w, double xv, const char *x_text, size_t x_len, double yv, const cli_cell *c, char *p)
 {
     if (map_lumped)
-        return format_lumped_cell(xv, yv, c, p);
+        return cli_cell_format_row((const double[]){xv, yv}, 2, c, 1, p);
     if (x_text) {
         memcpy(p, x_text, 32);
         p += x_len;
@@ -271,7 +212,7 @@ static const char *const field_labels[] = {"stick-slip severity index", "period 
 static const char *const field_labels_field[] = {"stick-slip severity index", "period [s]", "stick fraction",
                                                  "peak bit speed [rpm]", "drive torque range [kft.lbf]"};
 
-static double field_value(const cell *c, int field)
+static double field_value(const cli_cell *c, int field)
 {
     if (!c->valid || (c->open && !c->stick_slip)) /* invalid or undecided */
         return NAN;
@@ -287,25 +228,25 @@ static double field_value(const cell *c, int field)
 /* Exact boundary points of this row (between neighbouring cells in x) and
  * of the columns between the previous row and this one (in y); row and
  * prev_row classify the cells: 1 stick-slip, 0 not, -1 invalid. */
-static int add_boundaries(map_image *img, ss_config *work, const axis *x, const axis *y, long j,
+static int add_boundaries(map_image *img, ss_config *work, const cli_axis *x, const cli_axis *y, long j,
                           const signed char *row, const signed char *prev_row, size_t which)
 {
     ss_error err;
-    double yv = axis_value(y, j), v;
+    double yv = cli_axis_value(y, j), v;
     for (long i = 0; i + 1 < x->n; i++) {
         if (row[i] < 0 || row[i + 1] < 0 || row[i] == row[i + 1])
             continue;
         ss_config_set_number(work, y->key, yv, &err);
-        ss_param_refine(work, x->key, which, axis_value(x, i), axis_value(x, i + 1), row[i], &v);
+        ss_param_refine(work, x->key, which, cli_axis_value(x, i), cli_axis_value(x, i + 1), row[i], &v);
         if (map_image_add_boundary(img, v, yv, j))
             return -1;
     }
     for (long i = 0; prev_row && i < x->n; i++) {
         if (row[i] < 0 || prev_row[i] < 0 || prev_row[i] == row[i])
             continue;
-        double xv = axis_value(x, i);
+        double xv = cli_axis_value(x, i);
         ss_config_set_number(work, x->key, xv, &err);
-        ss_param_refine(work, y->key, which, axis_value(y, j - 1), yv, prev_row[i], &v);
+        ss_param_refine(work, y->key, which, cli_axis_value(y, j - 1), yv, prev_row[i], &v);
         if (map_image_add_boundary(img, xv, v, -1 - i))
             return -1;
     }
@@ -329,11 +270,98 @@ static void buffers_free(worker *workers, int threads, char *x_text, size_t *x_l
     free(prev_cls);
 }
 
+/* A map's run over the farm (cli/farm.c): what the blocks and their writer share. */
+typedef struct map_run {
+    const cli_axis *x, *y;
+    size_t which;
+    worker *workers;
+    const char *x_text;
+    const size_t *x_len;
+    const double *x_value;
+    long block, total;
+    FILE *fp;       /* rank 0's output, NULL on a worker rank */
+    map_image *img; /* NULL: no picture */
+    signed char *row_cls, *prev_cls;
+    int field;
+    long invalid;
+    int oom, write_errno;
+} map_run;
+
+/* Block b's cells and their rows, by the thread's worker. */
+static size_t map_block(void *user, int thread, long b, char *text)
+{
+    const map_run *r = user;
+    worker *w = &r->workers[thread];
+    const cli_axis *x = r->x, *y = r->y;
+    long c0 = b * r->block, c1 = c0 + r->block < r->total ? c0 + r->block : r->total;
+    char *q = text;
+    long ci = c0 % x->n, cj = c0 / x->n; /* the block's first cell; then counted on */
+    double yv = cli_axis_value(y, cj);
+    for (long k = c0; k < c1; k++) {
+        double xv = r->x_text ? r->x_value[ci] : cli_axis_value(x, ci);
+        cli_cell *cl = &w->cells[k - c0];
+        compute_cell(w, x, xv, y, yv, r->which, cl);
+        q = format_cell(w, xv, r->x_text ? r->x_text + (size_t)ci * NUMBER_ROOM : NULL, r->x_text ? r->x_len[ci] : 0,
+                        yv, cl, q);
+        if (++ci == x->n) {
+            ci = 0;
+            yv = cli_axis_value(y, ++cj);
+        }
+    }
+    return (size_t)(q - text);
+}
+
+/* Block b's rows in order: written, and the picture's cells and boundary
+ * (its cells the thread's, or read back from the rows another rank sent). */
+static int map_emit(void *user, int thread, long b, const char *text, size_t len)
+{
+    map_run *r = user;
+    const cli_axis *x = r->x;
+    if (fwrite(text, 1, len, r->fp) != len || ferror(r->fp)) {
+        r->write_errno = errno;
+        return CLI_EXIT_IO;
+    }
+    long c0 = b * r->block, c1 = c0 + r->block < r->total ? c0 + r->block : r->total;
+    const char *row = text;
+    worker *w = &r->workers[thread >= 0 ? thread : 0];
+    for (long k = c0; k < c1; k++) {
+        cli_cell parsed;
+        const cli_cell *cl = &w->cells[k - c0];
+        if (thread < 0) {
+            cli_cell_parse_row(row, 2, map_lumped, &parsed);
+            cl = &parsed;
+            row = strchr(row, '\n') + 1;
+        }
+        r->invalid += !cl->valid;
+        if (!r->img)
+            continue;
+        long i = k % x->n, j = k / x->n;
+        map_image_set(r->img, i, j, field_value(cl, r->field));
+        map_image_mark(r->img, i, j,
+                       !cl->valid || !cl->open ? MAP_MARK_NONE
+                       : cl->stick_slip        ? MAP_MARK_IRREGULAR
+                                               : MAP_MARK_UNDECIDED);
+        /* no boundary next to an undecided or irregular cell */
+        r->row_cls[i] = cl->valid && !cl->open ? (signed char)cl->stick_slip : -1;
+        if (i + 1 < x->n)
+            continue;
+        /* the row is complete: its boundary points */
+        if (add_boundaries(r->img, w->work, x, r->y, j, r->row_cls, j > 0 ? r->prev_cls : NULL, r->which)) {
+            r->oom = 1;
+            return CLI_EXIT_IO;
+        }
+        signed char *swap = r->prev_cls;
+        r->prev_cls = r->row_cls;
+        r->row_cls = swap;
+    }
+    return 0;
+}
+
 int cli_cmd_map(int argc, char **argv)
 {
     cli_common c;
     memset(&c, 0, sizeof c);
-    axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
+    cli_axis x = {"", 0, 0, 0}, y = {"", 0, 0, 0};
     double case_no = 1;
     int quiet = 0, have_x = 0, have_y = 0, field = 0, zfixed = 0, page_given = 0, dpi_given = 0;
     double zlo = 0.0, zhi = 0.0;
@@ -350,10 +378,10 @@ int cli_cmd_map(int argc, char **argv)
         if ((strcmp(a, "--x") == 0 || strcmp(a, "--y") == 0) && i + 1 >= argc)
             return cli_fail(CLI_EXIT_INPUT, "option %s needs KEY=LO:HI:N", a);
         if (strcmp(a, "--x") == 0) {
-            st = parse_axis(a, argv[++i], &x);
+            st = cli_parse_axis(a, argv[++i], &x);
             have_x = 1;
         } else if (strcmp(a, "--y") == 0) {
-            st = parse_axis(a, argv[++i], &y);
+            st = cli_parse_axis(a, argv[++i], &y);
             have_y = 1;
         } else if (strcmp(a, "--case") == 0) {
             st = cli_number_option(argc, argv, &i, &case_no);
@@ -462,7 +490,7 @@ int cli_cmd_map(int argc, char **argv)
         workers[t].cy = cy;
     }
     for (long i = 0; !oom && x_text && i < x.n; i++) {
-        x_value[i] = axis_value(&x, i);
+        x_value[i] = cli_axis_value(&x, i);
         x_len[i] = cli_format_double(x_text + (size_t)i * NUMBER_ROOM, NUMBER_ROOM, x_value[i]);
     }
     /* the picture's words, from the config before it goes */
@@ -475,98 +503,44 @@ int cli_cmd_map(int argc, char **argv)
     }
     ss_config_free(&base);
     cli_output out;
-    if (!oom && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
+    memset(&out, 0, sizeof out);
+    int is_worker = cli_farm_rank() != 0;
+    if (is_worker && image)
+        image = NULL; /* rank 0 draws */
+    if (!oom && !is_worker && (st = cli_output_open(&out, c.output ? c.output : "-")) != 0)
         oom = -1;
     if (oom) {
         buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
         map_image_free(&img);
         return oom > 0 ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
-    int show = !quiet && isatty(2);
+    int show = !quiet && isatty(2) && !is_worker;
     map_lumped = p.string_model != SS_STRING_PENDULUM;
     map_distributed = p.string_model == SS_STRING_DISTRIBUTED;
     int map_windowed = map_lumped && ss_config_chain_windowed(workers[0].work);
     const cli_units *u = cli_units_in_use();
-    fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_%s,torque_range_%s,ssi%s\n", x.key,
-            y.key, u->speed_suffix, u->torque_suffix, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
-    long invalid = 0, done = 0;
-    int stop = 0; /* 1: a write failed or the image ran out of memory */
-    int write_errno = 0;
-    int shown = -1;
-#pragma omp parallel for ordered schedule(dynamic, 1)
-    for (long b = 0; b < blocks; b++) {
-        int t = 0;
-#ifdef _OPENMP
-        t = omp_get_thread_num();
-#endif
-        worker *w = &workers[t];
-        long c0 = b * block, c1 = c0 + block < total ? c0 + block : total;
-        int skip;
-#pragma omp atomic read
-        skip = stop;
-        char *q = w->text;
-        long ci = c0 % x.n, cj = c0 / x.n; /* the block's first cell; then counted on */
-        double yv = axis_value(&y, cj);
-        for (long k = c0; !skip && k < c1; k++) {
-            double xv = x_text ? x_value[ci] : axis_value(&x, ci);
-            cell *cl = &w->cells[k - c0];
-            compute_cell(w, &x, xv, &y, yv, which, cl);
-            q = format_cell(w, xv, x_text ? x_text + (size_t)ci * NUMBER_ROOM : NULL, x_text ? x_len[ci] : 0, yv, cl,
-                            q);
-            if (++ci == x.n) {
-                ci = 0;
-                yv = axis_value(&y, ++cj);
-            }
-        }
-        w->len = (size_t)(q - w->text);
-#pragma omp ordered
-        {
-            if (!stop) {
-                if (fwrite(w->text, 1, w->len, out.fp) != w->len || ferror(out.fp)) {
-                    write_errno = errno; /* errno is the writing thread's own */
-#pragma omp atomic write
-                    stop = 1;
-                }
-                for (long k = c0; !stop && k < c1; k++) {
-                    const cell *cl = &w->cells[k - c0];
-                    invalid += !cl->valid;
-                    if (!image)
-                        continue;
-                    long i = k % x.n, j = k / x.n;
-                    map_image_set(&img, i, j, field_value(cl, field));
-                    map_image_mark(&img, i, j,
-                                   !cl->valid || !cl->open ? MAP_MARK_NONE
-                                   : cl->stick_slip        ? MAP_MARK_IRREGULAR
-                                                           : MAP_MARK_UNDECIDED);
-                    /* no boundary next to an undecided or irregular cell */
-                    row_cls[i] = cl->valid && !cl->open ? (signed char)cl->stick_slip : -1;
-                    if (i + 1 < x.n)
-                        continue;
-                    /* the row is complete: its boundary points */
-                    if (add_boundaries(&img, w->work, &x, &y, j, row_cls, j > 0 ? prev_cls : NULL, which)) {
-                        oom = 1;
-#pragma omp atomic write
-                        stop = 1;
-                    }
-                    signed char *swap = prev_cls;
-                    prev_cls = row_cls;
-                    row_cls = swap;
-                }
-                done += c1 - c0;
-                int percent = (int)(100 * done / total);
-                if (show && percent != shown) {
-                    shown = percent;
-                    cli_progress("map", done, total);
-                }
-            }
-        }
+    if (!is_worker)
+        fprintf(out.fp, "%s,%s,stick_slip,period_s,stick_fraction,peak_bit_speed_%s,torque_range_%s,ssi%s\n", x.key,
+                y.key, u->speed_suffix, u->torque_suffix, map_lumped ? ",measure,verdict,cycle_breakaways" : "");
+    map_run run = {&x, &y, which, workers, x_text, x_len, x_value, block, total, is_worker ? NULL : out.fp,
+                   image ? &img : NULL, row_cls, prev_cls, field, 0, 0, 0};
+    cli_farm farm = {0, blocks, (size_t)block * ROW_TEXT, map_block, map_emit, &run, show ? "map" : NULL};
+    st = cli_farm_run(&farm);
+    long invalid = run.invalid;
+    int write_errno = run.write_errno;
+    oom |= run.oom;
+    if (is_worker) {
+        buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
+        map_image_free(&img);
+        return 0;
     }
     buffers_free(workers, threads, x_text, x_len, x_value, row_cls, prev_cls);
-    if (oom) {
+    if (oom || (st && !write_errno)) {
         cli_output_abort(&out);
         map_image_free(&img);
-        return cli_fail(CLI_EXIT_IO, "map: out of memory");
+        return oom ? cli_fail(CLI_EXIT_IO, "map: out of memory") : st;
     }
+    st = 0; /* a failed write is reported by the commit below */
     if (image) {
         /* The picture first: if it cannot be drawn, the CSV is not kept either. */
         const char *const *labels = cli_units_in_use()->field ? field_labels_field : field_labels;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "farm.h"
 #include "plot_module.h"
 
 static const char program_help[] =
@@ -27,6 +28,8 @@ static const char program_help[] =
     "  keys       the configuration keys, their units, defaults and ranges\n"
     "  plot       figures: Figs. 2-6, the rig's quantities, depth pictures or a CSV of yours\n"
     "  drive      the top drive's impedance and reflection coefficient over frequency\n"
+    "  sweep      any number of keys over a grid or a list of cases, one CSV row per case\n"
+    "  ensemble   the probability of stick-slip under uncertain inputs, and their sensitivities\n"
     "  fit        calibrate: config keys fitted to a measured record (least squares)\n"
     "\n"
     "study, params, cycle, critical and simulate take (simulate writes CSV, not --json):\n"
@@ -74,13 +77,28 @@ int main(int argc, char **argv)
     } commands[] = {
         {"study", cli_cmd_study},       {"params", cli_cmd_params},     {"cycle", cli_cmd_cycle},
         {"critical", cli_cmd_critical}, {"simulate", cli_cmd_simulate}, {"keys", cli_cmd_keys},       {"map", cli_cmd_map},
-        {"plot", cli_cmd_plot},         {"drive", cli_cmd_drive}, {"fit", cli_cmd_fit},
+        {"plot", cli_cmd_plot},         {"drive", cli_cmd_drive}, {"fit", cli_cmd_fit}, {"sweep", cli_cmd_sweep}, {"ensemble", cli_cmd_ensemble},
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) {
+            /* under mpirun (several ranks): map, sweep and ensemble share
+             * their cases out (cli/farm.c); any other command runs on rank 0
+             * alone */
+            int st = cli_farm_start();
+            if (st)
+                return st;
+            int farmed = strcmp(argv[1], "map") == 0 || strcmp(argv[1], "sweep") == 0 ||
+                         strcmp(argv[1], "ensemble") == 0;
+            if (cli_farm_rank() != 0 && !farmed) {
+                cli_farm_end();
+                return 0;
+            }
             if (will_draw(argv[1], argc - 1, argv + 1) && cli_plot_module_require())
-                return CLI_EXIT_IO;
-            return cli_flush_warnings(commands[i].run(argc - 1, argv + 1));
+                st = CLI_EXIT_IO;
+            else
+                st = cli_flush_warnings(commands[i].run(argc - 1, argv + 1));
+            cli_farm_end();
+            return st;
         }
     return cli_fail(CLI_EXIT_INPUT, "unknown command '%.40s': one of study, params, cycle, critical, simulate, keys, "
                                     "plot, map, drive (see stickslip --help)",

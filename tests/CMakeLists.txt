@@ -59,6 +59,8 @@ target_link_libraries(test_threads PRIVATE Threads::Threads)
 stickslip_test(test_chain_modes)
 stickslip_test(test_chain_validation)
 stickslip_test(test_chain_cvode)
+# The LuGre friction law (issue 14): the 1995 example against RK4, the Coulomb limit, hysteresis.
+stickslip_test(test_lugre)
 stickslip_test(test_sim)
 stickslip_test(test_sim_brake)
 # The step API on the distributed string: intervals = one run, save/restore, a caller's PI (issue 13).
@@ -71,6 +73,14 @@ add_test(NAME test_lumped COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_lum
 # The top drive's controllers (issue 13): SoftSpeed's gains in closed form, its cure of stick-slip
 # that the stiff drive shows.
 add_test(NAME test_control COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_control.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# stickslip sweep: map's rows, grids, lists, resume (issue 15).
+add_test(NAME test_sweep COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_sweep.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# stickslip ensemble: known answers, sensitivity, threads, resume (issue 15).
+add_test(NAME test_ensemble COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_ensemble.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+# map, sweep and ensemble under mpirun -n 2 and 3 (issue 15); skipped with
+# the reason when there is no mpirun or no MPI module.
+add_test(NAME test_mpi COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_mpi.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_mpi PROPERTIES SKIP_RETURN_CODE 77)
 # stickslip fit on the README's example (issue 14).
 add_test(NAME test_fit_example COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_fit_example.py $<TARGET_FILE:stickslip> ${CMAKE_SOURCE_DIR})
 stickslip_test(test_chain_exact)

@@ -374,6 +374,12 @@ static int lumped_params(PyObject *root, const params_work *pw)
         put_num(o, "drive_torque_Nm", ch->drive.mode == SS_DRIVE_TORQUE ? ch->drive.torque : NAN) ||
         put_num(o, "bit_inertia_kg_m2", ch->inertia[ch->nodes - 1]) ||
         put_str(o, "friction_law", ss_friction_law_of(&ch->friction)->name);
+    if (!r && ss_friction_law_of(&ch->friction) == &ss_friction_lugre)
+        r = put_num(o, "lugre_stiffness_Nm_per_rad", ch->friction.bristle_stiffness) ||
+            put_num(o, "lugre_damping_Nms_per_rad", ch->friction.bristle_damping) ||
+            put_num(o, "lugre_viscous_Nms_per_rad", ch->friction.viscous) ||
+            put_num(o, "stribeck_exponent", ch->friction.stribeck_exponent) ||
+            put_num(o, "stick_speed_rad_s", ch->friction.stick_speed);
     if (r)
         return -1;
     PyObject *f = PyList_New(0);

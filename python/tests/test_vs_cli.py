@@ -127,6 +127,15 @@ def test_cycle_from_file_as_cli_json(cli_json):
         assert_same(stickslip.cycle(stickslip.Config.from_file(example(name)), report=True), ref)
 
 
+def test_lugre_as_cli(cli_json, cli_csv):
+    """examples/lugre.ini (friction.law = lugre on the lumped string, CVODE): params, cycle, simulate."""
+    args = ["-c", example("lugre.ini")]
+    cfg = stickslip.Config.from_file(example("lugre.ini"))
+    assert_same(cfg.params(), cli_json("params", *args))
+    assert "lugre_stiffness_Nm_per_rad" in cfg.params()["lumped"]
+    assert_history(stickslip.simulate(cfg, duration=3, dt=0.01), *cli_csv("simulate", *args, "--duration", "3", "--dt", "0.01"))
+
+
 def test_cycle_reproduces_table1_columns(cli_json):
     """The paper's case: the CLI's slip, stick and period per case, as floats."""
     rows = stickslip.cycle(stickslip.Config.default())

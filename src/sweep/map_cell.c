@@ -1,8 +1,9 @@
 /*
  * One cell of a stability map (include/stickslip/sweep/map_cell.h): the
  * pendulum's exact limit cycle, or a string model's verdict from rest (or
- * its run over the run.duration window). Moved here from cli/cmd_map.c so
- * that the CLI's map and the Python package's compute the same doubles.
+ * its run over the run.duration window). Moved here from the CLI (cmd_map.c,
+ * then cells.c) so that the CLI's map, sweep and ensemble and the Python
+ * package compute the same doubles.
  */
 #include <math.h>
 #include <string.h>
@@ -11,11 +12,10 @@
 #include "stickslip/pendulum/analysis.h"
 #include "stickslip/sweep/map_cell.h"
 
-/* A string model's cell: its verdict from rest (ss_config_verdict), or with
- * run.duration/run.settle set a run measured after run.settle. */
-static void string_cell(const ss_config *work, int distributed, size_t which, ss_map_cell *out)
+void ss_map_cell_string(const ss_config *work, size_t which, int distributed, ss_map_cell *out)
 {
     ss_error err;
+    memset(out, 0, sizeof *out);
     out->verdict = -1;
     out->period = out->stick_fraction = out->peak = out->torque_range = out->ssi = NAN;
     if (ss_config_chain_windowed(work)) {
@@ -68,11 +68,19 @@ void ss_map_cell_compute(ss_config *work, ss_params *fast, int cx, int cy, const
             return;
         p = &general;
     }
-    if (p->string_model != SS_STRING_PENDULUM) {
-        string_cell(work, p->string_model == SS_STRING_DISTRIBUTED, which < p->n_cases ? which : 0, out);
-        return;
-    }
-    ss_system sys = ss_params_system(p, which < p->n_cases ? which : 0);
+    which = which < p->n_cases ? which : 0;
+    if (p->string_model != SS_STRING_PENDULUM)
+        ss_map_cell_string(work, which, p->string_model == SS_STRING_DISTRIBUTED, out);
+    else
+        ss_map_cell_pendulum(p, which, out);
+}
+
+void ss_map_cell_pendulum(const ss_params *p, size_t which, ss_map_cell *out)
+{
+    ss_error err;
+    memset(out, 0, sizeof *out);
+    out->verdict = -1; /* no verdict: the exact cycle */
+    ss_system sys = ss_params_system(p, which);
     ss_cycle cyc;
     if (ss_cycle_analyse(&sys, 0, &cyc, &err))
         return;
@@ -89,6 +97,8 @@ void ss_map_cell_compute(ss_config *work, ss_params *fast, int cx, int cy, const
     } else {
         out->steady = 1;
         out->period = NAN;
+        out->stick_fraction = 0.0;
         out->peak = sys.table_speed;
+        out->torque_range = out->ssi = 0.0;
     }
 }

@@ -4,8 +4,9 @@
  * judged as the map judges it. A pendulum cell is its exact limit cycle
  * (ss_cycle_analyse) from the breakaway; a lumped or distributed string's
  * cell is its verdict from rest (ss_config_verdict), or with run.duration /
- * run.settle set a run measured over that window. Both the CLI and the
- * Python package call this, so their maps hold the same doubles.
+ * run.settle set a run measured over that window. The CLI (map, sweep,
+ * ensemble: cli/cells.c) and the Python package call these, so their maps
+ * hold the same doubles.
  */
 #ifndef STICKSLIP_MAP_CELL_H
 #define STICKSLIP_MAP_CELL_H
@@ -30,6 +31,12 @@ typedef struct ss_map_cell {
     double ssi;            /* (max - min) / (2 mean) of the bit speed */
 } ss_map_cell;
 
+/* A string model's cell from cfg as it stands, case `which`: its verdict
+ * from rest, or with run.duration/run.settle set a run measured after
+ * run.settle (distributed: the distributed string's). */
+void ss_map_cell_string(const ss_config *cfg, size_t which, int distributed, ss_map_cell *out);
+/* The pendulum's cell from resolved parameters, case `which`: its exact limit cycle. */
+void ss_map_cell_pendulum(const ss_params *p, size_t which, ss_map_cell *out);
 /* The cell at (xv, yv) of keys x_key, y_key, case `which` (the first when
  * which >= the cell's cases). work is a configuration the call may modify
  * (a copy of the base; keys are set on it on the general path). fast, when
