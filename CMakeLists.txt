@@ -84,6 +84,7 @@ set(STICKSLIP_SOURCES
   src/config/paper_case.c
   src/config/settings.c
   src/sweep/param_boundary.c
+  src/sweep/map_cell.c
   src/sweep/sampling.c
   src/sim/sim.c
   src/chain/chain.c
@@ -317,6 +318,8 @@ else()
   message(STATUS "stickslip: no MPI found: the program runs alone (install libopenmpi-dev for mpirun)")
 endif()
 
+# The Python package (python/, docs/python.md): when an interpreter with NumPy is found.
+add_subdirectory(python)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -1,6 +1,8 @@
 /*
  * One case of a sweep (cells.h): the KEY=LO:HI:N grids, the verdict and the
- * limit-cycle statistics of one parameter set, and its CSV row, written by
+ * limit-cycle statistics of one parameter set (the library's
+ * ss_map_cell_string / ss_map_cell_pendulum, which the Python package
+ * calls too), and its CSV row, written by
  * hand as `map` writes its rows so that map, sweep and ensemble print a
  * case alike.
  */
@@ -56,72 +58,12 @@ double cli_axis_value(const cli_axis *a, long i)
 
 void cli_cell_string_model(const ss_config *work, size_t which, int distributed, cli_cell *out)
 {
-    ss_error err;
-    memset(out, 0, sizeof *out);
-    out->verdict = -1;
-    out->period = out->stick_fraction = out->peak = out->torque_range = out->ssi = NAN;
-    if (ss_config_chain_windowed(work)) {
-        ss_chain_cycle cy;
-        if (distributed ? ss_config_dstring_cycle(work, which, &cy, &err) : ss_config_chain_cycle(work, which, &cy, &err))
-            return;
-        out->valid = 1;
-        out->stick_slip = cy.stick_slip;
-        out->period = cy.stick_slip ? cy.period : NAN;
-        out->stick_fraction = cy.stick_fraction;
-        out->peak = cy.bit_speed_max;
-        out->torque_range = cy.surface_torque_max - cy.surface_torque_min;
-        out->ssi = cy.ssi_speed;
-        return;
-    }
-    ss_chain_verdict v;
-    if (ss_config_verdict(work, which, &v, &err))
-        return;
-    const ss_chain_cycle *cy = &v.stats;
-    out->valid = 1;
-    out->verdict = v.verdict;
-    out->stick_slip = v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR;
-    out->open = v.verdict == SS_VERDICT_UNDECIDED || v.verdict == SS_VERDICT_IRREGULAR;
-    out->stick_fraction = cy->stick_fraction;
-    if (v.verdict == SS_VERDICT_STICK_SLIP || v.verdict == SS_VERDICT_IRREGULAR) {
-        out->k = v.cycle_breakaways;
-        out->period = cy->period; /* NAN when irregular */
-        out->peak = cy->bit_speed_max;
-        out->torque_range = cy->surface_torque_max - cy->surface_torque_min;
-        out->ssi = cy->ssi_speed;
-    } else if (v.verdict == SS_VERDICT_SLIDING) {
-        /* The limit is steady sliding (its steady bit speed is not reported). */
-        out->torque_range = out->ssi = 0.0;
-    } else if (v.verdict == SS_VERDICT_STUCK) {
-        out->peak = out->torque_range = 0.0; /* the limit is at rest; ssi has no meaning */
-    }
+    ss_map_cell_string(work, which, distributed, out);
 }
 
 void cli_cell_pendulum(const ss_params *p, size_t which, cli_cell *out)
 {
-    ss_error err;
-    memset(out, 0, sizeof *out);
-    out->verdict = -1; /* no verdict: the exact cycle */
-    ss_system sys = ss_params_system(p, which);
-    ss_cycle cy;
-    if (ss_cycle_analyse(&sys, 0, &cy, &err))
-        return;
-    out->valid = 1;
-    out->stick_slip = cy.stick_slip;
-    if (cy.stick_slip) {
-        out->period = cy.period;
-        out->stick_fraction = cy.stick_time / cy.period;
-        out->peak = cy.peak_bit_speed;
-        out->torque_range = cy.torque_max - cy.torque_min;
-        /* Over a periodic cycle the mean bit speed is phi exactly and the
-         * minimum is 0 (the stick): ssi = peak / (2 phi). */
-        out->ssi = cy.peak_bit_speed / (2.0 * sys.table_speed);
-    } else {
-        out->steady = 1;
-        out->period = NAN;
-        out->stick_fraction = 0.0;
-        out->peak = sys.table_speed;
-        out->torque_range = out->ssi = 0.0;
-    }
+    ss_map_cell_pendulum(p, which, out);
 }
 
 void cli_cell_compute(const ss_config *cfg, size_t which, cli_cell *out)

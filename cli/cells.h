@@ -25,14 +25,8 @@ int cli_parse_axis(const char *opt, const char *text, cli_axis *a);
 /* The i-th of the axis's n values, LO and HI exactly at the ends. */
 double cli_axis_value(const cli_axis *a, long i);
 
-typedef struct cli_cell {
-    int valid, stick_slip;
-    int steady;  /* a pendulum cell in steady sliding: its fields but the peak are fixed */
-    int open;    /* a string model's: undecided or irregular, no boundary placed next to it */
-    int verdict; /* a string model's: enum ss_verdict, or -1 measured over the run.duration window */
-    int k;       /* a string model's stick-slip: cycle_breakaways */
-    double period, stick_fraction, peak, torque_range, ssi;
-} cli_cell;
+/* A case's verdict and statistics: the library's (src/sweep/map_cell.c). */
+typedef ss_map_cell cli_cell;
 
 /* A string model's case: its verdict from rest (ss_config_verdict), or with
  * run.duration/run.settle set a run measured after run.settle; invalid
