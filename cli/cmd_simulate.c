@@ -98,12 +98,16 @@ static int distributed(const cli_common *c, const ss_config *cfg, double duratio
 
 /* The lumped string's history (cli/lumped.c): from rest, for --duration. */
 static int lumped(const cli_common *c, const ss_config *cfg, double duration, double dt, double cycles,
-                  double case_no, const char *start_text)
+                  double case_no, const char *start_text, int pendulum)
 {
+    /* the pendulum under a law with memory runs as its one-element chain
+     * (ss_params.pendulum_chain): it says so */
+    const char *what = pendulum ? "the pendulum under friction.law = lugre (its one-element lumped string)"
+                                : "the lumped string";
     if (cycles > 0.0)
-        return cli_fail(CLI_EXIT_INPUT, "--cycles: the lumped string runs for --duration (it has no exact cycle)");
+        return cli_fail(CLI_EXIT_INPUT, "--cycles: %s runs for --duration (it has no exact cycle)", what);
     if (strcmp(start_text, "rest") != 0 && strcmp(start_text, "paper") != 0)
-        return cli_fail(CLI_EXIT_INPUT, "--start %.40s: the lumped string starts at rest (--start rest)", start_text);
+        return cli_fail(CLI_EXIT_INPUT, "--start %.40s: %s starts at rest (--start rest)", start_text, what);
     if (isinf(duration))
         duration = 20.0;
     if (floor(duration / dt) + 1.0 > CLI_MAX_ROWS)
@@ -184,7 +188,7 @@ int cli_cmd_simulate(int argc, char **argv)
     if (!st && p.string_model == SS_STRING_DISTRIBUTED)
         st = distributed(&c, cfg, duration, dt, cycles, case_no, start_text, profile_text, profile_path);
     else if (!st && p.string_model == SS_STRING_LUMPED)
-        st = lumped(&c, cfg, duration, dt, cycles, case_no, start_text);
+        st = lumped(&c, cfg, duration, dt, cycles, case_no, start_text, p.pendulum_chain);
     else if (!st)
         st = -1;
     ss_config_free(&cfg);

@@ -192,6 +192,14 @@ static void speed_range(const speed_columns *c, double lo, double hi, char *rang
         snprintf(extra, size, " %15s", rpm);
 }
 
+/* The title of the lumped string's tables: the pendulum under LuGre runs as
+ * its one-element chain (ss_params.pendulum_chain, docs/lumped.md section 4). */
+static const char *title_of(const ss_params *p)
+{
+    return p->pendulum_chain ? "Pendulum as its one-element chain (friction law with memory)" : "Lumped string";
+}
+
+
 void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, double duration, double settle)
 {
     if (p->string_model == SS_STRING_DISTRIBUTED) {
@@ -199,7 +207,7 @@ void cli_lumped_cycles_print(const ss_params *p, const ss_chain_cycle *cy, doubl
         printf("  (a fixed window, run.duration/run.settle or --duration/--settle: no verdict is proven on the\n"
                "   distributed string yet; the string sticks while any part with friction is stuck)\n");
     } else {
-        printf("Lumped string, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", p->nodes, settle, duration,
+        printf("%s, %zu nodes: stick-slip over %.4g to %.4g s (%s path)\n", title_of(p), p->nodes, settle, duration,
                p->n_cases ? method_name(cy[0].method) : "");
         printf("  (a fixed window, as run.duration/run.settle or --duration/--settle asked: no verdict is proven;\n"
                "   leave them out for one)\n");
@@ -323,7 +331,7 @@ void cli_lumped_verdicts_print(const ss_config *cfg, const ss_params *p, const s
     if (p->string_model == SS_STRING_DISTRIBUTED)
         printf("Distributed string: verdict from rest within run.max_duration = %.6g s\n", options_of(cfg).max_duration);
     else
-        printf("Lumped string, %zu nodes: verdict from rest within run.max_duration = %.6g s (%s path)\n", p->nodes,
+        printf("%s, %zu nodes: verdict from rest within run.max_duration = %.6g s (%s path)\n", title_of(p), p->nodes,
                options_of(cfg).max_duration, p->n_cases ? method_name(v[0].method) : "");
     static const char row[] = "  %-4s %10s  %-10s %4s %10s %9s %8s %15s%s %9s %9s\n";
     speed_columns cols;

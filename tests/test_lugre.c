@@ -17,7 +17,10 @@
  * accelerating branch of a slip exceeds that on the decelerating one at the
  * same speed (derivation in the comment of hysteresis()). Also: the law's
  * analytic partial derivatives (CVODE's Jacobian) against central
- * differences, and its steady sliding on the Stribeck curve.
+ * differences, and its steady sliding on the Stribeck curve. (4) The
+ * pendulum under LuGre runs as its one-element chain: it is the [lumped]
+ * chain of its J, K, c bit for bit, and tends to the exact Coulomb pendulum
+ * (ss_trajectory_run) as sigma_0 grows.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -28,6 +31,7 @@
 #include "stickslip/config/config.h"
 #include "stickslip/core/status.h"
 #include "stickslip/pendulum/solver.h"
+#include "stickslip/pendulum/trajectory.h"
 #include "stickslip/sim/sim.h"
 
 typedef struct lugre_case {
@@ -646,9 +650,176 @@ static void config_keys(void)
     ss_sim_free(&sim);
     CHECK(ss_config_set(cfg, "string.model", "pendulum", &err) == 0, "set");
     ss_params p;
-    CHECK(ss_config_resolve(cfg, &p, &err) == SS_ERR_INPUT && strcmp(err.key, "friction.law") == 0,
-          "the pendulum refuses lugre naming friction.law");
+    CHECK(ss_config_resolve(cfg, &p, &err) == SS_OK && p.string_model == SS_STRING_LUMPED && p.pendulum_chain == 1 &&
+              p.nodes == 2,
+          "the pendulum under lugre runs as its one-element chain");
     ss_config_free(&cfg);
+}
+
+/* ---------------------------------------------------------------- (4) the pendulum */
+/* string.model = pendulum under LuGre runs as its one-element chain
+ * (ss_params.pendulum_chain; docs/lumped.md section 4). (a) It is the
+ * [lumped] one-element string given the pendulum's resolved J, K and c:
+ * the chains agree field by field and their runs bit for bit, for the
+ * seed's string of two sections (J and K from Eqs. 1-6) under each
+ * damping.model (paper and kelvin-voigt put c on the spring, viscous-bit at
+ * the bit). (b) As sigma_0 grows (T_S = T_K, sigma_1 critical, sigma_2 = 0)
+ * it tends to the pendulum's exact Coulomb solution (ss_trajectory_run,
+ * from rest) with the physical damper: kelvin-voigt (the damper's torque
+ * in the breakaway threshold, as in the chain) and viscous-bit. */
+typedef struct pend_trace {
+    trace r;
+    double dt;
+} pend_trace;
+
+static int on_exact(void *user, const ss_sample *s)
+{
+    pend_trace *p = user;
+    double k = s->t / p->dt;
+    if (fabs(k - nearbyint(k)) > 1e-6) /* grid samples only (peaks() wants an even grid) */
+        return 0;
+    ss_chain_sample c;
+    memset(&c, 0, sizeof c);
+    c.t = s->t;
+    c.bit_speed = s->bit_speed;
+    c.bit_torque = s->drive_torque;
+    c.friction_torque = s->friction_torque;
+    c.phase = s->phase;
+    return on_sample(&p->r, &c);
+}
+
+static ss_config *config_of(const char *text, ss_error *err)
+{
+    ss_config *cfg = ss_config_create();
+    if (cfg && ss_config_load_string(cfg, text, "pendulum", err) != 0)
+        ss_config_free(&cfg);
+    return cfg;
+}
+
+static void pendulum_as_chain(void)
+{
+    static const char *const models[] = {"paper", "kelvin-voigt", "viscous-bit"};
+    for (int m = 0; m < 3; m++) {
+        char ini[1024];
+        snprintf(ini, sizeof ini,
+                 "[section.1]\nlength = 2800\nod = 0.127\nid = 0.1086\n[section.2]\nlength = 200\nod = 0.1651\n"
+                 "id = 0.0572\n[bit]\nradius = 0.108\nwob = 160e3\n[drive]\nrpm = 100\n[friction]\nmu_s = 0.85\n"
+                 "mu_k = 0.5\nlaw = lugre\nstribeck_speed = 1\n[damping]\nratio = 0.1\nmodel = %s\n",
+                 models[m]);
+        ss_error err;
+        ss_config *pc = config_of(ini, &err);
+        ss_params p;
+        CHECK(pc && ss_config_resolve(pc, &p, &err) == 0, "pendulum config (%s)", models[m]);
+        if (!pc)
+            continue;
+        char lumped[1024];
+        snprintf(lumped, sizeof lumped,
+                 "[string]\nmodel = lumped\n[lumped]\ninertia = %.17g\nstiffness = %.17g\n[drive]\nrpm = 100\n"
+                 "[friction]\nstatic_torque = %.17g\nkinetic_torque = %.17g\nlaw = lugre\nstribeck_speed = 1\n"
+                 "[damping]\ncoefficient = %.17g\nmodel = %s\n",
+                 p.inertia, p.stiffness, p.static_torque[0], p.kinetic_torque, p.damping,
+                 m == 2 ? "viscous-bit" : "kelvin-voigt");
+        ss_config *lc = config_of(lumped, &err);
+        ss_chain *a = NULL, *b = NULL;
+        CHECK(ss_config_chain(pc, 0, &a, &err) == 0, "pendulum chain: %s", err.message);
+        CHECK(lc && ss_config_chain(lc, 0, &b, &err) == 0, "[lumped] chain: %s", err.message);
+        if (a && b) {
+            int same = a->nodes == 2 && b->nodes == 2;
+            for (size_t i = 0; same && i < 2; i++)
+                same = a->inertia[i] == b->inertia[i] && a->ground_damping[i] == b->ground_damping[i];
+            same = same && a->stiffness[0] == b->stiffness[0] && a->damping[0] == b->damping[0] &&
+                   a->drive.mode == b->drive.mode && a->drive.speed == b->drive.speed;
+            const ss_friction *fa = &a->friction, *fb = &b->friction;
+            same = same && fa->law == fb->law && fa->static_torque == fb->static_torque &&
+                   fa->kinetic_torque == fb->kinetic_torque && fa->stribeck_speed == fb->stribeck_speed &&
+                   fa->stribeck_exponent == fb->stribeck_exponent && fa->bristle_stiffness == fb->bristle_stiffness &&
+                   fa->bristle_damping == fb->bristle_damping && fa->viscous == fb->viscous &&
+                   fa->stick_speed == fb->stick_speed;
+            CHECK(same, "damping.model = %s: the pendulum's chain is the [lumped] one-element chain", models[m]);
+            CHECK(m == 2 ? a->ground_damping[1] == p.damping && a->damping[0] == 0.0
+                         : a->damping[0] == p.damping && a->ground_damping[1] == 0.0,
+                  "damping.model = %s: c on the %s", models[m], m == 2 ? "bit" : "spring");
+            trace ra, rb;
+            int sa = run_chain(a, 12.0, 1e-3, 1e-10, &ra), sb = run_chain(b, 12.0, 1e-3, 1e-10, &rb);
+            CHECK(!sa && !sb && ra.n == rb.n && ra.n > 0, "runs");
+            int bits = !sa && !sb && ra.n == rb.n;
+            for (size_t i = 0; bits && i < ra.n; i++)
+                bits = ra.t[i] == rb.t[i] && ra.w[i] == rb.w[i] && ra.tb[i] == rb.tb[i] && ra.tf[i] == rb.tf[i] &&
+                       ra.phase[i] == rb.phase[i];
+            CHECK(bits, "damping.model = %s: the runs agree bit for bit", models[m]);
+            double tp[2], wp[2];
+            CHECK(peaks(&ra, 0.5 * p.table_speed, tp, wp, 2) == 2, "damping.model = %s: stick-slip", models[m]);
+            trace_free(&ra);
+            trace_free(&rb);
+        }
+        ss_chain_free(&a);
+        ss_chain_free(&b);
+        ss_config_free(&pc);
+        ss_config_free(&lc);
+    }
+}
+
+static void pendulum_limit(void)
+{
+    const int decades = UNDER_VALGRIND() ? 3 : 4;
+    static const char *const models[] = {"kelvin-voigt", "viscous-bit"};
+    const double rpm = 0.1 * 60.0 / (2.0 * 3.14159265358979323846); /* Omega = 0.1 rad/s */
+    for (int m = 0; m < 2; m++) {
+        /* J = 1, K = 2, c = 0.1, T_S = T_K = 1.5 (Coulomb), as in coulomb_limit() */
+        char ini[1024];
+        snprintf(ini, sizeof ini,
+                 "[lumped]\ninertia = 1\nstiffness = 2\n[drive]\nrpm = %.17g\n[friction]\nstatic_torque = 1.5\n"
+                 "kinetic_torque = 1.5\nstribeck_speed = 0.05\nstribeck_exponent = 1\n[damping]\ncoefficient = 0.1\n"
+                 "model = %s\n",
+                 rpm, models[m]);
+        ss_error err;
+        ss_config *cfg = config_of(ini, &err);
+        ss_params p;
+        CHECK(cfg && ss_config_resolve(cfg, &p, &err) == 0 && p.string_model == SS_STRING_PENDULUM, "Coulomb pendulum");
+        if (!cfg)
+            continue;
+        /* the exact pendulum from rest */
+        ss_system sys = ss_params_system(&p, 0);
+        pend_trace ex = {{0}, 1e-3};
+        ss_run_options ro = {{SS_START_REST, 0.0, 0.0}, 20.0, 0, 1e-3, 0};
+        CHECK(ss_trajectory_run(&sys, &ro, on_exact, &ex, NULL, &err) == 0, "exact run: %s", err.message);
+        double tp[2], wp[2];
+        int ok = peaks(&ex.r, 0.5 * p.table_speed, tp, wp, 2) >= 1;
+        CHECK(ok, "exact first peak");
+        trace_free(&ex.r);
+        if (!ok) {
+            ss_config_free(&cfg);
+            continue;
+        }
+        double e_w[4], e_t[4], ts = p.static_torque[0] / (p.stiffness * p.table_speed);
+        CHECK(ss_config_set(cfg, "friction.law", "lugre", &err) == 0, "set");
+        for (int d = 0; d < decades; d++) {
+            char num[32];
+            snprintf(num, sizeof num, "%.17g", pow(10.0, 4 + d));
+            ss_chain *c = NULL;
+            CHECK(ss_config_set(cfg, "friction.lugre_stiffness", num, &err) == 0 && ss_config_chain(cfg, 0, &c, &err) == 0,
+                  "lugre pendulum at sigma_0 = %s: %s", num, err.message);
+            double w1 = NAN, t1 = NAN, per = NAN;
+            CHECK(c && !first_peaks(c, 20.0, 0.5 * p.table_speed, &w1, &t1, &per), "lugre pendulum run at %s", num);
+            e_w[d] = fabs(w1 / wp[0] - 1.0);
+            e_t[d] = fabs(t1 - tp[0]) / ts;
+            printf("pendulum (%s), sigma_0 = %s: first peak %.9g rad/s at %.9g s (exact Coulomb %.9g at %.9g; off "
+                   "%.3g, %.3g)\n",
+                   models[m], num, w1, t1, wp[0], tp[0], e_w[d], e_t[d]);
+            ss_chain_free(&c);
+        }
+        for (int d = 1; d < decades; d++) {
+            CHECK(e_w[d] < e_w[d - 1] / 2.0, "pendulum: peak error not shrinking: %g then %g", e_w[d - 1], e_w[d]);
+            CHECK(e_t[d] < e_t[d - 1] / 2.0, "pendulum: peak time error not shrinking: %g then %g", e_t[d - 1],
+                  e_t[d]);
+        }
+        int L = decades - 1;
+        CHECK(e_w[L] <= 1.5 * e_w[L - 1] * e_w[L - 1] / e_w[L - 2], "pendulum: last peak error %g above the rate's %g",
+              e_w[L], e_w[L - 1] * e_w[L - 1] / e_w[L - 2]);
+        CHECK(e_t[L] <= 1.5 * e_t[L - 1] * e_t[L - 1] / e_t[L - 2], "pendulum: last peak time error %g above the rate's %g",
+              e_t[L], e_t[L - 1] * e_t[L - 1] / e_t[L - 2]);
+        ss_config_free(&cfg);
+    }
 }
 
 int main(void)
@@ -659,5 +830,7 @@ int main(void)
     coulomb_limit();
     string_limit();
     hysteresis();
+    pendulum_as_chain();
+    pendulum_limit();
     return check_report("test_lugre");
 }

@@ -945,11 +945,6 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
         return ss_error_set(err, SS_ERR_INPUT, "run.schedule",
                             "a schedule ([schedule], run.schedule) acts on the lumped and distributed strings "
                             "(string.model = lumped or distributed); this config's string model is %s", model);
-    if (p->string_model == SS_STRING_PENDULUM && strcmp(ss_config_name(cfg, SS_SET_FRICTION_LAW), "lugre") == 0)
-        return ss_error_set(err, SS_ERR_INPUT, "friction.law",
-                            "friction.law = lugre has no closed form on the pendulum (string.model = pendulum): use "
-                            "string.model = lumped (string.elements = 1 with damping.model = kelvin-voigt or "
-                            "viscous-bit is the pendulum at constant speed)");
     if (p->string_model == SS_STRING_PENDULUM && strcmp(ss_config_name(cfg, SS_SET_DRIVE_MODE), "ztorque") == 0)
         return ss_error_set(err, SS_ERR_INPUT, "drive.mode",
                             "drive.mode = ztorque drives the lumped and distributed strings (string.model = lumped or "
@@ -987,6 +982,23 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
                                     "distributed (--model distributed) or leave it out",
                                     i + 1, k[SECTION_KEY(SS_SET_SECTION_MU_S)].set ? "mu_s" : "mu_k");
         }
+    }
+    if (p->string_model == SS_STRING_PENDULUM && ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW)) &&
+        ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW))->states > 0) {
+        /* A law with memory (LuGre) has no closed form and no stick
+         * threshold: the pendulum runs as its one-element chain at the
+         * table's constant speed (ss_config_chain; docs/lumped.md section
+         * 4). Its slip equation J x'' + c x' + K x + T = 0 (x = theta_B -
+         * phi t, the paper's reading, MODEL.md) is the chain's with c in
+         * parallel with the spring, so paper and kelvin-voigt are the
+         * Kelvin-Voigt damper (they differ only in the stick threshold,
+         * which the law does not have); viscous-bit is c at the bit. */
+        p->string_model = SS_STRING_LUMPED;
+        p->pendulum_chain = 1;
+        if (p->model != &ss_damping_viscous_bit)
+            p->model = &ss_damping_kelvin_voigt;
+        p->nodes = 2;
+        return SS_OK;
     }
     if (p->string_model == SS_STRING_DISTRIBUTED) {
         if (p->chain_given || p->n_sections == 0)

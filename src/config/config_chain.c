@@ -7,6 +7,9 @@
  *    c_e = (c/K) k_e in parallel with every spring: stiffness-proportional
  *    (Rayleigh) damping whose series sum is c on K again. viscous-bit puts c
  *    between the bit and the ground. The paper's reading has no chain form.
+ *  - the pendulum under a law with memory (LuGre, no closed form) is its
+ *    one-element chain (ss_params.pendulum_chain): J, K, c on the spring
+ *    (paper, kelvin-voigt) or at the bit (viscous-bit), the table's speed.
  *  - string.mass_damping alpha adds alpha J_i from every node below the
  *    drive to the ground: with kelvin-voigt this is Rayleigh damping
  *    alpha M + beta K, beta = c/K.
@@ -40,7 +43,7 @@ int ss_config_top_impedance(const ss_config *cfg, const ss_params *p, const ss_c
         *impedance = sqrt(ch->stiffness[0] * ch->inertia[1]);
         return SS_OK;
     }
-    if (p->n_sections == 0) {
+    if (p->n_sections == 0 || p->pendulum_chain) {
         *impedance = sqrt(p->stiffness * p->inertia);
         return SS_OK;
     }
@@ -410,6 +413,42 @@ static int slew_limit(const ss_config *cfg, ss_chain *ch, ss_error *err)
     return SS_OK;
 }
 
+/* The pendulum under a law with memory (p->pendulum_chain, docs/lumped.md
+ * section 4): the one-element chain of [lumped] built from the pendulum's
+ * own J, K and c, driven at the table's constant speed from t = 0. Like the
+ * pendulum it has no drive inertia, no bit inertia beyond J and no other
+ * dampers (the pendulum leaves drive.inertia, bit.inertia, drive.damping,
+ * bit.damping, string.mass_damping, drive.mode and string.elements without
+ * effect; so does this chain). c sits on the spring (kelvin-voigt, and the
+ * paper's reading: with no stick threshold the two are one) or at the bit
+ * (viscous-bit). */
+static int pendulum_chain(const ss_config *cfg, const ss_params *p, size_t i, ss_chain **out, ss_error *err)
+{
+    ss_chain *ch = ss_chain_create(2);
+    if (!ch)
+        return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
+    ch->inertia[0] = 0.0;
+    ch->inertia[1] = p->inertia;
+    ch->stiffness[0] = p->stiffness;
+    if (p->model == &ss_damping_viscous_bit)
+        ch->ground_damping[1] = p->damping;
+    else
+        ch->damping[0] = p->damping;
+    int st = set_friction(cfg, p, i, ch, err);
+    if (!st) {
+        ch->drive.mode = SS_DRIVE_SPEED;
+        ch->drive.speed = p->table_speed;
+        ch->drive.profile = NULL;
+        st = ss_chain_check(ch, err);
+    }
+    if (st) {
+        ss_chain_free(&ch);
+        return st;
+    }
+    *out = ch;
+    return SS_OK;
+}
+
 int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *err)
 {
     *out = NULL;
@@ -419,6 +458,8 @@ int ss_config_chain(const ss_config *cfg, size_t i, ss_chain **out, ss_error *er
         return st;
     if (i >= p.n_cases)
         return ss_error_set(err, SS_ERR_INPUT, "friction.mu_s", "friction case %zu: there are %zu", i + 1, p.n_cases);
+    if (p.pendulum_chain)
+        return pendulum_chain(cfg, &p, i, out, err);
     ss_chain *ch = NULL;
     double impedance = 0.0;
     st = build_topology(cfg, &p, &ch, err);

@@ -94,7 +94,8 @@ static const ss_setting settings[SS_SET_COUNT] = {
      "units, e.g. time[s],speed[rpm] (linear between rows, the first row at t = 0, the last held)"},
     [SS_SET_FRICTION_LAW] = {"friction", "law", NAME, "", "coulomb", -INFINITY, 0, "coulomb, exponential or lugre",
      "lumped string: bit friction law (exponential: T_K + (T_S - T_K) exp(-|w|/stribeck_speed); lugre: "
-     "the LuGre bristle model with frictional memory, docs/lumped.md section 4)"},
+     "the LuGre bristle model with frictional memory, on the pendulum as its one-element chain, docs/lumped.md "
+     "section 4)"},
     [SS_SET_FRICTION_STRIBECK_SPEED] = {"friction", "stribeck_speed", NUM, "rad/s", NULL, 0.0, 1, "> 0",
      "omega_s of the exponential law (1/gamma) and of lugre's g(w)"},
     [SS_SET_FRICTION_STRIBECK_EXPONENT] = {"friction", "stribeck_exponent", NUM, "", "2", 0.0, 1, "> 0",

@@ -121,7 +121,7 @@ int fit_model_run(const ss_config *cfg, size_t case_index, const ss_speed_profil
     sink s = {tr, 0};
     ss_config *own = NULL;
     if (drive) {
-        if (p.string_model == SS_STRING_PENDULUM)
+        if (p.string_model == SS_STRING_PENDULUM || p.pendulum_chain)
             return ss_error_set(err, SS_ERR_INPUT, "--drive",
                                 "--drive measured: the pendulum turns at the constant drive.rpm; a measured drive "
                                 "needs string.model = lumped (lumped.inertia and lumped.stiffness make the pendulum)");

@@ -139,6 +139,10 @@ typedef struct ss_params {
     int string_model;       /* enum ss_string_model (string.model) */
     size_t nodes;           /* nodes of the lumped string (elements + 1; 2 for [lumped]) */
     int chain_given;        /* 1: the string is given node by node ([chain]) */
+    int pendulum_chain;     /* 1: string.model = pendulum under a law with memory (friction.law = lugre), which
+                             * has no closed form: string_model is then SS_STRING_LUMPED and the string is the
+                             * pendulum's one-element chain (J, K, c, the table's constant speed; ss_config_chain,
+                             * docs/lumped.md section 4) */
 } ss_params;
 
 enum ss_string_model {
