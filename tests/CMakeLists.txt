@@ -100,6 +100,7 @@ stickslip_test(test_dstring)
 # The distributed string's drive over time and its torque limit (issue 13): a measured speed against
 # d'Alembert, the drive's step against hybrid Runge-Kutta, the stall, the lumped string's convergence.
 stickslip_test(test_dstring_drive)
+stickslip_test(test_dstring_lugre)
 stickslip_test(test_dstring_ztorque)
 # The motor's power limit and a speed drive's limit on the distributed string (issue 13): closed forms on a
 # long string, the lumped string's convergence.

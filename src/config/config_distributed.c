@@ -356,13 +356,23 @@ int ss_config_dstring(const ss_config *cfg, size_t i, double sample_dt, ss_dstri
     s->bit_inertia = ss_config_value_or(cfg, SS_SET_BIT_INERTIA, 0.0);
     s->bit_damping = ss_config_value_or(cfg, SS_SET_BIT_DAMPING, 0.0);
     s->bit.law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
-    if (!st && s->bit.law && s->bit.law->states)
-        st = ss_error_set(err, SS_ERR_INPUT, "friction.law",
-                          "friction.law = %s: the distributed string's bit takes coulomb or exponential (a law with "
-                          "memory runs on string.model = lumped)", s->bit.law->name);
     s->bit.static_torque = on_bottom ? p.static_torque[i] : 0.0;
     s->bit.kinetic_torque = on_bottom ? p.kinetic_torque : 0.0;
     s->bit.stribeck_speed = ss_config_value_or(cfg, SS_SET_FRICTION_STRIBECK_SPEED, NAN);
+    if (s->bit.law == &ss_friction_lugre) {
+        /* LuGre's defaults as on the lumped string (config_chain.c,
+         * docs/lumped.md section 4): sigma_0 = T_S / presliding angle,
+         * sigma_1 critical with the bit's inertia, sigma_2 = 0, delta = 2,
+         * stuck (the label) below omega_s */
+        double angle = ss_config_value_or(cfg, SS_SET_FRICTION_PRESLIDING_ANGLE, 1e-3);
+        s->bit.bristle_stiffness =
+            ss_config_value_or(cfg, SS_SET_FRICTION_LUGRE_STIFFNESS, s->bit.static_torque / angle);
+        s->bit.bristle_damping = ss_config_value_or(cfg, SS_SET_FRICTION_LUGRE_DAMPING,
+                                                    2.0 * sqrt(s->bit.bristle_stiffness * s->bit_inertia));
+        s->bit.viscous = ss_config_value_or(cfg, SS_SET_FRICTION_LUGRE_VISCOUS, 0.0);
+        s->bit.stribeck_exponent = ss_config_value_or(cfg, SS_SET_FRICTION_STRIBECK_EXPONENT, 2.0);
+        s->bit.stick_speed = ss_config_value_or(cfg, SS_SET_FRICTION_STICK_SPEED, s->bit.stribeck_speed);
+    }
     string_modes modes = {sec, ns, s->bit_inertia};
     if (!st)
         st = ss_config_drive(cfg, &p, s->impedance[0], s->drive_inertia, dstring_first_mode, &modes, &s->drive, err);

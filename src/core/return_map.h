@@ -29,7 +29,7 @@
 
 #include <stddef.h>
 
-#define SS_RETURN_MAP_GROUPS 5
+#define SS_RETURN_MAP_GROUPS 6 /* the distributed string uses 6: twists, momenta, end speeds, PI integral, filters, LuGre z */
 #define SS_RETURN_MAP_ALIAS 1e-3 /* a k-cycle with returns d | k apart this close is a d-cycle settling */
 #define SS_RETURN_MAP_NOISE 1e-12 /* scaled distances below this are the states' rounding, not a convergence */
 #define SS_RETURN_MAP_NEAR 0.1 /* a cycle still converging is within this (scaled) */

@@ -206,6 +206,30 @@ int ss_dstring_check(const ss_dstring *s, ss_error *err)
                                 ss_friction_law_of(f)->name);
         if (!(isfinite(f->stribeck_speed) && f->stribeck_speed > 0.0))
             return check_value(f->stribeck_speed, "friction.stribeck_speed", 1, err);
+        if (ss_friction_states(f) > 0) {
+            /* LuGre (the only law with memory): its bit is integrated
+             * implicitly (dstring_ends.c), whatever its time scales */
+            if (ss_friction_law_of(f) != &ss_friction_lugre)
+                return ss_error_set(err, SS_ERR_INPUT, "friction.law",
+                                    "friction.law = %s: the distributed string's bit takes coulomb, exponential or "
+                                    "lugre", ss_friction_law_of(f)->name);
+            if (!(f->kinetic_torque > 0.0))
+                return ss_error_set(err, SS_ERR_INPUT, "friction.kinetic_torque",
+                                    "friction.kinetic_torque = %g N m: friction.law = lugre needs T_K > 0 (off bottom "
+                                    "the bit has no friction: use coulomb)",
+                                    f->kinetic_torque);
+            if ((st = check_value(f->bristle_stiffness, "friction.lugre_stiffness", 1, err)) ||
+                (st = check_value(f->bristle_damping, "friction.lugre_damping", 0, err)) ||
+                (st = check_value(f->viscous, "friction.lugre_viscous", 0, err)) ||
+                (st = check_value(f->stribeck_exponent, "friction.stribeck_exponent", 1, err)) ||
+                (st = check_value(f->stick_speed, "friction.stick_speed", 1, err)))
+                return st;
+            if (s->load)
+                return ss_error_set(err, SS_ERR_INPUT, "bit.wob",
+                                    "a schedule of the bit's load (bit.wob, bit.on_bottom) with friction.law = lugre: "
+                                    "not supported (use coulomb or exponential)");
+            return SS_OK;
+        }
         /* its slip is integrated in substeps of 1/128 of the bit's time scale
          * (dstring_ends.c): a time scale far below the step would need
          * thousands of them a step */

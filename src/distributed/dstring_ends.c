@@ -7,7 +7,10 @@
  * the impedance and the bit's damper together) and
  * g(x) = 1 - (1 - e^{-x})/x, written so that nothing cancels when x is
  * small; the end of a slip is the first root of w inside the step, found
- * by Newton's method inside a bracket that the convexity of w gives.
+ * by Newton's method inside a bracket that the convexity of w gives. A
+ * speed-dependent law's slip is integrated by Runge-Kutta substeps; LuGre's
+ * bit and bristle state (no locked stick) by the implicit midpoint rule
+ * with Newton (ss_dstring_bit_memory, docs/distributed.md section 3).
  */
 #include <float.h>
 #include <math.h>
@@ -318,5 +321,113 @@ int ss_dstring_bit_piece(const ss_bit_node *b, double h, double c0, double c1, d
         return SS_ERR_NUMERIC;
     *w = ws;
     *sigma = sg;
+    return SS_OK;
+}
+
+/* ---- a law with memory (LuGre): J w' = a - R w - T(w, z), z' = r(w, z) ----
+ * Implicit midpoint rule on the two states (A-stable, second order, and it
+ * keeps the quadratic energies: with w_m, z_m the means of a substep's two
+ * ends, J (w1^2 - w0^2)/2 = d w_m (a - R w_m - T_m) and sigma_0 (z1^2 -
+ * z0^2)/2 = d sigma_0 z_m r_m hold exactly, so the energy account closes to
+ * the Newton tolerance). Newton on the two unknowns (w1, z1) with the
+ * law's analytic partial derivatives; a substep whose Newton does not
+ * converge (the kink of |w| at w = 0) is halved. Substeps d <= theta /
+ * lambda, lambda a bound on the 2x2 Jacobian's eigenvalues at the substep's
+ * start (|A11| + |A22| + sqrt(|A12 A21|)): the bristle's relaxation
+ * sigma_0 |w| / g and its frequency sqrt(sigma_0 / J) are resolved, the
+ * method's error per substep (d lambda)^3 / 12 relative. */
+#define MEMORY_THETA 0.1
+#define MEMORY_MAX_SUBSTEPS 10000000L
+
+static double memory_lambda(const ss_bit_node *b, double w, double z)
+{
+    const ss_friction *f = b->law;
+    double tw, tz, rw, rz;
+    ss_friction_law_of(f)->state_partials(f, w, &z, &tw, &tz, &rw, &rz);
+    double a11 = (b->resistance + tw) / b->inertia, a12 = tz / b->inertia;
+    return fabs(a11) + fabs(rz) + sqrt(fabs(a12 * rw)) + 1.0 / b->h;
+}
+
+/* One implicit-midpoint substep of d from (w, z): 0 and the new state, or
+ * 1 when Newton did not converge (state untouched). */
+static int memory_substep(const ss_bit_node *b, double a, double d, double *w, double *z, double *wm_out,
+                          double *tm_out)
+{
+    const ss_friction *f = b->law;
+    const ss_friction_law *L = ss_friction_law_of(f);
+    double w0 = *w, z0 = *z, w1 = w0, z1 = z0;
+    double zscale = f->static_torque / f->bristle_stiffness;
+    double wscale = fabs(w0) + f->stribeck_speed;
+    for (int it = 0; it < 40; it++) {
+        double wm = 0.5 * (w0 + w1), zm = 0.5 * (z0 + z1), rm, tw, tz, rw, rz;
+        L->state_rate(f, wm, &zm, &rm);
+        double tm = L->state_torque(f, wm, &zm);
+        L->state_partials(f, wm, &zm, &tw, &tz, &rw, &rz);
+        double F1 = b->inertia * (w1 - w0) - d * (a - b->resistance * wm - tm);
+        double F2 = z1 - z0 - d * rm;
+        double j11 = b->inertia + 0.5 * d * (b->resistance + tw), j12 = 0.5 * d * tz;
+        double j21 = -0.5 * d * rw, j22 = 1.0 - 0.5 * d * rz;
+        double det = j11 * j22 - j12 * j21;
+        if (!(fabs(det) > 0.0) || !isfinite(det))
+            return 1;
+        double dw = (F1 * j22 - F2 * j12) / det, dz = (j11 * F2 - j21 * F1) / det;
+        w1 -= dw;
+        z1 -= dz;
+        if (!isfinite(w1) || !isfinite(z1))
+            return 1;
+        if (fabs(dw) <= 1e-13 * (fabs(w1) + wscale) && fabs(dz) <= 1e-13 * (fabs(z1) + zscale)) {
+            wm = 0.5 * (w0 + w1);
+            zm = 0.5 * (z0 + z1);
+            *wm_out = wm;
+            *tm_out = L->state_torque(f, wm, &zm);
+            *w = w1;
+            *z = z1;
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int memory_label(const ss_friction *f, double w)
+{
+    return fabs(w) < f->stick_speed ? 0 : w > 0.0 ? 1 : -1;
+}
+
+int ss_dstring_bit_memory(const ss_bit_node *b, double *w, double *z, int *sigma, double a, ss_bit_step *out)
+{
+    const ss_friction *f = b->law;
+    out->angle = 0.0;
+    out->dissipated = 0.0;
+    out->breakaways = 0;
+    double h = b->h, s = 0.0, ws = *w, zs = *z, z_start = zs, work = 0.0;
+    int label = *sigma;
+    long count = 0;
+    while (s < h) {
+        double d = fmin(h - s, MEMORY_THETA / memory_lambda(b, ws, zs));
+        if (h - s - d < 1e-9 * h)
+            d = h - s;
+        double wn = ws, zn = zs, wm = 0.0, tm = 0.0;
+        while (memory_substep(b, a, d, &wn, &zn, &wm, &tm)) {
+            d *= 0.5;
+            if (d < 1e-12 * h || ++count > MEMORY_MAX_SUBSTEPS)
+                return SS_ERR_NUMERIC;
+        }
+        if (++count > MEMORY_MAX_SUBSTEPS)
+            return SS_ERR_NUMERIC;
+        out->angle += d * wm;
+        work += d * tm * wm;
+        ws = wn;
+        zs = zn;
+        s = (d == h - s) ? h : s + d;
+        int next = memory_label(f, ws);
+        if (label == 0 && next != 0)
+            out->breakaways++;
+        label = next;
+    }
+    /* the friction's work less what the bristles store */
+    out->dissipated = work - 0.5 * f->bristle_stiffness * (zs * zs - z_start * z_start);
+    *w = ws;
+    *z = zs;
+    *sigma = label;
     return SS_OK;
 }

@@ -181,6 +181,18 @@ int ss_dstring_bit_step(const ss_bit_node *b, double *w, int *sigma, double a0, 
 int ss_dstring_bit_piece(const ss_bit_node *b, double h, double c0, double c1, double *w, int *sigma, double a0,
                          double a1, ss_bit_step *out);
 
+/* One step of length b->h of the bit under a law with memory (b->law,
+ * LuGre: states z, here one): J w' = a - R w - T(w, z), z' = r(w, z) with
+ * the arriving wave a held over the step, by the implicit midpoint rule in
+ * substeps that resolve the bristle's time scales (dstring_ends.c). The bit
+ * is never locked: *sigma is the label (0 while |w| < stick_speed, else
+ * the sign of w) at the step's end, out->breakaways its stuck -> slipping
+ * changes at the substeps, out->angle the angle turned (the mean speed
+ * times h, sent back up the string), out->dissipated the friction's work
+ * less the change of the bristle's energy sigma_0 z^2 / 2. SS_OK, or
+ * SS_ERR_NUMERIC if Newton fails even on tiny substeps. */
+int ss_dstring_bit_memory(const ss_bit_node *b, double *w, double *z, int *sigma, double a, ss_bit_step *out);
+
 /* What the verdict (src/distributed/dstring_verdict.c) sees of a run at
  * every step, t = 0 included: the sample of the step, whether the string
  * is stuck (a part with friction is: a node with contact or the bit with
@@ -197,6 +209,7 @@ typedef struct ss_dstring_probe {
     double drive[4], drive_prev[4]; /* speed, PI integral, ZTorque's x_l, x_h (SPEED: the speed and 0s) */
     double bit_speed, bit_speed_prev;
     int bit_sigma;
+    double bit_z, bit_z_prev; /* a law with memory: the bit's bristle state now and the step before (else 0) */
 } ss_dstring_probe;
 
 /* Non-zero stops the run (SS_STOPPED). */
@@ -230,7 +243,7 @@ int ss_dstring_run_probed(const ss_dstring *s, const ss_dstring_options *opts, s
  * end (the step API, src/sim/sim.c): the waves every node sent at the step
  * and the step before, the speeds (the band rule's memory), the nodes'
  * states (+1, 0, -1), the drive's state (under an imposed speed w0 is the
- * drive's speed, and drive.w follows it), the bit's, the angles, the step
+ * drive's speed, and drive.w follows it), the bit's (with LuGre's z), the angles, the step
  * count and the sums so far (summary.stored unused). pending is the work
  * and the damper's dissipation an imposed speed has counted already for
  * the coming step (its packets are sent at the step; 0 for an inertia). */
@@ -239,6 +252,7 @@ typedef struct ss_dstring_carry {
     ss_drive_state drive;
     double w0, motor, top_angle, bit_angle, bit_speed, bit_friction;
     int bit_sigma;
+    double bit_z; /* a law with memory (LuGre): the bit's bristle deflection, rad (else 0) */
     long step;
     ss_dstring_summary sum;
     double pending_work, pending_damper;

@@ -264,6 +264,7 @@ void ss_dstring_carry_start(const ss_dstring *s, ss_dstring_carry *c)
     int speed_mode = imposed_speed_mode(s);
     c->top_angle = c->bit_angle = c->bit_speed = c->bit_friction = 0.0;
     c->bit_sigma = 0;
+    c->bit_z = 0.0;
     c->step = 0;
     memset(&c->sum, 0, sizeof c->sum);
     c->pending_work = c->pending_damper = 0.0;
@@ -322,6 +323,9 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
     double top_angle = 0.0, bit_angle = 0.0, bit_friction = 0.0;
     int bit_sigma = 0;
     double bit_speed = 0.0;
+    /* a law with memory (LuGre): the bristle state z, stepped implicitly (dstring_ends.c) */
+    const int bit_memory = ss_friction_states(&s->bit) > 0;
+    double bit_z = 0.0, bit_z_prev = 0.0;
     /* the probe's: the ends the step before, stuck nodes with contact */
     double x_prev[4] = {0.0, 0.0, 0.0, 0.0}, bit_speed_prev = 0.0;
     size_t stuck_nodes = 0;
@@ -349,6 +353,7 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
         bit_speed = from->bit_speed;
         bit_friction = from->bit_friction;
         bit_sigma = from->bit_sigma;
+        bit_z = from->bit_z;
         step = from->step;
         sum = from->sum;
         /* the drive in force at this step (its switch applied where the last run reached it) */
@@ -423,10 +428,11 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
                     ss_dstring_probe pr = {step, &smp, stuck_nodes > 0 || (bit_has_friction && bit_sigma == 0),
                                            r.a, r.b, r.a_prev, r.b_prev, r.law.state,
                                            {xs[0], xs[1], xs[2], xs[3]}, {x_prev[0], x_prev[1], x_prev[2], x_prev[3]},
-                                           bit_speed, bit_speed_prev, bit_sigma};
+                                           bit_speed, bit_speed_prev, bit_sigma, bit_z, bit_z_prev};
                     stop = probe(probe_user, &pr);
                     memcpy(x_prev, xs, sizeof x_prev);
                     bit_speed_prev = bit_speed;
+                    bit_z_prev = bit_z;
                 }
                 if (due && !stop) {
                     sum.rows++;
@@ -518,7 +524,23 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
         /* the bit */
         double a_bit = r.a_prev[n - 2], bit_mean = 0.0;
         double load = s->load ? ss_speed_profile_at(s->load, (double)step * h, NULL) : 1.0; /* at the node time */
-        if (bit_massive) {
+        if (bit_massive && bit_memory) {
+            /* LuGre: never locked, bit_sigma the stuck label (ss_dstring_check refuses a load over time) */
+            ss_bit_step out;
+            double w_before = bit_speed;
+            if (ss_dstring_bit_memory(&bit, &bit_speed, &bit_z, &bit_sigma, a_bit, &out)) {
+                st = ss_error_set(err, SS_ERR_NUMERIC, "",
+                                  "the bit's LuGre step at t = %g s did not converge (Newton failed on every substep)",
+                                  t);
+                break;
+            }
+            bit_angle += out.angle;
+            bit_mean = out.angle / h;
+            sum.dissipated_bit += out.dissipated;
+            sum.dissipated_drag += 0.5 * s->bit_damping * (w_before * w_before + bit_speed * bit_speed) * h;
+            sum.breakaways += out.breakaways;
+            bit_friction = ss_friction_law_of(&s->bit)->state_torque(&s->bit, bit_speed, &bit_z);
+        } else if (bit_massive) {
             ss_bit_step out;
             double w_before = bit_speed;
             if (bit_load_step(s->load, &bit, t, &bit_speed, &bit_sigma, a_bit, &out)) {
@@ -555,6 +577,7 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
     sum.steps = step;
     sum.t_end = (double)step * h;
     sum.stored = line_energy(s, r.a, r.b) + 0.5 * s->bit_inertia * bit_speed * bit_speed +
+                 (bit_memory ? 0.5 * s->bit.bristle_stiffness * bit_z * bit_z : 0.0) +
                  (speed_mode ? 0.0 : 0.5 * s->drive_inertia * w0 * w0);
     if (to && (st == SS_OK || st == SS_STOPPED)) {
         double *const dst[6] = {to->a, to->b, to->a_prev, to->b_prev, to->w, to->state};
@@ -571,6 +594,7 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
         to->bit_speed = bit_speed;
         to->bit_friction = bit_friction;
         to->bit_sigma = bit_sigma;
+        to->bit_z = bit_z;
         to->step = step;
         to->sum = sum;
         to->pending_work = speed_mode ? pend_work : 0.0;

@@ -7,7 +7,7 @@
  * src/core/return_map.h as a signature that a step's shift of the grid
  * moves little: the twist and the angular momentum summed from the bit up
  * (segment j holds twist tau_j dt/Z_j and momentum Z_j w_j dt), the drive
- * and bit speeds, the PI integral, ZTorque's filter states. Breakaways fall on the grid's steps, so
+ * and bit speeds, the PI integral, ZTorque's filter states, LuGre's bristle state z at the bit. Breakaways fall on the grid's steps, so
  * two returns of one cycle are up to a step apart in phase: each return
  * carries its grid floor (the distance of its signature from the one a step
  * before), and a cycle repeats within twice that or the tolerance. Its
@@ -45,7 +45,7 @@ typedef struct dverdict {
  * down to the bit, n-1 .. 2n-3 momentum likewise, then drive speed, bit
  * speed, PI integral. */
 static void signature(const ss_dstring *s, const double *a, const double *b, const double drive[4], double bit_speed,
-                      double *out)
+                      double bit_z, double *out)
 {
     size_t n = s->nodes, m = n - 1;
     double twist = 0.0, momentum = s->bit_inertia * bit_speed, h = s->step;
@@ -62,6 +62,7 @@ static void signature(const ss_dstring *s, const double *a, const double *b, con
     out[2 * m + 2] = drive[1];
     out[2 * m + 3] = drive[2]; /* ZTorque's filters (0 without them) */
     out[2 * m + 4] = drive[3];
+    out[2 * m + 5] = bit_z; /* LuGre's bristle state (0 without it), a group of its own */
 }
 
 static int on_step(void *user, const ss_dstring_probe *p)
@@ -77,8 +78,8 @@ static int on_step(void *user, const ss_dstring_probe *p)
     int breakaway = v->prev_stuck && !stuck;
     if (breakaway) {
         ss_verdict_ring_close(&v->ring, p->sample, v->prev_stuck);
-        signature(v->s, p->a, p->b, p->drive, p->bit_speed, v->sig);
-        signature(v->s, p->a_prev, p->b_prev, p->drive_prev, p->bit_speed_prev, v->sig_prev);
+        signature(v->s, p->a, p->b, p->drive, p->bit_speed, p->bit_z, v->sig);
+        signature(v->s, p->a_prev, p->b_prev, p->drive_prev, p->bit_speed_prev, p->bit_z_prev, v->sig_prev);
         v->prev_stuck = stuck;
         if (ss_return_map_push_on_grid(&v->map, p->sample->t, v->sig, v->sig_prev, &v->cycle)) {
             v->found = 1;
@@ -141,7 +142,7 @@ int ss_dstring_decide(const ss_dstring *s, const ss_chain_verdict_options *vo, s
     dverdict v;
     memset(&v, 0, sizeof v);
     v.s = s;
-    size_t n = s->nodes, m = 2 * (n - 1) + 5;
+    size_t n = s->nodes, m = 2 * (n - 1) + 6;
     v.group = malloc(m * sizeof *v.group);
     v.sig = malloc(m * sizeof *v.sig);
     v.sig_prev = malloc(m * sizeof *v.sig_prev);
@@ -151,7 +152,7 @@ int ss_dstring_decide(const ss_dstring *s, const ss_chain_verdict_options *vo, s
         return ss_error_set(err, SS_ERR_NOMEM, "", "verdict: out of memory for a string of %zu nodes", n);
     }
     for (size_t i = 0; i < m; i++)
-        v.group[i] = i < n - 1 ? 0 : i < 2 * (n - 1) ? 1 : i < 2 * (n - 1) + 2 ? 2 : i < 2 * (n - 1) + 3 ? 3 : 4;
+        v.group[i] = i < n - 1 ? 0 : i < 2 * (n - 1) ? 1 : i < 2 * (n - 1) + 2 ? 2 : i < 2 * (n - 1) + 3 ? 3 : i < 2 * (n - 1) + 5 ? 4 : 5;
     v.check_every = (long)n > 64 ? (long)n : 64;
     double steps = floor(vo->max_duration / s->step * (1.0 + 1e-12));
     ss_dstring_options o = {vo->max_duration, steps < 1e12 ? (long)steps + 1 : 1};

@@ -115,6 +115,10 @@ int ss_sim_create(const ss_config *cfg, size_t case_index, ss_sim **out, ss_erro
         return ss_error_set(err, SS_ERR_NOMEM, "", "out of memory");
     if (p.string_model == SS_STRING_DISTRIBUTED) {
         st = create_dstring(cfg, case_index, s, err);
+        if (!st && ss_friction_states(&s->ds->bit))
+            st = ss_error_set(err, SS_ERR_INPUT, "friction.law",
+                              "friction.law = %s: the step API takes coulomb or exponential (a law with memory runs on "
+                              "simulate and cycle)", ss_friction_law_of(&s->ds->bit)->name);
         if (st) {
             ss_sim_free(&s);
             return st;
