@@ -1,7 +1,8 @@
 /*
  * The LuGre law at the bit of the distributed string (dstring_ends.c's
  * implicit-midpoint step of the bit and its bristle state z; docs/
- * distributed.md, section 3): (1) it converges to the lumped string under
+ * distributed.md, section 3): (0) the bit's step alone against RK4 on the
+ * same 2-state ODE written here; (1) it converges to the lumped string under
  * LuGre (CVODE) as the lumped string's elements grow (25, 50, 100), on the
  * vertical 1000 m string of dstring_cases.h (bit speed series; the lumped
  * runs skipped under STICKSLIP_MEMCHECK, as in test_dstring_drive.c), over the
@@ -135,6 +136,87 @@ static void coulomb_limit(void)
     }
 }
 
+/* (0) The bit's step alone (ss_dstring_bit_memory) against a classical RK4
+ * on the same 2-state ODE written out here from the paper (J w' = a - R w -
+ * T, z' = w - sigma_0 |w| z / g(w), T = sigma_0 z + sigma_1 z' + sigma_2 w),
+ * at steps far finer than the bristle's time scales: from rest under a
+ * constant arriving wave a above T_S, the breakaway, the creep before it and
+ * the slide after. */
+typedef struct bit_case {
+    double J, R, a, ts, tk, vs, delta, s0, s1, s2;
+} bit_case;
+
+static void bit_ode(const bit_case *c, const double y[2], double dy[2])
+{
+    double w = y[0], z = y[1];
+    double g = c->tk + (c->ts - c->tk) * exp(-pow(fabs(w) / c->vs, c->delta));
+    double zd = w - c->s0 * fabs(w) * z / g;
+    dy[0] = (c->a - c->R * w - (c->s0 * z + c->s1 * zd + c->s2 * w)) / c->J;
+    dy[1] = zd;
+}
+
+static void bit_rk4(const bit_case *c, double h, long steps, double y[2])
+{
+    double k1[2], k2[2], k3[2], k4[2], t[2];
+    for (long i = 0; i < steps; i++) {
+        bit_ode(c, y, k1);
+        for (int j = 0; j < 2; j++)
+            t[j] = y[j] + 0.5 * h * k1[j];
+        bit_ode(c, t, k2);
+        for (int j = 0; j < 2; j++)
+            t[j] = y[j] + 0.5 * h * k2[j];
+        bit_ode(c, t, k3);
+        for (int j = 0; j < 2; j++)
+            t[j] = y[j] + h * k3[j];
+        bit_ode(c, t, k4);
+        for (int j = 0; j < 2; j++)
+            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    }
+}
+
+static void bit_step_alone(void)
+{
+    const double s0 = 5e6;
+    bit_case c = {50.0, 400.0, 6000.0, 16000.0 / 3.0, 10000.0 / 3.0, 1.0, 1.0, s0, 2.0 * sqrt(s0 * 50.0), 0.0};
+    ss_friction f;
+    memset(&f, 0, sizeof f);
+    f.law = &ss_friction_lugre;
+    f.static_torque = c.ts;
+    f.kinetic_torque = c.tk;
+    f.stribeck_speed = c.vs;
+    f.stribeck_exponent = c.delta;
+    f.bristle_stiffness = c.s0;
+    f.bristle_damping = c.s1;
+    f.viscous = c.s2;
+    f.stick_speed = c.vs;
+    const double h = 1e-3;
+    ss_bit_node b = {c.J, c.R, c.ts, c.tk, h, &f};
+    double w = 0.0, z = 0.0, y[2] = {0.0, 0.0}, worst = 0.0, worst_z = 0.0, angle = 0.0;
+    int sigma = 0, ok = 1;
+    long breakaways = 0;
+    for (int i = 0; i < 600 && ok; i++) {
+        ss_bit_step out;
+        ok = ss_dstring_bit_memory(&b, &w, &z, &sigma, c.a, &out) == SS_OK;
+        angle += out.angle;
+        breakaways += out.breakaways;
+        bit_rk4(&c, h / 4000.0, 4000, y);
+        worst = fmax(worst, fabs(w - y[0]));
+        worst_z = fmax(worst_z, fabs(z - y[1]));
+    }
+    double w_end = (c.a - c.tk) / c.R; /* the slide's speed where g(w) ~ T_K (e^{-w} below 1e-3) */
+    printf("the bit's LuGre step alone (h = 1 ms, 0.6 s): off RK4 (h/4000) by %.3g rad/s in speed (end %.9g, RK4 "
+           "%.9g, slide ~%.4g), %.3g rad in z (T_S/sigma_0 = %.3g); %ld breakaway\n",
+           worst, w, y[0], w_end, worst_z, c.ts / c.s0, breakaways);
+    CHECK(ok, "the step converges");
+    /* the midpoint rule's global error at substeps d = theta / lambda:
+     * about (d lambda)^2 / 12 = theta^2 / 12 of each state's scale (measured:
+     * 7.7e-7 of the slide's speed, 8.9e-6 of T_S / sigma_0) */
+    const double bound = 0.1 * 0.1 / 12.0;
+    CHECK(worst < bound * w_end, "speed within theta^2/12 of the slide's speed off RK4 (%.3g)", worst);
+    CHECK(worst_z < bound * c.ts / c.s0, "z within theta^2/12 of T_S / sigma_0 off RK4 (%.3g)", worst_z);
+    CHECK(breakaways == 1 && sigma == 1, "one breakaway, slipping at the end");
+}
+
 static void energy_and_carry(void)
 {
     const char *kv[11];
@@ -204,6 +286,7 @@ static void energy_and_carry(void)
 int main(void)
 {
     setvbuf(stdout, NULL, _IONBF, 0);
+    bit_step_alone();
     energy_and_carry();
     coulomb_limit();
     if (!getenv("STICKSLIP_MEMCHECK"))
