@@ -79,7 +79,8 @@ fuzz: deps-test
 # memcheck's verdict counts. STICKSLIP_MEMCHECK=1 in the tests' environment
 # leaves out the distributed tests' lumped-convergence runs (CVODE at 25 to
 # 100 elements, minutes under valgrind; that code is memcheck's in
-# test_chain_cvode).
+# test_chain_cvode) and test_dstring_lugre's sigma_0 limit (distributed runs
+# whose code its other runs cover).
 VALGRIND = STICKSLIP_MEMCHECK=1 valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
 	--suppressions=$(CURDIR)/tests/valgrind.supp
 MEMCHECK_DIR = $(abspath $(BUILD))/memcheck

@@ -7,7 +7,7 @@
  * vertical 1000 m string of dstring_cases.h (bit speed series; the lumped
  * runs skipped under STICKSLIP_MEMCHECK, as in test_dstring_drive.c), over the
  * first 2 s and as closely as the exponential law's lumped and distributed
- * strings agree; (2) as
+ * strings agree; (2, skipped under STICKSLIP_MEMCHECK too) as
  * sigma_0 grows (sigma_1 critical with the bit, sigma_2 = 0, delta = 1) it
  * tends to the distributed string under the exponential law with the same
  * Stribeck curve and exact stick; (3) the energy account closes with the
@@ -288,8 +288,11 @@ int main(void)
     setvbuf(stdout, NULL, _IONBF, 0);
     bit_step_alone();
     energy_and_carry();
-    coulomb_limit();
-    if (!getenv("STICKSLIP_MEMCHECK"))
+    /* the limits run the string for minutes under valgrind (the lumped
+     * string's CVODE too): their code is the runs' above */
+    if (!getenv("STICKSLIP_MEMCHECK")) {
+        coulomb_limit();
         lumped_limit();
+    }
     return check_report("test_dstring_lugre");
 }
