@@ -196,7 +196,7 @@ static void speed_range(const speed_columns *c, double lo, double hi, char *rang
  * its one-element chain (ss_params.pendulum_chain, docs/lumped.md section 4). */
 static const char *title_of(const ss_params *p)
 {
-    return p->pendulum_chain ? "Pendulum as its one-element chain (friction law with memory)" : "Lumped string";
+    return p->pendulum_chain ? "Pendulum as its one-element chain (a friction law without closed form)" : "Lumped string";
 }
 
 

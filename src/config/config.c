@@ -983,12 +983,22 @@ static int resolve_string_model(const ss_config *cfg, ss_params *p, ss_error *er
                                     i + 1, k[SECTION_KEY(SS_SET_SECTION_MU_S)].set ? "mu_s" : "mu_k");
         }
     }
-    if (p->string_model == SS_STRING_PENDULUM && ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW)) &&
-        ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW))->states > 0) {
+    const ss_friction_law *law = ss_friction_law_find(ss_config_name(cfg, SS_SET_FRICTION_LAW));
+    if (p->string_model == SS_STRING_PENDULUM && law && law->states == 0 && law->speed_dependent &&
+        p->model == &ss_damping_paper)
+        /* the pendulum's closed forms are Coulomb's; a speed-dependent law
+         * runs on its one-element chain, which has no form of the paper's
+         * damper (its stick threshold leaves the damper's torque out) */
+        return ss_error_set(err, SS_ERR_INPUT, "friction.law",
+                            "friction.law = %s on the pendulum: its closed forms are Coulomb's; with damping.model = "
+                            "kelvin-voigt or viscous-bit it runs as its one-element chain (the paper's damping "
+                            "reading has no chain form)",
+                            law->name);
+    if (p->string_model == SS_STRING_PENDULUM && law && (law->states > 0 || law->speed_dependent)) {
         /* A law with memory (LuGre) has no closed form and no stick
-         * threshold: the pendulum runs as its one-element chain at the
-         * table's constant speed (ss_config_chain; docs/lumped.md section
-         * 4). Its slip equation J x'' + c x' + K x + T = 0 (x = theta_B -
+         * threshold, a speed-dependent one (exponential) no closed form:
+         * the pendulum runs as its one-element chain at the table's
+         * constant speed (ss_config_chain; docs/lumped.md section 4). Its slip equation J x'' + c x' + K x + T = 0 (x = theta_B -
          * phi t, the paper's reading, MODEL.md) is the chain's with c in
          * parallel with the spring, so paper and kelvin-voigt are the
          * Kelvin-Voigt damper (they differ only in the stick threshold,

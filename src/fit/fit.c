@@ -239,6 +239,7 @@ static int setup_parameters(problem *pb, const ss_config *cfg, double *start, in
     if (st)
         return st;
     ss_fit_quality q0;
+    fit_window_sample(&pb->win, &pb->trace, NULL); /* the config's own run, at the record's times */
     fit_window_quality(&pb->win, &pb->trace, p.table_speed, &q0); /* for the stuck speed only */
     double ts, tk;
     friction_starts(&pb->win, &p, q0.stuck_speed, &ts, &tk);
