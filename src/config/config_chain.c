@@ -155,10 +155,9 @@ static int drive_of(const ss_config *cfg, const ss_params *p, double impedance, 
                     int (*first_mode)(void *ctx, double *w1, ss_error *err), void *ctx, const char *mode, int own,
                     ss_drive *d, ss_error *err)
 {
+    memset(d, 0, sizeof *d); /* every field defined (the power limit, gains a mode leaves unset) */
     d->speed = p->table_speed;
     d->profile = NULL;
-    d->torque_limit = 0.0;
-    memset(&d->ztorque, 0, sizeof d->ztorque);
     const int ztorque = strcmp(mode, "ztorque") == 0;
     d->power_limit = 0.0;
     for (int k = 0; k < 2; k++) {
