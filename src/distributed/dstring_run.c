@@ -209,6 +209,19 @@ static double line_energy(const ss_dstring *s, const double *a, const double *b)
     return e * s->step;
 }
 
+/* A massive bit's step (Coulomb or LuGre) in the run's account: its angle,
+ * the friction's dissipation and breakaways, the bit damper's by the
+ * trapezoid rule over the speeds w0 and w1; the step's mean speed. */
+static inline double account_bit_step(const ss_bit_step *out, double w0, double w1, double bit_damping, double h,
+                                      double *bit_angle, ss_dstring_summary *sum)
+{
+    *bit_angle += out->angle;
+    sum->dissipated_bit += out->dissipated;
+    sum->dissipated_drag += 0.5 * bit_damping * (w0 * w0 + w1 * w1) * h;
+    sum->breakaways += out->breakaways;
+    return out->angle / h;
+}
+
 int ss_dstring_run(const ss_dstring *s, const ss_dstring_options *opts, ss_chain_sample_fn fn, void *user,
                    ss_dstring_view_fn view_fn, void *view_user, ss_dstring_summary *summary, ss_error *err)
 {
@@ -534,11 +547,7 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
                                   t);
                 break;
             }
-            bit_angle += out.angle;
-            bit_mean = out.angle / h;
-            sum.dissipated_bit += out.dissipated;
-            sum.dissipated_drag += 0.5 * s->bit_damping * (w_before * w_before + bit_speed * bit_speed) * h;
-            sum.breakaways += out.breakaways;
+            bit_mean = account_bit_step(&out, w_before, bit_speed, s->bit_damping, h, &bit_angle, &sum);
             bit_friction = ss_friction_law_of(&s->bit)->state_torque(&s->bit, bit_speed, &bit_z);
         } else if (bit_massive) {
             ss_bit_step out;
@@ -548,11 +557,7 @@ static int run_core(const ss_dstring *s, long steps, long sample_every, ss_chain
                                   "the bit switched more than 16 times in the step at t = %g s", t);
                 break;
             }
-            bit_angle += out.angle;
-            bit_mean = out.angle / h;
-            sum.dissipated_bit += out.dissipated;
-            sum.dissipated_drag += 0.5 * s->bit_damping * (w_before * w_before + bit_speed * bit_speed) * h;
-            sum.breakaways += out.breakaways;
+            bit_mean = account_bit_step(&out, w_before, bit_speed, s->bit_damping, h, &bit_angle, &sum);
             bit_friction = bit_sigma == 0 ? a_bit
                            : bit.law  ? bit_sigma * load * ss_friction_kinetic(&s->bit, fabs(bit_speed))
                                       : bit_sigma * load * s->bit.kinetic_torque;
